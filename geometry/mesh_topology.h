@@ -1,0 +1,17 @@
+// Mesh topology facts used by `ofs info`, the loaders and the exact core.
+#pragma once
+#include "geometry/scene.h"
+
+namespace ofs {
+
+// Computes closed / manifold / degenerate facts of a mesh.
+// Inputs: mesh with #V vertices and #F triangles (indices must be < #V).
+// Output: MeshInfo with `degenerate` sized #F (true where the three vertices are exactly
+// collinear or repeated, decided by an exact predicate). Vertices at equal positions are
+// welded before edges are counted, so a mesh split per face (as glTF exporters often write
+// it) still counts as closed. Degenerate triangles are ignored for closed/manifold.
+// Cost: O(#F log #F). Safe on any input whose indices are in range.
+// Example: MeshInfo info = compute_mesh_info(part.mesh);
+MeshInfo compute_mesh_info(const Mesh& mesh);
+
+}  // namespace ofs
