@@ -1,0 +1,117 @@
+// The exact geometry core's public face: contact vs penetration, directional time of impact,
+// pop, closest points and exact face planes, for a moving part that only translates against a
+// static set of parts. Plain types here; CGAL lives behind this header in geometry/exact_*.cpp.
+//
+// Exactness contract: every decision (side, touching or crossing, inside or out) is made with
+// exact predicates on the vertices as stored (doubles) plus the translation as given (doubles),
+// with v + t evaluated exactly. Contact (touching surfaces, coplanar resting faces, a
+// zero-clearance shaft in its hole) is never Penetrating. Open meshes have no inside.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/scene.h"
+
+namespace ofs {
+
+enum class Relation { Separate, Contact, Penetrating };
+const char* to_string(Relation r);
+
+// The static side of a drag: the world-space triangles of some parts of a scene (at their
+// current translations), with acceleration structures built once (at grab time).
+// Degenerate triangles are skipped. Face ids reported are the scene's global face ids.
+class ExactStatic {
+ public:
+  // parts: indices into scene.parts. Cost: O(F log F) for F triangles.
+  ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts);
+  ~ExactStatic();
+  ExactStatic(ExactStatic&&) noexcept;
+  std::size_t triangle_count() const;
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The moving side: one part's triangles at its rest pose (transform applied, translation not);
+// queries place it at a translation t.
+class ExactMover {
+ public:
+  explicit ExactMover(const Part& part);
+  ~ExactMover();
+  ExactMover(ExactMover&&) noexcept;
+  std::size_t triangle_count() const;
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// Optional narrowing from the raster pass: global face ids of static triangles worth testing
+// first. Queries stay correct when it misses a feature (they fall back to the trees).
+struct Candidates {
+  std::vector<std::uint32_t> static_faces;
+};
+
+// Separate, Contact or Penetrating for the mover at translation t.
+Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene);
+
+enum class FeatureKind { None, MoverVertexStaticFace, StaticVertexMoverFace, EdgeEdge, FaceFace };
+
+// A first contact along a direction.
+struct Impact {
+  bool hit = false;
+  double s = 0.0;                 // parameter along d (the exact value rounded, see translation)
+  glm::dvec3 translation{0.0};    // t0 + s*d as stored: never classifies as Penetrating
+  FeatureKind kind = FeatureKind::None;
+  std::uint32_t static_face = 0;  // global face id of the static triangle involved
+  std::uint32_t mover_face = 0;   // triangle index within the mover's part
+  glm::dvec3 point{0.0};          // contact point (world, rounded)
+};
+
+enum class ImpactUntil {
+  FirstTouch,        // smallest s where the surfaces first touch
+  FirstPenetration,  // largest s such that no s' in [s_min, s] penetrates (slides along contacts)
+};
+
+// Directional time of impact: the smallest s in [s_min, s_max] at which the mover at t0 + s*d
+// first touches (or first would penetrate, per `until`) the static scene. d need not be unit.
+// Returns hit=false if nothing is met in the interval.
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, double s_max, const ExactStatic& scene,
+                      ImpactUntil until = ImpactUntil::FirstTouch);
+
+// Pop (the paper's negative mindiff): from a pose t that penetrates, the pose along
+// `toward_viewer` (a direction pointing from the scene to the eye) where the mover rests in
+// contact on the foremost surface: start far enough along the direction that nothing is in
+// front, then time_of_impact back. Nothing if it cannot be resolved along that line.
+std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
+                                 const glm::dvec3& toward_viewer, const ExactStatic& scene);
+// Backing out: the smallest s >= 0 at which the mover at t + s*dir stops penetrating.
+std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, const glm::dvec3& dir,
+                               const ExactStatic& scene);
+
+// Closest points between the mover at t and the static scene (or one static face).
+struct ClosestPoints {
+  double distance = 0.0;          // 0 when touching or penetrating
+  glm::dvec3 on_mover{0.0}, on_static{0.0};
+  std::uint32_t static_face = 0, mover_face = 0;
+};
+ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                             std::optional<std::uint32_t> only_static_face = std::nullopt);
+
+// The supporting plane of a scene face through its stored vertices: unit normal (outward for
+// CCW faces) and a point on it. Nothing for a degenerate (zero-area) face, decided exactly.
+struct FacePlane {
+  glm::dvec3 normal{0.0};
+  glm::dvec3 point{0.0};
+};
+std::optional<FacePlane> face_plane(const Scene& scene, std::uint32_t face_id);
+
+}  // namespace ofs
