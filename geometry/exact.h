@@ -73,6 +73,11 @@ struct Impact {
   std::uint32_t static_face = 0;  // global face id of the static triangle involved
   std::uint32_t mover_face = 0;   // triangle index within the mover's part
   glm::dvec3 point{0.0};          // contact point (world, rounded)
+  // Unit normal of the contact constraint (rounded from the exact facet normal of the
+  // Minkowski difference that gave the bound): from `translation`, moving the mover by a small
+  // delta with dot(normal, delta) < 0 makes this pair touch more deeply / penetrate. Used by
+  // the drag to slide along blocking contacts (god-object projection). Zero when !hit.
+  glm::dvec3 normal{0.0};
 };
 
 enum class ImpactUntil {
