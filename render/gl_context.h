@@ -11,10 +11,19 @@ class GlContext {
  public:
   // Creates and makes current a headless GL 4.5 core context (falls back to 3.3 core).
   // Throws ofs::Error with the EGL error if none can be made.
+  // Each call opens a new EGL display connection and context (tens of ms on llvmpipe);
+  // prefer shared_headless(). Display choice (GPU device first, then Mesa surfaceless, ...)
+  // is documented in gl_context.cpp; OFS_EGL=surfaceless|device|default forces one.
   static std::unique_ptr<GlContext> create_headless();
+  // The process-wide headless context, created on first use and made current on every call.
+  // Use it in the CLI, tests and benchmarks so that everything (renderer, framebuffer
+  // collision) shares one context and pays the set-up once. Throws like create_headless().
+  static GlContext& shared_headless();
   ~GlContext();
   void make_current();
   std::string renderer_name() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  // One line: GL_RENDERER, GL_VERSION and which EGL path was used. Needs this context current.
+  std::string description() const;
 
  private:
   GlContext() = default;

@@ -17,12 +17,25 @@ namespace ofs {
 // Item and linear-depth buffers read back to the CPU. item = global face id + 1 (0 = empty);
 // depth = linear eye-space depth (distance along the view direction) of the surface kept by
 // the pass; at empty pixels depth is 0 for the front pass and camera.znear for the back pass.
+// A buffer may cover only a rectangle of the viewport (the PixelRect overloads): (x0, y0) is
+// its top-left pixel in viewport pixels, item_at/depth_at take buffer-local coordinates and
+// the *_vp accessors take viewport coordinates (which must lie inside the rectangle).
 struct ItemDepth {
   int width = 0, height = 0;
+  int x0 = 0, y0 = 0;               // position of buffer pixel (0,0) in the viewport
   std::vector<std::uint32_t> item;  // width * height, row 0 = top
   std::vector<float> depth;         // width * height, row 0 = top
   std::uint32_t item_at(int x, int y) const { return item[std::size_t(y) * width + x]; }
   float depth_at(int x, int y) const { return depth[std::size_t(y) * width + x]; }
+  bool contains_vp(int x, int y) const { return x >= x0 && y >= y0 && x < x0 + width && y < y0 + height; }
+  std::uint32_t item_vp(int x, int y) const { return item_at(x - x0, y - y0); }
+  float depth_vp(int x, int y) const { return depth_at(x - x0, y - y0); }
+};
+
+// A rectangle of viewport pixels, top-left origin: x in [x0, x0 + width), y in [y0, y0 + height).
+struct PixelRect {
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+  bool empty() const { return width <= 0 || height <= 0; }
 };
 
 struct ColorOptions {
@@ -31,9 +44,26 @@ struct ColorOptions {
   std::vector<bool> hidden;                      // per part; hidden parts are not drawn
 };
 
+// Depth precision: where the context has GL 4.5 / ARB_clip_control the hardware depth test
+// runs reversed-Z (near = 1, far = 0) on a float depth buffer, so ordering keeps about float
+// relative precision in eye depth at any distance; otherwise the classic [-1,1] mapping is
+// used (keep znear/zfar tight then; src/cli/cli_common.h's camera_for does). The depth values
+// read back are always linear eye depth, whatever the mapping.
+// Vertex precision: each part is uploaded as float offsets from its rest bounds' centre, and
+// the model-view matrix (view * translate(centre + translation)) is formed in double, so
+// float rounding is relative to the part's size and the eye distance, not to world coordinates.
+// GL state: every pass binds its own FBO, program and VAO and sets viewport, depth, cull,
+// scissor and clip-control state it needs; on return framebuffer 0 is bound, clip control is
+// back to (LOWER_LEFT, NEGATIVE_ONE_TO_ONE) and scissor/cull/depth tests are disabled.
+// Cost per pass: one draw call per drawn part plus one glReadPixels per buffer (a GPU sync);
+// the PixelRect overloads clear, rasterize and read back only the rectangle.
 class Renderer {
  public:
   // Uploads every part's mesh (world vertices at rest; translations are applied per draw).
+  // Needs a current GL context (e.g. GlContext::shared_headless()) for its whole life; the
+  // renderer must be destroyed while that context is still current. The scene passed to
+  // every pass must have the same parts and meshes as this one (only translations may
+  // differ); throws ofs::Error if the part count differs.
   explicit Renderer(const Scene& scene);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -47,7 +77,22 @@ class Renderer {
   // depth cleared to the near plane, so each pixel keeps the farthest back face.
   ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
                  const Camera& camera, const Viewport& vp);
-  // Simple lit shading with per-part colours, on a light background.
+  // The same passes restricted to `rect` (clipped to the viewport): only those pixels are
+  // cleared, rasterized and read back; the result has x0/y0 = the clipped rectangle's corner.
+  // Identical pixel values to the full-viewport pass inside the rectangle. An empty (or fully
+  // off-screen) rectangle gives an empty buffer without touching GL. The per-drag-step call.
+  ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
+                  const std::vector<bool>& include, const PixelRect& rect);
+  ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
+                 const Camera& camera, const Viewport& vp, const PixelRect& rect);
+  // Conservative screen rectangle of part `part` at `translation`: the projected corners of
+  // its rest bounds (cached at upload) shifted by `translation`, rounded outward, grown by
+  // `margin` pixels and clipped to the viewport. If any corner is not in front of the near
+  // plane the whole viewport is returned. May be empty (part off-screen). O(1).
+  PixelRect screen_rect(std::size_t part, const glm::dvec3& translation, const Camera& camera,
+                        const Viewport& vp, int margin = 1) const;
+  // Simple lit shading with per-part colours (part_color), on a light-grey background,
+  // 4x multisampled where available, both faces drawn (open meshes stay visible).
   ImageRGBA color(const Scene& scene, const Camera& camera, const Viewport& vp,
                   const ColorOptions& options = {});
 
@@ -56,7 +101,13 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
-// False-colour views of the buffers, for --buffers and debugging.
+// The colour of part i in colour renders (a fixed palette of 10 distinct hues, repeating).
+glm::vec3 part_color(std::size_t part_index);
+
+// False-colour views of the buffers, for --buffers and debugging. Item: empty pixels black,
+// each face id a hashed bright colour (neighbouring ids differ visibly). Depth: empty
+// (item 0) pixels black, others a grey ramp from white (nearest) to dark grey (farthest),
+// normalized over the non-empty pixels. O(pixels).
 ImageRGBA item_false_color(const ItemDepth& buffers);
 ImageRGBA depth_false_color(const ItemDepth& buffers);
 

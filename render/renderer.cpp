@@ -1,0 +1,518 @@
+// Renderer: per-part VAOs, the item/linear-depth FBO (R32UI + R32F + DEPTH32F), the
+// multisampled colour FBO, and the readbacks (flipped so that row 0 is the top).
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <epoxy/gl.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "geometry/error.h"
+#include "render/shaders.h"
+
+namespace ofs {
+
+namespace {
+
+GLuint compile(GLenum type, const char* src) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    glDeleteShader(s);
+    throw Error(std::string("renderer: shader does not compile: ") + log);
+  }
+  return s;
+}
+
+GLuint link(const char* vs, const char* fs) {
+  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    glDeleteProgram(p);
+    throw Error(std::string("renderer: program does not link: ") + log);
+  }
+  return p;
+}
+
+void check_fbo(const char* what) {
+  GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (st != GL_FRAMEBUFFER_COMPLETE)
+    throw Error(std::string("renderer: ") + what + " framebuffer incomplete (status " +
+                std::to_string(st) + ")");
+}
+
+// Flips rows in place so that row 0 is the top.
+template <class T>
+void flip_rows(std::vector<T>& data, int width, int height, int channels) {
+  std::size_t row = std::size_t(width) * channels;
+  for (int y = 0; y < height / 2; ++y)
+    std::swap_ranges(data.begin() + y * row, data.begin() + (y + 1) * row,
+                     data.begin() + (height - 1 - y) * row);
+}
+
+// Clips `r` to the viewport.
+PixelRect clip(const PixelRect& r, const Viewport& vp) {
+  int x0 = std::max(r.x0, 0), y0 = std::max(r.y0, 0);
+  int x1 = std::min(r.x0 + r.width, vp.width), y1 = std::min(r.y0 + r.height, vp.height);
+  return PixelRect{x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0)};
+}
+
+const std::array<glm::vec3, 10> kPalette = {{
+    {0.27f, 0.48f, 0.78f},  // blue
+    {0.94f, 0.55f, 0.20f},  // orange
+    {0.33f, 0.66f, 0.36f},  // green
+    {0.85f, 0.29f, 0.29f},  // red
+    {0.60f, 0.45f, 0.75f},  // purple
+    {0.62f, 0.43f, 0.33f},  // brown
+    {0.90f, 0.52f, 0.74f},  // pink
+    {0.22f, 0.62f, 0.66f},  // teal
+    {0.55f, 0.60f, 0.25f},  // olive
+    {0.45f, 0.47f, 0.55f},  // slate
+}};
+
+}  // namespace
+
+glm::vec3 part_color(std::size_t part_index) { return kPalette[part_index % kPalette.size()]; }
+
+struct Renderer::Impl {
+  struct PartGpu {
+    GLuint vao = 0, vbo = 0, ibo = 0;
+    GLsizei index_count = 0;
+    glm::dvec3 centre{0.0};  // of the rest-pose world bounds; vertices are stored relative to it
+    Bounds rest_bounds;      // world bounds at rest (translation not applied)
+    std::uint32_t first_face = 0;
+  };
+  std::vector<PartGpu> parts;
+  GLuint item_program = 0, color_program = 0;
+  GLint item_mv = -1, item_proj = -1, item_first = -1;
+  GLint color_mv = -1, color_proj = -1, color_first = -1, color_highlight = -1, color_rgb = -1,
+        color_tint = -1;
+  bool reversed_z = false;  // glClipControl available: near -> 1, far -> 0
+
+  // Item/depth FBO.
+  GLuint item_fbo = 0, item_tex = 0, depth_tex = 0, item_zbuf = 0;
+  int item_w = 0, item_h = 0;
+  // Colour: multisampled FBO + resolve FBO.
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, resolve_fbo = 0, resolve_color = 0;
+  int color_w = 0, color_h = 0, samples = 0;
+
+  void ensure_item_fbo(int w, int h);
+  void ensure_color_fbo(int w, int h);
+  glm::mat4 projection(const Camera& cam, const Viewport& vp) const;
+  glm::mat4 modelview(const Camera& cam, std::size_t part, const glm::dvec3& translation) const;
+  void begin_depth_state();
+  void end_state();
+  ItemDepth read_item_depth(const PixelRect& r, const Viewport& vp);
+  ItemDepth item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
+                      const PixelRect& rect, bool back_faces, std::size_t back_part,
+                      const glm::dvec3& back_translation, const std::vector<bool>* include);
+};
+
+static void validate_viewport(const Viewport& vp) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  if (vp.width < 1 || vp.height < 1 || vp.width > max_size || vp.height > max_size)
+    throw Error("renderer: viewport " + std::to_string(vp.width) + "x" + std::to_string(vp.height) +
+                " is outside 1.." + std::to_string(max_size) + " pixels");
+}
+
+Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.reversed_z = epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control");
+  m.item_program = link(shaders::kVertex, shaders::kItemFragment);
+  m.item_mv = glGetUniformLocation(m.item_program, "u_modelview");
+  m.item_proj = glGetUniformLocation(m.item_program, "u_projection");
+  m.item_first = glGetUniformLocation(m.item_program, "u_first_face");
+  m.color_program = link(shaders::kVertex, shaders::kColorFragment);
+  m.color_mv = glGetUniformLocation(m.color_program, "u_modelview");
+  m.color_proj = glGetUniformLocation(m.color_program, "u_projection");
+  m.color_first = glGetUniformLocation(m.color_program, "u_first_face");
+  m.color_highlight = glGetUniformLocation(m.color_program, "u_highlight_face");
+  m.color_rgb = glGetUniformLocation(m.color_program, "u_color");
+  m.color_tint = glGetUniformLocation(m.color_program, "u_tint");
+
+  m.parts.resize(scene.parts.size());
+  std::vector<float> verts;
+  for (std::size_t i = 0; i < scene.parts.size(); ++i) {
+    const Part& p = scene.parts[i];
+    Impl::PartGpu& g = m.parts[i];
+    g.first_face = p.first_face;
+    std::vector<glm::dvec3> world = p.world_vertices_at_rest();
+    for (const auto& v : world) g.rest_bounds.add(v);
+    g.centre = g.rest_bounds.empty ? glm::dvec3(0.0) : g.rest_bounds.center();
+    verts.resize(world.size() * 3);
+    for (std::size_t k = 0; k < world.size(); ++k) {
+      glm::dvec3 d = world[k] - g.centre;
+      verts[3 * k] = float(d.x), verts[3 * k + 1] = float(d.y), verts[3 * k + 2] = float(d.z);
+    }
+    for (const auto& t : p.mesh.triangles)
+      if (t.x >= world.size() || t.y >= world.size() || t.z >= world.size())
+        throw Error("renderer: part '" + p.name + "' has a triangle index out of range");
+    g.index_count = GLsizei(p.mesh.triangles.size() * 3);
+    glGenVertexArrays(1, &g.vao);
+    glBindVertexArray(g.vao);
+    glGenBuffers(1, &g.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(verts.size() * sizeof(float)), verts.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glGenBuffers(1, &g.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+    static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(p.mesh.triangles.size() * sizeof(glm::uvec3)),
+                 p.mesh.triangles.data(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
+  }
+  if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
+}
+
+Renderer::~Renderer() {
+  Impl& m = *impl_;
+  for (auto& g : m.parts) {
+    glDeleteVertexArrays(1, &g.vao);
+    glDeleteBuffers(1, &g.vbo);
+    glDeleteBuffers(1, &g.ibo);
+  }
+  glDeleteProgram(m.item_program);
+  glDeleteProgram(m.color_program);
+  glDeleteFramebuffers(1, &m.item_fbo);
+  glDeleteTextures(1, &m.item_tex);
+  glDeleteTextures(1, &m.depth_tex);
+  glDeleteRenderbuffers(1, &m.item_zbuf);
+  glDeleteFramebuffers(1, &m.ms_fbo);
+  glDeleteRenderbuffers(1, &m.ms_color);
+  glDeleteRenderbuffers(1, &m.ms_depth);
+  glDeleteFramebuffers(1, &m.resolve_fbo);
+  glDeleteRenderbuffers(1, &m.resolve_color);
+}
+
+void Renderer::Impl::ensure_item_fbo(int w, int h) {
+  if (item_fbo && item_w == w && item_h == h) return;
+  if (!item_fbo) {
+    glGenFramebuffers(1, &item_fbo);
+    glGenTextures(1, &item_tex);
+    glGenTextures(1, &depth_tex);
+    glGenRenderbuffers(1, &item_zbuf);
+  }
+  item_w = w, item_h = h;
+  glBindTexture(GL_TEXTURE_2D, item_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32UI, w, h, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, depth_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, w, h, 0, GL_RED, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glBindRenderbuffer(GL_RENDERBUFFER, item_zbuf);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, item_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, item_tex, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, depth_tex, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, item_zbuf);
+  const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, bufs);
+  check_fbo("item/depth");
+}
+
+void Renderer::Impl::ensure_color_fbo(int w, int h) {
+  if (ms_fbo && color_w == w && color_h == h) return;
+  if (!ms_fbo) {
+    GLint max_samples = 0;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    samples = std::min(4, int(max_samples));
+    glGenFramebuffers(1, &ms_fbo);
+    glGenRenderbuffers(1, &ms_color);
+    glGenRenderbuffers(1, &ms_depth);
+    glGenFramebuffers(1, &resolve_fbo);
+    glGenRenderbuffers(1, &resolve_color);
+  }
+  color_w = w, color_h = h;
+  glBindRenderbuffer(GL_RENDERBUFFER, ms_color);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+  glBindRenderbuffer(GL_RENDERBUFFER, ms_depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, w, h);
+  glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, ms_depth);
+  check_fbo("colour (multisampled)");
+  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+  check_fbo("colour (resolve)");
+}
+
+glm::mat4 Renderer::Impl::projection(const Camera& cam, const Viewport& vp) const {
+  double fovy = glm::radians(cam.fov_deg), aspect = double(vp.width) / double(vp.height);
+  if (!(cam.znear > 0.0) || !(cam.zfar > cam.znear))
+    throw Error("renderer: camera needs 0 < znear < zfar (got " + std::to_string(cam.znear) + ", " +
+                std::to_string(cam.zfar) + ")");
+  // Reversed-Z: glm's [0,1] perspective with near and far swapped maps eye depth znear to 1
+  // and zfar to 0; x, y and w are those of the usual projection.
+  glm::dmat4 p = reversed_z ? glm::perspectiveRH_ZO(fovy, aspect, cam.zfar, cam.znear)
+                            : glm::perspectiveRH_NO(fovy, aspect, cam.znear, cam.zfar);
+  return glm::mat4(p);
+}
+
+glm::mat4 Renderer::Impl::modelview(const Camera& cam, std::size_t part,
+                                    const glm::dvec3& translation) const {
+  glm::dmat4 mv = glm::translate(cam.view(), parts[part].centre + translation);
+  return glm::mat4(mv);
+}
+
+// Depth "closer" test and clear values for the current depth mapping.
+static GLenum closer_func(bool reversed) { return reversed ? GL_GREATER : GL_LESS; }
+static GLenum farther_func(bool reversed) { return reversed ? GL_LESS : GL_GREATER; }
+static float far_value(bool reversed) { return reversed ? 0.0f : 1.0f; }
+static float near_value(bool reversed) { return reversed ? 1.0f : 0.0f; }
+
+void Renderer::Impl::begin_depth_state() {
+  if (reversed_z) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glFrontFace(GL_CCW);
+  glDisable(GL_BLEND);
+}
+
+void Renderer::Impl::end_state() {
+  if (reversed_z) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_SCISSOR_TEST);
+  glDepthFunc(GL_LESS);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+ItemDepth Renderer::Impl::read_item_depth(const PixelRect& r, const Viewport& vp) {
+  ItemDepth out;
+  out.width = r.width, out.height = r.height, out.x0 = r.x0, out.y0 = r.y0;
+  out.item.resize(std::size_t(r.width) * r.height);
+  out.depth.resize(out.item.size());
+  int gl_y = vp.height - (r.y0 + r.height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(r.x0, gl_y, r.width, r.height, GL_RED_INTEGER, GL_UNSIGNED_INT, out.item.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(r.x0, gl_y, r.width, r.height, GL_RED, GL_FLOAT, out.depth.data());
+  flip_rows(out.item, r.width, r.height, 1);
+  flip_rows(out.depth, r.width, r.height, 1);
+  return out;
+}
+
+ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
+                                    const PixelRect& rect_in, bool back_faces, std::size_t back_part,
+                                    const glm::dvec3& back_translation,
+                                    const std::vector<bool>* include) {
+  if (scene.parts.size() != parts.size())
+    throw Error("renderer: the scene has " + std::to_string(scene.parts.size()) +
+                " parts but the renderer was built for " + std::to_string(parts.size()));
+  validate_viewport(vp);
+  PixelRect r = clip(rect_in, vp);
+  if (r.empty()) {
+    ItemDepth e;
+    e.x0 = r.x0, e.y0 = r.y0;
+    return e;
+  }
+  glm::mat4 proj = projection(camera, vp);
+  ensure_item_fbo(vp.width, vp.height);
+  glBindFramebuffer(GL_FRAMEBUFFER, item_fbo);
+  glViewport(0, 0, vp.width, vp.height);
+  bool full = r.x0 == 0 && r.y0 == 0 && r.width == vp.width && r.height == vp.height;
+  if (full) {
+    glDisable(GL_SCISSOR_TEST);
+  } else {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(r.x0, vp.height - (r.y0 + r.height), r.width, r.height);
+  }
+  begin_depth_state();
+  const GLuint zero_item[4] = {0, 0, 0, 0};
+  const GLfloat empty_depth[4] = {back_faces ? float(camera.znear) : 0.0f, 0, 0, 0};
+  glClearBufferuiv(GL_COLOR, 0, zero_item);
+  glClearBufferfv(GL_COLOR, 1, empty_depth);
+  const GLfloat clear_z = back_faces ? near_value(reversed_z) : far_value(reversed_z);
+  glClearBufferfv(GL_DEPTH, 0, &clear_z);
+  glDepthFunc(back_faces ? farther_func(reversed_z) : closer_func(reversed_z));
+  glEnable(GL_CULL_FACE);
+  glCullFace(back_faces ? GL_FRONT : GL_BACK);
+  glUseProgram(item_program);
+  glUniformMatrix4fv(item_proj, 1, GL_FALSE, glm::value_ptr(proj));
+  auto draw = [&](std::size_t i, const glm::dvec3& t) {
+    const PartGpu& g = parts[i];
+    if (g.index_count == 0) return;
+    glm::mat4 mv = modelview(camera, i, t);
+    glUniformMatrix4fv(item_mv, 1, GL_FALSE, glm::value_ptr(mv));
+    glUniform1ui(item_first, g.first_face);
+    glBindVertexArray(g.vao);
+    glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+  };
+  if (back_faces) {
+    draw(back_part, back_translation);
+  } else {
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      if (i < include->size() && (*include)[i]) draw(i, scene.parts[i].translation);
+  }
+  ItemDepth out = read_item_depth(r, vp);
+  end_state();
+  return out;
+}
+
+ItemDepth Renderer::front(const Scene& scene, const Camera& camera, const Viewport& vp,
+                          const std::vector<bool>& include) {
+  return front(scene, camera, vp, include, PixelRect{0, 0, vp.width, vp.height});
+}
+
+ItemDepth Renderer::front(const Scene& scene, const Camera& camera, const Viewport& vp,
+                          const std::vector<bool>& include, const PixelRect& rect) {
+  return impl_->item_pass(scene, camera, vp, rect, false, 0, glm::dvec3(0.0), &include);
+}
+
+ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
+                         const Camera& camera, const Viewport& vp) {
+  return back(scene, part, translation, camera, vp, PixelRect{0, 0, vp.width, vp.height});
+}
+
+ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
+                         const Camera& camera, const Viewport& vp, const PixelRect& rect) {
+  if (part >= impl_->parts.size())
+    throw Error("renderer: part index " + std::to_string(part) + " is out of range (scene has " +
+                std::to_string(impl_->parts.size()) + " parts)");
+  return impl_->item_pass(scene, camera, vp, rect, true, part, translation, nullptr);
+}
+
+PixelRect Renderer::screen_rect(std::size_t part, const glm::dvec3& translation,
+                                const Camera& camera, const Viewport& vp, int margin) const {
+  PixelRect all{0, 0, vp.width, vp.height};
+  if (part >= impl_->parts.size())
+    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  const Bounds& b = impl_->parts[part].rest_bounds;
+  if (b.empty) return PixelRect{0, 0, 0, 0};
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (int c = 0; c < 8; ++c) {
+    glm::dvec3 p{c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z};
+    p += translation;
+    if (!(camera.eye_depth(p) > camera.znear)) return all;
+    glm::dvec3 s = camera.project(vp, p);
+    x0 = std::min(x0, s.x), y0 = std::min(y0, s.y), x1 = std::max(x1, s.x), y1 = std::max(y1, s.y);
+  }
+  // Clamp before converting to int (a corner just in front of the near plane projects far out).
+  auto clampd = [](double v) { return std::min(std::max(v, -1e8), 1e8); };
+  int ix0 = int(std::floor(clampd(x0))) - margin, iy0 = int(std::floor(clampd(y0))) - margin;
+  int ix1 = int(std::ceil(clampd(x1))) + margin, iy1 = int(std::ceil(clampd(y1))) + margin;
+  return clip(PixelRect{ix0, iy0, ix1 - ix0, iy1 - iy0}, vp);
+}
+
+ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewport& vp,
+                          const ColorOptions& options) {
+  Impl& m = *impl_;
+  if (scene.parts.size() != m.parts.size())
+    throw Error("renderer: the scene has " + std::to_string(scene.parts.size()) +
+                " parts but the renderer was built for " + std::to_string(m.parts.size()));
+  validate_viewport(vp);
+  glm::mat4 proj = m.projection(camera, vp);
+  m.ensure_color_fbo(vp.width, vp.height);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.ms_fbo);
+  glViewport(0, 0, vp.width, vp.height);
+  glDisable(GL_SCISSOR_TEST);
+  m.begin_depth_state();
+  const GLfloat bg[4] = {0.92f, 0.92f, 0.93f, 1.0f};
+  glClearBufferfv(GL_COLOR, 0, bg);
+  const GLfloat clear_z = far_value(m.reversed_z);
+  glClearBufferfv(GL_DEPTH, 0, &clear_z);
+  glDepthFunc(closer_func(m.reversed_z));
+  glDisable(GL_CULL_FACE);
+  glUseProgram(m.color_program);
+  glUniformMatrix4fv(m.color_proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform1ui(m.color_highlight, options.highlight_face ? *options.highlight_face + 1u : 0u);
+  for (std::size_t i = 0; i < m.parts.size(); ++i) {
+    if (i < options.hidden.size() && options.hidden[i]) continue;
+    const Impl::PartGpu& g = m.parts[i];
+    if (g.index_count == 0) continue;
+    glm::mat4 mv = m.modelview(camera, i, scene.parts[i].translation);
+    glUniformMatrix4fv(m.color_mv, 1, GL_FALSE, glm::value_ptr(mv));
+    glUniform1ui(m.color_first, g.first_face);
+    glm::vec3 c = part_color(i);
+    glUniform3f(m.color_rgb, c.x, c.y, c.z);
+    glUniform1f(m.color_tint, options.highlight_part && *options.highlight_part == i ? 0.45f : 0.0f);
+    glBindVertexArray(g.vao);
+    glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.ms_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
+  glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.resolve_fbo);
+  ImageRGBA img(vp.width, vp.height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, vp.width, vp.height, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+  flip_rows(img.pixels, vp.width, vp.height, 4);
+  m.end_state();
+  if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error in the colour pass");
+  return img;
+}
+
+// ---- false colour ----
+
+ImageRGBA item_false_color(const ItemDepth& b) {
+  ImageRGBA img(b.width, b.height);
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x) {
+      std::uint32_t id = b.item_at(x, y);
+      std::uint8_t* p = img.at(x, y);
+      p[3] = 255;
+      if (id == 0) continue;
+      std::uint32_t h = id * 2654435761u;  // Knuth's multiplicative hash
+      h ^= h >> 15;
+      p[0] = std::uint8_t(64 + (h & 0xBF));
+      p[1] = std::uint8_t(64 + ((h >> 8) & 0xBF));
+      p[2] = std::uint8_t(64 + ((h >> 16) & 0xBF));
+    }
+  return img;
+}
+
+ImageRGBA depth_false_color(const ItemDepth& b) {
+  ImageRGBA img(b.width, b.height);
+  float lo = 0, hi = 0;
+  bool any = false;
+  for (std::size_t i = 0; i < b.item.size(); ++i)
+    if (b.item[i]) {
+      float d = b.depth[i];
+      if (!any) lo = hi = d, any = true;
+      lo = std::min(lo, d), hi = std::max(hi, d);
+    }
+  float span = hi > lo ? hi - lo : 1.0f;
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x) {
+      std::uint8_t* p = img.at(x, y);
+      p[3] = 255;
+      if (!b.item_at(x, y)) continue;
+      float t = (b.depth_at(x, y) - lo) / span;  // 0 nearest, 1 farthest
+      auto v = std::uint8_t(std::lround(255.0f - t * 200.0f));
+      p[0] = p[1] = p[2] = v;
+    }
+  return img;
+}
+
+}  // namespace ofs

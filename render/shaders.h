@@ -1,0 +1,58 @@
+// GLSL sources of the renderer's two programs (private to render/): the item/depth pass and
+// the lit colour pass. GLSL 3.30 core so that the 3.3 fallback context runs them too.
+#pragma once
+
+namespace ofs::shaders {
+
+// Vertex positions are relative to the part's bounds centre; u_modelview (computed in double
+// on the CPU: view * translate(centre + translation)) takes them straight to eye space, so
+// floats only ever hold offsets within the part and eye-space coordinates.
+inline constexpr const char* kVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_modelview;
+uniform mat4 u_projection;
+out vec3 v_eye;
+void main() {
+  vec4 eye = u_modelview * vec4(a_pos, 1.0);
+  v_eye = eye.xyz;
+  gl_Position = u_projection * eye;
+}
+)";
+
+// item = global face id + 1 (gl_PrimitiveID counts triangles within the part's one draw
+// call); depth = linear eye depth -z_eye, interpolated perspective-correctly (exact for a
+// planar triangle up to float rounding).
+inline constexpr const char* kItemFragment = R"(#version 330 core
+in vec3 v_eye;
+uniform uint u_first_face;
+layout(location = 0) out uint o_item;
+layout(location = 1) out float o_depth;
+void main() {
+  o_item = u_first_face + uint(gl_PrimitiveID) + 1u;
+  o_depth = -v_eye.z;
+}
+)";
+
+// Flat shading from the screen-space derivatives of the eye position (the face normal),
+// a headlight plus a key light from the upper left, and ambient.
+inline constexpr const char* kColorFragment = R"(#version 330 core
+in vec3 v_eye;
+uniform uint u_first_face;
+uniform uint u_highlight_face;   // global face id + 1, 0 = none
+uniform vec3 u_color;
+uniform float u_tint;            // 0..1: mix toward the part-highlight colour
+layout(location = 0) out vec4 o_color;
+void main() {
+  vec3 n = normalize(cross(dFdx(v_eye), dFdy(v_eye)));
+  vec3 to_eye = normalize(-v_eye);
+  if (dot(n, to_eye) < 0.0) n = -n;  // open meshes: light both sides
+  vec3 key = normalize(vec3(-0.45, 0.75, 0.5));
+  float shade = 0.28 + 0.52 * max(dot(n, to_eye), 0.0) + 0.30 * max(dot(n, key), 0.0);
+  vec3 base = u_color;
+  if (u_first_face + uint(gl_PrimitiveID) + 1u == u_highlight_face) base = vec3(1.0, 0.86, 0.1);
+  else base = mix(base, vec3(1.0, 0.45, 0.35), u_tint);
+  o_color = vec4(min(base * shade, vec3(1.0)), 1.0);
+}
+)";
+
+}  // namespace ofs::shaders
