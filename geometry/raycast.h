@@ -1,0 +1,29 @@
+// Ray casting against one part's triangles in plain doubles: where a mouse ray meets a part
+// (the grab point), and which triangle it hits. Not exact (a grab point is a user's pick, not
+// a geometric decision); robust to degenerate triangles, which it skips.
+#pragma once
+#include <cstdint>
+#include <optional>
+
+#include "geometry/camera.h"
+#include "geometry/scene.h"
+
+namespace ofs {
+
+struct RayHit {
+  double distance = 0.0;     // along the (unit) ray direction
+  glm::dvec3 point{0.0};     // world
+  std::uint32_t triangle = 0;  // index within the part
+};
+
+// Nearest hit (distance > 0) of the ray with part `part` of `scene` at translation
+// part.translation + extra_translation; both faces of a triangle count. Nothing on a miss.
+// Cost: O(#F) (Moller-Trumbore per triangle); meant for once-per-drag picks.
+std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part, const Ray& ray,
+                                   const glm::dvec3& extra_translation = glm::dvec3(0.0));
+
+// Intersection of a ray with the plane {x : dot(normal, x - point) = 0}, as the ray
+// parameter (may be negative: behind the eye). Nothing when the ray is parallel to the plane.
+std::optional<double> ray_plane(const Ray& ray, const glm::dvec3& normal, const glm::dvec3& point);
+
+}  // namespace ofs

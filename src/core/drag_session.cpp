@@ -1,0 +1,301 @@
+// One drag: the paper's sections 4-5 step by step, with the exact core deciding the pose.
+#include "src/core/drag_session.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "geometry/error.h"
+#include "geometry/raycast.h"
+#include "src/core/guided_slide.h"
+#include "src/core/surface_choice.h"
+
+namespace ofs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string pixel_text(glm::dvec2 p) {
+  auto num = [](double v) {
+    std::string s = std::to_string(v);
+    s.erase(s.find_last_not_of('0') + 1);
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+  };
+  return "(" + num(p.x) + "," + num(p.y) + ")";
+}
+
+}  // namespace
+
+const char* to_string(StepMode m) {
+  switch (m) {
+    case StepMode::Surface: return "surface";
+    case StepMode::Free: return "free";
+    case StepMode::Popped: return "popped";
+  }
+  return "?";
+}
+
+DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera,
+                         const Viewport& viewport, glm::dvec2 press, const DragOptions& options)
+    : scene_(scene), renderer_(renderer), part_(part), camera_(camera), viewport_(viewport), options_(options) {
+  const auto t0 = Clock::now();
+  if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
+  if (options.collision == CollisionCheck::Framebuffer)
+    throw Error("--collision framebuffer is not available yet (the framebuffer check is issue 5); use exact");
+  camera_.validate();
+  check_pixel(press);
+  start_translation_ = translation_ = scene.parts[part].translation;
+  auto hit = raycast_part(scene, part, ray_at(press));
+  if (!hit)
+    throw Error("the press at pixel " + pixel_text(press) + " misses part '" + scene.parts[part].name + "'");
+  grab_press_ = hit->point;
+  prev_pixel_ = press;
+
+  std::vector<bool> include(scene.parts.size(), true);
+  include[part] = false;
+  static_front_ = renderer_.front(scene, camera_, viewport_, include);
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < scene.parts.size(); ++i)
+    if (i != part) others.push_back(i);
+  exact_static_ = std::make_unique<ExactStatic>(scene, others);
+  exact_mover_ = std::make_unique<ExactMover>(scene.parts[part]);
+  rest_vertices_ = scene.parts[part].world_vertices_at_rest();
+  scene_size_ = std::max(2.0 * scene.bounds().radius(), 1e-6);
+  // Float linear depth of the two passes agrees to a few ulps on a shared surface; a tie
+  // within this tolerance keeps the current surface.
+  tie_tolerance_ = 1e-5 * std::max(camera_.eye_depth(grab_press_), 1e-6);
+  begin_ms_ = ms_since(t0);
+}
+
+DragSession::~DragSession() = default;
+
+void DragSession::commit(Scene& scene) const { scene.parts[part_].translation = translation_; }
+
+void DragSession::check_pixel(glm::dvec2 p) const {
+  if (!(p.x >= 0 && p.y >= 0 && p.x < viewport_.width && p.y < viewport_.height))
+    throw Error("pixel " + pixel_text(p) + " is outside the " + std::to_string(viewport_.width) + "x" +
+                std::to_string(viewport_.height) + " viewport");
+}
+
+Ray DragSession::ray_at(glm::dvec2 pixel) const { return camera_.ray(viewport_, pixel + glm::dvec2(0.5)); }
+
+Relation DragSession::relation_at(const glm::dvec3& t) const { return classify(*exact_mover_, t, *exact_static_); }
+
+glm::dvec3 DragSession::free_plane_normal() const {
+  glm::dvec3 f = glm::abs(camera_.forward());
+  if (f.x >= f.y && f.x >= f.z) return {1, 0, 0};
+  if (f.y >= f.z) return {0, 1, 0};
+  return {0, 0, 1};
+}
+
+std::optional<glm::dvec3> DragSession::move_on_plane(const glm::dvec3& normal, const Ray& ray) const {
+  const glm::dvec3 g = grab_point(translation_);
+  auto s = ray_plane(ray, normal, g);
+  if (!s || *s <= 0.0) return std::nullopt;
+  return translation_ + (ray.origin + *s * ray.direction - g);
+}
+
+std::optional<glm::dvec3> DragSession::snap_along(const glm::dvec3& t, const Ray& ray) const {
+  Impact imp = time_of_impact(*exact_mover_, t, ray.direction, 0.0, 2.0 * scene_size_, *exact_static_,
+                              ImpactUntil::FirstPenetration);
+  if (!imp.hit) return std::nullopt;
+  return imp.translation;
+}
+
+std::optional<glm::dvec3> DragSession::pop_along(const glm::dvec3& t, const Ray& ray) const {
+  auto imp = pop_toward(*exact_mover_, t, -ray.direction, *exact_static_);
+  if (!imp) return std::nullopt;
+  return imp->translation;
+}
+
+// The tight-fit guidance: a slide along blocking contacts, accepted only when it keeps the
+// grab point within a few pixels of the cursor and either comes to rest in a pocket
+// (converged), runs in a channel (two or more independent contacts: a shaft in its hole), or
+// gets deeper along the ray than it strays sideways.
+std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal,
+                                                    const Ray& ray) const {
+  const glm::dvec3 g = grab_point(from);
+  const double depth = std::max(glm::dot(g - ray.origin, ray.direction), 1e-9);
+  const double pixel = 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
+  SlideCap cap{ray, grab_press_ - start_translation_, 4.0 * pixel};
+  SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
+  const double gain = glm::dot(r.translation - from, ray.direction);
+  if (r.translation == from || gain <= cap.max_distance) return std::nullopt;
+  if (r.converged || r.reached_goal || r.constraints >= 2 || gain > 3.0 * cap.max_distance) return r.translation;
+  return std::nullopt;
+}
+
+DragStep DragSession::update(glm::dvec2 pixel) {
+  const auto t0 = Clock::now();
+  check_pixel(pixel);
+  const Ray ray = ray_at(pixel);
+  StepTimings tm;
+  DragStep step;
+  switch (options_.technique.kind) {
+    case TechniqueKind::Ofs: step = step_ofs(ray, pixel, tm); break;
+    case TechniqueKind::Visible: step = step_visible(ray, pixel, tm); break;
+    case TechniqueKind::MouseRay: step = step_mouse_ray(ray, pixel); break;
+    case TechniqueKind::ViewPlane:
+    case TechniqueKind::Axis: step = step_constrained(ray); break;
+  }
+  translation_ = step.translation;
+  prev_pixel_ = pixel;
+  const auto tc = Clock::now();
+  step.relation = relation_at(translation_);
+  tm.check_ms += ms_since(tc);
+  step.pixel = pixel;
+  step.translation = translation_ - start_translation_;
+  tm.total_ms = ms_since(t0);
+  step.timings = tm;
+  return step;
+}
+
+DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
+  DragStep step;
+  const glm::dvec3 t_prev = translation_;
+  auto tb = Clock::now();
+  ItemDepth back = renderer_.back(scene_, part_, t_prev, camera_, viewport_);
+  tm.back_render_ms = ms_since(tb);
+  auto ts = Clock::now();
+  SurfaceChoiceOptions so;
+  so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
+  so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
+  so.current_face = current_face_;
+  so.tie_tolerance = tie_tolerance_;
+  std::vector<SurfaceCandidate> cands = choose_surface(static_front_, back, so);
+  tm.surface_ms = ms_since(ts);
+
+  auto tmv = Clock::now();
+  std::optional<glm::dvec3> t1;
+  if (cands.empty()) {
+    step.mode = StepMode::Free;
+    current_face_.reset();
+    t1 = move_on_plane(free_plane_normal(), ray);
+  } else {
+    // The raster proposes (best first); the first candidate with an exact plane the mouse
+    // ray meets decides the plane of motion.
+    for (const SurfaceCandidate& c : cands) {
+      auto plane = face_plane(scene_, c.face);
+      if (!plane) continue;
+      t1 = move_on_plane(plane->normal, ray);
+      if (!t1) continue;
+      step.mode = StepMode::Surface;
+      step.surface_face = c.face;
+      current_face_ = c.face;
+      break;
+    }
+    if (!t1) {
+      step.mode = StepMode::Free;
+      t1 = move_on_plane(free_plane_normal(), ray);
+    }
+  }
+  if (!t1) t1 = t_prev;  // the ray is parallel to every plane: stay
+  glm::dvec3 t2 = *t1;
+  const auto tc = Clock::now();
+  bool penetrating = relation_at(t2) == Relation::Penetrating;
+  tm.check_ms += ms_since(tc);
+  if (!penetrating && step.mode == StepMode::Surface) {
+    if (auto snapped = snap_along(t2, ray)) t2 = *snapped;
+    // A snap blocked short of a fit (a shaft over its hole, off-axis by a pixel): slide on.
+    if (auto slid = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray)) t2 = *slid;
+  }
+  if (penetrating) {
+    // Guided first (the chamfer), else the paper's pop in front of what was hit.
+    if (auto slid = guided_slide(t_prev, t2, ray); slid && glm::length(*slid - t_prev) > 0.0) {
+      t2 = *slid;
+      if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray)) t2 = *deeper;
+    } else if (auto popped = pop_along(t2, ray)) {
+      t2 = *popped;
+      step.mode = StepMode::Popped;
+    } else {
+      t2 = t_prev;  // nowhere to go along this ray: keep the last valid pose
+    }
+  }
+  tm.move_ms = ms_since(tmv);
+  step.translation = t2;
+  return step;
+}
+
+DragStep DragSession::step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
+  DragStep step;
+  auto tb = Clock::now();
+  ItemDepth back = renderer_.back(scene_, part_, translation_, camera_, viewport_);
+  tm.back_render_ms = ms_since(tb);
+  SurfaceChoiceOptions so;
+  so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
+  so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
+  auto cands = choose_visible_surface(static_front_, back, so);
+  std::optional<glm::dvec3> t1;
+  if (!cands.empty()) {
+    if (auto plane = face_plane(scene_, cands[0].face)) {
+      t1 = move_on_plane(plane->normal, ray);
+      step.surface_face = cands[0].face;
+    }
+  }
+  step.mode = t1 ? StepMode::Surface : StepMode::Free;
+  if (!t1) t1 = move_on_plane(free_plane_normal(), ray);
+  if (!t1) t1 = translation_;
+  step.translation = *t1;
+  // Always in front: land on the foremost surface along the ray, coming from the viewer.
+  if (step.mode == StepMode::Surface)
+    if (auto landed = pop_along(*t1, ray)) step.translation = *landed;
+  return step;
+}
+
+DragStep DragSession::step_mouse_ray(const Ray& ray, glm::dvec2 pixel) {
+  DragStep step;
+  const int px = static_cast<int>(pixel.x), py = static_cast<int>(pixel.y);
+  const std::uint32_t item = static_front_.item_at(px, py);
+  std::optional<FacePlane> plane;
+  if (item) plane = face_plane(scene_, item - 1);
+  std::optional<glm::dvec3> t1;
+  if (plane) {
+    t1 = move_on_plane(plane->normal, ray);
+    if (t1) {
+      // Place the part on the plane of the surface under the cursor (no area, no avoidance):
+      // along the ray until its lowest point along the normal lies on the plane.
+      double m = INFINITY;
+      for (const auto& v : rest_vertices_) m = std::min(m, glm::dot(plane->normal, v + *t1));
+      const double h = glm::dot(plane->normal, plane->point);
+      const double nd = glm::dot(plane->normal, ray.direction);
+      if (std::abs(nd) > 1e-12) *t1 += ((h - m) / nd) * ray.direction;
+      step.surface_face = item - 1;
+      step.mode = StepMode::Surface;
+    }
+  }
+  if (!t1) {
+    step.mode = StepMode::Free;
+    t1 = move_on_plane(free_plane_normal(), ray);
+  }
+  step.translation = t1 ? *t1 : translation_;
+  return step;
+}
+
+DragStep DragSession::step_constrained(const Ray& ray) {
+  DragStep step;
+  step.mode = StepMode::Free;
+  const Technique& tq = options_.technique;
+  std::optional<glm::dvec3> t1;
+  if (tq.kind == TechniqueKind::ViewPlane) {
+    t1 = move_on_plane(camera_.forward(), ray);
+  } else if (tq.axis_x + tq.axis_y + tq.axis_z == 2) {
+    glm::dvec3 n(!tq.axis_x, !tq.axis_y, !tq.axis_z);
+    t1 = move_on_plane(n, ray);
+  } else {
+    // One axis: the point of the axis line through the grab point nearest the mouse ray.
+    const glm::dvec3 a(tq.axis_x, tq.axis_y, tq.axis_z);
+    const glm::dvec3 g = grab_point(translation_);
+    const glm::dvec3 w = g - ray.origin;
+    const double b = glm::dot(a, ray.direction), d = glm::dot(a, w), e = glm::dot(ray.direction, w);
+    const double den = 1.0 - b * b;
+    if (den > 1e-12) t1 = translation_ + ((b * e - d) / den) * a;
+  }
+  step.translation = t1 ? *t1 : translation_;
+  return step;
+}
+
+}  // namespace ofs

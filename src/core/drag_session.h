@@ -1,0 +1,98 @@
+// DragSession: one drag of one part, from press to release, with a selectable technique.
+// begin (the constructor) renders the static scene's item/depth buffers once, builds the
+// exact structures and records the grab point; update(pixel) moves the part for one mouse
+// event and reports the step; the scene itself changes only on commit().
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/camera.h"
+#include "geometry/exact.h"
+#include "geometry/scene.h"
+#include "render/renderer.h"
+#include "src/core/technique.h"
+
+namespace ofs {
+
+struct DragOptions {
+  Technique technique;
+  CollisionCheck collision = CollisionCheck::Exact;
+};
+
+enum class StepMode { Surface, Free, Popped };
+const char* to_string(StepMode m);
+
+struct StepTimings {
+  double back_render_ms = 0, surface_ms = 0, move_ms = 0, check_ms = 0, total_ms = 0;
+};
+
+struct DragStep {
+  glm::dvec2 pixel{0.0};
+  glm::dvec3 translation{0.0};  // total world translation of the part since the press
+  StepMode mode = StepMode::Free;
+  std::optional<std::uint32_t> surface_face;  // global face id of the movement surface
+  Relation relation = Relation::Separate;     // exact classification of the resulting pose
+  StepTimings timings;
+};
+
+class DragSession {
+ public:
+  // Begins a drag of scene.parts[part] pressed at `press` (top-left-origin pixel). Throws
+  // ofs::Error if the press is outside the viewport, misses the part, or the collision check
+  // is not available. `scene` and `renderer` must outlive the session.
+  DragSession(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera,
+              const Viewport& viewport, glm::dvec2 press, const DragOptions& options);
+  ~DragSession();
+
+  // One mouse event at `pixel`. Throws ofs::Error if the pixel is outside the viewport.
+  DragStep update(glm::dvec2 pixel);
+
+  glm::dvec3 delta() const { return translation_ - start_translation_; }  // since the press
+  const glm::dvec3& part_translation() const { return translation_; }  // the pose, exactly
+  const glm::dvec3& grab_point_at_press() const { return grab_press_; }
+  std::size_t part() const { return part_; }
+  double begin_ms() const { return begin_ms_; }
+  // Writes the session's pose into the scene (the release). A session that is never
+  // committed leaves the scene as it was (a cancelled drag).
+  void commit(Scene& scene) const;
+
+ private:
+  Ray ray_at(glm::dvec2 pixel) const;
+  Relation relation_at(const glm::dvec3& t) const;
+  glm::dvec3 grab_point(const glm::dvec3& t) const { return grab_press_ + (t - start_translation_); }
+  glm::dvec3 free_plane_normal() const;
+  std::optional<glm::dvec3> move_on_plane(const glm::dvec3& normal, const Ray& ray) const;
+  DragStep step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm);
+  DragStep step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings& tm);
+  DragStep step_mouse_ray(const Ray& ray, glm::dvec2 pixel);
+  DragStep step_constrained(const Ray& ray);
+  std::optional<glm::dvec3> snap_along(const glm::dvec3& t, const Ray& ray) const;
+  std::optional<glm::dvec3> pop_along(const glm::dvec3& t, const Ray& ray) const;
+  std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal,
+                                         const Ray& ray) const;
+  void check_pixel(glm::dvec2 pixel) const;
+
+  const Scene& scene_;
+  Renderer& renderer_;
+  std::size_t part_;
+  Camera camera_;
+  Viewport viewport_;
+  DragOptions options_;
+  ItemDepth static_front_;
+  std::unique_ptr<ExactStatic> exact_static_;
+  std::unique_ptr<ExactMover> exact_mover_;
+  glm::dvec3 start_translation_{0.0};
+  glm::dvec3 translation_{0.0};  // the part's world translation now (all poses are world translations)
+  std::vector<glm::dvec3> rest_vertices_;  // the part's world vertices at rest (for mouse-ray)
+  glm::dvec3 grab_press_{0.0};   // grab point at the press (world)
+  glm::dvec2 prev_pixel_{0.0};
+  std::optional<std::uint32_t> current_face_;
+  double scene_size_ = 1.0;      // bounding-sphere diameter: bounds for snaps and pops
+  double tie_tolerance_ = 0.0;   // raster depth tolerance
+  double begin_ms_ = 0.0;
+};
+
+}  // namespace ofs

@@ -1,0 +1,153 @@
+// Guided slide: contact-constrained projection with exact legs.
+#include "src/core/guided_slide.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ofs {
+
+namespace {
+
+// Solves the 1..3 normals equality projection x = v - sum(l_i n_i), dot(n_i, x) = 0.
+bool project_equalities(const glm::dvec3& v, const glm::dvec3* n, int k, glm::dvec3& x, double* lambda) {
+  if (k == 1) {
+    double nn = glm::dot(n[0], n[0]);
+    if (nn == 0.0) return false;
+    lambda[0] = glm::dot(n[0], v) / nn;
+    x = v - lambda[0] * n[0];
+    return true;
+  }
+  if (k == 2) {
+    double a = glm::dot(n[0], n[0]), b = glm::dot(n[0], n[1]), c = glm::dot(n[1], n[1]);
+    double det = a * c - b * b;
+    if (std::abs(det) < 1e-12 * a * c) return false;
+    double r0 = glm::dot(n[0], v), r1 = glm::dot(n[1], v);
+    lambda[0] = (c * r0 - b * r1) / det;
+    lambda[1] = (a * r1 - b * r0) / det;
+    x = v - lambda[0] * n[0] - lambda[1] * n[1];
+    return true;
+  }
+  // Three independent normals: x = 0 with v = sum(l_i n_i).
+  glm::dmat3 m(n[0], n[1], n[2]);
+  double det = glm::determinant(m);
+  if (std::abs(det) < 1e-12) return false;
+  glm::dvec3 l = glm::inverse(m) * v;
+  lambda[0] = l.x, lambda[1] = l.y, lambda[2] = l.z;
+  x = glm::dvec3(0.0);
+  return true;
+}
+
+int independent_count(const std::vector<glm::dvec3>& normals) {
+  if (normals.empty()) return 0;
+  int rank = 1;
+  glm::dvec3 a = normals[0];
+  glm::dvec3 plane(0.0);
+  for (std::size_t i = 1; i < normals.size(); ++i) {
+    if (rank == 1) {
+      glm::dvec3 c = glm::cross(a, normals[i]);
+      if (glm::length(c) > 1e-9) plane = c, rank = 2;
+    } else if (rank == 2 && std::abs(glm::dot(plane, normals[i])) > 1e-9 * glm::length(plane)) {
+      return 3;
+    }
+  }
+  return rank;
+}
+
+// Largest s in [0, s_max] keeping |w0 + s*wv| <= cap (w: grab point's offset from the ray).
+double cap_limit(const glm::dvec3& w0, const glm::dvec3& wv, double cap, double s_max) {
+  double a = glm::dot(wv, wv), b = 2.0 * glm::dot(w0, wv), c = glm::dot(w0, w0) - cap * cap;
+  if (c > 0.0) return 0.0;  // already outside the cap
+  if (a == 0.0) return s_max;
+  double root = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c))) / (2.0 * a);
+  return std::clamp(root, 0.0, s_max);
+}
+
+glm::dvec3 ray_offset(const Ray& ray, const glm::dvec3& p) {
+  glm::dvec3 q = p - ray.origin;
+  return q - glm::dot(q, ray.direction) * ray.direction;
+}
+
+}  // namespace
+
+glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dvec3>& normals) {
+  auto feasible = [&](const glm::dvec3& x) {
+    for (const auto& n : normals)
+      if (glm::dot(n, x) < -1e-12 * glm::length(v)) return false;
+    return true;
+  };
+  if (feasible(v)) return v;
+  glm::dvec3 best(0.0);
+  double best_dist = glm::dot(v, v);  // x = 0 is always feasible
+  const int m = static_cast<int>(normals.size());
+  glm::dvec3 sel[3];
+  double lambda[3];
+  for (int i = 0; i < m; ++i) {
+    sel[0] = normals[i];
+    glm::dvec3 x;
+    if (project_equalities(v, sel, 1, x, lambda) && lambda[0] >= 0 && feasible(x) &&
+        glm::dot(x - v, x - v) < best_dist)
+      best = x, best_dist = glm::dot(x - v, x - v);
+    for (int j = i + 1; j < m; ++j) {
+      sel[1] = normals[j];
+      if (project_equalities(v, sel, 2, x, lambda) && lambda[0] >= 0 && lambda[1] >= 0 && feasible(x) &&
+          glm::dot(x - v, x - v) < best_dist)
+        best = x, best_dist = glm::dot(x - v, x - v);
+    }
+  }
+  return best;
+}
+
+SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
+                         const glm::dvec3& goal, const SlideCap& cap, int max_legs) {
+  SlideResult r;
+  r.translation = from;
+  std::vector<glm::dvec3> normals;
+  const double scale = std::max(glm::length(goal - from), 1e-300);
+  for (int leg = 0; leg < max_legs; ++leg) {
+    glm::dvec3 rem = goal - r.translation;
+    if (glm::length(rem) <= 1e-12 * scale) {
+      r.reached_goal = true;
+      break;
+    }
+    glm::dvec3 v = project_on_constraints(rem, normals);
+    if (glm::length(v) <= 1e-12 * scale) {
+      r.converged = true;
+      break;
+    }
+    glm::dvec3 w0 = ray_offset(cap.ray, r.translation + cap.grab_minus_translation);
+    glm::dvec3 wv = v - glm::dot(v, cap.ray.direction) * cap.ray.direction;
+    double s_max = cap_limit(w0, wv, cap.max_distance, 1.0);
+    if (s_max <= 0.0) {
+      r.capped = true;
+      break;
+    }
+    Impact imp = time_of_impact(mover, r.translation, v, 0.0, s_max, scene, ImpactUntil::FirstPenetration);
+    if (imp.hit) {
+      r.translation = imp.translation;
+      bool known = false;
+      for (const auto& n : normals) known = known || glm::length(n - imp.normal) < 1e-12;
+      if (known && imp.s <= 0.0) {
+        r.converged = true;  // the same contact blocks again: nothing left to slide along
+        break;
+      }
+      if (!known) normals.push_back(imp.normal);
+      if (normals.size() > 6) normals.erase(normals.begin());
+      continue;
+    }
+    glm::dvec3 next = r.translation + s_max * v;
+    if (classify(mover, next, scene) == Relation::Penetrating) {
+      r.converged = true;  // rounding of the leg's end would penetrate: stay
+      break;
+    }
+    r.translation = next;
+    if (s_max < 1.0) {
+      r.capped = true;
+      break;
+    }
+  }
+  r.constraints = independent_count(normals);
+  return r;
+}
+
+}  // namespace ofs

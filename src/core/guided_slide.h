@@ -1,0 +1,37 @@
+// Guided slide (god-object / proxy motion, Zilles & Salisbury 1995, Ruspini et al. 1997): move
+// a part from a valid pose toward a goal pose, sliding along the contacts that block it with
+// exact time-of-impact legs, as a chamfer guides a real bolt into its hole.
+#pragma once
+#include <vector>
+
+#include "geometry/camera.h"
+#include "geometry/exact.h"
+
+namespace ofs {
+
+// Keeps the grab point within `max_distance` of the mouse ray during the slide, so that the
+// part never leaves the cursor by more than a few pixels.
+struct SlideCap {
+  Ray ray;
+  glm::dvec3 grab_minus_translation{0.0};  // grab point = translation + this
+  double max_distance = 0.0;
+};
+
+struct SlideResult {
+  glm::dvec3 translation{0.0};  // never Penetrating when `from` was not
+  bool converged = false;       // stopped because the contacts block all remaining motion
+  bool capped = false;          // stopped at the lateral cap
+  bool reached_goal = false;
+  int constraints = 0;          // independent contact normals active at the end
+};
+
+// Projection of v onto the cone {x : dot(n_i, x) >= 0 for all i} (nearest point), by
+// enumerating active sets of up to three normals. Exact enough for steering: the legs it
+// produces are checked by the exact core.
+glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dvec3>& normals);
+
+// Slides from `from` (not Penetrating) toward `goal` in at most `max_legs` exact legs.
+SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
+                         const glm::dvec3& goal, const SlideCap& cap, int max_legs = 16);
+
+}  // namespace ofs
