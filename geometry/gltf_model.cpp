@@ -1,0 +1,287 @@
+// Parsed glTF model -> scene parts and cameras. Every index, offset, stride and count is checked
+// against what it refers to before any byte is read; tinygltf itself checks none of them.
+#include "geometry/gltf_model.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "geometry/error.h"
+#include "geometry/gltf_load.h"
+
+namespace ofs {
+namespace {
+
+struct AccessorView {
+  const unsigned char* data = nullptr;
+  std::size_t stride = 0;
+  std::size_t count = 0;
+  int component = 0;  // glTF componentType
+};
+
+class Converter {
+ public:
+  Converter(const std::string& path, const tinygltf::Model& m, Scene& s) : path_(path), m_(m), scene_(s) {}
+  void run();
+
+ private:
+  [[noreturn]] void fail(const std::string& msg) const { throw Error(path_ + ": " + msg); }
+  template <class V>
+  void check_index(int i, const V& v, const std::string& who, const char* kind) const {
+    if (i < 0 || static_cast<std::size_t>(i) >= v.size())
+      fail(who + " refers to " + kind + " " + std::to_string(i) + ", but the file has " + std::to_string(v.size()));
+  }
+  AccessorView view(int index, const std::string& who) const;
+  void add_primitive(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh);
+  void add_camera(int node, const glm::dmat4& world);
+  glm::dmat4 local(int node) const;
+
+  const std::string& path_;
+  const tinygltf::Model& m_;
+  Scene& scene_;
+  std::size_t skipped_points_ = 0, skipped_lines_ = 0, empty_triangle_prims_ = 0;
+  std::vector<glm::dmat4> camera_world_;
+  std::vector<int> camera_node_;
+};
+
+AccessorView Converter::view(int index, const std::string& who) const {
+  check_index(index, m_.accessors, who, "accessor");
+  const tinygltf::Accessor& a = m_.accessors[index];
+  const std::string name = "accessor " + std::to_string(index) + " (" + who + ")";
+  if (a.sparse.isSparse) fail(name + " is sparse; sparse accessors are not supported");
+  const int csize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+  const int ncomp = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+  if (csize <= 0) fail(name + " has an invalid componentType " + std::to_string(a.componentType));
+  if (ncomp <= 0) fail(name + " has an invalid type");
+  AccessorView v;
+  v.component = a.componentType;
+  v.count = a.count;
+  if (a.count == 0) return v;
+  if (a.bufferView < 0) fail(name + " has no bufferView (all zeros); not usable as geometry");
+  check_index(a.bufferView, m_.bufferViews, name, "bufferView");
+  const tinygltf::BufferView& bv = m_.bufferViews[a.bufferView];
+  const std::string bvname = "bufferView " + std::to_string(a.bufferView);
+  check_index(bv.buffer, m_.buffers, bvname, "buffer");
+  const std::size_t bufsize = m_.buffers[bv.buffer].data.size();
+  if (bv.byteOffset > bufsize || bv.byteLength > bufsize - bv.byteOffset)
+    fail(bvname + " (offset " + std::to_string(bv.byteOffset) + ", length " + std::to_string(bv.byteLength) +
+         ") is outside buffer " + std::to_string(bv.buffer) + " (" + std::to_string(bufsize) + " bytes)");
+  const std::size_t elem = static_cast<std::size_t>(csize) * static_cast<std::size_t>(ncomp);
+  const std::size_t stride = bv.byteStride ? bv.byteStride : elem;
+  if (stride < elem)
+    fail(bvname + " byteStride " + std::to_string(stride) + " is smaller than " + name + "'s element size " +
+         std::to_string(elem));
+  if (a.byteOffset > bv.byteLength || bv.byteLength - a.byteOffset < elem ||
+      a.count - 1 > (bv.byteLength - a.byteOffset - elem) / stride)
+    fail(name + " (offset " + std::to_string(a.byteOffset) + ", count " + std::to_string(a.count) + ", stride " +
+         std::to_string(stride) + ") reaches past the end of " + bvname + " (" + std::to_string(bv.byteLength) +
+         " bytes)");
+  v.data = m_.buffers[bv.buffer].data.data() + bv.byteOffset + a.byteOffset;
+  v.stride = stride;
+  return v;
+}
+
+void Converter::add_primitive(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh) {
+  auto pos_it = p.attributes.find("POSITION");
+  if (pos_it == p.attributes.end()) fail(who + " has no POSITION attribute");
+  check_index(pos_it->second, m_.accessors, who + " POSITION", "accessor");
+  const tinygltf::Accessor* pa = &m_.accessors[pos_it->second];
+  if (pa->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || pa->type != TINYGLTF_TYPE_VEC3 || pa->normalized)
+    fail("accessor " + std::to_string(pos_it->second) + " (" + who + " POSITION) must be float VEC3");
+  const AccessorView pv = view(pos_it->second, who + " POSITION");
+  const std::size_t nv = pv.count;
+  const std::size_t base = mesh.vertices.size();
+  if (nv > 0xffffffffull - base) fail(who + ": more than 2^32 vertices in one part");
+
+  std::vector<std::uint32_t> idx;
+  std::size_t n = nv;
+  if (p.indices >= 0) {
+    check_index(p.indices, m_.accessors, who + " indices", "accessor");
+    const tinygltf::Accessor& ia = m_.accessors[p.indices];
+    if (ia.type != TINYGLTF_TYPE_SCALAR) fail("accessor " + std::to_string(p.indices) + " (" + who + " indices) is not SCALAR");
+    const AccessorView iv = view(p.indices, who + " indices");
+    const int c = iv.component;
+    const std::size_t size = c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                             : c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                             : c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                           : 0;
+    if (size == 0)
+      fail("accessor " + std::to_string(p.indices) + " (" + who + " indices) has componentType " + std::to_string(c) +
+           " (need unsigned byte, short or int)");
+    idx.resize(iv.count);
+    for (std::size_t i = 0; i < iv.count; ++i) {
+      const unsigned char* q = iv.data + i * iv.stride;
+      std::uint32_t value = 0;
+      if (size == 1) value = *q;
+      else if (size == 2) { std::uint16_t s; std::memcpy(&s, q, 2); value = s; }
+      else std::memcpy(&value, q, 4);
+      if (value >= nv)
+        fail(who + " index " + std::to_string(i) + " is " + std::to_string(value) + ", but POSITION has only " +
+             std::to_string(nv) + " vertices");
+      idx[i] = value;
+    }
+    n = iv.count;
+  }
+  auto at = [&](std::size_t i) -> std::uint32_t {
+    return static_cast<std::uint32_t>(base + (idx.empty() && p.indices < 0 ? i : idx[i]));
+  };
+  const std::size_t first_tri = mesh.triangles.size();
+  if (p.mode == TINYGLTF_MODE_TRIANGLES) {
+    if (n % 3 != 0) fail(who + ": TRIANGLES with " + std::to_string(n) + " vertices (not a multiple of 3)");
+    for (std::size_t i = 0; i + 2 < n; i += 3) mesh.triangles.emplace_back(at(i), at(i + 1), at(i + 2));
+  } else if (p.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (std::size_t i = 0; i + 2 < n; ++i)  // glTF 2.0 spec, 3.7.2.1: keep every triangle's winding
+      mesh.triangles.emplace_back(at(i), at(i + 1 + i % 2), at(i + 2 - i % 2));
+  } else {  // TRIANGLE_FAN
+    for (std::size_t i = 1; i + 1 < n; ++i) mesh.triangles.emplace_back(at(i), at(i + 1), at(0));
+  }
+  if (mesh.triangles.size() == first_tri) {
+    ++empty_triangle_prims_;
+    return;
+  }
+  mesh.vertices.reserve(base + nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    float f[3];
+    std::memcpy(f, pv.data + i * pv.stride, sizeof f);
+    if (!std::isfinite(f[0]) || !std::isfinite(f[1]) || !std::isfinite(f[2]))
+      fail(who + " POSITION " + std::to_string(i) + " is not finite (NaN or infinity)");
+    mesh.vertices.emplace_back(f[0], f[1], f[2]);
+  }
+}
+
+glm::dmat4 Converter::local(int node) const {
+  const tinygltf::Node& n = m_.nodes[node];
+  const std::string who = "node " + std::to_string(node);
+  auto check = [&](const std::vector<double>& v, std::size_t want, const char* what) {
+    if (!v.empty() && v.size() != want)
+      fail(who + " " + what + " has " + std::to_string(v.size()) + " numbers (need " + std::to_string(want) + ")");
+    for (double d : v)
+      if (!std::isfinite(d)) fail(who + " " + what + " is not finite");
+  };
+  check(n.matrix, 16, "matrix");
+  check(n.translation, 3, "translation");
+  check(n.rotation, 4, "rotation");
+  check(n.scale, 3, "scale");
+  return gltf_local_matrix(n.matrix, n.translation, n.rotation, n.scale);
+}
+
+void Converter::add_camera(int node, const glm::dmat4& world) {
+  const tinygltf::Node& n = m_.nodes[node];
+  const tinygltf::Camera& c = m_.cameras[n.camera];
+  const std::string label = "camera " + std::to_string(n.camera) + (c.name.empty() ? "" : " '" + c.name + "'");
+  if (c.type != "perspective") {
+    scene_.notes.push_back(label + " is " + c.type + ", not perspective; ignored");
+    return;
+  }
+  camera_world_.push_back(world);
+  camera_node_.push_back(node);
+}
+
+void Converter::run() {
+  if (m_.scenes.empty()) fail("the file has no scenes (an empty scene)");
+  int si = m_.defaultScene >= 0 ? m_.defaultScene : 0;
+  check_index(si, m_.scenes, "\"scene\"", "scene");
+  const tinygltf::Scene& s = m_.scenes[si];
+  std::vector<char> seen(m_.nodes.size(), 0);
+  std::vector<std::pair<int, glm::dmat4>> stack;
+  for (auto it = s.nodes.rbegin(); it != s.nodes.rend(); ++it) {
+    check_index(*it, m_.nodes, "scene " + std::to_string(si), "node");
+    stack.emplace_back(*it, glm::dmat4(1.0));
+  }
+  while (!stack.empty()) {
+    auto [ni, parent] = stack.back();
+    stack.pop_back();
+    if (seen[ni]) fail("node " + std::to_string(ni) + " is reached twice (a cycle, or two parents)");
+    seen[ni] = 1;
+    const tinygltf::Node& n = m_.nodes[ni];
+    const glm::dmat4 world = parent * local(ni);
+    const std::string who = "node " + std::to_string(ni);
+    for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) {
+      check_index(*it, m_.nodes, who, "child node");
+      stack.emplace_back(*it, world);
+    }
+    if (n.camera >= 0) {
+      check_index(n.camera, m_.cameras, who, "camera");
+      add_camera(ni, world);
+    }
+    if (n.mesh < 0) continue;
+    check_index(n.mesh, m_.meshes, who, "mesh");
+    const tinygltf::Mesh& mesh = m_.meshes[n.mesh];
+    Part part;
+    part.name = n.name;
+    part.gltf_node = ni;
+    part.transform = world;
+    bool targets = false;
+    for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {
+      const tinygltf::Primitive& p = mesh.primitives[k];
+      const std::string pwho = "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(k);
+      if (p.mode == TINYGLTF_MODE_POINTS) { ++skipped_points_; continue; }
+      if (p.mode >= TINYGLTF_MODE_LINE && p.mode <= TINYGLTF_MODE_LINE_STRIP) { ++skipped_lines_; continue; }
+      if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          p.mode != TINYGLTF_MODE_TRIANGLE_FAN)
+        fail(pwho + " has an invalid mode " + std::to_string(p.mode));
+      targets = targets || !p.targets.empty();
+      add_primitive(p, pwho, part.mesh);
+    }
+    const std::string label = who + (n.name.empty() ? "" : " '" + n.name + "'");
+    if (part.mesh.triangles.empty()) {
+      scene_.notes.push_back(label + ": mesh " + std::to_string(n.mesh) + " has no triangles; skipped");
+      continue;
+    }
+    if (targets) scene_.notes.push_back(label + ": morph targets ignored (base shape used)");
+    if (n.skin >= 0) scene_.notes.push_back(label + ": skin ignored (mesh used as stored)");
+    scene_.parts.push_back(std::move(part));
+  }
+  if (skipped_points_ + skipped_lines_ > 0)
+    scene_.notes.push_back(std::to_string(skipped_points_) + " POINTS and " + std::to_string(skipped_lines_) +
+                           " LINES primitives skipped");
+  if (scene_.parts.empty()) {
+    if (skipped_points_ + skipped_lines_ > 0)
+      fail("no triangles in scene " + std::to_string(si) + ": its meshes hold only points or lines");
+    fail("no triangles in scene " + std::to_string(si) + " (an empty scene: " + std::to_string(s.nodes.size()) +
+         " root nodes, no triangle meshes)");
+  }
+
+  // Cameras: eye at the node's origin, looking down its -Z with its +Y up; the target is put
+  // at the scene's centre depth along that direction (or 1 m ahead when the centre is behind).
+  Bounds b;
+  for (const Part& p : scene_.parts)
+    for (const auto& v : p.mesh.vertices) b.add(glm::dvec3(p.transform * glm::dvec4(v, 1.0)));
+  for (std::size_t k = 0; k < camera_world_.size(); ++k) {
+    const glm::dmat4& w = camera_world_[k];
+    const tinygltf::Node& n = m_.nodes[camera_node_[k]];
+    const tinygltf::Camera& c = m_.cameras[n.camera];
+    const std::string label = "camera " + std::to_string(n.camera) + (c.name.empty() ? "" : " '" + c.name + "'");
+    Camera cam;
+    cam.name = !c.name.empty() ? c.name : !n.name.empty() ? n.name : "camera_" + std::to_string(n.camera);
+    cam.eye = glm::dvec3(w[3]);
+    glm::dvec3 fwd = -glm::dvec3(w[2]), up = glm::dvec3(w[1]);
+    if (!(glm::length(fwd) > 0.0) || !(glm::length(up) > 0.0)) {
+      scene_.notes.push_back(label + ": degenerate node transform; ignored");
+      continue;
+    }
+    fwd = glm::normalize(fwd);
+    double d = glm::dot(b.center() - cam.eye, fwd);
+    cam.target = cam.eye + fwd * (d > 1e-9 ? d : 1.0);
+    cam.up = glm::normalize(up);
+    cam.fov_deg = c.perspective.yfov * 180.0 / 3.14159265358979323846;
+    if (c.perspective.znear > 0.0) cam.znear = c.perspective.znear;
+    if (c.perspective.zfar > cam.znear) cam.zfar = c.perspective.zfar;
+    try {
+      cam.validate();
+    } catch (const Error& e) {
+      scene_.notes.push_back(label + ": " + e.what() + "; ignored");
+      continue;
+    }
+    scene_.cameras.push_back(cam);
+  }
+}
+
+}  // namespace
+
+void gltf_model_to_scene(const std::string& path, const tinygltf::Model& model, Scene& scene) {
+  Converter(path, model, scene).run();
+}
+
+}  // namespace ofs

@@ -1,0 +1,36 @@
+// Saving a scene as glTF 2.0 (.gltf or .glb): edits the original document in place when the
+// scene came from a glTF file, else writes a fresh one; always through an atomic rename.
+#pragma once
+#include <string>
+
+#include "geometry/scene.h"
+
+namespace ofs {
+
+// Writes `scene` to `out_path` (.gltf: JSON text; .glb: binary container; by extension, any
+// letter case).
+//
+// Scene from a .gltf/.glb file (scene.source): the ORIGINAL file is re-read and its JSON kept
+// member for member; only nodes whose parts have a non-zero `translation` change: for a TRS
+// node `translation` becomes t + P_lin^-1 * d, for a `matrix` node its translation column gets
+// P_lin^-1 * d added (P: the parent's world matrix, d: the part's translation), so the node's
+// world pose is T(d) * transform. A node below a moved part's node that is itself a part gets
+// the opposite correction, so that it stays where its own part says; other nodes below a
+// moved node move with it. A .glb's BIN chunk is copied byte for byte. Buffers and images:
+//  - output in the same folder as the source: external URIs are kept as they are;
+//  - output elsewhere: external files are embedded as base64 data URIs (so the output stands
+//    alone; no "../" paths, which the loader refuses);
+//  - the GLB BIN buffer (no uri) saved as .gltf becomes a data URI.
+// Scene from elsewhere (builtin:NAME, STL, OBJ, OFF, PLY): a fresh document, one node + mesh
+// per part (name = part name; node `translation` = part translation when the transform is the
+// identity, else `matrix` = T(translation) * transform, in doubles), positions stored as
+// float32 (so vertices are rounded to float precision) with uint32 indices, and one camera
+// node per scene camera. Its buffer is a data URI (.gltf) or the BIN chunk (.glb).
+//
+// Atomic: the bytes go to "<out_path>.tmp-XXXXXX" in the same folder (mkstemp), are fsync'ed
+// and renamed over out_path; on any failure the temporary file is removed and an existing
+// out_path is left byte-identical. Throws ofs::Error("<path>: <problem>") naming out_path (or
+// the source file when re-reading it fails). Cost: O(file size).
+void save_gltf(const Scene& scene, const std::string& out_path);
+
+}  // namespace ofs

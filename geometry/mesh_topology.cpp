@@ -1,0 +1,140 @@
+// Mesh topology facts: welding equal positions, edge-use counts, closed / manifold, and exact
+// degeneracy (CGAL::collinear on Epick points, an exact predicate on the stored doubles).
+#include "geometry/mesh_topology.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+namespace ofs {
+namespace {
+
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// Welded vertex id per input vertex: vertices at exactly equal positions share one id.
+std::vector<std::uint32_t> weld(const std::vector<glm::dvec3>& v) {
+  std::vector<std::uint32_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0u);
+  auto key = [&](std::uint32_t i) { return std::make_tuple(v[i].x, v[i].y, v[i].z); };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  std::vector<std::uint32_t> id(v.size());
+  std::uint32_t next = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k > 0 && key(order[k]) != key(order[k - 1])) ++next;
+    id[order[k]] = next;
+  }
+  return id;
+}
+
+struct DirectedEdge {
+  std::uint32_t a, b;
+  bool operator<(const DirectedEdge& o) const { return a != o.a ? a < o.a : b < o.b; }
+  bool operator==(const DirectedEdge& o) const { return a == o.a && b == o.b; }
+};
+
+// Small union-find over local indices.
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
+};
+
+}  // namespace
+
+MeshInfo compute_mesh_info(const Mesh& mesh) {
+  MeshInfo info;
+  const std::size_t nf = mesh.triangles.size();
+  info.degenerate.assign(nf, false);
+  std::vector<Epick::Point_3> pts;
+  pts.reserve(mesh.vertices.size());
+  for (const auto& p : mesh.vertices) pts.emplace_back(p.x, p.y, p.z);
+
+  const std::vector<std::uint32_t> id = weld(mesh.vertices);
+  std::vector<std::array<std::uint32_t, 3>> tris;  // welded, non-degenerate
+  tris.reserve(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const glm::uvec3& t = mesh.triangles[f];
+    if (CGAL::collinear(pts[t.x], pts[t.y], pts[t.z])) {
+      info.degenerate[f] = true;
+      ++info.degenerate_triangles;
+      continue;
+    }
+    tris.push_back({id[t.x], id[t.y], id[t.z]});
+  }
+  if (tris.empty()) return info;  // nothing to be closed or manifold about
+
+  // Directed edges, sorted: a directed edge used twice means inconsistent orientation or a
+  // non-manifold edge.
+  std::vector<DirectedEdge> directed;
+  directed.reserve(tris.size() * 3);
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+  std::sort(directed.begin(), directed.end());
+  bool oriented = std::adjacent_find(directed.begin(), directed.end()) == directed.end();
+
+  // Undirected edge uses.
+  std::vector<DirectedEdge> undirected(directed.size());
+  for (std::size_t i = 0; i < directed.size(); ++i)
+    undirected[i] = {std::min(directed[i].a, directed[i].b), std::max(directed[i].a, directed[i].b)};
+  std::sort(undirected.begin(), undirected.end());
+  bool closed = true, edge_manifold = true;
+  for (std::size_t i = 0; i < undirected.size();) {
+    std::size_t j = i;
+    while (j < undirected.size() && undirected[j] == undirected[i]) ++j;
+    std::size_t uses = j - i;
+    if (uses != 2) closed = false;
+    if (uses > 2) edge_manifold = false;
+    i = j;
+  }
+
+  // Vertex-manifold: the link of every vertex (the opposite edges of its triangles) forms a
+  // single connected fan or cycle. With edge-manifoldness and consistent orientation, link
+  // vertices have degree <= 2, so one connected component is exactly one fan or cycle.
+  bool vertex_manifold = true;
+  if (edge_manifold && oriented) {
+    std::uint32_t nv = 0;
+    for (const auto& t : tris) nv = std::max({nv, t[0] + 1, t[1] + 1, t[2] + 1});
+    std::vector<std::uint32_t> start(nv + 1, 0);
+    for (const auto& t : tris)
+      for (int k = 0; k < 3; ++k) ++start[t[k] + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> link(start[nv]);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& t : tris)
+      for (int k = 0; k < 3; ++k) link[fill[t[k]]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
+    std::unordered_map<std::uint32_t, std::uint32_t> local;
+    UnionFind uf;
+    for (std::uint32_t v = 0; v < nv && vertex_manifold; ++v) {
+      if (start[v] == start[v + 1]) continue;
+      local.clear();
+      uf.parent.clear();
+      auto index = [&](std::uint32_t w) {
+        auto [it, added] = local.emplace(w, static_cast<std::uint32_t>(uf.parent.size()));
+        if (added) uf.parent.push_back(it->second);
+        return it->second;
+      };
+      for (std::uint32_t e = start[v]; e < start[v + 1]; ++e)
+        uf.unite(index(link[e].first), index(link[e].second));
+      std::uint32_t root = uf.find(0);
+      for (std::uint32_t k = 1; k < uf.parent.size(); ++k)
+        if (uf.find(k) != root) {
+          vertex_manifold = false;
+          break;
+        }
+    }
+  }
+
+  info.closed = closed;
+  info.manifold = edge_manifold && oriented && vertex_manifold;
+  return info;
+}
+
+}  // namespace ofs

@@ -1,0 +1,59 @@
+// load_scene / save_scene: dispatch by "builtin:" prefix or file extension, then the facts
+// every loader shares (MeshInfo, degenerate-triangle notes, unique names, face ids).
+#include "geometry/scene_io.h"
+
+#include <filesystem>
+
+#include "geometry/builtin_scenes.h"
+#include "geometry/error.h"
+#include "geometry/gltf_load.h"
+#include "geometry/gltf_save.h"
+#include "geometry/mesh_io.h"
+#include "geometry/mesh_topology.h"
+
+namespace ofs {
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+  Scene scene;
+  const std::string prefix = "builtin:";
+  if (path.rfind(prefix, 0) == 0) {
+    scene = make_builtin_scene(path.substr(prefix.size()));
+  } else {
+    if (path.empty()) throw Error("scene path is empty");
+    const std::string ext = lower_extension(path);
+    if (ext == ".gltf" || ext == ".glb") {
+      scene = load_gltf(path);
+    } else if (ext == ".stl" || ext == ".obj" || ext == ".off" || ext == ".ply") {
+      scene.parts.push_back(load_mesh_file(path));
+    } else {
+      std::error_code ec;
+      if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
+      throw Error(path + ": unknown scene file type '" + ext +
+                  "' (expected .gltf, .glb, .stl, .obj, .off, .ply or builtin:NAME)");
+    }
+    scene.source = path;
+  }
+  for (Part& p : scene.parts) {
+    p.info = compute_mesh_info(p.mesh);
+  }
+  scene.make_names_unique();
+  for (const Part& p : scene.parts)
+    if (p.info.degenerate_triangles > 0)
+      scene.notes.push_back("part '" + p.name + "': " + std::to_string(p.info.degenerate_triangles) +
+                            " degenerate (zero-area) triangles, never used as surfaces");
+  scene.finalize();
+  return scene;
+}
+
+void save_scene(const Scene& scene, const std::string& out_path) { save_gltf(scene, out_path); }
+
+}  // namespace ofs

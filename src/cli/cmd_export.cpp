@@ -1,0 +1,27 @@
+// ofs export SCENE OUT.gltf|OUT.glb: writes any loadable scene (builtin:NAME, glTF, STL, OBJ,
+// OFF, PLY) as glTF through save_scene (atomic; see geometry/gltf_save.h for what is kept).
+#include <iostream>
+
+#include "geometry/scene_io.h"
+#include "src/cli/command.h"
+
+namespace ofs::cli {
+namespace {
+
+constexpr const char* kUsage = "export SCENE OUT.gltf|OUT.glb";
+
+int run_export(const std::vector<std::string>& argv) {
+  Args args(argv, {}, {});
+  args.expect_positional(2, kUsage);
+  const Scene scene = load_scene(args.positional()[0]);
+  save_scene(scene, args.positional()[1]);
+  std::cout << "wrote " << args.positional()[1] << " (" << scene.parts.size() << " parts, " << scene.face_count()
+            << " triangles)\n";
+  return 0;
+}
+
+}  // namespace
+
+OFS_COMMAND("export", kUsage, run_export);
+
+}  // namespace ofs::cli
