@@ -104,7 +104,7 @@ struct Renderer::Impl {
   GLuint item_program = 0, color_program = 0;
   GLint item_mv = -1, item_proj = -1, item_first = -1;
   GLint color_mv = -1, color_proj = -1, color_first = -1, color_highlight = -1, color_rgb = -1,
-        color_tint = -1;
+        color_tint = -1, color_key = -1;
   bool reversed_z = false;  // glClipControl available: near -> 1, far -> 0
 
   // Item/depth FBO.
@@ -148,6 +148,7 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   m.color_highlight = glGetUniformLocation(m.color_program, "u_highlight_face");
   m.color_rgb = glGetUniformLocation(m.color_program, "u_color");
   m.color_tint = glGetUniformLocation(m.color_program, "u_tint");
+  m.color_key = glGetUniformLocation(m.color_program, "u_key");
 
   m.parts.resize(scene.parts.size());
   std::vector<float> verts;
@@ -446,6 +447,9 @@ ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewpo
   glUseProgram(m.color_program);
   glUniformMatrix4fv(m.color_proj, 1, GL_FALSE, glm::value_ptr(proj));
   glUniform1ui(m.color_highlight, options.highlight_face ? *options.highlight_face + 1u : 0u);
+  // Key light fixed in the world (+Y up): from above, a little to +X and +Z.
+  glm::dvec3 key_eye = glm::dmat3(camera.view()) * glm::normalize(glm::dvec3(0.2, 1.0, 0.35));
+  glUniform3f(m.color_key, float(key_eye.x), float(key_eye.y), float(key_eye.z));
   for (std::size_t i = 0; i < m.parts.size(); ++i) {
     if (i < options.hidden.size() && options.hidden[i]) continue;
     const Impl::PartGpu& g = m.parts[i];

@@ -40,7 +40,7 @@ struct PixelRect {
 
 struct ColorOptions {
   std::optional<std::uint32_t> highlight_face;   // global face id drawn in a highlight colour
-  std::optional<std::uint32_t> highlight_part;   // part drawn with an outline-like tint
+  std::optional<std::uint32_t> highlight_part;   // part drawn paler (mixed 45% toward a warm white)
   std::vector<bool> hidden;                      // per part; hidden parts are not drawn
 };
 

@@ -33,24 +33,25 @@ void main() {
 }
 )";
 
-// Flat shading from the screen-space derivatives of the eye position (the face normal),
-// a headlight plus a key light from the upper left, and ambient.
+// Flat shading from the screen-space derivatives of the eye position (the face normal):
+// ambient, a headlight, and a key light fixed in the world (from above, slightly right and
+// front; u_key is its direction in eye space) so that tops, fronts and sides differ.
 inline constexpr const char* kColorFragment = R"(#version 330 core
 in vec3 v_eye;
 uniform uint u_first_face;
 uniform uint u_highlight_face;   // global face id + 1, 0 = none
 uniform vec3 u_color;
-uniform float u_tint;            // 0..1: mix toward the part-highlight colour
+uniform float u_tint;            // 0..1: mix toward a pale highlight (the selected part)
+uniform vec3 u_key;              // unit direction toward the key light, eye space
 layout(location = 0) out vec4 o_color;
 void main() {
   vec3 n = normalize(cross(dFdx(v_eye), dFdy(v_eye)));
   vec3 to_eye = normalize(-v_eye);
   if (dot(n, to_eye) < 0.0) n = -n;  // open meshes: light both sides
-  vec3 key = normalize(vec3(-0.45, 0.75, 0.5));
-  float shade = 0.28 + 0.52 * max(dot(n, to_eye), 0.0) + 0.30 * max(dot(n, key), 0.0);
+  float shade = 0.25 + 0.30 * max(dot(n, to_eye), 0.0) + 0.55 * max(dot(n, u_key), 0.0);
   vec3 base = u_color;
   if (u_first_face + uint(gl_PrimitiveID) + 1u == u_highlight_face) base = vec3(1.0, 0.86, 0.1);
-  else base = mix(base, vec3(1.0, 0.45, 0.35), u_tint);
+  else base = mix(base, vec3(1.0, 0.95, 0.8), u_tint);  // selected part: paler
   o_color = vec4(min(base * shade, vec3(1.0)), 1.0);
 }
 )";

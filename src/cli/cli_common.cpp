@@ -1,0 +1,55 @@
+// Shared CLI helpers: viewport and camera from options or the scene's default view.
+#include "src/cli/cli_common.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/error.h"
+
+namespace ofs::cli {
+
+Viewport viewport_for(const std::optional<std::string>& size_opt) {
+  return size_opt ? parse_size(*size_opt) : Viewport{};
+}
+
+void fit_depth_range(Camera& camera, const Scene& scene) {
+  Bounds b = scene.bounds();
+  if (b.empty) return;
+  double r = b.radius();
+  if (!(r > 0.0)) r = std::max(1e-3, 1e-3 * glm::length(b.center() - camera.eye));
+  double dmin = 1e300, dmax = -1e300;
+  for (int c = 0; c < 8; ++c) {
+    glm::dvec3 p{c & 1 ? b.max.x : b.min.x, c & 2 ? b.max.y : b.min.y, c & 4 ? b.max.z : b.min.z};
+    double d = camera.eye_depth(p);
+    dmin = std::min(dmin, d), dmax = std::max(dmax, d);
+  }
+  camera.zfar = std::max(dmax, 0.0) + 2.0 * r;
+  camera.znear = std::max(std::min(dmin - r, dmin * 0.5), camera.zfar * 1e-4);
+}
+
+Camera camera_for(const Scene& scene, const std::optional<std::string>& camera_opt, const Viewport& vp) {
+  Camera cam;
+  if (camera_opt) {
+    try {
+      cam = parse_camera(*camera_opt);
+    } catch (const Error& e) {
+      std::string m = e.what();
+      if (m.rfind("--camera", 0) != 0) m = "--camera: " + m;
+      throw Error(m);
+    }
+  } else if (!scene.cameras.empty()) {
+    cam = scene.cameras.front();
+    try {
+      cam.validate();
+    } catch (const Error& e) {
+      throw Error(scene.source + ": camera '" + cam.name + "' cannot be used: " + e.what());
+    }
+  } else {
+    Bounds b = scene.bounds();
+    cam = auto_camera(b.empty ? glm::dvec3(0.0) : b.center(), b.radius(), vp);
+  }
+  fit_depth_range(cam, scene);
+  return cam;
+}
+
+}  // namespace ofs::cli

@@ -1,0 +1,35 @@
+// Helpers the CLI's sub-commands share: the view a command renders or drags in (the
+// --camera / --size options or the scene's default) with a depth range fitted to the scene.
+#pragma once
+#include <optional>
+#include <string>
+
+#include "geometry/camera.h"
+#include "geometry/scene.h"
+
+namespace ofs::cli {
+
+// The viewport from a --size value ("WxH"), or 800x600 when absent.
+// Throws ofs::Error("--size: ...") naming the text if malformed.
+Viewport viewport_for(const std::optional<std::string>& size_opt);
+
+// The camera a command uses:
+//   1. --camera "eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG" when given (parse_camera); a
+//      malformed or degenerate value throws ofs::Error whose line starts with "--camera: ";
+//   2. else the scene's first camera (glTF), validated (throws naming the scene source);
+//   3. else auto_camera around the scene's bounds (azimuth 30 deg, elevation 30 deg, fitting
+//      the bounding sphere in `vp`).
+// In every case znear/zfar are then set by fit_depth_range (the file's or the option's own
+// clip distances are replaced), so that depth precision follows the scene, not the file.
+Camera camera_for(const Scene& scene, const std::optional<std::string>& camera_opt, const Viewport& vp);
+
+// Sets camera.znear / zfar from the scene's world bounds at the current pose. With dmin / dmax
+// the smallest / largest eye depth of the bounds' 8 corners and r the bounds' radius:
+//   zfar  = max(dmax, 0) + 2 r                 (room for parts dragged away from the eye)
+//   znear = max(min(dmin - r, dmin / 2), zfar * 1e-4)
+//           (room for parts popped toward the eye; never below 1e-4 of zfar, which also
+//            covers an eye inside the scene, where dmin <= 0)
+// An empty scene leaves the camera unchanged. O(1) after Scene::bounds() (O(vertices)).
+void fit_depth_range(Camera& camera, const Scene& scene);
+
+}  // namespace ofs::cli
