@@ -134,9 +134,14 @@ static void validate_viewport(const Viewport& vp) {
                 " is outside 1.." + std::to_string(max_size) + " pixels");
 }
 
-Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+Renderer::Renderer(const Scene& scene) : Renderer(scene, RendererOptions{}) {}
+
+bool Renderer::reversed_z() const { return impl_->reversed_z; }
+
+Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.reversed_z = epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control");
+  m.reversed_z = options.allow_reversed_z &&
+                 (epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control"));
   m.item_program = link(shaders::kVertex, shaders::kItemFragment);
   m.item_mv = glGetUniformLocation(m.item_program, "u_modelview");
   m.item_proj = glGetUniformLocation(m.item_program, "u_projection");

@@ -57,6 +57,12 @@ struct ColorOptions {
 // back to (LOWER_LEFT, NEGATIVE_ONE_TO_ONE) and scissor/cull/depth tests are disabled.
 // Cost per pass: one draw call per drawn part plus one glReadPixels per buffer (a GPU sync);
 // the PixelRect overloads clear, rasterize and read back only the rectangle.
+struct RendererOptions {
+  // Use reversed-Z (glClipControl) where the context has it. false forces the classic
+  // mapping, as on a 3.3 context without ARB_clip_control (tests cover both paths).
+  bool allow_reversed_z = true;
+};
+
 class Renderer {
  public:
   // Uploads every part's mesh (world vertices at rest; translations are applied per draw).
@@ -65,6 +71,9 @@ class Renderer {
   // every pass must have the same parts and meshes as this one (only translations may
   // differ); throws ofs::Error if the part count differs.
   explicit Renderer(const Scene& scene);
+  Renderer(const Scene& scene, const RendererOptions& options);
+  // Whether the hardware depth test runs reversed-Z (see above).
+  bool reversed_z() const;
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

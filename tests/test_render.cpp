@@ -97,6 +97,13 @@ Renderer& shared_renderer(const Scene& s) {
   return r;
 }
 
+// The same scene with the classic (non-reversed) depth mapping, the 3.3 fallback path.
+Renderer& classic_renderer(const Scene& s) {
+  GlContext::shared_headless();
+  static Renderer r(s, RendererOptions{false});
+  return r;
+}
+
 // Barycentric inside test of p (on the triangle's plane) with a margin.
 bool inside(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& p,
             double margin) {
@@ -145,11 +152,23 @@ TEST(Render, NoDisplay) {
   std::printf("headless GL: %s\n", ctx.description().c_str());
 }
 
-TEST(Render, FrontPassFaceIdsAndLinearDepth) {
+class DepthMapping : public testing::TestWithParam<bool> {
+ protected:
+  // GetParam(): true = reversed-Z where available (the default), false = classic mapping.
+  Renderer& renderer(const Scene& s) { return GetParam() ? shared_renderer(s) : classic_renderer(s); }
+};
+
+INSTANTIATE_TEST_SUITE_P(Render, DepthMapping, testing::Bool(),
+                         [](const testing::TestParamInfo<bool>& i) { return i.param ? "Default" : "Classic"; });
+
+TEST_P(DepthMapping, FrontPassFaceIdsAndLinearDepth) {
   Scene s = cube_scene();
   ASSERT_EQ(s.parts[1].first_face, 12u);
   Camera cam = test_camera();
-  Renderer& r = shared_renderer(s);
+  Renderer& r = renderer(s);
+  if (!GetParam()) {
+    EXPECT_FALSE(r.reversed_z());
+  }
   ItemDepth b = r.front(s, cam, kVp, {true, true});
   ASSERT_EQ(b.width, kVp.width);
   ASSERT_EQ(b.height, kVp.height);
@@ -208,10 +227,10 @@ TEST(Render, ExcludedPartsAreNotDrawn) {
   EXPECT_EQ(b.item_at(px.x, px.y), 0u);
 }
 
-TEST(Render, BackPassKeepsFarthestBackFace) {
+TEST_P(DepthMapping, BackPassKeepsFarthestBackFace) {
   Scene s = cube_scene();
   Camera cam = test_camera();
-  Renderer& r = shared_renderer(s);
+  Renderer& r = renderer(s);
   // Render at a different translation than the scene's: shifted by (0, 0, -0.5).
   glm::dvec3 t = s.parts[1].translation + glm::dvec3(0.0, 0.0, -0.5);
   ItemDepth b = r.back(s, 1, t, cam, kVp);

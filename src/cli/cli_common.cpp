@@ -27,16 +27,25 @@ void fit_depth_range(Camera& camera, const Scene& scene) {
   camera.znear = std::max(std::min(dmin - r, dmin * 0.5), camera.zfar * 1e-4);
 }
 
+std::optional<Camera> parse_camera_option(const std::optional<std::string>& camera_opt) {
+  if (!camera_opt) return std::nullopt;
+  try {
+    return parse_camera(*camera_opt);
+  } catch (const Error& e) {
+    std::string m = e.what();
+    if (m.rfind("--camera", 0) != 0) m = "--camera: " + m;
+    throw Error(m);
+  }
+}
+
 Camera camera_for(const Scene& scene, const std::optional<std::string>& camera_opt, const Viewport& vp) {
+  return camera_for_parsed(scene, parse_camera_option(camera_opt), vp);
+}
+
+Camera camera_for_parsed(const Scene& scene, const std::optional<Camera>& camera, const Viewport& vp) {
   Camera cam;
-  if (camera_opt) {
-    try {
-      cam = parse_camera(*camera_opt);
-    } catch (const Error& e) {
-      std::string m = e.what();
-      if (m.rfind("--camera", 0) != 0) m = "--camera: " + m;
-      throw Error(m);
-    }
+  if (camera) {
+    cam = *camera;
   } else if (!scene.cameras.empty()) {
     cam = scene.cameras.front();
     try {

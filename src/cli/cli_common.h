@@ -23,6 +23,12 @@ Viewport viewport_for(const std::optional<std::string>& size_opt);
 // clip distances are replaced), so that depth precision follows the scene, not the file.
 Camera camera_for(const Scene& scene, const std::optional<std::string>& camera_opt, const Viewport& vp);
 
+// The --camera value parsed on its own (nothing when absent), so that a command can reject a
+// malformed option before loading a large scene. Throws ofs::Error("--camera: ...").
+std::optional<Camera> parse_camera_option(const std::optional<std::string>& camera_opt);
+// camera_for with an already parsed --camera (the same rules 1-3 and depth-range fitting).
+Camera camera_for_parsed(const Scene& scene, const std::optional<Camera>& camera, const Viewport& vp);
+
 // Sets camera.znear / zfar from the scene's world bounds at the current pose. With dmin / dmax
 // the smallest / largest eye depth of the bounds' 8 corners and r the bounds' radius:
 //   zfar  = max(dmax, 0) + 2 r                 (room for parts dragged away from the eye)

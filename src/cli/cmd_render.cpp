@@ -24,8 +24,9 @@ int run_render(const std::vector<std::string>& argv) {
   auto out = args.get("--out");
   if (!out || out->empty()) throw Error("--out FILE.png is required (usage: ofs " + std::string(kUsage) + ")");
   Viewport vp = viewport_for(args.get("--size"));
+  std::optional<Camera> camera_opt = parse_camera_option(args.get("--camera"));
   Scene scene = load_scene(args.positional()[0]);
-  Camera camera = camera_for(scene, args.get("--camera"), vp);
+  Camera camera = camera_for_parsed(scene, camera_opt, vp);
 
   GlContext::shared_headless();
   Renderer renderer(scene);
