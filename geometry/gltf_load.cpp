@@ -236,7 +236,18 @@ void pre_check(const std::string& path, const GltfContainer& c, Scene& scene, Fs
       }
       if (!b["uri"].is_string()) throw Error(path + ": " + what + " uri is not a string");
       const std::string uri = b["uri"].get<std::string>();
-      if (is_data_uri(uri)) continue;  // its length is checked after decoding
+      if (is_data_uri(uri)) {
+        const std::size_t comma = uri.find(',');
+        if (comma == std::string::npos || uri.rfind(";base64", comma) == std::string::npos)
+          throw Error(path + ": " + what + " data URI is not base64");
+        std::size_t n = uri.size() - comma - 1, pad = 0;
+        for (std::size_t k = uri.size(); k > comma + 1 && uri[k - 1] == '=' && pad < 2; --k) ++pad;
+        const std::uint64_t have = n / 4 * 3 - (n % 4 == 0 ? pad : 0) + (n % 4 > 1 ? n % 4 - 1 : 0);
+        if (have < len)
+          throw Error(path + ": " + what + " data URI holds " + std::to_string(have) +
+                      " bytes, shorter than its byteLength " + std::to_string(len));
+        continue;
+      }
       check_uri(path, what, uri);
       fs::path file = st.base / uri_decode(uri);
       std::error_code ec;
@@ -305,7 +316,9 @@ Scene load_gltf(const std::string& path) {
                                     st.base.string());
   if (!ok || !err.empty()) {
     std::string first = err.substr(0, err.find('\n'));
-    throw Error(path + ": not a valid glTF file (" + one_line(first.empty() ? "parse failed" : first) + ")");
+    first = one_line(first.empty() ? "parse failed" : first);
+    if (first.size() > 200) first = first.substr(0, 200) + "...";
+    throw Error(path + ": not a valid glTF file (" + first + ")");
   }
   gltf_model_to_scene(path, model, scene);
   return scene;
