@@ -116,7 +116,7 @@ EGLDisplay open_display(std::string& how, std::string& tried) {
         how = std::string("EGL device ") + std::to_string(i) + (soft ? " (software)" : "");
         return d;
       }
-      tried += " device " + std::to_string(i) + ": " + egl_error_name(eglGetError()) + ";";
+      tried += (tried.empty() ? "" : "; ") + std::string("device ") + std::to_string(i) + ": " + egl_error_name(eglGetError());
     }
     return EGL_NO_DISPLAY;
   };
@@ -128,7 +128,7 @@ EGLDisplay open_display(std::string& how, std::string& tried) {
       how = "Mesa surfaceless platform";
       return d;
     }
-    tried += " surfaceless: " + egl_error_name(eglGetError()) + ";";
+    tried += (tried.empty() ? "" : "; ") + std::string("surfaceless: ") + egl_error_name(eglGetError());
     return EGL_NO_DISPLAY;
   };
   auto try_default = [&]() -> EGLDisplay {
@@ -137,7 +137,7 @@ EGLDisplay open_display(std::string& how, std::string& tried) {
       how = "EGL default display";
       return d;
     }
-    tried += " default display: " + egl_error_name(eglGetError()) + ";";
+    tried += (tried.empty() ? "" : "; ") + std::string("default display: ") + egl_error_name(eglGetError());
     return EGL_NO_DISPLAY;
   };
 

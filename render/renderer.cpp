@@ -127,8 +127,12 @@ struct Renderer::Impl {
 };
 
 static void validate_viewport(const Viewport& vp) {
-  GLint max_size = 0;
-  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  static const GLint max_size = [] {
+    GLint r = 0, t = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &r);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &t);
+    return std::min(r, t);
+  }();
   if (vp.width < 1 || vp.height < 1 || vp.width > max_size || vp.height > max_size)
     throw Error("renderer: viewport " + std::to_string(vp.width) + "x" + std::to_string(vp.height) +
                 " is outside 1.." + std::to_string(max_size) + " pixels");

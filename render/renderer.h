@@ -78,8 +78,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // (a) front faces of the parts with include[i] true, at their current scene translations,
-  // normal depth test (LESS), back-face culling.
+  // (a) front faces of the parts with include[i] true (parts past include.size() are left
+  // out), at their current scene translations, normal depth test (LESS), back-face culling.
   ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
                   const std::vector<bool>& include);
   // (b) back faces of one part at `translation`: front-face culling, depth test GREATER,

@@ -13,8 +13,9 @@
 #include <string>
 
 #define STB_IMAGE_IMPLEMENTATION
-#include <stb_image.h>
+#include <stb/stb_image.h>  // header-only (libstb-dev); the test target has no stb include path
 
+#include "geometry/builtin_scenes.h"
 #include "geometry/camera.h"
 #include "geometry/error.h"
 #include "geometry/scene.h"
@@ -398,4 +399,18 @@ TEST(RenderCli, BadCameraAndSizeExitTwoWithOneLine) {
   CliRun d = run_cli("render builtin:blocks");
   EXPECT_EQ(d.code, 2);
   EXPECT_NE(d.err.find("--out"), std::string::npos) << d.err;
+}
+
+TEST(RenderCli, DemoWritesOnePngPerBuiltinScene) {
+  std::string dir = testing::TempDir() + "ofs_demo_out";
+  std::filesystem::remove_all(dir);
+  CliRun r = run_cli("demo --out \"" + dir + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const std::string& name : builtin_scene_names()) {
+    int w = 0, h = 0;
+    std::string f = dir + "/" + name + ".png";
+    EXPECT_GE(distinct_colours(f, &w, &h), 3) << f << " missing or blank";
+    EXPECT_EQ(w, 800) << f;
+    EXPECT_EQ(h, 600) << f;
+  }
 }
