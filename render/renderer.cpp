@@ -412,6 +412,23 @@ ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3&
   return impl_->item_pass(scene, camera, vp, rect, true, part, translation, nullptr);
 }
 
+Renderer::PartMesh Renderer::part_mesh(std::size_t part) const {
+  if (part >= impl_->parts.size())
+    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  const Impl::PartGpu& g = impl_->parts[part];
+  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face};
+}
+
+glm::mat4 Renderer::modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const {
+  if (part >= impl_->parts.size())
+    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  return impl_->modelview(camera, part, translation);
+}
+
+glm::mat4 Renderer::projection(const Camera& camera, const Viewport& vp) const {
+  return impl_->projection(camera, vp);
+}
+
 PixelRect Renderer::screen_rect(std::size_t part, const glm::dvec3& translation,
                                 const Camera& camera, const Viewport& vp, int margin) const {
   PixelRect all{0, 0, vp.width, vp.height};

@@ -100,6 +100,22 @@ class Renderer {
   // plane the whole viewport is returned. May be empty (part off-screen). O(1).
   PixelRect screen_rect(std::size_t part, const glm::dvec3& translation, const Camera& camera,
                         const Viewport& vp, int margin = 1) const;
+  // For other GL code on the same context (framebuffer collision, the viewer): the uploaded
+  // mesh of part i, to draw with glDrawElements(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, 0)
+  // after binding `vao` (attribute 0 = vec3 position relative to `centre`, in world axes).
+  struct PartMesh {
+    unsigned vao = 0;        // GLuint
+    int index_count = 0;     // 3 * triangle count
+    glm::dvec3 centre{0.0};  // world rest-pose position that vertex (0,0,0) stands for
+    std::uint32_t first_face = 0;
+  };
+  PartMesh part_mesh(std::size_t part) const;
+  // Float model-view matrix for part i at `translation` (view * translate(centre + t), formed
+  // in double), and the projection this renderer uses (reversed-Z [0,1] clip depth when
+  // reversed_z(), so callers must set glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE) then).
+  glm::mat4 modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const;
+  glm::mat4 projection(const Camera& camera, const Viewport& vp) const;
+
   // Simple lit shading with per-part colours (part_color), on a light-grey background,
   // 4x multisampled where available, both faces drawn (open meshes stay visible).
   ImageRGBA color(const Scene& scene, const Camera& camera, const Viewport& vp,

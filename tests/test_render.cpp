@@ -280,6 +280,13 @@ TEST(Render, RectanglePassesMatchFullPasses) {
       }
     }
   EXPECT_GT(covered, 100u);
+  // The exposed mesh handle matches the part.
+  Renderer::PartMesh pm = r.part_mesh(1);
+  EXPECT_NE(pm.vao, 0u);
+  EXPECT_EQ(pm.index_count, 36);
+  EXPECT_EQ(pm.first_face, 12u);
+  EXPECT_NEAR(pm.centre.x, 2.5, 1e-12);  // rest bounds [2,3]x[1,2]x[-3,-2]
+  EXPECT_NEAR(pm.centre.z, -2.5, 1e-12);
   // A rectangle partly outside the viewport is clipped; one fully outside is empty.
   ItemDepth clipped = r.front(s, cam, kVp, {true, true}, PixelRect{-10, -10, 30, 20});
   EXPECT_EQ(clipped.x0, 0);
