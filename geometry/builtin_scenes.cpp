@@ -44,7 +44,7 @@
 // bolt-plate-loose: the same, with the hole's radius 1.01 r (1% radial clearance).
 // lounge (paper Fig. 6: performance; about 13,200 triangles in 11 parts, curved surfaces)
 //   floor          x in [-1, 1], z in [-1.2, 1.6].
-//   leg-1..leg-4   turned legs (lathe, 40 segments), radius 0.022 at the foot to 0.03 at the top,
+//   leg-1..leg-4   turned legs (lathe, 44 segments), radius 0.022 at the foot to 0.03 at the top,
 //                  0.25 high, at (+-0.27, +-0.7).
 //   frame          rounded slab 0.68 x 1.64, 0.06 thick (y in [0.25, 0.31]), on the legs.
 //   seat-cushion   rounded cushion 0.54 x 1.2, 0.12 high, on the frame, z in [-0.41, 0.79].
@@ -97,6 +97,12 @@ void add_part(Scene& s, const std::string& name, Mesh mesh, dvec3 at) {
 
 // A box given by its footprint half extents, standing on y = 0 in its own frame.
 Mesh standing_box(double hx, double height, double hz) { return make_box({-hx, 0.0, -hz}, {hx, height, hz}); }
+
+Bounds local_bounds(const Mesh& m) {
+  Bounds b;
+  for (const auto& v : m.vertices) b.add(v);
+  return b;
+}
 
 void add_floor(Scene& s, double x0, double x1, double z0, double z1) {
   add_part(s, "floor", make_box({x0, -0.05, z0}, {x1, 0.0, z1}), {0.0, 0.0, 0.0});
@@ -169,14 +175,13 @@ void arc(std::vector<dvec2>& out, dvec2 centre, double radius, double a0, double
 
 void build_lounge(Scene& s) {
   add_floor(s, -1.0, 1.0, -1.2, 1.6);
-  const UnitCircle leg_circle = unit_circle(40);
+  const UnitCircle leg_circle = unit_circle(44);
   std::vector<dvec2> leg{{0.0, 0.0}, {0.019, 0.0}, {0.022, 0.003}, {0.023, 0.05}, {0.0245, 0.10},
                          {0.026, 0.15}, {0.0275, 0.20}, {0.03, 0.245}, {0.03, 0.25}, {0.0, 0.25}};
   int n = 1;
   for (double x : {-0.27, 0.27})
     for (double z : {-0.7, 0.7}) add_part(s, "leg-" + std::to_string(n++), make_lathe(leg, leg_circle), {x, 0.0, z});
   add_part(s, "frame", make_rounded_slab(0.34, 0.82, 0.06, 0.08, 0.02, 8, 4), {0.0, 0.25, 0.0});
-  add_part(s, "seat-cushion", make_rounded_slab(0.27, 0.6, 0.12, 0.1, 0.05, 16, 10), {0.0, 0.31, 0.19});
 
   // Backrest: a rounded section swept up from its foot (first segment vertical, so the foot is
   // flat on the frame) and bending back along an arc.
@@ -188,6 +193,10 @@ void build_lounge(Scene& s) {
   }
   add_part(s, "backrest", make_sweep(rounded_rectangle(0.26, 0.04, 0.035, 8), back, {1.0, 0.0, 0.0}),
            {0.0, 0.31, -0.45});
+  // The cushion touches the backrest's foot: place its rear face exactly at the foot's front.
+  Mesh cushion = make_rounded_slab(0.27, 0.6, 0.12, 0.1, 0.05, 16, 10);
+  const double back_front = s.part_bounds(s.parts.size() - 1).max.z;
+  add_part(s, "seat-cushion", cushion, {0.0, 0.31, back_front - local_bounds(cushion).min.z});
 
   // Armrests: a tube of radius 0.025 along an arch: up, over (half ellipse), down.
   std::vector<dvec2> tube;
