@@ -78,6 +78,9 @@ struct Impact {
   // delta with dot(normal, delta) < 0 makes this pair touch more deeply / penetrate. Used by
   // the drag to slide along blocking contacts (god-object projection). Zero when !hit.
   glm::dvec3 normal{0.0};
+  // classify(translation): Contact; Separate when no double pose on the line touches exactly
+  // (the exact contact is not representable); Penetrating only if the start pose penetrates.
+  Relation relation = Relation::Separate;
 };
 
 enum class ImpactUntil {

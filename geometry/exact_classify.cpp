@@ -1,0 +1,95 @@
+// classify: Separate / Contact / Penetrating for the mover at translation t, exactly.
+//
+// Penetrating when (1) some triangle pair's relative interiors cross with non-parallel planes;
+// or, when both the mover and the static part are closed: (2) coplanar faces of the same
+// orientation overlap with positive area; (3) a triangle lies on the closed inner side of a
+// face's plane and touches that face's open interior (the octahedron sunk to its equator);
+// (4) a triangle lies on the inner side of a touching face's plane but touches it only at the
+// face's boundary, and its exact centroid is strictly inside the other solid (ray parity);
+// (5) nothing of a closed static part touches the mover, and a vertex of one lies strictly
+// inside the other (containment). Contact when some pair touches and none of these holds.
+#include <algorithm>
+
+#include "geometry/exact_kernel.h"
+
+namespace ofs {
+namespace exact {
+
+Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s) {
+  if (m.set.tris.empty() || s.set.tris.empty()) return Relation::Separate;
+  const double pad = pad_for(std::max(m.scale + max_abs(t), s.scale));
+  const Box mworld = shifted(m.box, t, pad);
+  if (!overlap(mworld, s.bounds)) return Relation::Separate;
+
+  bool any_touch = false, pen = false;
+  std::vector<char> touched(s.parts.size(), 0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sample_mover;  // (mover tri, part)
+  std::vector<std::uint32_t> sample_static;                           // static tri
+  auto mover_box = [&](const Box& b) { return shifted(b, t, pad); };
+  traverse_pairs(m.set, s.set, mover_box, [&](std::uint32_t mt, std::uint32_t ut) {
+    const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
+    const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
+    const std::uint32_t pi = s.part_of[ut];
+    const ExactStatic::Impl::PartRec& part = s.parts[pi];
+    const PairState st = pair_state(a, t, b, part.offset);
+    if (!st.touch) return false;
+    any_touch = true;
+    touched[pi] = 1;
+    if (st.cross) return pen = true;
+    if (!(m.closed && part.closed)) return false;
+    if (st.coplanar_overlap && st.same_orientation) return pen = true;
+    if (st.mover_behind_in_face || st.static_behind_in_face) return pen = true;
+    if (st.mover_behind) sample_mover.emplace_back(mt, pi);
+    if (st.static_behind) sample_static.push_back(ut);
+    return false;
+  });
+  if (pen) return Relation::Penetrating;
+
+  // (4) boundary-only touches from the inner side: exact centroid tests.
+  std::sort(sample_mover.begin(), sample_mover.end());
+  sample_mover.erase(std::unique(sample_mover.begin(), sample_mover.end()), sample_mover.end());
+  for (const auto& [mt, pi] : sample_mover) {
+    const ExactStatic::Impl::PartRec& part = s.parts[pi];
+    const glm::dvec3 p[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
+    if (point_in_solid(p, 3, t, s.set, part.first_tri, part.tri_count, part.offset, part.box,
+                       glm::dvec3(0.0)) == Inside::In)
+      return Relation::Penetrating;
+  }
+  std::sort(sample_static.begin(), sample_static.end());
+  sample_static.erase(std::unique(sample_static.begin(), sample_static.end()), sample_static.end());
+  for (std::uint32_t ut : sample_static) {
+    const glm::dvec3 p[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
+    if (point_in_solid(p, 3, s.parts[s.part_of[ut]].offset, m.set, 0,
+                       static_cast<std::uint32_t>(m.set.tris.size()), t, mworld, t) == Inside::In)
+      return Relation::Penetrating;
+  }
+
+  // (5) containment with closed parts that nothing touches.
+  if (m.closed) {
+    for (std::size_t pi = 0; pi < s.parts.size(); ++pi) {
+      const ExactStatic::Impl::PartRec& part = s.parts[pi];
+      if (touched[pi] || !part.closed || part.tri_count == 0 || !overlap(mworld, part.box)) continue;
+      // A mover vertex inside the part? (only possible when the part's box holds the mover's)
+      const glm::dvec3 mv = m.set.a(0, 0);
+      if (contains(shifted(part.box, glm::dvec3(0.0), 2 * pad), mworld) &&
+          point_in_solid(&mv, 1, t, s.set, part.first_tri, part.tri_count, part.offset, part.box,
+                         glm::dvec3(0.0)) == Inside::In)
+        return Relation::Penetrating;
+      // A part vertex inside the mover?
+      const glm::dvec3 sv = s.set.a(part.first_tri, 0);
+      if (contains(shifted(mworld, glm::dvec3(0.0), 2 * pad), part.box) &&
+          point_in_solid(&sv, 1, part.offset, m.set, 0, static_cast<std::uint32_t>(m.set.tris.size()),
+                         t, mworld, t) == Inside::In)
+        return Relation::Penetrating;
+    }
+  }
+  return any_touch ? Relation::Contact : Relation::Separate;
+}
+
+}  // namespace exact
+
+Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
+  return exact::classify_impl(mover.impl(), t, scene.impl());
+}
+
+}  // namespace ofs

@@ -1,0 +1,258 @@
+// PRIVATE to geometry/ (included only by geometry/exact_*.cpp): the exact core's one choice of
+// number types and its internal structures. Predicates are evaluated first with interval
+// arithmetic (CGAL::Interval_nt_advanced under CGAL::Protect_FPU_rounding) and, when an interval
+// sign is uncertain, again in an exact ring (CGAL::Mpzf: exact +,-,* of doubles) or field
+// (CGAL::Gmpq, for the rational time of impact). Every point is a pair (stored double vertex,
+// double offset) and v + offset is never rounded: the offset enters each predicate separately.
+#pragma once
+#include <CGAL/Gmpq.h>
+#include <CGAL/Interval_nt.h>
+#include <CGAL/Mpzf.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/exact.h"
+
+namespace ofs {
+namespace exact {
+
+using IA = CGAL::Interval_nt_advanced;  // needs a Protect scope around every use
+using Protect = CGAL::Protect_FPU_rounding<true>;
+using Uncertain = CGAL::Uncertain_conversion_exception;
+using EX = CGAL::Mpzf;   // exact ring
+using Q = CGAL::Gmpq;    // exact field
+
+// A 3-vector over a number type (IA, EX or Q).
+template <class NT>
+struct P3 {
+  NT x, y, z;
+  P3() : x(0), y(0), z(0) {}
+  P3(const NT& a, const NT& b, const NT& c) : x(a), y(b), z(c) {}
+  explicit P3(const glm::dvec3& v) : x(v.x), y(v.y), z(v.z) {}
+};
+template <class NT> inline P3<NT> operator+(const P3<NT>& a, const P3<NT>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class NT> inline P3<NT> operator-(const P3<NT>& a, const P3<NT>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class NT> inline P3<NT> operator*(const NT& s, const P3<NT>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class NT> inline NT dot(const P3<NT>& a, const P3<NT>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class NT> inline P3<NT> cross(const P3<NT>& a, const P3<NT>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+// Sign helpers that never throw: "surely" means certain for intervals, exact for EX/Q.
+inline bool surely_nonzero(const IA& x) { return x.inf() > 0 || x.sup() < 0; }
+inline bool surely_negative(const IA& x) { return x.sup() < 0; }
+inline bool surely_nonzero(const EX& x) { return CGAL::sign(x) != CGAL::ZERO; }
+inline bool surely_negative(const EX& x) { return CGAL::sign(x) == CGAL::NEGATIVE; }
+inline bool surely_nonzero(const Q& x) { return CGAL::sign(x) != CGAL::ZERO; }
+inline bool surely_negative(const Q& x) { return CGAL::sign(x) == CGAL::NEGATIVE; }
+inline IA nmin(const IA& a, const IA& b) { return CGAL::min(a, b); }
+inline IA nmax(const IA& a, const IA& b) { return CGAL::max(a, b); }
+inline EX nmin(const EX& a, const EX& b) { return a < b ? a : b; }
+inline EX nmax(const EX& a, const EX& b) { return a < b ? b : a; }
+inline Q nmin(const Q& a, const Q& b) { return a < b ? a : b; }
+inline Q nmax(const Q& a, const Q& b) { return a < b ? b : a; }
+// Exact zero test of a vector (throws Uncertain for an interval that cannot decide).
+template <class NT> inline bool is_zero(const P3<NT>& a) {
+  if (surely_nonzero(a.x) || surely_nonzero(a.y) || surely_nonzero(a.z)) return false;
+  return bool(a.x == 0) && bool(a.y == 0) && bool(a.z == 0);
+}
+
+// Axis-aligned box in doubles (a filter only: boxes are padded outward, never shrunk).
+struct Box {
+  glm::dvec3 lo{std::numeric_limits<double>::infinity()};
+  glm::dvec3 hi{-std::numeric_limits<double>::infinity()};
+  void add(const glm::dvec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+  void add(const Box& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
+  bool valid() const { return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z; }
+};
+inline bool overlap(const Box& a, const Box& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+// Does a contain b (closed)?
+inline bool contains(const Box& a, const Box& b) {
+  return a.lo.x <= b.lo.x && a.lo.y <= b.lo.y && a.lo.z <= b.lo.z && b.hi.x <= a.hi.x &&
+         b.hi.y <= a.hi.y && b.hi.z <= a.hi.z;
+}
+// Box a shifted by offset, padded outward by pad (pad covers the rounding of the shift).
+inline Box shifted(const Box& a, const glm::dvec3& off, double pad) {
+  Box r;
+  r.lo = a.lo + off - glm::dvec3(pad);
+  r.hi = a.hi + off + glm::dvec3(pad);
+  return r;
+}
+// Box a swept by off0 + s*d for s in [s0, s1], padded.
+inline Box swept(const Box& a, const glm::dvec3& off0, const glm::dvec3& d, double s0, double s1,
+                 double pad) {
+  Box r = shifted(a, off0 + s0 * d, pad);
+  r.add(shifted(a, off0 + s1 * d, pad));
+  return r;
+}
+
+// Bounding volume hierarchy over triangle boxes (median split, leaves of <= 4).
+struct Bvh {
+  struct Node {
+    Box box;
+    std::uint32_t first = 0;  // leaf: first index into prim; inner: left child (right = first+1)
+    std::uint32_t count = 0;  // leaf: number of primitives; inner: 0
+  };
+  std::vector<Node> nodes;
+  std::vector<std::uint32_t> prim;  // triangle indices
+  void build(const std::vector<Box>& boxes);
+  bool empty() const { return nodes.empty(); }
+};
+
+// Triangles with their vertices (rest pose, doubles) and an offset per triangle group.
+struct TriSet {
+  std::vector<glm::dvec3> verts;
+  std::vector<glm::uvec3> tris;  // non-degenerate only
+  std::vector<Box> boxes;        // per triangle, exact box of the rest vertices
+  Bvh bvh;
+  glm::dvec3 a(std::uint32_t t, int k) const { return verts[tris[t][k]]; }
+};
+
+}  // namespace exact
+
+struct ExactStatic::Impl {
+  struct PartRec {
+    std::size_t scene_part = 0;
+    glm::dvec3 offset{0.0};  // the part's translation, applied exactly
+    bool closed = false;
+    std::uint32_t first_tri = 0, tri_count = 0;
+    exact::Box box;  // world box at its translation (padded)
+  };
+  exact::TriSet set;                  // rest vertices of all parts (transform applied)
+  std::vector<std::uint32_t> face_id;  // global face id per triangle of set
+  std::vector<std::uint32_t> part_of;  // index into parts per triangle
+  std::vector<PartRec> parts;
+  exact::Box bounds;                  // world box of everything (padded)
+  double scale = 1.0;                 // max |coordinate| seen, for filter padding
+};
+
+struct ExactMover::Impl {
+  exact::TriSet set;                  // rest vertices (transform applied, translation not)
+  std::vector<std::uint32_t> tri_index;  // triangle index within the part per set triangle
+  bool closed = false;
+  exact::Box box;  // rest box
+  double scale = 1.0;
+};
+
+namespace exact {
+
+// Filter padding for boxes involving coordinates up to magnitude c.
+inline double pad_for(double c) { return 1e-12 * c + 1e-300; }
+inline double max_abs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+// ---- the per-pair primitive (exact_pairs.cpp) ----
+
+// Relation of one mover triangle (offset t) and one static triangle (offset q).
+struct PairState {
+  bool touch = false;      // closed triangles intersect
+  bool cross = false;      // relative interiors intersect, planes not parallel
+  bool coplanar_overlap = false;  // coplanar with positive-area overlap
+  bool same_orientation = false;  // (coplanar only) normals point the same way
+  // Non-crossing, non-parallel touches, where one triangle lies on the closed inner side of the
+  // other's plane: mover triangle behind the static plane / static triangle behind the mover's.
+  bool mover_behind = false, mover_behind_in_face = false;    // ...touching the open static face
+  bool static_behind = false, static_behind_in_face = false;  // ...touching the open mover face
+};
+PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
+                     const glm::dvec3& q);
+
+// A rational s = num / den (den > 0) as an interval, with the exact value when known.
+struct SValue {
+  IA iv{0.0};
+  bool has_exact = false;
+  Q exact;
+};
+
+// Along the line t0 + s*d, s in [s_min, s_max]: where the pair touches and where it crosses.
+struct PairLine {
+  bool touch = false;   // the closed touch set [lo, hi] meets [s_min, s_max]
+  SValue lo, hi;        // clipped to [s_min, s_max]
+  int lo_axis = -1;     // axis family that gave lo: 0 mover face normal, 1 static face normal,
+                        // 2 edge x edge, 3 coplanar normal, 4 coplanar in-plane; -1: s_min
+  int raw_axis = -1;    // the same, ignoring the s_min clip
+  bool parallel = false;
+  bool same_orientation = false;
+  // Where the pair starts to penetrate inside [s_min, s_max]: the entry of the open crossing
+  // interval (non-parallel), or, when closed_both and same_orientation, of a coplanar
+  // positive-area overlap (parallel; a single s when the line leaves the plane).
+  bool pen = false;
+  SValue pen_s;
+  int pen_axis = -1;
+  // Exact pass only: unit constraint normals (rounded) of the axes that gave lo, raw, pen:
+  // moving by delta with dot(normal, delta) < 0 goes deeper into the pair's contact.
+  glm::dvec3 lo_n{0.0}, raw_n{0.0}, pen_n{0.0};
+  // Exit of the open crossing interval (non-parallel, when one exists; unclipped).
+  bool has_exit = false;
+  SValue exit_s;
+};
+PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                   double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
+                   bool want_exact);
+
+// ---- point in closed solid (exact_inside.cpp) ----
+enum class Inside { Out, In, Boundary };
+// Is the point X inside the closed solid made of triangles [first_tri, first_tri + tri_count)
+// of `set`, each placed at rest + off? X = (p[0] + p[1] + p[2]) / 3 + poff when np == 3 (a
+// centroid, kept exact), X = p[0] + poff when np == 1. set_box: the solid's world box;
+// box_shift: what to add to the set's BVH boxes to make them world (the mover's offset, or 0
+// for the static set whose boxes are already world). Boundary when X lies on a triangle.
+Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const TriSet& set,
+                      std::uint32_t first_tri, std::uint32_t tri_count, const glm::dvec3& off,
+                      const Box& set_box, const glm::dvec3& box_shift);
+
+// ---- tree-vs-tree traversal ----
+// Calls leaf(mover_tri, static_tri) for every pair whose boxes overlap, where the mover's node
+// boxes are mapped to world by mover_box(rest_box); leaf returns true to stop.
+template <class MB, class F>
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf) {
+  const Bvh& mover = ms.bvh;
+  const Bvh& stat = ss.bvh;
+  if (mover.empty() || stat.empty()) return false;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack;
+  stack.reserve(128);
+  stack.emplace_back(0u, 0u);
+  while (!stack.empty()) {
+    const auto [i, j] = stack.back();
+    stack.pop_back();
+    const Bvh::Node& a = mover.nodes[i];
+    const Bvh::Node& b = stat.nodes[j];
+    if (!overlap(mover_box(a.box), b.box)) continue;
+    if (a.count && b.count) {
+      for (std::uint32_t x = a.first; x < a.first + a.count; ++x) {
+        const std::uint32_t mt = mover.prim[x];
+        const Box ab = mover_box(ms.boxes[mt]);
+        for (std::uint32_t y = b.first; y < b.first + b.count; ++y) {
+          const std::uint32_t st = stat.prim[y];
+          if (overlap(ab, ss.boxes[st]) && leaf(mt, st)) return true;
+        }
+      }
+      continue;
+    }
+    const glm::dvec3 ea = a.box.hi - a.box.lo, eb = b.box.hi - b.box.lo;
+    const bool split_a = !a.count && (b.count || ea.x + ea.y + ea.z >= eb.x + eb.y + eb.z);
+    if (split_a) {
+      stack.emplace_back(a.first, j);
+      stack.emplace_back(a.first + 1, j);
+    } else {
+      stack.emplace_back(i, b.first);
+      stack.emplace_back(i, b.first + 1);
+    }
+  }
+  return false;
+}
+
+// classify on the implementation structures (exact_classify.cpp).
+Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s);
+
+// ---- double-precision triangle distance (exact_closest.cpp) ----
+double tri_tri_distance(const glm::dvec3 a[3], const glm::dvec3 b[3], glm::dvec3& pa, glm::dvec3& pb);
+
+}  // namespace exact
+}  // namespace ofs

@@ -1,0 +1,198 @@
+// Building the exact core's structures once per drag: the static scene's and the mover's
+// triangle sets (rest vertices, exact degeneracy filter, padded boxes) and their BVHs; plus
+// to_string(Relation) and face_plane.
+#include <algorithm>
+#include <numeric>
+#include <string>
+
+#include "geometry/error.h"
+#include "geometry/exact_kernel.h"
+#include "geometry/mesh_topology.h"
+
+namespace ofs {
+
+const char* to_string(Relation r) {
+  switch (r) {
+    case Relation::Separate: return "separate";
+    case Relation::Contact: return "contact";
+    case Relation::Penetrating: return "penetrating";
+  }
+  return "?";
+}
+
+namespace exact {
+namespace {
+
+// Exactly collinear (or repeated) vertices: cross product of the edges is exactly zero.
+bool degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  {
+    Protect protect;
+    try {
+      const P3<IA> pa(a), pb(b), pc(c);
+      return is_zero(cross(pb - pa, pc - pa));
+    } catch (const Uncertain&) {
+    }
+  }
+  const P3<EX> pa(a), pb(b), pc(c);
+  return is_zero(cross(pb - pa, pc - pa));
+}
+
+struct BuildCtx {
+  const std::vector<Box>& boxes;
+  std::vector<glm::dvec3> centre;
+  Bvh& out;
+};
+
+void build_rec(BuildCtx& c, std::uint32_t node, std::uint32_t first, std::uint32_t count) {
+  Box box, cbox;
+  for (std::uint32_t i = first; i < first + count; ++i) {
+    box.add(c.boxes[c.out.prim[i]]);
+    cbox.add(c.centre[c.out.prim[i]]);
+  }
+  c.out.nodes[node].box = box;
+  if (count <= 4) {
+    c.out.nodes[node].first = first;
+    c.out.nodes[node].count = count;
+    return;
+  }
+  const glm::dvec3 ext = cbox.hi - cbox.lo;
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+  const std::uint32_t half = count / 2;
+  auto* base = c.out.prim.data() + first;
+  std::nth_element(base, base + half, base + count, [&](std::uint32_t a, std::uint32_t b) {
+    return c.centre[a][axis] < c.centre[b][axis];
+  });
+  const std::uint32_t left = static_cast<std::uint32_t>(c.out.nodes.size());
+  c.out.nodes.emplace_back();
+  c.out.nodes.emplace_back();
+  c.out.nodes[node].first = left;
+  c.out.nodes[node].count = 0;
+  build_rec(c, left, first, half);
+  build_rec(c, left + 1, first + half, count - half);
+}
+
+// Rest vertices of a part and its non-degenerate triangles appended to set.
+// Throws ofs::Error on an index out of range.
+void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_index) {
+  const std::vector<glm::dvec3> v = part.world_vertices_at_rest();
+  const std::uint32_t base = static_cast<std::uint32_t>(set.verts.size());
+  set.verts.insert(set.verts.end(), v.begin(), v.end());
+  for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i) {
+    const glm::uvec3& tr = part.mesh.triangles[i];
+    if (tr.x >= v.size() || tr.y >= v.size() || tr.z >= v.size())
+      throw Error("part '" + part.name + "': triangle " + std::to_string(i) +
+                  " indexes a vertex out of range (" + std::to_string(v.size()) + " vertices)");
+    if (degenerate(v[tr.x], v[tr.y], v[tr.z])) continue;
+    set.tris.push_back(glm::uvec3(tr.x + base, tr.y + base, tr.z + base));
+    if (tri_index) tri_index->push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+bool part_closed(const Part& part) {
+  if (part.info.degenerate.size() == part.mesh.triangles.size()) return part.info.closed;
+  return compute_mesh_info(part.mesh).closed;
+}
+
+}  // namespace
+
+void Bvh::build(const std::vector<Box>& boxes) {
+  nodes.clear();
+  prim.resize(boxes.size());
+  std::iota(prim.begin(), prim.end(), 0u);
+  if (boxes.empty()) return;
+  BuildCtx c{boxes, {}, *this};
+  c.centre.resize(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) c.centre[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
+  nodes.reserve(2 * boxes.size() / 3 + 2);
+  nodes.emplace_back();
+  build_rec(c, 0, 0, static_cast<std::uint32_t>(boxes.size()));
+}
+
+}  // namespace exact
+
+ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  for (std::size_t pi : parts) {
+    if (pi >= scene.parts.size())
+      throw Error("exact scene: part index " + std::to_string(pi) + " is out of range (scene has " +
+                  std::to_string(scene.parts.size()) + " parts)");
+    const Part& part = scene.parts[pi];
+    Impl::PartRec rec;
+    rec.scene_part = pi;
+    rec.offset = part.translation;
+    rec.closed = exact::part_closed(part);
+    rec.first_tri = static_cast<std::uint32_t>(s.set.tris.size());
+    std::vector<std::uint32_t> idx;
+    exact::append_part(part, s.set, &idx);
+    rec.tri_count = static_cast<std::uint32_t>(s.set.tris.size()) - rec.first_tri;
+    for (std::uint32_t i : idx) {
+      s.face_id.push_back(part.first_face + i);
+      s.part_of.push_back(static_cast<std::uint32_t>(s.parts.size()));
+    }
+    s.parts.push_back(rec);
+  }
+  double scale = 0.0;
+  for (const auto& v : s.set.verts) scale = std::max(scale, exact::max_abs(v));
+  for (const auto& p : s.parts) scale = std::max(scale, scale + exact::max_abs(p.offset));
+  s.scale = scale;
+  const double pad = exact::pad_for(scale);
+  s.set.boxes.resize(s.set.tris.size());
+  for (std::size_t i = 0; i < s.set.tris.size(); ++i) {
+    exact::Box b;
+    for (int k = 0; k < 3; ++k) b.add(s.set.a(static_cast<std::uint32_t>(i), k));
+    const glm::dvec3& off = s.parts[s.part_of[i]].offset;
+    b = exact::shifted(b, off, pad);
+    s.set.boxes[i] = b;
+    s.parts[s.part_of[i]].box.add(b);
+    s.bounds.add(b);
+  }
+  s.set.bvh.build(s.set.boxes);
+}
+
+ExactStatic::~ExactStatic() = default;
+ExactStatic::ExactStatic(ExactStatic&&) noexcept = default;
+std::size_t ExactStatic::triangle_count() const { return impl_->set.tris.size(); }
+
+ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  exact::append_part(part, m.set, &m.tri_index);
+  m.closed = exact::part_closed(part);
+  double scale = 0.0;
+  for (const auto& v : m.set.verts) scale = std::max(scale, exact::max_abs(v));
+  m.scale = scale;
+  m.set.boxes.resize(m.set.tris.size());
+  for (std::size_t i = 0; i < m.set.tris.size(); ++i) {
+    exact::Box b;
+    for (int k = 0; k < 3; ++k) b.add(m.set.a(static_cast<std::uint32_t>(i), k));
+    m.set.boxes[i] = b;
+    m.box.add(b);
+  }
+  m.set.bvh.build(m.set.boxes);
+}
+
+ExactMover::~ExactMover() = default;
+ExactMover::ExactMover(ExactMover&&) noexcept = default;
+std::size_t ExactMover::triangle_count() const { return impl_->set.tris.size(); }
+
+std::optional<FacePlane> face_plane(const Scene& scene, std::uint32_t face_id) {
+  const FaceRef ref = scene.face(face_id);
+  const Part& part = scene.parts[ref.part];
+  const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
+  const std::size_t nv = part.mesh.vertices.size();
+  if (tr.x >= nv || tr.y >= nv || tr.z >= nv)
+    throw Error("part '" + part.name + "': face " + std::to_string(face_id) +
+                " indexes a vertex out of range");
+  const glm::dvec3 a = part.world_vertex(tr.x), b = part.world_vertex(tr.y),
+                   c = part.world_vertex(tr.z);
+  if (exact::degenerate(part.mesh.vertices[tr.x], part.mesh.vertices[tr.y],
+                        part.mesh.vertices[tr.z]) ||
+      exact::degenerate(a, b, c))
+    return std::nullopt;
+  glm::dvec3 n = glm::cross(b - a, c - a);
+  const double len = glm::length(n);
+  if (!(len > 0.0) || !std::isfinite(len)) return std::nullopt;
+  return FacePlane{n / len, a};
+}
+
+}  // namespace ofs
