@@ -252,6 +252,17 @@ Mesh make_lathe(const std::vector<glm::dvec2>& profile_ry, const UnitCircle& cir
   return make_loft(loops, closed);
 }
 
+Mesh make_prism(const std::vector<glm::dvec2>& polygon_xz, double y0, double y1) {
+  if (polygon_xz.size() < 3) throw Error("make_prism: polygon needs >= 3 vertices");
+  if (!(y0 < y1)) throw Error("make_prism: need y0 < y1");
+  std::vector<glm::dvec3> bottom, top;
+  for (const auto& p : polygon_xz) {
+    bottom.emplace_back(p.x, y0, p.y);
+    top.emplace_back(p.x, y1, p.y);
+  }
+  return make_loft({bottom, top});
+}
+
 Mesh make_sweep(const std::vector<glm::dvec2>& section_uv, const std::vector<glm::dvec3>& path,
                 const glm::dvec3& up_hint, bool closed_path) {
   const std::size_t np = path.size();

@@ -85,6 +85,11 @@ Mesh make_box_union(const std::vector<std::pair<glm::dvec3, glm::dvec3>>& boxes)
 // Throws ofs::Error on fewer than 2 loops or mismatched loop sizes.
 Mesh make_loft(const std::vector<std::vector<glm::dvec3>>& loops, bool closed = false);
 
+// Prism: a polygon in the (x, z) plane (increasing angle order, star-shaped about its vertex
+// centroid, e.g. convex) extruded from y0 to y1 > y0, with flat fan caps. Example (a hexagonal
+// nut blank): make_prism(hexagon, 0.0, 0.008). Throws ofs::Error on < 3 vertices or y1 <= y0.
+Mesh make_prism(const std::vector<glm::dvec2>& polygon_xz, double y0, double y1);
+
 // Solid of revolution about the y axis. profile: (r, y) points, r >= 0; r == 0 is allowed only
 // at the first and last point of an open profile (the axis apexes). Counter-clockwise in the
 // (r, y) half plane (bottom outward, up the outside, top inward) gives outward normals. closed:

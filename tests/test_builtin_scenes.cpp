@@ -152,6 +152,12 @@ TEST(MeshBuilders, LatheTorusSweepSlab) {
   std::vector<dvec3> path{{0, 0, 0}, {0, 1, 0}, {0, 1.5, -0.5}, {0, 1.7, -1.2}};
   expect_good_mesh(make_sweep(rounded_rectangle(0.3, 0.1, 0.05, 4), path, {1, 0, 0}), "sweep");
   expect_good_mesh(make_rounded_slab(0.5, 0.3, 0.2, 0.1, 0.05, 6, 4), "slab");
+  std::vector<dvec2> hexagon;
+  for (int k = 0; k < 6; ++k) hexagon.emplace_back(std::cos(k * M_PI / 3), std::sin(k * M_PI / 3));
+  Mesh prism = make_prism(hexagon, 0.0, 2.0);
+  expect_good_mesh(prism, "prism");
+  EXPECT_EQ(prism.triangles.size(), 24u);
+  EXPECT_NEAR(shell_volumes(prism)[0], 2.0 * 1.5 * std::sqrt(3.0), 1e-8);
   EXPECT_THROW(unit_circle(2), Error);
   EXPECT_THROW(make_lathe({{0, 0}, {0, 1}, {1, 1}, {0, 2}}, c), Error);  // r = 0 inside the profile
 }
