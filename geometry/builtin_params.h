@@ -34,7 +34,9 @@ constexpr double kHeadHeight = snap_to_grid(0.0065);
 // top beside the hole. Translating it by (kHoleX - kBoltStartX, dy, kHoleZ - kBoltStartZ) puts it
 // on the hole's axis: dy = 0 has the tip at the plate's top (entering the hole), dy = -kShaftLength
 // has it seated (head underside on the plate's top, tip kShaftLength - kPlateThickness below the
-// plate). Every dy in between is a zero-clearance Contact for bolt-plate.
+// plate). For bolt-plate, dy in (-2 kChamfer, 0] is Separate (only the chamfered tip is in the
+// hole's chamfered mouth) and every dy in [-kShaftLength, -2 kChamfer] is a zero-clearance Contact
+// (the shaft's wall lies in the hole's wall); any lateral offset there penetrates.
 constexpr double kBoltStartX = snap_to_grid(0.025);
 constexpr double kBoltStartY = kPlateThickness;
 constexpr double kBoltStartZ = 0.0;
