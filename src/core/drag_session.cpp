@@ -158,7 +158,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   DragStep step;
   const glm::dvec3 t_prev = translation_;
   auto tb = Clock::now();
-  ItemDepth back = renderer_.back(scene_, part_, t_prev, camera_, viewport_);
+  // Only the part's screen rectangle (at its previous pose) is rendered and read back.
+  ItemDepth back = renderer_.back(scene_, part_, t_prev, camera_, viewport_,
+                                  renderer_.screen_rect(part_, t_prev, camera_, viewport_, 1));
   tm.back_render_ms = ms_since(tb);
   auto ts = Clock::now();
   SurfaceChoiceOptions so;
@@ -223,7 +225,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
 DragStep DragSession::step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   DragStep step;
   auto tb = Clock::now();
-  ItemDepth back = renderer_.back(scene_, part_, translation_, camera_, viewport_);
+  ItemDepth back = renderer_.back(scene_, part_, translation_, camera_, viewport_,
+                                  renderer_.screen_rect(part_, translation_, camera_, viewport_, 1));
   tm.back_render_ms = ms_since(tb);
   SurfaceChoiceOptions so;
   so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));

@@ -14,19 +14,21 @@ template <class Score>
 std::vector<SurfaceCandidate> scan(const ItemDepth& front, const ItemDepth& back,
                                    const SurfaceChoiceOptions& o, Score score) {
   std::unordered_map<std::uint32_t, SurfaceCandidate> per_face;
+  // Buffers may cover only rectangles of the viewport (x0, y0): compare in viewport pixels.
   for (int y = 0; y < back.height; ++y) {
-    const int fy = y + o.shift_y;
+    const int fy = y + back.y0 + o.shift_y - front.y0;
     if (fy < 0 || fy >= front.height) continue;
     for (int x = 0; x < back.width; ++x) {
       if (back.item_at(x, y) == 0) continue;
-      const int fx = x + o.shift_x;
+      const int fx = x + back.x0 + o.shift_x - front.x0;
       if (fx < 0 || fx >= front.width) continue;
       const std::uint32_t item = front.item_at(fx, fy);
       if (item == 0) continue;
       double value;
       if (!score(front.depth_at(fx, fy), back.depth_at(x, y), value)) continue;
-      auto [it, inserted] = per_face.try_emplace(item - 1, SurfaceCandidate{item - 1, value, fx, fy});
-      if (!inserted && value < it->second.diff) it->second = SurfaceCandidate{item - 1, value, fx, fy};
+      const SurfaceCandidate c{item - 1, value, fx + front.x0, fy + front.y0};
+      auto [it, inserted] = per_face.try_emplace(c.face, c);
+      if (!inserted && value < it->second.diff) it->second = c;
     }
   }
   std::vector<SurfaceCandidate> out;

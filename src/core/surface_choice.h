@@ -13,7 +13,7 @@ namespace ofs {
 struct SurfaceCandidate {
   std::uint32_t face = 0;   // global face id of the static face
   double diff = 0.0;        // static front depth - moving back depth (>= 0: behind the part)
-  int x = 0, y = 0;         // pixel (top-left origin) in the static buffer
+  int x = 0, y = 0;         // viewport pixel (top-left origin) of the static surface
 };
 
 struct SurfaceChoiceOptions {

@@ -1,0 +1,152 @@
+// `ofs replay`: a scripted drag (press, moves, release) through the drag session; prints one
+// JSON object per run (see the README) and optionally writes frames and the moved scene.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/error.h"
+#include "geometry/scene_io.h"
+#include "render/gl_context.h"
+#include "src/cli/cli_common.h"
+#include "src/cli/command.h"
+#include "src/core/drag_session.h"
+
+namespace ofs::cli {
+namespace {
+
+std::vector<glm::dvec2> parse_path(const std::string& text) {
+  std::vector<glm::dvec2> out;
+  std::istringstream in(text);
+  std::string tok;
+  while (in >> tok) {
+    glm::dvec2 p;
+    char comma = 0;
+    std::istringstream t(tok);
+    if (!(t >> p.x >> comma >> p.y) || comma != ',' || !(t >> std::ws).eof() || !std::isfinite(p.x) ||
+        !std::isfinite(p.y))
+      throw Error("--path: '" + tok + "' is not a pixel X,Y");
+    out.push_back(p);
+  }
+  if (out.size() < 2) throw Error("--path: needs at least 2 points (the press and one move), got " +
+                                  std::to_string(out.size()));
+  return out;
+}
+
+std::vector<glm::dvec2> interpolate(const std::vector<glm::dvec2>& path, int steps) {
+  if (steps <= 0) return path;
+  std::vector<glm::dvec2> out{path[0]};
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (int k = 1; k <= steps + 1; ++k) {
+      glm::dvec2 p = path[i - 1] + (path[i] - path[i - 1]) * (double(k) / (steps + 1));
+      out.push_back(glm::round(p));
+    }
+  return out;
+}
+
+nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+int run_replay(const std::vector<std::string>& argv) {
+  Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
+                   "--save", "--steps"},
+            {});
+  const std::string usage =
+      "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
+      "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT]";
+  args.expect_positional(1, usage);
+  if (!args.get("--part")) throw Error("--part NAME is required");
+  if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
+  DragOptions options;
+  options.technique = parse_technique(args.get("--technique").value_or("ofs"));
+  options.collision = parse_collision(args.get("--collision").value_or("exact"));
+  Viewport vp = parse_size(args.get("--size").value_or("800x600"));
+  int steps = 0;
+  if (auto s = args.get("--steps")) {
+    try {
+      std::size_t used = 0;
+      steps = std::stoi(*s, &used);
+      if (used != s->size() || steps < 0 || steps > 10000) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw Error("--steps: '" + *s + "' is not a whole number 0..10000");
+    }
+  }
+  std::vector<glm::dvec2> path = interpolate(parse_path(*args.get("--path")), steps);
+  Scene scene = load_scene(args.positional()[0]);
+  const std::size_t part = scene.part_index(*args.get("--part"));
+  Camera camera = camera_for(scene, args.get("--camera"), vp);
+
+  GlContext& gl = GlContext::shared_headless();
+  (void)gl;
+  Renderer renderer(scene);
+  DragSession session(scene, renderer, part, camera, vp, path[0], options);
+  nlohmann::json out;
+  out["scene"] = args.positional()[0];
+  out["part"] = scene.parts[part].name;
+  out["technique"] = options.technique.name();
+  out["collision"] = to_string(options.collision);
+  out["viewport"] = {vp.width, vp.height};
+  out["camera"] = {{"eye", vec(camera.eye)}, {"target", vec(camera.target)}, {"up", vec(camera.up)},
+                   {"fov_deg", camera.fov_deg}};
+  out["grab"] = {{"pixel", {path[0].x, path[0].y}}, {"point", vec(session.grab_point_at_press())}};
+  out["begin_ms"] = session.begin_ms();
+  auto frames = args.get("--frames");
+  if (frames) std::filesystem::create_directories(*frames);
+  nlohmann::json steps_json = nlohmann::json::array();
+  bool last_penetrating = false;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    DragStep st = session.update(path[i]);
+    nlohmann::json s;
+    s["pixel"] = {st.pixel.x, st.pixel.y};
+    s["translation"] = vec(st.translation);
+    s["mode"] = to_string(st.mode);
+    if (st.surface_face) {
+      FaceRef f = scene.face(*st.surface_face);
+      s["surface"] = {{"part", scene.parts[f.part].name}, {"face", *st.surface_face}};
+    } else {
+      s["surface"] = nullptr;
+    }
+    s["contact"] = st.relation == Relation::Contact;
+    s["penetrating"] = st.relation == Relation::Penetrating;
+    last_penetrating = st.relation == Relation::Penetrating;
+    s["ms"] = st.timings.total_ms;
+    s["timings"] = {{"back_render_ms", st.timings.back_render_ms}, {"surface_ms", st.timings.surface_ms},
+                    {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms}};
+    steps_json.push_back(s);
+    if (frames) {
+      Scene shown = scene;
+      shown.parts[part].translation = session.part_translation();
+      ColorOptions co;
+      co.highlight_face = st.surface_face;
+      char name[64];
+      std::snprintf(name, sizeof name, "/step-%04zu.png", i);
+      write_png(*frames + name, renderer.color(shown, camera, vp, co));
+    }
+  }
+  out["steps"] = steps_json;
+  out["final"] = {{"translation", vec(session.delta())}, {"penetrating", last_penetrating}};
+  if (auto save = args.get("--save")) {
+    session.commit(scene);
+    save_scene(scene, *save);
+  }
+  const std::string text = out.dump(1) + "\n";
+  if (auto json = args.get("--json")) {
+    std::ofstream f(*json);
+    if (!f || !(f << text)) throw Error(*json + ": cannot write");
+  } else {
+    std::cout << text;
+  }
+  return 0;
+}
+
+}  // namespace
+
+OFS_COMMAND("replay",
+            "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
+            "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
+            "[--save OUT]",
+            run_replay);
+
+}  // namespace ofs::cli
