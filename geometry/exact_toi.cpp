@@ -251,7 +251,11 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
     c.tri(cands[k].mt, cands[k].ut, a, b);
     const glm::dvec3 n = glm::cross(b[1] - b[0], b[2] - b[0]);
     const double len = glm::length(n);
-    const double score = len > 0 ? -glm::dot(n / len, du) : -1.0;
+    double score = len > 0 ? -glm::dot(n / len, du) : -1.0;
+    // Secondary preference (reporting only): face-to-face pairs over vertex or edge contacts.
+    const glm::dvec3 na = glm::cross(a[1] - a[0], a[2] - a[0]);
+    const double la = glm::length(na);
+    if (len > 0 && la > 0 && glm::length(glm::cross(na / la, n / len)) < 1e-12) score += 1e-9;
     if (score > best_score) best_score = score, win = k;
   }
   Impact imp;

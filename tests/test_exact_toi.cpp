@@ -1,0 +1,224 @@
+// Directional time of impact, pop, back-out and closest points: exact gaps along -y and
+// oblique directions, the paper's Figure 5 step, an edge-edge first contact, the pose after a
+// snap classifies Contact, and bad arguments throw.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "geometry/error.h"
+#include "geometry/exact.h"
+#include "test_exact_meshes.h"
+
+using namespace ofs;
+using namespace ofs::test;
+
+namespace {
+
+struct World {
+  Scene scene;
+  std::unique_ptr<ExactStatic> st;
+  std::unique_ptr<ExactMover> mv;
+};
+
+// Last mesh moves, the others are static.
+World world(std::vector<Mesh> statics, Mesh mover) {
+  std::vector<Part> parts;
+  for (std::size_t i = 0; i < statics.size(); ++i) parts.push_back(make_part("s" + std::to_string(i), statics[i]));
+  parts.push_back(make_part("m", mover));
+  World w;
+  w.scene = make_scene(parts);
+  w.st = std::make_unique<ExactStatic>(w.scene, all_but(w.scene, w.scene.parts.size() - 1));
+  w.mv = std::make_unique<ExactMover>(w.scene.parts.back());
+  return w;
+}
+
+const Mesh kFloor = box_mesh({-3, -1, -3}, {3, 0, 3});
+
+}  // namespace
+
+TEST(ExactToi, DropAlongMinusYGivesTheGap) {
+  World w = world({kFloor}, box_mesh({0, 0.25, 0}, {1, 1.25, 1}));
+  const Impact imp = time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 0.0, 10.0, *w.st);
+  ASSERT_TRUE(imp.hit);
+  EXPECT_EQ(imp.s, 0.25);
+  EXPECT_EQ(imp.translation, glm::dvec3(0, -0.25, 0));
+  EXPECT_EQ(imp.relation, Relation::Contact);
+  EXPECT_EQ(classify(*w.mv, imp.translation, *w.st), Relation::Contact);
+  EXPECT_EQ(imp.kind, FeatureKind::FaceFace);
+  EXPECT_EQ(imp.normal, glm::dvec3(0, 1, 0));
+  // Face 6/7 of the floor box is its top.
+  EXPECT_TRUE(imp.static_face == 6 || imp.static_face == 7) << imp.static_face;
+  EXPECT_NEAR(imp.point.y, 0.0, 1e-15);
+  // Non-dyadic: the cube's bottom at 0.3 over a floor top at 0.1.
+  World w2 = world({box_mesh({-3, -1, -3}, {3, 0.1, 3})}, box_mesh({0.1, 0.3, 0.7}, {1.1, 1.3, 1.7}));
+  const Impact i2 = time_of_impact(*w2.mv, {0, 0, 0}, {0, -1, 0}, 0.0, 10.0, *w2.st);
+  ASSERT_TRUE(i2.hit);
+  EXPECT_NEAR(i2.s, 0.2, 1e-16);
+  EXPECT_NE(i2.relation, Relation::Penetrating);
+  EXPECT_EQ(classify(*w2.mv, i2.translation, *w2.st), i2.relation);
+  // The exact gap 0.3 - 0.1 is representable here, so the stored pose is exactly in contact.
+  EXPECT_EQ(i2.relation, Relation::Contact);
+  // Nothing below within range: no hit.
+  EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 0.0, 0.2, *w.st).hit);
+  EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {0, 1, 0}, 0.0, 10.0, *w.st).hit);
+}
+
+TEST(ExactToi, ObliqueDirectionGivesGapOverDy) {
+  World w = world({kFloor}, box_mesh({0, 0.25, 0}, {1, 1.25, 1}));
+  const glm::dvec3 d(0.3, -0.7, 0.2);
+  const Impact imp = time_of_impact(*w.mv, {0, 0, 0}, d, 0.0, 10.0, *w.st);
+  ASSERT_TRUE(imp.hit);
+  EXPECT_NEAR(imp.s, 0.25 / 0.7, 1e-16);
+  EXPECT_EQ(imp.translation.y, -0.25);
+  EXPECT_EQ(imp.relation, Relation::Contact);
+  EXPECT_EQ(classify(*w.mv, imp.translation, *w.st), Relation::Contact);
+  // Unnormalised d: same pose, s scales.
+  const Impact i2 = time_of_impact(*w.mv, {0, 0, 0}, 4.0 * d, 0.0, 10.0, *w.st);
+  EXPECT_NEAR(i2.s, 0.25 / 2.8, 1e-16);
+  EXPECT_EQ(i2.translation.y, -0.25);
+}
+
+TEST(ExactToi, Figure5StepReportsTheVerticalFace) {
+  const Mesh step = box_mesh({2, 0, -3}, {4, 0.5, 3});  // sits on the floor
+  World w = world({kFloor, step}, box_mesh({0, 0, 0}, {1, 1, 1}));
+  const std::uint32_t step_first = w.scene.parts[1].first_face;
+  // -x face of a box is triangles 8, 9.
+  auto is_step_vertical = [&](std::uint32_t f) { return f == step_first + 8 || f == step_first + 9; };
+  // Resting on the floor, sliding +x: first penetration where the cube meets the step's face.
+  const Impact pen = time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 5.0, *w.st,
+                                    ImpactUntil::FirstPenetration);
+  ASSERT_TRUE(pen.hit);
+  EXPECT_EQ(pen.s, 1.0);
+  EXPECT_EQ(pen.translation, glm::dvec3(1, 0, 0));
+  EXPECT_TRUE(is_step_vertical(pen.static_face)) << pen.static_face;
+  EXPECT_EQ(pen.relation, Relation::Contact);
+  // First touch while resting is the floor itself, at s = 0.
+  const Impact touch0 = time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(touch0.hit);
+  EXPECT_EQ(touch0.s, 0.0);
+  // Lifted a little: the first touch is the step's vertical face, face to face.
+  const Impact touch = time_of_impact(*w.mv, {0, 0.125, 0}, {1, 0, 0}, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(touch.hit);
+  EXPECT_EQ(touch.s, 1.0);
+  EXPECT_TRUE(is_step_vertical(touch.static_face)) << touch.static_face;
+  EXPECT_EQ(touch.kind, FeatureKind::FaceFace);
+  EXPECT_EQ(touch.normal, glm::dvec3(-1, 0, 0));
+  EXPECT_EQ(classify(*w.mv, touch.translation, *w.st), Relation::Contact);
+}
+
+TEST(ExactToi, EdgeEdgeFirstContact) {
+  // Static tetrahedron with its top edge along x at y = 0; the mover's bottom edge along z.
+  const Mesh lower = tetra_mesh({-1, 0, 0}, {1, 0, 0}, {0, -1, -1}, {0, -1, 1});
+  const Mesh upper = tetra_mesh({0, 1, -1}, {0, 1, 1}, {-1, 2, 0}, {1, 2, 0});
+  World w = world({lower}, upper);
+  const Impact imp = time_of_impact(*w.mv, {0.25, 0, 0.125}, {0, -1, 0}, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(imp.hit);
+  EXPECT_EQ(imp.s, 1.0);
+  EXPECT_EQ(imp.kind, FeatureKind::EdgeEdge);
+  EXPECT_NEAR(imp.point.x, 0.25, 1e-12);
+  EXPECT_NEAR(imp.point.y, 0.0, 1e-12);
+  EXPECT_NEAR(imp.point.z, 0.0, 1e-12);
+  EXPECT_EQ(imp.relation, Relation::Contact);
+  EXPECT_EQ(classify(*w.mv, imp.translation, *w.st), Relation::Contact);
+  // Along an oblique, non-dyadic direction the stored pose never penetrates.
+  const glm::dvec3 d(0.1, -0.9, 0.3);
+  const Impact i2 = time_of_impact(*w.mv, {0.25, 0, 0.125}, d, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(i2.hit);
+  EXPECT_NE(classify(*w.mv, i2.translation, *w.st), Relation::Penetrating);
+  EXPECT_EQ(classify(*w.mv, i2.translation, *w.st), i2.relation);
+  EXPECT_NEAR(i2.s, 1.0 / 0.9, 1e-12);
+}
+
+TEST(ExactToi, VertexFaceFeatures) {
+  World w = world({kFloor}, octahedron_mesh({0, 2, 0}, 1));
+  const Impact imp = time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(imp.hit);
+  EXPECT_EQ(imp.s, 1.0);
+  EXPECT_EQ(imp.kind, FeatureKind::MoverVertexStaticFace);
+  EXPECT_NEAR(glm::length(imp.point - glm::dvec3(0, 0, 0)), 0.0, 1e-12);
+  // The reverse: a static tip under a falling box's face.
+  World w2 = world({octahedron_mesh({0, 0, 0}, 1)}, box_mesh({-2, 2, -2}, {2, 3, 2}));
+  const Impact i2 = time_of_impact(*w2.mv, {0, 0, 0}, {0, -1, 0}, 0.0, 5.0, *w2.st);
+  ASSERT_TRUE(i2.hit);
+  EXPECT_EQ(i2.s, 1.0);
+  EXPECT_EQ(i2.kind, FeatureKind::StaticVertexMoverFace);
+}
+
+TEST(ExactToi, PopLandsOnTheForemostSurface) {
+  const Mesh shelf = box_mesh({-1, 2, -1}, {2, 2.125, 2});
+  World w = world({kFloor, shelf}, box_mesh({0, 0, 0}, {1, 1, 1}));
+  // Sunk into the floor; popping toward a viewer above lands on the shelf's top.
+  const auto pop = pop_toward(*w.mv, {0, -0.5, 0}, {0, 1, 0}, *w.st);
+  ASSERT_TRUE(pop.has_value());
+  EXPECT_EQ(pop->translation, glm::dvec3(0, 2.125, 0));
+  EXPECT_EQ(pop->relation, Relation::Contact);
+  EXPECT_EQ(pop->s, 2.625);
+  // Backing out: the smallest move up that stops penetrating the floor.
+  const auto back = back_out(*w.mv, {0, -0.5, 0}, {0, 1, 0}, *w.st);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->translation, glm::dvec3(0, 0, 0));
+  EXPECT_EQ(back->relation, Relation::Contact);
+  EXPECT_EQ(back->s, 0.5);
+  // Not penetrating: back_out does not move.
+  const auto still = back_out(*w.mv, {0, 0.5, 0}, {0, 1, 0}, *w.st);
+  ASSERT_TRUE(still.has_value());
+  EXPECT_EQ(still->s, 0.0);
+  // A small box inside a big closed box backs out through the far wall.
+  World w3 = world({box_mesh({-5, -5, -5}, {5, 5, 5})}, box_mesh({-1, -1, -1}, {1, 1, 1}));
+  const auto out3 = back_out(*w3.mv, {0, 0, 0}, {1, 0, 0}, *w3.st);
+  ASSERT_TRUE(out3.has_value());
+  EXPECT_EQ(out3->translation, glm::dvec3(6, 0, 0));
+  EXPECT_EQ(out3->relation, Relation::Contact);
+}
+
+TEST(ExactToi, ClosestPoints) {
+  World w = world({kFloor}, box_mesh({0, 0.25, 0}, {1, 1.25, 1}));
+  const ClosestPoints cp = closest_points(*w.mv, {0, 0, 0}, *w.st);
+  EXPECT_NEAR(cp.distance, 0.25, 1e-15);
+  EXPECT_NEAR(cp.on_mover.y, 0.25, 1e-15);
+  EXPECT_NEAR(cp.on_static.y, 0.0, 1e-15);
+  EXPECT_EQ(closest_points(*w.mv, {0, -0.25, 0}, *w.st).distance, 0.0);
+  EXPECT_EQ(closest_points(*w.mv, {0, -0.5, 0}, *w.st).distance, 0.0);
+  const ClosestPoints one = closest_points(*w.mv, {0, 0, 0}, *w.st, 6u);
+  EXPECT_NEAR(one.distance, 0.25, 1e-15);
+  EXPECT_EQ(one.static_face, 6u);
+  EXPECT_THROW(closest_points(*w.mv, {0, 0, 0}, *w.st, 999u), Error);
+}
+
+TEST(ExactToi, BadArgumentsThrow) {
+  World w = world({kFloor}, box_mesh({0, 0.25, 0}, {1, 1.25, 1}));
+  EXPECT_THROW(time_of_impact(*w.mv, {0, 0, 0}, {0, 0, 0}, 0.0, 1.0, *w.st), Error);
+  EXPECT_THROW(time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 2.0, 1.0, *w.st), Error);
+  EXPECT_THROW(time_of_impact(*w.mv, {0, NAN, 0}, {0, -1, 0}, 0.0, 1.0, *w.st), Error);
+  EXPECT_THROW(pop_toward(*w.mv, {0, 0, 0}, {0, 0, 0}, *w.st), Error);
+  EXPECT_THROW(back_out(*w.mv, {0, 0, 0}, {0, 0, 0}, *w.st), Error);
+  // Infinite interval is fine: clamped to the scene.
+  const Impact imp = time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, -INFINITY, INFINITY, *w.st);
+  ASSERT_TRUE(imp.hit);
+  EXPECT_EQ(imp.s, 0.25);
+}
+
+TEST(ExactToi, SnapThenClassifyIsNeverPenetrating) {
+  // Many oblique non-dyadic drops of an octahedron and a box onto a floor and a wedge.
+  // Floor top and the octahedron's tip are dyadic, so a landing on the floor can be stored
+  // exactly (Contact); landings on the wedge's sloped faces may only be storable as Separate.
+  World w = world({box_mesh({-3, -1, -3}, {3, 0.125, 3}), tetra_mesh({0.5, 0.125, 0.5}, {1.7, 0.125, 0.3}, {0.9, 0.125, 1.9}, {1.0, 0.9, 1.0})},
+                  octahedron_mesh({0.7, 2.25, 0.9}, 0.5));
+  int contacts = 0, on_floor = 0;
+  for (int k = 0; k < 60; ++k) {
+    const glm::dvec3 t0(0.013 * k - 0.4, 0.0, 0.007 * k - 0.2);
+    const glm::dvec3 d(0.01 * (k % 7) - 0.03, -1.0, 0.011 * (k % 5) - 0.02);
+    const Impact imp = time_of_impact(*w.mv, t0, d, 0.0, 10.0, *w.st);
+    ASSERT_TRUE(imp.hit) << k;
+    const Relation r = classify(*w.mv, imp.translation, *w.st);
+    ASSERT_NE(r, Relation::Penetrating) << k;
+    EXPECT_EQ(r, imp.relation) << k;
+    contacts += r == Relation::Contact;
+    if (imp.static_face < 12) {  // landed on the floor (its top is dyadic): exactly in contact
+      EXPECT_EQ(r, Relation::Contact) << k;
+      ++on_floor;
+    }
+  }
+  EXPECT_GT(on_floor, 0);
+  EXPECT_GE(contacts, on_floor);
+}
