@@ -185,6 +185,8 @@ void pre_check(const std::string& path, const GltfContainer& c, Scene& scene, Fs
     doc = json::parse(c.json);
   } catch (const json::parse_error& e) {
     throw Error(path + ": not a glTF file (invalid JSON at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception& e) {
+    throw Error(path + ": not a glTF file (invalid JSON: " + one_line(e.what()) + ")");
   }
   if (!doc.is_object() || !doc.contains("asset") || !doc["asset"].is_object())
     throw Error(path + ": not a glTF file (no \"asset\" object)");
@@ -259,6 +261,33 @@ void pre_check(const std::string& path, const GltfContainer& c, Scene& scene, Fs
       if (have > len)
         throw Error(path + ": " + what + " file '" + uri + "' has " + std::to_string(have) +
                     " bytes, more than its byteLength " + std::to_string(len));
+    }
+  }
+  // Node members tinygltf would silently drop when malformed (and so default them).
+  if (const json* nodes = list("nodes")) {
+    for (std::size_t i = 0; i < nodes->size(); ++i) {
+      const json& n = (*nodes)[i];
+      const std::string who = path + ": node " + std::to_string(i);
+      if (!n.is_object()) throw Error(who + " is not an object");
+      for (auto [key, size] : {std::pair<const char*, std::size_t>{"matrix", 16}, {"translation", 3}, {"rotation", 4}, {"scale", 3}}) {
+        if (!n.contains(key)) continue;
+        const json& v = n[key];
+        if (!v.is_array() || v.size() != size)
+          throw Error(who + " " + key + " is not an array of " + std::to_string(size) + " numbers");
+        for (const json& x : v)
+          if (!x.is_number()) throw Error(who + " " + key + " holds a non-number");
+      }
+      if (n.contains("matrix") && (n.contains("translation") || n.contains("rotation") || n.contains("scale")))
+        throw Error(who + " has both a matrix and translation/rotation/scale");
+      if (n.contains("children")) {
+        if (!n["children"].is_array()) throw Error(who + " children is not an array");
+        for (const json& x : n["children"])
+          if (!x.is_number_unsigned() || x.get<std::uint64_t>() >= nodes->size())
+            throw Error(who + " has a child that is not a node index: " + (x.is_primitive() ? x.dump() : x.type_name()));
+      }
+      for (const char* key : {"mesh", "camera", "skin"})
+        if (n.contains(key) && !n[key].is_number_unsigned())
+          throw Error(who + " " + key + " is not an index: " + (n[key].is_primitive() ? n[key].dump() : n[key].type_name()));
     }
   }
   if (const json* images = list("images")) {
