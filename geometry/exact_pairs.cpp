@@ -156,6 +156,174 @@ PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::
   return st;
 }
 
+// ---- hybrid classification: intervals, with only the undecided quantities redone exactly ----
+// Same decisions as pair_state_nt<EX>, but each sign that the interval cannot decide (a cross
+// product component, a gap on one axis) is recomputed alone in Mpzf; most touching pairs need
+// only a few such signs instead of the whole pair.
+struct Hybrid {
+  const glm::dvec3* ad;
+  const glm::dvec3* bd;
+  glm::dvec3 t, q;
+  P3<IA> a[3], b[3], ea[3], eb[3], na, nb, T, Qv;
+  bool ex = false;
+  P3<EX> A[3], B[3], EA[3], EB[3], NA, NB, TE, QE;
+
+  Hybrid(const glm::dvec3* a_, const glm::dvec3& t_, const glm::dvec3* b_, const glm::dvec3& q_)
+      : ad(a_), bd(b_), t(t_), q(q_) {
+    for (int k = 0; k < 3; ++k) {
+      a[k] = P3<IA>(ad[k]);
+      b[k] = P3<IA>(bd[k]);
+    }
+    for (int k = 0; k < 3; ++k) {
+      ea[k] = a[(k + 1) % 3] - a[k];
+      eb[k] = b[(k + 1) % 3] - b[k];
+    }
+    na = cross(ea[0], a[2] - a[0]);
+    nb = cross(eb[0], b[2] - b[0]);
+    T = P3<IA>(t);
+    Qv = P3<IA>(q);
+  }
+  void need_ex() {
+    if (ex) return;
+    ex = true;
+    for (int k = 0; k < 3; ++k) {
+      A[k] = P3<EX>(ad[k]);
+      B[k] = P3<EX>(bd[k]);
+    }
+    for (int k = 0; k < 3; ++k) {
+      EA[k] = A[(k + 1) % 3] - A[k];
+      EB[k] = B[(k + 1) % 3] - B[k];
+    }
+    NA = cross(EA[0], A[2] - A[0]);
+    NB = cross(EB[0], B[2] - B[0]);
+    TE = P3<EX>(t);
+    QE = P3<EX>(q);
+  }
+  // Axis descriptors: 0 na, 1 nb, 2 ea[i] x eb[j], 3 nb (parallel), 4 nb x ea[i], 5 nb x eb[j].
+  P3<IA> axis_ia(int kind, int i, int j) const {
+    switch (kind) {
+      case 0: return na;
+      case 1: case 3: return nb;
+      case 2: return cross(ea[i], eb[j]);
+      case 4: return cross(nb, ea[i]);
+      default: return cross(nb, eb[j]);
+    }
+  }
+  P3<EX> axis_ex(int kind, int i, int j) {
+    need_ex();
+    switch (kind) {
+      case 0: return NA;
+      case 1: case 3: return NB;
+      case 2: return cross(EA[i], EB[j]);
+      case 4: return cross(NB, EA[i]);
+      default: return cross(NB, EB[j]);
+    }
+  }
+  void gaps_ex(int kind, int i, int j, int& s1, int& s2) {
+    const P3<EX> n = axis_ex(kind, i, j);
+    EX a0 = dot(n, A[0]), a1 = dot(n, A[1]), a2 = dot(n, A[2]);
+    EX b0 = dot(n, B[0]), b1 = dot(n, B[1]), b2 = dot(n, B[2]);
+    EX ot = dot(n, TE), oq = dot(n, QE);
+    s1 = CGAL::sign(nmax(a0, nmax(a1, a2)) + ot - nmin(b0, nmin(b1, b2)) - oq);
+    s2 = CGAL::sign(nmax(b0, nmax(b1, b2)) + oq - nmin(a0, nmin(a1, a2)) - ot);
+  }
+};
+
+inline int sign_or_2(const IA& v) {
+  if (v.inf() > 0) return 1;
+  if (v.sup() < 0) return -1;
+  if (v.inf() == 0 && v.sup() == 0) return 0;
+  return 2;
+}
+
+// Is the vector exactly zero? ia first, exact recomputation by `ex` when undecided.
+template <class F>
+bool zero_hybrid(const P3<IA>& v, F&& ex) {
+  const int sx = sign_or_2(v.x), sy = sign_or_2(v.y), sz = sign_or_2(v.z);
+  if ((sx != 0 && sx != 2) || (sy != 0 && sy != 2) || (sz != 0 && sz != 2)) return false;
+  if (sx == 0 && sy == 0 && sz == 0) return true;
+  return is_zero(ex());
+}
+
+PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
+                            const glm::dvec3& q) {
+  PairState st;
+  Hybrid H(ad, t, bd, q);
+  struct Ax {
+    int kind, i, j;
+    IA g1, g2;
+  };
+  Ax axes[11];
+  int count = 0;
+  auto gaps_ia = [&](const P3<IA>& n, IA& g1, IA& g2) {
+    IA a0 = dot(n, H.a[0]), a1 = dot(n, H.a[1]), a2 = dot(n, H.a[2]);
+    IA b0 = dot(n, H.b[0]), b1 = dot(n, H.b[1]), b2 = dot(n, H.b[2]);
+    IA ot = dot(n, H.T), oq = dot(n, H.Qv);
+    g1 = nmax(a0, nmax(a1, a2)) + ot - nmin(b0, nmin(b1, b2)) - oq;
+    g2 = nmax(b0, nmax(b1, b2)) + oq - nmin(a0, nmin(a1, a2)) - ot;
+    return !(surely_negative(g1) || surely_negative(g2));
+  };
+  auto add = [&](int kind, int i, int j, const P3<IA>& n) {
+    Ax& x = axes[count++];
+    x.kind = kind;
+    x.i = i;
+    x.j = j;
+    return gaps_ia(n, x.g1, x.g2);
+  };
+  if (!add(0, 0, 0, H.na) || !add(1, 0, 0, H.nb)) return st;
+  const bool parallel = zero_hybrid(cross(H.na, H.nb), [&] {
+    H.need_ex();
+    return cross(H.NA, H.NB);
+  });
+  if (!parallel) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const P3<IA> c = cross(H.ea[i], H.eb[j]);
+        if (zero_hybrid(c, [&] { return H.axis_ex(2, i, j); })) continue;
+        if (!add(2, i, j, c)) return st;
+      }
+  } else {
+    count = 0;
+    add(3, 0, 0, H.nb);
+    for (int i = 0; i < 3; ++i)
+      if (!add(4, i, 0, H.axis_ia(4, i, 0))) return st;
+    for (int j = 0; j < 3; ++j)
+      if (!add(5, 0, j, H.axis_ia(5, 0, j))) return st;
+    if (surely_negative(axes[0].g1) || surely_negative(axes[0].g2)) return st;
+  }
+  int s1[11], s2[11];
+  for (int k = 0; k < count; ++k) {
+    s1[k] = sign_or_2(axes[k].g1);
+    s2[k] = sign_or_2(axes[k].g2);
+    if (s1[k] == 2 || s2[k] == 2) {
+      int e1, e2;
+      H.gaps_ex(axes[k].kind, axes[k].i, axes[k].j, e1, e2);
+      s1[k] = e1;
+      s2[k] = e2;
+    }
+    if (s1[k] < 0 || s2[k] < 0) return st;
+  }
+  st.touch = true;
+  if (!parallel) {
+    bool all_pos = true;
+    for (int k = 0; k < count && all_pos; ++k) all_pos = s1[k] > 0 && s2[k] > 0;
+    if (all_pos) {
+      st.cross = true;
+      return st;
+    }
+    if (s1[1] == 0 || s2[0] == 0) return pair_state_nt<EX>(ad, t, bd, q);  // inner-side touch
+    return st;
+  }
+  const bool opp = sign_or_2(dot(H.na, H.nb)) < 0;
+  st.same_orientation = !opp;
+  if (s1[0] == 0 && s2[0] == 0) {
+    bool all_pos = true;
+    for (int k = 1; k < count && all_pos; ++k) all_pos = s1[k] > 0 && s2[k] > 0;
+    st.coplanar_overlap = all_pos;
+  }
+  return st;
+}
+
 // ---- along a line: interval pass (values as intervals, no axis bookkeeping) ----
 PairLine pair_line_ia(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
                       double s_min, double s_max, const glm::dvec3 bd[3], const glm::dvec3& q,
@@ -360,14 +528,8 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
 
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
                      const glm::dvec3& q) {
-  {
-    Protect protect;
-    try {
-      return pair_state_nt<IA>(a, t, b, q);
-    } catch (const Uncertain&) {
-    }
-  }
-  return pair_state_nt<EX>(a, t, b, q);
+  Protect protect;  // the exact parts (Mpzf) are integer arithmetic: rounding mode is harmless
+  return pair_state_hybrid(a, t, b, q);
 }
 
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
