@@ -11,7 +11,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -133,16 +132,14 @@ std::string edit_original(const Scene& scene, const std::string& out, bool out_g
     return gltf_local_matrix(numbers(nodes[i], "matrix", who), numbers(nodes[i], "translation", who),
                              numbers(nodes[i], "rotation", who), numbers(nodes[i], "scale", who));
   };
-  std::vector<glm::dmat4> world(nn);
-  std::vector<char> done(nn, 0);
-  std::function<const glm::dmat4&(std::size_t, std::size_t)> world_of = [&](std::size_t i, std::size_t depth) -> const glm::dmat4& {
-    if (depth > nn) throw Error(src + ": node hierarchy has a cycle");
-    if (!done[i]) {
-      world[i] = parent[i] < 0 ? local(i) : world_of(static_cast<std::size_t>(parent[i]), depth + 1) * local(i);
-      done[i] = 1;
-    }
-    return world[i];
-  };
+  // Parents before children, without recursion (hierarchies may be deep): breadth first from
+  // the roots. Nodes on a cycle are never reached.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < nn; ++i)
+    if (parent[i] < 0) order.push_back(i);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (nodes[order[k]].contains("children"))
+      for (const auto& ch : nodes[order[k]]["children"]) order.push_back(ch.get<std::size_t>());
 
   // Wanted world-space delta per node: a part's translation, else inherited from the parent.
   std::vector<int> part_of(nn, -1);
@@ -152,34 +149,35 @@ std::string edit_original(const Scene& scene, const std::string& out, bool out_g
       throw Error(out + ": part '" + p.name + "' has no node in " + src + "; cannot save into that document");
     part_of[p.gltf_node] = static_cast<int>(k);
   }
-  std::vector<glm::dvec3> applied(nn, glm::dvec3(0.0));
-  std::vector<char> applied_done(nn, 0);
-  std::function<glm::dvec3(std::size_t, std::size_t)> applied_of = [&](std::size_t i, std::size_t depth) -> glm::dvec3 {
-    if (depth > nn) throw Error(src + ": node hierarchy has a cycle");
-    if (applied_done[i]) return applied[i];
-    const glm::dvec3 from_parent = parent[i] < 0 ? glm::dvec3(0.0) : applied_of(static_cast<std::size_t>(parent[i]), depth + 1);
+  std::vector<glm::dmat4> world(nn, glm::dmat4(1.0));  // original world matrices
+  std::vector<glm::dvec3> applied(nn, glm::dvec3(0.0));  // world delta the saved file gives a node
+  std::vector<char> reached(nn, 0);
+  for (std::size_t i : order) {
+    reached[i] = 1;
+    const glm::dmat4 pw = parent[i] < 0 ? glm::dmat4(1.0) : world[parent[i]];
+    world[i] = pw * local(i);  // before node i is edited
+    const glm::dvec3 from_parent = parent[i] < 0 ? glm::dvec3(0.0) : applied[parent[i]];
     const glm::dvec3 want = part_of[i] >= 0 ? scene.parts[part_of[i]].translation : from_parent;
-    if (want != from_parent) {
-      const glm::dmat3 plin = parent[i] < 0 ? glm::dmat3(1.0) : glm::dmat3(world_of(static_cast<std::size_t>(parent[i]), 0));
-      if (!(std::abs(glm::determinant(plin)) > 0.0))
-        throw Error(out + ": node " + std::to_string(i) + "'s parent transform is singular; cannot move it");
-      const glm::dvec3 d = glm::inverse(plin) * (want - from_parent);
-      ojson& node = nodes[i];
-      if (node.contains("matrix")) {
-        if (numbers(node, "matrix", src + ": node " + std::to_string(i)).size() != 16)
-          throw Error(src + ": node " + std::to_string(i) + " matrix does not have 16 numbers");
-        for (int k = 0; k < 3; ++k) node["matrix"][12 + k] = node["matrix"][12 + k].get<double>() + d[k];
-      } else {
-        std::vector<double> t = numbers(node, "translation", src + ": node " + std::to_string(i));
-        if (t.size() != 3) t = {0.0, 0.0, 0.0};
-        node["translation"] = ojson::array({t[0] + d.x, t[1] + d.y, t[2] + d.z});
-      }
-    }
     applied[i] = want;
-    applied_done[i] = 1;
-    return want;
-  };
-  for (std::size_t i = 0; i < nn; ++i) applied_of(i, 0);
+    if (want == from_parent) continue;
+    const glm::dmat3 plin(pw);
+    if (!(std::abs(glm::determinant(plin)) > 0.0))
+      throw Error(out + ": node " + std::to_string(i) + "'s parent transform is singular; cannot move it");
+    const glm::dvec3 d = glm::inverse(plin) * (want - from_parent);
+    ojson& node = nodes[i];
+    if (node.contains("matrix")) {
+      if (numbers(node, "matrix", src + ": node " + std::to_string(i)).size() != 16)
+        throw Error(src + ": node " + std::to_string(i) + " matrix does not have 16 numbers");
+      for (int k = 0; k < 3; ++k) node["matrix"][12 + k] = node["matrix"][12 + k].get<double>() + d[k];
+    } else {
+      std::vector<double> t = numbers(node, "translation", src + ": node " + std::to_string(i));
+      if (t.size() != 3) t = {0.0, 0.0, 0.0};
+      node["translation"] = ojson::array({t[0] + d.x, t[1] + d.y, t[2] + d.z});
+    }
+  }
+  for (std::size_t k = 0; k < scene.parts.size(); ++k)
+    if (!reached[scene.parts[k].gltf_node])
+      throw Error(src + ": node " + std::to_string(scene.parts[k].gltf_node) + " is on a cycle of the hierarchy");
 
   // Buffers and images; see gltf_save.h for the rules.
   std::error_code ec;

@@ -245,6 +245,36 @@ TEST_F(Save, MeshFileSceneGetsAFreshDocument) {
   }
 }
 
+TEST_F(Save, DeepHierarchyLoadsAndSavesWithoutRecursion) {
+  // A chain of 50,000 nodes, each translating by 1 mm along x, with the triangle at the end.
+  const int depth = 50000;
+  std::vector<float> pos = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::string bin(reinterpret_cast<const char*>(pos.data()), 36);
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string b64;
+  for (std::size_t i = 0; i < bin.size(); i += 3) {
+    std::uint32_t v = std::uint8_t(bin[i]) << 16 | std::uint8_t(bin[i + 1]) << 8 | std::uint8_t(bin[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) b64 += t[v >> k & 63];
+  }
+  json doc = {{"asset", {{"version", "2.0"}}}, {"scenes", {{{"nodes", {0}}}}},
+              {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+              {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}},
+              {"bufferViews", {{{"buffer", 0}, {"byteLength", 36}}}},
+              {"buffers", {{{"byteLength", 36}, {"uri", "data:application/octet-stream;base64," + b64}}}}};
+  json nodes = json::array();
+  for (int i = 0; i < depth; ++i) {
+    json n = {{"translation", {0.001, 0, 0}}};
+    if (i + 1 < depth) n["children"] = {i + 1};
+    else n["mesh"] = 0;
+    nodes.push_back(n);
+  }
+  doc["nodes"] = nodes;
+  const fs::path in = dir_ / "deep.gltf";
+  std::ofstream(in) << doc.dump();
+  Scene r = move_save_reload(in, depth - 1, {0, 0, 1}, dir_ / "deep_out.gltf");
+  EXPECT_NEAR(r.part_bounds(0).min.x, depth * 0.001, 1e-6);
+}
+
 TEST_F(Save, BuiltinScenesExportAndLoadBack) {
   const std::vector<std::string> names = builtin_scene_names();
   ASSERT_FALSE(names.empty());
