@@ -1,0 +1,32 @@
+// The drag's collision checkers (src/core/collision_check.h).
+#include "src/core/collision_check.h"
+
+#include <utility>
+
+namespace ofs {
+
+FramebufferCollisionChecker::FramebufferCollisionChecker(Renderer& renderer, const Scene& scene,
+                                                         std::size_t moving_part,
+                                                         std::vector<std::size_t> static_parts,
+                                                         const glm::dvec3& view_direction, int resolution)
+    : fb_(renderer, scene, resolution), part_(moving_part), statics_(std::move(static_parts)) {
+  fb_.set_view_direction(view_direction);
+}
+
+Relation FramebufferCollisionChecker::relation(const glm::dvec3& t) {
+  return fb_.penetrating(part_, t, statics_) ? Relation::Penetrating : Relation::Separate;
+}
+
+std::unique_ptr<CollisionChecker> make_collision_checker(CollisionCheck check, const ExactMover& mover,
+                                                         const ExactStatic& statics, Renderer& renderer,
+                                                         const Scene& scene, std::size_t part,
+                                                         const glm::dvec3& view_direction, int resolution) {
+  if (check == CollisionCheck::Exact) return std::make_unique<ExactCollisionChecker>(mover, statics);
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < scene.parts.size(); ++i)
+    if (i != part) others.push_back(i);
+  return std::make_unique<FramebufferCollisionChecker>(renderer, scene, part, std::move(others), view_direction,
+                                                       resolution);
+}
+
+}  // namespace ofs
