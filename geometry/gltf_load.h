@@ -38,6 +38,8 @@ glm::dmat4 gltf_local_matrix(const std::vector<double>& matrix, const std::vecto
 // origin, looking down its -Z, up its +Y, fov = yfov). Points and lines are skipped with a
 // note; images are never decoded or read (texture files need not exist). Required extensions
 // that affect only materials are accepted with a note; geometry-changing or unknown ones throw.
+// Positions are the float POSITION values, or the double copy that ofs writes beside them
+// (primitive extras "ofs_positions_f64", see gltf_save.h) when it matches them.
 // Not done here: names made unique, MeshInfo, finalize (load_scene does them).
 // Every index, offset, stride and count is validated before use (accessor within its
 // bufferView, view within its buffer, indices < vertex count, finite POSITION of type float

@@ -2,6 +2,7 @@
 // against what it refers to before any byte is read; tinygltf itself checks none of them.
 #include "geometry/gltf_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -34,6 +35,7 @@ class Converter {
   }
   AccessorView view(int index, const std::string& who) const;
   void add_primitive(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh);
+  void use_double_positions(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh, std::size_t base);
   void add_camera(int node, const glm::dmat4& world);
   glm::dmat4 local(int node) const;
 
@@ -148,6 +150,39 @@ void Converter::add_primitive(const tinygltf::Primitive& p, const std::string& w
       fail(who + " POSITION " + std::to_string(i) + " is not finite (NaN or infinity)");
     mesh.vertices.emplace_back(f[0], f[1], f[2]);
   }
+  use_double_positions(p, who, mesh, base);
+}
+
+// The lossless copy that ofs writes beside POSITION (see gltf_save.h): primitive extras
+// {"ofs_positions_f64": {"bufferView": V}}, V holding #POSITION x 3 little-endian doubles.
+// Used only when every double rounds to the float POSITION stored beside it (a file edited by
+// another tool keeps its floats); otherwise a note says it was ignored.
+void Converter::use_double_positions(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh,
+                                     std::size_t base) {
+  if (!p.extras.IsObject() || !p.extras.Has("ofs_positions_f64")) return;
+  const tinygltf::Value& x = p.extras.Get("ofs_positions_f64");
+  const std::size_t nv = mesh.vertices.size() - base;
+  auto ignore = [&](const std::string& why) { scene_.notes.push_back(who + ": ofs_positions_f64 ignored (" + why + ")"); };
+  if (!x.IsObject() || !x.Has("bufferView") || !x.Get("bufferView").IsInt()) return ignore("no bufferView");
+  const int vi = x.Get("bufferView").GetNumberAsInt();
+  if (vi < 0 || static_cast<std::size_t>(vi) >= m_.bufferViews.size()) return ignore("bad bufferView");
+  const tinygltf::BufferView& bv = m_.bufferViews[vi];
+  if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= m_.buffers.size()) return ignore("bad buffer");
+  const std::size_t size = m_.buffers[bv.buffer].data.size();
+  if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset || bv.byteLength != nv * 24)
+    return ignore("bufferView does not hold 3 doubles per vertex");
+  const unsigned char* d = m_.buffers[bv.buffer].data.data() + bv.byteOffset;
+  std::vector<glm::dvec3> exact(nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    double v[3];
+    std::memcpy(v, d + 24 * i, sizeof v);
+    const glm::dvec3& f = mesh.vertices[base + i];
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(v[k]) || static_cast<double>(static_cast<float>(v[k])) != f[k])
+        return ignore("it does not match POSITION");
+    exact[i] = glm::dvec3(v[0], v[1], v[2]);
+  }
+  std::copy(exact.begin(), exact.end(), mesh.vertices.begin() + static_cast<std::ptrdiff_t>(base));
 }
 
 glm::dmat4 Converter::local(int node) const {

@@ -256,6 +256,8 @@ std::string fresh_document(const Scene& scene, bool out_glb) {
       float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
       const std::size_t pos_at = bin.size();
       for (const auto& v : p.mesh.vertices) {
+        if (!(glm::all(glm::lessThan(glm::abs(v), glm::dvec3(3.0e38)))))
+          throw Error("part '" + p.name + "' has a vertex outside float range; glTF cannot store it");
         float f[3] = {float(v.x), float(v.y), float(v.z)};
         for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], f[k]), hi[k] = std::max(hi[k], f[k]);
         append(f, sizeof f);
@@ -265,14 +267,23 @@ std::string fresh_document(const Scene& scene, bool out_glb) {
         std::uint32_t i[3] = {t.x, t.y, t.z};
         append(i, sizeof i);
       }
+      const std::size_t idx_end = bin.size();
+      while (bin.size() % 8) bin.push_back(0);
+      const std::size_t f64_at = bin.size();
+      for (const auto& v : p.mesh.vertices) {
+        double d[3] = {v.x, v.y, v.z};
+        append(d, sizeof d);
+      }
       const std::size_t a = accessors.size();
       views.push_back({{"buffer", 0}, {"byteOffset", pos_at}, {"byteLength", idx_at - pos_at}, {"target", 34962}});
-      views.push_back({{"buffer", 0}, {"byteOffset", idx_at}, {"byteLength", bin.size() - idx_at}, {"target", 34963}});
+      views.push_back({{"buffer", 0}, {"byteOffset", idx_at}, {"byteLength", idx_end - idx_at}, {"target", 34963}});
       accessors.push_back({{"bufferView", views.size() - 2}, {"componentType", 5126}, {"count", p.mesh.vertices.size()},
                            {"type", "VEC3"}, {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}});
       accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5125},
                            {"count", p.mesh.triangles.size() * 3}, {"type", "SCALAR"}});
-      ojson prim = {{"attributes", {{"POSITION", a}}}, {"indices", a + 1}, {"mode", 4}};
+      views.push_back({{"buffer", 0}, {"byteOffset", f64_at}, {"byteLength", bin.size() - f64_at}});
+      ojson prim = {{"attributes", {{"POSITION", a}}}, {"indices", a + 1}, {"mode", 4},
+                    {"extras", {{"ofs_positions_f64", {{"bufferView", views.size() - 1}}}}}};
       meshes.push_back({{"name", p.name}, {"primitives", ojson::array({prim})}});
       node["mesh"] = meshes.size() - 1;
     }

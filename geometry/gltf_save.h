@@ -23,9 +23,13 @@ namespace ofs {
 //  - the GLB BIN buffer (no uri) saved as .gltf becomes a data URI.
 // Scene from elsewhere (builtin:NAME, STL, OBJ, OFF, PLY): a fresh document, one node + mesh
 // per part (name = part name; node `translation` = part translation when the transform is the
-// identity, else `matrix` = T(translation) * transform, in doubles), positions stored as
-// float32 (so vertices are rounded to float precision) with uint32 indices, and one camera
-// node per scene camera. Its buffer is a data URI (.gltf) or the BIN chunk (.glb).
+// identity, else `matrix` = T(translation) * transform, in doubles), POSITION as float32 (what
+// every glTF reader uses) with uint32 indices, and one camera node per scene camera. Beside
+// POSITION each primitive carries a lossless copy: extras {"ofs_positions_f64": {"bufferView":
+// V}}, V holding #vertices x 3 little-endian doubles; load_gltf uses it when every double
+// rounds to the float beside it (so exact fits such as builtin:bolt-plate survive a round
+// trip) and otherwise keeps the floats with a note. The buffer is a data URI (.gltf) or the
+// BIN chunk (.glb). Vertices outside float range throw.
 //
 // Atomic: the bytes go to "<out_path>.tmp-XXXXXX" in the same folder (mkstemp), are fsync'ed
 // and renamed over out_path; on any failure the temporary file is removed and an existing

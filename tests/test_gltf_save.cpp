@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 
 #include <nlohmann/json.hpp>
 
@@ -245,6 +246,33 @@ TEST_F(Save, MeshFileSceneGetsAFreshDocument) {
   }
 }
 
+TEST_F(Save, DoublePositionsSurviveAndStaleCopiesAreIgnored) {
+  const fs::path off = dir_ / "fine.off";
+  // 0.1 and 1/3 are not floats: only the double copy keeps them.
+  std::ofstream(off) << std::setprecision(17) << "OFF\n3 1 0\n0.1 0 0\n1 0.3333333333333333 0\n0 1 0.7\n3 0 1 2\n";
+  Scene s = load_scene(off.string());
+  ASSERT_EQ(s.parts[0].mesh.vertices[0].x, 0.1);
+  save_scene(s, (dir_ / "fine.gltf").string());
+  Scene r = load_scene((dir_ / "fine.gltf").string());
+  EXPECT_EQ(r.parts[0].mesh.vertices, s.parts[0].mesh.vertices);
+  EXPECT_TRUE(r.notes.empty() || r.notes[0].find("ofs_positions_f64") == std::string::npos);
+  // A copy that no longer matches POSITION (as after another tool edited the floats) or does
+  // not fit it is ignored: the floats win, with a note.
+  json doc = json::parse(bytes_of(dir_ / "fine.gltf"));
+  json shifted = doc["bufferViews"][2];
+  shifted["byteOffset"] = shifted["byteOffset"].get<int>() - 8;  // doubles read one slot early
+  doc["bufferViews"].push_back(shifted);
+  for (int view : {3, 1}) {
+    doc["meshes"][0]["primitives"][0]["extras"]["ofs_positions_f64"]["bufferView"] = view;
+    std::ofstream(dir_ / "stale.gltf") << doc.dump();
+    Scene q = load_scene((dir_ / "stale.gltf").string());
+    EXPECT_EQ(q.parts[0].mesh.vertices[0].x, double(0.1f));
+    bool noted = false;
+    for (const auto& n : q.notes) noted = noted || n.find("ofs_positions_f64 ignored") != std::string::npos;
+    EXPECT_TRUE(noted) << view;
+  }
+}
+
 TEST_F(Save, DeepHierarchyLoadsAndSavesWithoutRecursion) {
   // A chain of 50,000 nodes, each translating by 1 mm along x, with the triangle at the end.
   const int depth = 50000;
@@ -290,12 +318,10 @@ TEST_F(Save, BuiltinScenesExportAndLoadBack) {
         EXPECT_EQ(r.parts[i].name, s.parts[i].name);
         ASSERT_EQ(r.parts[i].triangle_count(), s.parts[i].triangle_count());
         EXPECT_EQ(r.parts[i].mesh.triangles, s.parts[i].mesh.triangles);
-        const Bounds a = s.part_bounds(i), b = r.part_bounds(i);
-        const double tol = 1e-6 * (1.0 + glm::length(a.max - a.min));  // float32 positions
-        for (int k = 0; k < 3; ++k) {
-          EXPECT_NEAR(b.min[k], a.min[k], tol) << name << " " << s.parts[i].name;
-          EXPECT_NEAR(b.max[k], a.max[k], tol) << name << " " << s.parts[i].name;
-        }
+        // Exact: the double copy beside the float POSITION is used on loading.
+        EXPECT_EQ(r.parts[i].mesh.vertices, s.parts[i].mesh.vertices) << name << " " << s.parts[i].name;
+        EXPECT_EQ(r.part_bounds(i).min, s.part_bounds(i).min);
+        EXPECT_EQ(r.part_bounds(i).max, s.part_bounds(i).max);
       }
     }
   }
