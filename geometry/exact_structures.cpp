@@ -2,6 +2,7 @@
 // triangle sets (rest vertices, exact degeneracy filter, padded boxes) and their BVHs; plus
 // to_string(Relation) and face_plane.
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <string>
 
@@ -25,6 +26,14 @@ namespace {
 
 // Exactly collinear (or repeated) vertices: cross product of the edges is exactly zero.
 bool degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  // Fast certain "no": a cross-product component far above its rounding error bound.
+  {
+    const glm::dvec3 u = b - a, v = c - a, n = glm::cross(u, v);
+    const double m = std::max({std::abs(u.x), std::abs(u.y), std::abs(u.z)}) *
+                     std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    const double nm = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+    if (std::isfinite(nm) && nm > 1e-12 * m && m > 1e-290) return false;
+  }
   {
     Protect protect;
     try {
