@@ -96,7 +96,14 @@ std::optional<glm::dvec3> DragSession::move_on_plane(const glm::dvec3& normal, c
   const glm::dvec3 g = grab_point(translation_);
   auto s = ray_plane(ray, normal, g);
   if (!s || *s <= 0.0) return std::nullopt;
-  return translation_ + (ray.origin + *s * ray.direction - g);
+  glm::dvec3 step = ray.origin + *s * ray.direction - g;
+  // Keep the motion in the plane: remove what rounding left along the normal (exactly zero
+  // for axis-aligned planes, so a part resting on a floor stays at exactly the same height).
+  const glm::dvec3 n = glm::normalize(normal);
+  step -= n * glm::dot(n, step);
+  for (int k = 0; k < 3; ++k)
+    if (n[k] == 1.0 || n[k] == -1.0) step[k] = 0.0;
+  return translation_ + step;
 }
 
 std::optional<glm::dvec3> DragSession::snap_along(const glm::dvec3& t, const Ray& ray) const {
@@ -112,6 +119,37 @@ std::optional<glm::dvec3> DragSession::pop_along(const glm::dvec3& t, const Ray&
   return imp->translation;
 }
 
+// The pop onto a surface (the paper's negative mindiff): for each surface in front, best
+// first, that faces the viewer, place the part along the mouse ray (toward the viewer: the
+// grab point stays under the cursor) where it rests on that surface's plane, settled exactly
+// by a short time of impact; the first that ends in contact on that plane wins (the chair
+// pushed into a table leg lands on the table top). Nothing if none does.
+std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dvec3& t,
+                                                                  const std::vector<SurfaceCandidate>& cands,
+                                                                  const Ray& ray) const {
+  const glm::dvec3 d = ray.direction;
+  const double settle = 1e-7 * scene_size_;
+  for (const SurfaceCandidate& c : cands) {
+    auto plane = face_plane(scene_, c.face);
+    if (!plane) continue;
+    const glm::dvec3 n = plane->normal;
+    const double nd = glm::dot(n, d);
+    if (nd >= -1e-9) continue;  // faces away from the viewer, or seen edge-on
+    const double h = glm::dot(n, plane->point);
+    double lowest = INFINITY;
+    for (const auto& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + t));
+    const glm::dvec3 placed = t + ((h - lowest) / nd) * d;
+    const glm::dvec3 above = placed - settle * d;
+    if (relation_at(above) == Relation::Penetrating) continue;
+    Impact imp = time_of_impact(*exact_mover_, above, d, 0.0, 4.0, *exact_static_, ImpactUntil::FirstPenetration);
+    if (!imp.hit) continue;
+    double rest = INFINITY;
+    for (const auto& v : rest_vertices_) rest = std::min(rest, glm::dot(n, v + imp.translation));
+    if (std::abs(rest - h) <= 1e-9 * scene_size_) return Landing{imp.translation, c.face};
+  }
+  return std::nullopt;
+}
+
 // The tight-fit guidance: a slide along blocking contacts, accepted only when it keeps the
 // grab point within a few pixels of the cursor and either comes to rest in a pocket
 // (converged), runs in a channel (two or more independent contacts: a shaft in its hole), or
@@ -125,6 +163,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
   if (r.translation == from || gain <= cap.max_distance) return std::nullopt;
+  if (relation_at(r.translation) != Relation::Contact) return std::nullopt;  // fell into free space
   if (r.converged || r.reached_goal || r.constraints >= 2 || gain > 3.0 * cap.max_distance) return r.translation;
   return std::nullopt;
 }
@@ -158,14 +197,25 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   DragStep step;
   const glm::dvec3 t_prev = translation_;
   auto tb = Clock::now();
-  // Only the part's screen rectangle (at its previous pose) is rendered and read back.
-  ItemDepth back = renderer_.back(scene_, part_, t_prev, camera_, viewport_,
-                                  renderer_.screen_rect(part_, t_prev, camera_, viewport_, 1));
+  // The back-face image. The paper renders it at the previous pose and shifts it by the mouse
+  // delta; where the part is on a surface we do better at the same cost: render it where
+  // sliding on the current surface would take it (no shift), so that the current surface
+  // reads a difference of exactly zero (up to float noise) and others their true depths.
+  glm::dvec3 t_image = t_prev;
+  bool predicted = false;
+  if (current_face_)
+    if (auto plane = face_plane(scene_, *current_face_))
+      if (auto t = move_on_plane(plane->normal, ray)) t_image = *t, predicted = true;
+  // Only the part's screen rectangle is rendered and read back.
+  ItemDepth back = renderer_.back(scene_, part_, t_image, camera_, viewport_,
+                                  renderer_.screen_rect(part_, t_image, camera_, viewport_, 1));
   tm.back_render_ms = ms_since(tb);
   auto ts = Clock::now();
   SurfaceChoiceOptions so;
-  so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
-  so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
+  if (!predicted) {
+    so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
+    so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
+  }
   so.current_face = current_face_;
   so.tie_tolerance = tie_tolerance_;
   std::vector<SurfaceCandidate> cands = choose_surface(static_front_, back, so);
@@ -210,8 +260,17 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (auto slid = guided_slide(t_prev, t2, ray); slid && glm::length(*slid - t_prev) > 0.0) {
       t2 = *slid;
       if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray)) t2 = *deeper;
+    } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
+                 SurfaceChoiceOptions neg = so;
+                 neg.allow_negative = true;
+                 neg.max_candidates = 8;
+                 return neg;
+               }()), ray)) {
+      t2 = landed->translation;
+      step.mode = StepMode::Popped;
+      step.surface_face = current_face_ = landed->face;
     } else if (auto popped = pop_along(t2, ray)) {
-      t2 = *popped;
+      t2 = *popped;  // no surface to land on: just in front of what was hit, along the ray
       step.mode = StepMode::Popped;
     } else {
       t2 = t_prev;  // nowhere to go along this ray: keep the last valid pose
@@ -231,21 +290,32 @@ DragStep DragSession::step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings
   SurfaceChoiceOptions so;
   so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
   so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
+  so.current_face = current_face_;
+  so.max_candidates = 8;
   auto cands = choose_visible_surface(static_front_, back, so);
+  // Move in the plane of the foremost surface, then land on it from the viewer's side (the
+  // part is always in front): on the first surface, foremost first, that it can rest on.
   std::optional<glm::dvec3> t1;
-  if (!cands.empty()) {
-    if (auto plane = face_plane(scene_, cands[0].face)) {
-      t1 = move_on_plane(plane->normal, ray);
-      step.surface_face = cands[0].face;
+  if (!cands.empty())
+    if (auto plane = face_plane(scene_, cands[0].face)) t1 = move_on_plane(plane->normal, ray);
+  if (t1) {
+    if (auto landed = land_on_surfaces(*t1, cands, ray)) {
+      step.mode = StepMode::Surface;
+      step.surface_face = current_face_ = landed->face;
+      step.translation = landed->translation;
+      return step;
+    }
+    if (auto popped = pop_along(*t1, ray)) {
+      step.mode = StepMode::Surface;
+      step.surface_face = current_face_ = cands[0].face;
+      step.translation = *popped;
+      return step;
     }
   }
-  step.mode = t1 ? StepMode::Surface : StepMode::Free;
-  if (!t1) t1 = move_on_plane(free_plane_normal(), ray);
-  if (!t1) t1 = translation_;
-  step.translation = *t1;
-  // Always in front: land on the foremost surface along the ray, coming from the viewer.
-  if (step.mode == StepMode::Surface)
-    if (auto landed = pop_along(*t1, ray)) step.translation = *landed;
+  step.mode = StepMode::Free;
+  current_face_.reset();
+  t1 = move_on_plane(free_plane_normal(), ray);
+  step.translation = t1 ? *t1 : translation_;
   return step;
 }
 

@@ -13,6 +13,7 @@
 #include "geometry/exact.h"
 #include "geometry/scene.h"
 #include "render/renderer.h"
+#include "src/core/surface_choice.h"
 #include "src/core/technique.h"
 
 namespace ofs {
@@ -71,6 +72,12 @@ class DragSession {
   DragStep step_constrained(const Ray& ray);
   std::optional<glm::dvec3> snap_along(const glm::dvec3& t, const Ray& ray) const;
   std::optional<glm::dvec3> pop_along(const glm::dvec3& t, const Ray& ray) const;
+  struct Landing {
+    glm::dvec3 translation;
+    std::uint32_t face;
+  };
+  std::optional<Landing> land_on_surfaces(const glm::dvec3& t, const std::vector<SurfaceCandidate>& cands,
+                                          const Ray& ray) const;
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal,
                                          const Ray& ray) const;
   void check_pixel(glm::dvec2 pixel) const;

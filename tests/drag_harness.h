@@ -1,0 +1,73 @@
+// Test helpers for scripted drags through the DragSession API (headless GL, shared context).
+#pragma once
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "geometry/builtin_scenes.h"
+#include "geometry/exact.h"
+#include "render/gl_context.h"
+#include "render/renderer.h"
+#include "src/core/drag_session.h"
+
+namespace ofs::testing {
+
+struct DragRun {
+  std::vector<DragStep> steps;
+  glm::dvec3 final_translation{0.0};  // the part's world pose translation at release
+  glm::dvec3 grab{0.0};
+};
+
+inline glm::dvec2 pixel_of(const Camera& cam, const Viewport& vp, const glm::dvec3& world) {
+  glm::dvec3 p = cam.project(vp, world);
+  return {std::floor(p.x), std::floor(p.y)};
+}
+
+// Press at path[0], one update per further point (plus `between` interpolated events between
+// consecutive points), release; the scene is left unchanged unless `commit`.
+inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, const Viewport& vp,
+                    const std::vector<glm::dvec2>& path, const std::string& technique = "ofs",
+                    int between = 0, bool commit = false) {
+  GlContext::shared_headless();
+  Renderer renderer(scene);
+  DragOptions o;
+  o.technique = parse_technique(technique);
+  DragSession s(scene, renderer, scene.part_index(part), cam, vp, path.at(0), o);
+  DragRun run;
+  run.grab = s.grab_point_at_press();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (int k = 1; k <= between + 1; ++k) {
+      glm::dvec2 p = glm::round(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / (between + 1)));
+      run.steps.push_back(s.update(p));
+      if (std::getenv("OFS_TEST_VERBOSE")) {
+        const DragStep& st = run.steps.back();
+        std::printf("  %s px (%g,%g) t (%.6g,%.6g,%.6g) %s face %d %s\n", technique.c_str(), p.x, p.y,
+                    st.translation.x, st.translation.y, st.translation.z, to_string(st.mode),
+                    st.surface_face ? int(*st.surface_face) : -1, to_string(st.relation));
+      }
+    }
+  run.final_translation = s.part_translation();
+  if (commit) s.commit(scene);
+  return run;
+}
+
+// The exact relation of part `name` at world translation t against all other parts.
+inline Relation relation_of(const Scene& scene, const std::string& name, const glm::dvec3& t) {
+  std::size_t i = scene.part_index(name);
+  std::vector<std::size_t> others;
+  for (std::size_t k = 0; k < scene.parts.size(); ++k)
+    if (k != i) others.push_back(k);
+  return classify(ExactMover(scene.parts[i]), t, ExactStatic(scene, others));
+}
+
+inline Camera look(glm::dvec3 eye, glm::dvec3 target, double fov = 45.0) {
+  Camera c;
+  c.eye = eye, c.target = target, c.up = {0, 1, 0}, c.fov_deg = fov;
+  double d = glm::length(target - eye);
+  c.znear = d * 0.01, c.zfar = d * 10.0;
+  return c;
+}
+
+}  // namespace ofs::testing
