@@ -88,3 +88,15 @@ foreach(b ${OFS_BENCHES})
   endif()
   target_compile_definitions(${name} PRIVATE OFS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 endforeach()
+
+# ---- the viewer ----
+file(GLOB OFS_VIEWER_SRC CONFIGURE_DEPENDS src/viewer/*.cpp)
+if(OFS_VIEWER_SRC)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  # cli_common.cpp: the same camera rules (camera_for, fit_depth_range) as `ofs replay`.
+  add_executable(ofs-viewer ${OFS_VIEWER_SRC} src/cli/cli_common.cpp)
+  target_link_libraries(ofs-viewer PRIVATE ofs_core glfw PkgConfig::IMGUI PkgConfig::STB)
+  if(TARGET test_viewer)
+    add_dependencies(test_viewer ofs-viewer)
+  endif()
+endif()

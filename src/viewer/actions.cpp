@@ -1,0 +1,252 @@
+// The viewer's commands.
+#include "src/viewer/actions.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include <GLFW/glfw3.h>
+
+#include "geometry/error.h"
+#include "geometry/scene_io.h"
+#include "src/viewer/rotation.h"
+
+namespace ofs::viewer {
+
+namespace fs = std::filesystem;
+
+void say(App& app, const std::string& text) {
+  app.message = text;
+  app.message_error = false;
+  app.message_time = glfwGetTime();
+  std::cout << "ofs-viewer: " << text << std::endl;
+}
+
+void fail(App& app, const std::string& text) {
+  app.message = text;
+  app.message_error = true;
+  app.message_time = glfwGetTime();
+  std::cerr << "ofs-viewer: " << text << std::endl;
+}
+
+namespace {
+
+std::string lower_ext(const std::string& p) {
+  std::string e = fs::path(p).extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+bool is_gltf(const std::string& p) {
+  const std::string e = lower_ext(p);
+  return p.rfind("builtin:", 0) != 0 && (e == ".gltf" || e == ".glb");
+}
+
+std::string vec_text(const glm::dvec3& v) {
+  char b[128];
+  std::snprintf(b, sizeof b, "%.17g,%.17g,%.17g", v.x, v.y, v.z);
+  return b;
+}
+
+void apply_pose(App& app, std::size_t part, const PartPose& pose) {
+  Part& p = app.scene.parts[part];
+  const bool turned = p.transform != pose.transform;
+  p.translation = pose.translation;
+  p.transform = pose.transform;
+  if (turned) app.renderer = std::make_unique<Renderer>(app.scene);  // meshes changed
+  app.dirty_views = true;
+  app.title_dirty = true;
+}
+
+// Saves edit the document as opened: save_scene re-reads scene.source and adds each part's
+// translation to its node, so after a save over the opened file that file no longer is the
+// original. The first save over it therefore keeps a byte copy of the original beside it (same
+// folder, so relative buffer URIs still resolve) and saves edit that copy from then on.
+void keep_pristine(App& app, const std::string& target) {
+  if (!app.pristine.empty() || !is_gltf(app.scene.source)) return;
+  std::error_code ec;
+  if (!fs::equivalent(fs::path(target), fs::path(app.scene.source), ec)) return;
+  const fs::path src(app.scene.source);
+  const fs::path copy = src.parent_path() / ("." + src.filename().string() + ".ofs-viewer-" +
+                                              std::to_string(::getpid()) + src.extension().string());
+  fs::copy_file(src, copy, fs::copy_options::overwrite_existing, ec);
+  if (ec) throw Error(copy.string() + ": cannot keep a copy of the original (" + ec.message() + ")");
+  app.pristine = copy.string();
+  app.scene.source = app.pristine;
+}
+
+bool any_turned(const App& app) {
+  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
+    if (i < app.loaded_transforms.size() && app.scene.parts[i].transform != app.loaded_transforms[i]) return true;
+  return false;
+}
+
+}  // namespace
+
+std::string window_title(const App& app) {
+  std::string t = "ofs-viewer - " + (app.has_scene ? app.source : std::string("(no scene)"));
+  if (app.has_scene && !app.save_path.empty() && app.save_path != app.source) t += " -> " + app.save_path;
+  if (app.history.dirty()) t += " *";
+  return t;
+}
+
+void open_scene(App& app, const std::string& path) {
+  if (path.empty()) return fail(app, "open: no file name given");
+  if (app.drag) return fail(app, "open: finish the drag first");
+  if (!app.loader.start(path)) return fail(app, "open: still loading " + app.loader.path());
+  app.loading_path = path;
+  say(app, "loading " + path);
+}
+
+void poll_loader(App& app) {
+  auto r = app.loader.poll();
+  if (!r) return;
+  app.loading_path.clear();
+  if (!r->scene) {
+    fail(app, r->error + (app.has_scene ? " (keeping " + app.source + ")" : ""));
+    return;
+  }
+  try {
+    auto renderer = std::make_unique<Renderer>(*r->scene);
+    close_document(app);
+    app.renderer.reset();
+    app.scene = std::move(*r->scene);
+    app.renderer = std::move(renderer);
+  } catch (const Error& e) {
+    fail(app, r->path + ": cannot draw it (" + e.what() + ")");
+    return;
+  }
+  app.has_scene = true;
+  app.source = r->path;
+  app.save_path = is_gltf(r->path) ? r->path : "";
+  app.loaded_transforms.clear();
+  app.triangles = 0;
+  for (const Part& p : app.scene.parts) app.loaded_transforms.push_back(p.transform), app.triangles += p.triangle_count();
+  app.history.clear();
+  app.selected.reset();
+  reset_cameras(app.layout, app.scene, app.options.camera, app.options.size);
+  app.dirty_views = true;
+  app.title_dirty = true;
+  say(app, "opened " + r->path + " (" + std::to_string(app.scene.parts.size()) + " parts, " +
+               std::to_string(app.triangles) + " triangles) camera \"" + camera_text(app.layout.views[3].camera) +
+               "\" size " + std::to_string(app.width) + "x" + std::to_string(app.height));
+}
+
+bool save_as(App& app, const std::string& path) {
+  if (!app.has_scene) return fail(app, "save: no scene is open"), false;
+  if (app.drag) return fail(app, "save: finish the drag first"), false;
+  if (path.empty()) return fail(app, "save: no file name given"), false;
+  try {
+    if (any_turned(app) && is_gltf(app.scene.source)) {
+      // save_scene keeps the original document and writes only translations; a turned part
+      // needs its full transform, so such a scene is written as a new document.
+      Scene copy = app.scene;
+      copy.source = "";
+      save_scene(copy, path);
+      say(app, "saved " + path + " (as a new document: turned parts; the original's materials are not kept)");
+    } else {
+      keep_pristine(app, path);
+      save_scene(app.scene, path);
+      say(app, "saved " + path);
+    }
+  } catch (const Error& e) {
+    fail(app, e.what());
+    return false;
+  } catch (const std::exception& e) {
+    fail(app, path + ": " + e.what());
+    return false;
+  }
+  app.save_path = path;
+  app.history.mark_saved();
+  app.title_dirty = true;
+  return true;
+}
+
+void save(App& app) {
+  if (!app.has_scene) return fail(app, "save: no scene is open");
+  if (app.save_path.empty()) {
+    app.save_as_field = fs::path(app.source.rfind("builtin:", 0) == 0 ? app.source.substr(8) : app.source)
+                            .replace_extension(".gltf")
+                            .string();
+    app.modal = Modal::SaveAs;
+    app.modal_opened = false;
+    return;
+  }
+  save_as(app, app.save_path);
+}
+
+void undo(App& app) {
+  if (app.drag) return fail(app, "undo: finish the drag first");
+  const Edit* e = app.history.undo();
+  if (!e) return say(app, "nothing to undo");
+  apply_pose(app, e->part, e->before);
+  say(app, "undo " + e->label + " '" + app.scene.parts[e->part].name + "' translation " +
+               vec_text(e->before.translation));
+}
+
+void redo(App& app) {
+  if (app.drag) return fail(app, "redo: finish the drag first");
+  const Edit* e = app.history.redo();
+  if (!e) return say(app, "nothing to redo");
+  apply_pose(app, e->part, e->after);
+  say(app, "redo " + e->label + " '" + app.scene.parts[e->part].name + "' translation " +
+               vec_text(e->after.translation));
+}
+
+void rotate_selected(App& app, int axis, int sign) {
+  if (!app.has_scene || !app.selected) return fail(app, "rotate: select a part first");
+  if (app.drag) return fail(app, "rotate: finish the drag first");
+  const std::size_t part = *app.selected;
+  const Part& p = app.scene.parts[part];
+  const char* names = "XYZ";
+  try {
+    const glm::dmat4 m = quarter_turn(app.scene, part, axis, sign);
+    if (penetrates_with(app.scene, part, m))
+      return fail(app, std::string("rotate: '") + p.name + "' turned about " + names[axis] +
+                           " would penetrate its neighbours; not turned");
+    Edit e{part, {p.translation, p.transform}, {p.translation, m}, "rotate"};
+    app.history.push(e);
+    apply_pose(app, part, e.after);
+    say(app, std::string("rotated '") + p.name + "' 90 degrees " + (sign > 0 ? "+" : "-") + "about " + names[axis]);
+  } catch (const Error& ex) {
+    fail(app, std::string("rotate: ") + ex.what());
+  }
+}
+
+void frame_selection(App& app) {
+  if (!app.has_scene) return;
+  const Bounds b = app.selected ? app.scene.part_bounds(*app.selected) : app.scene.bounds();
+  const int under = view_at(app.layout, app.cursor);
+  for (int i : shown_views(app.layout))
+    if (under < 0 || i == under) frame(app.layout.views[i].camera, b, app.layout.views[i].viewport());
+  app.dirty_views = true;
+}
+
+void set_technique(App& app, const Technique& t) {
+  if (app.drag) return fail(app, "technique: finish the drag first");
+  app.technique = t;
+  say(app, "technique " + (t.kind == TechniqueKind::Axis ? std::string("axis (handles; on the part: ") +
+                                                                app.axis_technique.name() + ")"
+                                                          : t.name()));
+}
+
+void request_quit(App& app) {
+  if (app.history.dirty()) {
+    app.modal = Modal::QuitAsk;
+    app.modal_opened = false;
+    glfwSetWindowShouldClose(app.window, GLFW_FALSE);
+    return;
+  }
+  app.quit = true;
+}
+
+void close_document(App& app) {
+  if (!app.pristine.empty()) {
+    std::error_code ec;
+    fs::remove(app.pristine, ec);
+    app.pristine.clear();
+  }
+}
+
+}  // namespace ofs::viewer

@@ -1,0 +1,113 @@
+// App: the viewer's whole state, plain data that the per-frame functions (input, drag, UI,
+// drawing) read and change: the open scene and its renderer, the views, the selection, the drag
+// in progress, the undo history, the loader and the messages shown.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/exact.h"
+#include "geometry/scene.h"
+#include "render/renderer.h"
+#include "src/core/drag_session.h"
+#include "src/viewer/handles.h"
+#include "src/viewer/history.h"
+#include "src/viewer/scene_loader.h"
+#include "src/viewer/viewer_options.h"
+#include "src/viewer/views.h"
+
+struct GLFWwindow;
+
+namespace ofs::viewer {
+
+// One drag of one part in one view, from press to release.
+struct Drag {
+  std::size_t part = 0;
+  int view = 0;
+  Camera camera;   // the view's camera at the press, depth range fitted (as ofs replay)
+  Viewport vp;
+  PartPose start;  // restored by Esc
+  glm::dvec3 translation{0.0};  // the pose shown now
+  DragOptions options;          // the technique the drag began with
+  std::unique_ptr<DragSession> session;  // null for a handle drag
+  std::vector<glm::dvec2> path;          // view pixels given to the session, press first
+  bool replayable = true;  // false once Depth-Pop, Shift-lift or a handle took part
+  std::optional<DragStep> last;
+  bool lifting = false;    // Shift held: on the free-space plane
+  std::optional<glm::dvec3> last_valid;  // last non-penetrating pose (lift and handle drags)
+  // Handle drags (the axis technique's arrows and squares).
+  Handle handle = Handle::None;
+  HandleFrame handle_frame;
+  glm::dvec3 handle_grab{0.0};
+  // Exact structures for Depth-Pop and the handle drag's check, built on first need.
+  std::unique_ptr<ExactStatic> exact_static;
+  std::unique_ptr<ExactMover> exact_mover;
+  std::optional<Relation> relation;  // of the pose shown now
+  std::string mode;                  // "surface" | "free" | "popped" | "depth-pop" | "lift" | "handle"
+};
+
+// Camera moves with the mouse.
+struct CameraDrag {
+  int view = -1;
+  bool pan = false;
+  glm::dvec2 last{0.0};
+};
+
+enum class Modal { None, SaveAs, QuitAsk };
+
+struct App {
+  ViewerOptions options;
+  GLFWwindow* window = nullptr;
+  int width = 0, height = 0;  // framebuffer size
+
+  // The open document.
+  bool has_scene = false;
+  Scene scene;
+  std::string source;      // what was opened (path or builtin:NAME), for the title
+  std::string save_path;   // where Ctrl+S writes ("" until known: builtin, mesh files)
+  std::string pristine;    // a byte copy of the opened glTF that saves edit (see actions.cpp)
+  std::vector<glm::dmat4> loaded_transforms;  // per part, as loaded (rotations are detected)
+  std::unique_ptr<Renderer> renderer;
+  History history;
+  std::size_t triangles = 0;
+
+  Layout layout;
+  std::optional<std::size_t> selected;
+  Technique technique;              // panel / keys 1-5
+  Technique axis_technique;         // the axis or plane used by `axis` drags on the part
+  CollisionCheck collision = CollisionCheck::Exact;
+  std::optional<Drag> drag;
+  CameraDrag camera_drag;
+  Handle hovered_handle = Handle::None;
+  glm::dvec2 cursor{0.0};  // window pixels
+
+  SceneLoader loader;
+  std::string loading_path;
+  std::string open_field;     // the panel's Open text
+  std::string save_as_field;  // the Save-as modal's text
+  bool focus_open = false;
+  Modal modal = Modal::None;
+  bool modal_opened = false;
+  bool quit = false;
+  bool quit_after_save = false;  // "Save and quit" chose Save as first
+
+  std::string message;
+  bool message_error = false;
+  double message_time = 0.0;
+
+  // Stats.
+  double last_step_ms = 0.0, last_begin_ms = 0.0, last_render_ms = 0.0;
+  bool dirty_views = true;  // re-render the views' colour images this frame
+  bool screenshot = false;  // write one this frame (F12)
+  int screenshot_count = 0;
+  std::vector<PixelRect> ui_rects;  // the panels' window rectangles last frame (mouse goes to them)
+  bool title_dirty = true;
+};
+
+// Messages: shown in the status line; errors also go to stderr, notes to stdout (one line each,
+// flushed, so that tests can follow the viewer).
+void say(App& app, const std::string& text);
+void fail(App& app, const std::string& text);
+
+}  // namespace ofs::viewer

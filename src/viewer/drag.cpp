@@ -1,0 +1,274 @@
+// Dragging parts.
+#include "src/viewer/drag.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "geometry/error.h"
+#include "geometry/raycast.h"
+#include "src/viewer/actions.h"
+#include "src/viewer/depth_stops.h"
+
+namespace ofs::viewer {
+
+namespace {
+
+// View pixel for a window pixel, whole pixels (the event's pixel), clamped into the view.
+glm::dvec2 view_pixel(const PixelRect& r, glm::dvec2 window_pixel) {
+  glm::dvec2 p = glm::floor(window_pixel) - glm::dvec2(r.x0, r.y0);
+  p.x = std::clamp(p.x, 0.0, double(r.width - 1));
+  p.y = std::clamp(p.y, 0.0, double(r.height - 1));
+  return p;
+}
+
+Ray drag_ray(const Drag& d, glm::dvec2 p) { return d.camera.ray(d.vp, p + glm::dvec2(0.5)); }
+
+void ensure_exact(App& app, Drag& d) {
+  if (d.exact_static) return;
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
+    if (i != d.part) others.push_back(i);
+  d.exact_static = std::make_unique<ExactStatic>(app.scene, others);
+  d.exact_mover = std::make_unique<ExactMover>(app.scene.parts[d.part]);
+}
+
+double scene_extent(const Scene& s) { return std::max(2.0 * s.bounds().radius(), 1e-6); }
+
+// The technique of a session begun now: the panel's, with `axis` replaced by its axis choice.
+Technique drag_technique(const App& app) {
+  return app.technique.kind == TechniqueKind::Axis ? app.axis_technique : app.technique;
+}
+
+// The free-space plane (the axis plane most orthogonal to the view) as an axis technique.
+Technique lift_technique(const Camera& c) {
+  const glm::dvec3 f = glm::abs(c.forward());
+  Technique t;
+  t.kind = TechniqueKind::Axis;
+  if (f.x >= f.y && f.x >= f.z) t.axis_y = t.axis_z = true;
+  else if (f.y >= f.z) t.axis_x = t.axis_z = true;
+  else t.axis_x = t.axis_y = true;
+  return t;
+}
+
+// Starts a new session from the pose shown now at the last pixel (Depth-Pop, lift). Returns
+// false (keeping the old session) if that pixel no longer hits the part.
+bool rebase(App& app, Drag& d, const Technique& t) {
+  const glm::dvec3 keep = app.scene.parts[d.part].translation;
+  app.scene.parts[d.part].translation = d.translation;
+  DragOptions o = d.options;
+  o.technique = t;
+  try {
+    auto s = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, d.camera, d.vp, d.path.back(), o);
+    app.scene.parts[d.part].translation = keep;
+    d.session = std::move(s);
+    d.replayable = false;
+    return true;
+  } catch (const Error& e) {
+    app.scene.parts[d.part].translation = keep;
+    fail(app, e.what());
+    return false;
+  }
+}
+
+}  // namespace
+
+ShowDragPose::ShowDragPose(App& a) : app(a) {
+  if (app.drag) {
+    saved = app.scene.parts[app.drag->part].translation;
+    app.scene.parts[app.drag->part].translation = app.drag->translation;
+  }
+}
+
+ShowDragPose::~ShowDragPose() {
+  if (app.drag) app.scene.parts[app.drag->part].translation = saved;
+}
+
+std::optional<std::size_t> pick_part(const App& app, glm::dvec2 wp) {
+  if (!app.has_scene) return std::nullopt;
+  const int vi = view_at(app.layout, wp);
+  if (vi < 0) return std::nullopt;
+  const View& v = app.layout.views[vi];
+  const Camera cam = view_camera(v, app.scene);
+  const Ray ray = cam.ray(v.viewport(), view_pixel(v.rect, wp) + glm::dvec2(0.5));
+  std::optional<std::size_t> best;
+  double bd = INFINITY;
+  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
+    if (auto h = raycast_part(app.scene, i, ray); h && h->distance < bd) bd = h->distance, best = i;
+  return best;
+}
+
+bool press(App& app, glm::dvec2 wp) {
+  if (!app.has_scene || !app.renderer || app.drag) return false;
+  const int vi = view_at(app.layout, wp);
+  if (vi < 0) return false;
+  const View& v = app.layout.views[vi];
+  Drag d;
+  d.view = vi;
+  d.camera = view_camera(v, app.scene);
+  d.vp = v.viewport();
+  const glm::dvec2 p = view_pixel(v.rect, wp);
+  d.options.collision = app.collision;
+  // A handle of the selected part (axis technique) comes first.
+  if (app.technique.kind == TechniqueKind::Axis && app.selected) {
+    const std::size_t part = *app.selected;
+    const HandleFrame hf = handle_frame(app.scene.part_bounds(part).center(), d.camera, d.vp);
+    const Handle h = pick_handle(hf, d.camera, d.vp, p);
+    if (h != Handle::None) {
+      auto g = handle_point(h, hf, drag_ray(d, p));
+      if (!g) return fail(app, std::string("handle ") + to_string(h) + ": seen edge-on from here; turn the view"), false;
+      d.part = part;
+      d.start = {app.scene.parts[part].translation, app.scene.parts[part].transform};
+      d.translation = d.start.translation;
+      d.handle = h;
+      d.handle_frame = hf;
+      d.handle_grab = *g;
+      d.options.technique = handle_technique(h);
+      d.path = {p};
+      d.replayable = false;
+      d.mode = "handle";
+      try {
+        ensure_exact(app, d);
+      } catch (const Error& e) {
+        return fail(app, e.what()), false;
+      }
+      d.last_valid = d.translation;
+      app.drag = std::move(d);
+      return true;
+    }
+  }
+  const auto part = pick_part(app, wp);
+  app.selected = part;
+  app.dirty_views = true;
+  if (!part) return false;
+  d.part = *part;
+  d.start = {app.scene.parts[*part].translation, app.scene.parts[*part].transform};
+  d.translation = d.start.translation;
+  d.options.technique = drag_technique(app);
+  d.path = {p};
+  try {
+    d.session = std::make_unique<DragSession>(app.scene, *app.renderer, *part, d.camera, d.vp, p, d.options);
+  } catch (const Error& e) {
+    fail(app, e.what());
+    return false;
+  }
+  app.last_begin_ms = d.session->begin_ms();
+  d.mode = "grab";
+  app.drag = std::move(d);
+  return true;
+}
+
+void move(App& app, glm::dvec2 wp) {
+  if (!app.drag) return;
+  Drag& d = *app.drag;
+  const glm::dvec2 p = view_pixel(app.layout.views[d.view].rect, wp);
+  if (p == d.path.back()) return;
+  try {
+    if (d.handle != Handle::None) {
+      auto g = handle_point(d.handle, d.handle_frame, drag_ray(d, p));
+      if (!g) return;
+      d.translation = d.start.translation + (*g - d.handle_grab);
+      d.relation = classify(*d.exact_mover, d.translation, *d.exact_static);
+      if (*d.relation != Relation::Penetrating) d.last_valid = d.translation;
+    } else {
+      DragStep st = d.session->update(p);
+      d.translation = d.session->part_translation();
+      d.relation = st.relation;
+      d.mode = d.lifting ? "lift" : to_string(st.mode);
+      if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
+      app.last_step_ms = st.timings.total_ms;
+      d.last = st;
+    }
+    d.path.push_back(p);
+    app.dirty_views = true;
+  } catch (const Error& e) {
+    fail(app, e.what());
+  }
+}
+
+void depth_pop(App& app, int steps) {
+  if (!app.drag || steps == 0) return;
+  Drag& d = *app.drag;
+  if (d.handle != Handle::None) return fail(app, "Depth-Pop: not with a handle (it moves along its axis)");
+  try {
+    ensure_exact(app, d);
+    const Ray ray = drag_ray(d, d.path.back());
+    const auto stops = depth_stops(*d.exact_mover, *d.exact_static, d.translation, ray.direction, scene_extent(app.scene));
+    if (stops.empty()) return fail(app, "Depth-Pop: no contact position along the mouse ray");
+    int i = nearest_stop(stops, d.translation, ray.direction);
+    const double along = glm::dot(d.translation - stops[i], ray.direction);
+    // From a pose between stops, the first step goes to the neighbour on the wheel's side.
+    if (stops[i] == d.translation || (steps > 0) == (along > 0.0)) i += steps;
+    i = std::clamp(i, 0, int(stops.size()) - 1);
+    const glm::dvec3 before = d.translation;
+    d.translation = stops[i];
+    const Technique t = d.lifting ? lift_technique(d.camera) : d.options.technique;
+    if (!rebase(app, d, t)) {
+      d.translation = before;
+      return;
+    }
+    d.relation = classify(*d.exact_mover, d.translation, *d.exact_static);
+    d.last_valid = d.translation;
+    d.last.reset();
+    d.mode = "depth-pop";
+    app.dirty_views = true;
+    say(app, "Depth-Pop: contact " + std::to_string(i + 1) + " of " + std::to_string(stops.size()) + " along the ray");
+  } catch (const Error& e) {
+    fail(app, e.what());
+  }
+}
+
+void lift(App& app, bool on) {
+  if (!app.drag || app.drag->handle != Handle::None || app.drag->lifting == on) return;
+  Drag& d = *app.drag;
+  const Technique t = on ? lift_technique(d.camera) : d.options.technique;
+  if (!rebase(app, d, t)) return;
+  d.lifting = on;
+  d.mode = on ? "lift" : "surface";
+  if (on) {
+    try {
+      ensure_exact(app, d);
+    } catch (const Error& e) {
+      fail(app, e.what());
+    }
+  }
+  say(app, on ? "lifted onto the free-space plane (" + t.name() + ")" : "back on the surfaces (" + d.options.technique.name() + ")");
+}
+
+void release(App& app) {
+  if (!app.drag) return;
+  Drag d = std::move(*app.drag);
+  app.drag.reset();
+  app.dirty_views = true;
+  glm::dvec3 final_t = d.translation;
+  if ((d.lifting || d.handle != Handle::None) && d.relation == Relation::Penetrating && d.last_valid) {
+    final_t = *d.last_valid;
+    fail(app, "the last pose penetrated; the part stays at its last free pose");
+  }
+  if (final_t == d.start.translation) return;
+  const Part& p = app.scene.parts[d.part];
+  Edit e{d.part, d.start, {final_t, p.transform}, "move"};
+  app.history.push(e);
+  app.scene.parts[d.part].translation = final_t;
+  app.title_dirty = true;
+  const glm::dvec3 delta = final_t - d.start.translation;
+  std::ostringstream path;
+  for (std::size_t i = 0; i < d.path.size(); ++i) path << (i ? " " : "") << d.path[i].x << "," << d.path[i].y;
+  char t[160];
+  std::snprintf(t, sizeof t, "%.17g,%.17g,%.17g", delta.x, delta.y, delta.z);
+  say(app, "moved part \"" + p.name + "\" technique " + d.options.technique.name() + " collision " +
+               to_string(d.options.collision) + " view " + to_string(app.layout.views[d.view].kind) + " size " +
+               std::to_string(d.vp.width) + "x" + std::to_string(d.vp.height) + " camera \"" + camera_text(d.camera) +
+               "\" path \"" + path.str() + "\" replayable " + (d.replayable ? "yes" : "no") + " translation " + t +
+               (d.relation ? std::string(" ") + to_string(*d.relation) : ""));
+}
+
+void cancel(App& app) {
+  if (!app.drag) return;
+  app.drag.reset();
+  app.dirty_views = true;
+  say(app, "drag cancelled; the part is back at its start pose");
+}
+
+}  // namespace ofs::viewer

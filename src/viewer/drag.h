@@ -1,0 +1,39 @@
+// Dragging parts: the left-button press / move / release of the viewer, running the chosen
+// technique through DragSession (or a handle's constrained motion), plus Depth-Pop (wheel),
+// Shift-lift and Esc-cancel. Every step's pose is exact; the scene changes only at release,
+// as one undoable Edit.
+#pragma once
+#include <optional>
+
+#include "src/viewer/app.h"
+
+namespace ofs::viewer {
+
+// The part under window pixel p in the view it lies in (nearest ray hit), or nothing.
+std::optional<std::size_t> pick_part(const App& app, glm::dvec2 window_pixel);
+// Left press at window pixel p: selects the part under it (or clears the selection) and
+// begins a drag on it; with the axis technique a press on a handle of the selected part
+// begins a handle drag. Returns whether a drag began. Errors (framebuffer collision not
+// available, ...) are shown as messages.
+bool press(App& app, glm::dvec2 window_pixel);
+// A cursor move during a drag (clamped to the drag's view).
+void move(App& app, glm::dvec2 window_pixel);
+// Wheel during a drag: step through the contact poses along the mouse ray (+1 farther,
+// -1 nearer).
+void depth_pop(App& app, int steps);
+// Shift pressed / released during a drag: move on the free-space plane / back to the technique.
+void lift(App& app, bool on);
+// Release: commits the pose as one Edit (nothing if the part did not move) and prints a line
+// with the path, camera and size so `ofs replay` can repeat the drag.
+void release(App& app);
+// Esc: ends the drag and leaves the part at its start pose.
+void cancel(App& app);
+// The scene as shown this frame: the dragged part at its drag pose (restored by the guard).
+struct ShowDragPose {
+  explicit ShowDragPose(App& app);
+  ~ShowDragPose();
+  App& app;
+  glm::dvec3 saved{0.0};
+};
+
+}  // namespace ofs::viewer

@@ -1,0 +1,103 @@
+// View drawing and screenshots.
+#include "src/viewer/draw.h"
+
+#include <chrono>
+#include <cstring>
+
+#include <epoxy/gl.h>
+#include <imgui.h>
+
+#include "render/image.h"
+#include "src/viewer/drag.h"
+
+namespace ofs::viewer {
+
+namespace {
+
+void upload(View& v, const ImageRGBA& img) {
+  if (!v.texture) {
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    v.texture = t;
+  }
+  GLint prev = 0;
+  glGetIntegerv(GL_TEXTURE_BINDING_2D, &prev);
+  glBindTexture(GL_TEXTURE_2D, v.texture);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Row 0 of the image is the top; ImGui's uv (0,0) is the first row uploaded, so no flip.
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+  glBindTexture(GL_TEXTURE_2D, GLuint(prev));
+}
+
+}  // namespace
+
+void draw_views(App& app) {
+  ImDrawList* bg = ImGui::GetBackgroundDrawList();
+  if (!app.has_scene || !app.renderer) return;
+  ShowDragPose shown(app);
+  const auto views = shown_views(app.layout);
+  if (app.dirty_views) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ColorOptions co;
+    if (app.drag) {
+      co.highlight_part = app.drag->part;
+      if (app.drag->last) co.highlight_face = app.drag->last->surface_face;
+    } else if (app.selected) {
+      co.highlight_part = *app.selected;
+    }
+    for (int i : views) {
+      View& v = app.layout.views[i];
+      if (v.rect.empty()) continue;
+      upload(v, app.renderer->color(app.scene, view_camera(v, app.scene), v.viewport(), co));
+    }
+    app.dirty_views = false;
+    app.last_render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  for (int i : views) {
+    const View& v = app.layout.views[i];
+    if (!v.texture || v.rect.empty()) continue;
+    const ImVec2 a(float(v.rect.x0), float(v.rect.y0)), b(float(v.rect.x0 + v.rect.width), float(v.rect.y0 + v.rect.height));
+    bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(v.texture)), a, b);
+    if (app.layout.four) {
+      bg->AddRect(a, b, IM_COL32(90, 90, 90, 255));
+      bg->AddText(ImVec2(a.x + 6, b.y - 20), IM_COL32(40, 40, 40, 255), to_string(v.kind));
+    }
+    const bool handles = app.technique.kind == TechniqueKind::Axis &&
+                         ((app.drag && app.drag->handle != Handle::None) || (!app.drag && app.selected));
+    if (handles) {
+      const std::size_t part = app.drag ? app.drag->part : *app.selected;
+      const Camera c = view_camera(v, app.scene);
+      const HandleFrame hf = handle_frame(app.scene.part_bounds(part).center(), c, v.viewport());
+      draw_handles(bg, hf, c, v.viewport(), glm::dvec2(v.rect.x0, v.rect.y0),
+                   app.drag ? app.drag->handle : Handle::None, app.hovered_handle);
+    }
+  }
+}
+
+void free_view_textures(App& app) {
+  for (View& v : app.layout.views)
+    if (v.texture) {
+      GLuint t = v.texture;
+      glDeleteTextures(1, &t);
+      v.texture = 0;
+    }
+}
+
+void write_screenshot(int width, int height, const std::string& path) {
+  ImageRGBA img(width, height);
+  std::vector<std::uint8_t> raw(std::size_t(width) * height * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+  for (int y = 0; y < height; ++y)  // GL rows start at the bottom
+    std::memcpy(img.at(0, y), &raw[std::size_t(height - 1 - y) * width * 4], std::size_t(width) * 4);
+  for (std::size_t i = 3; i < img.pixels.size(); i += 4) img.pixels[i] = 255;
+  write_png(path, img);
+}
+
+}  // namespace ofs::viewer

@@ -1,0 +1,162 @@
+// GLFW input callbacks.
+#include "src/viewer/input.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include "src/viewer/actions.h"
+#include "src/viewer/drag.h"
+#include "src/viewer/rotation.h"
+
+namespace ofs::viewer {
+
+namespace {
+
+App& app_of(GLFWwindow* w) { return *static_cast<App*>(glfwGetWindowUserPointer(w)); }
+
+bool over_ui(const App& app, glm::dvec2 p) {
+  for (const PixelRect& r : app.ui_rects)
+    if (p.x >= r.x0 && p.y >= r.y0 && p.x < r.x0 + r.width && p.y < r.y0 + r.height) return true;
+  return false;
+}
+
+bool text_input_active() { return ImGui::GetCurrentContext() && ImGui::GetIO().WantTextInput; }
+
+void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
+  App& app = app_of(w);
+  if (app.modal != Modal::None) return;
+  if (action == GLFW_PRESS) {
+    if (over_ui(app, app.cursor) || app.drag || app.camera_drag.view >= 0) return;
+    const bool alt = mods & GLFW_MOD_ALT, shift = mods & GLFW_MOD_SHIFT;
+    if (button == GLFW_MOUSE_BUTTON_MIDDLE || (button == GLFW_MOUSE_BUTTON_LEFT && alt)) {
+      app.camera_drag = {view_at(app.layout, app.cursor), button == GLFW_MOUSE_BUTTON_MIDDLE && shift, app.cursor};
+    } else if (button == GLFW_MOUSE_BUTTON_LEFT) {
+      press(app, app.cursor);
+    }
+  } else if (action == GLFW_RELEASE) {
+    if (button == GLFW_MOUSE_BUTTON_LEFT && app.drag) release(app);
+    if (app.camera_drag.view >= 0 && (button == GLFW_MOUSE_BUTTON_MIDDLE || button == GLFW_MOUSE_BUTTON_LEFT))
+      app.camera_drag.view = -1;
+  }
+}
+
+void on_cursor(GLFWwindow* w, double x, double y) {
+  App& app = app_of(w);
+  const glm::dvec2 p(x, y), prev = app.cursor;
+  app.cursor = p;
+  if (app.drag) return move(app, p);
+  if (app.camera_drag.view >= 0) {
+    View& v = app.layout.views[app.camera_drag.view];
+    const glm::dvec2 d = p - prev;
+    if (app.camera_drag.pan) pan(v.camera, v.viewport(), d.x, d.y);
+    else orbit(v.camera, d.x, d.y);
+    app.dirty_views = true;
+    return;
+  }
+  // Hover feedback for the handles.
+  if (app.has_scene && app.selected && app.technique.kind == TechniqueKind::Axis) {
+    const int vi = view_at(app.layout, p);
+    Handle h = Handle::None;
+    if (vi >= 0) {
+      const View& v = app.layout.views[vi];
+      const Camera c = view_camera(v, app.scene);
+      h = pick_handle(handle_frame(app.scene.part_bounds(*app.selected).center(), c, v.viewport()), c, v.viewport(),
+                      glm::floor(p) - glm::dvec2(v.rect.x0, v.rect.y0));
+    }
+    app.hovered_handle = h;
+  }
+}
+
+void on_scroll(GLFWwindow* w, double, double dy) {
+  App& app = app_of(w);
+  if (app.modal != Modal::None || dy == 0.0) return;
+  if (app.drag) return depth_pop(app, dy > 0 ? 1 : -1);
+  if (over_ui(app, app.cursor)) return;
+  const int vi = view_at(app.layout, app.cursor);
+  if (vi < 0) return;
+  zoom(app.layout.views[vi].camera, dy);
+  app.dirty_views = true;
+}
+
+void on_key(GLFWwindow* w, int key, int, int action, int mods) {
+  App& app = app_of(w);
+  const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+  if (key == GLFW_KEY_LEFT_SHIFT || key == GLFW_KEY_RIGHT_SHIFT) {
+    if (app.drag && action != GLFW_REPEAT) lift(app, action == GLFW_PRESS);
+    return;
+  }
+  if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+  if (key == GLFW_KEY_F12) {
+    app.screenshot = true;
+    return;
+  }
+  if (app.modal != Modal::None) {
+    if (key == GLFW_KEY_ESCAPE) app.modal = Modal::None;
+    return;  // the modal's own keys are read in ui.cpp
+  }
+  if (app.drag) {
+    if (key == GLFW_KEY_ESCAPE) cancel(app);
+    return;  // nothing else while a part is held
+  }
+  if (text_input_active()) return;
+  if (ctrl) {
+    switch (key) {
+      case GLFW_KEY_Z: return shift ? redo(app) : undo(app);
+      case GLFW_KEY_Y: return redo(app);
+      case GLFW_KEY_S:
+        if (shift) {
+          app.save_as_field = app.save_path.empty() ? "scene.gltf" : app.save_path;
+          app.modal = Modal::SaveAs;
+          app.modal_opened = false;
+          return;
+        }
+        return save(app);
+      case GLFW_KEY_O: app.focus_open = true; return;
+      case GLFW_KEY_Q: return request_quit(app);
+      default: return;
+    }
+  }
+  Technique t;
+  switch (key) {
+    case GLFW_KEY_1: t.kind = TechniqueKind::Ofs; return set_technique(app, t);
+    case GLFW_KEY_2: t.kind = TechniqueKind::Visible; return set_technique(app, t);
+    case GLFW_KEY_3: t.kind = TechniqueKind::MouseRay; return set_technique(app, t);
+    case GLFW_KEY_4: t.kind = TechniqueKind::ViewPlane; return set_technique(app, t);
+    case GLFW_KEY_5: t.kind = TechniqueKind::Axis; return set_technique(app, t);
+    case GLFW_KEY_TAB:
+      app.layout.four = !app.layout.four;
+      place_views(app.layout, app.width, app.height);
+      app.dirty_views = true;
+      return;
+    case GLFW_KEY_F: return frame_selection(app);
+    case GLFW_KEY_R: return rotate_selected(app, 1, shift ? -1 : 1);
+    case GLFW_KEY_E: {
+      const int vi = view_at(app.layout, app.cursor);
+      const View& v = app.layout.views[vi >= 0 ? vi : app.layout.single];
+      return rotate_selected(app, nearest_axis(v.camera.target - v.camera.eye), shift ? -1 : 1);
+    }
+    case GLFW_KEY_ESCAPE: app.selected.reset(); app.dirty_views = true; return;
+    default: return;
+  }
+}
+
+void on_drop(GLFWwindow* w, int count, const char** paths) {
+  App& app = app_of(w);
+  if (count > 0 && paths && paths[0]) open_scene(app, paths[0]);
+}
+
+void on_close(GLFWwindow* w) { request_quit(app_of(w)); }
+
+}  // namespace
+
+void install_input(App& app) {
+  glfwSetWindowUserPointer(app.window, &app);
+  glfwSetMouseButtonCallback(app.window, on_mouse_button);
+  glfwSetCursorPosCallback(app.window, on_cursor);
+  glfwSetScrollCallback(app.window, on_scroll);
+  glfwSetKeyCallback(app.window, on_key);
+  glfwSetDropCallback(app.window, on_drop);
+  glfwSetWindowCloseCallback(app.window, on_close);
+}
+
+}  // namespace ofs::viewer

@@ -1,0 +1,163 @@
+// ofs-viewer: the interactive assembly viewer. A GLFW window with an OpenGL core context
+// (libepoxy loads GL for the renderer, ImGui's OpenGL3 backend its own), Dear ImGui panels,
+// and the main loop: events, loader, views, panels, screenshot, swap.
+#include <cstdio>
+#include <iostream>
+
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include "geometry/error.h"
+#include "src/viewer/actions.h"
+#include "src/viewer/app.h"
+#include "src/viewer/draw.h"
+#include "src/viewer/input.h"
+#include "src/viewer/ui.h"
+
+namespace {
+
+void glfw_error(int code, const char* text) { std::fprintf(stderr, "ofs-viewer: GLFW error %d: %s\n", code, text); }
+
+// A 4.5 core context where the driver has one (the renderer's reversed-Z path, as the
+// headless context of `ofs replay`), else 3.3 core.
+GLFWwindow* open_window(int w, int h) {
+  const int versions[2][2] = {{4, 5}, {3, 3}};
+  for (const auto& v : versions) {
+    glfwDefaultWindowHints();
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, v[0]);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, v[1]);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    if (GLFWwindow* win = glfwCreateWindow(w, h, "ofs-viewer", nullptr, nullptr)) return win;
+  }
+  return nullptr;
+}
+
+int run(int argc, char** argv) {
+  using namespace ofs::viewer;
+  App app;
+  try {
+    app.options = parse_viewer_options(argc, argv);
+  } catch (const ofs::Error& e) {
+    std::cerr << "ofs-viewer: " << e.what() << "\n";
+    return 2;
+  }
+  if (app.options.help) {
+    std::cout << viewer_usage();
+    return 0;
+  }
+  glfwSetErrorCallback(glfw_error);
+  if (!glfwInit()) {
+    std::cerr << "ofs-viewer: cannot open a window (no display? set DISPLAY, or use `ofs` without a window)\n";
+    return 2;
+  }
+  app.window = open_window(app.options.size.width, app.options.size.height);
+  if (!app.window) {
+    std::cerr << "ofs-viewer: cannot create an OpenGL 3.3 core window\n";
+    glfwTerminate();
+    return 2;
+  }
+  glfwMakeContextCurrent(app.window);
+  glfwSwapInterval(1);
+  app.technique = app.options.technique;
+  app.axis_technique = ofs::parse_technique("axis:XZ");
+  if (app.technique.kind == ofs::TechniqueKind::Axis) app.axis_technique = app.technique;
+  app.collision = app.options.collision;
+  app.layout.four = app.options.four_view;
+
+  install_input(app);  // before ImGui's, which chain to these
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsLight();
+  ImGui_ImplGlfw_InitForOpenGL(app.window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  glfwGetFramebufferSize(app.window, &app.width, &app.height);
+  place_views(app.layout, app.width, app.height);
+  open_scene(app, app.options.scene);
+  bool announced = false;
+  std::string title;
+
+  while (!app.quit) {
+    if (app.loader.busy() || app.drag || app.modal != Modal::None || !announced) glfwPollEvents();
+    else glfwWaitEventsTimeout(0.1);
+    if (glfwWindowShouldClose(app.window)) {
+      glfwSetWindowShouldClose(app.window, GLFW_FALSE);
+      request_quit(app);
+    }
+    poll_loader(app);
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(app.window, &w, &h);
+    if (w != app.width || h != app.height) {
+      app.width = w, app.height = h;
+      place_views(app.layout, w, h);
+      app.dirty_views = true;
+    }
+    if (app.title_dirty || title != window_title(app)) {
+      title = window_title(app);
+      glfwSetWindowTitle(app.window, title.c_str());
+      app.title_dirty = false;
+    }
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    draw_views(app);
+    draw_ui(app);
+    ImGui::Render();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, app.width, app.height);
+    glClearColor(0.85f, 0.85f, 0.86f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (app.screenshot) {
+      app.screenshot = false;
+      std::string path = app.options.screenshot;
+      if (app.screenshot_count++ > 0) {
+        const auto dot = path.rfind('.');
+        const std::string n = "-" + std::to_string(app.screenshot_count);
+        path = dot == std::string::npos ? path + n : path.substr(0, dot) + n + path.substr(dot);
+      }
+      try {
+        write_screenshot(app.width, app.height, path);
+        say(app, "screenshot " + path);
+      } catch (const ofs::Error& e) {
+        fail(app, e.what());
+      }
+    }
+    glfwSwapBuffers(app.window);
+    if (!announced && app.has_scene && !app.loader.busy()) {
+      announced = true;
+      say(app, "ready");
+    } else if (!announced && !app.has_scene && !app.loader.busy()) {
+      announced = true;
+      say(app, "ready (no scene; open one from the panel or drop a file)");
+    }
+  }
+  app.loader.wait();
+  app.drag.reset();
+  close_document(app);
+  free_view_textures(app);
+  app.renderer.reset();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(app.window);
+  glfwTerminate();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "ofs-viewer: " << e.what() << "\n";
+    return 1;
+  }
+}

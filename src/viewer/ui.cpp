@@ -1,0 +1,226 @@
+// ImGui panels.
+#include "src/viewer/ui.h"
+
+#include <cmath>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "src/viewer/actions.h"
+
+namespace ofs::viewer {
+
+namespace {
+
+void remember_rect(App& app) {
+  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
+  app.ui_rects.push_back({int(std::floor(p.x)), int(std::floor(p.y)), int(std::ceil(s.x)) + 1, int(std::ceil(s.y)) + 1});
+}
+
+const char* kTechniques[] = {"ofs", "visible", "mouse-ray", "view-plane", "axis"};
+const char* kAxes[] = {"axis:X", "axis:Y", "axis:Z", "axis:XY", "axis:YZ", "axis:XZ"};
+
+void main_panel(App& app) {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::Begin("OFS", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::TextUnformatted("Open (path, or drop a file):");
+  ImGui::SetNextItemWidth(-1);
+  if (app.focus_open) {
+    ImGui::SetKeyboardFocusHere();
+    app.focus_open = false;
+  }
+  if (ImGui::InputText("##open", &app.open_field, ImGuiInputTextFlags_EnterReturnsTrue)) open_scene(app, app.open_field);
+  ImGui::Separator();
+  ImGui::TextUnformatted("Technique (keys 1-5)");
+  for (int i = 0; i < 5; ++i) {
+    if (ImGui::RadioButton(kTechniques[i], int(app.technique.kind) == i)) {
+      Technique t;
+      t.kind = TechniqueKind(i);
+      set_technique(app, t);
+    }
+    if (i % 2 == 0 && i < 4) ImGui::SameLine(120);
+  }
+  if (app.technique.kind == TechniqueKind::Axis) {
+    int cur = 5;
+    for (int i = 0; i < 6; ++i)
+      if (app.axis_technique.name() == kAxes[i]) cur = i;
+    ImGui::SetNextItemWidth(120);
+    if (ImGui::Combo("on the part", &cur, kAxes, 6)) app.axis_technique = parse_technique(kAxes[cur]);
+  }
+  int coll = app.collision == CollisionCheck::Exact ? 0 : 1;
+  ImGui::SetNextItemWidth(120);
+  if (ImGui::Combo("collision", &coll, "exact\0framebuffer\0")) {
+    app.collision = coll == 0 ? CollisionCheck::Exact : CollisionCheck::Framebuffer;
+    say(app, std::string("collision ") + to_string(app.collision));
+  }
+  ImGui::Separator();
+  if (ImGui::Button(app.layout.four ? "Single view [Tab]" : "Four views [Tab]")) {
+    app.layout.four = !app.layout.four;
+    place_views(app.layout, app.width, app.height);
+    app.dirty_views = true;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Frame [F]")) frame_selection(app);
+  if (ImGui::Button("Undo")) undo(app);
+  ImGui::SameLine();
+  if (ImGui::Button("Redo")) redo(app);
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) save(app);
+  ImGui::SameLine();
+  if (ImGui::Button("Save as")) {
+    app.save_as_field = app.save_path.empty() ? "scene.gltf" : app.save_path;
+    app.modal = Modal::SaveAs;
+    app.modal_opened = false;
+  }
+  if (app.has_scene && app.selected) {
+    ImGui::Text("selected: %s", app.scene.parts[*app.selected].name.c_str());
+    if (ImGui::Button("Rotate +Y [R]")) rotate_selected(app, 1, 1);
+    ImGui::SameLine();
+    if (ImGui::Button("-Y [Shift+R]")) rotate_selected(app, 1, -1);
+  } else {
+    ImGui::TextDisabled("click a part to select it");
+  }
+  remember_rect(app);
+  ImGui::End();
+}
+
+void stats_panel(App& app) {
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) - 8, 8), ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("Stats", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse);
+  ImGui::Text("%.0f fps", ImGui::GetIO().Framerate);
+  ImGui::Text("step %.2f ms  grab %.1f ms", app.last_step_ms, app.last_begin_ms);
+  ImGui::Text("draw %.1f ms", app.last_render_ms);
+  ImGui::Text("%zu parts, %zu triangles", app.has_scene ? app.scene.parts.size() : 0, app.triangles);
+  remember_rect(app);
+  ImGui::End();
+}
+
+void status_line(App& app) {
+  ImGui::SetNextWindowPos(ImVec2(0, float(app.height)), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowSize(ImVec2(float(app.width), 0), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::Begin("##status", nullptr,
+               ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoScrollbar);
+  std::string tech = app.technique.kind == TechniqueKind::Axis ? "axis" : app.technique.name();
+  if (app.drag) {
+    const Drag& d = *app.drag;
+    const char* contact = !d.relation ? "-" : *d.relation == Relation::Contact ? "contact"
+                                          : *d.relation == Relation::Penetrating ? "PENETRATING" : "free";
+    ImGui::Text("[%s | %s] dragging '%s': %s, %s", d.options.technique.name().c_str(), to_string(app.collision),
+                app.scene.parts[d.part].name.c_str(), d.mode.c_str(), contact);
+  } else {
+    ImGui::Text("[%s | %s]", tech.c_str(), to_string(app.collision));
+  }
+  ImGui::SameLine();
+  if (!app.message.empty()) {
+    if (app.message_error) ImGui::TextColored(ImVec4(0.9f, 0.15f, 0.1f, 1), "%s", app.message.c_str());
+    else ImGui::TextUnformatted(app.message.c_str());
+  }
+  remember_rect(app);
+  ImGui::End();
+}
+
+void loading_panel(App& app) {
+  if (!app.loader.busy()) return;
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_Always);
+  ImGui::Begin("Loading", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
+                                       ImGuiWindowFlags_NoCollapse);
+  ImGui::TextWrapped("%s", app.loader.path().c_str());
+  // load_scene reports no progress, so the bar sweeps while the worker runs.
+  const double t = app.loader.elapsed_s();
+  const float f = float(std::fmod(t, 1.5) / 1.5);
+  char label[64];
+  std::snprintf(label, sizeof label, "%.1f s", t);
+  ImGui::ProgressBar(f, ImVec2(-1, 0), label);
+  remember_rect(app);
+  ImGui::End();
+}
+
+void save_as_modal(App& app) {
+  if (app.modal != Modal::SaveAs) return;
+  if (!app.modal_opened) {
+    ImGui::OpenPopup("Save as");
+    app.modal_opened = true;
+  }
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal("Save as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("glTF file (.gltf or .glb):");
+    ImGui::SetNextItemWidth(420);
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+    bool go = ImGui::InputText("##path", &app.save_as_field, ImGuiInputTextFlags_EnterReturnsTrue);
+    go |= ImGui::Button("Save");
+    ImGui::SameLine();
+    const bool cancel = ImGui::Button("Cancel") || app.modal != Modal::SaveAs;
+    if (go && save_as(app, app.save_as_field)) {
+      app.modal = Modal::None;
+      if (app.quit_after_save) app.quit = true;
+    }
+    if (cancel) app.modal = Modal::None, app.quit_after_save = false;
+    if (app.modal != Modal::SaveAs) ImGui::CloseCurrentPopup();
+    remember_rect(app);
+    ImGui::EndPopup();
+  } else {
+    app.modal = Modal::None;
+  }
+}
+
+void quit_modal(App& app) {
+  if (app.modal != Modal::QuitAsk) return;
+  if (!app.modal_opened) {
+    ImGui::OpenPopup("Unsaved changes");
+    app.modal_opened = true;
+  }
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s has unsaved changes.", app.source.c_str());
+    const bool s = ImGui::Button("Save and quit [S]") || ImGui::IsKeyPressed(GLFW_KEY_S, false);
+    ImGui::SameLine();
+    const bool d = ImGui::Button("Quit without saving [D]") || ImGui::IsKeyPressed(GLFW_KEY_D, false);
+    ImGui::SameLine();
+    const bool c = ImGui::Button("Cancel [Esc]") || app.modal != Modal::QuitAsk;
+    if (s) {
+      if (app.save_path.empty()) {
+        app.modal = Modal::SaveAs;
+        app.modal_opened = false;
+        app.quit_after_save = true;
+        app.save_as_field = "scene.gltf";
+      } else if (save_as(app, app.save_path)) {
+        app.quit = true;
+      }
+    } else if (d) {
+      app.quit = true;
+    } else if (c) {
+      app.modal = Modal::None;
+    }
+    if (app.quit || app.modal != Modal::QuitAsk) {
+      if (app.modal == Modal::QuitAsk) app.modal = Modal::None;
+      ImGui::CloseCurrentPopup();
+    }
+    remember_rect(app);
+    ImGui::EndPopup();
+  } else {
+    app.modal = Modal::None;
+  }
+}
+
+}  // namespace
+
+void draw_ui(App& app) {
+  app.ui_rects.clear();
+  main_panel(app);
+  stats_panel(app);
+  status_line(app);
+  loading_panel(app);
+  save_as_modal(app);
+  quit_modal(app);
+}
+
+}  // namespace ofs::viewer

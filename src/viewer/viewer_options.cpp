@@ -1,0 +1,68 @@
+// Command-line parsing for ofs-viewer.
+#include "src/viewer/viewer_options.h"
+
+#include "geometry/error.h"
+#include "src/cli/cli_common.h"
+
+namespace ofs::viewer {
+
+const char* viewer_usage() {
+  return "usage: ofs-viewer [SCENE] [--size WxH] [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"]\n"
+         "                  [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] [--collision exact|framebuffer]\n"
+         "                  [--screenshot FILE] [--four-view]\n"
+         "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off or .ply (default builtin:chair-assembly)\n"
+         "  keys: 1-5 technique, Tab four-view, F frame, R/Shift+R/E rotate, Ctrl+Z/Y undo/redo,\n"
+         "        Ctrl+S save, Ctrl+Shift+S save as, Ctrl+O open, F12 screenshot, Ctrl+Q quit\n";
+}
+
+ViewerOptions parse_viewer_options(int argc, const char* const* argv) {
+  ViewerOptions o;
+  bool have_scene = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw Error(a + ": needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--size") {
+      const std::string v = value();
+      try {
+        o.size = parse_size(v);
+      } catch (const Error& e) {
+        throw Error("--size: " + std::string(e.what()));
+      }
+    } else if (a == "--camera") {
+      o.camera = cli::parse_camera_option(value());
+    } else if (a == "--technique") {
+      const std::string v = value();
+      try {
+        o.technique = parse_technique(v);
+      } catch (const Error& e) {
+        throw Error("--technique: " + std::string(e.what()));
+      }
+    } else if (a == "--collision") {
+      const std::string v = value();
+      try {
+        o.collision = parse_collision(v);
+      } catch (const Error& e) {
+        throw Error("--collision: " + std::string(e.what()));
+      }
+    } else if (a == "--screenshot") {
+      o.screenshot = value();
+      if (o.screenshot.empty()) throw Error("--screenshot: the file name is empty");
+    } else if (a == "--four-view") {
+      o.four_view = true;
+    } else if (a.size() > 1 && a[0] == '-') {
+      throw Error("unknown option '" + a + "' (see --help)");
+    } else {
+      if (have_scene) throw Error("'" + a + "': only one SCENE can be opened (already '" + o.scene + "')");
+      o.scene = a;
+      have_scene = true;
+    }
+  }
+  return o;
+}
+
+}  // namespace ofs::viewer
