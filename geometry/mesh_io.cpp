@@ -58,6 +58,48 @@ void check_off_header(const std::string& path, std::uintmax_t file_size) {
   }
 }
 
+// CGAL's PLY reader dereferences the last element for a "property" line, so a property before
+// any "element" crashes it: check the header's structure (and element counts against the file
+// size) before CGAL sees the file.
+void check_ply_header(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  bool element = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    const std::string where = path + ": PLY header line " + std::to_string(n);
+    if (n == 1) {
+      if (key != "ply") throw Error(path + ": not a PLY file (no \"ply\" signature)");
+    } else if (n == 2) {
+      std::string format;
+      words >> format;
+      if (key != "format" || (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian"))
+        throw Error(where + ": expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
+    } else if (key == "element") {
+      std::string name, count;
+      words >> name >> count;
+      char* end = nullptr;
+      errno = 0;
+      unsigned long long c = std::strtoull(count.c_str(), &end, 10);
+      if (count.empty() || count[0] == '-' || *end != '\0' || errno != 0)
+        throw Error(where + ": bad element count '" + count + "'");
+      if (c > file_size) throw Error(where + ": element count " + count + " is more than the file can hold");
+      element = true;
+    } else if (key == "property") {
+      if (!element) throw Error(where + ": property before any element");
+    } else if (key == "end_header") {
+      return;
+    } else if (key != "comment" && key != "obj_info" && !key.empty()) {
+      throw Error(where + ": unknown keyword '" + key.substr(0, 40) + "'");
+    }
+    if (n > 100000) break;
+  }
+  throw Error(path + ": PLY header has no end_header");
+}
+
 // A binary STL must be exactly 84 + 50 * N bytes; CGAL would otherwise read it as ASCII.
 void check_stl_size(const std::string& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
@@ -87,6 +129,7 @@ Part load_mesh_file(const std::string& path) {
     throw Error(path + ": not a mesh file (expected .stl, .obj, .off or .ply)");
   if (ext == ".off") check_off_header(path, size);
   if (ext == ".stl") check_stl_size(path, size);
+  if (ext == ".ply") check_ply_header(path, size);
 
   std::vector<Epick::Point_3> points;
   std::vector<std::vector<std::size_t>> polygons;

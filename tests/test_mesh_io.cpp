@@ -92,7 +92,10 @@ TEST(MeshFiles, BadFilesThrowNamingTheFile) {
            {"bad_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n"},
            {"no_faces.obj", "v 0 0 0\nv 1 0 0\n"},
            {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"},
-           {"garbage.ply", "this is not a ply file\n"}}) {
+           {"garbage.ply", "this is not a ply file\n"},
+           // CGAL 5.5's PLY reader crashes on a property before any element; we refuse it first.
+           {"property_first.ply", "ply\nformat ascii 1.0\nproperty double x\nelement vertex 1\nend_header\n0\n"},
+           {"huge_element.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty double x\nend_header\n"}}) {
     const std::string p = write(name, text);
     try {
       load_scene(p);
