@@ -230,11 +230,16 @@ bool FramebufferCollision::penetrating(std::size_t moving_part, const glm::dvec3
   glUseProgram(m.program);
   const bool d1 = !closed.empty();
   const bool d2 = m.scene.parts[moving_part].info.closed;
-  if (d1) m.direction(pv, mover, closed, m.queries[0]);
-  if (d2) m.direction(pv, all, mover, m.queries[1]);
+  // Direction 2 runs only when direction 1 saw nothing (one readback each).
   GLuint64 s1 = 0, s2 = 0;
-  if (d1) glGetQueryObjectui64v(m.queries[0], GL_QUERY_RESULT, &s1);
-  if (d2) glGetQueryObjectui64v(m.queries[1], GL_QUERY_RESULT, &s2);
+  if (d1) {
+    m.direction(pv, mover, closed, m.queries[0]);
+    glGetQueryObjectui64v(m.queries[0], GL_QUERY_RESULT, &s1);
+  }
+  if (d2 && s1 == 0) {
+    m.direction(pv, all, mover, m.queries[1]);
+    glGetQueryObjectui64v(m.queries[1], GL_QUERY_RESULT, &s2);
+  }
 
   // Leave the state as the renderer expects it.
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);

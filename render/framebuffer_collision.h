@@ -15,7 +15,8 @@
 //     and no depth write, stencil INCR_WRAP on front faces and DECR_WRAP on back faces, with
 //     GL_DEPTH_CLAMP so that faces in front of the near plane still count; then draw M's edges
 //     again (depth LEQUAL, stencil NOTEQUAL 0) inside a GL_SAMPLES_PASSED query.
-//  3. Direction "S's edges in M": the same with the roles swapped (when M is closed).
+//  3. Direction "S's edges in M": the same with the roles swapped (when M is closed), run only
+//     when direction 1 counted nothing (its query result is read first).
 //  A non-zero sample count in either direction = penetrating. Both directions together find
 //  crossing surfaces (the part of an edge past the other surface is inside it) and containment.
 //
@@ -73,15 +74,16 @@ class FramebufferCollision {
   // is skipped if listed). Inputs: indices must be < scene part count (else ofs::Error).
   // Output: true = the image test saw an edge inside the other object (see the limits above:
   // contact may read as true, sub-pixel penetration as false). Cost: 0 GL work when no static
-  // box overlaps; else about 6 draw calls per overlapping part + 2 clears of resolution^2 and
-  // one occlusion-query readback (a GPU sync).
+  // box overlaps; else per direction about 3 draw calls per overlapping part, one clear of
+  // resolution^2 and one occlusion-query readback (a GPU sync). On llvmpipe the fill of
+  // resolution^2 pixels dominates (about 6 ms at 256^2 to 40 ms at 2048^2 on 2 cores).
   bool penetrating(std::size_t moving_part, const glm::dvec3& translation,
                    const std::vector<std::size_t>& static_parts);
 
   // Diagnostics of the last query.
   struct Stats {
     std::uint64_t samples_mover_edges = 0;   // edge pixels of M found inside S
-    std::uint64_t samples_static_edges = 0;  // edge pixels of S found inside M
+    std::uint64_t samples_static_edges = 0;  // edge pixels of S found inside M (0 if not run)
     int static_parts_drawn = 0;              // after the broad phase
     double pixel_size = 0.0;                 // world size of one pixel (0: no GL pass ran)
   };

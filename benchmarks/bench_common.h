@@ -1,0 +1,282 @@
+// Shared by the benchmark programs: quick mode, timing and percentiles, the seeded pose set
+// near contact (accuracy and speed use the same poses), scenes from the built-ins and from
+// the shared glTF models, and FCL glue when FCL is available (OFS_HAVE_FCL).
+#pragma once
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/builtin_params.h"
+#include "geometry/builtin_scenes.h"
+#include "geometry/exact.h"
+#include "geometry/mesh_builders.h"
+#include "geometry/mesh_topology.h"
+#include "geometry/scene_io.h"
+#include "render/gl_context.h"
+
+#if __has_include(<fcl/fcl.h>)
+#include <fcl/fcl.h>
+#define OFS_HAVE_FCL 1
+#else
+#define OFS_HAVE_FCL 0
+#endif
+
+namespace ofs::bench {
+
+// Quick mode (tiny sizes, for CI): OFS_BENCH_QUICK=1 in the environment, or --quick on the
+// command line (strip_quick_flag removes it before Google Benchmark sees the arguments).
+inline bool& quick_flag() {
+  static bool q = [] {
+    const char* e = std::getenv("OFS_BENCH_QUICK");
+    return e && *e && std::string(e) != "0";
+  }();
+  return q;
+}
+inline bool quick() { return quick_flag(); }
+inline void strip_quick_flag(int& argc, char** argv) {
+  int w = 1;
+  for (int r = 1; r < argc; ++r) {
+    if (std::string(argv[r]) == "--quick") quick_flag() = true;
+    else argv[w++] = argv[r];
+  }
+  argc = w;
+}
+// An integer from the environment (e.g. OFS_BENCH_POSES), or `fallback`.
+inline int env_int(const char* name, int fallback) {
+  const char* e = std::getenv(name);
+  return e && *e ? std::atoi(e) : fallback;
+}
+inline std::string shared_dir() { return OFS_SHARED_DIR; }
+
+using Clock = std::chrono::steady_clock;
+inline double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+// q-quantile (0..1) by linear interpolation; NaN for an empty sample.
+inline double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const std::size_t i = std::size_t(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+inline double median(const std::vector<double>& v) { return quantile(v, 0.5); }
+
+// Records the GL renderer and FCL availability in the JSON context ("gl_renderer", "fcl").
+inline void add_context() {
+  benchmark::AddCustomContext("gl_renderer", GlContext::shared_headless().description());
+  benchmark::AddCustomContext("fcl", OFS_HAVE_FCL ? "0.7" : "absent");
+  benchmark::AddCustomContext("quick", quick() ? "1" : "0");
+}
+
+// Adds a closed floor box (x/z margin around the scene, 5% of its size thick) whose top is
+// exactly at the scene's lowest y, so that the lowest part rests on it.
+inline void add_floor_under(Scene& s) {
+  const Bounds b = s.bounds();
+  const double size = 2.0 * b.radius(), m = 0.5 * size;
+  Part f;
+  f.name = "bench-floor";
+  f.mesh = make_box({b.min.x - m, b.min.y - 0.05 * size, b.min.z - m}, {b.max.x + m, b.min.y, b.max.z + m});
+  f.info = compute_mesh_info(f.mesh);
+  s.parts.push_back(f);
+  s.finalize();
+  s.make_names_unique();
+}
+
+// A mover and its static side, with the exact structures built once.
+struct Subject {
+  std::size_t scene = 0, part = 0;
+  std::vector<std::size_t> statics;
+  std::unique_ptr<ExactStatic> exact_static;
+  std::unique_ptr<ExactMover> exact_mover;
+  double size = 1.0;  // bounding-sphere diameter of the part
+};
+
+// One pose near contact.
+struct Pose {
+  std::size_t subject = 0;
+  glm::dvec3 t{0.0};     // world translation of the part (Part::translation)
+  glm::dvec3 view{0.0};  // view direction for the framebuffer test
+  std::string category;  // resting, approach, bolt-tight, bolt-loose, gltf
+  double offset_rel = 0.0;  // signed offset / part size (+ toward or into contact), 0 = exact contact
+  Relation exact = Relation::Separate;
+};
+
+struct PoseSet {
+  std::vector<Scene> scenes;
+  std::vector<std::string> scene_names;
+  std::vector<Subject> subjects;
+  std::vector<Pose> poses;
+  const Scene& scene_of(const Pose& p) const { return scenes[subjects[p.subject].scene]; }
+};
+
+inline std::size_t add_subject(PoseSet& ps, std::size_t scene, const std::string& part) {
+  Subject s;
+  s.scene = scene;
+  const Scene& sc = ps.scenes[scene];
+  s.part = sc.part_index(part);
+  for (std::size_t i = 0; i < sc.parts.size(); ++i)
+    if (i != s.part) s.statics.push_back(i);
+  s.exact_static = std::make_unique<ExactStatic>(sc, s.statics);
+  s.exact_mover = std::make_unique<ExactMover>(sc.parts[s.part]);
+  s.size = 2.0 * sc.part_bounds(s.part).radius();
+  ps.subjects.push_back(std::move(s));
+  return ps.subjects.size() - 1;
+}
+
+inline glm::dvec3 random_unit(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (;;) {
+    glm::dvec3 v(n(rng), n(rng), n(rng));
+    const double l = glm::length(v);
+    if (l > 1e-6) return v / l;
+  }
+}
+// A view direction like a user's camera: looking down at 15..85 degrees, any azimuth.
+inline glm::dvec3 random_view(std::mt19937& rng) {
+  std::uniform_real_distribution<double> az(0, 2 * M_PI), el(15, 85);
+  const double a = az(rng), e = glm::radians(el(rng));
+  return {-std::cos(e) * std::cos(a), -std::sin(e), -std::cos(e) * std::sin(a)};
+}
+// 0 with probability p0, else 10^u with u uniform in [-6, -2].
+inline double random_offset(std::mt19937& rng, double p0 = 0.1) {
+  std::uniform_real_distribution<double> u(0, 1), e(-6, -2);
+  if (u(rng) < p0) return 0.0;
+  return std::pow(10.0, e(rng));
+}
+
+// The seeded pose set: n poses (at least 1), mixed over the categories (about 25% resting on
+// lounge, 30% approach on lounge, 20% tight bolt, 10% loose bolt, 15% glTF models on a floor).
+// Every pose carries its exact classification. Prints progress to stderr.
+inline PoseSet make_poses(int n, unsigned seed) {
+  PoseSet ps;
+  ps.scenes.push_back(make_builtin_scene("lounge"));
+  ps.scene_names.push_back("lounge");
+  ps.scenes.push_back(make_builtin_scene("bolt-plate"));
+  ps.scene_names.push_back("bolt-plate");
+  ps.scenes.push_back(make_builtin_scene("bolt-plate-loose"));
+  ps.scene_names.push_back("bolt-plate-loose");
+  for (const char* m : {"Duck/glTF/Duck.gltf", "Box/glTF/Box.gltf"}) {
+    Scene s = load_scene(shared_dir() + "/data/gltf/" + m);
+    add_floor_under(s);
+    ps.scenes.push_back(std::move(s));
+    ps.scene_names.push_back(m);
+  }
+  std::vector<std::size_t> lounge;
+  for (const char* p : {"ottoman", "seat-cushion", "leg-1", "backrest", "armrest-left", "frame"})
+    lounge.push_back(add_subject(ps, 0, p));
+  const std::size_t bolt = add_subject(ps, 1, "bolt"), loose = add_subject(ps, 2, "bolt");
+  const std::size_t duck = add_subject(ps, 3, ps.scenes[3].parts[0].name);
+  const std::size_t box = add_subject(ps, 4, ps.scenes[4].parts[0].name);
+
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  auto finish = [&](Pose p) {
+    const Subject& s = ps.subjects[p.subject];
+    p.exact = classify(*s.exact_mover, p.t, *s.exact_static);
+    ps.poses.push_back(p);
+    if (ps.poses.size() % 1000 == 0) std::fprintf(stderr, "  poses: %zu / %d\n", ps.poses.size(), n);
+  };
+  // Resting: the rest pose (a contact) moved by offset_rel * size along a random direction.
+  auto resting = [&](std::size_t subj, const char* cat) {
+    const Subject& s = ps.subjects[subj];
+    Pose p{subj, {}, random_view(rng), cat, random_offset(rng), Relation::Separate};
+    p.t = ps.scenes[s.scene].parts[s.part].translation + p.offset_rel * s.size * random_unit(rng);
+    finish(p);
+  };
+  // Approach: from half a size away along a random direction, the exact first touch back
+  // toward the rest pose, then +offset (into) or -offset (away) along that line.
+  auto approach = [&](std::size_t subj, const char* cat) {
+    const Subject& s = ps.subjects[subj];
+    for (int tries = 0; tries < 20; ++tries) {
+      const glm::dvec3 d = random_unit(rng);
+      const glm::dvec3 t0 = ps.scenes[s.scene].parts[s.part].translation + 0.5 * s.size * d;
+      if (classify(*s.exact_mover, t0, *s.exact_static) != Relation::Separate) continue;
+      const Impact imp = time_of_impact(*s.exact_mover, t0, -d, 0.0, 0.6 * s.size, *s.exact_static);
+      if (!imp.hit) continue;
+      const double off = random_offset(rng);
+      const double sign = u01(rng) < 0.5 ? 1.0 : -1.0;
+      Pose p{subj, imp.translation - sign * off * s.size * d, random_view(rng), cat, sign * off, Relation::Separate};
+      finish(p);
+      return;
+    }
+    resting(subj, cat);
+  };
+  // The bolt on the hole's axis at a depth, with a lateral offset (0 or relative to its size),
+  // viewed straight down or 35 / 60 degrees off the axis.
+  auto bolt_pose = [&](std::size_t subj, const char* cat, double lateral_max) {
+    using namespace builtin;
+    const Subject& s = ps.subjects[subj];
+    const int k = std::uniform_int_distribution<int>(0, 20)(rng);
+    const double dy = k == 0 ? 0.0 : k == 1 ? -kShaftLength : k == 2 ? -2 * kChamfer : -kShaftLength * u01(rng);
+    double off = lateral_max > 0 ? lateral_max * u01(rng) : random_offset(rng, 0.4) * s.size;
+    const double a = 2 * M_PI * u01(rng);
+    const double tilt = glm::radians(std::vector<double>{0.0, 35.0, 60.0}[std::uniform_int_distribution<int>(0, 2)(rng)]);
+    const double va = 2 * M_PI * u01(rng);
+    Pose p{subj, {kHoleX - kBoltStartX + off * std::cos(a), dy, kHoleZ - kBoltStartZ + off * std::sin(a)},
+           {std::sin(tilt) * std::cos(va), -std::cos(tilt), std::sin(tilt) * std::sin(va)}, cat,
+           off / s.size, Relation::Separate};
+    finish(p);
+  };
+  const double clearance = builtin::kLooseHoleRadius - builtin::kBoltRadius;
+  for (int i = 0; i < std::max(n, 1); ++i) {
+    const double r = u01(rng);
+    if (r < 0.25) resting(lounge[std::uniform_int_distribution<std::size_t>(0, lounge.size() - 1)(rng)], "resting");
+    else if (r < 0.55) approach(lounge[std::uniform_int_distribution<std::size_t>(0, lounge.size() - 1)(rng)], "approach");
+    else if (r < 0.75) bolt_pose(bolt, "bolt-tight", 0.0);
+    else if (r < 0.85) bolt_pose(loose, "bolt-loose", 1.5 * clearance);
+    else if (u01(rng) < 0.5) resting(u01(rng) < 0.7 ? duck : box, "gltf");
+    else approach(u01(rng) < 0.7 ? duck : box, "gltf");
+  }
+  return ps;
+}
+
+#if OFS_HAVE_FCL
+// FCL 0.7 (OBBRSS BVHs) for every part of a scene, at rest; queries place the mover at t.
+struct FclScene {
+  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
+  explicit FclScene(const Scene& s) {
+    for (const Part& p : s.parts) {
+      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Vector3d> v;
+      for (const auto& w : p.world_vertices_at_rest()) v.emplace_back(w.x, w.y, w.z);
+      std::vector<fcl::Triangle> tr;
+      for (const auto& t : p.mesh.triangles) tr.emplace_back(t.x, t.y, t.z);
+      m->beginModel(int(tr.size()), int(v.size()));
+      m->addSubModel(v, tr);
+      m->endModel();
+      models.push_back(m);
+    }
+  }
+  // fcl::collide of the mover at t against each static part at its translation.
+  bool collide(const Scene& s, std::size_t part, const glm::dvec3& t, const std::vector<std::size_t>& statics) const {
+    fcl::Transform3d tm = fcl::Transform3d::Identity();
+    tm.translation() = fcl::Vector3d(t.x, t.y, t.z);
+    fcl::CollisionObjectd mo(models[part], tm);
+    for (std::size_t i : statics) {
+      fcl::Transform3d ts = fcl::Transform3d::Identity();
+      const glm::dvec3 o = s.parts[i].translation;
+      ts.translation() = fcl::Vector3d(o.x, o.y, o.z);
+      fcl::CollisionObjectd so(models[i], ts);
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      if (fcl::collide(&mo, &so, req, res) > 0 || res.isCollision()) return true;
+    }
+    return false;
+  }
+};
+#endif
+
+}  // namespace ofs::bench
