@@ -84,7 +84,8 @@ double query_pad(const Ctx& c, const glm::dvec3& t0, const glm::dvec3& d, double
 // doubles (floor/ceil per component) for a Contact; else step from the nearest pose along
 // `away` by 1, 2, 4, ... ulps per component until it does not penetrate. rel: its class.
 glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0,
-                      const glm::dvec3& d, const Q& sx, const glm::dvec3& away, Relation& rel) {
+                      const glm::dvec3& d, const Q& sx, const glm::dvec3& away, Relation& rel,
+                      const glm::dvec3* fallback = nullptr, double max_back = HUGE_VAL) {
   glm::dvec3 r(0.0), lo(0.0), hi(0.0);
   for (int i = 0; i < 3; ++i) {
     const Q x = Q(t0[i]) + sx * Q(d[i]);
@@ -109,19 +110,25 @@ glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, con
     }
   }
   if (rel != Relation::Penetrating) return r;
-  for (int k = 0; k < 64; ++k) {
-    const double ulps = std::ldexp(1.0, k);
-    glm::dvec3 c = r;
-    for (int i = 0; i < 3; ++i) {
-      if (away[i] == 0.0) continue;
-      const double ulp = std::abs(std::nextafter(r[i], away[i] > 0 ? HUGE_VAL : -HUGE_VAL) - r[i]);
-      c[i] = r[i] + (away[i] > 0 ? 1.0 : -1.0) * ulps * std::max(ulp, 4.9e-324);
-    }
+  // Step back along `away` (a line, not per component) by 1, 2, 4, ... of the largest
+  // component's ulp, never further than max_back (the distance back to the query's start):
+  // past that, the start pose itself (`fallback`, valid by the caller's contract) is kept.
+  const double away_len = glm::length(away);
+  double unit = 4.9e-324;
+  for (int i = 0; i < 3; ++i) unit = std::max(unit, std::abs(std::nextafter(r[i], HUGE_VAL) - r[i]));
+  for (int k = 0; k < 64 && away_len > 0.0; ++k) {
+    const double step = std::ldexp(unit, k);
+    if (step > max_back) break;
+    const glm::dvec3 c = r + (step / away_len) * away;
     const Relation cr = classify_impl(m, c, s);
     if (cr != Relation::Penetrating) {
       rel = cr;
       return c;
     }
+  }
+  if (fallback) {
+    rel = classify_impl(m, *fallback, s);
+    return *fallback;
   }
   return r;  // could not leave penetration (the start pose itself penetrates)
 }
@@ -261,7 +268,10 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   Impact imp;
   imp.hit = true;
   nearest_double_q(best, imp.s);
-  imp.translation = round_pose(c.m, c.s, t0, d, best, -d, imp.relation);
+  // Never step back past the query's start (valid for a FirstPenetration query).
+  const glm::dvec3 start = t0 + s_min * d;
+  const double back_room = std::max(0.0, (imp.s - s_min) * glm::length(d));
+  imp.translation = round_pose(c.m, c.s, t0, d, best, -d, imp.relation, &start, back_room);
   glm::dvec3 a[3], b[3];
   c.tri(cands[win].mt, cands[win].ut, a, b);
   const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cands[win].ut),

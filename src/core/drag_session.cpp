@@ -2,6 +2,8 @@
 #include "src/core/drag_session.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 
 #include "geometry/error.h"
@@ -10,6 +12,11 @@
 #include "src/core/surface_choice.h"
 
 namespace ofs {
+
+#define TRACE(...) \
+  do {                                                  \
+    if (std::getenv("OFS_TRACE")) std::fprintf(stderr, __VA_ARGS__); \
+  } while (0)
 
 namespace {
 
@@ -150,21 +157,29 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
   return std::nullopt;
 }
 
-// The tight-fit guidance: a slide along blocking contacts, accepted only when it keeps the
-// grab point within a few pixels of the cursor and either comes to rest in a pocket
-// (converged), runs in a channel (two or more independent contacts: a shaft in its hole), or
-// gets deeper along the ray than it strays sideways.
-std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal,
-                                                    const Ray& ray) const {
+// The tight-fit guidance (god-object): slides along blocking contacts, keeping the grab
+// point within a few pixels of the cursor. Approach: from the last valid pose toward a goal
+// that would penetrate, as far as the contacts allow. Deepen: on along the ray from a pose
+// the snap left blocked, accepted only when the slide ends blocked again (not in free
+// space) after getting deeper than it strayed sideways, and either came to rest in a pocket
+// (converged), ran in a channel (two or more independent contacts: a shaft in its hole), or
+// went deep (three times the sideways allowance): the bolt drops in, a part resting on a
+// floor does not skate away.
+std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
+                                                    SlideKind kind) const {
   const glm::dvec3 g = grab_point(from);
   const double depth = std::max(glm::dot(g - ray.origin, ray.direction), 1e-9);
   const double pixel = 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
   SlideCap cap{ray, grab_press_ - start_translation_, 4.0 * pixel};
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
-  if (r.translation == from || gain <= cap.max_distance) return std::nullopt;
-  if (relation_at(r.translation) != Relation::Contact) return std::nullopt;  // fell into free space
-  if (r.converged || r.reached_goal || r.constraints >= 2 || gain > 3.0 * cap.max_distance) return r.translation;
+  TRACE("  slide%d -> (%.9g,%.9g,%.9g) conv %d capped %d reached %d cons %d gain %g cap %g\n", int(kind),
+        r.translation.x, r.translation.y, r.translation.z, r.converged, r.capped, r.reached_goal, r.constraints,
+        gain, cap.max_distance);
+  if (r.translation == from) return std::nullopt;
+  if (kind == SlideKind::Approach) return r.translation;
+  if (r.reached_goal || gain <= cap.max_distance) return std::nullopt;
+  if (r.converged || r.constraints >= 2 || gain > 3.0 * cap.max_distance) return r.translation;
   return std::nullopt;
 }
 
@@ -250,16 +265,18 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const auto tc = Clock::now();
   bool penetrating = relation_at(t2) == Relation::Penetrating;
   tm.check_ms += ms_since(tc);
+  TRACE("  t1 (%.9g,%.9g,%.9g) pen %d face %d\n", t2.x, t2.y, t2.z, int(penetrating), step.surface_face ? int(*step.surface_face) : -1);
   if (!penetrating && step.mode == StepMode::Surface) {
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped;
+    TRACE("  snapped (%.9g,%.9g,%.9g) rel %s\n", t2.x, t2.y, t2.z, to_string(relation_at(t2)));
     // A snap blocked short of a fit (a shaft over its hole, off-axis by a pixel): slide on.
-    if (auto slid = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray)) t2 = *slid;
+    if (auto slid = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *slid;
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
-    if (auto slid = guided_slide(t_prev, t2, ray); slid && glm::length(*slid - t_prev) > 0.0) {
+    if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach)) {
       t2 = *slid;
-      if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray)) t2 = *deeper;
+      if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *deeper;
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
                  SurfaceChoiceOptions neg = so;
                  neg.allow_negative = true;

@@ -78,8 +78,9 @@ class DragSession {
   };
   std::optional<Landing> land_on_surfaces(const glm::dvec3& t, const std::vector<SurfaceCandidate>& cands,
                                           const Ray& ray) const;
-  std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal,
-                                         const Ray& ray) const;
+  enum class SlideKind { Approach, Deepen };
+  std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
+                                         SlideKind kind) const;
   void check_pixel(glm::dvec2 pixel) const;
 
   const Scene& scene_;

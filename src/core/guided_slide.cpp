@@ -2,14 +2,18 @@
 #include "src/core/guided_slide.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace ofs {
 
 namespace {
 
-// Solves the 1..3 normals equality projection x = v - sum(l_i n_i), dot(n_i, x) = 0.
+// Solves the 1..3 normals equality projection x = v - sum(l_i n_i), dot(n_i, x) = 0. For the
+// inequality problem (dot(n_i, x) >= 0) the multipliers of active constraints are -l_i >= 0.
 bool project_equalities(const glm::dvec3& v, const glm::dvec3* n, int k, glm::dvec3& x, double* lambda) {
   if (k == 1) {
     double nn = glm::dot(n[0], n[0]);
@@ -54,10 +58,12 @@ int independent_count(const std::vector<glm::dvec3>& normals) {
   return rank;
 }
 
-// Largest s in [0, s_max] keeping |w0 + s*wv| <= cap (w: grab point's offset from the ray).
+// Largest s in [0, s_max] keeping |w0 + s*wv| <= max(cap, |w0|) (w: the grab point's offset
+// from the ray): a leg may always bring the grab point back toward the cursor.
 double cap_limit(const glm::dvec3& w0, const glm::dvec3& wv, double cap, double s_max) {
+  cap = std::max(cap, glm::length(w0));
   double a = glm::dot(wv, wv), b = 2.0 * glm::dot(w0, wv), c = glm::dot(w0, w0) - cap * cap;
-  if (c > 0.0) return 0.0;  // already outside the cap
+  c = std::min(c, 0.0);
   if (a == 0.0) return s_max;
   double root = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c))) / (2.0 * a);
   return std::clamp(root, 0.0, s_max);
@@ -66,6 +72,25 @@ double cap_limit(const glm::dvec3& w0, const glm::dvec3& wv, double cap, double 
 glm::dvec3 ray_offset(const Ray& ray, const glm::dvec3& p) {
   glm::dvec3 q = p - ray.origin;
   return q - glm::dot(q, ray.direction) * ray.direction;
+}
+
+// A pose the contacts pin down (a bolt centred in its hole) is a rational point that legs of
+// rounded doubles approach only to within ulps, while a zero-clearance fit admits no pose
+// off it. Try the nearest points of coarser dyadic grids (2^-32 .. 2^-48 m, where scene
+// coordinates usually live): the first that the exact check accepts, near enough, wins.
+std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
+                                         double tolerance) {
+  for (int k = 32; k <= 48; k += 4) {
+    const double scale = std::ldexp(1.0, k);
+    glm::dvec3 c;
+    for (int i = 0; i < 3; ++i) c[i] = std::nearbyint(t[i] * scale) / scale;
+    if (c == t || glm::length(c - t) > tolerance) continue;
+    Relation rel = classify(mover, c, scene);
+    if (std::getenv("OFS_TRACE"))
+      std::fprintf(stderr, "    snap k=%d (%.17g,%.17g,%.17g) from (%.17g,%.17g,%.17g) %d\n", k, c.x, c.y, c.z, t.x, t.y, t.z, int(rel));
+    if (rel != Relation::Penetrating) return c;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -85,12 +110,12 @@ glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dv
   for (int i = 0; i < m; ++i) {
     sel[0] = normals[i];
     glm::dvec3 x;
-    if (project_equalities(v, sel, 1, x, lambda) && lambda[0] >= 0 && feasible(x) &&
+    if (project_equalities(v, sel, 1, x, lambda) && lambda[0] <= 0 && feasible(x) &&
         glm::dot(x - v, x - v) < best_dist)
       best = x, best_dist = glm::dot(x - v, x - v);
     for (int j = i + 1; j < m; ++j) {
       sel[1] = normals[j];
-      if (project_equalities(v, sel, 2, x, lambda) && lambda[0] >= 0 && lambda[1] >= 0 && feasible(x) &&
+      if (project_equalities(v, sel, 2, x, lambda) && lambda[0] <= 0 && lambda[1] <= 0 && feasible(x) &&
           glm::dot(x - v, x - v) < best_dist)
         best = x, best_dist = glm::dot(x - v, x - v);
     }
@@ -104,31 +129,54 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   r.translation = from;
   std::vector<glm::dvec3> normals;
   const double scale = std::max(glm::length(goal - from), 1e-300);
-  for (int leg = 0; leg < max_legs; ++leg) {
+  // Once per slide, a pinned pose is snapped onto the exact point the contacts define.
+  int leg = 0;
+  bool snapped = false;
+  auto try_snap = [&]() {
+    if (snapped || independent_count(normals) < 2) return false;
+    snapped = true;
+    auto c = snap_to_dyadic(mover, scene, r.translation, 1e-6 * scale);
+    if (!c) return false;
+    r.translation = *c;
+    r.converged = false;
+    normals.clear();
+    leg = 0;  // a fresh start from the pinned pose
+    return true;
+  };
+  for (; leg < max_legs; ++leg) {
     glm::dvec3 rem = goal - r.translation;
     if (glm::length(rem) <= 1e-12 * scale) {
       r.reached_goal = true;
       break;
     }
     glm::dvec3 v = project_on_constraints(rem, normals);
+    // Components left by rounding the projection (a shaft pinned in an axis-aligned hole
+    // can move only exactly along the axis) are dropped.
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(v[i]) < 1e-9 * glm::length(v)) v[i] = 0.0;
     if (glm::length(v) <= 1e-12 * scale) {
       r.converged = true;
+      if (try_snap()) continue;
       break;
     }
     glm::dvec3 w0 = ray_offset(cap.ray, r.translation + cap.grab_minus_translation);
     glm::dvec3 wv = v - glm::dot(v, cap.ray.direction) * cap.ray.direction;
     double s_max = cap_limit(w0, wv, cap.max_distance, 1.0);
-    if (s_max <= 0.0) {
+    if (s_max <= 1e-12) {
       r.capped = true;
       break;
     }
     Impact imp = time_of_impact(mover, r.translation, v, 0.0, s_max, scene, ImpactUntil::FirstPenetration);
+    if (std::getenv("OFS_TRACE"))
+      std::fprintf(stderr, "    leg from (%.9g,%.9g,%.9g) v (%.3g,%.3g,%.3g) smax %g hit %d s %g n (%.3g,%.3g,%.3g) kind %d face %u -> (%.9g,%.9g,%.9g) rel %d\n", r.translation.x, r.translation.y, r.translation.z, v.x, v.y, v.z,
+                   s_max, imp.hit, imp.s, imp.normal.x, imp.normal.y, imp.normal.z, int(imp.kind), imp.static_face, imp.translation.x, imp.translation.y, imp.translation.z, int(imp.relation));
     if (imp.hit) {
       r.translation = imp.translation;
       bool known = false;
       for (const auto& n : normals) known = known || glm::length(n - imp.normal) < 1e-12;
       if (known && imp.s <= 0.0) {
         r.converged = true;  // the same contact blocks again: nothing left to slide along
+        if (try_snap()) continue;
         break;
       }
       if (!known) normals.push_back(imp.normal);
