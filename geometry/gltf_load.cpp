@@ -227,6 +227,7 @@ void pre_check(const std::string& path, const GltfContainer& c, Scene& scene, Fs
       if (!b.is_object() || !b.contains("byteLength") || !b["byteLength"].is_number_unsigned())
         throw Error(path + ": " + what + " has no valid byteLength");
       const std::uint64_t len = b["byteLength"].get<std::uint64_t>();
+      if (len == 0) throw Error(path + ": " + what + " has byteLength 0 (the minimum is 1)");
       if (!b.contains("uri")) {
         if (!c.binary) throw Error(path + ": " + what + " has no uri");
         if (i != 0) throw Error(path + ": " + what + " has no uri (only buffer 0 may use the BIN chunk)");
@@ -336,13 +337,19 @@ Scene load_gltf(const std::string& path) {
   loader.SetImageLoader(&skip_image, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  bool ok;
-  if (c.binary)
-    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                     st.base.string());
-  else
-    ok = loader.LoadASCIIFromString(&model, &err, &warn, c.json.data(), static_cast<unsigned int>(c.json.size()),
-                                    st.base.string());
+  bool ok = false;
+  try {
+    if (c.binary)
+      ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
+                                       st.base.string());
+    else
+      ok = loader.LoadASCIIFromString(&model, &err, &warn, c.json.data(), static_cast<unsigned int>(c.json.size()),
+                                      st.base.string());
+  } catch (const std::bad_alloc&) {
+    throw Error(path + ": not a valid glTF file (sizes too large to load)");
+  } catch (const std::exception& e) {  // tinygltf's own range checks (vector::at and the like)
+    throw Error(path + ": not a valid glTF file (" + one_line(e.what()) + ")");
+  }
   if (!ok || !err.empty()) {
     std::string first = err.substr(0, err.find('\n'));
     first = one_line(first.empty() ? "parse failed" : first);
