@@ -24,6 +24,8 @@
 #include "geometry/mesh_topology.h"
 #include "geometry/scene_io.h"
 #include "render/gl_context.h"
+#include "render/renderer.h"
+#include "src/core/drag_session.h"
 
 #if __has_include(<fcl/fcl.h>)
 #include <fcl/fcl.h>
@@ -241,6 +243,75 @@ inline PoseSet make_poses(int n, unsigned seed) {
     else approach(u01(rng) < 0.7 ? duck : box, "gltf");
   }
   return ps;
+}
+
+// ---- scripted drags (scaling, latency, task benchmarks) ----
+
+inline Camera look(const glm::dvec3& eye, const glm::dvec3& target, double fov = 45.0) {
+  Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.up = {0, 1, 0};
+  c.fov_deg = fov;
+  return c;
+}
+inline glm::dvec2 pixel_of(const Camera& cam, const Viewport& vp, const glm::dvec3& world) {
+  const glm::dvec3 p = cam.project(vp, world);
+  return {std::floor(p.x), std::floor(p.y)};
+}
+
+struct DragResult {
+  bool refused = false;     // the session refused to start (error says why)
+  std::string error;
+  double begin_ms = 0;
+  std::vector<DragStep> steps;
+  glm::dvec3 final_translation{0.0};  // the part's world translation at release
+};
+
+// Press at path[0], `between` interpolated events plus one at each further point, release.
+// The scene is not changed. Errors at begin are returned (refused), not thrown.
+inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& cam,
+                           const Viewport& vp, const std::vector<glm::dvec2>& path, const std::string& technique,
+                           CollisionCheck collision = CollisionCheck::Exact, int between = 0) {
+  DragResult r;
+  DragOptions o;
+  o.technique = parse_technique(technique);
+  o.collision = collision;
+  std::unique_ptr<DragSession> s;
+  try {
+    s = std::make_unique<DragSession>(scene, renderer, part, cam, vp, path.at(0), o);
+  } catch (const std::exception& e) {
+    r.refused = true;
+    r.error = e.what();
+    return r;
+  }
+  r.begin_ms = s->begin_ms();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (int k = 1; k <= between + 1; ++k) {
+      const glm::dvec2 p = glm::round(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / (between + 1)));
+      r.steps.push_back(s->update(p));
+    }
+  r.final_translation = s->part_translation();
+  return r;
+}
+
+// Sets step-latency counters on a benchmark: median / p95 of total_ms and the breakdown medians.
+inline void step_counters(benchmark::State& st, const std::vector<DragStep>& steps, const std::string& prefix = "") {
+  std::vector<double> total, back, surf, move, check;
+  for (const DragStep& s : steps) {
+    total.push_back(s.timings.total_ms);
+    back.push_back(s.timings.back_render_ms);
+    surf.push_back(s.timings.surface_ms);
+    move.push_back(s.timings.move_ms);
+    check.push_back(s.timings.check_ms);
+  }
+  st.counters[prefix + "steps"] = double(steps.size());
+  st.counters[prefix + "step_median_ms"] = steps.empty() ? 0 : median(total);
+  st.counters[prefix + "step_p95_ms"] = steps.empty() ? 0 : quantile(total, 0.95);
+  st.counters[prefix + "back_render_ms"] = steps.empty() ? 0 : median(back);
+  st.counters[prefix + "surface_ms"] = steps.empty() ? 0 : median(surf);
+  st.counters[prefix + "move_ms"] = steps.empty() ? 0 : median(move);
+  st.counters[prefix + "check_ms"] = steps.empty() ? 0 : median(check);
 }
 
 #if OFS_HAVE_FCL
