@@ -219,6 +219,10 @@ TEST(BadInput, MoreMalformedGltf) {
   Tri e;
   e.doc["asset"]["version"] = "1.0";
   expect_one_line_error(e.gltf("version"), {"version 1.0"});
+  Tri g;
+  json zero = g.doc;
+  zero["buffers"] = {{{"byteLength", 0}, {"uri", "data:application/octet-stream;base64,"}}};
+  expect_one_line_error(write("zero_buffer.gltf", zero.dump()), {"buffer 0", "byteLength 0"});
   Tri f;
   json doc = f.doc;
   doc["buffers"] = {{{"byteLength", 42}, {"uri", "../outside.bin"}}};

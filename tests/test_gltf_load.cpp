@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include <unistd.h>
 
@@ -412,6 +413,62 @@ TEST(Generated, MissingTexturesAreNotNeeded) {
   b.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
   Scene s = load_scene(b.write("texture.gltf"));
   EXPECT_EQ(s.face_count(), 1u);
+}
+
+// Mutated copies of a real .glb (random bytes, and random edits of its JSON values) either
+// load or throw ofs::Error: never another exception, never a crash.
+TEST(Robustness, MutatedGlbThrowsOnlyOfsError) {
+  std::ifstream in(kData + "Box/glTF-Binary/Box.glb", std::ios::binary);
+  const std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint32_t jlen;
+  std::memcpy(&jlen, glb.data() + 12, 4);
+  const json doc = json::parse(glb.substr(20, jlen));
+  const std::string bin_chunk = glb.substr(20 + jlen);
+  const std::string path = (temp_dir() / "mutated.glb").string();
+  std::mt19937 rng(12345);
+  const double values[] = {-1, 0, 1, 2, 3, 5, 255, 65535, 2147483647.0, 4294967296.0, 1e300, 0.5, 5121, 5123, 5126};
+  for (int it = 0; it < 600; ++it) {
+    std::string bytes;
+    if (it % 2 == 0) {
+      bytes = glb;
+      for (int k = 0, n = 1 + int(rng() % 4); k < n; ++k) {
+        std::size_t at = rng() % bytes.size();
+        if (rng() % 3 == 0) bytes.resize(at + 1);
+        else bytes[at] = char(rng());
+      }
+    } else {
+      json d = doc;
+      std::vector<json*> all;
+      std::vector<json*> todo = {&d};
+      while (!todo.empty()) {
+        json* j = todo.back();
+        todo.pop_back();
+        all.push_back(j);
+        if (j->is_structured())
+          for (auto& v : *j) todo.push_back(&v);
+      }
+      json* target = all[rng() % all.size()];
+      if (rng() % 4 == 0 && target->is_object() && !target->empty()) target->erase(target->begin());
+      else *target = values[rng() % (sizeof values / sizeof *values)];
+      std::string j = d.dump();
+      while (j.size() % 4) j += ' ';
+      auto put = [&](std::uint32_t v) { bytes.append(reinterpret_cast<const char*>(&v), 4); };
+      bytes = "glTF";
+      put(2);
+      put(static_cast<std::uint32_t>(20 + j.size() + bin_chunk.size()));
+      put(static_cast<std::uint32_t>(j.size()));
+      put(0x4E4F534Au);
+      bytes += j + bin_chunk;
+    }
+    std::ofstream(path, std::ios::binary) << bytes;
+    try {
+      load_scene(path);
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "iteration " << it << ": " << e.what();
+    }
+  }
 }
 
 }  // namespace
