@@ -43,7 +43,9 @@ glm::dmat4 gltf_local_matrix(const std::vector<double>& matrix, const std::vecto
 // Not done here: names made unique, MeshInfo, finalize (load_scene does them).
 // Every index, offset, stride and count is validated before use (accessor within its
 // bufferView, view within its buffer, indices < vertex count, finite POSITION of type float
-// VEC3, no URI that leaves the file's folder). Cost: O(file size).
+// VEC3, no URI that leaves the file's folder); at most 50 million triangles in all (nodes that
+// share a mesh each get a copy, so a small file could otherwise ask for any amount of memory).
+// Cost: O(file size + triangles).
 // Throws ofs::Error("<path>: <problem>"), one line. Safe on untrusted input.
 Scene load_gltf(const std::string& path);
 

@@ -34,6 +34,7 @@ class Converter {
       fail(who + " refers to " + kind + " " + std::to_string(i) + ", but the file has " + std::to_string(v.size()));
   }
   AccessorView view(int index, const std::string& who) const;
+  std::size_t triangles_in(const tinygltf::Mesh& mesh) const;
   void add_primitive(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh);
   void use_double_positions(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh, std::size_t base);
   void add_camera(int node, const glm::dmat4& world);
@@ -42,10 +43,31 @@ class Converter {
   const std::string& path_;
   const tinygltf::Model& m_;
   Scene& scene_;
-  std::size_t skipped_points_ = 0, skipped_lines_ = 0, empty_triangle_prims_ = 0;
+  // A small file can make many nodes instance one big mesh; each part owns its copy, so the
+  // total is capped (face ids are 32-bit anyway).
+  static constexpr std::size_t kMaxTriangles = 50'000'000;
+  std::size_t skipped_points_ = 0, skipped_lines_ = 0, empty_triangle_prims_ = 0, total_triangles_ = 0;
   std::vector<glm::dmat4> camera_world_;
   std::vector<int> camera_node_;
 };
+
+// The triangle count a mesh will produce, from the accessors' counts alone (ranges are checked
+// later, when it is converted).
+std::size_t Converter::triangles_in(const tinygltf::Mesh& mesh) const {
+  std::size_t total = 0;
+  for (const tinygltf::Primitive& p : mesh.primitives) {
+    if (p.mode < TINYGLTF_MODE_TRIANGLES || p.mode > TINYGLTF_MODE_TRIANGLE_FAN) continue;
+    int a = p.indices;
+    if (a < 0) {
+      auto it = p.attributes.find("POSITION");
+      a = it == p.attributes.end() ? -1 : it->second;
+    }
+    if (a < 0 || static_cast<std::size_t>(a) >= m_.accessors.size()) continue;
+    const std::size_t n = m_.accessors[a].count;
+    total += p.mode == TINYGLTF_MODE_TRIANGLES ? n / 3 : n >= 3 ? n - 2 : 0;
+  }
+  return total;
+}
 
 AccessorView Converter::view(int index, const std::string& who) const {
   check_index(index, m_.accessors, who, "accessor");
@@ -243,6 +265,9 @@ void Converter::run() {
     if (n.mesh < 0) continue;
     check_index(n.mesh, m_.meshes, who, "mesh");
     const tinygltf::Mesh& mesh = m_.meshes[n.mesh];
+    total_triangles_ += triangles_in(mesh);  // counted before anything is copied
+    if (total_triangles_ > kMaxTriangles)
+      fail("more than " + std::to_string(kMaxTriangles) + " triangles in the scene (nodes instancing large meshes?)");
     Part part;
     part.name = n.name;
     part.gltf_node = ni;

@@ -196,6 +196,25 @@ TEST(BadInput, EmptyScene) {
   expect_one_line_error(u.gltf("no_scenes"), {"empty scene"});
 }
 
+TEST(BadInput, InstancingBombIsRefusedBeforeCopying) {
+  // One fan of 100,000 triangles (100 kB of uint8 indices) used by 600 nodes: 60 million
+  // triangles, over the 50 million cap; refused before any part is built.
+  Tri t;
+  const std::size_t n = 100002;
+  std::string idx(n, '\0');
+  for (std::size_t i = 0; i < n; ++i) idx[i] = char(i % 3);
+  const std::string bin = raw(t.pos) + idx;
+  t.doc["accessors"][1] = {{"bufferView", 1}, {"componentType", 5121}, {"count", n}, {"type", "SCALAR"}};
+  t.doc["bufferViews"][1] = {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", n}};
+  t.doc["meshes"][0]["primitives"][0]["mode"] = 6;
+  json nodes = json::array(), roots = json::array();
+  for (int i = 0; i < 600; ++i) nodes.push_back({{"mesh", 0}}), roots.push_back(i);
+  t.doc["nodes"] = nodes;
+  t.doc["scenes"][0]["nodes"] = roots;
+  t.doc["buffers"] = {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
+  expect_one_line_error(write("bomb.gltf", t.doc.dump()), {"more than 50000000 triangles"});
+}
+
 TEST(BadInput, UnknownBuiltin) {
   const Result r = run_info("builtin:no_such_scene");
   EXPECT_EQ(r.status, 2) << r.err;
