@@ -241,7 +241,7 @@ void Converter::run() {
   check_index(si, m_.scenes, "\"scene\"", "scene");
   const tinygltf::Scene& s = m_.scenes[si];
   std::vector<char> seen(m_.nodes.size(), 0);
-  std::vector<std::pair<int, glm::dmat4>> stack;
+  std::vector<std::pair<int, glm::dmat4>> stack, mesh_nodes;
   for (auto it = s.nodes.rbegin(); it != s.nodes.rend(); ++it) {
     check_index(*it, m_.nodes, "scene " + std::to_string(si), "node");
     stack.emplace_back(*it, glm::dmat4(1.0));
@@ -264,10 +264,16 @@ void Converter::run() {
     }
     if (n.mesh < 0) continue;
     check_index(n.mesh, m_.meshes, who, "mesh");
+    total_triangles_ += triangles_in(m_.meshes[n.mesh]);
+    mesh_nodes.emplace_back(ni, world);
+  }
+  // Counted for the whole scene before any mesh is copied.
+  if (total_triangles_ > kMaxTriangles)
+    fail("more than " + std::to_string(kMaxTriangles) + " triangles in the scene (nodes instancing large meshes?)");
+  for (const auto& [ni, world] : mesh_nodes) {
+    const tinygltf::Node& n = m_.nodes[ni];
+    const std::string who = "node " + std::to_string(ni);
     const tinygltf::Mesh& mesh = m_.meshes[n.mesh];
-    total_triangles_ += triangles_in(mesh);  // counted before anything is copied
-    if (total_triangles_ > kMaxTriangles)
-      fail("more than " + std::to_string(kMaxTriangles) + " triangles in the scene (nodes instancing large meshes?)");
     Part part;
     part.name = n.name;
     part.gltf_node = ni;
