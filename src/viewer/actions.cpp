@@ -131,6 +131,8 @@ void poll_loader(App& app) {
   say(app, "opened " + r->path + " (" + std::to_string(app.scene.parts.size()) + " parts, " +
                std::to_string(app.triangles) + " triangles) camera \"" + camera_text(app.layout.views[3].camera) +
                "\" size " + std::to_string(app.width) + "x" + std::to_string(app.height));
+  for (const View& v : app.layout.views)
+    std::cout << "ofs-viewer: view " << to_string(v.kind) << " camera \"" << camera_text(v.camera) << "\"" << std::endl;
 }
 
 bool save_as(App& app, const std::string& path) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "geometry/error.h"
@@ -178,6 +179,9 @@ void move(App& app, glm::dvec2 wp) {
       d.mode = d.lifting ? "lift" : to_string(st.mode);
       if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
       app.last_step_ms = st.timings.total_ms;
+      if (std::getenv("OFS_VIEWER_TRACE"))
+        std::printf("ofs-viewer: step %g,%g %s face %d %.17g,%.17g,%.17g\n", p.x, p.y, to_string(st.mode),
+                    st.surface_face ? int(*st.surface_face) : -1, st.translation.x, st.translation.y, st.translation.z);
       d.last = st;
     }
     d.path.push_back(p);

@@ -1,7 +1,11 @@
 // GLFW input callbacks.
 #include "src/viewer/input.h"
 
+#include <deque>
+#include <set>
+
 #include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 
 #include "src/viewer/actions.h"
@@ -140,6 +144,19 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   }
 }
 
+struct KeyEvent {
+  bool is_char = false;
+  int key = 0, scancode = 0, action = 0, mods = 0;
+  unsigned codepoint = 0;
+};
+std::deque<KeyEvent> g_queue;
+int g_hold_frames = 0;
+
+void queue_key(GLFWwindow*, int key, int scancode, int action, int mods) {
+  g_queue.push_back({false, key, scancode, action, mods, 0});
+}
+void queue_char(GLFWwindow*, unsigned c) { g_queue.push_back({true, 0, 0, 0, 0, c}); }
+
 void on_drop(GLFWwindow* w, int count, const char** paths) {
   App& app = app_of(w);
   if (count > 0 && paths && paths[0]) open_scene(app, paths[0]);
@@ -154,9 +171,47 @@ void install_input(App& app) {
   glfwSetMouseButtonCallback(app.window, on_mouse_button);
   glfwSetCursorPosCallback(app.window, on_cursor);
   glfwSetScrollCallback(app.window, on_scroll);
-  glfwSetKeyCallback(app.window, on_key);
   glfwSetDropCallback(app.window, on_drop);
   glfwSetWindowCloseCallback(app.window, on_close);
+}
+
+}  // namespace ofs::viewer
+
+namespace ofs::viewer {
+
+void install_key_queue(App& app) {
+  glfwSetKeyCallback(app.window, queue_key);
+  glfwSetCharCallback(app.window, queue_char);
+}
+
+bool drain_input(App& app) {
+  if (g_hold_frames > 0) {
+    --g_hold_frames;
+    return !g_queue.empty();
+  }
+  std::set<int> seen;
+  while (!g_queue.empty()) {
+    const KeyEvent e = g_queue.front();
+    if (e.is_char) {
+      ImGui_ImplGlfw_CharCallback(app.window, e.codepoint);
+    } else {
+      if (!seen.insert(e.key).second) break;  // this key's next event waits for the next frame
+      ImGui_ImplGlfw_KeyCallback(app.window, e.key, e.scancode, e.action, e.mods);
+      const Modal modal = app.modal;
+      const bool focus = app.focus_open;
+      on_key(app.window, e.key, e.scancode, e.action, e.mods);
+      g_queue.pop_front();
+      // A shortcut that moved the keyboard focus (open field, a modal): let ImGui settle
+      // before the next keys, which are meant for that field.
+      if (app.modal != modal || app.focus_open != focus) {
+        g_hold_frames = 2;
+        break;
+      }
+      continue;
+    }
+    g_queue.pop_front();
+  }
+  return !g_queue.empty();
 }
 
 }  // namespace ofs::viewer

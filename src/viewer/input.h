@@ -6,7 +6,16 @@
 
 namespace ofs::viewer {
 
-// Installs the callbacks on app.window (glfwSetWindowUserPointer = &app).
+// Installs the mouse, drop and close callbacks on app.window (glfwSetWindowUserPointer =
+// &app). Call before ImGui_ImplGlfw_InitForOpenGL(window, true), whose callbacks chain to them.
 void install_input(App& app);
+// Replaces ImGui's key and char callbacks by a queue (call after ImGui's init). ImGui 1.86
+// samples key state once a frame, so a press and release between two frames (as xdotool
+// sends them, or a fast typist) would be lost; drain_input hands the events to ImGui and to
+// the viewer's shortcuts in order, at most one event per key per frame.
+void install_key_queue(App& app);
+// Once a frame, before ImGui_ImplGlfw_NewFrame. Returns whether events are still queued (the
+// main loop then polls instead of waiting).
+bool drain_input(App& app);
 
 }  // namespace ofs::viewer

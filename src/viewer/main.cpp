@@ -19,7 +19,13 @@
 
 namespace {
 
-void glfw_error(int code, const char* text) { std::fprintf(stderr, "ofs-viewer: GLFW error %d: %s\n", code, text); }
+// GLFW's errors: kept for the one-line message of a failed start, printed once running.
+std::string g_glfw_error;
+bool g_running = false;
+void glfw_error(int code, const char* text) {
+  g_glfw_error = text ? text : "";
+  if (g_running) std::fprintf(stderr, "ofs-viewer: GLFW error %d: %s\n", code, g_glfw_error.c_str());
+}
 
 // A 4.5 core context where the driver has one (the renderer's reversed-Z path, as the
 // headless context of `ofs replay`), else 3.3 core.
@@ -52,17 +58,21 @@ int run(int argc, char** argv) {
   }
   glfwSetErrorCallback(glfw_error);
   if (!glfwInit()) {
-    std::cerr << "ofs-viewer: cannot open a window (no display? set DISPLAY, or use `ofs` without a window)\n";
+    std::cerr << "ofs-viewer: cannot open a window (" << g_glfw_error
+              << "); without a display use the `ofs` command line (ofs demo, ofs replay)\n";
     return 2;
   }
   app.window = open_window(app.options.size.width, app.options.size.height);
   if (!app.window) {
-    std::cerr << "ofs-viewer: cannot create an OpenGL 3.3 core window\n";
+    std::cerr << "ofs-viewer: cannot create an OpenGL 3.3 core window (" << g_glfw_error << ")\n";
     glfwTerminate();
     return 2;
   }
   glfwMakeContextCurrent(app.window);
+  g_running = true;
   glfwSwapInterval(1);
+  std::cout << "ofs-viewer: rendering with " << reinterpret_cast<const char*>(glGetString(GL_RENDERER)) << ", OpenGL "
+            << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << std::endl;
   app.technique = app.options.technique;
   app.axis_technique = ofs::parse_technique("axis:XZ");
   if (app.technique.kind == ofs::TechniqueKind::Axis) app.axis_technique = app.technique;
@@ -76,16 +86,19 @@ int run(int argc, char** argv) {
   ImGui::StyleColorsLight();
   ImGui_ImplGlfw_InitForOpenGL(app.window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
+  install_key_queue(app);
 
   glfwGetFramebufferSize(app.window, &app.width, &app.height);
   place_views(app.layout, app.width, app.height);
   open_scene(app, app.options.scene);
   bool announced = false;
   std::string title;
+  bool keys_pending = false;
 
   while (!app.quit) {
-    if (app.loader.busy() || app.drag || app.modal != Modal::None || !announced) glfwPollEvents();
+    if (keys_pending || app.loader.busy() || app.drag || app.modal != Modal::None || !announced) glfwPollEvents();
     else glfwWaitEventsTimeout(0.1);
+    keys_pending = drain_input(app);
     if (glfwWindowShouldClose(app.window)) {
       glfwSetWindowShouldClose(app.window, GLFW_FALSE);
       request_quit(app);

@@ -25,6 +25,7 @@ void main_panel(App& app) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
+  if (app.focus_open) ImGui::SetNextWindowFocus();
   ImGui::Begin("OFS", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   ImGui::TextUnformatted("Open (path, or drop a file):");
   ImGui::SetNextItemWidth(-1);
