@@ -4,8 +4,8 @@
 // and the exact classification itself checked against the brute-force Epeck reference
 // (geometry/exact_reference.h) on a subsample.
 // Positives = poses the exact check calls Penetrating; a false positive is a Separate or Contact
-// pose reported as a collision. Environment: OFS_BENCH_POSES (default 5000; quick 60),
-// OFS_BENCH_SEED (default 2005), OFS_BENCH_REF (reference subsample size, default 120; quick 6).
+// pose reported as a collision. Environment: OFS_BENCH_POSES (default 5000; quick 24),
+// OFS_BENCH_SEED (default 2005), OFS_BENCH_REF (reference subsample size, default 120; quick 3).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -56,7 +56,7 @@ std::string offset_bin(double rel) {
 const Results& results() {
   static const Results r = [] {
     Results out;
-    const int n = env_int("OFS_BENCH_POSES", quick() ? 60 : 5000);
+    const int n = env_int("OFS_BENCH_POSES", quick() ? 24 : 5000);
     const unsigned seed = unsigned(env_int("OFS_BENCH_SEED", 2005));
     std::fprintf(stderr, "bench_accuracy: generating %d poses (seed %u)\n", n, seed);
     const auto tg = Clock::now();
@@ -127,7 +127,7 @@ const Results& results() {
         std::fprintf(stderr, "  checked %zu / %zu poses (%.0f s)\n", i + 1, ps.poses.size(), ms_since(t0) / 1000);
     }
     // The exact classification against the brute-force reference, on an evenly spread subsample.
-    const int want = env_int("OFS_BENCH_REF", quick() ? 6 : 120);
+    const int want = env_int("OFS_BENCH_REF", quick() ? 3 : 120);
     const std::size_t step = std::max<std::size_t>(1, ps.poses.size() / std::max(want, 1));
     const auto tr = Clock::now();
     for (std::size_t i = 0; i < ps.poses.size() && out.ref_checked < want; i += step) {

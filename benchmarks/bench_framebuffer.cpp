@@ -1,5 +1,5 @@
 // Speed of the collision checks on the same seeded poses as bench_accuracy (the first
-// OFS_BENCH_SPEED_POSES of that set, default 1000; quick 30): every pose is timed with the exact
+// OFS_BENCH_SPEED_POSES of that set, default 1000; quick 12): every pose is timed with the exact
 // classification, the framebuffer test at 256^2 .. 2048^2 and FCL collide(), one after the
 // other, so that the ratios are computed pose by pose in one run (median of the per-pose
 // ratios, not a ratio of medians). Reports median and p95 per method, overall and per category.
@@ -31,7 +31,7 @@ struct Results {
 const Results& results() {
   static const Results r = [] {
     Results out;
-    const int n = env_int("OFS_BENCH_SPEED_POSES", quick() ? 30 : 1000);
+    const int n = env_int("OFS_BENCH_SPEED_POSES", quick() ? 12 : 1000);
     const unsigned seed = unsigned(env_int("OFS_BENCH_SEED", 2005));
     std::fprintf(stderr, "bench_framebuffer: generating %d poses (seed %u)\n", n, seed);
     PoseSet ps = make_poses(n, seed);

@@ -6,9 +6,11 @@
 // Only `ofs` consults the collision check; the other techniques give the same poses with either
 // check (they are run anyway, so that the table is complete). A session that refuses the check
 // is reported as an error. Environment: OFS_BENCH_BETWEEN (interpolated events between path
-// points, default 30; quick 3).
+// points, default 30; quick 1; quick mode also runs only
+// four scenarios with ofs and visible).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <functional>
 #include <string>
 
@@ -141,7 +143,7 @@ void run(benchmark::State& st, const Scenario& sc, const std::string& technique,
   std::vector<glm::dvec2> path;
   for (const glm::dvec3& w : sc.path_world(scene)) path.push_back(pixel_of(cam, kVp, w));
   const std::size_t part = scene.part_index(sc.part);
-  const int between = env_int("OFS_BENCH_BETWEEN", quick() ? 3 : 30);
+  const int between = env_int("OFS_BENCH_BETWEEN", quick() ? 1 : 30);
   DragResult r;
   for (auto _ : st) r = run_drag(scene, renderer, part, cam, kVp, path, technique, check, between);
   if (r.refused) {
@@ -165,9 +167,15 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   add_context();
   static const std::vector<Scenario> all = scenarios();
+  // Quick mode: four scenarios, two techniques (enough to keep the program working in CI).
+  const std::vector<std::string> quick_scenarios{"fig2-blocks-slide", "fig5-step", "bolt-35deg", "assembly-post-onto-base"};
+  std::vector<const char*> techniques{"ofs", "visible", "mouse-ray", "view-plane", "axis:XZ"};
+  if (quick()) techniques = {"ofs", "visible"};
   for (const Scenario& sc : all)
-    for (const char* tq : {"ofs", "visible", "mouse-ray", "view-plane", "axis:XZ"})
+    for (const char* tq : techniques)
       for (CollisionCheck c : {CollisionCheck::Exact, CollisionCheck::Framebuffer}) {
+        if (quick() && std::find(quick_scenarios.begin(), quick_scenarios.end(), sc.name) == quick_scenarios.end())
+          continue;
         const std::string name = "task/" + sc.name + "/" + tq + "/" + to_string(c);
         benchmark::RegisterBenchmark(name.c_str(), [&sc, tq, c](benchmark::State& st) { run(st, sc, tq, c); })
             ->Iterations(1)

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Builds the benchmark programs, runs each with --benchmark_format=json, and writes
+# benchmarks/REPORT.md and its PNG plots (benchmarks/report.py, gnuplot).
+# Usage: scripts/bench.sh [--quick] [BUILD_DIR]   (or OFS_BENCH_QUICK=1; BUILD defaults to build)
+# Quick mode runs tiny sizes (seconds; what CI and tests/test_bench_quick use).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+QUICK="${OFS_BENCH_QUICK:-0}"
+BUILD="${BUILD:-build}"
+for a in "$@"; do
+  case "$a" in
+    --quick) QUICK=1 ;;
+    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
+    *) BUILD="$a" ;;
+  esac
+done
+export OFS_BENCH_QUICK="$QUICK"
+JOBS="${JOBS:-2}"
+PROGRAMS=(bench_accuracy bench_framebuffer bench_scaling bench_latency bench_task)
+[ -f benchmarks/bench_exact.cpp ] && PROGRAMS+=(bench_exact)
+
+start=$(date +%s)
+echo "== bench: configure and build ($BUILD)"
+[ -f "$BUILD/CMakeCache.txt" ] || cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD" -j"$JOBS" --target "${PROGRAMS[@]}"
+
+OUT=benchmarks/results
+mkdir -p "$OUT"
+for p in "${PROGRAMS[@]}"; do
+  t0=$(date +%s)
+  echo "== bench: $p (quick=$QUICK)"
+  # Progress goes to stderr (shown); the JSON goes to a file.
+  if ! "$BUILD/$p" --benchmark_format=json --benchmark_out_format=json --benchmark_out="$OUT/$p.json" >/dev/null; then
+    echo "bench: $p failed" >&2
+    exit 1
+  fi
+  echo "   $p: $(( $(date +%s) - t0 )) s"
+done
+
+echo "== bench: report"
+python3 benchmarks/report.py --results "$OUT" --out benchmarks/REPORT.md --plots benchmarks \
+  --elapsed "$(( $(date +%s) - start ))"
+echo "== bench: done in $(( $(date +%s) - start )) s: benchmarks/REPORT.md"

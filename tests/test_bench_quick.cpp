@@ -1,0 +1,116 @@
+// Keeps the benchmark programs working: runs each in quick mode (tiny sizes), asserts exit 0
+// and that its JSON names the expected benchmarks with sane counters; then runs
+// benchmarks/report.py on those files and checks REPORT.md and the plots appear.
+// The programs are found next to this test binary (the build directory); a missing program is
+// a failure that names it (build all targets, e.g. `make build`, before ctest).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path build_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+
+fs::path out_dir() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("ofs-bench-quick-" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+int run(const std::string& cmd) {
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+// Runs program `name` in quick mode; returns its JSON benchmarks keyed by name (without the
+// "/iterations:1" suffix).
+std::map<std::string, nlohmann::json> run_quick(const std::string& name) {
+  const fs::path exe = build_dir() / name;
+  EXPECT_TRUE(fs::exists(exe)) << "benchmark program not built: " << exe;
+  if (!fs::exists(exe)) return {};
+  const fs::path json = out_dir() / (name + ".json");
+  const std::string cmd = "OFS_BENCH_QUICK=1 '" + exe.string() + "' --quick --benchmark_out_format=json --benchmark_out='" +
+                          json.string() + "' > /dev/null 2> '" + (out_dir() / (name + ".log")).string() + "'";
+  EXPECT_EQ(run(cmd), 0) << cmd;
+  std::ifstream in(json);
+  EXPECT_TRUE(in.good()) << "no JSON from " << name;
+  if (!in.good()) return {};
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["context"]["quick"], "1");
+  std::map<std::string, nlohmann::json> out;
+  for (const auto& b : j["benchmarks"]) {
+    std::string n = b["name"];
+    if (auto k = n.rfind("/iterations:"); k != std::string::npos) n = n.substr(0, k);
+    out[n] = b;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(BenchQuick, AccuracyReportsEveryResolutionAndTheReferenceAgrees) {
+  auto b = run_quick("bench_accuracy");
+  for (const char* n : {"accuracy/fb256/all", "accuracy/fb512/all", "accuracy/fb1024/all", "accuracy/fb2048/all",
+                        "exact_counts/all", "separated_by_gap/fb512/gap<1px", "reference/exact_vs_epeck"})
+    ASSERT_TRUE(b.count(n)) << n;
+  const auto& all = b["accuracy/fb512/all"];
+  EXPECT_EQ(all["poses"].get<double>(), all["positives"].get<double>() + all["negatives"].get<double>());
+  EXPECT_GT(all["poses"].get<double>(), 0);
+  EXPECT_GT(b["reference/exact_vs_epeck"]["checked"].get<double>(), 0);
+  EXPECT_EQ(b["reference/exact_vs_epeck"]["disagree"].get<double>(), 0);
+}
+
+TEST(BenchQuick, SpeedReportsMediansAndPairwiseRatios) {
+  auto b = run_quick("bench_framebuffer");
+  for (const char* n : {"speed/exact/all", "speed/fb256/all", "speed/fb2048/all", "ratio/fb256/exact"})
+    ASSERT_TRUE(b.count(n)) << n;
+  EXPECT_GT(b["speed/fb256/all"]["median_ms"].get<double>(), 0);
+  EXPECT_GT(b["ratio/fb256/exact"]["poses"].get<double>(), 0);
+}
+
+TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
+  auto s = run_quick("bench_scaling");
+  for (const char* n : {"scaling/static/1k", "scaling/static/13k", "scaling/mover/1000"}) {
+    ASSERT_TRUE(s.count(n)) << n;
+    EXPECT_FALSE(s[n].value("error_occurred", false)) << n << ": " << s[n].value("error_message", "");
+    EXPECT_GT(s[n]["steps"].get<double>(), 0) << n;
+  }
+  EXPECT_EQ(s["scaling/static/13k"]["static_triangles"].get<double>(), 13212);
+  auto l = run_quick("bench_latency");
+  ASSERT_TRUE(l.count("latency/lounge/ottoman/exact"));
+  EXPECT_FALSE(l["latency/lounge/ottoman/exact"].value("error_occurred", false));
+  EXPECT_TRUE(l.count("latency/lounge/ottoman/framebuffer"));
+  auto t = run_quick("bench_task");
+  for (const char* n : {"task/fig5-step/ofs/exact", "task/bolt-35deg/ofs/exact", "task/assembly-post-onto-base/visible/exact"}) {
+    ASSERT_TRUE(t.count(n)) << n;
+    EXPECT_FALSE(t[n].value("error_occurred", false)) << n << ": " << t[n].value("error_message", "");
+  }
+  EXPECT_TRUE(t.count("task/fig5-step/ofs/framebuffer"));
+
+  // The report generator on these files.
+  const fs::path report = out_dir() / "REPORT.md";
+  const std::string cmd = "python3 '" + std::string(OFS_SOURCE_DIR) + "/benchmarks/report.py' --results '" +
+                          out_dir().string() + "' --out '" + report.string() + "' --plots '" + out_dir().string() +
+                          "' > /dev/null";
+  ASSERT_EQ(run(cmd), 0) << cmd;
+  std::ifstream in(report);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* section : {"## Machine", "## Accuracy", "## Speed on the same poses", "## Drag step latency",
+                              "## Scaling", "## Task level", "## Goals missed"})
+    EXPECT_NE(text.find(section), std::string::npos) << section;
+  EXPECT_TRUE(fs::exists(out_dir() / "accuracy.png"));
+  EXPECT_TRUE(fs::exists(out_dir() / "latency.png"));
+}
