@@ -277,6 +277,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach)) {
       t2 = *slid;
       if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *deeper;
+    } else if (auto deeper = guided_slide(t_prev, t_prev + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) {
+      t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
                  SurfaceChoiceOptions neg = so;
                  neg.allow_negative = true;

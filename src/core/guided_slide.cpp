@@ -61,11 +61,14 @@ int independent_count(const std::vector<glm::dvec3>& normals) {
 // Largest s in [0, s_max] keeping |w0 + s*wv| <= max(cap, |w0|) (w: the grab point's offset
 // from the ray): a leg may always bring the grab point back toward the cursor.
 double cap_limit(const glm::dvec3& w0, const glm::dvec3& wv, double cap, double s_max) {
-  cap = std::max(cap, glm::length(w0));
-  double a = glm::dot(wv, wv), b = 2.0 * glm::dot(w0, wv), c = glm::dot(w0, w0) - cap * cap;
-  c = std::min(c, 0.0);
-  if (a == 0.0) return s_max;
-  double root = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c))) / (2.0 * a);
+  cap = std::max(cap, glm::length(w0)) * (1.0 + 1e-9);  // motion along the ray keeps |w|
+  // f(s) = |w0 + s wv|^2 - cap^2 = a s^2 + b s + c, with c <= 0: allowed where f <= 0.
+  const double a = glm::dot(wv, wv), b = 2.0 * glm::dot(w0, wv);
+  const double c = std::min(glm::dot(w0, w0) - cap * cap, 0.0);
+  if (a * s_max * s_max + b * s_max + c <= 0.0) return s_max;  // the whole leg stays inside
+  const double root_disc = std::sqrt(std::max(0.0, b * b - 4.0 * a * c));
+  // The positive root, in the form that does not cancel.
+  const double root = b > 0.0 ? (2.0 * c) / (-b - root_disc) : (-b + root_disc) / (2.0 * a);
   return std::clamp(root, 0.0, s_max);
 }
 
@@ -143,6 +146,44 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
     leg = 0;  // a fresh start from the pinned pose
     return true;
   };
+  // A contact normal is one facet of a pair's (non-convex) free region: as a half-space it
+  // can block directions in which the pair in fact slides past (a shaft's wall vertex at the
+  // bottom edge of a chamfer). When the cone of normals leaves nothing, try the axis
+  // directions and the single-normal projections toward the goal, each with an exact leg,
+  // and take the one that gets furthest toward the goal.
+  int escapes = 0;
+  auto try_escape = [&]() {
+    if (escapes >= 4) return false;
+    ++escapes;
+    const glm::dvec3 rem = goal - r.translation;
+    const double rem_len = glm::length(rem);
+    std::vector<glm::dvec3> dirs;
+    for (int i = 0; i < 3; ++i) {
+      glm::dvec3 e(0.0);
+      e[i] = rem[i];
+      if (e[i] != 0.0) dirs.push_back(e);
+    }
+    for (const auto& n : normals) dirs.push_back(project_on_constraints(rem, {n}));
+    double best_progress = 1e-9 * scale;
+    std::optional<glm::dvec3> best;
+    for (const glm::dvec3& u : dirs) {
+      if (glm::length(u) <= 1e-12 * scale) continue;
+      glm::dvec3 w0 = ray_offset(cap.ray, r.translation + cap.grab_minus_translation);
+      glm::dvec3 wu = u - glm::dot(u, cap.ray.direction) * cap.ray.direction;
+      const double s_max = cap_limit(w0, wu, cap.max_distance, 1.0);
+      if (s_max <= 1e-12) continue;
+      Impact imp = time_of_impact(mover, r.translation, u, 0.0, s_max, scene, ImpactUntil::FirstPenetration);
+      glm::dvec3 to = imp.hit ? imp.translation : r.translation + s_max * u;
+      if (!imp.hit && classify(mover, to, scene) == Relation::Penetrating) continue;
+      const double progress = glm::dot(to - r.translation, rem) / rem_len;
+      if (progress > best_progress) best_progress = progress, best = to;
+    }
+    if (!best) return false;
+    r.translation = *best;
+    r.converged = false;
+    normals.clear();
+    return true;
+  };
   for (; leg < max_legs; ++leg) {
     glm::dvec3 rem = goal - r.translation;
     if (glm::length(rem) <= 1e-12 * scale) {
@@ -156,13 +197,16 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       if (std::abs(v[i]) < 1e-9 * glm::length(v)) v[i] = 0.0;
     if (glm::length(v) <= 1e-12 * scale) {
       r.converged = true;
-      if (try_snap()) continue;
+      if (try_snap() || try_escape()) continue;
       break;
     }
     glm::dvec3 w0 = ray_offset(cap.ray, r.translation + cap.grab_minus_translation);
     glm::dvec3 wv = v - glm::dot(v, cap.ray.direction) * cap.ray.direction;
     double s_max = cap_limit(w0, wv, cap.max_distance, 1.0);
     if (s_max <= 1e-12) {
+      if (std::getenv("OFS_TRACE"))
+        std::fprintf(stderr, "    capped: w0 (%.3g,%.3g,%.3g) |w0| %.3g wv (%.3g,%.3g,%.3g) v (%.3g,%.3g,%.3g) cap %.3g\n", w0.x, w0.y, w0.z,
+                     glm::length(w0), wv.x, wv.y, wv.z, v.x, v.y, v.z, cap.max_distance);
       r.capped = true;
       break;
     }
@@ -176,7 +220,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       for (const auto& n : normals) known = known || glm::length(n - imp.normal) < 1e-12;
       if (known && imp.s <= 0.0) {
         r.converged = true;  // the same contact blocks again: nothing left to slide along
-        if (try_snap()) continue;
+        if (try_snap() || try_escape()) continue;
         break;
       }
       if (!known) normals.push_back(imp.normal);

@@ -1,0 +1,107 @@
+// `ofs replay` through the CLI: the JSON it prints, --save, and bad input (one clear line,
+// exit 2, naming the problem).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/builtin_scenes.h"
+#include "geometry/scene_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  const fs::path err_file = fs::temp_directory_path() / ("ofs_replay_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string("env -u DISPLAY '") + OFS_CLI + "' " + args + " 2>'" + err_file.string() + "'";
+  Result r;
+  FILE* f = ::popen(cmd.c_str(), "r");
+  if (!f) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(f);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  fs::remove(err_file);
+  return r;
+}
+
+const char* kCam = "--camera \"eye=0,3,3 target=0,0.6,0 up=0,1,0 fov=45\" --size 800x600";
+
+void expect_one_line(const Result& r, const std::string& words) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(words), std::string::npos) << "expected '" << words << "' in: " << r.err;
+}
+
+}  // namespace
+
+TEST(ReplayCli, PrintsTheDocumentedJson) {
+  Result r = run(std::string("replay builtin:blocks --part P --path \"475,200 300,200\" --steps 5 ") + kCam);
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scene"], "builtin:blocks");
+  EXPECT_EQ(j["part"], "P");
+  EXPECT_EQ(j["technique"], "ofs");
+  EXPECT_EQ(j["collision"], "exact");
+  EXPECT_EQ(j["viewport"], nlohmann::json({800, 600}));
+  EXPECT_EQ(j["camera"]["fov_deg"], 45.0);
+  EXPECT_EQ(j["grab"]["pixel"], nlohmann::json({475.0, 200.0}));
+  ASSERT_EQ(j["steps"].size(), 6u);  // 5 interpolated events + the last point
+  for (const auto& s : j["steps"]) {
+    EXPECT_TRUE(s["mode"] == "surface" || s["mode"] == "free" || s["mode"] == "popped");
+    EXPECT_EQ(s["penetrating"], false);
+    EXPECT_TRUE(s["surface"].is_null() || s["surface"]["part"] == "background");
+    EXPECT_EQ(s["translation"].size(), 3u);
+  }
+  EXPECT_EQ(j["final"]["translation"], j["steps"].back()["translation"]);
+  EXPECT_EQ(j["final"]["penetrating"], false);
+  EXPECT_LT(j["final"]["translation"][0].get<double>(), -0.3);  // moved left
+}
+
+TEST(ReplayCli, SaveWritesTheFinalPose) {
+  const fs::path out = fs::temp_directory_path() / ("ofs_replay_" + std::to_string(::getpid()) + ".gltf");
+  Result r = run(std::string("replay builtin:blocks --part P --path \"475,200 400,200\" --save '") + out.string() +
+                 "' " + kCam);
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ofs::Scene saved = ofs::load_scene(out.string());
+  ofs::Scene original = ofs::make_builtin_scene("blocks");
+  const auto& t = j["final"]["translation"];
+  const ofs::Part& p = saved.parts[saved.part_index("P")];
+  const ofs::Part& q = original.parts[original.part_index("P")];
+  const glm::dvec3 moved = p.world_vertex(0) - q.world_vertex(0);
+  EXPECT_EQ(moved.x, t[0].get<double>());
+  EXPECT_EQ(moved.y, t[1].get<double>());
+  EXPECT_EQ(moved.z, t[2].get<double>());
+  fs::remove(out);
+}
+
+TEST(ReplayCli, BadInputIsOneClearLine) {
+  const std::string base = "replay builtin:blocks ";
+  expect_one_line(run(base + "--part Q --path \"475,200 300,200\" " + kCam), "unknown part 'Q'");
+  expect_one_line(run(base + "--part P --path \"10,10 300,200\" " + kCam), "misses part 'P'");
+  expect_one_line(run(base + "--part P --path \"475,200\" " + kCam), "at least 2 points");
+  expect_one_line(run(base + "--part P --path \"475,200 900,200\" " + kCam), "pixel (900,200) is outside the 800x600");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --camera \"eye=1,1,1 target=1,1,1 up=0,1,0 fov=45\""),
+                  "eye equals target");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --camera \"eye=0,3,0 target=0,0,0 up=0,1,0 fov=45\""),
+                  "up is parallel");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --technique warp " + kCam), "unknown technique 'warp'");
+  expect_one_line(run(base + "--part P --path \"475,200 3x0,200\" " + kCam), "'3x0,200' is not a pixel");
+  expect_one_line(run(base + "--path \"475,200 300,200\" " + kCam), "--part NAME is required");
+}
