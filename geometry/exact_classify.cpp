@@ -31,7 +31,10 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
     const std::uint32_t pi = s.part_of[ut];
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
-    const PairState st = pair_state(a, t, b, part.offset);
+    const bool both_closed = m.closed && part.closed;
+    PairState st;
+    if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, st))
+      st = pair_state(a, t, b, part.offset);
     if (!st.touch) return false;
     any_touch = true;
     touched[pi] = 1;

@@ -107,10 +107,20 @@ struct Bvh {
 };
 
 // Triangles with their vertices (rest pose, doubles) and an offset per triangle group.
+// Per-triangle data for the floating-point filter (exact_filter.cpp), computed once at build.
+struct TriFilter {
+  glm::dvec3 n{0.0};      // axis >= 0: the exact unit normal direction; else the rounded normal
+  double en = 0.0;        // bound on each component's error of n (0 when axis >= 0)
+  std::int8_t axis = -1;  // coordinate shared exactly by the three vertices (plane axis-aligned)
+  bool ok = false;        // coordinates in the filter's safe range (else: never decided)
+};
+TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
+
 struct TriSet {
   std::vector<glm::dvec3> verts;
   std::vector<glm::uvec3> tris;  // non-degenerate only
   std::vector<Box> boxes;        // per triangle, exact box of the rest vertices
+  std::vector<TriFilter> flt;    // per triangle
   Bvh bvh;
   glm::dvec3 a(std::uint32_t t, int k) const { return verts[tris[t][k]]; }
 };
@@ -162,6 +172,14 @@ struct PairState {
 };
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
                      const glm::dvec3& q);
+
+// The same decision as pair_state, by the floating-point filter only (no intervals, no exact
+// arithmetic; call in round-to-nearest mode). Returns false when undecided (the caller then runs
+// pair_state). need_behind: the caller uses the inner-side flags (both parts closed); without
+// it, those flags are left false.
+bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
+                     const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
+                     bool need_behind, PairState& st);
 
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {

@@ -93,6 +93,7 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
                   " indexes a vertex out of range (" + std::to_string(v.size()) + " vertices)");
     if (degenerate(v[tr.x], v[tr.y], v[tr.z])) continue;
     set.tris.push_back(glm::uvec3(tr.x + base, tr.y + base, tr.z + base));
+    set.flt.push_back(make_tri_filter(v[tr.x], v[tr.y], v[tr.z]));
     if (tri_index) tri_index->push_back(static_cast<std::uint32_t>(i));
   }
 }

@@ -1,0 +1,290 @@
+// The exact core's fast path: a semi-static floating-point filter for the per-pair test, run in
+// plain doubles (round to nearest) before any interval or exact arithmetic. Every sign it
+// reports is certified: either |value| exceeds a rigorous forward error bound, or the sign is
+// computed exactly (planes of axis-aligned faces, where a face-normal test is the exact sign of
+// (a + t) - (b + q), done with Knuth's error-free two-sum). Anything it cannot certify is left
+// undecided and the caller runs the interval/Mpzf path (exact_pairs.cpp), so the filter only
+// ever changes speed, never an answer.
+//
+// Error model: u = 2^-53; for a rounded operation r = fl(x op y), |r - (x op y)| <= u |r| (no
+// underflow: coordinates are restricted to a safe range, checked at build and per query, and a
+// tiny absolute term covers underflow of products). Bounds are inflated by (1 + 1e-10) for the
+// rounding of their own evaluation.
+#include <cmath>
+
+#include "geometry/exact_kernel.h"
+
+namespace ofs {
+namespace exact {
+namespace {
+
+constexpr double kU = 0x1p-53;
+constexpr double kEta = 1e-300;      // covers underflow of products (each < 2^-1074)
+constexpr double kInflate = 1.0 + 1e-10;
+constexpr double kBig = 1e90;        // coordinates up to this magnitude: no overflow anywhere
+constexpr double kSmall = 1e-90;     // nonzero edge components at least this: no underflow
+
+using V = glm::dvec3;
+
+inline V vabs(const V& v) { return V(std::abs(v.x), std::abs(v.y), std::abs(v.z)); }
+inline double sum(const V& v) { return v.x + v.y + v.z; }
+inline double vmax(const V& v) { return std::max({v.x, v.y, v.z}); }
+
+// Certified sign of value v with error bound b: -1, 1, or 2 (undecided; never 0).
+inline int sgn(double v, double b) {
+  b *= kInflate;
+  return v > b ? 1 : (v < -b ? -1 : 2);
+}
+
+// Sign of n.x where n has componentwise error <= en and x has componentwise error <= ex.
+inline int dot_sign(const V& n, double en, const V& x, const V& ex) {
+  const double v = glm::dot(n, x);
+  const V an = vabs(n), ax = vabs(x);
+  const double b = (3.01 * kU) * glm::dot(an, ax) + en * sum(ax) + glm::dot(an + en, ex) + kEta;
+  return sgn(v, b);
+}
+
+// Value and error bound of n.x (same model as dot_sign).
+inline void dot_vb(const V& n, double en, const V& x, const V& ex, double& v, double& b) {
+  v = glm::dot(n, x);
+  const V an = vabs(n), ax = vabs(x);
+  b = (3.01 * kU) * glm::dot(an, ax) + en * sum(ax) + glm::dot(an + en, ex) + kEta;
+}
+
+// x = (a - b) + D with componentwise error bound ex (D itself rounded: its error u|D| included).
+inline void diff_plus(const V& a, const V& b, const V& D, V& x, V& ex) {
+  const V d = a - b;
+  x = d + D;
+  ex = kU * (vabs(d) + vabs(D) + vabs(x));
+}
+
+// Exact sign of (a + b) - (c + d) for finite doubles (2 when a sum overflows).
+inline double two_sum_err(double a, double b, double s) {
+  const double bb = s - a;
+  return (a - (s - bb)) + (b - bb);
+}
+inline int sum_cmp(double a, double b, double c, double d) {
+  const double s1 = a + b, s2 = c + d;
+  if (!(std::abs(s1) <= 1e300 && std::abs(s2) <= 1e300)) return 2;
+  if (s1 > s2) return 1;
+  if (s1 < s2) return -1;
+  const double e1 = two_sum_err(a, b, s1), e2 = two_sum_err(c, d, s2);
+  return (e1 > e2) - (e1 < e2);
+}
+
+// Tri-state max / min over signs in {-1, 0, 1} plus 2 = undecided.
+inline int smax3(int a, int b, int c) {
+  if (a == 1 || b == 1 || c == 1) return 1;
+  if (a == 2 || b == 2 || c == 2) return 2;
+  return std::max({a, b, c});
+}
+inline int smin3(int a, int b, int c) {
+  if (a == -1 || b == -1 || c == -1) return -1;
+  if (a == 2 || b == 2 || c == 2) return 2;
+  return std::min({a, b, c});
+}
+inline int sneg(int s) { return s == 2 ? 2 : -s; }
+// Do the decided signs among s[0..2] differ (then the triangle is not parallel to the plane)?
+inline bool mixed(const int s[3]) {
+  int seen = 2;
+  for (int k = 0; k < 3; ++k) {
+    if (s[k] == 2) continue;
+    if (seen == 2) seen = s[k];
+    else if (seen != s[k]) return true;
+  }
+  return false;
+}
+
+// Cross product of rounded vectors a, b whose components carry errors <= u|a_i|, u|b_i|.
+// Returns the rounded product and a scalar bound on each component's error; zero_exact when the
+// exact product is certainly the zero vector.
+inline V cross_eb(const V& a, const V& b, double& ec, bool& zero_exact) {
+  const double p[6] = {a.y * b.z, a.z * b.y, a.z * b.x, a.x * b.z, a.x * b.y, a.y * b.x};
+  const V c(p[0] - p[1], p[2] - p[3], p[4] - p[5]);
+  const double m = std::max({std::abs(p[0]) + std::abs(p[1]), std::abs(p[2]) + std::abs(p[3]),
+                             std::abs(p[4]) + std::abs(p[5])});
+  // Products of components that are each 0 or >= kSmall never underflow, so m == 0 means every
+  // product is an exact zero (a factor is an exactly zero difference).
+  zero_exact = m == 0.0;
+  ec = 5.0 * kU * m + kEta;
+  return c;
+}
+
+// Gap signs along an axis c (error ec): g1 = max_k c.(a_k - b_l + D) over k, l, and
+// g2 = max c.(b_l - a_k - D). da[k] = a_k - a0, db[l] = b_l - b0 (rounded, errors u|.|), x0 =
+// a0 - b0 + D with errors ex0.
+inline void axis_gaps(const V& c, double ec, const V da[3], const V db[3], const V& x0, const V& ex0,
+                      int& s1, int& s2) {
+  double av[3] = {0, 0, 0}, ab[3] = {0, 0, 0}, bv[3] = {0, 0, 0}, bb[3] = {0, 0, 0};
+  for (int k = 1; k < 3; ++k) {
+    dot_vb(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
+    dot_vb(c, ec, db[k], kU * vabs(db[k]), bv[k], bb[k]);
+  }
+  double xv, xb;
+  dot_vb(c, ec, x0, ex0, xv, xb);
+  const double amax = std::max({av[0], av[1], av[2]}), amin = std::min({av[0], av[1], av[2]});
+  const double bmax = std::max({bv[0], bv[1], bv[2]}), bmin = std::min({bv[0], bv[1], bv[2]});
+  const double ae = std::max(ab[1], ab[2]), be = std::max(bb[1], bb[2]);
+  const double g1 = amax + xv - bmin, g2 = bmax - xv - amin;
+  s1 = sgn(g1, ae + xb + be + 2.01 * kU * (std::abs(amax) + std::abs(xv) + std::abs(bmin)));
+  s2 = sgn(g2, ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin)));
+}
+
+inline bool in_range(const V& v) { return std::abs(v.x) <= kBig && std::abs(v.y) <= kBig && std::abs(v.z) <= kBig; }
+
+}  // namespace
+
+TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  TriFilter f;
+  const V e[3] = {b - a, c - b, a - c};
+  f.ok = in_range(a) && in_range(b) && in_range(c);
+  for (const V& x : e)
+    for (int i = 0; i < 3; ++i)
+      if (x[i] != 0.0 && std::abs(x[i]) < kSmall) f.ok = false;
+  for (int k = 0; k < 3; ++k)
+    if (a[k] == b[k] && b[k] == c[k]) f.axis = static_cast<std::int8_t>(k);
+  bool zero = false;
+  f.n = cross_eb(e[0], c - a, f.en, zero);
+  if (f.axis >= 0) {
+    // The exact normal is (0, .., n_k, .., 0); its sign is the exact 2D orientation.
+    const int k = f.axis;
+    double s = 0.0;
+    if (std::abs(f.n[k]) > f.en * kInflate) {
+      s = f.n[k] > 0 ? 1.0 : -1.0;
+    } else {
+      const P3<EX> A(a), B(b), C(c);
+      const P3<EX> n = cross(B - A, C - A);
+      const EX& nk = k == 0 ? n.x : (k == 1 ? n.y : n.z);
+      s = CGAL::sign(nk) == CGAL::POSITIVE ? 1.0 : (CGAL::sign(nk) == CGAL::NEGATIVE ? -1.0 : 0.0);
+    }
+    f.n = V(0.0);
+    f.n[k] = s;
+    f.en = 0.0;
+    if (s == 0.0) f.ok = false;  // degenerate (callers skip those anyway)
+  }
+  return f;
+}
+
+bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
+                     const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
+                     bool need_behind, PairState& st) {
+  st = PairState();
+  if (!fa.ok || !fb.ok || !in_range(t) || !in_range(q)) return false;
+  const V D = t - q;
+  // Face axis n_U (static normal): signs of n_U . (a_k + t - b0 - q).
+  int su[3];
+  for (int k = 0; k < 3; ++k) {
+    if (fb.axis >= 0) {
+      const int ax = fb.axis;
+      const int c = sum_cmp(a[k][ax], t[ax], b[0][ax], q[ax]);
+      su[k] = c == 2 ? 2 : (fb.n[ax] > 0 ? c : -c);
+    } else {
+      V x, ex;
+      diff_plus(a[k], b[0], D, x, ex);
+      su[k] = dot_sign(fb.n, fb.en, x, ex);
+    }
+  }
+  const int g1u = smax3(su[0], su[1], su[2]), g2u = sneg(smin3(su[0], su[1], su[2]));
+  if (g1u == -1 || g2u == -1) return true;  // separated
+  // Face axis n_T (mover normal): signs of n_T . (b_j + q - a0 - t).
+  int sv[3];
+  for (int j = 0; j < 3; ++j) {
+    if (fa.axis >= 0) {
+      const int ax = fa.axis;
+      const int c = sum_cmp(b[j][ax], q[ax], a[0][ax], t[ax]);
+      sv[j] = c == 2 ? 2 : (fa.n[ax] > 0 ? c : -c);
+    } else {
+      V x, ex;
+      diff_plus(b[j], a[0], -D, x, ex);
+      sv[j] = dot_sign(fa.n, fa.en, x, ex);
+    }
+  }
+  const int g1t = sneg(smin3(sv[0], sv[1], sv[2])), g2t = smax3(sv[0], sv[1], sv[2]);
+  if (g1t == -1 || g2t == -1) return true;
+
+  // Parallel planes?
+  bool parallel;
+  if (mixed(su) || mixed(sv)) {
+    parallel = false;
+  } else if (fa.axis >= 0 && fb.axis >= 0) {
+    parallel = fa.axis == fb.axis;
+  } else if (fa.axis >= 0 || fb.axis >= 0) {
+    parallel = false;
+  } else {
+    bool z;
+    double ec;
+    const V c = cross_eb(fa.n, fb.n, ec, z);
+    // cross_eb's bound assumes inputs with relative errors u; add the normals' own errors.
+    const V an = vabs(fa.n), bn = vabs(fb.n);
+    const double e = ec + fa.en * 2 * vmax(bn) + fb.en * 2 * vmax(an) + 2 * fa.en * fb.en;
+    if (sgn(c.x, e) != 2 || sgn(c.y, e) != 2 || sgn(c.z, e) != 2) parallel = false;
+    else return false;  // possibly parallel: exact path
+  }
+
+  const V da[3] = {V(0.0), a[1] - a[0], a[2] - a[0]};
+  const V db[3] = {V(0.0), b[1] - b[0], b[2] - b[0]};
+  V x0, ex0;
+  diff_plus(a[0], b[0], D, x0, ex0);
+
+  if (parallel) {
+    // Both axis-aligned along the same axis, and not separated along it: coplanar (all su == 0).
+    if (su[0] != 0 || su[1] != 0 || su[2] != 0) return false;
+    const V ea[3] = {da[1], a[2] - a[1], -da[2]};
+    const V eb[3] = {db[1], b[2] - b[1], -db[2]};
+    const V& n = fb.n;  // exact unit axis
+    bool any_zero = false, undecided = false;
+    for (int k = 0; k < 6; ++k) {
+      const V& e = k < 3 ? ea[k] : eb[k - 3];
+      const V m = glm::cross(n, e);  // exact: a signed permutation of e's components
+      const double em = kU * vmax(vabs(e)) + kEta;
+      int s1, s2;
+      axis_gaps(m, em, da, db, x0, ex0, s1, s2);
+      if (s1 == -1 || s2 == -1) return true;  // separated in the plane
+      if (s1 == 2 || s2 == 2) undecided = true;
+      if (s1 == 0 || s2 == 0) any_zero = true;
+    }
+    if (undecided) return false;
+    st.touch = true;
+    st.coplanar_overlap = !any_zero;
+    st.same_orientation = fa.n[fa.axis] == fb.n[fb.axis];
+    return true;
+  }
+
+  // Not parallel: the nine edge-edge axes.
+  const V ea[3] = {da[1], a[2] - a[1], -da[2]};
+  const V eb[3] = {db[1], b[2] - b[1], -db[2]};
+  bool undecided = g1u == 2 || g2u == 2 || g1t == 2 || g2t == 2;
+  bool all_pos = g1u == 1 && g2u == 1 && g1t == 1 && g2t == 1;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      bool z;
+      double ec;
+      const V c = cross_eb(ea[i], eb[j], ec, z);
+      if (z) continue;  // exactly parallel edges: no axis
+      if (sgn(c.x, ec) == 2 && sgn(c.y, ec) == 2 && sgn(c.z, ec) == 2) {
+        undecided = true;  // possibly zero axis
+        continue;
+      }
+      int s1, s2;
+      axis_gaps(c, ec, da, db, x0, ex0, s1, s2);
+      if (s1 == -1 || s2 == -1) {
+        st = PairState();
+        return true;
+      }
+      if (s1 == 2 || s2 == 2) undecided = true;
+      if (s1 != 1 || s2 != 1) all_pos = false;
+    }
+  if (undecided) return false;
+  st.touch = true;
+  if (all_pos) {
+    st.cross = true;
+    return true;
+  }
+  // Touching without crossing. Inner-side touches need the exact feature tests.
+  // (Without need_behind the behind flags are left false: the caller does not use them.)
+  if ((g1u == 0 || g2t == 0) && need_behind) return false;
+  return true;
+}
+
+}  // namespace exact
+}  // namespace ofs
