@@ -31,6 +31,7 @@ struct Scenario {
   std::function<std::vector<glm::dvec3>(const Scene&)> path_world;  // press point, then targets for the grab point
   // Did the part (world translation t, last exact relation) reach the target?
   std::function<bool(const Scene&, std::size_t, const glm::dvec3&, Relation)> done;
+  double down_px = 0;  // then move the cursor this far down on screen (the oblique bolt views)
 };
 
 Bounds bounds_at(const Scene& s, std::size_t part, const glm::dvec3& t) {
@@ -39,12 +40,12 @@ Bounds bounds_at(const Scene& s, std::size_t part, const glm::dvec3& t) {
   return c.part_bounds(part);
 }
 
+// The bolt views of tests/test_drag_bolt.cpp: `tilt_deg` off the hole's axis, toward +z.
 Camera bolt_camera(double tilt_deg) {
-  const double a = glm::radians(tilt_deg), d = 0.15;
-  Camera c = look({0.0 + d * std::sin(a), 0.01 + d * std::cos(a), 0.0 + 1e-6}, {0.0, 0.01, 0.0}, 30.0);
+  using namespace builtin;
+  const double t = glm::radians(tilt_deg), dist = 0.16;
+  Camera c = look({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
   if (tilt_deg == 0.0) c.up = {0, 0, -1};
-  c.znear = 0.01;
-  c.zfar = 10;
   return c;
 }
 
@@ -87,13 +88,13 @@ std::vector<Scenario> scenarios() {
     v.push_back({"bolt-" + std::to_string(int(tilt)) + "deg", [] { return make_builtin_scene("bolt-plate"); }, "bolt",
                  [tilt](const Scene&) { return bolt_camera(tilt); },
                  [=](const Scene&) {
-                   return std::vector<glm::dvec3>{{kBoltStartX, head_top, kBoltStartZ},
-                                                  {kHoleX, head_top, kHoleZ},
-                                                  {kHoleX, head_top - kShaftLength, kHoleZ}};
+                   // Press on the head's top, bring it over the hole, then (oblique) down on screen.
+                   return std::vector<glm::dvec3>{{kBoltStartX, head_top, kBoltStartZ}, {kHoleX, head_top, kHoleZ}};
                  },
                  [=](const Scene&, std::size_t, const glm::dvec3& t, Relation r) {
                    return glm::length(t - seated) <= 1e-9 && r == Relation::Contact;
-                 }});
+                 },
+                 tilt == 0.0 ? 0.0 : 160.0});
   }
   // Chair assembly: the post onto the base's column; then (post placed) the seat onto the post.
   auto post_target = [](const Scene& s) {
@@ -142,6 +143,7 @@ void run(benchmark::State& st, const Scenario& sc, const std::string& technique,
   const Camera cam = sc.camera(scene);
   std::vector<glm::dvec2> path;
   for (const glm::dvec3& w : sc.path_world(scene)) path.push_back(pixel_of(cam, kVp, w));
+  if (sc.down_px > 0) path.push_back(path.back() + glm::dvec2(0, sc.down_px));
   const std::size_t part = scene.part_index(sc.part);
   const int between = env_int("OFS_BENCH_BETWEEN", quick() ? 1 : 30);
   DragResult r;
