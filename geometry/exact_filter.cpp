@@ -130,6 +130,51 @@ inline void axis_gaps(const V& c, double ec, const V da[3], const V db[3], const
   s2 = sgn(g2, ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin)));
 }
 
+// Value and bound of n.x for an axis with a componentwise error vector en.
+inline void dot_vbv(const V& n, const V& en, const V& x, const V& ex, double& v, double& b) {
+  v = glm::dot(n, x);
+  const V an = vabs(n), ax = vabs(x);
+  b = (3.01 * kU) * glm::dot(an, ax) + glm::dot(en, ax) + glm::dot(an + en, ex) + kEta;
+}
+
+// Values and bounds of the gaps g1 = max c.(a_k - b_l + D), g2 = max c.(b_l - a_k - D) (see
+// axis_gaps), for an axis with componentwise error vector ec.
+inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3], const V& x0,
+                            const V& ex0, double& g1, double& e1, double& g2, double& e2) {
+  double av[3] = {0, 0, 0}, ab[3] = {0, 0, 0}, bv[3] = {0, 0, 0}, bb[3] = {0, 0, 0};
+  for (int k = 1; k < 3; ++k) {
+    dot_vbv(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
+    dot_vbv(c, ec, db[k], kU * vabs(db[k]), bv[k], bb[k]);
+  }
+  double xv, xb;
+  dot_vbv(c, ec, x0, ex0, xv, xb);
+  const double amax = std::max({av[0], av[1], av[2]}), amin = std::min({av[0], av[1], av[2]});
+  const double bmax = std::max({bv[0], bv[1], bv[2]}), bmin = std::min({bv[0], bv[1], bv[2]});
+  const double ae = std::max(ab[1], ab[2]), be = std::max(bb[1], bb[2]);
+  g1 = amax + xv - bmin;
+  g2 = bmax - xv - amin;
+  e1 = (ae + xb + be + 2.01 * kU * (std::abs(amax) + std::abs(xv) + std::abs(bmin))) * kInflate;
+  e2 = (ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin))) * kInflate;
+}
+
+// Dekker's exact product test: is r * k == v exactly? (finite, no underflow)
+inline bool product_is(double r, double k, double v) {
+  constexpr double kSplit = 134217729.0;  // 2^27 + 1
+  if (r != 0.0 && std::abs(r) < 1e-250) return false;  // near underflow: do not certify
+  const double p = r * k;
+  if (p != v) return false;
+  auto split = [](double x, double& hi, double& lo) {
+    const double c = kSplit * x;
+    hi = c - (c - x);
+    lo = x - hi;
+  };
+  double rh, rl, kh, kl;
+  split(r, rh, rl);
+  split(k, kh, kl);
+  const double err = ((rh * kh - p) + rh * kl + rl * kh) + rl * kl;
+  return err == 0.0;
+}
+
 inline bool in_range(const V& v) { return std::abs(v.x) <= kBig && std::abs(v.y) <= kBig && std::abs(v.z) <= kBig; }
 
 }  // namespace
@@ -283,6 +328,137 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   // Touching without crossing. Inner-side touches need the exact feature tests.
   // (Without need_behind the behind flags are left false: the caller does not use them.)
   if ((g1u == 0 || g2t == 0) && need_behind) return false;
+  return true;
+}
+
+bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
+                    const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
+                    const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
+                    double& lo_sup) {
+  touch = false;
+  if (!fa.ok || !fb.ok || !in_range(t0) || !in_range(q) || !in_range(d)) return false;
+  if (!(std::abs(s_min) <= kBig && std::abs(s_max) <= kBig)) return false;
+  for (int i = 0; i < 3; ++i)
+    if (d[i] != 0.0 && std::abs(d[i]) < kSmall) return false;
+  // Parallel planes?
+  bool parallel;
+  if (fa.axis >= 0 && fb.axis >= 0) {
+    parallel = fa.axis == fb.axis;
+  } else if (fa.axis >= 0 || fb.axis >= 0) {
+    parallel = false;
+  } else {
+    bool z;
+    double ec;
+    const V c = cross_eb(fa.n, fb.n, ec, z);
+    const V an = vabs(fa.n), bn = vabs(fb.n);
+    const double e = ec + fa.en * 2 * vmax(bn) + fb.en * 2 * vmax(an) + 2 * fa.en * fb.en;
+    if (sgn(c.x, e) == 2 && sgn(c.y, e) == 2 && sgn(c.z, e) == 2) return false;
+    parallel = false;
+  }
+  const V D = t0 - q;
+  const V da[3] = {V(0.0), a[1] - a[0], a[2] - a[0]};
+  const V db[3] = {V(0.0), b[1] - b[0], b[2] - b[0]};
+  const V ea[3] = {da[1], a[2] - a[1], -da[2]};
+  const V eb[3] = {db[1], b[2] - b[1], -db[2]};
+  V x0, ex0;
+  diff_plus(a[0], b[0], D, x0, ex0);
+  double lo_i = s_min, lo_s = s_min, hi_i = s_max, hi_s = s_max;
+  bool undecided = false;
+  // One axis: the s-interval where the projections overlap. False: never touches (certain).
+  auto axis = [&](const V& c, const V& ec, int exact_axis, double sign) -> bool {
+    double g1, e1, g2, e2;
+    if (exact_axis >= 0) {
+      // c = sign * e_k exactly: g1 = sign * ((a_k + t0) - (b_k + q)) at the extreme vertices.
+      const int k = exact_axis;
+      const double amax = std::max({a[0][k], a[1][k], a[2][k]}), amin = std::min({a[0][k], a[1][k], a[2][k]});
+      const double bmax = std::max({b[0][k], b[1][k], b[2][k]}), bmin = std::min({b[0][k], b[1][k], b[2][k]});
+      auto exact_diff = [&](double p, double tp, double r, double tr, double& v, double& e) {
+        // v ~ (p + tp) - (r + tr), |error| <= e; e == 0 when v is exact.
+        const double s1 = p + tp, s2 = r + tr;
+        if (!(std::abs(s1) <= 1e300 && std::abs(s2) <= 1e300)) {
+          v = 0;
+          e = HUGE_VAL;
+          return;
+        }
+        const double f1 = two_sum_err(p, tp, s1), f2 = two_sum_err(r, tr, s2);
+        v = s1 - s2;
+        const double f3 = two_sum_err(s1, -s2, v);
+        e = (std::abs(f1) + std::abs(f2) + std::abs(f3)) * (1.0 + 4 * kU);
+      };
+      double p1, q1, p2, q2;
+      if (sign > 0) {
+        exact_diff(amax, t0[k], bmin, q[k], p1, q1);  // g1
+        exact_diff(bmax, q[k], amin, t0[k], p2, q2);  // g2
+      } else {
+        exact_diff(bmax, q[k], amin, t0[k], p1, q1);
+        exact_diff(amax, t0[k], bmin, q[k], p2, q2);
+      }
+      g1 = p1, e1 = q1, g2 = p2, e2 = q2;
+    } else {
+      axis_gap_values(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
+    }
+    // k = c.d
+    const double kv = glm::dot(c, d);
+    // No kEta here: nonzero components of c and d are large enough that no product underflows.
+    const double kb = exact_axis >= 0 ? 0.0 : ((3.01 * kU) * glm::dot(vabs(c), vabs(d)) + glm::dot(ec, vabs(d))) * kInflate;
+    if (kv == 0.0 && kb == 0.0) {
+      // Exactly zero (every product has an exact zero factor): the gaps are constant.
+      if (g1 < -e1 || g2 < -e2) return false;
+      if (!(g1 >= e1 && g2 >= e2)) undecided = true;  // (>= 0 certain needs g >= e)
+      return true;
+    }
+    if (!(std::abs(kv) > kb)) {
+      undecided = true;
+      return true;
+    }
+    // L = -G1 / k, H = G2 / k for k > 0 (swapped for k < 0).
+    const double kk = std::abs(kv);
+    const double gl = kv > 0 ? -g1 : -g2, el = kv > 0 ? e1 : e2;
+    const double gh = kv > 0 ? g2 : g1, eh = kv > 0 ? e2 : e1;
+    const double L = gl / kk, H = gh / kk;
+    auto err = [&](double r, double gv, double ev) {
+      if (ev == 0.0 && kb == 0.0 && product_is(r, kk, gv)) return 0.0;
+      return ((ev + std::abs(r) * kb) / (kk - kb) + 2 * kU * std::abs(r)) * kInflate + kEta;
+    };
+    const double eL = err(L, gl, el), eH = err(H, gh, eh);
+    if (!std::isfinite(eL) || !std::isfinite(eH)) {
+      undecided = true;
+      return true;
+    }
+    lo_i = std::max(lo_i, L - eL);
+    lo_s = std::max(lo_s, L + eL);
+    hi_i = std::min(hi_i, H - eH);
+    hi_s = std::min(hi_s, H + eH);
+    return true;
+  };
+  const V zero(0.0);
+  if (!parallel) {
+    if (!axis(fa.n, V(fa.en), fa.axis, fa.axis >= 0 ? fa.n[fa.axis] : 0.0)) return true;
+    if (!axis(fb.n, V(fb.en), fb.axis, fb.axis >= 0 ? fb.n[fb.axis] : 0.0)) return true;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        bool z;
+        double ec;
+        const V c = cross_eb(ea[i], eb[j], ec, z);
+        if (z) continue;
+        if (sgn(c.x, ec) == 2 && sgn(c.y, ec) == 2 && sgn(c.z, ec) == 2) return false;
+        if (!axis(c, V(ec), -1, 0.0)) return true;
+        if (lo_i > hi_s) return true;  // certainly empty
+      }
+  } else {
+    if (!axis(fb.n, zero, fb.axis, fb.n[fb.axis])) return true;
+    for (int k = 0; k < 6; ++k) {
+      const V& e = k < 3 ? ea[k] : eb[k - 3];
+      const V m = glm::cross(fb.n, e);  // exact signed permutation of e
+      if (!axis(m, kU * vabs(m), -1, 0.0)) return true;
+      if (lo_i > hi_s) return true;
+    }
+  }
+  if (lo_i > hi_s) return true;  // certainly no touch in [s_min, s_max]
+  if (undecided || !(lo_s <= hi_i)) return false;
+  touch = true;
+  lo_inf = lo_i;
+  lo_sup = lo_s;
   return true;
 }
 

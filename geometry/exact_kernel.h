@@ -181,6 +181,14 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
                      bool need_behind, PairState& st);
 
+// The touch part of pair_line(..., want_exact = false) by the floating-point filter only:
+// touch (certain), and when touching an enclosure [lo_inf, lo_sup] of the exact lower end (a
+// point when that end is computed exactly). Returns false when undecided (run pair_line).
+bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
+                    const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
+                    const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
+                    double& lo_sup);
+
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {
   IA iv{0.0};

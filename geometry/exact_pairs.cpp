@@ -12,6 +12,29 @@ namespace ofs {
 namespace exact {
 namespace {
 
+// A face normal of a triangle whose three vertices share a coordinate k exactly is a positive
+// multiple of +-e_k: replace it by that unit vector (exact, and every test here is invariant
+// under positive scaling of an axis), so that projections on it are plain coordinates and
+// in-plane axes are signed permutations of edge vectors. Leaves n as is when the sign of n_k
+// cannot be certified (intervals).
+inline int const_axis_d(const glm::dvec3* v) {
+  for (int k = 0; k < 3; ++k)
+    if (v[0][k] == v[1][k] && v[1][k] == v[2][k]) return k;
+  return -1;
+}
+template <class NT>
+NT& comp(P3<NT>& n, int k) { return k == 0 ? n.x : (k == 1 ? n.y : n.z); }
+template <class NT>
+void unitize(P3<NT>& n, int k) {
+  if (k < 0) return;
+  NT& c = comp(n, k);
+  int sg;
+  if (surely_nonzero(c)) sg = surely_negative(c) ? -1 : 1;
+  else return;  // interval that cannot decide (or a degenerate triangle): keep n
+  n = P3<NT>(NT(0), NT(0), NT(0));
+  comp(n, k) = NT(double(sg));
+}
+
 template <class NT>
 struct Axes {
   P3<NT> n[11];
@@ -38,11 +61,13 @@ struct Axes {
 // Builds the candidate separating axes. Throws Uncertain (IA) when parallelism or a zero
 // edge-cross cannot be decided.
 template <class NT>
-void build_axes(const P3<NT> a[3], const P3<NT> b[3], Axes<NT>& ax) {
+void build_axes(const P3<NT> a[3], const P3<NT> b[3], Axes<NT>& ax, int ka, int kb) {
   const P3<NT> ea[3] = {a[1] - a[0], a[2] - a[1], a[0] - a[2]};
   const P3<NT> eb[3] = {b[1] - b[0], b[2] - b[1], b[0] - b[2]};
   ax.na = cross(ea[0], a[2] - a[0]);
   ax.nb = cross(eb[0], b[2] - b[0]);
+  unitize(ax.na, ka);
+  unitize(ax.nb, kb);
   ax.parallel = is_zero(cross(ax.na, ax.nb));
   if (!ax.parallel) {
     ax.add(ax.na, 0, a, b);
@@ -105,7 +130,7 @@ PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::
     }
   }
   Axes<NT> ax;
-  build_axes(a, b, ax);
+  build_axes(a, b, ax, const_axis_d(ad), const_axis_d(bd));
   NT g1[11], g2[11];
   for (int i = 0; i < ax.count; ++i) {
     NT ot = dot(ax.n[i], T), oq = dot(ax.n[i], Qv);
@@ -180,6 +205,8 @@ struct Hybrid {
     }
     na = cross(ea[0], a[2] - a[0]);
     nb = cross(eb[0], b[2] - b[0]);
+    unitize(na, const_axis_d(ad));
+    unitize(nb, const_axis_d(bd));
     T = P3<IA>(t);
     Qv = P3<IA>(q);
   }
@@ -196,6 +223,8 @@ struct Hybrid {
     }
     NA = cross(EA[0], A[2] - A[0]);
     NB = cross(EB[0], B[2] - B[0]);
+    unitize(NA, const_axis_d(ad));
+    unitize(NB, const_axis_d(bd));
     TE = P3<EX>(t);
     QE = P3<EX>(q);
   }
@@ -333,7 +362,7 @@ PairLine pair_line_ia(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
   const P3<IA> b[3] = {P3<IA>(bd[0]), P3<IA>(bd[1]), P3<IA>(bd[2])};
   const P3<IA> T0(t0), D(dd), Qv(q);
   Axes<IA> ax;
-  build_axes(a, b, ax);
+  build_axes(a, b, ax, const_axis_d(ad), const_axis_d(bd));
   out.parallel = ax.parallel;
   out.same_orientation = ax.same_orientation;
   IA lo(s_min), hi(s_max);
@@ -435,7 +464,7 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
   const P3<EX> b[3] = {P3<EX>(bd[0]), P3<EX>(bd[1]), P3<EX>(bd[2])};
   const P3<EX> T0(t0), D(dd), Qv(q);
   Axes<EX> ax;
-  build_axes(a, b, ax);
+  build_axes(a, b, ax, const_axis_d(ad), const_axis_d(bd));
   out.parallel = ax.parallel;
   out.same_orientation = ax.same_orientation;
   Fr lo = fr(s_min), hi = fr(s_max), raw{}, olo{}, ohi{}, s_plane{};

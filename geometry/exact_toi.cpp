@@ -204,10 +204,20 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
             continue;
           glm::dvec3 a[3], b[3];
           c.tri(mt, ut, a, b);
-          const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
-          const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
-          if (!ok) continue;
-          const IA v = until == ImpactUntil::FirstTouch ? pl.lo.iv : pl.pen_s.iv;
+          IA v;
+          bool touch = false;
+          double li = 0, ls = 0;
+          if (until == ImpactUntil::FirstTouch &&
+              pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch,
+                             li, ls)) {
+            if (!touch) continue;
+            v = IA(li, ls);
+          } else {
+            const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
+            const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
+            if (!ok) continue;
+            v = until == ImpactUntil::FirstTouch ? pl.lo.iv : pl.pen_s.iv;
+          }
           if (v.inf() > best_sup) continue;
           cands.push_back({v, mt, ut});
           best_sup = std::min(best_sup, v.sup());
@@ -226,45 +236,51 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   }
   if (cands.empty()) return none;
 
-  // Exact minimum among the candidates that can be it.
+  // Exact minimum among the candidates that can be it. A candidate whose interval is a point
+  // has that double as its exact value: those are compared as doubles (the common exact ties of
+  // resting contacts); the others are redone exactly only if they can beat the point minimum.
+  double point_min = HUGE_VAL;
+  for (const Cand& cd : cands)
+    if (cd.value.inf() == cd.value.sup() && cd.value.inf() <= best_sup)
+      point_min = std::min(point_min, cd.value.inf());
+  const double cut = std::min(best_sup, point_min);
+  std::vector<std::pair<Q, std::size_t>> exact_vals;  // non-point candidates, exact
   Q best;
-  bool have = false;
-  std::vector<std::pair<Q, std::size_t>> exact_vals;
+  bool have = false, best_is_point = false;
   for (std::size_t k = 0; k < cands.size(); ++k) {
     const Cand& cd = cands[k];
-    if (cd.value.inf() > best_sup) continue;
-    Q v;
-    if (cd.value.inf() == cd.value.sup()) {
-      v = Q(cd.value.inf());
-    } else {
-      glm::dvec3 a[3], b[3];
-      c.tri(cd.mt, cd.ut, a, b);
-      const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cd.ut), c.closed_both(cd.ut), true);
-      const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
-      if (!ok) continue;
-      v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
-    }
+    if (cd.value.inf() == cd.value.sup() || cd.value.inf() > cut) continue;
+    glm::dvec3 a[3], b[3];
+    c.tri(cd.mt, cd.ut, a, b);
+    const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cd.ut), c.closed_both(cd.ut), true);
+    const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
+    if (!ok) continue;
+    const Q v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
     exact_vals.emplace_back(v, k);
     if (!have || v < best) best = v, have = true;
   }
+  if (point_min < HUGE_VAL) {
+    const Q pq(point_min);
+    if (!have || pq <= best) best = pq, have = true, best_is_point = true;
+  }
   if (!have) return none;
   // Among exact ties, report the pair whose static face meets d most head-on.
-  std::size_t win = exact_vals.front().second;
+  std::size_t win = cands.size();
   double best_score = -HUGE_VAL;
   const glm::dvec3 du = glm::normalize(d);
-  for (const auto& [v, k] : exact_vals) {
-    if (v != best) continue;
-    glm::dvec3 a[3], b[3];
-    c.tri(cands[k].mt, cands[k].ut, a, b);
-    const glm::dvec3 n = glm::cross(b[1] - b[0], b[2] - b[0]);
-    const double len = glm::length(n);
+  auto consider = [&](std::size_t k) {
+    const glm::dvec3 n = c.s.set.flt[cands[k].ut].n, na = c.m.set.flt[cands[k].mt].n;
+    const double len = glm::length(n), la = glm::length(na);
     double score = len > 0 ? -glm::dot(n / len, du) : -1.0;
     // Secondary preference (reporting only): face-to-face pairs over vertex or edge contacts.
-    const glm::dvec3 na = glm::cross(a[1] - a[0], a[2] - a[0]);
-    const double la = glm::length(na);
     if (len > 0 && la > 0 && glm::length(glm::cross(na / la, n / len)) < 1e-12) score += 1e-9;
-    if (score > best_score) best_score = score, win = k;
-  }
+    if (score > best_score || win == cands.size()) best_score = score, win = k;
+  };
+  for (const auto& [v, k] : exact_vals)
+    if (v == best) consider(k);
+  if (best_is_point)
+    for (std::size_t k = 0; k < cands.size(); ++k)
+      if (cands[k].value.inf() == cands[k].value.sup() && cands[k].value.inf() == point_min) consider(k);
   Impact imp;
   imp.hit = true;
   nearest_double_q(best, imp.s);
