@@ -159,14 +159,16 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
 
 // The tight-fit guidance (god-object): slides along blocking contacts, keeping the grab
 // point within a few pixels of the cursor. Approach: from the last valid pose toward a goal
-// that would penetrate, as far as the contacts allow. Deepen: on along the ray from a pose
+// that would penetrate, as far as the contacts allow, when two or more contacts guide it.
+// Deepen: on along the ray from a pose
 // the snap left blocked, accepted only when the slide ends blocked again (not in free
 // space) after getting deeper than it strayed sideways, and either came to rest in a pocket
 // (converged), ran in a channel (two or more independent contacts: a shaft in its hole), or
 // went deep (three times the sideways allowance): the bolt drops in, a part resting on a
 // floor does not skate away.
 std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
-                                                    SlideKind kind) const {
+                                                    SlideKind kind, bool* pinned,
+                                                    std::optional<glm::dvec3> support_normal) const {
   const glm::dvec3 g = grab_point(from);
   const double depth = std::max(glm::dot(g - ray.origin, ray.direction), 1e-9);
   const double pixel = 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
@@ -176,8 +178,17 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   TRACE("  slide%d -> (%.9g,%.9g,%.9g) conv %d capped %d reached %d cons %d gain %g cap %g\n", int(kind),
         r.translation.x, r.translation.y, r.translation.z, r.converged, r.capped, r.reached_goal, r.constraints,
         gain, cap.max_distance);
-  if (r.translation == from) return std::nullopt;
-  if (kind == SlideKind::Approach) return r.translation;
+  if (pinned) *pinned = r.converged && r.constraints >= 3;
+  // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
+  if (glm::length(r.translation - from) < 0.25 * pixel) return std::nullopt;
+  // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
+  // shaft's walls); a part pushed into a single wall pops, as in the paper.
+  if (kind == SlideKind::Approach) {
+    bool on_support = support_normal.has_value() && !r.normals.empty();
+    for (const auto& n : r.normals) on_support = on_support && glm::dot(n, *support_normal) > 0.9998;
+    if (r.constraints >= 2 || on_support) return r.translation;  // a fit, or still sliding on its support
+    return std::nullopt;
+  }
   if (r.reached_goal || gain <= cap.max_distance) return std::nullopt;
   if (r.converged || r.constraints >= 2 || gain > 3.0 * cap.max_distance) return r.translation;
   return std::nullopt;
@@ -211,6 +222,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
 DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   DragStep step;
   const glm::dvec3 t_prev = translation_;
+  const std::optional<std::uint32_t> prev_face = current_face_;
   auto tb = Clock::now();
   // The back-face image. The paper renders it at the previous pose and shifts it by the mouse
   // delta; where the part is on a surface we do better at the same cost: render it where
@@ -274,11 +286,17 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
-    if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach)) {
+    bool pinned = false;
+    std::optional<glm::dvec3> support;  // the surface the part was on before this step
+    if (prev_face)
+      if (auto plane = face_plane(scene_, *prev_face)) support = plane->normal;
+    if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach, &pinned, support)) {
       t2 = *slid;
       if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *deeper;
     } else if (auto deeper = guided_slide(t_prev, t_prev + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) {
       t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
+    } else if (pinned) {
+      t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
                  SurfaceChoiceOptions neg = so;
                  neg.allow_negative = true;

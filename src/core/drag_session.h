@@ -80,7 +80,8 @@ class DragSession {
                                           const Ray& ray) const;
   enum class SlideKind { Approach, Deepen };
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
-                                         SlideKind kind) const;
+                                         SlideKind kind, bool* pinned = nullptr,
+                                         std::optional<glm::dvec3> support_normal = std::nullopt) const;
   void check_pixel(glm::dvec2 pixel) const;
 
   const Scene& scene_;

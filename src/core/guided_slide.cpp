@@ -224,6 +224,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
         break;
       }
       if (!known) normals.push_back(imp.normal);
+      r.normals.push_back(imp.normal);
       if (normals.size() > 6) normals.erase(normals.begin());
       continue;
     }

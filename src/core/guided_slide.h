@@ -23,6 +23,7 @@ struct SlideResult {
   bool capped = false;          // stopped at the lateral cap
   bool reached_goal = false;
   int constraints = 0;          // independent contact normals active at the end
+  std::vector<glm::dvec3> normals;  // the contact normals met, in order
 };
 
 // Projection of v onto the cone {x : dot(n_i, x) >= 0 for all i} (nearest point), by
