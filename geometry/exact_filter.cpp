@@ -96,32 +96,39 @@ inline bool mixed(const int s[3]) {
 }
 
 // Cross product of rounded vectors a, b whose components carry errors <= u|a_i|, u|b_i|.
-// Returns the rounded product and a scalar bound on each component's error; zero_exact when the
-// exact product is certainly the zero vector.
-inline V cross_eb(const V& a, const V& b, double& ec, bool& zero_exact) {
+// Returns the rounded product and a bound on each component's error (zero where both products
+// are exact zeros); zero_exact when the exact product is certainly the zero vector.
+inline V cross_ebv(const V& a, const V& b, V& ec, bool& zero_exact) {
   const double p[6] = {a.y * b.z, a.z * b.y, a.z * b.x, a.x * b.z, a.x * b.y, a.y * b.x};
   const V c(p[0] - p[1], p[2] - p[3], p[4] - p[5]);
-  const double m = std::max({std::abs(p[0]) + std::abs(p[1]), std::abs(p[2]) + std::abs(p[3]),
-                             std::abs(p[4]) + std::abs(p[5])});
-  // Products of components that are each 0 or >= kSmall never underflow, so m == 0 means every
-  // product is an exact zero (a factor is an exactly zero difference).
-  zero_exact = m == 0.0;
-  ec = 5.0 * kU * m + kEta;
+  const V m(std::abs(p[0]) + std::abs(p[1]), std::abs(p[2]) + std::abs(p[3]),
+            std::abs(p[4]) + std::abs(p[5]));
+  // Products of components that are each 0 or >= kSmall never underflow, so m_i == 0 means both
+  // products are exact zeros (a factor is an exactly zero difference).
+  zero_exact = m.x == 0.0 && m.y == 0.0 && m.z == 0.0;
+  ec = (5.0 * kU) * m;
+  return c;
+}
+inline V cross_eb(const V& a, const V& b, double& ec, bool& zero_exact) {
+  V e;
+  const V c = cross_ebv(a, b, e, zero_exact);
+  ec = vmax(e) + kEta;
   return c;
 }
 
 // Gap signs along an axis c (error ec): g1 = max_k c.(a_k - b_l + D) over k, l, and
 // g2 = max c.(b_l - a_k - D). da[k] = a_k - a0, db[l] = b_l - b0 (rounded, errors u|.|), x0 =
 // a0 - b0 + D with errors ex0.
-inline void axis_gaps(const V& c, double ec, const V da[3], const V db[3], const V& x0, const V& ex0,
+inline void dot_vbv(const V& n, const V& en, const V& x, const V& ex, double& v, double& b);
+inline void axis_gaps(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
                       int& s1, int& s2) {
   double av[3] = {0, 0, 0}, ab[3] = {0, 0, 0}, bv[3] = {0, 0, 0}, bb[3] = {0, 0, 0};
   for (int k = 1; k < 3; ++k) {
-    dot_vb(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
-    dot_vb(c, ec, db[k], kU * vabs(db[k]), bv[k], bb[k]);
+    dot_vbv(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
+    dot_vbv(c, ec, db[k], kU * vabs(db[k]), bv[k], bb[k]);
   }
   double xv, xb;
-  dot_vb(c, ec, x0, ex0, xv, xb);
+  dot_vbv(c, ec, x0, ex0, xv, xb);
   const double amax = std::max({av[0], av[1], av[2]}), amin = std::min({av[0], av[1], av[2]});
   const double bmax = std::max({bv[0], bv[1], bv[2]}), bmin = std::min({bv[0], bv[1], bv[2]});
   const double ae = std::max(ab[1], ab[2]), be = std::max(bb[1], bb[2]);
@@ -281,9 +288,8 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
     for (int k = 0; k < 6; ++k) {
       const V& e = k < 3 ? ea[k] : eb[k - 3];
       const V m = glm::cross(n, e);  // exact: a signed permutation of e's components
-      const double em = kU * vmax(vabs(e)) + kEta;
       int s1, s2;
-      axis_gaps(m, em, da, db, x0, ex0, s1, s2);
+      axis_gaps(m, kU * vabs(m), da, db, x0, ex0, s1, s2);
       if (s1 == -1 || s2 == -1) return true;  // separated in the plane
       if (s1 == 2 || s2 == 2) undecided = true;
       if (s1 == 0 || s2 == 0) any_zero = true;
@@ -303,10 +309,10 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       bool z;
-      double ec;
-      const V c = cross_eb(ea[i], eb[j], ec, z);
+      V ec;
+      const V c = cross_ebv(ea[i], eb[j], ec, z);
       if (z) continue;  // exactly parallel edges: no axis
-      if (sgn(c.x, ec) == 2 && sgn(c.y, ec) == 2 && sgn(c.z, ec) == 2) {
+      if (sgn(c.x, ec.x) == 2 && sgn(c.y, ec.y) == 2 && sgn(c.z, ec.z) == 2) {
         undecided = true;  // possibly zero axis
         continue;
       }
@@ -438,11 +444,11 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         bool z;
-        double ec;
-        const V c = cross_eb(ea[i], eb[j], ec, z);
+        V ec;
+        const V c = cross_ebv(ea[i], eb[j], ec, z);
         if (z) continue;
-        if (sgn(c.x, ec) == 2 && sgn(c.y, ec) == 2 && sgn(c.z, ec) == 2) return false;
-        if (!axis(c, V(ec), -1, 0.0)) return true;
+        if (sgn(c.x, ec.x) == 2 && sgn(c.y, ec.y) == 2 && sgn(c.z, ec.z) == 2) return false;
+        if (!axis(c, ec, -1, 0.0)) return true;
         if (lo_i > hi_s) return true;  // certainly empty
       }
   } else {

@@ -238,24 +238,33 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
 
   // Exact minimum among the candidates that can be it. A candidate whose interval is a point
   // has that double as its exact value: those are compared as doubles (the common exact ties of
-  // resting contacts); the others are redone exactly only if they can beat the point minimum.
+  // resting contacts). The others are redone exactly only when they can beat the point minimum,
+  // or (below) when they could tie it and would be preferred as the reported pair.
   double point_min = HUGE_VAL;
   for (const Cand& cd : cands)
     if (cd.value.inf() == cd.value.sup() && cd.value.inf() <= best_sup)
       point_min = std::min(point_min, cd.value.inf());
-  const double cut = std::min(best_sup, point_min);
-  std::vector<std::pair<Q, std::size_t>> exact_vals;  // non-point candidates, exact
-  Q best;
-  bool have = false, best_is_point = false;
-  for (std::size_t k = 0; k < cands.size(); ++k) {
-    const Cand& cd = cands[k];
-    if (cd.value.inf() == cd.value.sup() || cd.value.inf() > cut) continue;
+  auto exact_value = [&](const Cand& cd, Q& v) {
     glm::dvec3 a[3], b[3];
     c.tri(cd.mt, cd.ut, a, b);
     const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cd.ut), c.closed_both(cd.ut), true);
     const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
-    if (!ok) continue;
-    const Q v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
+    if (ok) v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
+    return ok;
+  };
+  std::vector<std::pair<Q, std::size_t>> exact_vals;  // non-point candidates, exact
+  std::vector<std::size_t> deferred;                  // non-point, inf == point_min: >= it
+  Q best;
+  bool have = false, best_is_point = false;
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    const Cand& cd = cands[k];
+    if (cd.value.inf() == cd.value.sup() || cd.value.inf() > std::min(best_sup, point_min)) continue;
+    if (cd.value.inf() == point_min) {
+      deferred.push_back(k);
+      continue;
+    }
+    Q v;
+    if (!exact_value(cd, v)) continue;
     exact_vals.emplace_back(v, k);
     if (!have || v < best) best = v, have = true;
   }
@@ -268,19 +277,37 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   std::size_t win = cands.size();
   double best_score = -HUGE_VAL;
   const glm::dvec3 du = glm::normalize(d);
-  auto consider = [&](std::size_t k) {
+  auto score_of = [&](std::size_t k) {
     const glm::dvec3 n = c.s.set.flt[cands[k].ut].n, na = c.m.set.flt[cands[k].mt].n;
     const double len = glm::length(n), la = glm::length(na);
     double score = len > 0 ? -glm::dot(n / len, du) : -1.0;
     // Secondary preference (reporting only): face-to-face pairs over vertex or edge contacts.
     if (len > 0 && la > 0 && glm::length(glm::cross(na / la, n / len)) < 1e-12) score += 1e-9;
-    if (score > best_score || win == cands.size()) best_score = score, win = k;
+    return score;
+  };
+  // Equal scores: the smallest (mover triangle, static triangle), independent of visit order.
+  auto before = [&](std::size_t k, double score) {
+    if (win == cands.size() || score > best_score) return true;
+    if (score < best_score) return false;
+    return std::make_pair(cands[k].mt, cands[k].ut) < std::make_pair(cands[win].mt, cands[win].ut);
+  };
+  auto consider = [&](std::size_t k) {
+    const double score = score_of(k);
+    if (before(k, score)) best_score = score, win = k;
   };
   for (const auto& [v, k] : exact_vals)
     if (v == best) consider(k);
-  if (best_is_point)
+  if (best_is_point) {
     for (std::size_t k = 0; k < cands.size(); ++k)
       if (cands[k].value.inf() == cands[k].value.sup() && cands[k].value.inf() == point_min) consider(k);
+    // Deferred candidates are >= point_min: only an exact tie matters, and only if preferred.
+    for (std::size_t k : deferred) {
+      const double score = score_of(k);
+      if (!before(k, score)) continue;
+      Q v;
+      if (exact_value(cands[k], v) && v == best) best_score = score, win = k;
+    }
+  }
   Impact imp;
   imp.hit = true;
   nearest_double_q(best, imp.s);
