@@ -2,8 +2,6 @@
 #include "src/core/drag_session.h"
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 
 #include "geometry/error.h"
@@ -12,11 +10,6 @@
 #include "src/core/surface_choice.h"
 
 namespace ofs {
-
-#define TRACE(...) \
-  do {                                                  \
-    if (std::getenv("OFS_TRACE")) std::fprintf(stderr, __VA_ARGS__); \
-  } while (0)
 
 namespace {
 
@@ -168,24 +161,25 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
 // floor does not skate away.
 std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                                     SlideKind kind, bool* pinned,
-                                                    std::optional<glm::dvec3> support_normal) const {
+                                                    const std::vector<glm::dvec3>& supports) const {
   const glm::dvec3 g = grab_point(from);
   const double depth = std::max(glm::dot(g - ray.origin, ray.direction), 1e-9);
   const double pixel = 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
   SlideCap cap{ray, grab_press_ - start_translation_, 4.0 * pixel};
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
-  TRACE("  slide%d -> (%.9g,%.9g,%.9g) conv %d capped %d reached %d cons %d gain %g cap %g\n", int(kind),
-        r.translation.x, r.translation.y, r.translation.z, r.converged, r.capped, r.reached_goal, r.constraints,
-        gain, cap.max_distance);
   if (pinned) *pinned = r.converged && r.constraints >= 3;
   // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
   if (glm::length(r.translation - from) < 0.25 * pixel) return std::nullopt;
   // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
   // shaft's walls); a part pushed into a single wall pops, as in the paper.
   if (kind == SlideKind::Approach) {
-    bool on_support = support_normal.has_value() && !r.normals.empty();
-    for (const auto& n : r.normals) on_support = on_support && glm::dot(n, *support_normal) > 0.9998;
+    bool on_support = !r.normals.empty();
+    for (const auto& n : r.normals) {
+      bool along = false;
+      for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;  // within ~15 deg (facets of a chamfer)
+      on_support = on_support && along;
+    }
     if (r.constraints >= 2 || on_support) return r.translation;  // a fit, or still sliding on its support
     return std::nullopt;
   }
@@ -277,20 +271,21 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const auto tc = Clock::now();
   bool penetrating = relation_at(t2) == Relation::Penetrating;
   tm.check_ms += ms_since(tc);
-  TRACE("  t1 (%.9g,%.9g,%.9g) pen %d face %d\n", t2.x, t2.y, t2.z, int(penetrating), step.surface_face ? int(*step.surface_face) : -1);
   if (!penetrating && step.mode == StepMode::Surface) {
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped;
-    TRACE("  snapped (%.9g,%.9g,%.9g) rel %s\n", t2.x, t2.y, t2.z, to_string(relation_at(t2)));
     // A snap blocked short of a fit (a shaft over its hole, off-axis by a pixel): slide on.
     if (auto slid = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *slid;
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
     bool pinned = false;
-    std::optional<glm::dvec3> support;  // the surface the part was on before this step
-    if (prev_face)
-      if (auto plane = face_plane(scene_, *prev_face)) support = plane->normal;
-    if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach, &pinned, support)) {
+    // The approach may slide along the surface the part was on, or the one the raster chose
+    // for this step (a chamfer leading into a hole), but a wall in the way means a pop.
+    std::vector<glm::dvec3> supports;
+    for (auto f : {prev_face, step.surface_face})
+      if (f)
+        if (auto plane = face_plane(scene_, *f)) supports.push_back(plane->normal);
+    if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
       if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *deeper;
     } else if (auto deeper = guided_slide(t_prev, t_prev + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) {

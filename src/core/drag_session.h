@@ -81,7 +81,7 @@ class DragSession {
   enum class SlideKind { Approach, Deepen };
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                          SlideKind kind, bool* pinned = nullptr,
-                                         std::optional<glm::dvec3> support_normal = std::nullopt) const;
+                                         const std::vector<glm::dvec3>& supports = {}) const;
   void check_pixel(glm::dvec2 pixel) const;
 
   const Scene& scene_;

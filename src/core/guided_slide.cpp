@@ -2,8 +2,6 @@
 #include "src/core/guided_slide.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -88,10 +86,7 @@ std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactSta
     glm::dvec3 c;
     for (int i = 0; i < 3; ++i) c[i] = std::nearbyint(t[i] * scale) / scale;
     if (c == t || glm::length(c - t) > tolerance) continue;
-    Relation rel = classify(mover, c, scene);
-    if (std::getenv("OFS_TRACE"))
-      std::fprintf(stderr, "    snap k=%d (%.17g,%.17g,%.17g) from (%.17g,%.17g,%.17g) %d\n", k, c.x, c.y, c.z, t.x, t.y, t.z, int(rel));
-    if (rel != Relation::Penetrating) return c;
+    if (classify(mover, c, scene) != Relation::Penetrating) return c;
   }
   return std::nullopt;
 }
@@ -204,16 +199,10 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
     glm::dvec3 wv = v - glm::dot(v, cap.ray.direction) * cap.ray.direction;
     double s_max = cap_limit(w0, wv, cap.max_distance, 1.0);
     if (s_max <= 1e-12) {
-      if (std::getenv("OFS_TRACE"))
-        std::fprintf(stderr, "    capped: w0 (%.3g,%.3g,%.3g) |w0| %.3g wv (%.3g,%.3g,%.3g) v (%.3g,%.3g,%.3g) cap %.3g\n", w0.x, w0.y, w0.z,
-                     glm::length(w0), wv.x, wv.y, wv.z, v.x, v.y, v.z, cap.max_distance);
       r.capped = true;
       break;
     }
     Impact imp = time_of_impact(mover, r.translation, v, 0.0, s_max, scene, ImpactUntil::FirstPenetration);
-    if (std::getenv("OFS_TRACE"))
-      std::fprintf(stderr, "    leg from (%.9g,%.9g,%.9g) v (%.3g,%.3g,%.3g) smax %g hit %d s %g n (%.3g,%.3g,%.3g) kind %d face %u -> (%.9g,%.9g,%.9g) rel %d\n", r.translation.x, r.translation.y, r.translation.z, v.x, v.y, v.z,
-                   s_max, imp.hit, imp.s, imp.normal.x, imp.normal.y, imp.normal.z, int(imp.kind), imp.static_face, imp.translation.x, imp.translation.y, imp.translation.z, int(imp.relation));
     if (imp.hit) {
       r.translation = imp.translation;
       bool known = false;
