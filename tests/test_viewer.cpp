@@ -335,8 +335,8 @@ TEST(Viewer, BadFilesAreReportedAndTheViewerKeepsRunning) {
   std::istringstream lines(s.err);
   std::vector<std::string> errs;
   for (std::string l; std::getline(lines, l);)
-    if (!l.empty()) errs.push_back(l);
-  ASSERT_EQ(errs.size(), 2u) << s.err;
+    if (l.rfind("ofs-viewer: ", 0) == 0) errs.push_back(l);  // (libraries may add their own lines)
+  ASSERT_EQ(errs.size(), 2u) << s.err << s.out;
   for (const auto& l : errs) EXPECT_EQ(l.rfind("ofs-viewer: " + bad.string() + ": ", 0), 0u) << l;
   EXPECT_NE(errs[1].find("(keeping " + good.string() + ")"), std::string::npos) << errs[1];
   EXPECT_NE(s.out.find("ofs-viewer: ready (no scene"), std::string::npos) << s.out;

@@ -27,6 +27,7 @@ void fail(App& app, const std::string& text) {
   app.message = text;
   app.message_error = true;
   app.message_time = glfwGetTime();
+  app.last_error = text;
   std::cerr << "ofs-viewer: " << text << std::endl;
 }
 
@@ -118,6 +119,7 @@ void poll_loader(App& app) {
     return;
   }
   app.has_scene = true;
+  app.last_error.clear();
   app.source = r->path;
   app.save_path = is_gltf(r->path) ? r->path : "";
   app.loaded_transforms.clear();
@@ -160,6 +162,7 @@ bool save_as(App& app, const std::string& path) {
     return false;
   }
   app.save_path = path;
+  app.last_error.clear();
   app.history.mark_saved();
   app.title_dirty = true;
   return true;

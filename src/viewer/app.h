@@ -54,7 +54,7 @@ struct CameraDrag {
   glm::dvec2 last{0.0};
 };
 
-enum class Modal { None, SaveAs, QuitAsk };
+enum class Modal { None, SaveAs, Open, QuitAsk };
 
 struct App {
   ViewerOptions options;
@@ -84,9 +84,8 @@ struct App {
 
   SceneLoader loader;
   std::string loading_path;
-  std::string open_field;     // the panel's Open text
+  std::string open_field;     // the panel's and the Open dialog's text
   std::string save_as_field;  // the Save-as modal's text
-  bool focus_open = false;
   Modal modal = Modal::None;
   bool modal_opened = false;
   bool quit = false;
@@ -94,6 +93,7 @@ struct App {
 
   std::string message;
   bool message_error = false;
+  std::string last_error;  // stays on the status line's second row until a successful open / save
   double message_time = 0.0;
 
   // Stats.

@@ -1,6 +1,9 @@
 // GLFW input callbacks.
 #include "src/viewer/input.h"
 
+#include <cstdio>
+#include <cstdlib>
+#include <algorithm>
 #include <deque>
 #include <set>
 
@@ -84,6 +87,9 @@ void on_scroll(GLFWwindow* w, double, double dy) {
 
 void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   App& app = app_of(w);
+  if (std::getenv("OFS_VIEWER_TRACE"))
+    std::printf("ofs-viewer: key %d action %d mods %d modal %d text %d\n", key, action, mods, int(app.modal),
+                int(text_input_active()));
   const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
   if (key == GLFW_KEY_LEFT_SHIFT || key == GLFW_KEY_RIGHT_SHIFT) {
     if (app.drag && action != GLFW_REPEAT) lift(app, action == GLFW_PRESS);
@@ -115,7 +121,10 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
           return;
         }
         return save(app);
-      case GLFW_KEY_O: app.focus_open = true; return;
+      case GLFW_KEY_O:
+        app.modal = Modal::Open;
+        app.modal_opened = false;
+        return;
       case GLFW_KEY_Q: return request_quit(app);
       default: return;
     }
@@ -185,6 +194,15 @@ void install_key_queue(App& app) {
 }
 
 bool drain_input(App& app) {
+  // ImGui's text-input state lags a frame: after a dialog opened or closed, or a field was
+  // (de)activated, let two frames pass before the next keys, so they go where they are meant.
+  static Modal prev_modal = Modal::None;
+  static bool prev_text = false;
+  if (app.modal != prev_modal || text_input_active() != prev_text) {
+    prev_modal = app.modal;
+    prev_text = text_input_active();
+    g_hold_frames = std::max(g_hold_frames, 2);
+  }
   if (g_hold_frames > 0) {
     --g_hold_frames;
     return !g_queue.empty();
@@ -198,12 +216,11 @@ bool drain_input(App& app) {
       if (!seen.insert(e.key).second) break;  // this key's next event waits for the next frame
       ImGui_ImplGlfw_KeyCallback(app.window, e.key, e.scancode, e.action, e.mods);
       const Modal modal = app.modal;
-      const bool focus = app.focus_open;
       on_key(app.window, e.key, e.scancode, e.action, e.mods);
       g_queue.pop_front();
       // A shortcut that moved the keyboard focus (open field, a modal): let ImGui settle
       // before the next keys, which are meant for that field.
-      if (app.modal != modal || app.focus_open != focus) {
+      if (app.modal != modal) {
         g_hold_frames = 2;
         break;
       }

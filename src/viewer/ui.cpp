@@ -25,15 +25,10 @@ void main_panel(App& app) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
-  if (app.focus_open) ImGui::SetNextWindowFocus();
   ImGui::Begin("OFS", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
-  ImGui::TextUnformatted("Open (path, or drop a file):");
+  ImGui::TextUnformatted("Open (Ctrl+O, or drop a file):");
   ImGui::SetNextItemWidth(-1);
-  if (app.focus_open) {
-    ImGui::SetKeyboardFocusHere();
-    app.focus_open = false;
-  }
-  if (ImGui::InputText("##open", &app.open_field, ImGuiInputTextFlags_EnterReturnsTrue)) open_scene(app, app.open_field);
+  if (ImGui::InputText("##open", &app.open_field, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll)) open_scene(app, app.open_field);
   ImGui::Separator();
   ImGui::TextUnformatted("Technique (keys 1-5)");
   for (int i = 0; i < 5; ++i) {
@@ -120,10 +115,8 @@ void status_line(App& app) {
     ImGui::Text("[%s | %s]", tech.c_str(), to_string(app.collision));
   }
   ImGui::SameLine();
-  if (!app.message.empty()) {
-    if (app.message_error) ImGui::TextColored(ImVec4(0.9f, 0.15f, 0.1f, 1), "%s", app.message.c_str());
-    else ImGui::TextUnformatted(app.message.c_str());
-  }
+  if (!app.message.empty() && app.message != app.last_error) ImGui::TextUnformatted(app.message.c_str());
+  if (!app.last_error.empty()) ImGui::TextColored(ImVec4(0.85f, 0.1f, 0.05f, 1), "error: %s", app.last_error.c_str());
   remember_rect(app);
   ImGui::End();
 }
@@ -145,27 +138,37 @@ void loading_panel(App& app) {
   ImGui::End();
 }
 
-void save_as_modal(App& app) {
-  if (app.modal != Modal::SaveAs) return;
+// The Save-as and Open dialogs: one path field (focused, its text selected), Enter or the
+// button acts, Esc or Cancel closes.
+void path_modal(App& app, Modal which) {
+  if (app.modal != which) return;
+  const bool saving = which == Modal::SaveAs;
+  const char* title = saving ? "Save as" : "Open";
+  std::string& field = saving ? app.save_as_field : app.open_field;
   if (!app.modal_opened) {
-    ImGui::OpenPopup("Save as");
+    ImGui::OpenPopup(title);
     app.modal_opened = true;
   }
   ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-  if (ImGui::BeginPopupModal("Save as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::TextUnformatted("glTF file (.gltf or .glb):");
+  if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted(saving ? "glTF file (.gltf or .glb):" : "Scene (builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply):");
     ImGui::SetNextItemWidth(420);
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    bool go = ImGui::InputText("##path", &app.save_as_field, ImGuiInputTextFlags_EnterReturnsTrue);
-    go |= ImGui::Button("Save");
+    bool go = ImGui::InputText("##path", &field, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+    go |= ImGui::Button(saving ? "Save" : "Open");
     ImGui::SameLine();
-    const bool cancel = ImGui::Button("Cancel") || app.modal != Modal::SaveAs;
-    if (go && save_as(app, app.save_as_field)) {
-      app.modal = Modal::None;
-      if (app.quit_after_save) app.quit = true;
+    const bool cancel = ImGui::Button("Cancel") || app.modal != which;
+    if (go) {
+      if (!saving) {
+        app.modal = Modal::None;
+        open_scene(app, field);
+      } else if (save_as(app, field)) {
+        app.modal = Modal::None;
+        if (app.quit_after_save) app.quit = true;
+      }
     }
     if (cancel) app.modal = Modal::None, app.quit_after_save = false;
-    if (app.modal != Modal::SaveAs) ImGui::CloseCurrentPopup();
+    if (app.modal != which) ImGui::CloseCurrentPopup();
     remember_rect(app);
     ImGui::EndPopup();
   } else {
@@ -220,7 +223,8 @@ void draw_ui(App& app) {
   stats_panel(app);
   status_line(app);
   loading_panel(app);
-  save_as_modal(app);
+  path_modal(app, Modal::SaveAs);
+  path_modal(app, Modal::Open);
   quit_modal(app);
 }
 
