@@ -64,7 +64,8 @@ void draw_views(App& app) {
     bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(v.texture)), a, b);
     if (app.layout.four) {
       bg->AddRect(a, b, IM_COL32(90, 90, 90, 255));
-      bg->AddText(ImVec2(a.x + 6, b.y - 20), IM_COL32(40, 40, 40, 255), to_string(v.kind));
+      const char* label = to_string(v.kind);
+      bg->AddText(ImVec2(0.5f * (a.x + b.x) - 0.5f * ImGui::CalcTextSize(label).x, a.y + 6), IM_COL32(40, 40, 40, 255), label);
     }
     const bool handles = app.technique.kind == TechniqueKind::Axis &&
                          ((app.drag && app.drag->handle != Handle::None) || (!app.drag && app.selected));
