@@ -46,38 +46,55 @@ bool degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
   return is_zero(cross(pb - pa, pc - pa));
 }
 
+// BVH build: centroids sorted along a 63-bit Morton (Z-order) curve by an LSD radix sort, then
+// split top-down at the highest Morton bit that differs within a range (a linear BVH; the
+// index median where all codes are equal), boxes unioned bottom-up. O(F) after the sort.
+std::uint64_t spread3(std::uint64_t v) {  // 21 bits -> every third bit
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
 struct BuildCtx {
   const std::vector<Box>& boxes;
-  std::vector<glm::dvec3> centre;
+  const std::vector<std::uint64_t>& code;  // sorted, parallel to out.prim
   Bvh& out;
 };
 
 void build_rec(BuildCtx& c, std::uint32_t node, std::uint32_t first, std::uint32_t count) {
-  Box box, cbox;
-  for (std::uint32_t i = first; i < first + count; ++i) {
-    box.add(c.boxes[c.out.prim[i]]);
-    cbox.add(c.centre[c.out.prim[i]]);
-  }
-  c.out.nodes[node].box = box;
+  Bvh::Node& nd = c.out.nodes[node];
   if (count <= 4) {
-    c.out.nodes[node].first = first;
-    c.out.nodes[node].count = count;
+    Box box;
+    for (std::uint32_t i = first; i < first + count; ++i) box.add(c.boxes[c.out.prim[i]]);
+    nd.box = box;
+    nd.first = first;
+    nd.count = count;
     return;
   }
-  const glm::dvec3 ext = cbox.hi - cbox.lo;
-  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-  const std::uint32_t half = count / 2;
-  auto* base = c.out.prim.data() + first;
-  std::nth_element(base, base + half, base + count, [&](std::uint32_t a, std::uint32_t b) {
-    return c.centre[a][axis] < c.centre[b][axis];
-  });
+  const std::uint64_t a = c.code[first], b = c.code[first + count - 1];
+  std::uint32_t split = first + count / 2;
+  if (a != b) {
+    // First index whose code has the highest differing bit set.
+    const int bit = 63 - __builtin_clzll(a ^ b);
+    const std::uint64_t mask = ~0ULL << bit;
+    const std::uint64_t target = (a & mask) | (1ULL << bit);
+    split = static_cast<std::uint32_t>(
+        std::lower_bound(c.code.begin() + first, c.code.begin() + first + count, target) - c.code.begin());
+  }
   const std::uint32_t left = static_cast<std::uint32_t>(c.out.nodes.size());
   c.out.nodes.emplace_back();
   c.out.nodes.emplace_back();
   c.out.nodes[node].first = left;
   c.out.nodes[node].count = 0;
-  build_rec(c, left, first, half);
-  build_rec(c, left + 1, first + half, count - half);
+  build_rec(c, left, first, split - first);
+  build_rec(c, left + 1, split, first + count - split);
+  Box box = c.out.nodes[left].box;
+  box.add(c.out.nodes[left + 1].box);
+  c.out.nodes[node].box = box;
 }
 
 // Rest vertices of a part and its non-degenerate triangles appended to set.
@@ -107,15 +124,45 @@ bool part_closed(const Part& part) {
 
 void Bvh::build(const std::vector<Box>& boxes) {
   nodes.clear();
-  prim.resize(boxes.size());
+  const std::size_t n = boxes.size();
+  prim.resize(n);
   std::iota(prim.begin(), prim.end(), 0u);
   if (boxes.empty()) return;
-  BuildCtx c{boxes, {}, *this};
-  c.centre.resize(boxes.size());
-  for (std::size_t i = 0; i < boxes.size(); ++i) c.centre[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
-  nodes.reserve(2 * boxes.size() / 3 + 2);
+  Box cb;
+  for (const Box& b : boxes) cb.add((b.lo + b.hi) * 0.5);
+  const glm::dvec3 ext = cb.hi - cb.lo;
+  glm::dvec3 scale(0.0);
+  for (int k = 0; k < 3; ++k)
+    if (ext[k] > 0 && std::isfinite(ext[k])) scale[k] = 2097151.0 / ext[k];
+  std::vector<std::uint64_t> code(n), code2(n);
+  std::vector<std::uint32_t> prim2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 c = (boxes[i].lo + boxes[i].hi) * 0.5;
+    std::uint64_t q[3];
+    for (int k = 0; k < 3; ++k) {
+      const double v = (c[k] - cb.lo[k]) * scale[k];
+      q[k] = v >= 0 && v <= 2097151.0 ? static_cast<std::uint64_t>(v) : 0;  // NaN -> 0
+    }
+    code[i] = spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
+  }
+  // LSD radix sort by 8-bit digits (passes where every digit is equal are skipped).
+  for (int shift = 0; shift < 64; shift += 8) {
+    std::size_t count[257] = {0};
+    for (std::size_t i = 0; i < n; ++i) ++count[((code[i] >> shift) & 255) + 1];
+    if (count[((code[0] >> shift) & 255) + 1] == n) continue;
+    for (int k = 0; k < 256; ++k) count[k + 1] += count[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t dst = count[(code[i] >> shift) & 255]++;
+      code2[dst] = code[i];
+      prim2[dst] = prim[i];
+    }
+    code.swap(code2);
+    prim.swap(prim2);
+  }
+  BuildCtx c{boxes, code, *this};
+  nodes.reserve(2 * n / 2 + 2);
   nodes.emplace_back();
-  build_rec(c, 0, 0, static_cast<std::uint32_t>(boxes.size()));
+  build_rec(c, 0, 0, static_cast<std::uint32_t>(n));
 }
 
 }  // namespace exact
