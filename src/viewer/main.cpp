@@ -1,6 +1,7 @@
 // ofs-viewer: the interactive assembly viewer. A GLFW window with an OpenGL core context
 // (libepoxy loads GL for the renderer, ImGui's OpenGL3 backend its own), Dear ImGui panels,
 // and the main loop: events, loader, views, panels, screenshot, swap.
+// OFS_VIEWER_TRACE=1 prints every drag step and key event on stdout (for debugging tests).
 #include <cstdio>
 #include <iostream>
 

@@ -108,7 +108,7 @@ void status_line(App& app) {
   if (app.drag) {
     const Drag& d = *app.drag;
     const char* contact = !d.relation ? "-" : *d.relation == Relation::Contact ? "contact"
-                                          : *d.relation == Relation::Penetrating ? "PENETRATING" : "free";
+                                          : *d.relation == Relation::Penetrating ? "PENETRATING" : "separate";
     ImGui::Text("[%s | %s] dragging '%s': %s, %s", d.options.technique.name().c_str(), to_string(app.collision),
                 app.scene.parts[d.part].name.c_str(), d.mode.c_str(), contact);
   } else {
