@@ -88,6 +88,13 @@ foreach(b ${OFS_BENCHES})
   endif()
   target_compile_definitions(${name} PRIVATE OFS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 endforeach()
+# The quick-mode benchmark test runs these programs: ctest's build must make them.
+if(TARGET test_bench_quick)
+  foreach(b ${OFS_BENCHES})
+    get_filename_component(name ${b} NAME_WE)
+    add_dependencies(test_bench_quick ${name})
+  endforeach()
+endif()
 
 # ---- the viewer ----
 file(GLOB OFS_VIEWER_SRC CONFIGURE_DEPENDS src/viewer/*.cpp)

@@ -18,13 +18,18 @@ for p in "${PKGS[@]}"; do
     missing+=("$p")
   fi
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
-fi
-echo "install-deps: installing ${missing[*]}"
+command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "install-deps: done"
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+# The Khronos glTF-Validator (npm), used by the viewer's save test.
+cd "$(dirname "$0")/.."
+if [ ! -d tools/node_modules/gltf-validator ]; then
+  echo "install-deps: npm install gltf-validator (tools/)"
+  npm install --prefix tools --no-audit --no-fund --loglevel=error >/dev/null
+fi

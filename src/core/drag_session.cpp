@@ -44,8 +44,6 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     : scene_(scene), renderer_(renderer), part_(part), camera_(camera), viewport_(viewport), options_(options) {
   const auto t0 = Clock::now();
   if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
-  if (options.collision == CollisionCheck::Framebuffer)
-    throw Error("--collision framebuffer is not available yet (the framebuffer check is issue 5); use exact");
   camera_.validate();
   check_pixel(press);
   start_translation_ = translation_ = scene.parts[part].translation;
@@ -63,6 +61,8 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     if (i != part) others.push_back(i);
   exact_static_ = std::make_unique<ExactStatic>(scene, others);
   exact_mover_ = std::make_unique<ExactMover>(scene.parts[part]);
+  checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
+                                    camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
   scene_size_ = std::max(2.0 * scene.bounds().radius(), 1e-6);
   // Float linear depth of the two passes agrees to a few ulps on a shared surface; a tie
@@ -203,12 +203,15 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   }
   translation_ = step.translation;
   prev_pixel_ = pixel;
+  // The exact classification of the result: the technique's own check when it is exact; with
+  // the framebuffer check it is the ground truth reported beside it, and not timed.
+  const double total_before_truth = ms_since(t0);
   const auto tc = Clock::now();
   step.relation = relation_at(translation_);
-  tm.check_ms += ms_since(tc);
+  if (options_.collision == CollisionCheck::Exact) tm.check_ms += ms_since(tc);
   step.pixel = pixel;
   step.translation = translation_ - start_translation_;
-  tm.total_ms = ms_since(t0);
+  tm.total_ms = options_.collision == CollisionCheck::Exact ? ms_since(t0) : total_before_truth;
   step.timings = tm;
   return step;
 }
@@ -269,7 +272,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   if (!t1) t1 = t_prev;  // the ray is parallel to every plane: stay
   glm::dvec3 t2 = *t1;
   const auto tc = Clock::now();
-  bool penetrating = relation_at(t2) == Relation::Penetrating;
+  // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,
+  // the slide and the pop stay exact either way).
+  bool penetrating = checker_->relation(t2) == Relation::Penetrating;
   tm.check_ms += ms_since(tc);
   if (!penetrating && step.mode == StepMode::Surface) {
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped;

@@ -13,6 +13,7 @@
 #include "geometry/exact.h"
 #include "geometry/scene.h"
 #include "render/renderer.h"
+#include "src/core/collision_check.h"
 #include "src/core/surface_choice.h"
 #include "src/core/technique.h"
 
@@ -21,6 +22,8 @@ namespace ofs {
 struct DragOptions {
   Technique technique;
   CollisionCheck collision = CollisionCheck::Exact;
+  // Image side (pixels) of the framebuffer check, taken along the camera's view direction.
+  int framebuffer_resolution = 512;
 };
 
 enum class StepMode { Surface, Free, Popped };
@@ -42,8 +45,7 @@ struct DragStep {
 class DragSession {
  public:
   // Begins a drag of scene.parts[part] pressed at `press` (top-left-origin pixel). Throws
-  // ofs::Error if the press is outside the viewport, misses the part, or the collision check
-  // is not available. `scene` and `renderer` must outlive the session.
+  // ofs::Error if the press is outside the viewport or misses the part. `scene` and `renderer` must outlive the session.
   DragSession(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera,
               const Viewport& viewport, glm::dvec2 press, const DragOptions& options);
   ~DragSession();
@@ -93,6 +95,9 @@ class DragSession {
   ItemDepth static_front_;
   std::unique_ptr<ExactStatic> exact_static_;
   std::unique_ptr<ExactMover> exact_mover_;
+  // The technique's interpenetration check (exact or framebuffer); DragStep::relation is
+  // always the exact classification, so that a framebuffer run reports what really happened.
+  std::unique_ptr<CollisionChecker> checker_;
   glm::dvec3 start_translation_{0.0};
   glm::dvec3 translation_{0.0};  // the part's world translation now (all poses are world translations)
   std::vector<glm::dvec3> rest_vertices_;  // the part's world vertices at rest (for mouse-ray)
