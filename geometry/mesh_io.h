@@ -14,7 +14,10 @@ namespace ofs {
 // stored in the file (doubles), polygons triangulated as fans (v0, vi, vi+1); MeshInfo is NOT
 // computed (load_scene does that).
 // Degenerate input: polygons with fewer than 3 vertices, indices out of range, non-finite
-// coordinates, no faces at all, or header counts larger than the file can hold throw.
+// coordinates, no faces at all, or header counts larger than the file can hold throw. OFF
+// (ASCII and plain "OFF BINARY") and OBJ files are checked line by line before CGAL reads them
+// (every count, each face's vertex count, every index), so errors name the face or line;
+// n-dimensional OFF and binary OFF with colours/normals/textures/homogeneous are refused.
 // Cost: O(file size). Safe on untrusted input: every count is checked before it is used;
 // errors are ofs::Error("<path>: <problem>").
 Part load_mesh_file(const std::string& path);
