@@ -60,7 +60,16 @@ struct Candidates {
 };
 
 // Separate, Contact or Penetrating for the mover at translation t.
+// Cost: a tree-vs-tree traversal; near contact most triangle pairs are decided by a certified
+// double-precision filter, the rest in intervals and, for undecided signs only, exactly.
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene);
+// The same answer, testing the candidate static faces first: a transversal crossing (or another
+// certain penetration rule) found among them returns Penetrating at once; otherwise the full
+// tree query decides, so a candidate list that misses a feature never changes the result. Ids
+// that are not faces of `scene` (or are degenerate) are ignored. Cost: the full query plus the
+// candidates' pairs when the answer is not Penetrating.
+Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                  const Candidates& candidates);
 
 enum class FeatureKind { None, MoverVertexStaticFace, StaticVertexMoverFace, EdgeEdge, FaceFace };
 
@@ -91,9 +100,17 @@ enum class ImpactUntil {
 // Directional time of impact: the smallest s in [s_min, s_max] at which the mover at t0 + s*d
 // first touches (or first would penetrate, per `until`) the static scene. d need not be unit.
 // Returns hit=false if nothing is met in the interval.
+// Cost: best-first over pairs of tree nodes by swept-box entry, stopping at the best bound found;
+// exact ties of resting contacts (many coplanar pairs) are resolved in doubles where exact.
 Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
                       double s_min, double s_max, const ExactStatic& scene,
                       ImpactUntil until = ImpactUntil::FirstTouch);
+// The same result, with the raster's candidate static faces evaluated first: they give an early
+// upper bound on s, and the tree search then proves that no other pair meets the mover earlier
+// (a candidate list that misses the first feature only costs time). Unknown ids are ignored.
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, double s_max, const ExactStatic& scene,
+                      const Candidates& candidates, ImpactUntil until = ImpactUntil::FirstTouch);
 
 // Pop (the paper's negative mindiff): from a pose t that penetrates, the pose along
 // `toward_viewer` (a direction pointing from the scene to the eye) where the mover rests in

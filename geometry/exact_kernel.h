@@ -134,11 +134,19 @@ struct ExactStatic::Impl {
     bool closed = false;
     std::uint32_t first_tri = 0, tri_count = 0;
     exact::Box box;  // world box at its translation (padded)
+    std::uint32_t first_face = 0, face_count = 0;  // the part's global face ids
+    std::uint32_t face_base = 0;                   // offset of its entries in tri_of_face
   };
   exact::TriSet set;                  // rest vertices of all parts (transform applied)
   std::vector<std::uint32_t> face_id;  // global face id per triangle of set
   std::vector<std::uint32_t> part_of;  // index into parts per triangle
   std::vector<PartRec> parts;
+  // Per global face id of each part (at face_base + id - first_face): the set triangle, or
+  // kNoTri for a degenerate face.
+  std::vector<std::uint32_t> tri_of_face;
+  static constexpr std::uint32_t kNoTri = 0xffffffffu;
+  // Sorted, unique set triangles of the listed global face ids (ids not in this set ignored).
+  std::vector<std::uint32_t> tris_of_faces(const std::vector<std::uint32_t>& face_ids) const;
   exact::Box bounds;                  // world box of everything (padded)
   double scale = 1.0;                 // max |coordinate| seen, for filter padding
 };
@@ -276,6 +284,46 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
 
 // classify on the implementation structures (exact_classify.cpp).
 Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s);
+// Calls leaf(mover_tri) for every mover triangle whose box, mapped to world by mover_box,
+// overlaps box b; leaf returns true to stop.
+template <class MB, class F>
+bool traverse_mover(const TriSet& ms, const Box& b, MB&& mover_box, F&& leaf) {
+  const Bvh& mover = ms.bvh;
+  if (mover.empty()) return false;
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Bvh::Node& a = mover.nodes[stack[--top]];
+    if (!overlap(mover_box(a.box), b)) continue;
+    if (a.count) {
+      for (std::uint32_t x = a.first; x < a.first + a.count; ++x)
+        if (overlap(mover_box(ms.boxes[mover.prim[x]]), b) && leaf(mover.prim[x])) return true;
+      continue;
+    }
+    if (top + 2 > 128) {  // (deeper than any tree built here: fall back to a heap stack)
+      std::vector<std::uint32_t> more(stack, stack + top);
+      more.push_back(a.first);
+      more.push_back(a.first + 1);
+      while (!more.empty()) {
+        const Bvh::Node& c = mover.nodes[more.back()];
+        more.pop_back();
+        if (!overlap(mover_box(c.box), b)) continue;
+        if (c.count) {
+          for (std::uint32_t x = c.first; x < c.first + c.count; ++x)
+            if (overlap(mover_box(ms.boxes[mover.prim[x]]), b) && leaf(mover.prim[x])) return true;
+        } else {
+          more.push_back(c.first);
+          more.push_back(c.first + 1);
+        }
+      }
+      return false;
+    }
+    stack[top++] = a.first;
+    stack[top++] = a.first + 1;
+  }
+  return false;
+}
 
 // ---- double-precision triangle distance (exact_closest.cpp) ----
 double tri_tri_distance(const glm::dvec3 a[3], const glm::dvec3 b[3], glm::dvec3& pa, glm::dvec3& pb);

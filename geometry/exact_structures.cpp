@@ -183,6 +183,11 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     std::vector<std::uint32_t> idx;
     exact::append_part(part, s.set, &idx);
     rec.tri_count = static_cast<std::uint32_t>(s.set.tris.size()) - rec.first_tri;
+    rec.first_face = part.first_face;
+    rec.face_count = static_cast<std::uint32_t>(part.mesh.triangles.size());
+    rec.face_base = static_cast<std::uint32_t>(s.tri_of_face.size());
+    s.tri_of_face.resize(s.tri_of_face.size() + rec.face_count, Impl::kNoTri);
+    for (std::size_t k = 0; k < idx.size(); ++k) s.tri_of_face[rec.face_base + idx[k]] = rec.first_tri + static_cast<std::uint32_t>(k);
     for (std::uint32_t i : idx) {
       s.face_id.push_back(part.first_face + i);
       s.part_of.push_back(static_cast<std::uint32_t>(s.parts.size()));
@@ -205,6 +210,32 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     s.bounds.add(b);
   }
   s.set.bvh.build(s.set.boxes);
+}
+
+std::vector<std::uint32_t> ExactStatic::Impl::tris_of_faces(const std::vector<std::uint32_t>& face_ids) const {
+  std::vector<std::uint32_t> out;
+  out.reserve(face_ids.size());
+  std::size_t last = 0;
+  for (std::uint32_t f : face_ids) {
+    if (parts.empty()) break;
+    if (!(f >= parts[last].first_face && f - parts[last].first_face < parts[last].face_count)) {
+      last = parts.size();
+      for (std::size_t i = 0; i < parts.size(); ++i)
+        if (f >= parts[i].first_face && f - parts[i].first_face < parts[i].face_count) {
+          last = i;
+          break;
+        }
+      if (last == parts.size()) {
+        last = 0;
+        continue;  // not a face of this static set: ignored
+      }
+    }
+    const std::uint32_t tri = tri_of_face[parts[last].face_base + (f - parts[last].first_face)];
+    if (tri != kNoTri) out.push_back(tri);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 ExactStatic::~ExactStatic() = default;

@@ -153,8 +153,11 @@ void fill_feature(const Ctx& c, std::uint32_t mt, std::uint32_t ut, int axis, Im
 
 using namespace exact;
 
-Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, double s_max, const ExactStatic& scene, ImpactUntil until) {
+namespace {
+
+Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                double s_max, const ExactStatic& scene, ImpactUntil until,
+                const Candidates* candidates) {
   Impact none;
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(t0[i]) || !std::isfinite(d[i]))
@@ -187,6 +190,50 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   const Bvh& A = c.m.set.bvh;
   const Bvh& B = c.s.set.bvh;
   double e0, e1;
+  // One pair along the line: a candidate when it touches (or penetrates) no later than best_sup.
+  auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut) {
+    if (!sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup), c.s.set.boxes[ut],
+                        pad, e0, e1))
+      return;
+    glm::dvec3 a[3], b[3];
+    c.tri(mt, ut, a, b);
+    IA v;
+    bool touch = false;
+    double li = 0, ls = 0;
+    if (until == ImpactUntil::FirstTouch &&
+        pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li,
+                       ls)) {
+      if (!touch) return;
+      v = IA(li, ls);
+    } else {
+      const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
+      const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
+      if (!ok) return;
+      v = until == ImpactUntil::FirstTouch ? pl.lo.iv : pl.pen_s.iv;
+    }
+    if (v.inf() > best_sup) return;
+    cands.push_back({v, mt, ut});
+    best_sup = std::min(best_sup, v.sup());
+  };
+  // Raster candidates first: every pair of a candidate static triangle is evaluated (or pruned
+  // by the shrinking bound), which gives an early upper bound for the tree search; that search
+  // then skips those triangles and proves nothing earlier exists elsewhere.
+  std::vector<std::uint32_t> cand_tris;
+  if (candidates && !candidates->static_faces.empty()) {
+    cand_tris = c.s.tris_of_faces(candidates->static_faces);
+    for (std::uint32_t ut : cand_tris) {
+      // Mover triangles whose swept box can meet this static triangle's box.
+      const Box ub = c.s.set.boxes[ut];
+      auto mover_box = [&](const Box& bx) { return swept(bx, t0, d, lo_s, std::min(hi_s, best_sup), pad); };
+      traverse_mover(c.m.set, ub, mover_box, [&](std::uint32_t mt) {
+        eval_pair(mt, ut);
+        return false;
+      });
+    }
+  }
+  auto is_cand = [&](std::uint32_t ut) {
+    return !cand_tris.empty() && std::binary_search(cand_tris.begin(), cand_tris.end(), ut);
+  };
   if (sweep_interval(A.nodes[0].box, t0, d, lo_s, hi_s, B.nodes[0].box, pad, e0, e1))
     heap.push({e0, 0, 0});
   while (!heap.empty()) {
@@ -199,28 +246,8 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
       for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
         for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
           const std::uint32_t mt = A.prim[x], ut = B.prim[y];
-          if (!sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup),
-                              c.s.set.boxes[ut], pad, e0, e1))
-            continue;
-          glm::dvec3 a[3], b[3];
-          c.tri(mt, ut, a, b);
-          IA v;
-          bool touch = false;
-          double li = 0, ls = 0;
-          if (until == ImpactUntil::FirstTouch &&
-              pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch,
-                             li, ls)) {
-            if (!touch) continue;
-            v = IA(li, ls);
-          } else {
-            const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
-            const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
-            if (!ok) continue;
-            v = until == ImpactUntil::FirstTouch ? pl.lo.iv : pl.pen_s.iv;
-          }
-          if (v.inf() > best_sup) continue;
-          cands.push_back({v, mt, ut});
-          best_sup = std::min(best_sup, v.sup());
+          if (is_cand(ut)) continue;  // done above
+          eval_pair(mt, ut);
         }
       continue;
     }
@@ -325,6 +352,19 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   if (imp.normal == glm::dvec3(0.0)) imp.normal = pl.raw_n;
   fill_feature(c, cands[win].mt, cands[win].ut, axis, imp);
   return imp;
+}
+
+}  // namespace
+
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, double s_max, const ExactStatic& scene, ImpactUntil until) {
+  return toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
+}
+
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, double s_max, const ExactStatic& scene,
+                      const Candidates& candidates, ImpactUntil until) {
+  return toi_impl(mover, t0, d, s_min, s_max, scene, until, &candidates);
 }
 
 std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
