@@ -32,9 +32,11 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const std::uint32_t pi = s.part_of[ut];
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
     const bool both_closed = m.closed && part.closed;
+    // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.
+    const int skip = touched[pi] ? (both_closed ? 1 : 0) : -1;
     PairState st;
-    if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, st))
-      st = pair_state(a, t, b, part.offset);
+    if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, st, skip))
+      st = pair_state(a, t, b, part.offset, skip);
     if (!st.touch) return false;
     any_touch = true;
     touched[pi] = 1;

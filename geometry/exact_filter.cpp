@@ -219,7 +219,7 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
 
 bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                     bool need_behind, PairState& st) {
+                     bool need_behind, PairState& st, int skip_coplanar) {
   st = PairState();
   if (!fa.ok || !fb.ok || !in_range(t) || !in_range(q)) return false;
   const V D = t - q;
@@ -281,6 +281,8 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   if (parallel) {
     // Both axis-aligned along the same axis, and not separated along it: coplanar (all su == 0).
     if (su[0] != 0 || su[1] != 0 || su[2] != 0) return false;
+    const bool same = fa.n[fa.axis] == fb.n[fb.axis];
+    if (skip_coplanar == 0 || (skip_coplanar == 1 && !same)) return true;  // nothing to report
     const V ea[3] = {da[1], a[2] - a[1], -da[2]};
     const V eb[3] = {db[1], b[2] - b[1], -db[2]};
     const V& n = fb.n;  // exact unit axis
@@ -297,7 +299,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
     if (undecided) return false;
     st.touch = true;
     st.coplanar_overlap = !any_zero;
-    st.same_orientation = fa.n[fa.axis] == fb.n[fb.axis];
+    st.same_orientation = same;
     return true;
   }
 

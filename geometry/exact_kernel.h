@@ -178,16 +178,21 @@ struct PairState {
   bool mover_behind = false, mover_behind_in_face = false;    // ...touching the open static face
   bool static_behind = false, static_behind_in_face = false;  // ...touching the open mover face
 };
+// skip_coplanar >= 0: the caller already knows that this pair's parts touch and wants only
+// Penetrating evidence; a coplanar pair then reports nothing (touch = false) unless
+// skip_coplanar == 1 (both parts closed) and the faces have the same orientation (which can
+// overlap with positive area). -1: the full state.
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                     const glm::dvec3& q);
+                     const glm::dvec3& q, int skip_coplanar = -1);
 
 // The same decision as pair_state, by the floating-point filter only (no intervals, no exact
 // arithmetic; call in round-to-nearest mode). Returns false when undecided (the caller then runs
 // pair_state). need_behind: the caller uses the inner-side flags (both parts closed); without
 // it, those flags are left false.
+// skip_coplanar: as for pair_state.
 bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                     bool need_behind, PairState& st);
+                     bool need_behind, PairState& st, int skip_coplanar = -1);
 
 // The touch part of pair_line(..., want_exact = false) by the floating-point filter only:
 // touch (certain), and when touching an enclosure [lo_inf, lo_sup] of the exact lower end (a

@@ -275,7 +275,7 @@ bool zero_hybrid(const P3<IA>& v, F&& ex) {
 }
 
 PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
-                            const glm::dvec3& q) {
+                            const glm::dvec3& q, int skip_coplanar) {
   PairState st;
   Hybrid H(ad, t, bd, q);
   struct Ax {
@@ -314,6 +314,16 @@ PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const g
   } else {
     count = 0;
     add(3, 0, 0, H.nb);
+    if (skip_coplanar >= 0) {
+      // The caller needs nothing from a coplanar pair but Penetrating evidence: with
+      // skip_coplanar == 1 (both parts closed) only a same-orientation overlap gives that.
+      const bool opp = sign_or_2(dot(H.na, H.nb)) < 0;
+      if (skip_coplanar == 0 || opp) {
+        int e1 = sign_or_2(axes[0].g1), e2 = sign_or_2(axes[0].g2);
+        if (e1 == 2 || e2 == 2) H.gaps_ex(3, 0, 0, e1, e2);
+        if (e1 <= 0 || e2 <= 0) return st;  // coplanar (or separated): nothing to report
+      }
+    }
     for (int i = 0; i < 3; ++i)
       if (!add(4, i, 0, H.axis_ia(4, i, 0))) return st;
     for (int j = 0; j < 3; ++j)
@@ -556,9 +566,9 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
 }  // namespace
 
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                     const glm::dvec3& q) {
+                     const glm::dvec3& q, int skip_coplanar) {
   Protect protect;  // the exact parts (Mpzf) are integer arithmetic: rounding mode is harmless
-  return pair_state_hybrid(a, t, b, q);
+  return pair_state_hybrid(a, t, b, q, skip_coplanar);
 }
 
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
