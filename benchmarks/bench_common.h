@@ -2,6 +2,7 @@
 // near contact (accuracy and speed use the same poses), scenes from the built-ins and from
 // the shared glTF models, and FCL glue when FCL is available (OFS_HAVE_FCL).
 #pragma once
+#include "src/core/scenarios.h"
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -247,18 +248,7 @@ inline PoseSet make_poses(int n, unsigned seed) {
 
 // ---- scripted drags (scaling, latency, task benchmarks) ----
 
-inline Camera look(const glm::dvec3& eye, const glm::dvec3& target, double fov = 45.0) {
-  Camera c;
-  c.eye = eye;
-  c.target = target;
-  c.up = {0, 1, 0};
-  c.fov_deg = fov;
-  return c;
-}
-inline glm::dvec2 pixel_of(const Camera& cam, const Viewport& vp, const glm::dvec3& world) {
-  const glm::dvec3 p = cam.project(vp, world);
-  return {std::floor(p.x), std::floor(p.y)};
-}
+// look_at and pixel_of: src/core/scenarios.h.
 
 struct DragResult {
   bool refused = false;     // the session refused to start (error says why)

@@ -15,6 +15,11 @@ struct ImageRGBA {
   const std::uint8_t* at(int x, int y) const { return &pixels[(std::size_t(y) * width + x) * 4]; }
 };
 
+// Halves width and height by averaging 2x2 blocks (odd last rows/columns are dropped).
+ImageRGBA half_size(const ImageRGBA& image);
+// Places images side by side, top-aligned, with `gap` pixels of `background` between them.
+ImageRGBA side_by_side(const std::vector<ImageRGBA>& images, int gap = 4, std::uint8_t background = 255);
+
 // Writes a PNG; throws ofs::Error naming the path if it cannot be written.
 void write_png(const std::string& path, const ImageRGBA& image);
 

@@ -11,6 +11,7 @@
 #include "render/gl_context.h"
 #include "render/renderer.h"
 #include "src/core/drag_session.h"
+#include "src/core/scenarios.h"
 
 namespace ofs::testing {
 
@@ -19,11 +20,6 @@ struct DragRun {
   glm::dvec3 final_translation{0.0};  // the part's world pose translation at release
   glm::dvec3 grab{0.0};
 };
-
-inline glm::dvec2 pixel_of(const Camera& cam, const Viewport& vp, const glm::dvec3& world) {
-  glm::dvec3 p = cam.project(vp, world);
-  return {std::floor(p.x), std::floor(p.y)};
-}
 
 // Press at path[0], one update per further point (plus `between` interpolated events between
 // consecutive points), release; the scene is left unchanged unless `commit`.
@@ -60,14 +56,6 @@ inline Relation relation_of(const Scene& scene, const std::string& name, const g
   for (std::size_t k = 0; k < scene.parts.size(); ++k)
     if (k != i) others.push_back(k);
   return classify(ExactMover(scene.parts[i]), t, ExactStatic(scene, others));
-}
-
-inline Camera look(glm::dvec3 eye, glm::dvec3 target, double fov = 45.0) {
-  Camera c;
-  c.eye = eye, c.target = target, c.up = {0, 1, 0}, c.fov_deg = fov;
-  double d = glm::length(target - eye);
-  c.znear = d * 0.01, c.zfar = d * 10.0;
-  return c;
 }
 
 }  // namespace ofs::testing

@@ -18,7 +18,7 @@ const Viewport kVp{800, 600};
 // A camera `tilt_deg` off the hole's (vertical) axis, looking at the plate's top at the hole.
 Camera bolt_camera(double tilt_deg) {
   const double t = tilt_deg * M_PI / 180.0, dist = 0.16;
-  Camera c = look({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
+  Camera c = look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
   if (tilt_deg == 0.0) c.up = {0, 0, -1};
   return c;
 }

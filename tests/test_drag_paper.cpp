@@ -31,13 +31,13 @@ bool on(const DragStep& st, const std::set<std::uint32_t>& faces) {
 const Viewport kVp{800, 600};
 
 // Figure 3's view: from the chair's side, looking down on the table at about 55 degrees.
-Camera figure3_camera() { return look({0.0, 3.3, 2.1}, {0.0, 0.35, 0.0}); }
+Camera figure3_camera() { return look_at({0.0, 3.3, 2.1}, {0.0, 0.35, 0.0}); }
 
 }  // namespace
 
 // Figure 1's view: from above, in front and to the right: s and t face the viewer at different
 // depths, and P's front and right faces show.
-Camera figure1_camera() { return look({2.4, 6.4, 4.8}, {0.0, 0.6, 0.0}, 25.0); }
+Camera figure1_camera() { return look_at({2.4, 6.4, 4.8}, {0.0, 0.6, 0.0}, 25.0); }
 
 TEST(PaperFigure1, OfsIsPredictableWhereverThePartIsGrabbed) {
   Scene s = make_builtin_scene("blocks");
@@ -81,7 +81,7 @@ TEST(PaperFigure1, MouseRayDependsOnWhereThePartIsGrabbed) {
 
 TEST(PaperFigure2, SlidesOnSWhileItOverlapsThenLandsOnT) {
   Scene s = make_builtin_scene("blocks");
-  const Camera cam = look({0, 3, 3}, {0, 0.6, 0});
+  const Camera cam = look_at({0, 3, 3}, {0, 0.6, 0});
   const auto s_faces = top_faces(s, "background", snap_to_grid(0.8));
   const auto t_faces = top_faces(s, "background", snap_to_grid(0.4));
   const glm::dvec2 press = pixel_of(cam, kVp, {0.4, 1.2, 0.0});  // P's top
@@ -199,7 +199,7 @@ TEST(PaperFigure5, TSlidesOnTheFloorThenPopsOntoS1) {
 
 TEST(FreeSpace, FromTheFrontThePartMovesInXY) {
   Scene s = make_builtin_scene("blocks");
-  const Camera cam = look({0.4, 1.0, 6.0}, {0.4, 1.0, 0.0});
+  const Camera cam = look_at({0.4, 1.0, 6.0}, {0.4, 1.0, 0.0});
   const glm::dvec2 press = pixel_of(cam, kVp, {0.4, 1.0, 0.2});
   DragRun run = drag(s, "P", cam, kVp, {press, press + glm::dvec2(0, -250)}, "ofs", 10);
   ASSERT_EQ(run.steps.back().mode, StepMode::Free);
@@ -209,7 +209,7 @@ TEST(FreeSpace, FromTheFrontThePartMovesInXY) {
 
 TEST(FreeSpace, FromAboveThePartMovesInXZ) {
   Scene s = make_builtin_scene("blocks");
-  Camera cam = look({0.4, 6.0, 0.0}, {0.4, 0.0, 0.0});
+  Camera cam = look_at({0.4, 6.0, 0.0}, {0.4, 0.0, 0.0});
   cam.up = {0, 0, -1};
   const glm::dvec2 press = pixel_of(cam, kVp, {0.4, 1.2, 0.0});
   DragRun run = drag(s, "P", cam, kVp, {press, press + glm::dvec2(0, -280)}, "ofs", 10);
