@@ -1,0 +1,395 @@
+// Soak: seeded random drags (random part, random camera around the scene, random mouse paths)
+// with the OFS technique and the exact check, on the built-in scenes and on the real models
+// SheenChair, GlamVelvetSofa, ToyCar and OrientationTest. After every step the moved part's
+// pose is checked twice:
+//  - with the exact core: classify(ExactMover, t, ExactStatic) is not Penetrating (and equals
+//    the relation the step reports);
+//  - with an independent brute force: geometry/exact_reference.h (CGAL Epeck on every
+//    box-overlapping triangle pair, ray-parity containment; no code shared with the
+//    accelerated core), run on the triangles that can matter, chosen by a plain loop over all
+//    triangles (no BVH): static triangles whose boxes overlap the moved part's box, and moved
+//    triangles whose boxes overlap those. Parts that are cut down this way are passed as open
+//    meshes, so for them the reference checks transversal crossings only (containment and
+//    same-orientation coplanar overlap need the whole closed solid); parts of up to
+//    kWholePartTriangles triangles are passed whole, with their closedness.
+// A drag starts only from a pose that does not penetrate (the technique keeps a clean pose
+// clean; it cannot be asked to repair a file whose parts already interpenetrate). Drags end
+// committed, so the scenes drift into new configurations. Memory: resident set size after the
+// first round of drags (every scene loaded, every structure built once) and at the end must
+// differ by less than kRssSlackMb.
+// Size: OFS_SOAK_STEPS steps (default 1000, the CI run, about a minute on 2 cores;
+// `make soak` runs 10000), seed OFS_SOAK_SEED (default 20240607). A failure prints the seed,
+// scene, part, camera and step, with translations as hex floats, to reproduce it.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "drag_harness.h"
+#include "geometry/error.h"
+#include "geometry/exact_reference.h"
+#include "geometry/scene_io.h"
+
+using namespace ofs;
+
+namespace {
+
+constexpr std::size_t kWholePartTriangles = 3000;  // reference gets the whole part (closed or not)
+constexpr std::size_t kMaxMoverTriangles = 100000;
+constexpr int kStepsPerDrag = 25;
+constexpr double kRssSlackMb = 48.0;
+const Viewport kVp{320, 240};
+
+long env_long(const char* name, long fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::strtol(v, nullptr, 10) : fallback;
+}
+
+double rss_mb() {
+  std::ifstream in("/proc/self/statm");
+  long pages_total = 0, pages_resident = 0;
+  in >> pages_total >> pages_resident;
+  return double(pages_resident) * double(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+std::string hex(const glm::dvec3& v) {
+  char b[160];
+  std::snprintf(b, sizeof b, "(%a, %a, %a)", v.x, v.y, v.z);
+  return b;
+}
+
+struct Box {
+  glm::dvec3 lo{1e300}, hi{-1e300};
+  void add(const glm::dvec3& p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
+  void add(const Box& b) { lo = glm::min(lo, b.lo), hi = glm::max(hi, b.hi); }
+  bool overlaps(const Box& b) const {
+    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y && lo.z <= b.hi.z && b.lo.z <= hi.z;
+  }
+  // Widened by a relative 1e-9 so that boxes of rounded sums v + t never miss an exact touch.
+  Box padded() const {
+    Box b = *this;
+    const glm::dvec3 pad = (glm::abs(lo) + glm::abs(hi)) * 1e-9 + 1e-300;
+    b.lo -= pad, b.hi += pad;
+    return b;
+  }
+};
+
+Box tri_box(const std::vector<glm::dvec3>& v, const glm::uvec3& t, const glm::dvec3& off) {
+  Box b;
+  b.add(v[t.x] + off), b.add(v[t.y] + off), b.add(v[t.z] + off);
+  return b.padded();
+}
+
+// A part holding some triangles of `src` (world coordinates at rest, identity transform, the
+// given translation; only the vertices they use), open unless `closed`.
+Part cut_part(const Part& src, const std::vector<glm::dvec3>& world, const std::vector<std::size_t>& keep,
+              const glm::dvec3& translation, bool closed) {
+  Part p;
+  p.name = src.name;
+  std::vector<std::uint32_t> remap(world.size(), 0xffffffffu);
+  for (std::size_t i : keep) {
+    glm::uvec3 t = src.mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      if (remap[t[k]] == 0xffffffffu) remap[t[k]] = std::uint32_t(p.mesh.vertices.size()), p.mesh.vertices.push_back(world[t[k]]);
+      t[k] = remap[t[k]];
+    }
+    p.mesh.triangles.push_back(t);
+  }
+  p.translation = translation;
+  p.info.closed = closed;
+  return p;
+}
+
+// Triangles of one part near the mover, with their boxes.
+struct Near {
+  const Part* part;
+  std::vector<glm::dvec3> world;
+  std::vector<std::size_t> tris;
+  std::vector<Box> boxes;
+  glm::dvec3 translation;
+};
+
+Relation worse(Relation a, Relation b) { return int(a) > int(b) ? a : b; }
+
+Relation reference(Scene& mini) {
+  mini.finalize();
+  std::vector<std::size_t> others;
+  for (std::size_t i = 1; i < mini.parts.size(); ++i) others.push_back(i);
+  return reference_classify(mini, 0, mini.parts[0].translation, others);
+}
+
+// The independent check: exact_reference on the triangles a plain loop finds near the mover.
+// Small parts (<= kWholePartTriangles) go whole, with their closedness, in one call with a
+// small mover; everything else is cut down and checked for crossings in chunks of 64 moved
+// triangles (in centroid order along the longest axis) against the static triangles whose
+// boxes overlap the chunk's box.
+Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t) {
+  const Part& m = scene.parts[mover];
+  const std::vector<glm::dvec3> mw = m.world_vertices_at_rest();
+  const bool mover_whole = m.triangle_count() <= kWholePartTriangles;
+  std::vector<Box> mboxes;
+  Box mbox;
+  for (const auto& tr : m.mesh.triangles) mboxes.push_back(tri_box(mw, tr, t)), mbox.add(mboxes.back());
+  Relation result = Relation::Separate;
+  Scene whole;
+  whole.parts.push_back(Part());  // the mover, filled in below when there is a whole static part
+  std::vector<Near> cut;
+  for (std::size_t i = 0; i < scene.parts.size(); ++i) {
+    if (i == mover) continue;
+    const Part& s = scene.parts[i];
+    Near n{&s, s.world_vertices_at_rest(), {}, {}, s.translation};
+    for (std::size_t k = 0; k < s.mesh.triangles.size(); ++k) {
+      const Box b = tri_box(n.world, s.mesh.triangles[k], s.translation);
+      if (b.overlaps(mbox)) n.tris.push_back(k), n.boxes.push_back(b);
+    }
+    if (n.tris.empty()) continue;
+    if (mover_whole && s.triangle_count() <= kWholePartTriangles) {
+      std::vector<std::size_t> all(s.triangle_count());
+      for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+      whole.parts.push_back(cut_part(s, n.world, all, s.translation, s.info.closed));
+    } else {
+      cut.push_back(std::move(n));
+    }
+  }
+  std::vector<std::size_t> mall(m.triangle_count());
+  for (std::size_t k = 0; k < mall.size(); ++k) mall[k] = k;
+  if (whole.parts.size() > 1) {
+    whole.parts[0] = cut_part(m, mw, mall, t, m.info.closed);
+    result = worse(result, reference(whole));
+    if (result == Relation::Penetrating) return result;
+  }
+  if (cut.empty()) return result;
+  const glm::dvec3 ext = mbox.hi - mbox.lo;
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+  std::sort(mall.begin(), mall.end(), [&](std::size_t a, std::size_t b) {
+    return mboxes[a].lo[axis] + mboxes[a].hi[axis] < mboxes[b].lo[axis] + mboxes[b].hi[axis];
+  });
+  for (std::size_t at = 0; at < mall.size(); at += 64) {
+    const std::vector<std::size_t> chunk(mall.begin() + at, mall.begin() + std::min(mall.size(), at + 64));
+    Box cbox;
+    for (std::size_t k : chunk) cbox.add(mboxes[k]);
+    Scene mini;
+    mini.parts.push_back(cut_part(m, mw, chunk, t, false));
+    for (const Near& n : cut) {
+      std::vector<std::size_t> keep;
+      for (std::size_t j = 0; j < n.tris.size(); ++j)
+        if (n.boxes[j].overlaps(cbox)) keep.push_back(n.tris[j]);
+      if (!keep.empty()) mini.parts.push_back(cut_part(*n.part, n.world, keep, n.translation, false));
+    }
+    if (mini.parts.size() < 2) continue;
+    result = worse(result, reference(mini));
+    if (result == Relation::Penetrating) return result;
+  }
+  return result;
+}
+
+struct SoakScene {
+  std::string name;
+  Scene scene;
+  std::unique_ptr<Renderer> renderer;
+  std::vector<std::size_t> movers;  // parts small enough for the brute force
+};
+
+Camera random_camera(std::mt19937_64& rng, const Scene& scene) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Bounds b = scene.bounds();
+  const double r = std::max(b.radius(), 1e-6);
+  const double az = u(rng) * 2.0 * M_PI, el = (-15.0 + 80.0 * u(rng)) * M_PI / 180.0;
+  const glm::dvec3 dir(std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az));
+  Camera c;
+  c.fov_deg = 35.0 + 20.0 * u(rng);
+  c.target = b.center() + (glm::dvec3(u(rng), u(rng), u(rng)) - 0.5) * (0.3 * r);
+  c.eye = c.target + dir * (r * (1.6 + 1.4 * u(rng)) / std::tan(c.fov_deg * M_PI / 360.0) * 0.6);
+  c.up = {0.0, 1.0, 0.0};
+  const double d = glm::length(c.eye - c.target);
+  c.znear = std::max(d - 2.5 * r, d * 0.01);
+  c.zfar = d + 2.5 * r;
+  return c;
+}
+
+glm::dvec2 clamp_px(glm::dvec2 p) {
+  return {std::clamp(std::round(p.x), 0.0, double(kVp.width - 1)), std::clamp(std::round(p.y), 0.0, double(kVp.height - 1))};
+}
+
+struct Stats {
+  long steps = 0, drags = 0, contacts = 0, popped = 0, surface = 0, skipped_start = 0, misses = 0;
+  long brute_checks = 0;
+};
+
+bool raw_models() { return env_long("OFS_SOAK_RAW_MODELS", 0) != 0; }
+
+Relation classify_now(const Scene& scene, std::size_t part, const glm::dvec3& t) {
+  std::vector<std::size_t> others;
+  for (std::size_t k = 0; k < scene.parts.size(); ++k)
+    if (k != part) others.push_back(k);
+  return classify(ExactMover(scene.parts[part]), t, ExactStatic(scene, others));
+}
+
+// The real models are split by material into parts that interpenetrate where they meet (every
+// part of ToyCar, most of SheenChair). Lift each part that penetrates the ones placed before
+// it straight up (+Y) until it clears the stack, so every part starts clean; the geometry,
+// and so every triangle a drag can meet, stays as stored.
+void separate_parts(Scene& scene) {
+  std::vector<std::size_t> placed;
+  double top = -1e300;
+  for (std::size_t i = 0; i < scene.parts.size(); ++i) {
+    if (!placed.empty()) {
+      const Relation r = classify(ExactMover(scene.parts[i]), scene.parts[i].translation, ExactStatic(scene, placed));
+      if (r == Relation::Penetrating) {
+        const Bounds b = scene.part_bounds(i);
+        scene.parts[i].translation.y += top - b.min.y + 0.05 * (b.max.y - b.min.y);
+      }
+    }
+    placed.push_back(i);
+    top = std::max(top, scene.part_bounds(i).max.y);
+  }
+}
+
+// One random drag on `s`; returns the steps done (0 if no press hit a part).
+int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats& st) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene& scene = s.scene;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const std::size_t part = s.movers[rng() % s.movers.size()];
+    const Part& p = scene.parts[part];
+    const Camera cam = random_camera(rng, scene);
+    const auto& tri = p.mesh.triangles[rng() % p.mesh.triangles.size()];
+    const glm::dvec3 c = (p.world_vertex(tri.x) + p.world_vertex(tri.y) + p.world_vertex(tri.z)) / 3.0;
+    const glm::dvec3 px = cam.project(kVp, c);
+    if (!(px.x >= 0 && px.y >= 0 && px.x < kVp.width && px.y < kVp.height && px.z > cam.znear)) continue;
+    if (!raw_models() && classify_now(scene, part, p.translation) == Relation::Penetrating) {
+      ++st.skipped_start;
+      continue;
+    }
+    DragOptions o;
+    o.technique = parse_technique("ofs");
+    std::unique_ptr<DragSession> session;
+    const glm::dvec2 press(std::floor(px.x), std::floor(px.y));
+    try {
+      session = std::make_unique<DragSession>(scene, *s.renderer, part, cam, kVp, press, o);
+    } catch (const Error&) {
+      ++st.misses;  // the centroid is hidden behind another part
+      continue;
+    }
+    std::vector<std::size_t> others;
+    for (std::size_t k = 0; k < scene.parts.size(); ++k)
+      if (k != part) others.push_back(k);
+    const ExactMover mover(p);
+    const ExactStatic statics(scene, others);
+    // The mouse path: a random walk through a few waypoints, in pixel steps of 1..12.
+    glm::dvec2 at = press;
+    std::vector<glm::dvec2> path;
+    while (int(path.size()) < steps) {
+      // Mostly toward a random point of another part (to slide over and into things), else anywhere.
+      glm::dvec2 goal = at + glm::dvec2(u(rng) - 0.5, u(rng) - 0.5) * double(kVp.width) * 0.6;
+      if (u(rng) < 0.7 && scene.parts.size() > 1) {
+        const Part& o = scene.parts[others[rng() % others.size()]];
+        const glm::uvec3 ot = o.mesh.triangles[rng() % o.mesh.triangles.size()];
+        const glm::dvec3 q = cam.project(kVp, (o.world_vertex(ot.x) + o.world_vertex(ot.y) + o.world_vertex(ot.z)) / 3.0);
+        if (q.z > cam.znear) goal = glm::dvec2(q.x, q.y);
+      }
+      goal = clamp_px(goal);
+      const int n = 2 + int(rng() % 10);
+      for (int k = 1; k <= n && int(path.size()) < steps; ++k) path.push_back(clamp_px(at + (goal - at) * (double(k) / n)));
+      at = goal;
+    }
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const DragStep step = session->update(path[i]);
+      const glm::dvec3 t = session->part_translation();
+      const Relation exact = classify(mover, t, statics);
+      const Relation brute = brute_force(scene, part, t);
+      ++st.steps, ++st.brute_checks;
+      st.contacts += exact == Relation::Contact;
+      st.popped += step.mode == StepMode::Popped;
+      st.surface += step.mode == StepMode::Surface;
+      const std::string where = "seed " + std::to_string(seed) + " scene " + s.name + " part '" + p.name +
+                                "' drag " + std::to_string(st.drags) + " step " + std::to_string(i) + " pixel (" +
+                                std::to_string(int(path[i].x)) + "," + std::to_string(int(path[i].y)) +
+                                ") press (" + std::to_string(int(press.x)) + "," + std::to_string(int(press.y)) +
+                                ") camera eye " + hex(cam.eye) + " target " + hex(cam.target) + " fov " +
+                                std::to_string(cam.fov_deg) + " t " + hex(t) + " mode " + to_string(step.mode);
+      EXPECT_NE(exact, Relation::Penetrating) << "exact core: penetration at " << where;
+      EXPECT_NE(brute, Relation::Penetrating) << "brute force: penetration at " << where;
+      EXPECT_EQ(step.relation, exact) << "step reports " << to_string(step.relation) << ", classify says "
+                                      << to_string(exact) << " at " << where;
+      if (exact == Relation::Penetrating || brute == Relation::Penetrating) return int(i + 1);
+    }
+    session->commit(scene);
+    ++st.drags;
+    return steps;
+  }
+  return 0;
+}
+
+std::vector<SoakScene> load_scenes() {
+  std::vector<SoakScene> out;
+  const std::string m = std::string(OFS_SHARED_DIR) + "/data/gltf/";
+  std::vector<std::pair<std::string, std::string>> sources;
+  for (const std::string& n : builtin_scene_names()) sources.push_back({n, "builtin:" + n});
+  sources.push_back({"SheenChair", m + "SheenChair/glTF/SheenChair.gltf"});
+  sources.push_back({"GlamVelvetSofa", m + "GlamVelvetSofa/glTF-Binary/GlamVelvetSofa.glb"});
+  sources.push_back({"ToyCar", m + "ToyCar/glTF/ToyCar.gltf"});
+  sources.push_back({"OrientationTest", m + "OrientationTest/glTF/OrientationTest.gltf"});
+  for (const auto& [name, path] : sources) {
+    SoakScene s;
+    s.name = name;
+    s.scene = load_scene(path);
+    if (path.rfind("builtin:", 0) != 0 && !raw_models()) separate_parts(s.scene);
+    for (std::size_t i = 0; i < s.scene.parts.size(); ++i)
+      if (s.scene.parts[i].triangle_count() <= kMaxMoverTriangles && s.scene.parts[i].triangle_count() > 0)
+        s.movers.push_back(i);
+    if (s.movers.empty()) continue;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
+  const long total = env_long("OFS_SOAK_STEPS", 1000);
+  const long seed = env_long("OFS_SOAK_SEED", 20240607);
+  ASSERT_GT(total, 0);
+  GlContext::shared_headless();
+  std::vector<SoakScene> scenes = load_scenes();
+  ASSERT_EQ(scenes.size(), builtin_scene_names().size() + 4);
+  for (SoakScene& s : scenes) s.renderer = std::make_unique<Renderer>(s.scene);
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+  Stats st;
+  std::vector<long> per_scene(scenes.size(), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  double rss_after_first_round = 0.0;
+  std::size_t round_robin = 0;
+  int idle = 0;
+  while (st.steps < total && !::testing::Test::HasFailure()) {
+    const std::size_t k = round_robin++ % scenes.size();
+    const int n = random_drag(scenes[k], rng, seed, int(std::min<long>(kStepsPerDrag, total - st.steps)), st);
+    per_scene[k] += n;
+    idle = n > 0 ? 0 : idle + 1;
+    ASSERT_LT(idle, 5 * int(scenes.size())) << "no press hits a part any more (seed " << seed << ")";
+    if (round_robin == scenes.size()) rss_after_first_round = rss_mb();
+  }
+  const double rss_end = rss_mb();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("soak: seed %ld, %ld steps in %ld drags (%.1f s; %ld contacts, %ld surface, %ld popped steps; %ld presses "
+              "missed, %ld starts skipped as penetrating); RSS %.1f MB after round 1, %.1f MB at the end\n",
+              seed, st.steps, st.drags, secs, st.contacts, st.surface, st.popped, st.misses, st.skipped_start,
+              rss_after_first_round, rss_end);
+  for (std::size_t k = 0; k < scenes.size(); ++k) std::printf("  %-18s %ld steps\n", scenes[k].name.c_str(), per_scene[k]);
+  EXPECT_GE(st.steps, total);
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    EXPECT_GT(per_scene[k], 0) << scenes[k].name << " got no drag steps (seed " << seed << ")";
+  if (rss_after_first_round > 0.0) {
+    EXPECT_LT(rss_end - rss_after_first_round, kRssSlackMb) << "memory grew over the soak";
+  }
+}
+
+}  // namespace
