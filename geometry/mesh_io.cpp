@@ -107,6 +107,9 @@ void check_off(const std::string& path, std::uintmax_t file_size) {
       fail(std::string(k == 0 ? "vertex" : "face") + " count " + std::to_string(count[k]) +
            " in OFF header is more than the file can hold");
   }
+  // CGAL doubles the edge count in an int (signed overflow past 2^30); the count is unused.
+  if (count[2] < 0 || count[2] > 0x3fffffff)
+    fail("bad edge count " + std::to_string(count[2]) + " in OFF header (0 to 2^30)");
   const long long nv = count[0], nf = count[1];
   if (binary) {
     auto i32 = [&](const std::string& what) {

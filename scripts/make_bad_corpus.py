@@ -21,6 +21,8 @@ OUT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "..", "tests", "d
 
 # Cases the fuzzer found (files fuzz-*.glb/.gltf/... kept in OUT): name -> expected words.
 FUZZ_FOUND = {
+    # binary OFF whose edge count (0x46000000) overflowed CGAL's int 2 * edges (UBSan)
+    "fuzz-crash-527397528880.off": ["bad edge count 1174405120"],
 }
 
 expected = {}  # file name -> list of words
@@ -340,6 +342,7 @@ def main():
     put("off-binary-index-out-of-range.off", boff + struct.pack(">5i", 3, 0, 1, 3, 0), "face 0", "uses vertex 3")
     put("off-binary-truncated.off", boff[:-8], "truncated")
     put("off-binary-colour-variant.off", b"COFF BINARY\n" + boff[11:], "not supported")
+    put("off-edge-count-huge.off", "OFF\n3 1 2000000000\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "bad edge count")
     put("off-n-dimensional.off", "nOFF\n3\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "n-dimensional")
     # ---- PLY ----
     ply_head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n" \
