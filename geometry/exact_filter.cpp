@@ -342,7 +342,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
 bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
-                    double& lo_sup) {
+                    double& lo_sup, double cut_above, double cut_at_or_above) {
   touch = false;
   if (!fa.ok || !fb.ok || !in_range(t0) || !in_range(q) || !in_range(d)) return false;
   if (!(std::abs(s_min) <= kBig && std::abs(s_max) <= kBig)) return false;
@@ -440,9 +440,12 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     return true;
   };
   const V zero(0.0);
+  // lo_i is a certain lower bound of the pair's lo at every step.
+  auto cut = [&] { return lo_i > cut_above || lo_i >= cut_at_or_above; };
   if (!parallel) {
     if (!axis(fa.n, V(fa.en), fa.axis, fa.axis >= 0 ? fa.n[fa.axis] : 0.0)) return true;
     if (!axis(fb.n, V(fb.en), fb.axis, fb.axis >= 0 ? fb.n[fb.axis] : 0.0)) return true;
+    if (cut()) return true;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         bool z;
@@ -451,18 +454,19 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
         if (z) continue;
         if (sgn(c.x, ec.x) == 2 && sgn(c.y, ec.y) == 2 && sgn(c.z, ec.z) == 2) return false;
         if (!axis(c, ec, -1, 0.0)) return true;
-        if (lo_i > hi_s) return true;  // certainly empty
+        if (lo_i > hi_s || cut()) return true;  // certainly empty, or cut
       }
   } else {
     if (!axis(fb.n, zero, fb.axis, fb.n[fb.axis])) return true;
+    if (cut()) return true;
     for (int k = 0; k < 6; ++k) {
       const V& e = k < 3 ? ea[k] : eb[k - 3];
       const V m = glm::cross(fb.n, e);  // exact signed permutation of e
       if (!axis(m, kU * vabs(m), -1, 0.0)) return true;
-      if (lo_i > hi_s) return true;
+      if (lo_i > hi_s || cut()) return true;
     }
   }
-  if (lo_i > hi_s) return true;  // certainly no touch in [s_min, s_max]
+  if (lo_i > hi_s || cut()) return true;  // certainly no touch in [s_min, s_max], or cut
   if (undecided || !(lo_s <= hi_i)) return false;
   touch = true;
   lo_inf = lo_i;

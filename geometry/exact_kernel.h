@@ -197,10 +197,13 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
 // The touch part of pair_line(..., want_exact = false) by the floating-point filter only:
 // touch (certain), and when touching an enclosure [lo_inf, lo_sup] of the exact lower end (a
 // point when that end is computed exactly). Returns false when undecided (run pair_line).
+// Cuts (for a best-first search): when the exact lo is certainly > cut_above, or certainly
+// >= cut_at_or_above, it returns true with touch = false (not a candidate).
 bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
-                    double& lo_sup);
+                    double& lo_sup, double cut_above = HUGE_VAL,
+                    double cut_at_or_above = HUGE_VAL);
 
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {

@@ -190,6 +190,28 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   const Bvh& A = c.m.set.bvh;
   const Bvh& B = c.s.set.bvh;
   double e0, e1;
+  // The reported pair among exact ties is the one of highest rank (see the selection below).
+  // During the search: the smallest exact (point) value so far and the best-ranked pair with
+  // it; a pair whose lo is certainly >= that value and whose rank is lower cannot be the
+  // minimum nor the reported tie, so its remaining axes are skipped.
+  double best_point = HUGE_VAL;
+  std::uint32_t win_mt = 0, win_ut = 0;
+  double win_score = -HUGE_VAL;
+  const glm::dvec3 du = glm::normalize(d);
+  auto score_of = [&](std::uint32_t mt, std::uint32_t ut) {
+    const glm::dvec3 n = c.s.set.flt[ut].n, na = c.m.set.flt[mt].n;
+    const double len = glm::length(n), la = glm::length(na);
+    double score = len > 0 ? -glm::dot(n / len, du) : -1.0;
+    // Secondary preference (reporting only): face-to-face pairs over vertex or edge contacts.
+    if (len > 0 && la > 0 && glm::length(glm::cross(na / la, n / len)) < 1e-12) score += 1e-9;
+    return score;
+  };
+  // Rank order: higher score, then the smaller (mover triangle, static triangle).
+  auto ranks_above = [](double sa, std::uint32_t ma, std::uint32_t ua, double sb, std::uint32_t mb,
+                        std::uint32_t ub) {
+    if (sa != sb) return sa > sb;
+    return std::make_pair(ma, ua) < std::make_pair(mb, ub);
+  };
   // One pair along the line: a candidate when it touches (or penetrates) no later than best_sup.
   auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut) {
     if (!sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup), c.s.set.boxes[ut],
@@ -200,11 +222,22 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     IA v;
     bool touch = false;
     double li = 0, ls = 0;
+    double score = 0.0;
+    double cut_ties = HUGE_VAL;
+    if (until == ImpactUntil::FirstTouch && best_point < HUGE_VAL) {
+      score = score_of(mt, ut);
+      if (!ranks_above(score, mt, ut, win_score, win_mt, win_ut)) cut_ties = best_point;
+    }
     if (until == ImpactUntil::FirstTouch &&
         pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li,
-                       ls)) {
+                       ls, best_sup, cut_ties)) {
       if (!touch) return;
       v = IA(li, ls);
+      if (li == ls && li <= best_sup && (li < best_point || (li == best_point && cut_ties == HUGE_VAL))) {
+        if (best_point == HUGE_VAL || li < best_point) score = score_of(mt, ut);
+        best_point = li;
+        win_mt = mt, win_ut = ut, win_score = score;
+      }
     } else {
       const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
       const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
@@ -300,26 +333,16 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (!have || pq <= best) best = pq, have = true, best_is_point = true;
   }
   if (!have) return none;
-  // Among exact ties, report the pair whose static face meets d most head-on.
+  // Among exact ties, report the pair whose static face meets d most head-on (score_of), then
+  // the smallest (mover triangle, static triangle): independent of the visit order.
   std::size_t win = cands.size();
   double best_score = -HUGE_VAL;
-  const glm::dvec3 du = glm::normalize(d);
-  auto score_of = [&](std::size_t k) {
-    const glm::dvec3 n = c.s.set.flt[cands[k].ut].n, na = c.m.set.flt[cands[k].mt].n;
-    const double len = glm::length(n), la = glm::length(na);
-    double score = len > 0 ? -glm::dot(n / len, du) : -1.0;
-    // Secondary preference (reporting only): face-to-face pairs over vertex or edge contacts.
-    if (len > 0 && la > 0 && glm::length(glm::cross(na / la, n / len)) < 1e-12) score += 1e-9;
-    return score;
-  };
-  // Equal scores: the smallest (mover triangle, static triangle), independent of visit order.
   auto before = [&](std::size_t k, double score) {
-    if (win == cands.size() || score > best_score) return true;
-    if (score < best_score) return false;
-    return std::make_pair(cands[k].mt, cands[k].ut) < std::make_pair(cands[win].mt, cands[win].ut);
+    if (win == cands.size()) return true;
+    return ranks_above(score, cands[k].mt, cands[k].ut, best_score, cands[win].mt, cands[win].ut);
   };
   auto consider = [&](std::size_t k) {
-    const double score = score_of(k);
+    const double score = score_of(cands[k].mt, cands[k].ut);
     if (before(k, score)) best_score = score, win = k;
   };
   for (const auto& [v, k] : exact_vals)
@@ -329,7 +352,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       if (cands[k].value.inf() == cands[k].value.sup() && cands[k].value.inf() == point_min) consider(k);
     // Deferred candidates are >= point_min: only an exact tie matters, and only if preferred.
     for (std::size_t k : deferred) {
-      const double score = score_of(k);
+      const double score = score_of(cands[k].mt, cands[k].ut);
       if (!before(k, score)) continue;
       Q v;
       if (exact_value(cands[k], v) && v == best) best_score = score, win = k;
