@@ -30,3 +30,26 @@ bench-quick: build
 
 clean:
 	rm -rf $(BUILD)
+
+# ---- hardening (issue 7): fuzzing, sanitizers, soak ----
+# fuzz: libFuzzer on load_scene for FUZZ_SECONDS (needs clang + libclang-rt-14-dev).
+# test-asan: the whole suite under ASan+UBSan in ASAN_BUILD (the benchmark quick test and the
+#   viewer test are left out: minutes under the sanitizers, and they test speed/UI, not memory).
+# soak: the full 10,000-step random-drag soak (CI runs the 1,000-step default in `make test`).
+.PHONY: fuzz test-asan soak
+FUZZ_SECONDS ?= 60
+ASAN_BUILD ?= build-asan
+ASAN_EXCLUDE ?= BenchQuick|Viewer
+fuzz:
+	bash scripts/fuzz.sh $(FUZZ_SECONDS)
+
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DOFS_SANITIZE=ON
+	cmake --build $(ASAN_BUILD) -j$(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/sanitizers/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j$(JOBS) -E '$(ASAN_EXCLUDE)'
+
+soak: build
+	cd $(BUILD) && OFS_SOAK_STEPS=10000 ./test_soak
