@@ -27,6 +27,12 @@ std::vector<unsigned char> read_bytes(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": no such file");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, not a glTF file");
+  // A device or FIFO named *.glb (/dev/zero) would be read forever: regular files only, and
+  // the size is checked before anything is read.
+  if (!fs::is_regular_file(path, ec)) throw Error(path + ": is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw Error(path + ": cannot read (" + ec.message() + ")");
+  if (size > std::numeric_limits<unsigned int>::max()) throw Error(path + ": file is larger than 4 GiB");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open for reading");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

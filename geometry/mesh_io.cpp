@@ -280,6 +280,7 @@ Part load_mesh_file(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": no such file");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, not a mesh file");
+  if (!fs::is_regular_file(path, ec)) throw Error(path + ": is not a regular file");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw Error(path + ": cannot read (" + ec.message() + ")");
   if (size == 0) throw Error(path + ": file is empty");

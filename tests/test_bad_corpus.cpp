@@ -177,6 +177,22 @@ TEST(BadCorpusList, CoversTheFolder) {
   for (const std::string& n : listed) EXPECT_TRUE(present.count(n)) << n << " is listed but missing";
 }
 
+// A device named like a scene file (/dev/zero behind a .glb or .stl link) is refused before it
+// is read, instead of being read forever.
+TEST(BadCorpusList, DeviceBehindASceneNameIsRefused) {
+  for (const char* ext : {".glb", ".gltf", ".stl", ".obj"}) {
+    const fs::path link = fs::temp_directory_path() / ("ofs_bad_corpus_zero_" + std::to_string(::getpid()) + ext);
+    std::error_code ec;
+    fs::remove(link, ec);
+    fs::create_symlink("/dev/zero", link);
+    const Outcome r = run_info(link.string());
+    fs::remove(link, ec);
+    EXPECT_FALSE(r.timed_out) << ext;
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err, "ofs info: " + link.string() + ": is not a regular file\n");
+  }
+}
+
 // A valid file passes through the same harness (the limits do not make every run fail).
 TEST(BadCorpusList, HarnessAcceptsAGoodFile) {
   const std::string good = std::string(OFS_SHARED_DIR) + "/data/gltf/Box/glTF-Binary/Box.glb";
