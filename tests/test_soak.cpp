@@ -1,25 +1,27 @@
-// Soak: seeded random drags (random part, random camera around the scene, random mouse paths)
-// with the OFS technique and the exact check, on the built-in scenes and on the real models
-// SheenChair, GlamVelvetSofa, ToyCar and OrientationTest. After every step the moved part's
-// pose is checked twice:
+// Soak: seeded random drags (random part, random camera around the scene, random mouse paths,
+// mostly toward other parts) with the OFS technique and the exact check, on the built-in scenes
+// and on the real models SheenChair, GlamVelvetSofa, ToyCar and OrientationTest. After every
+// step the moved part's pose is checked twice:
 //  - with the exact core: classify(ExactMover, t, ExactStatic) is not Penetrating (and equals
 //    the relation the step reports);
 //  - with an independent brute force: geometry/exact_reference.h (CGAL Epeck on every
 //    box-overlapping triangle pair, ray-parity containment; no code shared with the
-//    accelerated core), run on the triangles that can matter, chosen by a plain loop over all
-//    triangles (no BVH): static triangles whose boxes overlap the moved part's box, and moved
-//    triangles whose boxes overlap those. Parts that are cut down this way are passed as open
-//    meshes, so for them the reference checks transversal crossings only (containment and
-//    same-orientation coplanar overlap need the whole closed solid); parts of up to
-//    kWholePartTriangles triangles are passed whole, with their closedness.
-// A drag starts only from a pose that does not penetrate (the technique keeps a clean pose
-// clean; it cannot be asked to repair a file whose parts already interpenetrate). Drags end
+//    accelerated core), run on the triangles that can matter, chosen by plain loops over all
+//    triangles (no BVH): static triangles whose boxes overlap the moved part's box. Parts of
+//    up to kWholePartTriangles triangles go whole, with their closedness (crossings,
+//    same-orientation coplanar overlap and containment are all checked); larger ones are cut
+//    down and checked for transversal crossings only, in chunks of 64 moved triangles against
+//    the static triangles overlapping each chunk's box (containment needs the whole solid; the
+//    large parts of the real models are open meshes, which have no inside anyway).
+// The real models are split by material into parts that interpenetrate at rest; those parts
+// are lifted apart first (separate_parts), so every drag starts from a clean pose. Drags end
 // committed, so the scenes drift into new configurations. Memory: resident set size after the
 // first round of drags (every scene loaded, every structure built once) and at the end must
 // differ by less than kRssSlackMb.
-// Size: OFS_SOAK_STEPS steps (default 1000, the CI run, about a minute on 2 cores;
-// `make soak` runs 10000), seed OFS_SOAK_SEED (default 20240607). A failure prints the seed,
-// scene, part, camera and step, with translations as hex floats, to reproduce it.
+// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~15 s; `make soak` runs 10000),
+// OFS_SOAK_SEED (default 20240607), OFS_SOAK_RAW_MODELS=1 (models as stored, drags also from
+// penetrating starts: shows what the technique does with a part that starts inside another).
+// A failure prints seed, scene, part, camera and step, translations as hex floats.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -133,10 +135,11 @@ Relation reference(Scene& mini) {
 // small mover; everything else is cut down and checked for crossings in chunks of 64 moved
 // triangles (in centroid order along the longest axis) against the static triangles whose
 // boxes overlap the chunk's box.
-Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t) {
+Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
+                     std::size_t whole_part_triangles = kWholePartTriangles) {
   const Part& m = scene.parts[mover];
   const std::vector<glm::dvec3> mw = m.world_vertices_at_rest();
-  const bool mover_whole = m.triangle_count() <= kWholePartTriangles;
+  const bool mover_whole = m.triangle_count() <= whole_part_triangles;
   std::vector<Box> mboxes;
   Box mbox;
   for (const auto& tr : m.mesh.triangles) mboxes.push_back(tri_box(mw, tr, t)), mbox.add(mboxes.back());
@@ -153,7 +156,7 @@ Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t)
       if (b.overlaps(mbox)) n.tris.push_back(k), n.boxes.push_back(b);
     }
     if (n.tris.empty()) continue;
-    if (mover_whole && s.triangle_count() <= kWholePartTriangles) {
+    if (mover_whole && s.triangle_count() <= whole_part_triangles) {
       std::vector<std::size_t> all(s.triangle_count());
       for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
       whole.parts.push_back(cut_part(s, n.world, all, s.translation, s.info.closed));
@@ -352,6 +355,23 @@ std::vector<SoakScene> load_scenes() {
     out.push_back(std::move(s));
   }
   return out;
+}
+
+// The independent check itself sees what it must: P resting on the background block of
+// builtin:blocks is Contact, lifted is Separate, pushed 0.1 down is Penetrating, both with
+// whole parts and with every part cut into chunks (crossings only); and it agrees with the
+// exact core on those poses.
+TEST(Soak, BruteForceSeesContactSeparationAndPenetration) {
+  const Scene s = make_builtin_scene("blocks");
+  const std::size_t p = s.part_index("P");
+  for (std::size_t whole : {kWholePartTriangles, std::size_t(0)}) {
+    EXPECT_EQ(brute_force(s, p, {0.0, 0.0, 0.0}, whole), Relation::Contact) << whole;
+    EXPECT_EQ(brute_force(s, p, {0.0, 0.1, 0.0}, whole), Relation::Separate) << whole;
+    EXPECT_EQ(brute_force(s, p, {0.0, -0.1, 0.0}, whole), Relation::Penetrating) << whole;
+    EXPECT_EQ(brute_force(s, p, {-0.3, -0.1, 0.0}, whole), Relation::Penetrating) << whole;
+  }
+  EXPECT_EQ(classify_now(s, p, {0.0, 0.0, 0.0}), Relation::Contact);
+  EXPECT_EQ(classify_now(s, p, {0.0, -0.1, 0.0}), Relation::Penetrating);
 }
 
 TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
