@@ -170,6 +170,9 @@ inline bool product_is(double r, double k, double v) {
   if (r != 0.0 && std::abs(r) < 1e-250) return false;  // near underflow: do not certify
   const double p = r * k;
   if (p != v) return false;
+#if defined(__FMA__)
+  return std::fma(r, k, -p) == 0.0;
+#endif
   auto split = [](double x, double& hi, double& lo) {
     const double c = kSplit * x;
     hi = c - (c - x);
@@ -182,7 +185,131 @@ inline bool product_is(double r, double k, double v) {
   return err == 0.0;
 }
 
+// ---- exact signs by error-free transformations (no allocation) ----
+// Valid for doubles that are 0 or of magnitude in [kTiny, kBig] (TriFilter::ok, query_ok):
+// products and their error terms then neither overflow nor underflow.
+constexpr double kTiny = 1e-140;
+inline void two_prod(double a, double b, double& p, double& e) {
+  p = a * b;
+#if defined(__FMA__)
+  e = std::fma(a, b, -p);
+#else
+  constexpr double kSplit = 134217729.0;  // 2^27 + 1
+  const double ca = kSplit * a, cb = kSplit * b;
+  const double ah = ca - (ca - a), al = a - ah, bh = cb - (cb - b), bl = b - bh;
+  e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+#endif
+}
+// Sign of the exact sum of x[0..n) (Shewchuk's grow-expansion with zero elimination).
+inline int exact_sum_sign(const double* x, int n) {
+  double buf[2][64];
+  int len = 0, cur = 0;
+  for (int i = 0; i < n; ++i) {
+    if (x[i] == 0.0) continue;
+    const double* e = buf[cur];
+    double* h = buf[cur ^ 1];
+    double Q = x[i];
+    int hn = 0;
+    for (int k = 0; k < len; ++k) {
+      const double s = Q + e[k], bb = s - Q;
+      const double err = (Q - (s - bb)) + (e[k] - bb);
+      Q = s;
+      if (err != 0.0) h[hn++] = err;
+    }
+    if (Q != 0.0 || hn == 0) h[hn++] = Q;
+    len = hn;
+    cur ^= 1;
+  }
+  if (len == 0) return 0;
+  const double top = buf[cur][len - 1];
+  return (top > 0) - (top < 0);
+}
+// Exact sign of c . ((p - r) + (t - q)) for exact double vectors.
+inline int exact_dot_sign(const V& c, const V& p, const V& r, const V& t, const V& q) {
+  double x[24];
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (c[i] == 0.0) continue;
+    const double v[4] = {p[i], -r[i], t[i], -q[i]};
+    for (double w : v) {
+      double pr, er;
+      two_prod(c[i], w, pr, er);
+      x[n++] = pr;
+      x[n++] = er;
+    }
+  }
+  return exact_sum_sign(x, n);
+}
+// Exact sign of a * b - c * d.
+inline int exact_2x2_sign(double a, double b, double c, double d) {
+  double x[4];
+  two_prod(a, b, x[0], x[1]);
+  two_prod(-c, d, x[2], x[3]);
+  return exact_sum_sign(x, 4);
+}
+inline bool tiny_ok(const V& v) {
+  for (int i = 0; i < 3; ++i)
+    if (v[i] != 0.0 && std::abs(v[i]) < kTiny) return false;
+  return true;
+}
+inline V unit(int k) {
+  V u(0.0);
+  u[k] = 1.0;
+  return u;
+}
+
 inline bool in_range(const V& v) { return std::abs(v.x) <= kBig && std::abs(v.y) <= kBig && std::abs(v.z) <= kBig; }
+
+}  // namespace
+
+namespace {
+
+// Does the feature {p_k + op : on[k] == 0} (1 or 2 points on W's plane) meet the OPEN triangle
+// W + ow? 1 yes, 0 no, 2 undecided. Orientation of a point f against W's edge i:
+// n . (e_i x (f - w_i)) = (n x e_i) . (f - w_i), > 0 strictly inside that edge's line.
+int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3& ow,
+                    const glm::dvec3 p[3], const int on[3], const glm::dvec3& op, bool qexact) {
+  int fk[2], nf = 0;
+  for (int k = 0; k < 3 && nf < 2; ++k)
+    if (on[k] == 0) fk[nf++] = k;
+  if (nf == 0) return 2;
+  const V D = op - ow;
+  bool all_inside = true;
+  for (int i = 0; i < 3; ++i) {
+    const V e = w[(i + 1) % 3] - w[i];
+    V m, em;
+    if (fw.axis >= 0) {
+      m = glm::cross(fw.n, e);  // exact signed permutation of e
+      em = kU * vabs(m);
+    } else {
+      bool z;
+      m = cross_ebv(fw.n, e, em, z);
+      em += fw.en * V(std::abs(e.y) + std::abs(e.z), std::abs(e.x) + std::abs(e.z), std::abs(e.x) + std::abs(e.y)) * (1.0 + 4 * kU);
+    }
+    // Exact edge normal when the edge is axis-parallel (and exact) and n is exact.
+    const bool mx_ok = qexact && fw.nx_ok && fw.epar[i] >= 0 && (fw.eexact >> i & 1);
+    V mx(0.0);
+    if (mx_ok) mx = (e[fw.epar[i]] > 0 ? 1.0 : -1.0) * glm::cross(fw.nx, unit(fw.epar[i]));
+    bool all_out = true;  // every feature point on the closed outer side of this edge
+    for (int f = 0; f < nf; ++f) {
+      V x, ex;
+      diff_plus(p[fk[f]], w[i], D, x, ex);
+      double v, b;
+      dot_vbv(m, em, x, ex, v, b);
+      int sg = sgn(v, b);
+      if (sg == 2 && mx_ok) sg = exact_dot_sign(mx, p[fk[f]], w[i], op, ow);
+      if (sg == 2) {
+        all_out = false;
+        all_inside = false;
+        continue;
+      }
+      if (sg > 0) all_out = false;
+      else all_inside = false;
+    }
+    if (all_out) return 0;
+  }
+  return all_inside ? 1 : 2;
+}
 
 }  // namespace
 
@@ -214,6 +341,40 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
     f.en = 0.0;
     if (s == 0.0) f.ok = false;  // degenerate (callers skip those anyway)
   }
+  const V v[3] = {a, b, c};
+  for (int i = 0; i < 3; ++i) {
+    const V& p = v[i];
+    const V& r = v[(i + 1) % 3];
+    bool exact = true;
+    for (int k = 0; k < 3; ++k)
+      if (two_sum_err(r[k], -p[k], e[i][k]) != 0.0) exact = false;
+    if (exact) f.eexact |= static_cast<std::uint8_t>(1u << i);
+    int zeros = 0, nz = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (e[i][k] == 0.0) ++zeros;
+      else nz = k;
+    }
+    if (zeros == 2) f.epar[i] = static_cast<std::int8_t>(nz);
+  }
+  if (f.axis >= 0) {
+    f.nx_ok = true;
+    f.nx = f.n;
+  } else {
+    // n = e_i x e_j with e_i = w u_k: n ∝ sign(w) u_k x e_j, exact when e_j is.
+    for (int i = 0; i < 3 && !f.nx_ok; ++i) {
+      if (f.epar[i] < 0) continue;
+      for (int j = 0; j < 3 && !f.nx_ok; ++j) {
+        if (j == i || !(f.eexact >> j & 1) || !(f.eexact >> i & 1)) continue;
+        const V cand = glm::cross(unit(f.epar[i]), e[j]);  // exact: a signed permutation
+        const int sg = dot_sign(f.n, f.en, cand, V(0.0));
+        if (sg == 2) continue;
+        f.nx = double(sg) * cand;
+        f.nx_ok = true;
+      }
+    }
+  }
+  for (const V& p : v)
+    if (!tiny_ok(p)) f.nx_ok = false, f.eexact = 0;
   return f;
 }
 
@@ -222,6 +383,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
                      bool need_behind, PairState& st, int skip_coplanar) {
   st = PairState();
   if (!fa.ok || !fb.ok || !in_range(t) || !in_range(q)) return false;
+  const bool qexact = tiny_ok(t) && tiny_ok(q);  // exact sign routines allowed
   const V D = t - q;
   // Face axis n_U (static normal): signs of n_U . (a_k + t - b0 - q).
   int su[3];
@@ -234,6 +396,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
       V x, ex;
       diff_plus(a[k], b[0], D, x, ex);
       su[k] = dot_sign(fb.n, fb.en, x, ex);
+      if (su[k] == 2 && fb.nx_ok && qexact) su[k] = exact_dot_sign(fb.nx, a[k], b[0], t, q);
     }
   }
   const int g1u = smax3(su[0], su[1], su[2]), g2u = sneg(smin3(su[0], su[1], su[2]));
@@ -249,6 +412,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
       V x, ex;
       diff_plus(b[j], a[0], -D, x, ex);
       sv[j] = dot_sign(fa.n, fa.en, x, ex);
+      if (sv[j] == 2 && fa.nx_ok && qexact) sv[j] = exact_dot_sign(fa.nx, b[j], a[0], q, t);
     }
   }
   const int g1t = sneg(smin3(sv[0], sv[1], sv[2])), g2t = smax3(sv[0], sv[1], sv[2]);
@@ -269,8 +433,16 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
     // cross_eb's bound assumes inputs with relative errors u; add the normals' own errors.
     const V an = vabs(fa.n), bn = vabs(fb.n);
     const double e = ec + fa.en * 2 * vmax(bn) + fb.en * 2 * vmax(an) + 2 * fa.en * fb.en;
-    if (sgn(c.x, e) != 2 || sgn(c.y, e) != 2 || sgn(c.z, e) != 2) parallel = false;
-    else return false;  // possibly parallel: exact path
+    if (sgn(c.x, e) != 2 || sgn(c.y, e) != 2 || sgn(c.z, e) != 2) {
+      parallel = false;
+    } else if (fa.nx_ok && fb.nx_ok) {
+      const V& m = fa.nx;
+      const V& n = fb.nx;
+      parallel = exact_2x2_sign(m.y, n.z, m.z, n.y) == 0 && exact_2x2_sign(m.z, n.x, m.x, n.z) == 0 &&
+                 exact_2x2_sign(m.x, n.y, m.y, n.x) == 0;
+    } else {
+      return false;  // possibly parallel: exact path
+    }
   }
 
   const V da[3] = {V(0.0), a[1] - a[0], a[2] - a[0]};
@@ -279,19 +451,28 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   diff_plus(a[0], b[0], D, x0, ex0);
 
   if (parallel) {
-    // Both axis-aligned along the same axis, and not separated along it: coplanar (all su == 0).
+    // Exactly parallel (both nx exact), not separated along the normal: coplanar (all su == 0).
     if (su[0] != 0 || su[1] != 0 || su[2] != 0) return false;
-    const bool same = fa.n[fa.axis] == fb.n[fb.axis];
+    int ic = 0;
+    while (ic < 2 && fb.nx[ic] == 0.0) ++ic;
+    const bool same = (fa.nx[ic] > 0) == (fb.nx[ic] > 0);  // parallel: same zero pattern
     if (skip_coplanar == 0 || (skip_coplanar == 1 && !same)) return true;  // nothing to report
     const V ea[3] = {da[1], a[2] - a[1], -da[2]};
     const V eb[3] = {db[1], b[2] - b[1], -db[2]};
-    const V& n = fb.n;  // exact unit axis
+    const V& n = fb.nx;  // exact
     bool any_zero = false, undecided = false;
     for (int k = 0; k < 6; ++k) {
       const V& e = k < 3 ? ea[k] : eb[k - 3];
-      const V m = glm::cross(n, e);  // exact: a signed permutation of e's components
+      V m, em;
+      if (fb.axis >= 0) {
+        m = glm::cross(n, e);  // exact: a signed permutation of e's components
+        em = kU * vabs(m);
+      } else {
+        bool z;
+        m = cross_ebv(n, e, em, z);
+      }
       int s1, s2;
-      axis_gaps(m, kU * vabs(m), da, db, x0, ex0, s1, s2);
+      axis_gaps(m, em, da, db, x0, ex0, s1, s2);
       if (s1 == -1 || s2 == -1) return true;  // separated in the plane
       if (s1 == 2 || s2 == 2) undecided = true;
       if (s1 == 0 || s2 == 0) any_zero = true;
@@ -312,14 +493,51 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
     for (int j = 0; j < 3; ++j) {
       bool z;
       V ec;
-      const V c = cross_ebv(ea[i], eb[j], ec, z);
-      if (z) continue;  // exactly parallel edges: no axis
-      if (sgn(c.x, ec.x) == 2 && sgn(c.y, ec.y) == 2 && sgn(c.z, ec.z) == 2) {
-        undecided = true;  // possibly zero axis
-        continue;
+      V c;
+      // An axis-parallel edge times an exact edge: an exact positive multiple of e_i x e_j.
+      bool cx = false;
+      if (qexact && (fa.eexact >> i & 1) && (fb.eexact >> j & 1)) {
+        if (fa.epar[i] >= 0) {
+          const int k = fa.epar[i];
+          c = (ea[i][k] > 0 ? 1.0 : -1.0) * glm::cross(unit(k), eb[j]);
+          cx = true;
+        } else if (fb.epar[j] >= 0) {
+          const int k = fb.epar[j];
+          c = (eb[j][k] > 0 ? 1.0 : -1.0) * glm::cross(ea[i], unit(k));
+          cx = true;
+        }
+      }
+      if (cx) {
+        if (c == V(0.0)) continue;  // exactly parallel edges: no axis
+        ec = V(0.0);
+      } else {
+        c = cross_ebv(ea[i], eb[j], ec, z);
+        if (z) continue;  // exactly parallel edges: no axis
+        if (sgn(c.x, ec.x) == 2 && sgn(c.y, ec.y) == 2 && sgn(c.z, ec.z) == 2) {
+          undecided = true;  // possibly zero axis
+          continue;
+        }
       }
       int s1, s2;
       axis_gaps(c, ec, da, db, x0, ex0, s1, s2);
+      if (cx && (s1 == 2 || s2 == 2)) {
+        // Exact: g1 = max over (k, l) of sign c.(a_k - b_l + t - q), g2 = -min of the same.
+        // c is orthogonal to both edges, so an edge's two ends give the same value: the start
+        // of each edge and the vertex off it suffice.
+        const int ks[2] = {i, (i + 2) % 3}, ls[2] = {j, (j + 2) % 3};
+        int mx = -2, mn = 2;
+        for (int k : ks)
+          for (int l : ls) {
+            V x, ex;
+            diff_plus(a[k], b[l], D, x, ex);
+            int sg = dot_sign(c, 0.0, x, ex);
+            if (sg == 2) sg = exact_dot_sign(c, a[k], b[l], t, q);
+            mx = std::max(mx, sg);
+            mn = std::min(mn, sg);
+          }
+        s1 = mx;
+        s2 = -mn;
+      }
       if (s1 == -1 || s2 == -1) {
         st = PairState();
         return true;
@@ -335,7 +553,20 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   }
   // Touching without crossing. Inner-side touches need the exact feature tests.
   // (Without need_behind the behind flags are left false: the caller does not use them.)
-  if ((g1u == 0 || g2t == 0) && need_behind) return false;
+  if ((g1u == 0 || g2t == 0) && need_behind) {
+    if (g1u == 0) {
+      st.mover_behind = true;
+      const int r = feature_in_open(b, fb, q, a, su, t, qexact);
+      if (r == 2) return false;
+      st.mover_behind_in_face = r == 1;
+    }
+    if (g2t == 0) {
+      st.static_behind = true;
+      const int r = feature_in_open(a, fa, t, b, sv, q, qexact);
+      if (r == 2) return false;
+      st.static_behind_in_face = r == 1;
+    }
+  }
   return true;
 }
 

@@ -113,6 +113,12 @@ struct TriFilter {
   double en = 0.0;        // bound on each component's error of n (0 when axis >= 0)
   std::int8_t axis = -1;  // coordinate shared exactly by the three vertices (plane axis-aligned)
   bool ok = false;        // coordinates in the filter's safe range (else: never decided)
+  // An exact positive multiple of the normal in doubles (a triangle with an axis-parallel edge
+  // and an exactly represented other edge: a vertical wall facet of a lathe or an extrusion).
+  bool nx_ok = false;
+  glm::dvec3 nx{0.0};
+  std::int8_t epar[3] = {-1, -1, -1};  // edge i (v[i+1] - v[i]) parallel to this axis, or -1
+  std::uint8_t eexact = 0;             // bit i: edge i's rounded difference is exact
 };
 TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
