@@ -1,8 +1,10 @@
 // PRIVATE to geometry/ (included only by geometry/exact_*.cpp): the exact core's one choice of
-// number types and its internal structures. Predicates are evaluated first with interval
-// arithmetic (CGAL::Interval_nt_advanced under CGAL::Protect_FPU_rounding) and, when an interval
-// sign is uncertain, again in an exact ring (CGAL::Mpzf: exact +,-,* of doubles) or field
-// (CGAL::Gmpq, for the rational time of impact). Every point is a pair (stored double vertex,
+// number types and its internal structures. Per triangle pair, predicates are evaluated first
+// by a certified double-precision filter (exact_filter.cpp: forward error bounds, and exact
+// signs by error-free transformations where the geometry allows), then, for what it leaves
+// undecided, with interval arithmetic (CGAL::Interval_nt_advanced under
+// CGAL::Protect_FPU_rounding) and, when an interval sign is uncertain, again in an exact ring
+// (CGAL::Mpzf: exact +,-,* of doubles) or field (CGAL::Gmpq, for the rational time of impact). Every point is a pair (stored double vertex,
 // double offset) and v + offset is never rounded: the offset enters each predicate separately.
 #pragma once
 #include <CGAL/Gmpq.h>
