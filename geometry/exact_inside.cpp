@@ -16,37 +16,70 @@ const glm::dvec3 kDirs[] = {
 
 enum Outcome { kOut = 0, kIn = 1, kBoundary = 2, kDegenerate = 3 };
 
+// One candidate triangle against the ray P + s R (s > 0): 0 no crossing, 1 a transversal
+// crossing through the open triangle, kBoundary / kDegenerate as for ray_parity.
 template <class NT>
-int ray_parity(const P3<NT>& P, const NT& sc, const P3<NT>& R, const TriSet& set,
-               const std::vector<std::uint32_t>& cand, const P3<NT>& OFF) {
+int ray_one(const P3<NT>& P, const NT& sc, const P3<NT>& R, const TriSet& set, std::uint32_t t,
+            const P3<NT>& OFF) {
+  P3<NT> w[3];
+  for (int k = 0; k < 3; ++k) w[k] = sc * (P3<NT>(set.a(t, k)) + OFF);
+  const P3<NT> n = cross(w[1] - w[0], w[2] - w[0]);
+  const NT op = dot(n, P - w[0]);
+  const NT orr = dot(n, R);
+  const int sp = CGAL::sign(op) == CGAL::ZERO ? 0 : (bool(op > 0) ? 1 : -1);
+  const int sr = CGAL::sign(orr) == CGAL::ZERO ? 0 : (bool(orr > 0) ? 1 : -1);
+  if (sp == 0) {
+    bool on = true;
+    for (int i = 0; i < 3 && on; ++i)
+      if (bool(dot(n, cross(w[(i + 1) % 3] - w[i], P - w[i])) < 0)) on = false;
+    if (on) return kBoundary;
+    if (sr == 0) return kDegenerate;  // ray in the plane: may graze the triangle
+    return 0;
+  }
+  if (sr == 0 || sp == sr) return 0;  // parallel, or the plane is behind the ray
+  int pos = 0, neg = 0, zero = 0;
+  for (int i = 0; i < 3; ++i) {
+    const NT s = dot(R, cross(w[i] - P, w[(i + 1) % 3] - P));
+    const CGAL::Sign sg = CGAL::sign(s);
+    if (sg == CGAL::ZERO) ++zero;
+    else if (sg == CGAL::POSITIVE) ++pos;
+    else ++neg;
+  }
+  if (pos == 3 || neg == 3) return 1;
+  if (zero > 0 && (pos == 0 || neg == 0)) return kDegenerate;  // through an edge or vertex
+  return 0;
+}
+
+// Parity of the ray's crossings: each candidate in intervals, and only the candidates the
+// intervals cannot decide again exactly (Mpzf).
+int ray_parity(const glm::dvec3* p, int np, const glm::dvec3& poff, const glm::dvec3& r,
+               const TriSet& set, const std::vector<std::uint32_t>& cand, const glm::dvec3& off) {
   int count = 0;
+  bool have_ex = false;
+  P3<EX> PE, RE, OE;
+  EX SE;
+  Protect protect;
+  P3<IA> P = IA(double(np)) * P3<IA>(poff);
+  for (int i = 0; i < np; ++i) P = P + P3<IA>(p[i]);
+  const IA sc{static_cast<double>(np)};
+  const P3<IA> R(r), O(off);
   for (std::uint32_t t : cand) {
-    P3<NT> w[3];
-    for (int k = 0; k < 3; ++k) w[k] = sc * (P3<NT>(set.a(t, k)) + OFF);
-    const P3<NT> n = cross(w[1] - w[0], w[2] - w[0]);
-    const NT op = dot(n, P - w[0]);
-    const NT orr = dot(n, R);
-    const int sp = CGAL::sign(op) == CGAL::ZERO ? 0 : (bool(op > 0) ? 1 : -1);
-    const int sr = CGAL::sign(orr) == CGAL::ZERO ? 0 : (bool(orr > 0) ? 1 : -1);
-    if (sp == 0) {
-      bool on = true;
-      for (int i = 0; i < 3 && on; ++i)
-        if (bool(dot(n, cross(w[(i + 1) % 3] - w[i], P - w[i])) < 0)) on = false;
-      if (on) return kBoundary;
-      if (sr == 0) return kDegenerate;  // ray in the plane: may graze the triangle
-      continue;
+    int res;
+    try {
+      res = ray_one<IA>(P, sc, R, set, t, O);
+    } catch (const Uncertain&) {
+      if (!have_ex) {
+        have_ex = true;
+        PE = EX(double(np)) * P3<EX>(poff);
+        for (int i = 0; i < np; ++i) PE = PE + P3<EX>(p[i]);
+        SE = EX(double(np));
+        RE = P3<EX>(r);
+        OE = P3<EX>(off);
+      }
+      res = ray_one<EX>(PE, SE, RE, set, t, OE);
     }
-    if (sr == 0 || sp == sr) continue;  // parallel, or the plane is behind the ray
-    int pos = 0, neg = 0, zero = 0;
-    for (int i = 0; i < 3; ++i) {
-      const NT s = dot(R, cross(w[i] - P, w[(i + 1) % 3] - P));
-      const CGAL::Sign sg = CGAL::sign(s);
-      if (sg == CGAL::ZERO) ++zero;
-      else if (sg == CGAL::POSITIVE) ++pos;
-      else ++neg;
-    }
-    if (pos == 3 || neg == 3) ++count;
-    else if (zero > 0 && (pos == 0 || neg == 0)) return kDegenerate;  // through an edge or vertex
+    if (res == kBoundary || res == kDegenerate) return res;
+    count += res;
   }
   return (count & 1) ? kIn : kOut;
 }
@@ -97,23 +130,7 @@ Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const
         stack.push_back(nd.first + 1);
       }
     }
-    int res;
-    {
-      Protect protect;
-      try {
-        P3<IA> P = P3<IA>(poff);
-        P = IA(double(np)) * P;
-        for (int i = 0; i < np; ++i) P = P + P3<IA>(p[i]);
-        res = ray_parity<IA>(P, IA(double(np)), P3<IA>(r), set, cand, P3<IA>(off));
-      } catch (const Uncertain&) {
-        res = -1;
-      }
-    }
-    if (res < 0) {
-      P3<EX> P = EX(double(np)) * P3<EX>(poff);
-      for (int i = 0; i < np; ++i) P = P + P3<EX>(p[i]);
-      res = ray_parity<EX>(P, EX(double(np)), P3<EX>(r), set, cand, P3<EX>(off));
-    }
+    const int res = ray_parity(p, np, poff, r, set, cand, off);
     if (res == kIn) return Inside::In;
     if (res == kOut) return Inside::Out;
     if (res == kBoundary) return Inside::Boundary;
