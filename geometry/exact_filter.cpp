@@ -200,42 +200,48 @@ inline void two_prod(double a, double b, double& p, double& e) {
   e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
 #endif
 }
-// Sign of the exact sum of x[0..n) (Shewchuk's grow-expansion with zero elimination).
-inline int exact_sum_sign(const double* x, int n) {
-  double buf[2][64];
-  int len = 0, cur = 0;
+// The exact sum of x[0..n) as a nonoverlapping expansion h (increasing magnitude, no zeros;
+// Shewchuk's grow-expansion with zero elimination). h needs room for n doubles; returns its
+// length (0 for an exact zero).
+inline int exact_sum(const double* x, int n, double* h) {
+  double tmp[64];
+  int len = 0;
   for (int i = 0; i < n; ++i) {
     if (x[i] == 0.0) continue;
-    const double* e = buf[cur];
-    double* h = buf[cur ^ 1];
     double Q = x[i];
     int hn = 0;
     for (int k = 0; k < len; ++k) {
-      const double s = Q + e[k], bb = s - Q;
-      const double err = (Q - (s - bb)) + (e[k] - bb);
+      const double s = Q + h[k], bb = s - Q;
+      const double err = (Q - (s - bb)) + (h[k] - bb);
       Q = s;
-      if (err != 0.0) h[hn++] = err;
+      if (err != 0.0) tmp[hn++] = err;
     }
-    if (Q != 0.0 || hn == 0) h[hn++] = Q;
+    if (Q != 0.0) tmp[hn++] = Q;
+    for (int k = 0; k < hn; ++k) h[k] = tmp[k];
     len = hn;
-    cur ^= 1;
   }
-  if (len == 0) return 0;
-  const double top = buf[cur][len - 1];
-  return (top > 0) - (top < 0);
+  return len;
 }
-// Exact sign of c . ((p - r) + (t - q)) for exact double vectors.
+// Sign of the exact sum of x[0..n) (n <= 64).
+inline int exact_sum_sign(const double* x, int n) {
+  double h[64];
+  const int len = exact_sum(x, n, h);
+  if (len == 0) return 0;
+  return (h[len - 1] > 0) - (h[len - 1] < 0);
+}
+// Exact sign of c . ((p - r) + (t - q)) for exact double vectors: each component's sum first
+// (usually a single double), then its products with c_i.
 inline int exact_dot_sign(const V& c, const V& p, const V& r, const V& t, const V& q) {
   double x[24];
   int n = 0;
   for (int i = 0; i < 3; ++i) {
     if (c[i] == 0.0) continue;
     const double v[4] = {p[i], -r[i], t[i], -q[i]};
-    for (double w : v) {
-      double pr, er;
-      two_prod(c[i], w, pr, er);
-      x[n++] = pr;
-      x[n++] = er;
+    double h[4];
+    const int len = exact_sum(v, 4, h);
+    for (int k = 0; k < len; ++k) {
+      two_prod(c[i], h[k], x[n], x[n + 1]);
+      n += 2;
     }
   }
   return exact_sum_sign(x, n);
