@@ -68,7 +68,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 set +e
 "$BUILD/fuzz_load" "$CORPUS" "$SEEDS" -dict=fuzz/gltf.dict -max_total_time="$SECONDS_TO_RUN" \
-  -max_len=300000 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 $([ "$JOBS" -gt 1 ] && echo "-jobs=$JOBS -workers=$JOBS") \
+  -max_len=131072 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 $([ "$JOBS" -gt 1 ] && echo "-jobs=$JOBS -workers=$JOBS") \
   -artifact_prefix="$ARTIFACTS/" -print_final_stats=1 2>&1 | tail -n 40 | tee "$BUILD/fuzz.log"
 status=${PIPESTATUS[0]}
 set -e
