@@ -364,7 +364,39 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   // Never step back past the query's start (valid for a FirstPenetration query).
   const glm::dvec3 start = t0 + s_min * d;
   const double back_room = std::max(0.0, (imp.s - s_min) * glm::length(d));
-  imp.translation = round_pose(c.m, c.s, t0, d, best, -d, imp.relation, &start, back_room);
+  // When t0 + s*d is exactly a double vector and s > s_min, the stored pose IS the exact first
+  // contact: Penetrating is an open condition (interiors overlap), so if it held at s it would
+  // hold slightly before s too, where nothing touches yet (minimality; for FirstPenetration, s
+  // is where the open penetrating interval begins); penetration without touching surfaces is
+  // containment, which needs the mover's box inside a closed part's box (or the reverse) at s
+  // as well (closed inclusion). Without such a box containment the pose touches and does not
+  // penetrate: Contact, without a classify. Otherwise round and verify (round_pose).
+  bool exact_pose = !std::isfinite(s_min) || best > Q(s_min);
+  glm::dvec3 pose(0.0);
+  for (int i = 0; i < 3 && exact_pose; ++i) {
+    const Q x = Q(t0[i]) + best * Q(d[i]);
+    const std::pair<double, double> iv = CGAL::to_interval(x);
+    exact_pose = iv.first == iv.second && Q(iv.first) == x;
+    pose[i] = iv.first;
+  }
+  if (exact_pose && c.m.closed) {
+    const double cpad = pad_for(std::max(c.m.scale + max_abs(pose), c.s.scale));
+    const Box mworld = shifted(c.m.box, pose, cpad);
+    for (const ExactStatic::Impl::PartRec& part : c.s.parts) {
+      if (!part.closed || part.tri_count == 0) continue;
+      if (contains(shifted(part.box, glm::dvec3(0.0), 2 * cpad), mworld) ||
+          contains(shifted(mworld, glm::dvec3(0.0), 2 * cpad), part.box)) {
+        exact_pose = false;
+        break;
+      }
+    }
+  }
+  if (exact_pose) {
+    imp.translation = pose;
+    imp.relation = Relation::Contact;
+  } else {
+    imp.translation = round_pose(c.m, c.s, t0, d, best, -d, imp.relation, &start, back_room);
+  }
   glm::dvec3 a[3], b[3];
   c.tri(cands[win].mt, cands[win].ut, a, b);
   const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cands[win].ut),

@@ -267,3 +267,22 @@ TEST(ExactToi, CandidatesGiveTheSameImpact) {
   // Dropped onto the step's top from above: s = 2 - 0.5.
   EXPECT_EQ(time_of_impact(*w.mv, {2.5, 2, 0.5}, {0, -1, 0}, 0.0, 5.0, *w.st, floor_only).s, 1.5);
 }
+
+TEST(ExactToi, FirstTouchFromInsideAClosedPartIsNotCalledContact) {
+  // A small cube inside a big closed box (containment: Penetrating) moving up meets the big
+  // box's top from inside at s = 1 exactly; that pose still penetrates, and the reported
+  // relation must be what classify says of the stored pose.
+  World w = world({box_mesh({-2, -2, -2}, {2, 2, 2})}, box_mesh({0, 0, 0}, {1, 1, 1}));
+  ASSERT_EQ(classify(*w.mv, {0, 0, 0}, *w.st), Relation::Penetrating);
+  const Impact imp = time_of_impact(*w.mv, {0, 0, 0}, {0, 1, 0}, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(imp.hit);
+  EXPECT_EQ(imp.s, 1.0);
+  EXPECT_EQ(imp.relation, classify(*w.mv, imp.translation, *w.st));
+  EXPECT_EQ(imp.relation, Relation::Penetrating);
+  // From outside, the same exact pose on the big box's top is Contact (no classify needed).
+  const Impact top = time_of_impact(*w.mv, {0, 3, 0}, {0, -1, 0}, 0.0, 5.0, *w.st);
+  ASSERT_TRUE(top.hit);
+  EXPECT_EQ(top.translation, glm::dvec3(0, 2, 0));
+  EXPECT_EQ(top.relation, Relation::Contact);
+  EXPECT_EQ(classify(*w.mv, top.translation, *w.st), Relation::Contact);
+}
