@@ -76,18 +76,19 @@ TEST_P(BoltTightFit, LooseSeatsWithinTheClearance) {
   expect_seated(r, false);
 }
 
-// Straight down the hole's axis, on the axis and 2.8 px off it.
-INSTANTIATE_TEST_SUITE_P(StraightDown, BoltTightFit,
-                         ::testing::Values(std::make_tuple(0.0, 0.0, 0.0), std::make_tuple(0.0, 2.0, -2.0)));
+// Straight down the hole's axis, on the axis and 2.8 px off it; 35 degrees off, on the axis.
+INSTANTIATE_TEST_SUITE_P(Working, BoltTightFit,
+                         ::testing::Values(std::make_tuple(0.0, 0.0, 0.0), std::make_tuple(0.0, 2.0, -2.0),
+                                           std::make_tuple(35.0, 0.0, 0.0)));
 
-// Oblique views, 35 and 60 degrees off the axis. Not yet reliable (see the closing note of the
-// session that wrote this): the loose fit seats from 35 degrees, the tight fit from 35 degrees
-// only on some paths, and neither from 60. Run with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Oblique, BoltTightFit,
-                         ::testing::Values(std::make_tuple(35.0, 0.0, 0.0), std::make_tuple(35.0, -2.0, 1.0),
-                                           std::make_tuple(60.0, 0.0, 0.0), std::make_tuple(60.0, 1.0, -2.0)));
+// Not yet reliable (see the closing note of the session that wrote this): 35 degrees off with
+// the bolt a few pixels off the hole (the tight fit), and 60 degrees. Run them with
+// --gtest_also_run_disabled_tests.
+INSTANTIATE_TEST_SUITE_P(DISABLED_Open, BoltTightFit,
+                         ::testing::Values(std::make_tuple(35.0, -2.0, 1.0), std::make_tuple(60.0, 0.0, 0.0),
+                                           std::make_tuple(60.0, 1.0, -2.0)));
 
-// The loose fit from 35 degrees works today and is kept green.
+// The loose fit from 35 degrees a few pixels off works too.
 class BoltLooseOblique : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
 TEST_P(BoltLooseOblique, SeatsWithinTheClearance) {
   auto [tilt, dx, dy] = GetParam();
@@ -95,5 +96,4 @@ TEST_P(BoltLooseOblique, SeatsWithinTheClearance) {
   BoltRun r = drag_bolt(s, bolt_camera(tilt), {dx, dy}, true);
   expect_seated(r, false);
 }
-INSTANTIATE_TEST_SUITE_P(ThirtyFive, BoltLooseOblique,
-                         ::testing::Values(std::make_tuple(35.0, 0.0, 0.0), std::make_tuple(35.0, -2.0, 1.0)));
+INSTANTIATE_TEST_SUITE_P(ThirtyFive, BoltLooseOblique, ::testing::Values(std::make_tuple(35.0, -2.0, 1.0)));

@@ -123,6 +123,8 @@ glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dv
 
 SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
                          const glm::dvec3& goal, const SlideCap& cap, int max_legs) {
+  const bool may_resnap = max_legs > 0;  // a negative count: the continuation after a snap
+  max_legs = std::abs(max_legs);
   SlideResult r;
   r.translation = from;
   std::vector<glm::dvec3> normals;
@@ -227,6 +229,13 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       r.capped = true;
       break;
     }
+  }
+  // Out of legs near a pinned pose (many tiny legs across the facets of a polygonal chamfer):
+  // snap it and go on from there once.
+  if (may_resnap && leg >= max_legs && !r.converged && !r.capped && !r.reached_goal && try_snap()) {
+    SlideResult rest = guided_slide(mover, scene, r.translation, goal, cap, -max_legs);  // once: no more re-snaps
+    rest.normals.insert(rest.normals.begin(), r.normals.begin(), r.normals.end());
+    return rest;
   }
   r.constraints = independent_count(normals);
   return r;

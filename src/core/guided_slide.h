@@ -33,6 +33,6 @@ glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dv
 
 // Slides from `from` (not Penetrating) toward `goal` in at most `max_legs` exact legs.
 SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
-                         const glm::dvec3& goal, const SlideCap& cap, int max_legs = 32);
+                         const glm::dvec3& goal, const SlideCap& cap, int max_legs = 96);
 
 }  // namespace ofs
