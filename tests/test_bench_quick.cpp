@@ -100,7 +100,10 @@ TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
   }
   EXPECT_TRUE(t.count("task/fig5-step/ofs/framebuffer"));
 
-  // The report generator on these files.
+  // The report generator on these files. ctest runs each test in its own process (and its own
+  // folder), so this one makes the accuracy and speed results itself.
+  run_quick("bench_accuracy");
+  run_quick("bench_framebuffer");
   const fs::path report = out_dir() / "REPORT.md";
   const std::string cmd = "python3 '" + std::string(OFS_SOURCE_DIR) + "/benchmarks/report.py' --results '" +
                           out_dir().string() + "' --out '" + report.string() + "' --plots '" + out_dir().string() +
