@@ -91,6 +91,17 @@ TEST(ReplayCli, SaveWritesTheFinalPose) {
   fs::remove(out);
 }
 
+TEST(ReplayCli, FramesWritesOnePngPerStep) {
+  const fs::path dir = fs::temp_directory_path() / ("ofs_replay_frames_" + std::to_string(::getpid()));
+  Result r = run(std::string("replay builtin:blocks --part P --path \"475,200 400,200\" --steps 2 --frames '") +
+                 dir.string() + "' " + kCam);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::size_t pngs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png" && fs::file_size(e.path()) > 1000;
+  EXPECT_EQ(pngs, 3u);  // 2 interpolated events + the last point
+  fs::remove_all(dir);
+}
+
 TEST(ReplayCli, BadInputIsOneClearLine) {
   const std::string base = "replay builtin:blocks ";
   expect_one_line(run(base + "--part Q --path \"475,200 300,200\" " + kCam), "unknown part 'Q'");
