@@ -26,7 +26,8 @@ const char* to_string(Relation r);
 // Degenerate triangles are skipped. Face ids reported are the scene's global face ids.
 class ExactStatic {
  public:
-  // parts: indices into scene.parts. Cost: O(F log F) for F triangles.
+  // parts: indices into scene.parts. Cost: O(F) for F triangles (per-triangle filter data, a
+  // Morton-ordered linear BVH by radix sort): about 0.2-0.3 s CPU at 1M triangles.
   ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts);
   ~ExactStatic();
   ExactStatic(ExactStatic&&) noexcept;

@@ -103,6 +103,9 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
   const std::vector<glm::dvec3> v = part.world_vertices_at_rest();
   const std::uint32_t base = static_cast<std::uint32_t>(set.verts.size());
   set.verts.insert(set.verts.end(), v.begin(), v.end());
+  set.tris.reserve(set.tris.size() + part.mesh.triangles.size());
+  set.flt.reserve(set.flt.size() + part.mesh.triangles.size());
+  if (tri_index) tri_index->reserve(tri_index->size() + part.mesh.triangles.size());
   for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i) {
     const glm::uvec3& tr = part.mesh.triangles[i];
     if (tr.x >= v.size() || tr.y >= v.size() || tr.z >= v.size())
