@@ -76,24 +76,12 @@ TEST_P(BoltTightFit, LooseSeatsWithinTheClearance) {
   expect_seated(r, false);
 }
 
-// Straight down the hole's axis, on the axis and 2.8 px off it; 35 degrees off, on the axis.
+// Straight down the hole's axis and 35 degrees off it, on the axis and 2.2 to 2.8 px off it.
 INSTANTIATE_TEST_SUITE_P(Working, BoltTightFit,
                          ::testing::Values(std::make_tuple(0.0, 0.0, 0.0), std::make_tuple(0.0, 2.0, -2.0),
-                                           std::make_tuple(35.0, 0.0, 0.0)));
+                                           std::make_tuple(35.0, 0.0, 0.0), std::make_tuple(35.0, -2.0, 1.0)));
 
-// Not yet reliable (see the closing note of the session that wrote this): 35 degrees off with
-// the bolt a few pixels off the hole (the tight fit), and 60 degrees. Run them with
-// --gtest_also_run_disabled_tests.
+// Not yet working (see the closing note of the session that wrote this): 60 degrees off the
+// axis. Run them with --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(DISABLED_Open, BoltTightFit,
-                         ::testing::Values(std::make_tuple(35.0, -2.0, 1.0), std::make_tuple(60.0, 0.0, 0.0),
-                                           std::make_tuple(60.0, 1.0, -2.0)));
-
-// The loose fit from 35 degrees a few pixels off works too.
-class BoltLooseOblique : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
-TEST_P(BoltLooseOblique, SeatsWithinTheClearance) {
-  auto [tilt, dx, dy] = GetParam();
-  Scene s = make_builtin_scene("bolt-plate-loose");
-  BoltRun r = drag_bolt(s, bolt_camera(tilt), {dx, dy}, true);
-  expect_seated(r, false);
-}
-INSTANTIATE_TEST_SUITE_P(ThirtyFive, BoltLooseOblique, ::testing::Values(std::make_tuple(35.0, -2.0, 1.0)));
+                         ::testing::Values(std::make_tuple(60.0, 0.0, 0.0), std::make_tuple(60.0, 1.0, -2.0)));

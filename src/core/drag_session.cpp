@@ -283,7 +283,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
-    bool pinned = false;
+    bool pinned = false, pinned_deeper = false;
     // The approach may slide along the surface the part was on, or the one the raster chose
     // for this step (a chamfer leading into a hole), but a wall in the way means a pop.
     std::vector<glm::dvec3> supports;
@@ -293,9 +293,10 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
       if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *deeper;
-    } else if (auto deeper = guided_slide(t_prev, t_prev + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) {
+    } else if (auto deeper = guided_slide(t_prev, t_prev + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen,
+                                          &pinned_deeper)) {
       t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
-    } else if (pinned) {
+    } else if (pinned || pinned_deeper) {
       t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
                  SurfaceChoiceOptions neg = so;
