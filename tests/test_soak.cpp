@@ -24,6 +24,7 @@
 // A failure prints seed, scene, part, camera and step, translations as hex floats.
 #include <gtest/gtest.h>
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -57,7 +58,10 @@ long env_long(const char* name, long fallback) {
   return v && *v ? std::strtol(v, nullptr, 10) : fallback;
 }
 
+// Resident set size, after handing free heap pages back to the system (so that it measures
+// live memory, not what the allocator keeps cached after a large drag).
 double rss_mb() {
+  ::malloc_trim(0);
   std::ifstream in("/proc/self/statm");
   long pages_total = 0, pages_resident = 0;
   in >> pages_total >> pages_resident;
