@@ -17,9 +17,11 @@
 // are lifted apart first (separate_parts), so every drag starts from a clean pose. Drags end
 // committed, so the scenes drift into new configurations. Memory: resident set size after the
 // first round of drags (every scene loaded, every structure built once) and at the end must
-// differ by less than kRssSlackMb.
+// differ by less than kRssSlackMb (not under ASan, whose quarantine holds freed memory; there
+// LeakSanitizer checks for leaks at exit instead).
 // Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~15 s; `make soak` runs 10000),
-// OFS_SOAK_SEED (default 20240607), OFS_SOAK_RAW_MODELS=1 (models as stored, drags also from
+// OFS_SOAK_SEED (default 20240607), OFS_SOAK_TRACE=1 (each drag and step on stderr, for a
+// crash), OFS_SOAK_RAW_MODELS=1 (models as stored, drags also from
 // penetrating starts: shows what the technique does with a part that starts inside another).
 // A failure prints seed, scene, part, camera and step, translations as hex floats.
 #include <gtest/gtest.h>
@@ -47,6 +49,11 @@ using namespace ofs;
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;  // ASan keeps freed memory in quarantine: RSS is not flat
+#else
+constexpr bool kSanitized = false;
+#endif
 constexpr std::size_t kWholePartTriangles = 3000;  // reference gets the whole part (closed or not)
 constexpr std::size_t kMaxMoverTriangles = 100000;
 constexpr int kStepsPerDrag = 25;
@@ -310,7 +317,15 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
       for (int k = 1; k <= n && int(path.size()) < steps; ++k) path.push_back(clamp_px(at + (goal - at) * (double(k) / n)));
       at = goal;
     }
+    const bool trace = env_long("OFS_SOAK_TRACE", 0) != 0;
+    if (trace)
+      std::fprintf(stderr, "soak trace: scene %s part '%s' drag %ld press (%d,%d) eye %s target %s fov %.17g\n",
+                   s.name.c_str(), p.name.c_str(), st.drags, int(press.x), int(press.y), hex(cam.eye).c_str(),
+                   hex(cam.target).c_str(), cam.fov_deg);
     for (std::size_t i = 0; i < path.size(); ++i) {
+      if (trace)
+        std::fprintf(stderr, "soak trace:   step %zu pixel (%d,%d) from t %s\n", i, int(path[i].x), int(path[i].y),
+                     hex(session->part_translation()).c_str());
       const DragStep step = session->update(path[i]);
       const glm::dvec3 t = session->part_translation();
       const Relation exact = classify(mover, t, statics);
@@ -411,7 +426,8 @@ TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
   EXPECT_GE(st.steps, total);
   for (std::size_t k = 0; k < scenes.size(); ++k)
     EXPECT_GT(per_scene[k], 0) << scenes[k].name << " got no drag steps (seed " << seed << ")";
-  if (rss_after_first_round > 0.0) {
+  // Under ASan the allocator's quarantine grows RSS by design; LeakSanitizer checks leaks there.
+  if (rss_after_first_round > 0.0 && !kSanitized) {
     EXPECT_LT(rss_end - rss_after_first_round, kRssSlackMb) << "memory grew over the soak";
   }
 }
