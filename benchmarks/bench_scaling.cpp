@@ -37,7 +37,8 @@ Scene tori_scene(int k, int ms, int ns) {
 }
 
 // Adds a floor under the scene and a cube ("mover", edge 8% of the scene's size) resting on it
-// beside the scene's -x side; returns the camera (auto view of the scene and the cube).
+// beside the scene's -x side (dropped onto what is there if it would start out crossing a
+// surface); returns the camera (auto view of the scene and the cube).
 Camera add_cube_mover(Scene& s) {
   const Bounds b = s.bounds();
   const double size = 2.0 * b.radius(), e = snap_to_grid(0.08 * size);
@@ -49,6 +50,15 @@ Camera add_cube_mover(Scene& s) {
   m.info = compute_mesh_info(m.mesh);
   s.parts.push_back(m);
   s.finalize();
+  // A model may reach below its bounds' floor line with open surfaces (ToyCar's): if the cube
+  // starts out crossing something, drop it from above onto whatever is there instead.
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i + 1 < s.parts.size(); ++i) others.push_back(i);
+  const ExactStatic statics(s, others);
+  const ExactMover cube(s.parts.back());
+  if (classify(cube, glm::dvec3(0.0), statics) == Relation::Penetrating)
+    if (auto landed = pop_toward(cube, glm::dvec3(0.0), {0.0, 1.0, 0.0}, statics))
+      s.parts.back().transform[3] += glm::dvec4(landed->translation, 0.0);
   Bounds view = b;
   view.add(s.part_bounds(s.parts.size() - 1));
   return auto_camera(view.center(), view.radius(), kVp);
