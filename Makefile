@@ -33,13 +33,14 @@ clean:
 
 # ---- hardening (issue 7): fuzzing, sanitizers, soak ----
 # fuzz: libFuzzer on load_scene for FUZZ_SECONDS (needs clang + libclang-rt-14-dev).
-# test-asan: the whole suite under ASan+UBSan in ASAN_BUILD (the benchmark quick test and the
-#   viewer test are left out: minutes under the sanitizers, and they test speed/UI, not memory).
+# test-asan: the whole suite under ASan+UBSan in ASAN_BUILD, except the viewer tests (under
+#   xvfb-run, LeakSanitizer reports 112 bytes in libubsan's own allocations at the viewer's
+#   exit, which turns its exit status into 23).
 # soak: the full 10,000-step random-drag soak (CI runs the 1,000-step default in `make test`).
 .PHONY: fuzz test-asan soak
 FUZZ_SECONDS ?= 60
 ASAN_BUILD ?= build-asan
-ASAN_EXCLUDE ?= BenchQuick|Viewer
+ASAN_EXCLUDE ?= Viewer
 fuzz:
 	bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
