@@ -217,3 +217,20 @@ TEST(FreeSpace, FromAboveThePartMovesInXZ) {
   EXPECT_EQ(run.final_translation.y, 0.0);
   EXPECT_LT(run.final_translation.z, -0.6);
 }
+
+TEST(StartsPenetrating, APartStoredInsideAnotherCanBeDraggedOut) {
+  Scene s = make_builtin_scene("blocks");
+  const std::size_t p = s.part_index("P");
+  s.parts[p].translation = {0.0, -0.1, 0.0};  // sunk 0.1 into s, as a badly stored file might have it
+  ASSERT_EQ(relation_of(s, "P", s.parts[p].translation), Relation::Penetrating);
+  const Camera cam = look_at({0, 3, 3}, {0, 0.6, 0});
+  const glm::dvec2 press = pixel_of(cam, kVp, {0.4, 1.1, 0.0});  // P's top
+  DragRun run = drag(s, "P", cam, kVp, {press, press + glm::dvec2(-230, 0)}, "ofs", 30);
+  EXPECT_NE(run.steps.back().relation, Relation::Penetrating);
+  bool cleared = false;
+  for (const DragStep& st : run.steps) {
+    if (st.relation != Relation::Penetrating) cleared = true;
+    if (cleared) EXPECT_NE(st.relation, Relation::Penetrating) << "back into penetration at " << st.pixel.x;
+  }
+  EXPECT_TRUE(cleared);
+}

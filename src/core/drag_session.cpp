@@ -64,6 +64,9 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
+  // A part that already interpenetrates at the press (as some files are stored) moves freely
+  // until it is clear, so that it can be dragged out; from then on the usual rules hold.
+  stuck_ = relation_at(start_translation_) == Relation::Penetrating;
   scene_size_ = std::max(2.0 * scene.bounds().radius(), 1e-6);
   // Float linear depth of the two passes agrees to a few ulps on a shared surface; a tie
   // within this tolerance keeps the current surface.
@@ -208,6 +211,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   const double total_before_truth = ms_since(t0);
   const auto tc = Clock::now();
   step.relation = relation_at(translation_);
+  if (step.relation != Relation::Penetrating) stuck_ = false;
   if (options_.collision == CollisionCheck::Exact) tm.check_ms += ms_since(tc);
   step.pixel = pixel;
   step.translation = translation_ - start_translation_;
@@ -274,7 +278,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const auto tc = Clock::now();
   // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,
   // the slide and the pop stay exact either way).
-  bool penetrating = checker_->relation(t2) == Relation::Penetrating;
+  bool penetrating = !stuck_ && checker_->relation(t2) == Relation::Penetrating;
   tm.check_ms += ms_since(tc);
   if (!penetrating && step.mode == StepMode::Surface) {
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped;

@@ -107,6 +107,7 @@ class DragSession {
   double scene_size_ = 1.0;      // bounding-sphere diameter: bounds for snaps and pops
   double tie_tolerance_ = 0.0;   // raster depth tolerance
   double begin_ms_ = 0.0;
+  bool stuck_ = false;           // pressed while interpenetrating: free until clear
 };
 
 }  // namespace ofs
