@@ -3,7 +3,7 @@
 # packages already present are skipped; apt-get runs only when something is missing).
 set -euo pipefail
 PKGS=(
-  build-essential cmake pkg-config git ccache
+  build-essential cmake pkg-config git ccache clang libclang-rt-14-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libglm-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
