@@ -1,6 +1,7 @@
 // glTF 2.0 loading: GLB container checks, a JSON pre-pass (version, required extensions, URIs,
 // buffer lengths), tinygltf for parsing and buffer decoding, then our own range checks on
 // every accessor before any byte is read.
+#include "geometry/uri.h"
 #include "geometry/gltf_load.h"
 
 #include <cmath>
@@ -86,20 +87,6 @@ GltfContainer parse_container(const std::string& path, const std::vector<unsigne
   return c;
 }
 
-// Percent-decoding of a relative URI reference.
-std::string uri_decode(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
 
 bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 

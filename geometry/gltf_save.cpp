@@ -1,5 +1,6 @@
 // Saving glTF: edit the original document's moved nodes (nlohmann::ordered_json keeps every
 // other member and its order), or build a fresh document; write through mkstemp + rename.
+#include "geometry/uri.h"
 #include "geometry/gltf_save.h"
 
 #include <fcntl.h>
@@ -49,19 +50,6 @@ std::string data_uri(const std::string& mime, const unsigned char* data, std::si
   return "data:" + mime + ";base64," + base64(data, n);
 }
 
-std::string uri_decode(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
 
 std::vector<unsigned char> read_file(const fs::path& p, const std::string& who) {
   std::ifstream in(p, std::ios::binary);

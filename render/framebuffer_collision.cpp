@@ -2,6 +2,7 @@
 // with the stencil buffer and occlusion queries, on the renderer's uploaded meshes.
 #include "render/framebuffer_collision.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -11,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "geometry/error.h"
+#include "render/gl_program.h"
 
 namespace ofs {
 
@@ -25,21 +27,6 @@ void main() { gl_Position = u_mvp * vec4(a_pos, 1.0); }
 constexpr const char* kFragment = R"(#version 330 core
 void main() {}
 )";
-
-GLuint compile(GLenum type, const char* src) {
-  GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[1024] = {0};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw Error(std::string("framebuffer collision: shader does not compile: ") + log);
-  }
-  return s;
-}
 
 Bounds box_at(const Bounds& rest, const glm::dvec3& t) {
   Bounds b = rest;
@@ -75,16 +62,7 @@ struct FramebufferCollision::Impl {
 
   void ensure(int res) {
     if (!program) {
-      GLuint v = compile(GL_VERTEX_SHADER, kVertex), f = compile(GL_FRAGMENT_SHADER, kFragment);
-      program = glCreateProgram();
-      glAttachShader(program, v);
-      glAttachShader(program, f);
-      glLinkProgram(program);
-      glDeleteShader(v);
-      glDeleteShader(f);
-      GLint ok = 0;
-      glGetProgramiv(program, GL_LINK_STATUS, &ok);
-      if (!ok) throw Error("framebuffer collision: program does not link");
+      program = link_program(kVertex, kFragment, "framebuffer collision");
       mvp_loc = glGetUniformLocation(program, "u_mvp");
       glGenQueries(2, queries);
     }

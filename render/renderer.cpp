@@ -12,45 +12,14 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "geometry/error.h"
+#include "render/gl_program.h"
 #include "render/shaders.h"
 
 namespace ofs {
 
 namespace {
 
-GLuint compile(GLenum type, const char* src) {
-  GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw Error(std::string("renderer: shader does not compile: ") + log);
-  }
-  return s;
-}
-
-GLuint link(const char* vs, const char* fs) {
-  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
-  GLuint p = glCreateProgram();
-  glAttachShader(p, v);
-  glAttachShader(p, f);
-  glLinkProgram(p);
-  glDeleteShader(v);
-  glDeleteShader(f);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
-    throw Error(std::string("renderer: program does not link: ") + log);
-  }
-  return p;
-}
+GLuint link(const char* vs, const char* fs) { return link_program(vs, fs, "renderer"); }
 
 void check_fbo(const char* what) {
   GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
