@@ -3,6 +3,8 @@
 // The files are generated here, in a temporary folder, from small JSON documents.
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,17 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  static struct Dir {
-    fs::path path = fs::temp_directory_path() / ("ofs_bad_input_" + std::to_string(::getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
+fs::path temp_dir() { return ofs::testing::temp_dir("bad_input"); }
 
 struct Result {
   int status = -1;  // exit status, -1 when killed by a signal

@@ -4,6 +4,8 @@
 // cameras, extensions and names.
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -27,17 +29,7 @@ namespace {
 
 const std::string kData = std::string(OFS_SHARED_DIR) + "/data/gltf/";
 
-fs::path temp_dir() {
-  static struct Dir {
-    fs::path path = fs::temp_directory_path() / ("ofs_gltf_load_" + std::to_string(::getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
+fs::path temp_dir() { return ofs::testing::temp_dir("gltf_load"); }
 
 json read_json(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -2,6 +2,8 @@
 // load: welding, closed, manifold (edge, orientation, vertex), exact degeneracy.
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include <unistd.h>
 
 #include <cstring>
@@ -17,17 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  static struct Dir {
-    fs::path path = fs::temp_directory_path() / ("ofs_mesh_io_" + std::to_string(::getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
+fs::path temp_dir() { return ofs::testing::temp_dir("mesh_io"); }
 
 std::string write(const std::string& name, const std::string& bytes) {
   const std::string p = (temp_dir() / name).string();

@@ -8,6 +8,8 @@
 // target's own name.
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -26,17 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  static struct Dir {
-    fs::path path = fs::temp_directory_path() / ("ofs_save_kill_" + std::to_string(::getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  } dir;
-  return dir.path;
-}
+fs::path temp_dir() { return ofs::testing::temp_dir("save_kill"); }
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
