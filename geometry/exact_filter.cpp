@@ -120,21 +120,14 @@ inline V cross_eb(const V& a, const V& b, double& ec, bool& zero_exact) {
 // g2 = max c.(b_l - a_k - D). da[k] = a_k - a0, db[l] = b_l - b0 (rounded, errors u|.|), x0 =
 // a0 - b0 + D with errors ex0.
 inline void dot_vbv(const V& n, const V& en, const V& x, const V& ex, double& v, double& b);
+inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
+                         double& g1, double& e1, double& g2, double& e2);
 inline void axis_gaps(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
                       int& s1, int& s2) {
-  double av[3] = {0, 0, 0}, ab[3] = {0, 0, 0}, bv[3] = {0, 0, 0}, bb[3] = {0, 0, 0};
-  for (int k = 1; k < 3; ++k) {
-    dot_vbv(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
-    dot_vbv(c, ec, db[k], kU * vabs(db[k]), bv[k], bb[k]);
-  }
-  double xv, xb;
-  dot_vbv(c, ec, x0, ex0, xv, xb);
-  const double amax = std::max({av[0], av[1], av[2]}), amin = std::min({av[0], av[1], av[2]});
-  const double bmax = std::max({bv[0], bv[1], bv[2]}), bmin = std::min({bv[0], bv[1], bv[2]});
-  const double ae = std::max(ab[1], ab[2]), be = std::max(bb[1], bb[2]);
-  const double g1 = amax + xv - bmin, g2 = bmax - xv - amin;
-  s1 = sgn(g1, ae + xb + be + 2.01 * kU * (std::abs(amax) + std::abs(xv) + std::abs(bmin)));
-  s2 = sgn(g2, ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin)));
+  double g1, e1, g2, e2;
+  axis_gap_raw(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
+  s1 = sgn(g1, e1);
+  s2 = sgn(g2, e2);
 }
 
 // Value and bound of n.x for an axis with a componentwise error vector en.
@@ -145,9 +138,10 @@ inline void dot_vbv(const V& n, const V& en, const V& x, const V& ex, double& v,
 }
 
 // Values and bounds of the gaps g1 = max c.(a_k - b_l + D), g2 = max c.(b_l - a_k - D) (see
-// axis_gaps), for an axis with componentwise error vector ec.
-inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3], const V& x0,
-                            const V& ex0, double& g1, double& e1, double& g2, double& e2) {
+// axis_gaps), for an axis with componentwise error vector ec; the bounds as derived, before any
+// inflation.
+inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
+                         double& g1, double& e1, double& g2, double& e2) {
   double av[3] = {0, 0, 0}, ab[3] = {0, 0, 0}, bv[3] = {0, 0, 0}, bb[3] = {0, 0, 0};
   for (int k = 1; k < 3; ++k) {
     dot_vbv(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
@@ -160,8 +154,15 @@ inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3
   const double ae = std::max(ab[1], ab[2]), be = std::max(bb[1], bb[2]);
   g1 = amax + xv - bmin;
   g2 = bmax - xv - amin;
-  e1 = (ae + xb + be + 2.01 * kU * (std::abs(amax) + std::abs(xv) + std::abs(bmin))) * kInflate;
-  e2 = (ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin))) * kInflate;
+  e1 = ae + xb + be + 2.01 * kU * (std::abs(amax) + std::abs(xv) + std::abs(bmin));
+  e2 = ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin));
+}
+
+inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3], const V& x0,
+                            const V& ex0, double& g1, double& e1, double& g2, double& e2) {
+  axis_gap_raw(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
+  e1 *= kInflate;
+  e2 *= kInflate;
 }
 
 // Dekker's exact product test: is r * k == v exactly? (finite, no underflow)
