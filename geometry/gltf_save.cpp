@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -91,10 +92,84 @@ std::string glb_bytes(std::string json, const std::vector<unsigned char>* bin) {
   return out;
 }
 
-// The original document with the moved nodes edited; see gltf_save.h.
-std::string edit_original(const Scene& scene, const std::string& out, bool out_glb) {
+// A node's local matrix written back into it, in the node's own form where that holds it:
+// `matrix` nodes get the 16 numbers; TRS nodes get translation, rotation (a unit quaternion)
+// and scale (the original scale values kept where the new ones match them to 1e-12) when
+// those reproduce `m` to 1e-12 (relative), else, unless an animation drives the node, the 16
+// numbers as `matrix` (a parent that is not quite a rotation, say a non-unit quaternion,
+// leaves a trace of shear that TRS cannot hold). Throws when `m` is far from any
+// translation * rotation * scale (a turn under a non-uniformly scaled parent shears the
+// child), or when an animated node would need a matrix.
+void write_local(ojson& node, const glm::dmat4& m, bool animated, const std::string& who) {
+  auto write_matrix = [&] {
+    ojson arr = ojson::array();
+    for (int col = 0; col < 4; ++col)
+      for (int row = 0; row < 4; ++row) arr.push_back(m[col][row]);
+    for (const char* k : {"translation", "rotation", "scale"}) node.erase(k);
+    node["matrix"] = arr;
+  };
+  std::vector<double> s0 = numbers(node, "scale", who);
+  const bool had_scale = s0.size() == 3, had_rotation = node.contains("rotation");
+  if (!had_scale) s0 = {1.0, 1.0, 1.0};
+  glm::dvec3 s(1.0);
+  glm::dmat3 r(1.0);
+  double size = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec3 c(m[k]);
+    const double len = glm::length(c);
+    size = std::max(size, len);
+    s[k] = std::abs(len - std::abs(s0[k])) <= 1e-12 * std::max(1.0, std::abs(s0[k])) ? s0[k] : (s0[k] < 0 ? -len : len);
+    if (!(std::abs(s[k]) > 0.0)) throw Error(who + ": the new transform is singular; cannot write it");
+    r[k] = c / s[k];
+  }
+  if (glm::determinant(r) < 0.0) s.x = -s.x, r[0] = -r[0];
+  const glm::dmat3 e = glm::transpose(r) * r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(e[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6)
+        throw Error(who + ": the new transform is not translation * rotation * scale (a turn under a "
+                          "non-uniformly scaled parent would shear it); cannot write it as a glTF node");
+  if (node.contains("matrix")) return write_matrix();
+  // Rotation matrix -> unit quaternion (Shepperd: from the largest of w, x, y, z).
+  const double tr = r[0][0] + r[1][1] + r[2][2];
+  double q[4];  // x, y, z, w
+  if (tr > 0.0) {
+    const double k = 0.5 / std::sqrt(tr + 1.0);
+    q[3] = 0.25 / k, q[0] = (r[1][2] - r[2][1]) * k, q[1] = (r[2][0] - r[0][2]) * k, q[2] = (r[0][1] - r[1][0]) * k;
+  } else if (r[0][0] >= r[1][1] && r[0][0] >= r[2][2]) {
+    const double k = 0.5 / std::sqrt(1.0 + r[0][0] - r[1][1] - r[2][2]);
+    q[0] = 0.25 / k, q[3] = (r[1][2] - r[2][1]) * k, q[1] = (r[1][0] + r[0][1]) * k, q[2] = (r[2][0] + r[0][2]) * k;
+  } else if (r[1][1] >= r[2][2]) {
+    const double k = 0.5 / std::sqrt(1.0 + r[1][1] - r[0][0] - r[2][2]);
+    q[1] = 0.25 / k, q[3] = (r[2][0] - r[0][2]) * k, q[0] = (r[1][0] + r[0][1]) * k, q[2] = (r[2][1] + r[1][2]) * k;
+  } else {
+    const double k = 0.5 / std::sqrt(1.0 + r[2][2] - r[0][0] - r[1][1]);
+    q[2] = 0.25 / k, q[3] = (r[0][1] - r[1][0]) * k, q[0] = (r[2][0] + r[0][2]) * k, q[1] = (r[2][1] + r[1][2]) * k;
+  }
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& x : q) x /= n;
+  if (q[3] < 0.0)
+    for (double& x : q) x = -x;
+  const std::vector<double> t = {m[3][0], m[3][1], m[3][2]}, rot = {q[0], q[1], q[2], q[3]}, sc = {s.x, s.y, s.z};
+  const glm::dmat4 back = gltf_local_matrix({}, t, rot, sc);
+  double worst = 0.0;
+  for (int col = 0; col < 3; ++col)
+    for (int row = 0; row < 3; ++row) worst = std::max(worst, std::abs(back[col][row] - m[col][row]));
+  if (worst > 1e-12 * size) {
+    if (animated)
+      throw Error(who + ": an animated node's new transform is not exactly translation * rotation * scale; "
+                        "cannot write it");
+    return write_matrix();
+  }
+  node["translation"] = ojson::array({t[0], t[1], t[2]});
+  if (had_rotation || !(q[0] == 0.0 && q[1] == 0.0 && q[2] == 0.0)) node["rotation"] = ojson::array({q[0], q[1], q[2], q[3]});
+  if (had_scale || s != glm::dvec3(1.0)) node["scale"] = ojson::array({s.x, s.y, s.z});
+}
+
+// The original document `c` (read from scene.source) with the moved and turned nodes edited;
+// see gltf_save.h.
+std::string edit_original(const Scene& scene, const GltfContainer& c, const std::string& out, bool out_glb) {
   const std::string& src = scene.source;
-  GltfContainer c = read_gltf_container(src);
   ojson doc;
   try {
     doc = ojson::parse(c.json);
@@ -129,7 +204,14 @@ std::string edit_original(const Scene& scene, const std::string& out, bool out_g
     if (nodes[order[k]].contains("children"))
       for (const auto& ch : nodes[order[k]]["children"]) order.push_back(ch.get<std::size_t>());
 
-  // Wanted world-space delta per node: a part's translation, else inherited from the parent.
+  std::vector<char> animated(nn, 0);  // a channel targets the node: it must stay TRS
+  if (doc.contains("animations") && doc["animations"].is_array())
+    for (const auto& a : doc["animations"])
+      if (a.is_object() && a.contains("channels") && a["channels"].is_array())
+        for (const auto& ch : a["channels"])
+          if (ch.is_object() && ch.contains("target") && ch["target"].is_object() && ch["target"].contains("node") &&
+              ch["target"]["node"].is_number_unsigned() && ch["target"]["node"].get<std::size_t>() < nn)
+            animated[ch["target"]["node"].get<std::size_t>()] = 1;
   std::vector<int> part_of(nn, -1);
   for (std::size_t k = 0; k < scene.parts.size(); ++k) {
     const Part& p = scene.parts[k];
@@ -137,30 +219,67 @@ std::string edit_original(const Scene& scene, const std::string& out, bool out_g
       throw Error(out + ": part '" + p.name + "' has no node in " + src + "; cannot save into that document");
     part_of[p.gltf_node] = static_cast<int>(k);
   }
+  // Per node, the world pose the saved file gives it: while only translations are involved,
+  // the original world matrix plus a world delta `applied` (the exact path of plain moves);
+  // once a part is turned (its transform differs from the node's original world matrix), or
+  // below such a part, a full matrix `turned_world`.
   std::vector<glm::dmat4> world(nn, glm::dmat4(1.0));  // original world matrices
-  std::vector<glm::dvec3> applied(nn, glm::dvec3(0.0));  // world delta the saved file gives a node
-  std::vector<char> reached(nn, 0);
+  std::vector<glm::dvec3> applied(nn, glm::dvec3(0.0));
+  std::vector<char> turned(nn, 0), reached(nn, 0);
+  std::vector<glm::dmat4> turned_world(nn, glm::dmat4(1.0));
   for (std::size_t i : order) {
     reached[i] = 1;
-    const glm::dmat4 pw = parent[i] < 0 ? glm::dmat4(1.0) : world[parent[i]];
-    world[i] = pw * local(i);  // before node i is edited
-    const glm::dvec3 from_parent = parent[i] < 0 ? glm::dvec3(0.0) : applied[parent[i]];
-    const glm::dvec3 want = part_of[i] >= 0 ? scene.parts[part_of[i]].translation : from_parent;
-    applied[i] = want;
-    if (want == from_parent) continue;
-    const glm::dmat3 plin(pw);
-    if (!(std::abs(glm::determinant(plin)) > 0.0))
-      throw Error(out + ": node " + std::to_string(i) + "'s parent transform is singular; cannot move it");
-    const glm::dvec3 d = glm::inverse(plin) * (want - from_parent);
-    ojson& node = nodes[i];
-    if (node.contains("matrix")) {
-      if (numbers(node, "matrix", src + ": node " + std::to_string(i)).size() != 16)
-        throw Error(src + ": node " + std::to_string(i) + " matrix does not have 16 numbers");
-      for (int k = 0; k < 3; ++k) node["matrix"][12 + k] = node["matrix"][12 + k].get<double>() + d[k];
+    const std::string who = src + ": node " + std::to_string(i);
+    const int pi = parent[i];
+    const glm::dmat4 pw = pi < 0 ? glm::dmat4(1.0) : world[pi];
+    const glm::dmat4 li = local(i);
+    world[i] = pw * li;  // before node i is edited
+    const Part* part = part_of[i] >= 0 ? &scene.parts[part_of[i]] : nullptr;
+    const bool parent_turned = pi >= 0 && turned[pi];
+    const bool part_turned = part && part->transform != world[i];
+    if (!parent_turned && !part_turned) {
+      const glm::dvec3 from_parent = pi < 0 ? glm::dvec3(0.0) : applied[pi];
+      const glm::dvec3 want = part ? part->translation : from_parent;
+      applied[i] = want;
+      if (want == from_parent) continue;
+      const glm::dmat3 plin(pw);
+      if (!(std::abs(glm::determinant(plin)) > 0.0))
+        throw Error(out + ": node " + std::to_string(i) + "'s parent transform is singular; cannot move it");
+      const glm::dvec3 d = glm::inverse(plin) * (want - from_parent);
+      ojson& node = nodes[i];
+      if (node.contains("matrix")) {
+        if (numbers(node, "matrix", who).size() != 16) throw Error(who + " matrix does not have 16 numbers");
+        for (int k = 0; k < 3; ++k) node["matrix"][12 + k] = node["matrix"][12 + k].get<double>() + d[k];
+      } else {
+        std::vector<double> t = numbers(node, "translation", who);
+        if (t.size() != 3) t = {0.0, 0.0, 0.0};
+        node["translation"] = ojson::array({t[0] + d.x, t[1] + d.y, t[2] + d.z});
+      }
+      continue;
+    }
+    // The full path: the parent's new world, then this node's.
+    glm::dmat4 pw_new = pw;
+    if (parent_turned) {
+      pw_new = turned_world[pi];
+    } else if (pi >= 0) {
+      pw_new[3] += glm::dvec4(applied[pi], 0.0);
+    }
+    turned[i] = 1;
+    if (!part) {  // moves and turns with its parent
+      turned_world[i] = pw_new * li;
+      continue;
+    }
+    glm::dmat4 target = part->transform;
+    target[3] += glm::dvec4(part->translation, 0.0);
+    turned_world[i] = target;
+    if (const std::size_t mn = numbers(nodes[i], "matrix", who).size(); mn != 0 && mn != 16)
+      throw Error(who + " matrix does not have 16 numbers");
+    if (pi < 0) {
+      write_local(nodes[i], target, animated[i], who);
     } else {
-      std::vector<double> t = numbers(node, "translation", src + ": node " + std::to_string(i));
-      if (t.size() != 3) t = {0.0, 0.0, 0.0};
-      node["translation"] = ojson::array({t[0] + d.x, t[1] + d.y, t[2] + d.z});
+      if (!(std::abs(glm::determinant(glm::dmat3(pw_new))) > 0.0))
+        throw Error(out + ": node " + std::to_string(i) + "'s parent transform is singular; cannot turn it");
+      write_local(nodes[i], glm::inverse(pw_new) * target, animated[i], who);
     }
   }
   for (std::size_t k = 0; k < scene.parts.size(); ++k)
@@ -349,7 +468,7 @@ void atomic_write(const std::string& out, const std::string& bytes) {
 
 }  // namespace
 
-void save_gltf(const Scene& scene, const std::string& out_path) {
+void save_gltf(const Scene& scene, const std::string& out_path, const GltfContainer* original) {
   const std::string ext = lower_extension(out_path);
   if (ext != ".gltf" && ext != ".glb")
     throw Error(out_path + ": cannot save as '" + ext + "' (use .gltf or .glb)");
@@ -357,7 +476,13 @@ void save_gltf(const Scene& scene, const std::string& out_path) {
   const bool from_gltf = scene.source.rfind("builtin:", 0) != 0 && (src_ext == ".gltf" || src_ext == ".glb");
   std::string bytes;
   try {
-    bytes = from_gltf ? edit_original(scene, out_path, ext == ".glb") : fresh_document(scene, ext == ".glb");
+    if (from_gltf) {
+      std::optional<GltfContainer> reread;
+      if (!original) reread = read_gltf_container(scene.source);
+      bytes = edit_original(scene, original ? *original : *reread, out_path, ext == ".glb");
+    } else {
+      bytes = fresh_document(scene, ext == ".glb");
+    }
   } catch (const ojson::exception& e) {
     throw Error(scene.source + ": cannot re-read the document (" + std::string(e.what()) + ")");
   }

@@ -7,16 +7,26 @@
 
 namespace ofs {
 
+struct GltfContainer;  // geometry/gltf_load.h
+
 // Writes `scene` to `out_path` (.gltf: JSON text; .glb: binary container; by extension, any
 // letter case).
 //
-// Scene from a .gltf/.glb file (scene.source): the ORIGINAL file is re-read and its JSON kept
-// member for member; only nodes whose parts have a non-zero `translation` change: for a TRS
-// node `translation` becomes t + P_lin^-1 * d, for a `matrix` node its translation column gets
-// P_lin^-1 * d added (P: the parent's world matrix, d: the part's translation), so the node's
-// world pose is T(d) * transform. A node below a moved part's node that is itself a part gets
-// the opposite correction, so that it stays where its own part says; other nodes below a
-// moved node move with it. A .glb's BIN chunk is copied byte for byte. Buffers and images:
+// Scene from a .gltf/.glb file (scene.source): the ORIGINAL document is edited, its JSON kept
+// member for member; it is `original` (the bytes as loaded, see SourceDocument in
+// geometry/scene_io.h) when given, else scene.source re-read (correct only while that file
+// still is the document the scene was loaded from). Only nodes whose parts moved or turned
+// change. A part only moved (transform still the node's original world matrix, translation
+// d != 0): for a TRS node `translation` becomes t + P_lin^-1 * d, for a `matrix` node its
+// translation column gets P_lin^-1 * d added (P: the parent's world matrix), so the node's
+// world pose is T(d) * transform. A part turned (transform changed, as by the viewer's quarter
+// turns), or below a turned node: its node's local transform becomes P'^-1 * T(d) * transform
+// (P': the parent's world matrix in the saved file), written as `matrix` for a matrix node,
+// else as translation, rotation (unit quaternion) and scale (the original scale kept where it
+// matches to 1e-12); a transform that is not T * R * S (a turn under a non-uniformly scaled
+// parent would shear) throws. A node below a moved or turned part's node that is itself a part
+// gets the opposite correction, so that it stays where its own part says; other nodes below
+// a moved node move with it. A .glb's BIN chunk is copied byte for byte. Buffers and images:
 //  - output in the same folder as the source: external URIs are kept as they are;
 //  - output elsewhere: external files are embedded as base64 data URIs (so the output stands
 //    alone; no "../" paths, which the loader refuses);
@@ -35,6 +45,6 @@ namespace ofs {
 // and renamed over out_path; on any failure the temporary file is removed and an existing
 // out_path is left byte-identical. Throws ofs::Error("<path>: <problem>") naming out_path (or
 // the source file when re-reading it fails). Cost: O(file size).
-void save_gltf(const Scene& scene, const std::string& out_path);
+void save_gltf(const Scene& scene, const std::string& out_path, const GltfContainer* original = nullptr);
 
 }  // namespace ofs

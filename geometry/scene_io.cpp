@@ -54,6 +54,22 @@ Scene load_scene(const std::string& path) {
   return scene;
 }
 
+Scene load_scene(const std::string& path, SourceDocument& document) {
+  document = SourceDocument{};
+  const std::string ext = lower_extension(path);
+  std::shared_ptr<const GltfContainer> c;
+  if (path.rfind("builtin:", 0) != 0 && (ext == ".gltf" || ext == ".glb"))
+    c = std::make_shared<const GltfContainer>(read_gltf_container(path));
+  Scene scene = load_scene(path);
+  if (c) document = SourceDocument{path, std::move(c)};
+  return scene;
+}
+
 void save_scene(const Scene& scene, const std::string& out_path) { save_gltf(scene, out_path); }
+
+void save_scene(const Scene& scene, const std::string& out_path, const SourceDocument& document) {
+  const bool usable = !document.empty() && document.path == scene.source;
+  save_gltf(scene, out_path, usable ? document.container.get() : nullptr);
+}
 
 }  // namespace ofs

@@ -1,5 +1,6 @@
 // Loading and saving scenes: one entry point for every format and for builtin:NAME.
 #pragma once
+#include <memory>
 #include <string>
 
 #include "geometry/scene.h"
@@ -15,6 +16,22 @@ namespace ofs {
 // no triangles, geometry-changing required extensions, ...). Safe on untrusted input.
 Scene load_scene(const std::string& path);
 
+struct GltfContainer;  // geometry/gltf_load.h
+
+// The glTF document a scene was loaded from, as bytes in memory (JSON text and BIN chunk),
+// so that saves edit the document as opened rather than the file as it is now: saving over
+// the opened file, twice or more, stays correct. Empty for scenes not from glTF. Cheap to
+// copy (shared, immutable); holds the whole file (a .glb's BIN chunk included) in memory.
+struct SourceDocument {
+  std::string path;                                 // the file it was read from
+  std::shared_ptr<const GltfContainer> container;   // null when empty
+  bool empty() const { return !container; }
+};
+
+// load_scene, and for a glTF file also its document in `document` (read from the same path
+// just before it is parsed; empty for other sources). Throws as load_scene.
+Scene load_scene(const std::string& path, SourceDocument& document);
+
 // Writes the scene as glTF (.gltf or .glb, by the extension of `out_path`). If the scene came
 // from a glTF file, the original document is kept member for member and only the moved parts'
 // node transforms change (translation added in the parent's frame); otherwise (builtin, STL,
@@ -23,5 +40,11 @@ Scene load_scene(const std::string& path);
 // Atomic: writes a temporary file in the same folder and renames it over `out_path`, so a
 // failure never damages an existing file. Throws ofs::Error naming the path on failure.
 void save_scene(const Scene& scene, const std::string& out_path);
+
+// save_scene editing `document` (from load_scene above, for the same scene.source) instead of
+// re-reading scene.source; an empty document (or one of another path) behaves as save_scene.
+// Parts moved or turned since loading are written as their full node transforms
+// (geometry/gltf_save.h), so any number of saves over the opened file are each correct.
+void save_scene(const Scene& scene, const std::string& out_path, const SourceDocument& document);
 
 }  // namespace ofs

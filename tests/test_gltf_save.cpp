@@ -1,21 +1,28 @@
 // Saving glTF: round trips on copies of the shared models (the moved part lands exactly where
 // it was moved, every other JSON member is unchanged, a .glb's BIN chunk is kept byte for
 // byte), format changes across folders, atomic failure that leaves the original untouched,
-// and fresh documents for scenes without a glTF origin (mesh files, built-in scenes).
+// and fresh documents for scenes without a glTF origin (mesh files, built-in scenes); turned
+// parts saved into the original document (full node transforms), and repeated saves over the
+// opened file from the document held in memory. Saved files pass the Khronos glTF-Validator
+// (where tools/node_modules has it).
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "geometry/builtin_scenes.h"
 #include "geometry/error.h"
+#include "geometry/gltf_load.h"
 #include "geometry/scene_io.h"
 
 using namespace ofs;
@@ -103,6 +110,71 @@ void expect_shifted(const Bounds& before, const Bounds& after, const glm::dvec3&
   }
 }
 
+// stdout and exit status of a shell command.
+std::pair<std::string, int> capture(const std::string& cmd) {
+  std::string out;
+  FILE* f = ::popen(cmd.c_str(), "r");
+  if (!f) return {out, -1};
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+  const int st = ::pclose(f);
+  return {out, WIFEXITED(st) ? WEXITSTATUS(st) : -1};
+}
+
+bool validator_installed() {
+  return std::system("command -v node >/dev/null 2>&1") == 0 &&
+         fs::exists(fs::path(OFS_SOURCE_DIR) / "tools/node_modules/gltf-validator/package.json");
+}
+
+// The Khronos validator through tools/validate-gltf.js: "" when the file has 0 errors, else why.
+std::string validator_problem(const fs::path& file) {
+  if (!validator_installed()) {
+    std::cout << "[ NOTE ] glTF-Validator not installed (npm install --prefix tools); " << file << " not validated\n";
+    return "";
+  }
+  const auto [out, status] =
+      capture("node '" + std::string(OFS_SOURCE_DIR) + "/tools/validate-gltf.js' '" + file.string() + "' 2>&1");
+  if (status == 0 && out.rfind("errors 0 ", 0) == 0) return "";
+  return out.empty() ? "validator exit " + std::to_string(status) : out;
+}
+
+// A quarter turn of part i about the world Y axis through its bounds centre, as the viewer's
+// R key makes it: the new transform (translation kept).
+glm::dmat4 quarter_turn_y(const Scene& s, std::size_t i) {
+  const Part& p = s.parts[i];
+  const glm::dvec3 c = s.part_bounds(i).center();
+  glm::dmat4 r(0.0);
+  r[3][3] = 1.0;
+  r[1][1] = 1.0;
+  r[2][0] = 1.0;   // z -> x
+  r[0][2] = -1.0;  // x -> -z
+  const glm::dmat3 r3(r);
+  glm::dmat4 out = r * p.transform;
+  out[3] += glm::dvec4(r3 * p.translation - r3 * c + c - p.translation, 0.0);
+  return out;
+}
+
+// Every part of `got` (matched by node) has each vertex where `want` puts it, to `tol`.
+void expect_same_world(const Scene& want, const Scene& got, double tol) {
+  ASSERT_EQ(got.parts.size(), want.parts.size());
+  for (const Part& w : want.parts) {
+    const Part& g = by_node(got, w.gltf_node);
+    ASSERT_EQ(g.mesh.vertices.size(), w.mesh.vertices.size()) << w.name;
+    double worst = 0.0;
+    for (std::size_t v = 0; v < w.mesh.vertices.size(); ++v)
+      worst = std::max(worst, glm::length(g.world_vertex(v) - w.world_vertex(v)));
+    EXPECT_LE(worst, tol) << "part '" << w.name << "' (node " << w.gltf_node << ")";
+  }
+}
+
+// The document with every transform member removed from the given nodes.
+json without_trs(json doc, const std::vector<int>& nodes) {
+  for (int n : nodes)
+    for (const char* k : {"translation", "rotation", "scale", "matrix"}) doc["nodes"][n].erase(k);
+  return doc;
+}
+
 // Moves the part of `node`, saves to `out`, reloads; checks every part's bounds and returns
 // the reloaded scene.
 Scene move_save_reload(const fs::path& in, int node, glm::dvec3 t, const fs::path& out) {
@@ -134,6 +206,147 @@ TEST_F(Save, GltfRoundTripMovesOnlyThatNode) {
   EXPECT_NEAR(saved["nodes"][1]["translation"][0].get<double>(), 0.125, 1e-15);
   EXPECT_NEAR(saved["nodes"][1]["translation"][1].get<double>(), -0.5, 1e-15);
   EXPECT_NEAR(saved["nodes"][1]["translation"][2].get<double>(), -0.25, 1e-15);
+}
+
+// Box.gltf with a second box node below its mesh node: node 1 (a part) has a child part,
+// node 2, with a translation, a rotation and a non-uniform scale.
+fs::path box_with_child_part(const fs::path& d) {
+  json doc = json::parse(bytes_of(d / "Box.gltf"));
+  doc["nodes"][1]["children"] = {2};
+  doc["nodes"].push_back({{"name", "child"}, {"mesh", 0}, {"translation", {2.0, 0.0, 0.5}},
+                          {"rotation", {0.25881904510252074, 0.0, 0.0, 0.9659258262890683}}, {"scale", {1.0, 2.0, 1.0}}});
+  std::ofstream(d / "nested.gltf") << doc.dump(2);
+  return d / "nested.gltf";
+}
+
+TEST_F(Save, TurnedPartsSaveIntoTheOriginalDocument) {
+  // A part under a matrix parent (Box node 1), a TRS node with a non-uniform scale and a
+  // matrix node (OrientationTest 0 and 1), a part with a child part (whose node gets the
+  // opposite correction, so it stays where it was), each saved over its source file.
+  struct Case {
+    std::string model, file, bin;
+    int node;
+    std::vector<int> edited;  // the nodes whose transforms may change
+  };
+  const std::vector<Case> cases = {
+      {"Box", "Box.gltf", "Box0.bin", 1, {1}},
+      {"OrientationTest", "OrientationTest.gltf", "OrientationTest.bin", 0, {0}},
+      {"OrientationTest", "OrientationTest.gltf", "OrientationTest.bin", 1, {1}},
+      {"Box", "nested.gltf", "Box0.bin", 1, {1, 2}},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file + " node " + std::to_string(c.node));
+    const std::string plain = c.file == "nested.gltf" ? "Box.gltf" : c.file;
+    const fs::path d = copy(c.model + "/glTF", {plain, c.bin}, "turn" + std::to_string(k++));
+    const fs::path in = c.file == "nested.gltf" ? box_with_child_part(d) : d / c.file;
+    const json original = json::parse(bytes_of(in));
+    SourceDocument doc;
+    Scene s = load_scene(in.string(), doc);
+    ASSERT_FALSE(doc.empty());
+    const std::size_t i = static_cast<std::size_t>(&by_node(s, c.node) - s.parts.data());
+    s.parts[i].translation = {0.25, -0.125, 0.5};
+    s.parts[i].transform = quarter_turn_y(s, i);
+    save_scene(s, in.string(), doc);
+    const Scene r = load_scene(in.string());
+    expect_same_world(s, r, 1e-12);
+    // The original document, edited only in the turned node and the parts below it; a matrix
+    // node stays a matrix node, a TRS node stays TRS.
+    const json saved = json::parse(bytes_of(in));
+    EXPECT_EQ(without_trs(saved, c.edited), without_trs(original, c.edited));
+    for (int n : c.edited) {
+      EXPECT_NE(saved["nodes"][n], original["nodes"][n]) << "node " << n;
+      EXPECT_EQ(saved["nodes"][n].contains("matrix"), original["nodes"][n].contains("matrix")) << "node " << n;
+    }
+    EXPECT_EQ(validator_problem(in), "");
+  }
+}
+
+TEST_F(Save, TurnsThatANodeCannotHoldAreRefusedWithOneLine) {
+  // (1) A child part under a non-uniformly scaled parent: turned about world Y it would shear
+  // in the child's frame. (2) The milk truck: its root's quaternion is not quite unit, so a
+  // turned body leaves its animated wheel nodes a trace of shear that TRS cannot hold, and an
+  // animation needs TRS. Both saves fail, naming the node, and leave the file as it was.
+  fs::path d = copy("Box/glTF", {"Box.gltf", "Box0.bin"});
+  json doc = json::parse(bytes_of(d / "Box.gltf"));
+  doc["nodes"][0].erase("matrix");
+  doc["nodes"][0]["scale"] = {1.0, 3.0, 1.0};
+  doc["nodes"][0]["rotation"] = {0.0, 0.0, 0.3826834323650898, 0.9238795325112867};  // 45 deg about Z
+  std::ofstream(d / "scaled.gltf") << doc.dump();
+  const fs::path truck = copy("CesiumMilkTruck/glTF", {"CesiumMilkTruck.gltf", "CesiumMilkTruck_data.bin"}, "truck");
+  const std::vector<std::tuple<fs::path, int, std::string>> cases = {
+      {d / "scaled.gltf", 1, "node 1: the new transform is not translation * rotation * scale"},
+      {truck / "CesiumMilkTruck.gltf", 4, "node 0: an animated node's new transform is not exactly"}};
+  for (const auto& [file, node, want] : cases) {
+    const std::string before = bytes_of(file);
+    SourceDocument sd;
+    Scene s = load_scene(file.string(), sd);
+    const std::size_t i = static_cast<std::size_t>(&by_node(s, node) - s.parts.data());
+    s.parts[i].transform = quarter_turn_y(s, i);
+    try {
+      save_scene(s, file.string(), sd);
+      ADD_FAILURE() << file << ": the turn was saved";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(want), std::string::npos) << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+    EXPECT_EQ(bytes_of(file), before);
+  }
+}
+
+TEST_F(Save, TurnedPartInAGlbKeepsItsBinChunk) {
+  fs::path d = copy("GlamVelvetSofa/glTF-Binary", {"GlamVelvetSofa.glb"});
+  const Glb original = read_any(d / "GlamVelvetSofa.glb");
+  SourceDocument doc;
+  Scene s = load_scene((d / "GlamVelvetSofa.glb").string(), doc);
+  s.parts[0].transform = quarter_turn_y(s, 0);
+  save_scene(s, (d / "turned.glb").string(), doc);
+  const Glb saved = read_any(d / "turned.glb");
+  EXPECT_EQ(saved.bin, original.bin);
+  EXPECT_EQ(without_trs(saved.doc, {s.parts[0].gltf_node}), without_trs(original.doc, {s.parts[0].gltf_node}));
+  expect_same_world(s, load_scene((d / "turned.glb").string()), 1e-12);
+  EXPECT_EQ(validator_problem(d / "turned.glb"), "");
+}
+
+TEST_F(Save, SavingTwiceOverTheOpenedFileEditsTheDocumentAsLoaded) {
+  // Open a copy, move, save over it, move again (and turn), save over it again: the file
+  // holds the second pose, not the first one added twice, and no other file appears.
+  for (const std::string name : {"Box.gltf", "Box.glb"}) {
+    SCOPED_TRACE(name);
+    const bool glb = name == "Box.glb";
+    const fs::path d = glb ? copy("Box/glTF-Binary", {"Box.glb"}, "twice_glb") : copy("Box/glTF", {"Box.gltf", "Box0.bin"}, "twice");
+    const fs::path in = d / name;
+    const Glb original = read_any(in);
+    SourceDocument doc;
+    Scene s = load_scene(in.string(), doc);
+    const Scene loaded = s;
+    s.parts[0].translation = {1.0, 0.5, -0.25};
+    save_scene(s, in.string(), doc);
+    expect_same_world(s, load_scene(in.string()), 1e-12);
+    s.parts[0].translation = {-2.0, 0.75, 3.0};
+    save_scene(s, in.string(), doc);
+    Scene r = load_scene(in.string());
+    expect_same_world(s, r, 1e-12);
+    expect_shifted(loaded.part_bounds(0), r.part_bounds(0), {-2.0, 0.75, 3.0}, 1e-12);
+    EXPECT_EQ(validator_problem(in), "");
+    // A turn on top, a third save; then back to the loaded pose, a fourth: the file's node is
+    // the original's again, bit for bit.
+    s.parts[0].transform = quarter_turn_y(s, 0);
+    save_scene(s, in.string(), doc);
+    expect_same_world(s, load_scene(in.string()), 1e-12);
+    EXPECT_EQ(validator_problem(in), "");
+    save_scene(loaded, in.string(), doc);
+    const Glb back = read_any(in);
+    EXPECT_EQ(back.doc, original.doc);
+    EXPECT_EQ(back.bin, original.bin);
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(d)) {
+      ++files;
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    }
+    EXPECT_EQ(files, glb ? 1u : 2u);
+  }
 }
 
 TEST_F(Save, SavingOverTheSourceFileWorks) {
