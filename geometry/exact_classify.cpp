@@ -8,6 +8,22 @@
 // face's boundary, and its exact centroid is strictly inside the other solid (ray parity);
 // (5) nothing of a closed static part touches the mover, and a vertex of one lies strictly
 // inside the other (containment). Contact when some pair touches and none of these holds.
+//
+// Pruning (box-separated parts). Let the exact boxes of the mover M (rest vertices + t) and of
+// a static part P (rest vertices + its offset) be weakly separated by an axis plane y = c:
+// M in {y >= c}, P in {y <= c} (they may touch on the plane). Then no rule can hold for P:
+//  (1) a transversal crossing needs a point p interior to a triangle T of M and to one U of P,
+//      with non-parallel planes; p.y = c, and a linear function (y) that is >= c on T and
+//      equals c at a relative-interior point of T is constant on T: T lies in y = c, and so
+//      does U: parallel, a contradiction. (Any mesh, open or closed.)
+//  (2)-(5) for closed, outward-oriented solids (the convention rules (2)-(4) rest on) each
+//      imply that the interiors overlap, and int M is in {y > c}, int P in {y < c}: disjoint.
+//      (For (5): M inside P would put M in {y <= c} n {y >= c}, a flat solid.)
+// So such a part contributes Contact or nothing: its pairs are only tested for touching,
+// and once one touches, none of its pairs (and no BVH subtree holding only its triangles) is
+// visited again. This is exact (the box comparison is an exact sign of sums of doubles), and
+// it turns the common resting contact (a box on a floor, a cushion on a frame) from an
+// enumeration of every touching coplanar pair into a search for the first touching pair.
 #include <algorithm>
 
 #include "geometry/exact_kernel.h"
@@ -23,6 +39,14 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
 
   bool any_touch = false, pen = false;
   std::vector<char> touched(s.parts.size(), 0);
+  // Parts whose exact box is weakly separated from the mover's (see the header): touch only.
+  std::vector<char> sep(s.parts.size(), 0);
+  for (std::size_t pi = 0; pi < s.parts.size(); ++pi)
+    sep[pi] = s.parts[pi].tri_count > 0 && boxes_weakly_separated(m.box, t, s.parts[pi].rest, s.parts[pi].offset);
+  auto done_with = [&](std::uint32_t node) {
+    const std::uint32_t p = s.node_part[node];
+    return p != ExactStatic::Impl::kMixed && sep[p] && touched[p];
+  };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sample_mover;  // (mover tri, part)
   std::vector<std::uint32_t> sample_static;                           // static tri
   auto mover_box = [&](const Box& b) { return shifted(b, t, pad); };
@@ -31,6 +55,14 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
     const std::uint32_t pi = s.part_of[ut];
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
+    if (sep[pi]) {
+      if (touched[pi]) return false;
+      PairState st;
+      if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, false, st))
+        st = pair_state(a, t, b, part.offset);
+      if (st.touch) any_touch = true, touched[pi] = 1;
+      return false;
+    }
     const bool both_closed = m.closed && part.closed;
     // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.
     const int skip = touched[pi] ? (both_closed ? 1 : 0) : -1;
@@ -47,7 +79,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     if (st.mover_behind) sample_mover.emplace_back(mt, pi);
     if (st.static_behind) sample_static.push_back(ut);
     return false;
-  });
+  }, done_with);
   if (pen) return Relation::Penetrating;
 
   // (4) boundary-only touches from the inner side: exact centroid tests.
@@ -73,7 +105,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   if (m.closed) {
     for (std::size_t pi = 0; pi < s.parts.size(); ++pi) {
       const ExactStatic::Impl::PartRec& part = s.parts[pi];
-      if (touched[pi] || !part.closed || part.tri_count == 0 || !overlap(mworld, part.box)) continue;
+      if (touched[pi] || sep[pi] || !part.closed || part.tri_count == 0 || !overlap(mworld, part.box)) continue;
       // A mover vertex inside the part? (only possible when the part's box holds the mover's)
       const glm::dvec3 mv = m.set.a(0, 0);
       if (contains(shifted(part.box, glm::dvec3(0.0), 2 * pad), mworld) &&

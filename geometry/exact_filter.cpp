@@ -63,15 +63,6 @@ inline double two_sum_err(double a, double b, double s) {
   const double bb = s - a;
   return (a - (s - bb)) + (b - bb);
 }
-inline int sum_cmp(double a, double b, double c, double d) {
-  const double s1 = a + b, s2 = c + d;
-  if (!(std::abs(s1) <= 1e300 && std::abs(s2) <= 1e300)) return 2;
-  if (s1 > s2) return 1;
-  if (s1 < s2) return -1;
-  const double e1 = two_sum_err(a, b, s1), e2 = two_sum_err(c, d, s2);
-  return (e1 > e2) - (e1 < e2);
-}
-
 // Tri-state max / min over signs in {-1, 0, 1} plus 2 = undecided.
 inline int smax3(int a, int b, int c) {
   if (a == 1 || b == 1 || c == 1) return 1;
@@ -397,7 +388,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   for (int k = 0; k < 3; ++k) {
     if (fb.axis >= 0) {
       const int ax = fb.axis;
-      const int c = sum_cmp(a[k][ax], t[ax], b[0][ax], q[ax]);
+      const int c = exact_sum_cmp(a[k][ax], t[ax], b[0][ax], q[ax]);
       su[k] = c == 2 ? 2 : (fb.n[ax] > 0 ? c : -c);
     } else {
       V x, ex;
@@ -413,7 +404,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   for (int j = 0; j < 3; ++j) {
     if (fa.axis >= 0) {
       const int ax = fa.axis;
-      const int c = sum_cmp(b[j][ax], q[ax], a[0][ax], t[ax]);
+      const int c = exact_sum_cmp(b[j][ax], q[ax], a[0][ax], t[ax]);
       sv[j] = c == 2 ? 2 : (fa.n[ax] > 0 ? c : -c);
     } else {
       V x, ex;
@@ -580,8 +571,10 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
 bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
-                    double& lo_sup, double cut_above, double cut_at_or_above) {
+                    double& lo_sup, double cut_above, double cut_at_or_above, LineMode mode,
+                    bool closed_both) {
   touch = false;
+  const bool pen_mode = mode == LineMode::Penetration;
   if (!fa.ok || !fb.ok || !in_range(t0) || !in_range(q) || !in_range(d)) return false;
   if (!(std::abs(s_min) <= kBig && std::abs(s_max) <= kBig)) return false;
   for (int i = 0; i < 3; ++i)
@@ -610,8 +603,13 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
   diff_plus(a[0], b[0], D, x0, ex0);
   double lo_i = s_min, lo_s = s_min, hi_i = s_max, hi_s = s_max;
   bool undecided = false;
+  // Penetration mode: a constant axis of the open crossing set whose gap is certainly not
+  // strictly positive (the open crossing interval is then empty).
+  bool never_open = false;
+  bool moved = false;  // some axis moves along d (always, for non-degenerate triangles)
   // One axis: the s-interval where the projections overlap. False: never touches (certain).
-  auto axis = [&](const V& c, const V& ec, int exact_axis, double sign) -> bool {
+  // open_axis: the axis bounds the open crossing set (every axis but a parallel pair's normal).
+  auto axis = [&](const V& c, const V& ec, int exact_axis, double sign, bool open_axis = true) -> bool {
     double g1, e1, g2, e2;
     if (exact_axis >= 0) {
       // c = sign * e_k exactly: g1 = sign * ((a_k + t0) - (b_k + q)) at the extreme vertices.
@@ -650,6 +648,13 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     if (kv == 0.0 && kb == 0.0) {
       // Exactly zero (every product has an exact zero factor): the gaps are constant.
       if (g1 < -e1 || g2 < -e2) return false;
+      if (pen_mode && open_axis) {
+        // The open set needs both gaps > 0: certain when g > e, certainly not when g <= -e
+        // (the exact gap is then <= g + e <= 0).
+        if (g1 <= -e1 || g2 <= -e2) never_open = true;
+        else if (!(g1 > e1 && g2 > e2)) undecided = true;
+        return true;
+      }
       if (!(g1 >= e1 && g2 >= e2)) undecided = true;  // (>= 0 certain needs g >= e)
       return true;
     }
@@ -657,6 +662,7 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
       undecided = true;
       return true;
     }
+    moved = true;
     // L = -G1 / k, H = G2 / k for k > 0 (swapped for k < 0).
     const double kk = std::abs(kv);
     const double gl = kv > 0 ? -g1 : -g2, el = kv > 0 ? e1 : e2;
@@ -678,8 +684,11 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     return true;
   };
   const V zero(0.0);
-  // lo_i is a certain lower bound of the pair's lo at every step.
-  auto cut = [&] { return lo_i > cut_above || lo_i >= cut_at_or_above; };
+  // lo_i is a certain lower bound of the pair's lo at every step. In penetration mode, lo_i
+  // >= hi_s means lo >= hi: the open crossing interval is certainly empty.
+  auto cut = [&] {
+    return lo_i > cut_above || lo_i >= cut_at_or_above || never_open || (pen_mode && lo_i >= hi_s);
+  };
   if (!parallel) {
     if (!axis(fa.n, V(fa.en), fa.axis, fa.axis >= 0 ? fa.n[fa.axis] : 0.0)) return true;
     if (!axis(fb.n, V(fb.en), fb.axis, fb.axis >= 0 ? fb.n[fb.axis] : 0.0)) return true;
@@ -695,7 +704,13 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
         if (lo_i > hi_s || cut()) return true;  // certainly empty, or cut
       }
   } else {
-    if (!axis(fb.n, zero, fb.axis, fb.n[fb.axis])) return true;
+    if (pen_mode) {
+      // Parallel planes penetrate only as a coplanar same-orientation overlap of closed parts.
+      if (!closed_both || fa.n[fa.axis] != fb.n[fb.axis]) return true;
+      // Coplanar at a single s (the normal moves): left to the exact path.
+      if (d[fb.axis] != 0.0) return false;
+    }
+    if (!axis(fb.n, zero, fb.axis, fb.n[fb.axis], false)) return true;
     if (cut()) return true;
     for (int k = 0; k < 6; ++k) {
       const V& e = k < 3 ? ea[k] : eb[k - 3];
@@ -705,7 +720,11 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     }
   }
   if (lo_i > hi_s || cut()) return true;  // certainly no touch in [s_min, s_max], or cut
-  if (undecided || !(lo_s <= hi_i)) return false;
+  if (undecided || (pen_mode && !moved)) return false;
+  // Touch needs lo <= hi; penetration (the open crossing interval, clipped, non-empty) lo < hi,
+  // and then starts at lo (the entry max(olo, s_min) is lo: every axis is open, or the normal
+  // axis of a parallel pair is constant).
+  if (pen_mode ? !(lo_s < hi_i) : !(lo_s <= hi_i)) return false;
   touch = true;
   lo_inf = lo_i;
   lo_sup = lo_s;

@@ -142,6 +142,7 @@ struct ExactStatic::Impl {
     bool closed = false;
     std::uint32_t first_tri = 0, tri_count = 0;
     exact::Box box;  // world box at its translation (padded)
+    exact::Box rest;  // exact box of its rest vertices (no translation, no padding)
     std::uint32_t first_face = 0, face_count = 0;  // the part's global face ids
     std::uint32_t face_base = 0;                   // offset of its entries in tri_of_face
   };
@@ -155,6 +156,10 @@ struct ExactStatic::Impl {
   static constexpr std::uint32_t kNoTri = 0xffffffffu;
   // Sorted, unique set triangles of the listed global face ids (ids not in this set ignored).
   std::vector<std::uint32_t> tris_of_faces(const std::vector<std::uint32_t>& face_ids) const;
+  // Per node of set.bvh: the one part (index into parts) all its triangles belong to, or
+  // kMixed. Lets a traversal drop whole subtrees of a part it is done with.
+  std::vector<std::uint32_t> node_part;
+  static constexpr std::uint32_t kMixed = 0xffffffffu;
   exact::Box bounds;                  // world box of everything (padded)
   double scale = 1.0;                 // max |coordinate| seen, for filter padding
 };
@@ -172,6 +177,34 @@ namespace exact {
 // Filter padding for boxes involving coordinates up to magnitude c.
 inline double pad_for(double c) { return 1e-12 * c + 1e-300; }
 inline double max_abs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+// Exact sign of (a + b) - (c + d) for finite doubles, by Knuth's two-sum; 2 when a sum
+// overflows (undecided).
+inline int exact_sum_cmp(double a, double b, double c, double d) {
+  const double s1 = a + b, s2 = c + d;
+  if (!(std::abs(s1) <= 1e300 && std::abs(s2) <= 1e300)) return 2;
+  if (s1 > s2) return 1;
+  if (s1 < s2) return -1;
+  auto err = [](double x, double y, double s) {
+    const double yy = s - x;
+    return (x - (s - yy)) + (y - yy);
+  };
+  const double e1 = err(a, b, s1), e2 = err(c, d, s2);
+  return (e1 > e2) - (e1 < e2);
+}
+
+// Are the exact boxes a + ta and b + tb (rest boxes, translations added exactly) weakly
+// separated by a plane orthogonal to a coordinate axis (they may touch on it, no more)?
+inline bool boxes_weakly_separated(const Box& a, const glm::dvec3& ta, const Box& b,
+                                   const glm::dvec3& tb) {
+  for (int k = 0; k < 3; ++k) {
+    const int c1 = exact_sum_cmp(a.lo[k], ta[k], b.hi[k], tb[k]);
+    if (c1 == 0 || c1 == 1) return true;
+    const int c2 = exact_sum_cmp(b.lo[k], tb[k], a.hi[k], ta[k]);
+    if (c2 == 0 || c2 == 1) return true;
+  }
+  return false;
+}
 
 // ---- the per-pair primitive (exact_pairs.cpp) ----
 
@@ -202,16 +235,25 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
                      bool need_behind, PairState& st, int skip_coplanar = -1);
 
+// What pair_line_fast decides: the touch interval's lower end (PairLine::touch, lo) or the
+// start of penetration (PairLine::pen, pen_s).
+enum class LineMode { Touch, Penetration };
+
 // The touch part of pair_line(..., want_exact = false) by the floating-point filter only:
 // touch (certain), and when touching an enclosure [lo_inf, lo_sup] of the exact lower end (a
 // point when that end is computed exactly). Returns false when undecided (run pair_line).
 // Cuts (for a best-first search): when the exact lo is certainly > cut_above, or certainly
 // >= cut_at_or_above, it returns true with touch = false (not a candidate).
+// mode == Penetration: the same for pair_line's pen and pen_s instead (closed_both as for
+// pair_line): `touch` then reports pen (certain) and [lo_inf, lo_sup] encloses pen_s. Pairs
+// that can only touch (coplanar opposite faces, grazing contacts, open parts' parallel faces)
+// are decided here as not penetrating.
 bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
                     double& lo_sup, double cut_above = HUGE_VAL,
-                    double cut_at_or_above = HUGE_VAL);
+                    double cut_at_or_above = HUGE_VAL, LineMode mode = LineMode::Touch,
+                    bool closed_both = false);
 
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {
@@ -260,8 +302,9 @@ Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const
 // ---- tree-vs-tree traversal ----
 // Calls leaf(mover_tri, static_tri) for every pair whose boxes overlap, where the mover's node
 // boxes are mapped to world by mover_box(rest_box); leaf returns true to stop.
-template <class MB, class F>
-bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf) {
+// skip_static(j): drop every pair below static node j (checked when the pair is popped).
+template <class MB, class F, class S>
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip_static) {
   const Bvh& mover = ms.bvh;
   const Bvh& stat = ss.bvh;
   if (mover.empty() || stat.empty()) return false;
@@ -273,7 +316,7 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
     stack.pop_back();
     const Bvh::Node& a = mover.nodes[i];
     const Bvh::Node& b = stat.nodes[j];
-    if (!overlap(mover_box(a.box), b.box)) continue;
+    if (skip_static(j) || !overlap(mover_box(a.box), b.box)) continue;
     if (a.count && b.count) {
       for (std::uint32_t x = a.first; x < a.first + a.count; ++x) {
         const std::uint32_t mt = mover.prim[x];
@@ -296,6 +339,10 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
     }
   }
   return false;
+}
+template <class MB, class F>
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf) {
+  return traverse_pairs(ms, ss, mover_box, leaf, [](std::uint32_t) { return false; });
 }
 
 // classify on the implementation structures (exact_classify.cpp).

@@ -4,6 +4,7 @@
 // accelerated core (geometry/exact_*.cpp). Slow by design: O(F_m * F_s) box tests per query.
 #pragma once
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -31,5 +32,41 @@ namespace ofs {
 // Throws ofs::Error for an index out of range. Cost: seconds for 10^3 x 10^3 triangles in contact.
 Relation reference_classify(const Scene& scene, std::size_t moving_part, const glm::dvec3& t,
                             const std::vector<std::size_t>& static_parts);
+
+}  // namespace ofs
+
+namespace ofs {
+
+// Exact answer of a time-of-impact query: hit, and s rounded to the nearest double (as
+// Impact::s).
+struct ReferenceImpact {
+  bool hit = false;
+  double s = 0.0;
+};
+
+// Exact references for CONVEX closed meshes (each mesh the boundary of the convex hull of its
+// vertices, faces outward), for the exact core's property tests; no code shared with the core.
+// The mover's vertices are placed at mesh vertex + t (exactly), the statics at their vertices.
+// Inputs are not checked (a non-convex mesh gives meaningless answers): tests only.
+class ReferenceConvexScene {
+ public:
+  // Cost: O(E_m * E_s) exact support values per static (precomputed once).
+  ReferenceConvexScene(const Mesh& mover, const std::vector<Mesh>& statics);
+  ~ReferenceConvexScene();
+  // Penetrating when for some static the intersection polytope (vertices of each inside the
+  // other and edge-face intersection points, CGAL Epeck) has its centroid strictly inside
+  // both; Contact when some intersection is non-empty; else Separate.
+  Relation classify(const glm::dvec3& t) const;
+  // The exact first s in [s_min, s_max] at which the mover at t0 + s d touches a static
+  // (FirstTouch) or, for FirstPenetration, where the open set of s at which some interiors
+  // overlap starts (the infimum of that set within [s_min, s_max]); from the Minkowski
+  // difference's half-spaces in Gmpq. d must not be the zero vector.
+  ReferenceImpact time_of_impact(const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                                 double s_max, ImpactUntil until) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace ofs

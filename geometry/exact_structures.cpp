@@ -206,6 +206,7 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
   for (std::size_t i = 0; i < s.set.tris.size(); ++i) {
     exact::Box b;
     for (int k = 0; k < 3; ++k) b.add(s.set.a(static_cast<std::uint32_t>(i), k));
+    s.parts[s.part_of[i]].rest.add(b);
     const glm::dvec3& off = s.parts[s.part_of[i]].offset;
     b = exact::shifted(b, off, pad);
     s.set.boxes[i] = b;
@@ -213,6 +214,21 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     s.bounds.add(b);
   }
   s.set.bvh.build(s.set.boxes);
+  // Node parts, children after parents in the node array: fill from the back.
+  const std::vector<exact::Bvh::Node>& nodes = s.set.bvh.nodes;
+  s.node_part.assign(nodes.size(), Impl::kMixed);
+  for (std::size_t n = nodes.size(); n-- > 0;) {
+    const exact::Bvh::Node& nd = nodes[n];
+    std::uint32_t p;
+    if (nd.count) {
+      p = s.part_of[s.set.bvh.prim[nd.first]];
+      for (std::uint32_t x = nd.first + 1; x < nd.first + nd.count; ++x)
+        if (s.part_of[s.set.bvh.prim[x]] != p) p = Impl::kMixed;
+    } else {
+      p = s.node_part[nd.first] == s.node_part[nd.first + 1] ? s.node_part[nd.first] : Impl::kMixed;
+    }
+    s.node_part[n] = p;
+  }
 }
 
 std::vector<std::uint32_t> ExactStatic::Impl::tris_of_faces(const std::vector<std::uint32_t>& face_ids) const {

@@ -224,13 +224,15 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     double li = 0, ls = 0;
     double score = 0.0;
     double cut_ties = HUGE_VAL;
-    if (until == ImpactUntil::FirstTouch && best_point < HUGE_VAL) {
+    if (best_point < HUGE_VAL) {
       score = score_of(mt, ut);
       if (!ranks_above(score, mt, ut, win_score, win_mt, win_ut)) cut_ties = best_point;
     }
-    if (until == ImpactUntil::FirstTouch &&
-        pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li,
-                       ls, best_sup, cut_ties)) {
+    // The filter decides the pair's touch lo (FirstTouch) or its penetration start (a pair
+    // that can only touch is no candidate); "touch" below is the candidate flag of the mode.
+    const LineMode mode = until == ImpactUntil::FirstTouch ? LineMode::Touch : LineMode::Penetration;
+    if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li,
+                       ls, best_sup, cut_ties, mode, c.closed_both(ut))) {
       if (!touch) return;
       v = IA(li, ls);
       if (li == ls && li <= best_sup && (li < best_point || (li == best_point && cut_ties == HUGE_VAL))) {

@@ -238,3 +238,37 @@ TEST(ExactClassify, CandidatesNeverChangeTheAnswer) {
       EXPECT_EQ(classify(mv, p.t, st, *c), p.want) << p.t.x << " " << p.t.y << " cands " << c->static_faces.size();
   }
 }
+
+// The box-separation pruning (exact_classify.cpp header): a part whose exact box is weakly
+// separated from the mover's by an axis plane can only touch. The cases next to it must stay
+// Penetrating: a face coplanar with a same-orientation face, a box touching the bottom of a
+// closed box from inside, and a penetration of another part while resting on a separated one.
+TEST(ExactClassify, BoxSeparatedPartsOnlyTouch) {
+  // Resting on the floor: boxes separated by y = 0 (touching), Contact; also with a grid mover
+  // whose many coplanar pairs the pruning skips after the first touch.
+  EXPECT_EQ(classify_meshes(kCube, {kFloor}, {0.25, 0, 0.5}), Relation::Contact);
+  // Sunk so its top face is coplanar with the floor's top face (same orientation, +y): the
+  // boxes overlap (not separated) and the mover is inside the floor: Penetrating.
+  EXPECT_EQ(classify_meshes(kCube, {kFloor}, {0, -1, 0}), Relation::Penetrating);
+  // A cube inside a closed box, resting on its bottom from inside (bottom faces coplanar,
+  // both -y; the side faces touch the bottom's interior from its inner side): Penetrating.
+  const Mesh hollow = box_mesh({-2, 0, -2}, {2, 3, 2});
+  EXPECT_EQ(classify_meshes(kCube, {hollow}, {0, 0, 0}), Relation::Penetrating);
+  // Touching the outside of that box's bottom (the cube below it): Contact.
+  EXPECT_EQ(classify_meshes(kCube, {hollow}, {0, -1, 0}), Relation::Contact);
+  // Resting on a separated floor and penetrating a wall by 1e-12: Penetrating; touching the
+  // wall instead: Contact.
+  const Mesh wall = box_mesh({1, -1, -2}, {2, 3, 2});
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, wall}, {1e-12, 0, 0}), Relation::Penetrating);
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, wall}, {0, 0, 0}), Relation::Contact);
+  EXPECT_EQ(classify_meshes(kCube, {wall, kFloor}, {-1e-12, 1e-12, 0}), Relation::Separate);
+  // Separated along x only at a touching plane while overlapping in y and z: Contact.
+  EXPECT_EQ(classify_meshes(kCube, {wall}, {0, 0.5, 0.5}), Relation::Contact);
+  // An open static mesh (the floor's top face only) crossed by the cube: not separated once
+  // sunk; Contact when resting on it.
+  Mesh top;
+  top.vertices = {{-2, 0, -2}, {2, 0, -2}, {2, 0, 2}, {-2, 0, 2}};
+  top.triangles = {{0, 2, 1}, {0, 3, 2}};
+  EXPECT_EQ(classify_meshes(kCube, {top}, {0, 0, 0}), Relation::Contact);
+  EXPECT_EQ(classify_meshes(kCube, {top}, {0, -0.5, 0}), Relation::Penetrating);
+}

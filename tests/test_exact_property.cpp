@@ -1,103 +1,27 @@
-// Property test: classify agrees with an independent exact reference on >= 2000 seeded random
-// translations of random small convex meshes (boxes, tetrahedra, octahedra on a dyadic grid, so
-// that coplanar faces, touching edges and vertex contacts are frequent).
+// Property tests: classify and time_of_impact agree with independent exact references on
+// seeded random translations of random small convex meshes (boxes, tetrahedra, octahedra on a
+// dyadic grid, so that coplanar faces, touching edges and vertex contacts are frequent).
 //
-// The reference (CGAL Epeck, exact constructions, no code shared with geometry/exact_*): for
-// convex closed parts M and P, C = M n P is the convex hull of the vertices of each inside the
-// other plus the edge-triangle intersection points; they touch iff C is non-empty, and their
-// interiors overlap iff the centroid of those points is strictly inside both (it lies in the
-// relative interior of C, which is interior to both exactly when C is 3-dimensional).
+// The references (geometry/exact_reference.h, ReferenceConvexScene; no code shared with
+// geometry/exact_*): classify by CGAL Epeck constructions of the intersection polytope (they
+// touch iff it is non-empty, the interiors overlap iff its points' centroid is strictly inside
+// both); time of impact by the Minkowski difference's half-spaces in Gmpq.
 // Seed: OFS_PROPERTY_SEED in the environment, printed on failure.
 #include <gtest/gtest.h>
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/intersections.h>
-
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <random>
 
 #include "geometry/exact.h"
+#include "geometry/exact_reference.h"
 #include "test_exact_meshes.h"
 
 using namespace ofs;
 using namespace ofs::test;
 
 namespace {
-
-using K = CGAL::Exact_predicates_exact_constructions_kernel;
-using P3 = K::Point_3;
-
-struct Convex {
-  std::vector<P3> verts;
-  std::vector<K::Triangle_3> tris;
-  std::vector<K::Plane_3> planes;
-  std::vector<K::Segment_3> edges;
-};
-
-Convex to_convex(const Mesh& m, glm::dvec3 t) {
-  Convex c;
-  const K::Vector_3 off(t.x, t.y, t.z);
-  for (const auto& v : m.vertices) c.verts.push_back(P3(v.x, v.y, v.z) + off);
-  std::set<std::pair<unsigned, unsigned>> seen;
-  for (const auto& tr : m.triangles) {
-    c.tris.emplace_back(c.verts[tr.x], c.verts[tr.y], c.verts[tr.z]);
-    c.planes.emplace_back(c.verts[tr.x], c.verts[tr.y], c.verts[tr.z]);
-    const unsigned idx[3] = {tr.x, tr.y, tr.z};
-    for (int k = 0; k < 3; ++k) {
-      unsigned a = idx[k], b = idx[(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      if (seen.insert({a, b}).second) c.edges.emplace_back(c.verts[a], c.verts[b]);
-    }
-  }
-  return c;
-}
-
-bool inside_closed(const Convex& c, const P3& p) {
-  for (const auto& pl : c.planes)
-    if (pl.oriented_side(p) == CGAL::ON_POSITIVE_SIDE) return false;
-  return true;
-}
-bool inside_open(const Convex& c, const P3& p) {
-  for (const auto& pl : c.planes)
-    if (pl.oriented_side(p) != CGAL::ON_NEGATIVE_SIDE) return false;
-  return true;
-}
-
-void edge_face_points(const Convex& a, const Convex& b, std::vector<P3>& out) {
-  for (const auto& e : a.edges)
-    for (const auto& f : b.tris) {
-      if (!CGAL::do_intersect(e, f)) continue;
-      const auto res = CGAL::intersection(e, f);
-      if (!res) continue;
-      if (const P3* p = boost::get<P3>(&*res)) out.push_back(*p);
-      else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*res)) {
-        out.push_back(s->source());
-        out.push_back(s->target());
-      }
-    }
-}
-
-Relation reference(const Convex& m, const std::vector<Convex>& statics) {
-  bool touch = false;
-  for (const Convex& p : statics) {
-    std::vector<P3> pts;
-    for (const auto& v : m.verts)
-      if (inside_closed(p, v)) pts.push_back(v);
-    for (const auto& v : p.verts)
-      if (inside_closed(m, v)) pts.push_back(v);
-    edge_face_points(m, p, pts);
-    edge_face_points(p, m, pts);
-    if (pts.empty()) continue;
-    touch = true;
-    K::FT x = 0, y = 0, z = 0;
-    for (const auto& q : pts) x += q.x(), y += q.y(), z += q.z();
-    const K::FT n = static_cast<int>(pts.size());
-    const P3 centroid(x / n, y / n, z / n);
-    if (inside_open(m, centroid) && inside_open(p, centroid)) return Relation::Penetrating;
-  }
-  return touch ? Relation::Contact : Relation::Separate;
-}
 
 double grid(std::mt19937& rng, int lo, int hi, double step) {
   return std::uniform_int_distribution<int>(lo, hi)(rng) * step;
@@ -141,6 +65,7 @@ TEST(ExactProperty, RandomConvexMeshesAgreeWithEpeckReference) {
     Scene s = make_scene(parts);
     ExactStatic st(s, all_but(s, s.parts.size() - 1));
     ExactMover mv(s.parts.back());
+    const ReferenceConvexScene ref(mover, statics);
     for (int k = 0; k < 9; ++k) {
       // Near contact: t on the 1/8 grid within the range where the bounding boxes overlap.
       const Bounds sb = s.bounds();
@@ -156,9 +81,7 @@ TEST(ExactProperty, RandomConvexMeshesAgreeWithEpeckReference) {
       if (jitter == 0) t.x += std::ldexp(1.0, -40);
       if (jitter == 1) t.y -= std::ldexp(1.0, -40);
       if (jitter == 2) t.z += 1e-12;
-      std::vector<Convex> refs;
-      for (const auto& m : statics) refs.push_back(to_convex(m, {0, 0, 0}));
-      const Relation want = reference(to_convex(mover, t), refs);
+      const Relation want = ref.classify(t);
       const Relation got = classify(mv, t, st);
       ++trials;
       ++counts[want];
@@ -172,4 +95,68 @@ TEST(ExactProperty, RandomConvexMeshesAgreeWithEpeckReference) {
               counts[Relation::Separate], counts[Relation::Contact], counts[Relation::Penetrating], seed);
   EXPECT_GE(counts[Relation::Contact], 300) << "seed " << seed;
   EXPECT_GE(counts[Relation::Penetrating], 500) << "seed " << seed;
+}
+
+// time_of_impact, both modes, against the Minkowski-difference reference: from a start that
+// does not penetrate, the hit flag and s (rounded to nearest, as reported) agree exactly, and
+// the stored pose never penetrates. Directions on the grid, sometimes non-dyadic (0.1 steps).
+TEST(ExactProperty, TimeOfImpactAgreesWithMinkowskiReference) {
+  unsigned seed = 20240602u;
+  if (const char* env = std::getenv("OFS_PROPERTY_SEED")) seed = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
+  std::mt19937 rng(seed);
+  std::map<int, int> counts;  // 0 miss, 1 hit (FirstTouch); 2 miss, 3 hit (FirstPenetration)
+  int queries = 0, touch_ties = 0;
+  for (int scene_i = 0; scene_i < 400 && !HasFailure(); ++scene_i) {
+    const int nstat = std::uniform_int_distribution<int>(1, 2)(rng);
+    std::vector<Mesh> statics;
+    for (int i = 0; i < nstat; ++i) statics.push_back(random_shape(rng));
+    const Mesh mover = random_shape(rng);
+    std::vector<Part> parts;
+    for (int i = 0; i < nstat; ++i) parts.push_back(make_part("s" + std::to_string(i), statics[i]));
+    parts.push_back(make_part("m", mover));
+    Scene s = make_scene(parts);
+    ExactStatic st(s, all_but(s, s.parts.size() - 1));
+    ExactMover mv(s.parts.back());
+    const ReferenceConvexScene ref(mover, statics);
+    const Bounds sb = s.bounds();
+    const Bounds mb = s.part_bounds(s.parts.size() - 1);
+    for (int k = 0; k < 4; ++k) {
+      glm::dvec3 t, d;
+      for (int c = 0; c < 3; ++c) {
+        const int lo = static_cast<int>(std::floor((sb.min[c] - mb.max[c]) * 8));
+        const int hi = static_cast<int>(std::ceil((sb.max[c] - mb.min[c]) * 8));
+        t[c] = grid(rng, lo, hi, 0.125);
+        if (k % 2) t[c] = std::round(t[c] * 4) / 4;
+        // Toward the statics' centre (so that most queries meet something), perturbed.
+        const double toward = 0.5 * (sb.min[c] + sb.max[c]) - (0.5 * (mb.min[c] + mb.max[c]) + t[c]);
+        d[c] = std::round(toward * 2) / 4 + grid(rng, -2, 2, 0.25);
+      }
+      if (k == 3) d.x += 0.1, d.z -= 0.3;  // not dyadic: contacts at inexact s
+      if (k == 2) d = {0, -1, 0};          // straight down: resting contacts, coplanar arrivals
+      if (d == glm::dvec3(0.0)) d = {0.25, -0.5, 0};
+      const glm::dvec3 t0 = t - 0.75 * d;  // t, often near contact, halfway along [0, 1.5]
+      if (ref.classify(t0) == Relation::Penetrating) continue;
+      for (ImpactUntil until : {ImpactUntil::FirstTouch, ImpactUntil::FirstPenetration}) {
+        const bool pen = until == ImpactUntil::FirstPenetration;
+        const ReferenceImpact want = ref.time_of_impact(t0, d, 0.0, 1.5, until);
+        const Impact got = time_of_impact(mv, t0, d, 0.0, 1.5, st, until);
+        ++queries;
+        ++counts[2 * pen + want.hit];
+        const std::string where = "seed " + std::to_string(seed) + " scene " + std::to_string(scene_i) +
+                                  " trial " + std::to_string(k) + (pen ? " FirstPenetration" : " FirstTouch");
+        ASSERT_EQ(got.hit, want.hit) << where;
+        if (!want.hit) continue;
+        ASSERT_EQ(got.s, want.s) << where;
+        ASSERT_NE(got.relation, Relation::Penetrating) << where;
+        ASSERT_NE(classify(mv, got.translation, st), Relation::Penetrating) << where;
+        if (!pen && got.s == 0.0) ++touch_ties;
+      }
+    }
+  }
+  std::printf("toi property: %d queries; FirstTouch %d hit %d miss, FirstPenetration %d hit %d miss; "
+              "%d start in contact (seed %u)\n",
+              queries, counts[1], counts[0], counts[3], counts[2], touch_ties, seed);
+  EXPECT_GE(queries, 2000) << "seed " << seed;
+  EXPECT_GE(counts[3], 500) << "seed " << seed;
+  EXPECT_GE(counts[1], 500) << "seed " << seed;
 }
