@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 
 #include <GLFW/glfw3.h>
 
@@ -60,29 +59,6 @@ void apply_pose(App& app, std::size_t part, const PartPose& pose) {
   app.title_dirty = true;
 }
 
-// Saves edit the document as opened: save_scene re-reads scene.source and adds each part's
-// translation to its node, so after a save over the opened file that file no longer is the
-// original. The first save over it therefore keeps a byte copy of the original beside it (same
-// folder, so relative buffer URIs still resolve) and saves edit that copy from then on.
-void keep_pristine(App& app, const std::string& target) {
-  if (!app.pristine.empty() || !is_gltf(app.scene.source)) return;
-  std::error_code ec;
-  if (!fs::equivalent(fs::path(target), fs::path(app.scene.source), ec)) return;
-  const fs::path src(app.scene.source);
-  const fs::path copy = src.parent_path() / ("." + src.filename().string() + ".ofs-viewer-" +
-                                              std::to_string(::getpid()) + src.extension().string());
-  fs::copy_file(src, copy, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw Error(copy.string() + ": cannot keep a copy of the original (" + ec.message() + ")");
-  app.pristine = copy.string();
-  app.scene.source = app.pristine;
-}
-
-bool any_turned(const App& app) {
-  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
-    if (i < app.loaded_transforms.size() && app.scene.parts[i].transform != app.loaded_transforms[i]) return true;
-  return false;
-}
-
 }  // namespace
 
 std::string window_title(const App& app) {
@@ -122,9 +98,9 @@ void poll_loader(App& app) {
   app.last_error.clear();
   app.source = r->path;
   app.save_path = is_gltf(r->path) ? r->path : "";
-  app.loaded_transforms.clear();
+  app.document = std::move(r->document);
   app.triangles = 0;
-  for (const Part& p : app.scene.parts) app.loaded_transforms.push_back(p.transform), app.triangles += p.triangle_count();
+  for (const Part& p : app.scene.parts) app.triangles += p.triangle_count();
   app.history.clear();
   app.selected.reset();
   reset_cameras(app.layout, app.scene, app.options.camera, app.options.size);
@@ -142,18 +118,10 @@ bool save_as(App& app, const std::string& path) {
   if (app.drag) return fail(app, "save: finish the drag first"), false;
   if (path.empty()) return fail(app, "save: no file name given"), false;
   try {
-    if (any_turned(app) && is_gltf(app.scene.source)) {
-      // save_scene keeps the original document and writes only translations; a turned part
-      // needs its full transform, so such a scene is written as a new document.
-      Scene copy = app.scene;
-      copy.source = "";
-      save_scene(copy, path);
-      say(app, "saved " + path + " (as a new document: turned parts; the original's materials are not kept)");
-    } else {
-      keep_pristine(app, path);
-      save_scene(app.scene, path);
-      say(app, "saved " + path);
-    }
+    // Edits the document as opened (held in memory), so saving over the opened file again
+    // and again stays right; moved and turned parts get their full node transforms.
+    save_scene(app.scene, path, app.document);
+    say(app, "saved " + path);
   } catch (const Error& e) {
     fail(app, e.what());
     return false;
@@ -246,12 +214,6 @@ void request_quit(App& app) {
   app.quit = true;
 }
 
-void close_document(App& app) {
-  if (!app.pristine.empty()) {
-    std::error_code ec;
-    fs::remove(app.pristine, ec);
-    app.pristine.clear();
-  }
-}
+void close_document(App& app) { app.document = SourceDocument{}; }
 
 }  // namespace ofs::viewer

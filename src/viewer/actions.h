@@ -27,7 +27,7 @@ void frame_selection(App& app);
 void set_technique(App& app, const Technique& t);
 // Window close / Ctrl+Q: asks first when there are unsaved changes.
 void request_quit(App& app);
-// Removes the pristine copy (at exit).
+// Drops the opened document's bytes (before another opens, at exit).
 void close_document(App& app);
 // The window title: "ofs-viewer - SOURCE" plus " *" with unsaved changes.
 std::string window_title(const App& app);

@@ -9,6 +9,7 @@
 
 #include "geometry/exact.h"
 #include "geometry/scene.h"
+#include "geometry/scene_io.h"
 #include "render/renderer.h"
 #include "src/core/drag_session.h"
 #include "src/viewer/handles.h"
@@ -44,7 +45,7 @@ struct Drag {
   std::unique_ptr<ExactStatic> exact_static;
   std::unique_ptr<ExactMover> exact_mover;
   std::optional<Relation> relation;  // of the pose shown now
-  std::string mode;                  // "surface" | "free" | "popped" | "depth-pop" | "lift" | "handle"
+  std::string mode;                  // "grab" | "surface" | "free" (Shift-lift too) | "popped" | "depth-pop" | "handle"
 };
 
 // Camera moves with the mouse.
@@ -66,8 +67,7 @@ struct App {
   Scene scene;
   std::string source;      // what was opened (path or builtin:NAME), for the title
   std::string save_path;   // where Ctrl+S writes ("" until known: builtin, mesh files)
-  std::string pristine;    // a byte copy of the opened glTF that saves edit (see actions.cpp)
-  std::vector<glm::dmat4> loaded_transforms;  // per part, as loaded (rotations are detected)
+  SourceDocument document;  // the opened glTF's bytes, which every save edits (geometry/scene_io.h)
   std::unique_ptr<Renderer> renderer;
   History history;
   std::size_t triangles = 0;

@@ -140,6 +140,7 @@ bool press(App& app, glm::dvec2 wp) {
     }
   }
   const auto part = pick_part(app, wp);
+  if (part != app.selected) say(app, part ? "selected '" + app.scene.parts[*part].name + "'" : std::string("selection cleared"));
   app.selected = part;
   app.dirty_views = true;
   if (!part) return false;
@@ -176,7 +177,7 @@ void move(App& app, glm::dvec2 wp) {
       DragStep st = d.session->update(p);
       d.translation = d.session->part_translation();
       d.relation = st.relation;
-      d.mode = d.lifting ? "lift" : to_string(st.mode);
+      d.mode = d.lifting ? "free" : to_string(st.mode);
       if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
       app.last_step_ms = st.timings.total_ms;
       if (std::getenv("OFS_VIEWER_TRACE"))
@@ -202,8 +203,14 @@ void depth_pop(App& app, int steps) {
     if (stops.empty()) return fail(app, "Depth-Pop: no contact position along the mouse ray");
     int i = nearest_stop(stops, d.translation, ray.direction);
     const double along = glm::dot(d.translation - stops[i], ray.direction);
-    // From a pose between stops, the first step goes to the neighbour on the wheel's side.
-    if (stops[i] == d.translation || (steps > 0) == (along > 0.0)) i += steps;
+    // At a stop (to rounding: the stops are recomputed from the pose shown, which may differ
+    // from the stop it came from by an ulp), the wheel goes to the neighbour; from a pose
+    // between stops, to the nearest stop on the wheel's side.
+    const bool at_stop = glm::length(d.translation - stops[i]) <= 1e-9 * scene_extent(app.scene);
+    if (at_stop || (steps > 0) == (along > 0.0)) i += steps;
+    if (at_stop && (i < 0 || i >= int(stops.size())))
+      return say(app, std::string("Depth-Pop: no contact ") + (steps > 0 ? "farther" : "nearer") +
+                          " along the ray (" + std::to_string(stops.size()) + " in all)");
     i = std::clamp(i, 0, int(stops.size()) - 1);
     const glm::dvec3 before = d.translation;
     d.translation = stops[i];
@@ -217,7 +224,11 @@ void depth_pop(App& app, int steps) {
     d.last.reset();
     d.mode = "depth-pop";
     app.dirty_views = true;
-    say(app, "Depth-Pop: contact " + std::to_string(i + 1) + " of " + std::to_string(stops.size()) + " along the ray");
+    char tr[160];
+    std::snprintf(tr, sizeof tr, "%.17g,%.17g,%.17g", d.translation.x - d.start.translation.x,
+                  d.translation.y - d.start.translation.y, d.translation.z - d.start.translation.z);
+    say(app, "Depth-Pop: contact " + std::to_string(i + 1) + " of " + std::to_string(stops.size()) +
+                 " along the ray, translation " + tr + " " + (d.relation ? to_string(*d.relation) : "?"));
   } catch (const Error& e) {
     fail(app, e.what());
   }
@@ -229,7 +240,7 @@ void lift(App& app, bool on) {
   const Technique t = on ? lift_technique(d.camera) : d.options.technique;
   if (!rebase(app, d, t)) return;
   d.lifting = on;
-  d.mode = on ? "lift" : "surface";
+  d.mode = on ? "free" : "surface";
   if (on) {
     try {
       ensure_exact(app, d);
@@ -237,7 +248,7 @@ void lift(App& app, bool on) {
       fail(app, e.what());
     }
   }
-  say(app, on ? "lifted onto the free-space plane (" + t.name() + ")" : "back on the surfaces (" + d.options.technique.name() + ")");
+  say(app, on ? "lifted onto the free-space plane (" + t.name() + "), mode free" : "back on the surfaces (" + d.options.technique.name() + ")");
 }
 
 void release(App& app) {
@@ -265,7 +276,7 @@ void release(App& app) {
                to_string(d.options.collision) + " view " + to_string(app.layout.views[d.view].kind) + " size " +
                std::to_string(d.vp.width) + "x" + std::to_string(d.vp.height) + " camera \"" + camera_text(d.camera) +
                "\" path \"" + path.str() + "\" replayable " + (d.replayable ? "yes" : "no") + " translation " + t +
-               (d.relation ? std::string(" ") + to_string(*d.relation) : ""));
+               (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode);
 }
 
 void cancel(App& app) {

@@ -158,7 +158,12 @@ std::optional<glm::dvec3> handle_point(Handle held, const HandleFrame& h, const 
     if (std::abs(glm::dot(n, ray.direction)) < 1e-6) return std::nullopt;
     auto s = ray_plane(ray, n, h.origin);
     if (!s || *s <= 0.0) return std::nullopt;
-    return ray.origin + *s * ray.direction;
+    // Exactly in the plane: the coordinate along its normal is the origin's, so a plane
+    // drag leaves that coordinate of the part's translation exactly unchanged.
+    glm::dvec3 p = ray.origin + *s * ray.direction;
+    const int normal_axis = 3 - pl.a - pl.b;
+    p[normal_axis] = h.origin[normal_axis];
+    return p;
   }
   int a = held == Handle::X ? 0 : held == Handle::Y ? 1 : held == Handle::Z ? 2 : -1;
   if (a < 0) return std::nullopt;

@@ -168,7 +168,9 @@ void queue_char(GLFWwindow*, unsigned c) { g_queue.push_back({true, 0, 0, 0, 0, 
 
 void on_drop(GLFWwindow* w, int count, const char** paths) {
   App& app = app_of(w);
-  if (count > 0 && paths && paths[0]) open_scene(app, paths[0]);
+  if (count <= 0 || !paths || !paths[0]) return;
+  say(app, "dropped " + std::string(paths[0]) + (count > 1 ? " (and " + std::to_string(count - 1) + " more, not opened)" : ""));
+  open_scene(app, paths[0]);
 }
 
 void on_close(GLFWwindow* w) { request_quit(app_of(w)); }

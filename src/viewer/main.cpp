@@ -2,6 +2,24 @@
 // (libepoxy loads GL for the renderer, ImGui's OpenGL3 backend its own), Dear ImGui panels,
 // and the main loop: events, loader, views, panels, screenshot, swap.
 // OFS_VIEWER_TRACE=1 prints every drag step and key event on stdout (for debugging tests).
+//
+// What it prints, one flushed line each (tests follow these; tests/test_viewer*.cpp):
+// stdout, notes ("ofs-viewer: " + ...):
+//   rendering with RENDERER, OpenGL VERSION       loading PATH
+//   opened PATH (N parts, T triangles) camera "CAMERA" size WxH, then per view:
+//   view top|front|side|perspective camera "CAMERA"
+//   ready | ready (no scene; ...)                 dropped PATH [(and N more, not opened)]
+//   selected 'NAME' | selection cleared           technique NAME
+//   moved part "NAME" technique T collision C view V size WxH camera "CAMERA" path "X,Y ..."
+//     replayable yes|no translation DX,DY,DZ [contact|separate|penetrating] mode MODE
+//     (MODE: grab surface free popped depth-pop handle; free also while Shift lifts)
+//   Depth-Pop: contact I of N along the ray, translation DX,DY,DZ RELATION
+//   Depth-Pop: no contact farther|nearer along the ray (N in all)
+//   lifted onto the free-space plane (axis:PLANE), mode free | back on the surfaces (T)
+//   saved PATH    undo|redo LABEL 'NAME' translation X,Y,Z    rotated 'NAME' 90 degrees ...
+//   screenshot PATH    drag cancelled; the part is back at its start pose
+// (translations: %.17g doubles, relative to the part's pose at the press).
+// stderr, errors: "ofs-viewer: " + one line naming the file or argument and what is wrong.
 #include <cstdio>
 #include <iostream>
 

@@ -14,7 +14,7 @@ LoadResult load(std::string path) {
   LoadResult r;
   r.path = path;
   try {
-    r.scene = load_scene(path);
+    r.scene = load_scene(path, r.document);
     if (r.scene->parts.empty()) {
       r.scene.reset();
       r.error = path + ": the scene has no parts";

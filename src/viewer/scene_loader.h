@@ -7,12 +7,14 @@
 #include <string>
 
 #include "geometry/scene.h"
+#include "geometry/scene_io.h"
 
 namespace ofs::viewer {
 
 struct LoadResult {
   std::string path;
   std::optional<Scene> scene;  // set on success
+  SourceDocument document;     // a glTF file's bytes as loaded (empty for other sources)
   std::string error;           // one line (the ofs::Error text) on failure
 };
 

@@ -1,0 +1,336 @@
+// ofs-viewer's drag extras, driven for real under xvfb-run (tests/test_viewer_harness.h):
+// Depth-Pop (the wheel during a drag steps the part to the next contact pose along the mouse
+// ray), Shift-lift (onto the free-space plane through the grab point), the axis technique's
+// handles (an arrow moves along one axis only, a square in one plane only, exactly), and files
+// dropped on the window through a real XDND drop (tests/tools/xdnd_drop.c, compiled here with
+// the system C compiler and Xlib). Poses are checked against the exact library (classify) and
+// `ofs replay`, and in the saved files.
+// Skipped (with a message) where xvfb-run, xdotool or (for the drop) cc / Xlib is missing.
+#include "tests/test_viewer_harness.h"
+
+#include <cmath>
+
+#include "geometry/exact.h"
+#include "geometry/raycast.h"
+
+namespace {
+
+using namespace ofs_viewer_test;
+
+const char* kCamera = "eye=1.2,1.75,2.45 target=0,0.375,0.38 up=0,1,0 fov=45";
+const ofs::Viewport kVp{960, 640};
+
+std::string vec(const glm::dvec3& v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v.x << "," << v.y << "," << v.z;
+  return s.str();
+}
+
+// A pixel of part `name` near the projection of world point `near` whose ray meets that part
+// first (searched outwards from there), so a press there grabs it.
+glm::dvec2 pixel_on_part(const ofs::Scene& scene, const std::string& name, const ofs::Camera& cam,
+                         const glm::dvec3& near) {
+  const std::size_t want = scene.part_index(name);
+  const glm::dvec2 c = glm::floor(glm::dvec2(cam.project(kVp, near)));
+  for (int r = 0; r < 40; ++r)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        if (std::max(std::abs(dx), std::abs(dy)) != r) continue;
+        const glm::dvec2 p = c + glm::dvec2(dx, dy);
+        const ofs::Ray ray = cam.ray(kVp, p + glm::dvec2(0.5));
+        std::optional<std::size_t> best;
+        double bd = INFINITY;
+        for (std::size_t i = 0; i < scene.parts.size(); ++i)
+          if (auto h = ofs::raycast_part(scene, i, ray); h && h->distance < bd) bd = h->distance, best = i;
+        if (best == want) return p;
+      }
+  ADD_FAILURE() << "no pixel of '" << name << "' near " << vec(near);
+  return c;
+}
+
+// The exact relation of part `name` at translation t (on top of its transform) to the other
+// parts (or only to part `only`).
+ofs::Relation relation_at(const ofs::Scene& scene, const std::string& name, const glm::dvec3& t,
+                          const std::string& only = "") {
+  const std::size_t i = scene.part_index(name);
+  std::vector<std::size_t> others;
+  for (std::size_t k = 0; k < scene.parts.size(); ++k)
+    if (k != i && (only.empty() || scene.parts[k].name == only)) others.push_back(k);
+  const ofs::ExactStatic st(scene, others);
+  const ofs::ExactMover mover(scene.parts[i]);
+  return ofs::classify(mover, t, st);
+}
+
+// World translation of the part named `name` in `saved` relative to `orig`, read from the
+// reloaded scenes' transforms (translation column).
+glm::dvec3 saved_offset(const ofs::Scene& orig, const ofs::Scene& saved, const std::string& name) {
+  return glm::dvec3(saved.parts[saved.part_index(name)].transform[3]) -
+         glm::dvec3(orig.parts[orig.part_index(name)].transform[3]);
+}
+
+double distance_to_line(const glm::dvec3& p, const ofs::Ray& r) {
+  const glm::dvec3 w = p - r.origin;
+  return glm::length(w - glm::dot(w, r.direction) * r.direction);
+}
+
+std::string line_after(const std::string& text, const std::string& prefix) {
+  const auto at = text.find(prefix);
+  if (at == std::string::npos) return "";
+  return text.substr(at + prefix.size(), text.find('\n', at) - at - prefix.size());
+}
+
+glm::dvec3 parse_vec(const std::string& s) {
+  glm::dvec3 v(NAN);
+  std::sscanf(s.c_str(), "%lf,%lf,%lf", &v.x, &v.y, &v.z);
+  return v;
+}
+
+std::string drag_path(glm::dvec2 from, glm::dvec2 to, int n) {
+  std::ostringstream s;
+  for (int i = 1; i <= n; ++i) {
+    const glm::dvec2 p = glm::floor(from + (to - from) * (double(i) / n));
+    s << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.04\n";
+  }
+  return s.str();
+}
+
+struct Fixture {
+  TempDir dir;
+  fs::path orig, doc;
+  ofs::Scene scene;
+  explicit Fixture(const std::string& name) : dir(name) {
+    orig = dir.path / "orig.gltf";
+    doc = dir.path / "chair-table.gltf";
+    EXPECT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:chair-table '" + orig.string() + "'").second, 0);
+    fs::copy_file(orig, doc);
+    scene = ofs::load_scene(orig.string());
+  }
+  std::string args() const {
+    return "'" + doc.string() + "' --size 960x640 --camera '" + kCamera + "'";
+  }
+};
+
+TEST(ViewerInput, DepthPopStepsToTheNextContactAlongTheRay) {
+  REQUIRE_X_TOOLS();
+  Fixture f("depthpop");
+  const ofs::Camera cam = ofs::parse_camera(kCamera);
+  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
+  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  // Toward the table: the drag slides the chair under it (on the floor); along the ray through
+  // the last pixel, the table is the nearer contact. The wheel: farther first (there is none),
+  // then nearer (against the table).
+  const glm::dvec2 to = glm::floor(glm::dvec2(cam.project(kVp, {0.0, 0.75, 0.0})));
+  std::ostringstream body;
+  body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
+       << drag_path(press, to, 14) << "sleep 0.3\n"
+       << "xdotool click 4; wait_for 'ofs-viewer: Depth-Pop'; sleep 0.2\n"
+       << "xdotool click 5; wait_for 'ofs-viewer: Depth-Pop: contact'; sleep 0.2\n"
+       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+       << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
+  const Session s = run_viewer(f.dir.path, f.args(), body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+
+  EXPECT_NE(s.out.find("ofs-viewer: Depth-Pop: no contact farther along the ray"), std::string::npos) << s.out;
+  // "Depth-Pop: contact I of N along the ray, translation X,Y,Z RELATION"
+  const std::string pop = line_after(s.out, "ofs-viewer: Depth-Pop: contact ");
+  int i = 0, n = 0;
+  char tr[200] = {0}, rel[32] = {0};
+  ASSERT_EQ(std::sscanf(pop.c_str(), "%d of %d along the ray, translation %199s %31s", &i, &n, tr, rel), 4)
+      << s.out << s.err;
+  EXPECT_EQ(n, 2) << "the table and the floor";
+  EXPECT_EQ(i, 1) << "the nearer one";
+  EXPECT_STREQ(rel, "contact");
+  const glm::dvec3 popped = parse_vec(tr);
+
+  const auto moved = parse_moved(s.out);
+  ASSERT_TRUE(moved) << s.out;
+  EXPECT_EQ(moved->part, "chair");
+  EXPECT_EQ(moved->replayable, "no");
+  EXPECT_EQ(moved->mode, "depth-pop");
+  EXPECT_EQ(moved->relation, "contact");
+  EXPECT_EQ(moved->translation, popped);  // released where the wheel put it, bit for bit
+
+  // The same path without the wheel (ofs replay): on the floor under the table, in contact.
+  const json r = replay(f.dir.path, f.orig, *moved, f.dir.path / "replay.gltf");
+  ASSERT_TRUE(r.contains("final")) << r.dump();
+  const glm::dvec3 plain(r["final"]["translation"][0].get<double>(), r["final"]["translation"][1].get<double>(),
+                         r["final"]["translation"][2].get<double>());
+  EXPECT_EQ(plain.y, 0.0) << vec(plain);
+  EXPECT_EQ(relation_at(f.scene, "chair", plain), ofs::Relation::Contact) << vec(plain);
+  EXPECT_EQ(relation_at(f.scene, "chair", plain, "floor"), ofs::Relation::Contact) << vec(plain);
+  // The wheel's pose: another contact, nearer along the ray through the last pixel, where the
+  // chair first meets the table coming from the viewer (touching it, off the floor).
+  EXPECT_EQ(relation_at(f.scene, "chair", popped), ofs::Relation::Contact) << vec(popped);
+  EXPECT_EQ(relation_at(f.scene, "chair", popped, "table"), ofs::Relation::Contact) << vec(popped);
+  EXPECT_EQ(relation_at(f.scene, "chair", popped, "floor"), ofs::Relation::Separate) << vec(popped);
+  const glm::dvec3 step = popped - plain;
+  const ofs::Camera mcam = ofs::parse_camera(moved->camera);
+  const std::string last = moved->path.substr(moved->path.rfind(' ') + 1);
+  glm::dvec2 lp;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf", &lp.x, &lp.y), 2);
+  const glm::dvec3 dir = mcam.ray(kVp, lp + glm::dvec2(0.5)).direction;
+  EXPECT_LT(glm::length(glm::cross(glm::normalize(step), dir)), 1e-9) << "not along the mouse ray: " << vec(plain) << " -> " << vec(popped) << "\n" << s.out;
+  EXPECT_LT(glm::dot(step, dir), 0.0) << "not nearer";
+
+  // Saved: the file puts the chair there, and the reloaded scene does not penetrate.
+  const ofs::Scene saved = ofs::load_scene(f.doc.string());
+  const glm::dvec3 off = saved_offset(f.scene, saved, "chair");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(off[k], popped[k], 1e-12) << k;
+  EXPECT_NE(relation_at(saved, "chair", glm::dvec3(0.0)), ofs::Relation::Penetrating);
+  if (validator_installed()) {
+    EXPECT_EQ(validator_problem(f.doc), "");
+  }
+}
+
+TEST(ViewerInput, ShiftLiftsOntoTheFreeSpacePlaneThroughTheGrabPoint) {
+  REQUIRE_X_TOOLS();
+  Fixture f("lift");
+  const ofs::Camera cam = ofs::parse_camera(kCamera);
+  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
+  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  std::ostringstream body;
+  body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
+       << "xdotool keydown shift; wait_for 'ofs-viewer: lifted'; sleep 0.2\n"
+       << drag_path(press, press + glm::dvec2(40, -120), 12) << "sleep 0.3\n"
+       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'; xdotool keyup shift; sleep 0.2\n"
+       << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
+  const Session s = run_viewer(f.dir.path, f.args(), body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+
+  // The free-space plane: the axis plane most orthogonal to the view direction.
+  const glm::dvec3 fwd = glm::abs(cam.forward());
+  const int normal = fwd.x >= fwd.y && fwd.x >= fwd.z ? 0 : fwd.y >= fwd.z ? 1 : 2;
+  const char* plane = normal == 0 ? "axis:YZ" : normal == 1 ? "axis:XZ" : "axis:XY";
+  EXPECT_NE(s.out.find(std::string("ofs-viewer: lifted onto the free-space plane (") + plane + "), mode free"),
+            std::string::npos)
+      << s.out;
+  const auto moved = parse_moved(s.out);
+  ASSERT_TRUE(moved) << s.out;
+  EXPECT_EQ(moved->mode, "free");
+  EXPECT_EQ(moved->relation, "separate");
+  EXPECT_EQ(moved->replayable, "no");
+  const glm::dvec3 t = moved->translation;
+  EXPECT_EQ(t[normal], 0.0) << vec(t) << ": left the plane through the grab point";
+  EXPECT_GT(t.y, 0.05) << vec(t) << ": not lifted off the floor";
+  EXPECT_EQ(relation_at(f.scene, "chair", t), ofs::Relation::Separate) << vec(t);
+  // The grab point, carried by the move, lies on the ray through the last mouse pixel.
+  const ofs::Camera mcam = ofs::parse_camera(moved->camera);
+  const auto grab = ofs::raycast_part(f.scene, f.scene.part_index("chair"), mcam.ray(kVp, press + glm::dvec2(0.5)));
+  ASSERT_TRUE(grab);
+  glm::dvec2 lp;
+  ASSERT_EQ(std::sscanf(moved->path.substr(moved->path.rfind(' ') + 1).c_str(), "%lf,%lf", &lp.x, &lp.y), 2);
+  EXPECT_LT(distance_to_line(grab->point + t, mcam.ray(kVp, lp + glm::dvec2(0.5))), 1e-9);
+  // Saved off the floor, where the viewer left it.
+  const ofs::Scene saved = ofs::load_scene(f.doc.string());
+  const glm::dvec3 off = saved_offset(f.scene, saved, "chair");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(off[k], t[k], 1e-12) << k;
+  EXPECT_EQ(relation_at(saved, "chair", glm::dvec3(0.0)), ofs::Relation::Separate);
+}
+
+// The handles' size as the viewer draws them (src/viewer/handles.cpp: 90 pixels long).
+double handle_length(const ofs::Camera& cam, const glm::dvec3& origin) {
+  const double depth = std::max(cam.eye_depth(origin), 1e-6);
+  return 90.0 * 2.0 * depth * std::tan(glm::radians(cam.fov_deg) * 0.5) / kVp.height;
+}
+
+glm::dvec2 px(const ofs::Camera& cam, const glm::dvec3& w) { return glm::floor(glm::dvec2(cam.project(kVp, w))); }
+
+TEST(ViewerInput, AxisHandlesMoveAlongOneAxisOrInOnePlaneExactly) {
+  REQUIRE_X_TOOLS();
+  Fixture f("handles");
+  const ofs::Camera cam = ofs::parse_camera(kCamera);
+  const std::size_t ci = f.scene.part_index("chair");
+  const glm::dvec3 o = f.scene.part_bounds(ci).center();
+  const double len = handle_length(cam, o);
+  const glm::dvec2 sel = pixel_on_part(f.scene, "chair", cam, {o.x, 0.45, o.z});
+  // The X arrow, 80% out; drag along its screen direction, away from the table.
+  const glm::dvec2 x0 = px(cam, o + 0.8 * len * glm::dvec3(1, 0, 0));
+  const glm::dvec2 xdir = glm::normalize(glm::dvec2(cam.project(kVp, o + len * glm::dvec3(1, 0, 0))) -
+                                         glm::dvec2(cam.project(kVp, o)));
+  const glm::dvec2 x1 = glm::floor(x0 + 70.0 * xdir);
+  std::ostringstream body;
+  body << "xdotool key 5; wait_for 'ofs-viewer: technique axis'\n"
+       << "xdotool mousemove " << sel.x << " " << sel.y << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
+       << "xdotool mousemove " << x0.x << " " << x0.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
+       << drag_path(x0, x1, 8) << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
+       << "xdotool mouseup 1; wait_count 'ofs-viewer: moved part' 1\n";
+  // The XZ square of the moved part, at its centre: drag down and right (toward the viewer,
+  // away from the table).
+  const Session first = [&] {
+    std::string b = body.str() + "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1; xdotool key ctrl+q\n";
+    return run_viewer(f.dir.path, f.args() + " --screenshot '" + (f.dir.path / "handle.png").string() + "'", b);
+  }();
+  ASSERT_EQ(first.status, 0) << first.out << first.err;
+  const auto along = parse_moved(first.out);
+  ASSERT_TRUE(along) << first.out << first.err;
+  EXPECT_EQ(along->technique, "axis:X");
+  EXPECT_EQ(along->mode, "handle");
+  EXPECT_GT(along->translation.x, 0.02) << vec(along->translation);
+  EXPECT_EQ(along->translation.y, 0.0) << vec(along->translation);
+  EXPECT_EQ(along->translation.z, 0.0) << vec(along->translation);
+  EXPECT_EQ(along->relation, "contact");  // still standing on the floor
+  expect_not_blank(f.dir.path / "handle.png");
+
+  // Second session, on the saved file: the XZ square.
+  const ofs::Scene moved_scene = ofs::load_scene(f.doc.string());
+  const glm::dvec3 o2 = moved_scene.part_bounds(ci).center();
+  const double len2 = handle_length(cam, o2);
+  const glm::dvec2 sel2 = pixel_on_part(moved_scene, "chair", cam, {o2.x, 0.45, o2.z});
+  const glm::dvec2 q0 = px(cam, o2 + 0.375 * len2 * glm::dvec3(1, 0, 1));
+  const glm::dvec2 q1 = q0 + glm::dvec2(30, 40);
+  std::ostringstream body2;
+  body2 << "xdotool key 5; wait_for 'ofs-viewer: technique axis'\n"
+        << "xdotool mousemove " << sel2.x << " " << sel2.y << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
+        << "xdotool mousemove " << q0.x << " " << q0.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
+        << drag_path(q0, q1, 8) << "sleep 0.3; xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+        << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
+  const Session second = run_viewer(f.dir.path, f.args(), body2.str());
+  ASSERT_EQ(second.status, 0) << second.out << second.err;
+  const auto in_plane = parse_moved(second.out);
+  ASSERT_TRUE(in_plane) << second.out << second.err;
+  EXPECT_EQ(in_plane->technique, "axis:XZ");
+  EXPECT_EQ(in_plane->mode, "handle");
+  EXPECT_EQ(in_plane->translation.y, 0.0) << vec(in_plane->translation);
+  EXPECT_GT(std::abs(in_plane->translation.x), 0.01) << vec(in_plane->translation);
+  EXPECT_GT(std::abs(in_plane->translation.z), 0.01) << vec(in_plane->translation);
+  // In the file: the chair node's height is the original's, bit for bit.
+  const json a = node_named(f.orig, "chair"), b = node_named(f.doc, "chair");
+  ASSERT_TRUE(a.contains("matrix") && b.contains("matrix")) << a << b;
+  EXPECT_EQ(b["matrix"][13], a["matrix"][13]);
+  EXPECT_NE(b["matrix"][12], a["matrix"][12]);
+  EXPECT_NE(b["matrix"][14], a["matrix"][14]);
+}
+
+TEST(ViewerInput, DroppedFilesOpenAndABadOneKeepsTheScene) {
+  REQUIRE_X_TOOLS();
+  TempDir dir("drop");
+  const fs::path tool = dir.path / "xdnd_drop";
+  const auto [cc_out, cc_status] = capture("cc -O1 -o '" + tool.string() + "' '" + std::string(OFS_SOURCE_DIR) +
+                                           "/tests/tools/xdnd_drop.c' -lX11 2>&1");
+  if (cc_status != 0) GTEST_SKIP() << "cannot build the XDND helper (cc, libx11-dev): " << cc_out;
+  const fs::path good = dir.path / "good scene.gltf", bad = dir.path / "bad.gltf";
+  ASSERT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:chair-table '" + good.string() + "'").second, 0);
+  std::ofstream(bad) << "{ \"asset\": { \"version\": \"2.0\" }, \"nodes\": [ { \"mesh\": 7 } ]";  // truncated JSON
+  std::ostringstream body;
+  body << "'" << tool.string() << "' '" << good.string() << "' >> drop.txt 2>&1; wait_count 'ofs-viewer: opened' 2\n"
+       << "'" << tool.string() << "' '" << bad.string() << "' >> drop.txt 2>&1; wait_for 'keeping'\n"
+       << save_as_lines(dir.path / "kept.gltf", 1) << "xdotool key ctrl+q\n";
+  const Session s = run_viewer(dir.path, "builtin:blocks --size 800x600", body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  const std::string drops = read_text(dir.path / "drop.txt");
+  EXPECT_EQ(drops, "xdnd_drop: accepted 1 file(s)\nxdnd_drop: accepted 1 file(s)\n");
+  // The URI (file:// and %20) arrived as the path; the good file opened.
+  EXPECT_NE(s.out.find("ofs-viewer: dropped " + good.string() + "\n"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("ofs-viewer: opened " + good.string() + " (3 parts"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("ofs-viewer: dropped " + bad.string() + "\n"), std::string::npos) << s.out;
+  // The bad one: one error line naming it, and the good scene is kept (and saves).
+  const std::string err = line_after(s.err, "ofs-viewer: " + bad.string() + ": ");
+  EXPECT_FALSE(err.empty()) << s.err;
+  EXPECT_NE(err.find("(keeping " + good.string() + ")"), std::string::npos) << err;
+  const ofs::Scene kept = ofs::load_scene((dir.path / "kept.gltf").string());
+  ASSERT_EQ(kept.parts.size(), 3u);
+  EXPECT_TRUE(kept.find_part("table") && kept.find_part("chair") && kept.find_part("floor"));
+}
+
+}  // namespace
