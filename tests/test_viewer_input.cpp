@@ -228,6 +228,66 @@ TEST(ViewerInput, ShiftLiftsOntoTheFreeSpacePlaneThroughTheGrabPoint) {
   EXPECT_EQ(relation_at(saved, "chair", glm::dvec3(0.0)), ofs::Relation::Separate);
 }
 
+TEST(ViewerInput, RepeatedSavesAndATurnGoIntoTheOpenedFile) {
+  // Move, save over the opened file, move again, save again, turn (R), save a third time:
+  // each save edits the document as opened (held in memory), so the file ends with the last
+  // pose, the turn included, every other node as it was, and nothing else in the folder.
+  REQUIRE_X_TOOLS();
+  Fixture f("resave");
+  const ofs::Camera cam = ofs::parse_camera(kCamera);
+  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
+  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  std::ostringstream body;
+  body << drag_lines(press, {4, 3}, 8, false) << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1\n"
+       << drag_lines(press + glm::dvec2(32, 24), {5, 2}, 8, false)  // the grab point followed the cursor
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
+       << "xdotool key r; wait_for \"ofs-viewer: rotated 'chair'\"\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 3; xdotool key ctrl+q\n";
+  const Session s = run_viewer(f.dir.path, f.args(), body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  const std::vector<Moved> moves = parse_all_moved(s.out);
+  ASSERT_EQ(moves.size(), 2u) << s.out << s.err;
+  for (const char* line : {"saved ", "rotated 'chair' 90 degrees +about Y"})
+    EXPECT_NE(s.out.find(std::string("ofs-viewer: ") + line), std::string::npos) << s.out;
+  EXPECT_EQ(s.out.find("new document"), std::string::npos) << s.out;
+  EXPECT_TRUE(s.err.find("ofs-viewer: ") == std::string::npos) << s.err;
+
+  // The expected pose: both moves, then the quarter turn about +Y through the part's centre
+  // (as src/viewer/rotation.cpp makes it).
+  ofs::Scene want = f.scene;
+  ofs::Part& p = want.parts[want.part_index("chair")];
+  p.translation = moves[0].translation + moves[1].translation;
+  const glm::dvec3 c = want.part_bounds(want.part_index("chair")).center();
+  glm::dmat4 r(0.0);
+  r[3][3] = r[1][1] = 1.0;
+  r[2][0] = 1.0, r[0][2] = -1.0;
+  const glm::dmat3 r3(r);
+  glm::dmat4 turned = r * p.transform;
+  turned[3] += glm::dvec4(r3 * p.translation - r3 * c + c - p.translation, 0.0);
+  p.transform = turned;
+  const ofs::Scene saved = ofs::load_scene(f.doc.string());
+  ASSERT_EQ(saved.parts.size(), want.parts.size());
+  for (std::size_t i = 0; i < want.parts.size(); ++i) {
+    const ofs::Part& w = want.parts[i];
+    const ofs::Part& g = saved.parts[saved.part_index(w.name)];
+    double worst = 0.0;
+    for (std::size_t v = 0; v < w.mesh.vertices.size(); ++v)
+      worst = std::max(worst, glm::length(g.world_vertex(v) - w.world_vertex(v)));
+    EXPECT_LE(worst, 1e-12) << w.name;
+  }
+  for (const char* other : {"floor", "table", "default"})
+    EXPECT_EQ(node_named(f.doc, other), node_named(f.orig, other)) << other;
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(f.dir.path)) files.insert(e.path().filename().string());
+  for (const auto& name : files)
+    EXPECT_TRUE(name == "orig.gltf" || name == "chair-table.gltf" || name == "session.sh" ||
+                name.rfind(".txt") == name.size() - 4)
+        << name;
+  if (validator_installed()) {
+    EXPECT_EQ(validator_problem(f.doc), "");
+  }
+}
+
 // The handles' size as the viewer draws them (src/viewer/handles.cpp: 90 pixels long).
 double handle_length(const ofs::Camera& cam, const glm::dvec3& origin) {
   const double depth = std::max(cam.eye_depth(origin), 1e-6);
