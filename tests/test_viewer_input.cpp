@@ -331,6 +331,13 @@ TEST(ViewerInput, AxisHandlesMoveAlongOneAxisOrInOnePlaneExactly) {
   EXPECT_EQ(along->translation.z, 0.0) << vec(along->translation);
   EXPECT_EQ(along->relation, "contact");  // still standing on the floor
   expect_not_blank(f.dir.path / "handle.png");
+  {  // Saved: only the x of the chair node's translation changed, bit for bit.
+    const json a = node_named(f.orig, "chair"), b = node_named(f.doc, "chair");
+    ASSERT_TRUE(a.contains("matrix") && b.contains("matrix")) << a << b;
+    EXPECT_NE(b["matrix"][12], a["matrix"][12]);
+    EXPECT_EQ(b["matrix"][13], a["matrix"][13]);
+    EXPECT_EQ(b["matrix"][14], a["matrix"][14]);
+  }
 
   // Second session, on the saved file: the XZ square.
   const ofs::Scene moved_scene = ofs::load_scene(f.doc.string());
