@@ -256,6 +256,12 @@ inline V unit(int k) {
   return u;
 }
 
+// Products of these with a Frac denominator neither overflow nor underflow (frac_cmp exact).
+inline bool frac_terms_ok(const double t[4], double den) {
+  auto ok = [](double v) { return v == 0.0 || (std::abs(v) >= kTiny && std::abs(v) <= kBig); };
+  return den > 0.0 && ok(den) && ok(t[0]) && ok(t[1]) && ok(t[2]) && ok(t[3]);
+}
+
 inline bool in_range(const V& v) { return std::abs(v.x) <= kBig && std::abs(v.y) <= kBig && std::abs(v.z) <= kBig; }
 
 }  // namespace
@@ -572,8 +578,9 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
                     double& lo_sup, double cut_above, double cut_at_or_above, LineMode mode,
-                    bool closed_both) {
+                    bool closed_both, Frac* exact_lo) {
   touch = false;
+  if (exact_lo) exact_lo->nn = 0;
   const bool pen_mode = mode == LineMode::Penetration;
   if (!fa.ok || !fb.ok || !in_range(t0) || !in_range(q) || !in_range(d)) return false;
   if (!(std::abs(s_min) <= kBig && std::abs(s_max) <= kBig)) return false;
@@ -607,10 +614,15 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
   // strictly positive (the open crossing interval is then empty).
   bool never_open = false;
   bool moved = false;  // some axis moves along d (always, for non-degenerate triangles)
+  // The exact-axis L with the largest certain lower bound (its exact value as a Frac), and the
+  // largest upper bound of every other axis's L: when best_inf >= other_sup, lo is that L.
+  double best_inf = -HUGE_VAL, best_sup = -HUGE_VAL, other_sup = -HUGE_VAL;
+  Frac best_frac;
   // One axis: the s-interval where the projections overlap. False: never touches (certain).
   // open_axis: the axis bounds the open crossing set (every axis but a parallel pair's normal).
   auto axis = [&](const V& c, const V& ec, int exact_axis, double sign, bool open_axis = true) -> bool {
     double g1, e1, g2, e2;
+    double t1[4], t2[4];  // exact axis: g1, g2 as exact sums of these doubles
     if (exact_axis >= 0) {
       // c = sign * e_k exactly: g1 = sign * ((a_k + t0) - (b_k + q)) at the extreme vertices.
       const int k = exact_axis;
@@ -633,9 +645,13 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
       if (sign > 0) {
         exact_diff(amax, t0[k], bmin, q[k], p1, q1);  // g1
         exact_diff(bmax, q[k], amin, t0[k], p2, q2);  // g2
+        t1[0] = amax, t1[1] = t0[k], t1[2] = -bmin, t1[3] = -q[k];
+        t2[0] = bmax, t2[1] = q[k], t2[2] = -amin, t2[3] = -t0[k];
       } else {
         exact_diff(bmax, q[k], amin, t0[k], p1, q1);
         exact_diff(amax, t0[k], bmin, q[k], p2, q2);
+        t1[0] = bmax, t1[1] = q[k], t1[2] = -amin, t1[3] = -t0[k];
+        t2[0] = amax, t2[1] = t0[k], t2[2] = -bmin, t2[3] = -q[k];
       }
       g1 = p1, e1 = q1, g2 = p2, e2 = q2;
     } else {
@@ -676,6 +692,17 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     if (!std::isfinite(eL) || !std::isfinite(eH)) {
       undecided = true;
       return true;
+    }
+    if (exact_lo && exact_axis >= 0 && frac_terms_ok(kv > 0 ? t1 : t2, kk) && L - eL > best_inf) {
+      other_sup = std::max(other_sup, best_sup);
+      best_inf = L - eL;
+      best_sup = L + eL;
+      const double* g = kv > 0 ? t1 : t2;  // L = -g / kk
+      for (int x = 0; x < 4; ++x) best_frac.num[x] = -g[x];
+      best_frac.nn = 4;
+      best_frac.den = kk;
+    } else {
+      other_sup = std::max(other_sup, L + eL);
     }
     lo_i = std::max(lo_i, L - eL);
     lo_s = std::max(lo_s, L + eL);
@@ -728,7 +755,22 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
   touch = true;
   lo_inf = lo_i;
   lo_sup = lo_s;
+  if (exact_lo && best_frac.nn && best_inf >= other_sup && best_inf >= s_min) *exact_lo = best_frac;
   return true;
+}
+
+int frac_cmp(const Frac& a, const Frac& b) {
+  double x[16];
+  int n = 0;
+  for (int i = 0; i < a.nn; ++i) {
+    two_prod(a.num[i], b.den, x[n], x[n + 1]);
+    n += 2;
+  }
+  for (int i = 0; i < b.nn; ++i) {
+    two_prod(-b.num[i], a.den, x[n], x[n + 1]);
+    n += 2;
+  }
+  return exact_sum_sign(x, n);
 }
 
 }  // namespace exact

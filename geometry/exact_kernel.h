@@ -235,6 +235,17 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
                      bool need_behind, PairState& st, int skip_coplanar = -1);
 
+// An exact rational value (num[0] + ... + num[nn-1]) / den with den > 0, all doubles (sums
+// and products exact: the filter only builds one where no product can overflow or underflow).
+// nn == 0: none.
+struct Frac {
+  double num[4] = {0, 0, 0, 0};
+  int nn = 0;
+  double den = 1.0;
+};
+// Exact sign of a - b (both valid).
+int frac_cmp(const Frac& a, const Frac& b);
+
 // What pair_line_fast decides: the touch interval's lower end (PairLine::touch, lo) or the
 // start of penetration (PairLine::pen, pen_s).
 enum class LineMode { Touch, Penetration };
@@ -248,12 +259,15 @@ enum class LineMode { Touch, Penetration };
 // pair_line): `touch` then reports pen (certain) and [lo_inf, lo_sup] encloses pen_s. Pairs
 // that can only touch (coplanar opposite faces, grazing contacts, open parts' parallel faces)
 // are decided here as not penetrating.
+// exact_lo (optional): when the result is a candidate and its lower end is certainly set by
+// one axis-aligned face normal, that end exactly (((a_k + t0_k) - (b_k + q_k)) / |d_k| up to
+// sign); else nn = 0. Lets the caller compare exact ties without exact arithmetic.
 bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
                     double& lo_sup, double cut_above = HUGE_VAL,
                     double cut_at_or_above = HUGE_VAL, LineMode mode = LineMode::Touch,
-                    bool closed_both = false);
+                    bool closed_both = false, Frac* exact_lo = nullptr);
 
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {
@@ -287,6 +301,24 @@ struct PairLine {
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
                    double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
                    bool want_exact);
+
+// A cheap exact certificate that pair_line(...).pen is false for a pair whose planes are
+// certainly not parallel: some direction n (a face normal or an edge cross product) on which,
+// at s_min, the gap that shrinks as s grows is already <= 0 (the pair at most touches at
+// s_min and then leaves), or n.d = 0 and a gap is <= 0 (never strictly overlapping). Any
+// non-zero n is valid: a point of the open crossing set (the interior of the pair's Minkowski
+// difference) has every support gap > 0. Intervals first, Mpzf only for the undecided axes.
+// False when it finds no certificate (the caller runs pair_line) or the planes may be parallel.
+bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
+                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q);
+
+// Is the lower end of the pair's touch interval (pair_line's lo, and pen_s when pen) exactly
+// s_min? For a pair whose planes are certainly not parallel: every axis's entering gap (the
+// one that grows with s) is >= 0 at s_min, so no axis bounds lo above s_min. Used when the
+// filter's enclosure of lo is [s_min, s_min + tiny] (a pair already touching at the start).
+// Intervals first, Mpzf for the undecided axes. False when not so or not decided.
+bool pair_lo_is_start(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, const glm::dvec3 b[3], const glm::dvec3& q);
 
 // ---- point in closed solid (exact_inside.cpp) ----
 enum class Inside { Out, In, Boundary };

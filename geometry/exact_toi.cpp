@@ -183,6 +183,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   struct Cand {
     IA value;
     std::uint32_t mt, ut;
+    Frac frac;  // the exact value, when the filter knows it (nn > 0)
   };
   std::vector<Cand> cands;
   double best_sup = HUGE_VAL;
@@ -231,9 +232,12 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     // The filter decides the pair's touch lo (FirstTouch) or its penetration start (a pair
     // that can only touch is no candidate); "touch" below is the candidate flag of the mode.
     const LineMode mode = until == ImpactUntil::FirstTouch ? LineMode::Touch : LineMode::Penetration;
+    Frac frac;
     if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li,
-                       ls, best_sup, cut_ties, mode, c.closed_both(ut))) {
+                       ls, best_sup, cut_ties, mode, c.closed_both(ut), &frac)) {
       if (!touch) return;
+      // Touching at the start already (lo enclosed by [lo_s, lo_s + rounding]): exactly lo_s?
+      if (li == lo_s && ls > li && pair_lo_is_start(a, t0, d, lo_s, b, c.q(ut))) ls = li;
       v = IA(li, ls);
       if (li == ls && li <= best_sup && (li < best_point || (li == best_point && cut_ties == HUGE_VAL))) {
         if (best_point == HUGE_VAL || li < best_point) score = score_of(mt, ut);
@@ -241,13 +245,18 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
         win_mt = mt, win_ut = ut, win_score = score;
       }
     } else {
+      // Penetration: a pair touching at the start and leaving (an exact resting contact, which
+      // the filter's error bounds cannot tell from a crossing) is excluded cheaply.
+      if (until == ImpactUntil::FirstPenetration &&
+          pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut)))
+        return;
       const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
       const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
       if (!ok) return;
       v = until == ImpactUntil::FirstTouch ? pl.lo.iv : pl.pen_s.iv;
     }
     if (v.inf() > best_sup) return;
-    cands.push_back({v, mt, ut});
+    cands.push_back({v, mt, ut, frac});
     best_sup = std::min(best_sup, v.sup());
   };
   // Raster candidates first: every pair of a candidate static triangle is evaluated (or pruned
@@ -298,14 +307,36 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   }
   if (cands.empty()) return none;
 
-  // Exact minimum among the candidates that can be it. A candidate whose interval is a point
-  // has that double as its exact value: those are compared as doubles (the common exact ties of
-  // resting contacts). The others are redone exactly only when they can beat the point minimum,
-  // or (below) when they could tie it and would be preferred as the reported pair.
-  double point_min = HUGE_VAL;
-  for (const Cand& cd : cands)
-    if (cd.value.inf() == cd.value.sup() && cd.value.inf() <= best_sup)
-      point_min = std::min(point_min, cd.value.inf());
+  // Exact minimum among the candidates that can be it (inf <= best_sup). Cheap exact values
+  // first: a point interval is its own value, and a filter candidate whose end came from an
+  // axis-aligned face normal carries it as a Frac of doubles; these are compared exactly
+  // without allocation (the common ties of resting contacts and of coplanar arrivals). The
+  // others are redone exactly (Gmpq) only when they can beat that minimum, or tie it and
+  // would be preferred as the reported pair.
+  auto cheap_value = [&](const Cand& cd, Frac& f) {
+    if (cd.frac.nn) {
+      f = cd.frac;
+      return true;
+    }
+    const double p = cd.value.inf();
+    if (p != cd.value.sup()) return false;
+    if (!(p == 0.0 || (std::abs(p) >= 1e-140 && std::abs(p) <= 1e90))) return false;
+    f = Frac();
+    f.num[0] = p;
+    f.nn = 1;
+    return true;
+  };
+  auto frac_q = [](const Frac& f) {
+    Q n(0);
+    for (int x = 0; x < f.nn; ++x) n += Q(f.num[x]);
+    return n / Q(f.den);
+  };
+  auto point_frac = [](double p) {
+    Frac f;
+    f.num[0] = p;
+    f.nn = 1;
+    return f;
+  };
   auto exact_value = [&](const Cand& cd, Q& v) {
     glm::dvec3 a[3], b[3];
     c.tri(cd.mt, cd.ut, a, b);
@@ -314,25 +345,39 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (ok) v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
     return ok;
   };
-  std::vector<std::pair<Q, std::size_t>> exact_vals;  // non-point candidates, exact
-  std::vector<std::size_t> deferred;                  // non-point, inf == point_min: >= it
+  std::vector<Frac> cheap(cands.size());
+  std::vector<char> is_cheap(cands.size(), 0);
+  bool have_f = false;
+  Frac fmin;
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    if (cands[k].value.inf() > best_sup || !cheap_value(cands[k], cheap[k])) continue;
+    is_cheap[k] = 1;
+    if (!have_f || frac_cmp(cheap[k], fmin) < 0) fmin = cheap[k], have_f = true;
+  }
+  std::vector<std::pair<Q, std::size_t>> exact_vals;  // the others, exact
+  std::vector<std::size_t> deferred;                  // others with inf == fmin: >= it
   Q best;
-  bool have = false, best_is_point = false;
+  bool have = false, best_is_cheap = false;
   for (std::size_t k = 0; k < cands.size(); ++k) {
     const Cand& cd = cands[k];
-    if (cd.value.inf() == cd.value.sup() || cd.value.inf() > std::min(best_sup, point_min)) continue;
-    if (cd.value.inf() == point_min) {
-      deferred.push_back(k);
-      continue;
+    if (is_cheap[k] || cd.value.inf() > best_sup) continue;
+    if (have_f && std::abs(cd.value.inf()) <= 1e90 &&
+        (cd.value.inf() == 0.0 || std::abs(cd.value.inf()) >= 1e-140)) {
+      const int c0 = frac_cmp(point_frac(cd.value.inf()), fmin);
+      if (c0 > 0) continue;  // surely above the cheap minimum
+      if (c0 == 0) {
+        deferred.push_back(k);
+        continue;
+      }
     }
     Q v;
     if (!exact_value(cd, v)) continue;
     exact_vals.emplace_back(v, k);
     if (!have || v < best) best = v, have = true;
   }
-  if (point_min < HUGE_VAL) {
-    const Q pq(point_min);
-    if (!have || pq <= best) best = pq, have = true, best_is_point = true;
+  if (have_f) {
+    const Q fq = frac_q(fmin);
+    if (!have || fq <= best) best = fq, have = true, best_is_cheap = true;
   }
   if (!have) return none;
   // Among exact ties, report the pair whose static face meets d most head-on (score_of), then
@@ -349,10 +394,10 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   };
   for (const auto& [v, k] : exact_vals)
     if (v == best) consider(k);
-  if (best_is_point) {
+  if (best_is_cheap) {
     for (std::size_t k = 0; k < cands.size(); ++k)
-      if (cands[k].value.inf() == cands[k].value.sup() && cands[k].value.inf() == point_min) consider(k);
-    // Deferred candidates are >= point_min: only an exact tie matters, and only if preferred.
+      if (is_cheap[k] && frac_cmp(cheap[k], fmin) == 0) consider(k);
+    // Deferred candidates are >= fmin: only an exact tie matters, and only if preferred.
     for (std::size_t k : deferred) {
       const double score = score_of(cands[k].mt, cands[k].ut);
       if (!before(k, score)) continue;

@@ -105,7 +105,7 @@ TEST(ExactProperty, TimeOfImpactAgreesWithMinkowskiReference) {
   if (const char* env = std::getenv("OFS_PROPERTY_SEED")) seed = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
   std::mt19937 rng(seed);
   std::map<int, int> counts;  // 0 miss, 1 hit (FirstTouch); 2 miss, 3 hit (FirstPenetration)
-  int queries = 0, touch_ties = 0;
+  int queries = 0, touch_ties = 0, from_contact = 0;
   for (int scene_i = 0; scene_i < 400 && !HasFailure(); ++scene_i) {
     const int nstat = std::uniform_int_distribution<int>(1, 2)(rng);
     std::vector<Mesh> statics;
@@ -150,12 +150,27 @@ TEST(ExactProperty, TimeOfImpactAgreesWithMinkowskiReference) {
         ASSERT_NE(got.relation, Relation::Penetrating) << where;
         ASSERT_NE(classify(mv, got.translation, st), Relation::Penetrating) << where;
         if (!pen && got.s == 0.0) ++touch_ties;
+        // The drag's pattern: from the exact contact pose just found, slide on along another
+        // direction (often along the contact: the resting pairs must be told from crossings).
+        if (pen || got.relation != Relation::Contact) continue;
+        glm::dvec3 d2(grid(rng, -4, 4, 0.25), grid(rng, -1, 1, 0.25), grid(rng, -4, 4, 0.25));
+        if (d2 == glm::dvec3(0.0)) d2 = {0.25, 0, 0};
+        for (ImpactUntil until2 : {ImpactUntil::FirstTouch, ImpactUntil::FirstPenetration}) {
+          const ReferenceImpact want2 = ref.time_of_impact(got.translation, d2, 0.0, 1.5, until2);
+          const Impact got2 = time_of_impact(mv, got.translation, d2, 0.0, 1.5, st, until2);
+          ++queries;
+          ++from_contact;
+          ASSERT_EQ(got2.hit, want2.hit) << where << " then along d2, mode " << int(until2);
+          if (!want2.hit) continue;
+          ASSERT_EQ(got2.s, want2.s) << where << " then along d2, mode " << int(until2);
+          ASSERT_NE(got2.relation, Relation::Penetrating) << where << " then along d2";
+        }
       }
     }
   }
   std::printf("toi property: %d queries; FirstTouch %d hit %d miss, FirstPenetration %d hit %d miss; "
-              "%d start in contact (seed %u)\n",
-              queries, counts[1], counts[0], counts[3], counts[2], touch_ties, seed);
+              "%d start in contact; %d from a contact pose (seed %u)\n",
+              queries, counts[1], counts[0], counts[3], counts[2], touch_ties, from_contact, seed);
   EXPECT_GE(queries, 2000) << "seed " << seed;
   EXPECT_GE(counts[3], 500) << "seed " << seed;
   EXPECT_GE(counts[1], 500) << "seed " << seed;
