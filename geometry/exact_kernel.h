@@ -420,6 +420,40 @@ bool traverse_mover(const TriSet& ms, const Box& b, MB&& mover_box, F&& leaf) {
   return false;
 }
 
+// ---- time of impact support (exact_toi_pose.cpp) ----
+// The two sides of a query, with per-pair accessors.
+struct ToiCtx {
+  const ExactMover::Impl& m;
+  const ExactStatic::Impl& s;
+  void tri(std::uint32_t mt, std::uint32_t ut, glm::dvec3 a[3], glm::dvec3 b[3]) const {
+    for (int k = 0; k < 3; ++k) {
+      a[k] = m.set.a(mt, k);
+      b[k] = s.set.a(ut, k);
+    }
+  }
+  const glm::dvec3& q(std::uint32_t ut) const { return s.parts[s.part_of[ut]].offset; }
+  bool closed_both(std::uint32_t ut) const { return m.closed && s.parts[s.part_of[ut]].closed; }
+};
+// Interval [e0, e1] of s in [s0, s1] where box a (rest) + t0 + s*d can overlap box b, widened
+// for rounding (pad). False when empty.
+bool sweep_interval(const Box& a, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
+                    const Box& b, double pad, double& e0, double& e1);
+// out = the double nearest x (a tie: the larger of the two); returns Q(out).
+Q nearest_double_q(const Q& x, double& out);
+// The reported feature kind for pair_line's axis family (lo_axis, pen_axis, raw_axis).
+FeatureKind kind_of(int axis);
+// Box padding for a query over s in [s0, s1].
+double query_pad(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1);
+// The stored pose for the exact parameter sx on t0 + s*d: the nearest double pose if it is
+// Contact, else a neighbouring double pose that is, else a step back along `away` (at most
+// max_back) until not Penetrating, else *fallback (when given). rel: its classification.
+glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0,
+                      const glm::dvec3& d, const Q& sx, const glm::dvec3& away, Relation& rel,
+                      const glm::dvec3* fallback = nullptr, double max_back = HUGE_VAL);
+// Fills the feature kind, contact point and faces of an impact from the winning pair (mover
+// triangle mt, static triangle ut) at imp.translation.
+void fill_feature(const ToiCtx& c, std::uint32_t mt, std::uint32_t ut, int axis, Impact& imp);
+
 // ---- double-precision triangle distance (exact_closest.cpp) ----
 double tri_tri_distance(const glm::dvec3 a[3], const glm::dvec3 b[3], glm::dvec3& pa, glm::dvec3& pb);
 

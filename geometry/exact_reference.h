@@ -37,8 +37,8 @@ Relation reference_classify(const Scene& scene, std::size_t moving_part, const g
 
 namespace ofs {
 
-// Exact answer of a time-of-impact query: hit, and s rounded to the nearest double (as
-// Impact::s).
+// Exact answer of a time-of-impact query: hit, and s rounded to the nearest double (a tie to
+// the larger, as Impact::s).
 struct ReferenceImpact {
   bool hit = false;
   double s = 0.0;

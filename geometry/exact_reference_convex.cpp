@@ -99,12 +99,12 @@ QMesh to_qmesh(const Mesh& m) {
   return q;
 }
 
-// The nearest double to x (ties: the lower one).
+// The nearest double to x (a tie: the larger of the two, as Impact::s).
 double nearest(const Q& x) {
   const std::pair<double, double> iv = CGAL::to_interval(x);
   if (iv.first == iv.second) return iv.first;
   const Q mid = (Q(iv.first) + Q(iv.second)) / Q(2);
-  return x <= mid ? iv.first : iv.second;
+  return x < mid ? iv.first : iv.second;
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
-// Directional time of impact, pop and back-out. The first contact s along t0 + s*d is the
-// minimum over triangle pairs of the exact lower end of the pair's touch interval (or crossing
-// entry); pairs are visited best-first by the entry of their swept boxes, evaluated in
-// intervals, and the few that can be the minimum are redone exactly (Gmpq). The exact pose is
-// then rounded to doubles and verified with classify (see round_pose).
+// Directional time of impact. The first contact s along t0 + s*d is the minimum over triangle
+// pairs of the exact lower end of the pair's touch interval (or crossing entry); pairs are
+// visited best-first by the entry of their swept boxes, decided by the double filter where it
+// can (exact_filter_line.cpp), else in intervals, and the few that can be the minimum are
+// compared exactly (fractions of doubles, else Gmpq). The exact pose is then rounded to
+// doubles and verified with classify (round_pose, exact_toi_pose.cpp).
 #include <algorithm>
 #include <cmath>
 #include <queue>
@@ -11,145 +12,6 @@
 #include "geometry/exact_kernel.h"
 
 namespace ofs {
-namespace exact {
-namespace {
-
-// Interval of s in [s0, s1] where box a (rest) + t0 + s*d can overlap box b, widened for
-// rounding. False when empty.
-bool sweep_interval(const Box& a, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                    const Box& b, double pad, double& e0, double& e1) {
-  e0 = s0;
-  e1 = s1;
-  for (int i = 0; i < 3; ++i) {
-    const double c1 = b.hi[i] + pad - a.lo[i] - t0[i];  // s*d_i <= c1
-    const double c2 = b.lo[i] - pad - a.hi[i] - t0[i];  // s*d_i >= c2
-    if (d[i] == 0.0) {
-      if (c2 > 0.0 || c1 < 0.0) return false;
-      continue;
-    }
-    double x = c2 / d[i], y = c1 / d[i];
-    if (d[i] < 0.0) std::swap(x, y);
-    const double w = 1e-12 * (std::abs(x) + std::abs(y)) + 1e-300;
-    e0 = std::max(e0, x - w);
-    e1 = std::min(e1, y + w);
-    if (!(e0 <= e1)) return false;
-  }
-  return true;
-}
-
-Q nearest_double_q(const Q& x, double& out) {
-  const std::pair<double, double> iv = CGAL::to_interval(x);
-  if (iv.first == iv.second) {
-    out = iv.first;
-  } else {
-    const Q mid = (Q(iv.first) + Q(iv.second)) / Q(2);
-    out = x < mid ? iv.first : iv.second;
-  }
-  return Q(out);
-}
-
-FeatureKind kind_of(int axis) {
-  switch (axis) {
-    case 0: return FeatureKind::StaticVertexMoverFace;
-    case 1: return FeatureKind::MoverVertexStaticFace;
-    case 2: return FeatureKind::EdgeEdge;
-    case 3: return FeatureKind::FaceFace;
-    case 4: return FeatureKind::EdgeEdge;
-    default: return FeatureKind::None;
-  }
-}
-
-struct Ctx {
-  const ExactMover::Impl& m;
-  const ExactStatic::Impl& s;
-  void tri(std::uint32_t mt, std::uint32_t ut, glm::dvec3 a[3], glm::dvec3 b[3]) const {
-    for (int k = 0; k < 3; ++k) {
-      a[k] = m.set.a(mt, k);
-      b[k] = s.set.a(ut, k);
-    }
-  }
-  const glm::dvec3& q(std::uint32_t ut) const { return s.parts[s.part_of[ut]].offset; }
-  bool closed_both(std::uint32_t ut) const { return m.closed && s.parts[s.part_of[ut]].closed; }
-};
-
-double query_pad(const Ctx& c, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1) {
-  const double sd = std::max(std::abs(s0), std::abs(s1)) * max_abs(d);
-  return pad_for(std::max(c.m.scale + max_abs(t0) + sd, c.s.scale));
-}
-
-}  // namespace
-
-// The stored pose for the exact parameter s on t0 + s*d. Policy: round each component of the
-// exact t0 + s*d to nearest; keep it if it classifies Contact; else try the other neighbouring
-// doubles (floor/ceil per component) for a Contact; else step from the nearest pose along
-// `away` by 1, 2, 4, ... ulps per component until it does not penetrate. rel: its class.
-glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0,
-                      const glm::dvec3& d, const Q& sx, const glm::dvec3& away, Relation& rel,
-                      const glm::dvec3* fallback = nullptr, double max_back = HUGE_VAL) {
-  glm::dvec3 r(0.0), lo(0.0), hi(0.0);
-  for (int i = 0; i < 3; ++i) {
-    const Q x = Q(t0[i]) + sx * Q(d[i]);
-    const std::pair<double, double> iv = CGAL::to_interval(x);
-    lo[i] = iv.first;
-    hi[i] = iv.second;
-    nearest_double_q(x, r[i]);
-  }
-  rel = classify_impl(m, r, s);
-  if (rel == Relation::Contact) return r;
-  for (int mask = 0; mask < 8; ++mask) {
-    glm::dvec3 c;
-    bool differs = false;
-    for (int i = 0; i < 3; ++i) {
-      c[i] = (mask >> i & 1) ? hi[i] : lo[i];
-      if (c[i] != r[i]) differs = true;
-    }
-    if (!differs) continue;
-    if (classify_impl(m, c, s) == Relation::Contact) {
-      rel = Relation::Contact;
-      return c;
-    }
-  }
-  if (rel != Relation::Penetrating) return r;
-  // Step back along `away` (a line, not per component) by 1, 2, 4, ... of the largest
-  // component's ulp, never further than max_back (the distance back to the query's start):
-  // past that, the start pose itself (`fallback`, valid by the caller's contract) is kept.
-  const double away_len = glm::length(away);
-  double unit = 4.9e-324;
-  for (int i = 0; i < 3; ++i) unit = std::max(unit, std::abs(std::nextafter(r[i], HUGE_VAL) - r[i]));
-  for (int k = 0; k < 64 && away_len > 0.0; ++k) {
-    const double step = std::ldexp(unit, k);
-    if (step > max_back) break;
-    const glm::dvec3 c = r + (step / away_len) * away;
-    const Relation cr = classify_impl(m, c, s);
-    if (cr != Relation::Penetrating) {
-      rel = cr;
-      return c;
-    }
-  }
-  if (fallback) {
-    rel = classify_impl(m, *fallback, s);
-    return *fallback;
-  }
-  return r;  // could not leave penetration (the start pose itself penetrates)
-}
-
-// Fills the feature, contact point and faces of an impact from the winning pair.
-void fill_feature(const Ctx& c, std::uint32_t mt, std::uint32_t ut, int axis, Impact& imp) {
-  imp.kind = kind_of(axis);
-  imp.static_face = c.s.face_id[ut];
-  imp.mover_face = c.m.tri_index[mt];
-  glm::dvec3 a[3], b[3];
-  c.tri(mt, ut, a, b);
-  for (int k = 0; k < 3; ++k) {
-    a[k] += imp.translation;
-    b[k] += c.q(ut);
-  }
-  glm::dvec3 pa, pb;
-  tri_tri_distance(a, b, pa, pb);
-  imp.point = (pa + pb) * 0.5;
-}
-
-}  // namespace exact
 
 using namespace exact;
 
@@ -166,7 +28,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   if (std::isnan(s_min) || std::isnan(s_max) || s_min > s_max)
     throw Error("time_of_impact: empty parameter interval [" + std::to_string(s_min) + ", " +
                 std::to_string(s_max) + "]");
-  const Ctx c{mover.impl(), scene.impl()};
+  const ToiCtx c{mover.impl(), scene.impl()};
   if (c.m.set.tris.empty() || c.s.set.tris.empty()) return none;
   // Clamp to where the swept mover box can meet the scene's box (finite from here on).
   const double pad0 = pad_for(std::max(c.m.scale + max_abs(t0), c.s.scale));
@@ -467,99 +329,6 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
                       double s_min, double s_max, const ExactStatic& scene,
                       const Candidates& candidates, ImpactUntil until) {
   return toi_impl(mover, t0, d, s_min, s_max, scene, until, &candidates);
-}
-
-std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
-                                 const glm::dvec3& toward_viewer, const ExactStatic& scene) {
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(t[i]) || !std::isfinite(toward_viewer[i]))
-      throw Error("pop_toward: translation and direction must be finite");
-  if (toward_viewer == glm::dvec3(0.0)) throw Error("pop_toward: direction is the zero vector");
-  const Ctx c{mover.impl(), scene.impl()};
-  if (c.m.set.tris.empty() || c.s.set.tris.empty()) return std::nullopt;
-  const double pad0 = pad_for(std::max(c.m.scale + max_abs(t), c.s.scale));
-  double e0, e1;
-  if (!sweep_interval(c.m.box, t, toward_viewer, 0.0, HUGE_VAL, c.s.bounds, pad0, e0, e1))
-    return std::nullopt;  // already in front of everything: nothing to pop out of
-  const double far = e1 * 1.01 + 1.0;
-  Impact imp = time_of_impact(mover, t, -toward_viewer, -far, 0.0, scene, ImpactUntil::FirstTouch);
-  if (!imp.hit || imp.relation == Relation::Penetrating) return std::nullopt;
-  imp.s = -imp.s;  // reported along toward_viewer
-  return imp;
-}
-
-std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, const glm::dvec3& dir,
-                               const ExactStatic& scene) {
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(t[i]) || !std::isfinite(dir[i]))
-      throw Error("back_out: translation and direction must be finite");
-  if (dir == glm::dvec3(0.0)) throw Error("back_out: direction is the zero vector");
-  const Ctx c{mover.impl(), scene.impl()};
-  Impact imp;
-  imp.hit = true;
-  imp.relation = classify_impl(c.m, t, c.s);
-  imp.translation = t;
-  if (imp.relation != Relation::Penetrating) return imp;
-  const double pad0 = pad_for(std::max(c.m.scale + max_abs(t), c.s.scale));
-  double e0, e1;
-  if (!sweep_interval(c.m.box, t, dir, 0.0, HUGE_VAL, c.s.bounds, pad0, e0, e1)) return imp;
-  const double far = e1 * 1.01 + 1.0;
-  const double pad = query_pad(c, t, dir, 0.0, far);
-  // Every pair along the segment: touch exits and crossing intervals.
-  struct Event {
-    IA v;
-    std::uint32_t mt, ut;
-    bool crossing_exit;
-  };
-  std::vector<Event> events;
-  std::vector<std::pair<IA, IA>> crossings;
-  auto box = [&](const Box& b) { return swept(b, t, dir, 0.0, far, pad); };
-  traverse_pairs(c.m.set, c.s.set, box, [&](std::uint32_t mt, std::uint32_t ut) {
-    glm::dvec3 a[3], b[3];
-    c.tri(mt, ut, a, b);
-    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ut), c.closed_both(ut), false);
-    if (!pl.touch) return false;
-    events.push_back({pl.hi.iv, mt, ut, false});
-    if (pl.pen && pl.has_exit) {
-      events.push_back({pl.exit_s.iv, mt, ut, true});
-      crossings.emplace_back(pl.pen_s.iv, pl.exit_s.iv);
-    }
-    return false;
-  });
-  std::sort(events.begin(), events.end(), [](const Event& x, const Event& y) { return x.v.inf() < y.v.inf(); });
-  std::sort(crossings.begin(), crossings.end(),
-            [](const std::pair<IA, IA>& x, const std::pair<IA, IA>& y) { return x.first.sup() < y.first.sup(); });
-  std::size_t ci = 0;
-  double covered_to = -HUGE_VAL;  // max exit.inf over crossings with entry.sup < current event
-  int tries = 0;
-  for (const Event& ev : events) {
-    while (ci < crossings.size() && crossings[ci].first.sup() < ev.v.inf())
-      covered_to = std::max(covered_to, crossings[ci++].second.inf());
-    if (ev.v.sup() < covered_to) continue;  // surely inside a crossing interval: penetrating
-    if (++tries > 256) break;
-    glm::dvec3 a[3], b[3];
-    c.tri(ev.mt, ev.ut, a, b);
-    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ev.ut), c.closed_both(ev.ut), true);
-    if (!pl.touch) continue;
-    const Q sx = ev.crossing_exit ? pl.exit_s.exact : pl.hi.exact;
-    if (ev.crossing_exit && !pl.has_exit) continue;
-    Relation rel;
-    const glm::dvec3 pose = round_pose(c.m, c.s, t, dir, sx, dir, rel);
-    if (rel == Relation::Penetrating) continue;
-    imp.relation = rel;
-    imp.translation = pose;
-    nearest_double_q(sx, imp.s);
-    fill_feature(c, ev.mt, ev.ut, pl.raw_axis, imp);
-    imp.normal = glm::normalize(dir);  // going back along -dir goes deeper again
-    return imp;
-  }
-  // Fall back to the far end of the segment, beyond the scene's box.
-  imp.s = far;
-  imp.translation = t + far * dir;
-  imp.relation = classify_impl(c.m, imp.translation, c.s);
-  if (imp.relation == Relation::Penetrating) return std::nullopt;
-  imp.kind = FeatureKind::None;
-  return imp;
 }
 
 }  // namespace ofs
