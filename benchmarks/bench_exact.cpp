@@ -1,5 +1,6 @@
-// Exact core benchmarks: classify and time_of_impact for a ~10k-triangle mover against a
-// ~100k-triangle scene near contact (gap 1e-3, gap 0, penetration 1e-3) and for builtin:lounge;
+// Exact core benchmarks: classify and time_of_impact (FirstTouch, and FirstPenetration slides
+// from a resting contact) for a ~10k-triangle mover against a ~100k-triangle scene near
+// contact (gap 1e-3, gap 0, penetration 1e-3) and for builtin:lounge;
 // the same poses through FCL 0.7 collide() (OBBRSS) with its misclassification count; and the
 // structure build time at grab for 10k / 100k / 1M triangles.
 #include <benchmark/benchmark.h>
@@ -102,6 +103,21 @@ void BM_Toi(benchmark::State& state) {
 }
 BENCHMARK(BM_Toi)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
+// The drag's pattern: resting in contact, slide along the floor until something would be
+// penetrated (FirstPenetration): every resting pair touches at s = 0 and must be told from a
+// crossing. Arg: 0 along +x (nothing met: the box slides off the slab's far edge), 1 obliquely
+// down into the slab (penetrates at once: s = 0).
+void BM_ToiPenetration(benchmark::State& state) {
+  Near& n = near_scene();
+  const glm::dvec3 d = state.range(0) == 0 ? glm::dvec3(1, 0, 0) : glm::dvec3(1, -0.25, 0.5);
+  Impact imp;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, kLateral, d, 0.0, 0.5, *n.st,
+                                                  ImpactUntil::FirstPenetration));
+  state.SetLabel(std::string(imp.hit ? "hit s=" + std::to_string(imp.s) + " " : "miss ") + to_string(imp.relation));
+}
+BENCHMARK(BM_ToiPenetration)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 struct Lounge {
   Scene scene = make_builtin_scene("lounge");
   std::size_t mover = 0;
@@ -142,6 +158,20 @@ void BM_LoungeToi(benchmark::State& state) {
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
 }
 BENCHMARK(BM_LoungeToi)->Unit(benchmark::kMicrosecond);
+
+// The seat cushion resting on the frame, slid along the frame (FirstPenetration, as the
+// drag's guided slide; it rests on the frame and touches the backrest's foot and both
+// armrest tubes): Arg 0 forward along the armrests (+z), 1 forward and up a little.
+void BM_LoungeToiPenetration(benchmark::State& state) {
+  Lounge& l = lounge();
+  const glm::dvec3 t0 = l.scene.parts[l.mover].translation;
+  const glm::dvec3 d = state.range(0) == 0 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 0.05, 1);
+  Impact imp;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, d, 0.0, 0.5, *l.st, ImpactUntil::FirstPenetration));
+  state.SetLabel(std::string(imp.hit ? "hit s=" + std::to_string(imp.s) + " " : "miss ") + to_string(imp.relation));
+}
+BENCHMARK(BM_LoungeToiPenetration)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_BuildStatic(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

@@ -36,6 +36,32 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   if (!sweep_interval(c.m.box, t0, d, s_min, s_max, c.s.bounds, pad0, lo_s, hi_s)) return none;
   if (!std::isfinite(lo_s) || !std::isfinite(hi_s)) return none;
   const double pad = query_pad(c, t0, d, lo_s, hi_s);
+  // FirstPenetration: a static part whose exact box is weakly separated from the mover's by an
+  // axis plane at t0, with d not moving the mover toward it (d_k == 0, or away with s >= 0 on
+  // the whole interval), stays separated for every s of the query: no transversal crossing
+  // and, for closed outward-oriented solids, no interior overlap (the argument of
+  // exact_classify.cpp's header), so none of its pairs can be a candidate. This drops the
+  // resting contacts a slide along a floor or a frame starts from.
+  std::vector<char> apart(c.s.parts.size(), 0);
+  bool any_left = false;
+  for (std::size_t pi = 0; pi < c.s.parts.size(); ++pi) {
+    const ExactStatic::Impl::PartRec& part = c.s.parts[pi];
+    if (until == ImpactUntil::FirstPenetration && part.tri_count > 0) {
+      for (int k = 0; k < 3 && !apart[pi]; ++k) {
+        const bool keeps = d[k] == 0.0 || s_min >= 0.0;
+        if (!keeps) continue;
+        const int up = exact_sum_cmp(c.m.box.lo[k], t0[k], part.rest.hi[k], part.offset[k]);
+        const int down = exact_sum_cmp(part.rest.lo[k], part.offset[k], c.m.box.hi[k], t0[k]);
+        if (((up == 0 || up == 1) && d[k] >= 0.0) || ((down == 0 || down == 1) && d[k] <= 0.0)) apart[pi] = 1;
+      }
+    }
+    if (!apart[pi] && part.tri_count > 0) any_left = true;
+  }
+  if (!any_left) return none;
+  auto apart_node = [&](std::uint32_t j) {
+    const std::uint32_t p = c.s.node_part[j];
+    return p != ExactStatic::Impl::kMixed && apart[p];
+  };
 
   struct Item {
     double key;
@@ -77,6 +103,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   };
   // One pair along the line: a candidate when it touches (or penetrates) no later than best_sup.
   auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut) {
+    if (apart[c.s.part_of[ut]]) return;
     if (!sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup), c.s.set.boxes[ut],
                         pad, e0, e1))
       return;
@@ -148,6 +175,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (it.key > best_sup) break;
     const Bvh::Node& na = A.nodes[it.i];
     const Bvh::Node& nb = B.nodes[it.j];
+    if (apart_node(it.j)) continue;
     if (na.count && nb.count) {
       for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
         for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {

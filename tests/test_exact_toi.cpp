@@ -286,3 +286,67 @@ TEST(ExactToi, FirstTouchFromInsideAClosedPartIsNotCalledContact) {
   EXPECT_EQ(top.relation, Relation::Contact);
   EXPECT_EQ(classify(*w.mv, top.translation, *w.st), Relation::Contact);
 }
+
+// FirstPenetration from resting contacts: parts weakly separated from the mover along an axis
+// that the direction does not close are skipped (exact_toi.cpp); the cases around that rule.
+TEST(ExactToi, FirstPenetrationFromRestingContacts) {
+  const Mesh cube = box_mesh({0, 0, 0}, {1, 1, 1});
+  {
+    // Resting on the floor, sliding along it: never penetrates (runs off the far edge).
+    World w = world({kFloor}, cube);
+    EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 10.0, *w.st, ImpactUntil::FirstPenetration).hit);
+    // Pressed down into it: penetrates at once (s = 0, the start pose itself is Contact).
+    const Impact down = time_of_impact(*w.mv, {0, 0, 0}, {1, -0.5, 0}, 0.0, 1.0, *w.st,
+                                       ImpactUntil::FirstPenetration);
+    ASSERT_TRUE(down.hit);
+    EXPECT_EQ(down.s, 0.0);
+    EXPECT_EQ(down.relation, Relation::Contact);
+    // Lifting away: never.
+    EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {1, 0.5, 0}, 0.0, 1.0, *w.st, ImpactUntil::FirstPenetration).hit);
+    // A negative start (s_min < 0) along a rising line starts below the floor: not skipped;
+    // the crossing starts before s_min, so penetration is reported at s_min.
+    const Impact back = time_of_impact(*w.mv, {0, 0, 0}, {0, 1, 0}, -0.5, 1.0, *w.st, ImpactUntil::FirstPenetration);
+    ASSERT_TRUE(back.hit);
+    EXPECT_EQ(back.s, -0.5);
+  }
+  {
+    // Resting on the floor, touching a wall with its +x face, sliding along the wall (+z):
+    // nothing; into the wall (+x): at once.
+    const Mesh wall = box_mesh({1, 0, -3}, {2, 3, 3});
+    World w = world({kFloor, wall}, cube);
+    EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {0, 0, 1}, 0.0, 1.5, *w.st, ImpactUntil::FirstPenetration).hit);
+    const Impact in = time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0.25}, 0.0, 1.0, *w.st, ImpactUntil::FirstPenetration);
+    ASSERT_TRUE(in.hit);
+    EXPECT_EQ(in.s, 0.0);
+  }
+  {
+    // Inside a closed hollow box, resting on its bottom (boxes not separated: no skipping):
+    // sliding along the bottom meets the far inner wall at x = 2 - 1 = 1 from x = 0.
+    const Mesh hollow_floor = box_mesh({-2, -1, -2}, {2, 0, 2});
+    const Mesh far_wall = box_mesh({2, 0, -2}, {3, 3, 2});
+    World w = world({hollow_floor, far_wall}, cube);
+    const Impact hit = time_of_impact(*w.mv, {-1, 0, 0}, {1, 0, 0}, 0.0, 5.0, *w.st, ImpactUntil::FirstPenetration);
+    ASSERT_TRUE(hit.hit);
+    EXPECT_EQ(hit.s, 2.0);
+    EXPECT_EQ(hit.translation, glm::dvec3(1, 0, 0));
+    EXPECT_EQ(hit.relation, Relation::Contact);
+  }
+  {
+    // Beside a closed box, touching its -x face, top faces coplanar and of the same orientation
+    // (adjacent, no overlap): Contact. Sliding up or down along the face never penetrates (the
+    // boxes stay separated by x = 0); moving in (+x) does at once; from 0.5 away, at s = 0.5.
+    const Mesh big = box_mesh({0, 0, 0}, {4, 4, 4});
+    World w = world({big}, box_mesh({-1, 3, 0}, {0, 4, 1}));
+    EXPECT_EQ(classify(*w.mv, {0, 0, 0}, *w.st), Relation::Contact);
+    EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {0, 1, 0}, 0.0, 2.0, *w.st, ImpactUntil::FirstPenetration).hit);
+    EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0.5}, 0.0, 2.0, *w.st, ImpactUntil::FirstPenetration).hit);
+    const Impact in = time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 2.0, *w.st, ImpactUntil::FirstPenetration);
+    ASSERT_TRUE(in.hit);
+    EXPECT_EQ(in.s, 0.0);
+    const Impact from = time_of_impact(*w.mv, {-0.5, 0, 0}, {1, 0, 0}, 0.0, 2.0, *w.st, ImpactUntil::FirstPenetration);
+    ASSERT_TRUE(from.hit);
+    EXPECT_EQ(from.s, 0.5);
+    EXPECT_EQ(from.translation, glm::dvec3(0, 0, 0));
+    EXPECT_EQ(from.relation, Relation::Contact);
+  }
+}
