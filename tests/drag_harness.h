@@ -39,9 +39,9 @@ inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, co
       run.steps.push_back(s.update(p));
       if (std::getenv("OFS_TEST_VERBOSE")) {
         const DragStep& st = run.steps.back();
-        std::printf("  %s px (%g,%g) t (%.6g,%.6g,%.6g) %s face %d %s\n", technique.c_str(), p.x, p.y,
+        std::printf("  %s px (%g,%g) t (%.6g,%.6g,%.6g) %s face %d %s [%s]\n", technique.c_str(), p.x, p.y,
                     st.translation.x, st.translation.y, st.translation.z, to_string(st.mode),
-                    st.surface_face ? int(*st.surface_face) : -1, to_string(st.relation));
+                    st.surface_face ? int(*st.surface_face) : -1, to_string(st.relation), st.moves.c_str());
       }
     }
   run.final_translation = s.part_translation();

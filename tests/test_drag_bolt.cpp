@@ -76,12 +76,9 @@ TEST_P(BoltTightFit, LooseSeatsWithinTheClearance) {
   expect_seated(r, false);
 }
 
-// Straight down the hole's axis and 35 degrees off it, on the axis and 2.2 to 2.8 px off it.
-INSTANTIATE_TEST_SUITE_P(Working, BoltTightFit,
+// Straight down the hole's axis, 35 and 60 degrees off it; on the axis and 1 to 3 px off it.
+INSTANTIATE_TEST_SUITE_P(Views, BoltTightFit,
                          ::testing::Values(std::make_tuple(0.0, 0.0, 0.0), std::make_tuple(0.0, 2.0, -2.0),
-                                           std::make_tuple(35.0, 0.0, 0.0), std::make_tuple(35.0, -2.0, 1.0)));
-
-// Not yet working (see the closing note of the session that wrote this): 60 degrees off the
-// axis. Run them with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Open, BoltTightFit,
-                         ::testing::Values(std::make_tuple(60.0, 0.0, 0.0), std::make_tuple(60.0, 1.0, -2.0)));
+                                           std::make_tuple(35.0, 0.0, 0.0), std::make_tuple(35.0, -2.0, 1.0),
+                                           std::make_tuple(60.0, 0.0, 0.0), std::make_tuple(60.0, 1.0, -2.0),
+                                           std::make_tuple(60.0, -3.0, 0.0)));

@@ -230,7 +230,9 @@ TEST(StartsPenetrating, APartStoredInsideAnotherCanBeDraggedOut) {
   bool cleared = false;
   for (const DragStep& st : run.steps) {
     if (st.relation != Relation::Penetrating) cleared = true;
-    if (cleared) EXPECT_NE(st.relation, Relation::Penetrating) << "back into penetration at " << st.pixel.x;
+    if (cleared) {
+      EXPECT_NE(st.relation, Relation::Penetrating) << "back into penetration at " << st.pixel.x;
+    }
   }
   EXPECT_TRUE(cleared);
 }

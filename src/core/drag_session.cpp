@@ -6,6 +6,8 @@
 
 #include "geometry/error.h"
 #include "geometry/raycast.h"
+#include "src/core/channel.h"
+#include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
 #include "src/core/surface_choice.h"
 
@@ -14,6 +16,16 @@ namespace ofs {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// |cos| of the angle between a movement plane's normal and the mouse ray below which the
+// plane is seen edge-on and not moved on.
+constexpr double kGrazing = 0.1;
+// How far (pixels at the grab point's depth) a guided slide may take the grab point from the
+// mouse ray: the user's "within 3 px of the hole", plus the press's and the cursor's
+// rounding to whole pixels.
+constexpr double kSlideAllowancePx = 5.0;
+// The least depth gain (pixels) that makes a deepening slide a move rather than a skate.
+constexpr double kDeepenGainPx = 4.0;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -61,6 +73,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     if (i != part) others.push_back(i);
   exact_static_ = std::make_unique<ExactStatic>(scene, others);
   exact_mover_ = std::make_unique<ExactMover>(scene.parts[part]);
+  fit_ = std::make_unique<FitSnap>(scene, part);
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
@@ -162,33 +175,104 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
 // (converged), ran in a channel (two or more independent contacts: a shaft in its hole), or
 // went deep (three times the sideways allowance): the bolt drops in, a part resting on a
 // floor does not skate away.
+double DragSession::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
+  const double depth = std::max(glm::dot(grab_point(t) - ray.origin, ray.direction), 1e-9);
+  return 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
+}
+
 std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                                     SlideKind kind, bool* pinned,
-                                                    const std::vector<glm::dvec3>& supports) const {
-  const glm::dvec3 g = grab_point(from);
-  const double depth = std::max(glm::dot(g - ray.origin, ray.direction), 1e-9);
-  const double pixel = 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
-  SlideCap cap{ray, grab_press_ - start_translation_, 4.0 * pixel};
+                                                    const std::vector<glm::dvec3>& supports,
+                                                    std::vector<glm::dvec3>* met) const {
+  const double pixel = pixel_size_at(from, ray);
+  SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
   if (pinned) *pinned = r.converged && r.constraints >= 3;
   // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
   if (glm::length(r.translation - from) < 0.25 * pixel) return std::nullopt;
-  // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
-  // shaft's walls); a part pushed into a single wall pops, as in the paper.
+  bool accept = false;
   if (kind == SlideKind::Approach) {
+    // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
+    // shaft's walls); a part pushed into a single wall pops, as in the paper.
     bool on_support = !r.normals.empty();
     for (const auto& n : r.normals) {
       bool along = false;
       for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;  // within ~15 deg (facets of a chamfer)
       on_support = on_support && along;
     }
-    if (r.constraints >= 2 || on_support) return r.translation;  // a fit, or still sliding on its support
+    accept = r.constraints >= 2 || on_support;  // a fit, or still sliding on its support
+  } else if (kind == SlideKind::Pull) {
+    // Pull: sideways toward the mouse ray, accepted when a fit guides it (a chamfer into its
+    // hole) and it brings the grab point a pixel or more nearer the cursor, losing at most half that in depth.
+    const double w0 = glm::length(ray_offset(ray, grab_point(from)));
+    const double w1 = glm::length(ray_offset(ray, grab_point(r.translation)));
+    accept = r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
+  } else {
+    const double min_gain = kDeepenGainPx * pixel;
+    accept = !r.reached_goal && gain > min_gain && (r.converged || r.constraints >= 2 || gain > 3.0 * min_gain);
+  }
+  if (!accept) return std::nullopt;
+  if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());
+  return r.translation;
+}
+
+// Channel following. The line comes from the last slide's motion (a slide down a hole moves
+// exactly along its axis once the contacts have centred the shaft); it counts as a channel
+// when the part can move along it and cannot move sideways by the slide allowance.
+void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray) {
+  if (channel_) return;
+  const double pixel = pixel_size_at(t, ray);
+  const double reach = kSlideAllowancePx * pixel;
+  auto free_along = [&](const glm::dvec3& d) {
+    return !time_of_impact(*exact_mover_, t, d, 0.0, reach, *exact_static_, ImpactUntil::FirstPenetration).hit;
+  };
+  for (glm::dvec3 u : lines) {
+    if (glm::length(u) == 0.0) continue;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(u[i]) < 1e-9 * glm::length(u)) u[i] = 0.0;
+    u = glm::normalize(u);
+      if (!laterally_confined(*exact_mover_, *exact_static_, t, u, reach)) continue;
+    // A channel holds on along its line: one allowance further in a free direction the part
+    // is still held (a funnel or a chamfer is free outward but holds nothing there).
+    for (const glm::dvec3& d : {u, -u})
+      if (free_along(d) && laterally_confined(*exact_mover_, *exact_static_, t + reach * d, u, reach)) {
+        channel_ = u;
+        return;
+      }
+  }
+}
+
+// In a channel the part goes to the point of the channel's line nearest the mouse ray, and on
+// deeper while the grab point stays within the slide allowance of the ray (so that a shaft
+// pushed in bottoms out although the cursor is a few pixels short, as a part on a surface
+// rests on the surface behind it), as far as the contacts let it: no surface choice, no pop.
+// Leaves the channel when the part comes out of it or the cursor is more than 40
+// px away from it (the user pulls it out: the usual rules take over).
+std::optional<glm::dvec3> DragSession::follow_channel(const glm::dvec3& from, const Ray& ray) {
+  if (!channel_) return std::nullopt;
+  const glm::dvec3 u = *channel_;
+  const auto near = nearest_on_line(grab_point(from), u, ray);
+  if (!near || near->sin2 < 0.067) return std::nullopt;  // within 15 deg of the ray: the plane rules apply
+  const double pixel = pixel_size_at(from, ray);
+  if (near->distance > 40.0 * pixel) {
+    channel_.reset();
     return std::nullopt;
   }
-  if (r.reached_goal || gain <= cap.max_distance) return std::nullopt;
-  if (r.converged || r.constraints >= 2 || gain > 3.0 * cap.max_distance) return r.translation;
-  return std::nullopt;
+  const double deeper = glm::dot(u, ray.direction) > 0 ? 1.0 : -1.0;
+  const double cap = kSlideAllowancePx * pixel;
+  const double s = near->s + deeper * std::sqrt(std::max(cap * cap - near->distance * near->distance, 0.0) / near->sin2);
+  if (std::abs(s) < 0.25 * pixel) return from;  // stays; the channel holds it
+  SlideCap unlimited{ray, grab_press_ - start_translation_, HUGE_VAL};
+  const SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, from + s * u, unlimited);
+  // Out of the hole: nothing touches and nothing holds it sideways any more (a loose fit
+  // floats inside its clearance without touching).
+  if (relation_at(r.translation) == Relation::Separate &&
+      !laterally_confined(*exact_mover_, *exact_static_, r.translation, u, kSlideAllowancePx * pixel)) {
+    channel_.reset();
+    return std::nullopt;
+  }
+  return r.translation;
 }
 
 DragStep DragSession::update(glm::dvec2 pixel) {
@@ -224,6 +308,15 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   DragStep step;
   const glm::dvec3 t_prev = translation_;
   const std::optional<std::uint32_t> prev_face = current_face_;
+  const auto tch = Clock::now();
+  if (auto along = follow_channel(t_prev, ray)) {
+    step.mode = StepMode::Surface;
+    step.surface_face = current_face_;
+    step.translation = *along;
+    step.moves = "channel";
+    tm.move_ms = ms_since(tch);
+    return step;
+  }
   auto tb = Clock::now();
   // The back-face image. The paper renders it at the previous pose and shifts it by the mouse
   // delta; where the part is on a surface we do better at the same cost: render it where
@@ -257,10 +350,11 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     t1 = move_on_plane(free_plane_normal(), ray);
   } else {
     // The raster proposes (best first); the first candidate with an exact plane the mouse
-    // ray meets decides the plane of motion.
+    // ray meets decides the plane of motion. A plane seen within ~6 degrees of edge-on (a
+    // hole's wall seen from above) is skipped: the ray meets it arbitrarily far away.
     for (const SurfaceCandidate& c : cands) {
       auto plane = face_plane(scene_, c.face);
-      if (!plane) continue;
+      if (!plane || std::abs(glm::dot(plane->normal, ray.direction)) < kGrazing) continue;
       t1 = move_on_plane(plane->normal, ray);
       if (!t1) continue;
       step.mode = StepMode::Surface;
@@ -275,15 +369,46 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   }
   if (!t1) t1 = t_prev;  // the ray is parallel to every plane: stay
   glm::dvec3 t2 = *t1;
+  step.moves = step.mode == StepMode::Free ? "free" : "plane";
   const auto tc = Clock::now();
   // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,
   // the slide and the pop stay exact either way).
   bool penetrating = !stuck_ && checker_->relation(t2) == Relation::Penetrating;
   tm.check_ms += ms_since(tc);
+  // Every accepted slide leaves its contact normals and its motion, from which a channel may
+  // be recognised after the step.
+  std::vector<glm::dvec3> met, lines;
+  auto slide = [&](const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind, bool* pinned = nullptr,
+                   const std::vector<glm::dvec3>& supports = {}) {
+    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met);
+    if (r) {
+      lines.push_back(*r - from);
+      step.moves += kind == SlideKind::Approach ? " approach" : kind == SlideKind::Pull ? " pull" : " deepen";
+    }
+    return r;
+  };
+  auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr) {
+    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned);
+  };
+  // Centred by flush face pairs (a shaft stuck at its hole's mouth), then on along the fit's
+  // channel: only when that goes in.
+  auto fit_in = [&]() -> std::optional<glm::dvec3> {
+    auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, t_prev, kSlideAllowancePx * pixel_size_at(t_prev, ray));
+    if (!flush || flush->translation == t_prev) return std::nullopt;
+    maybe_enter_channel({flush->axis}, flush->translation, ray);
+    if (!channel_) return std::nullopt;
+    auto along = follow_channel(flush->translation, ray);
+    if (!along) {
+      channel_.reset();
+      return std::nullopt;
+    }
+    step.moves += " fit channel";
+    return along;
+  };
   if (!penetrating && step.mode == StepMode::Surface) {
-    if (auto snapped = snap_along(t2, ray)) t2 = *snapped;
+    if (auto snapped = snap_along(t2, ray)) t2 = *snapped, step.moves += " snap";
     // A snap blocked short of a fit (a shaft over its hole, off-axis by a pixel): slide on.
-    if (auto slid = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *slid;
+    if (auto slid = deepen(t2)) t2 = *slid;
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
@@ -294,14 +419,19 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     for (auto f : {prev_face, step.surface_face})
       if (f)
         if (auto plane = face_plane(scene_, *f)) supports.push_back(plane->normal);
-    if (auto slid = guided_slide(t_prev, t2, ray, SlideKind::Approach, &pinned, supports)) {
+    if (auto fitted = fit_in()) {
+      t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
+    } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
-      if (auto deeper = guided_slide(t2, t2 + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen)) t2 = *deeper;
-    } else if (auto deeper = guided_slide(t_prev, t_prev + 2.0 * scene_size_ * ray.direction, ray, SlideKind::Deepen,
-                                          &pinned_deeper)) {
+      if (auto deeper = deepen(t2)) t2 = *deeper;
+    } else if (auto pulled = slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull)) {
+      t2 = *pulled;  // toward the cursor, guided by a fit (a steep view of a chamfer)
+      if (auto deeper = deepen(t2)) t2 = *deeper;
+    } else if (auto deeper = deepen(t_prev, &pinned_deeper)) {
       t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
     } else if (pinned || pinned_deeper) {
       t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
+      step.moves += " pinned";
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
                  SurfaceChoiceOptions neg = so;
                  neg.allow_negative = true;
@@ -309,14 +439,24 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
                  return neg;
                }()), ray)) {
       t2 = landed->translation;
+      step.moves += " landed";
       step.mode = StepMode::Popped;
       step.surface_face = current_face_ = landed->face;
     } else if (auto popped = pop_along(t2, ray)) {
       t2 = *popped;  // no surface to land on: just in front of what was hit, along the ray
+      step.moves += " popped";
       step.mode = StepMode::Popped;
     } else {
       t2 = t_prev;  // nowhere to go along this ray: keep the last valid pose
+      step.moves += " kept";
     }
+  }
+  if (!lines.empty()) {
+    // The channel's line: the one the contact normals agree on, else the last slide's motion.
+    std::vector<glm::dvec3> candidates;
+    if (auto u = channel_axis(met)) candidates.push_back(*u);
+    candidates.push_back(lines.back());
+    maybe_enter_channel(candidates, t2, ray);
   }
   tm.move_ms = ms_since(tmv);
   step.translation = t2;
@@ -403,11 +543,7 @@ DragStep DragSession::step_constrained(const Ray& ray) {
   } else {
     // One axis: the point of the axis line through the grab point nearest the mouse ray.
     const glm::dvec3 a(tq.axis_x, tq.axis_y, tq.axis_z);
-    const glm::dvec3 g = grab_point(translation_);
-    const glm::dvec3 w = g - ray.origin;
-    const double b = glm::dot(a, ray.direction), d = glm::dot(a, w), e = glm::dot(ray.direction, w);
-    const double den = 1.0 - b * b;
-    if (den > 1e-12) t1 = translation_ + ((b * e - d) / den) * a;
+    if (auto near = nearest_on_line(grab_point(translation_), a, ray)) t1 = translation_ + near->s * a;
   }
   step.translation = t1 ? *t1 : translation_;
   return step;

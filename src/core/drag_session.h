@@ -14,6 +14,8 @@
 #include "geometry/scene.h"
 #include "render/renderer.h"
 #include "src/core/collision_check.h"
+#include "src/core/fit_snap.h"
+#include "src/core/guided_slide.h"
 #include "src/core/surface_choice.h"
 #include "src/core/technique.h"
 
@@ -40,6 +42,9 @@ struct DragStep {
   std::optional<std::uint32_t> surface_face;  // global face id of the movement surface
   Relation relation = Relation::Separate;     // exact classification of the resulting pose
   StepTimings timings;
+  // What moved the part, in order, space-separated (for tests and diagnostics): plane, snap,
+  // approach, pull, deepen, channel, pinned, landed, popped, kept, free.
+  std::string moves;
 };
 
 class DragSession {
@@ -80,10 +85,18 @@ class DragSession {
   };
   std::optional<Landing> land_on_surfaces(const glm::dvec3& t, const std::vector<SurfaceCandidate>& cands,
                                           const Ray& ray) const;
-  enum class SlideKind { Approach, Deepen };
+  enum class SlideKind { Approach, Pull, Deepen };
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                          SlideKind kind, bool* pinned = nullptr,
-                                         const std::vector<glm::dvec3>& supports = {}) const;
+                                         const std::vector<glm::dvec3>& supports = {},
+                                         std::vector<glm::dvec3>* met = nullptr) const;
+  // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
+  // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
+  std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
+  // After a step that slid: enter a channel when one of the candidate lines (from the
+  // slides' contact normals and motion) is free at `t` and the part cannot move sideways off it.
+  void maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray);
+  double pixel_size_at(const glm::dvec3& t, const Ray& ray) const;
   void check_pixel(glm::dvec2 pixel) const;
 
   const Scene& scene_;
@@ -95,6 +108,7 @@ class DragSession {
   ItemDepth static_front_;
   std::unique_ptr<ExactStatic> exact_static_;
   std::unique_ptr<ExactMover> exact_mover_;
+  std::unique_ptr<FitSnap> fit_;  // flush-face corrections into fits
   // The technique's interpenetration check (exact or framebuffer); DragStep::relation is
   // always the exact classification, so that a framebuffer run reports what really happened.
   std::unique_ptr<CollisionChecker> checker_;
@@ -108,6 +122,7 @@ class DragSession {
   double tie_tolerance_ = 0.0;   // raster depth tolerance
   double begin_ms_ = 0.0;
   bool stuck_ = false;           // pressed while interpenetrating: free until clear
+  std::optional<glm::dvec3> channel_;  // the line the contacts confine the part to, if any
 };
 
 }  // namespace ofs

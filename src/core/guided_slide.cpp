@@ -70,15 +70,8 @@ double cap_limit(const glm::dvec3& w0, const glm::dvec3& wv, double cap, double 
   return std::clamp(root, 0.0, s_max);
 }
 
-glm::dvec3 ray_offset(const Ray& ray, const glm::dvec3& p) {
-  glm::dvec3 q = p - ray.origin;
-  return q - glm::dot(q, ray.direction) * ray.direction;
-}
+}  // namespace
 
-// A pose the contacts pin down (a bolt centred in its hole) is a rational point that legs of
-// rounded doubles approach only to within ulps, while a zero-clearance fit admits no pose
-// off it. Try the nearest points of coarser dyadic grids (2^-32 .. 2^-48 m, where scene
-// coordinates usually live): the first that the exact check accepts, near enough, wins.
 std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
                                          double tolerance) {
   for (int k = 32; k <= 48; k += 4) {
@@ -91,7 +84,10 @@ std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactSta
   return std::nullopt;
 }
 
-}  // namespace
+glm::dvec3 ray_offset(const Ray& ray, const glm::dvec3& p) {
+  glm::dvec3 q = p - ray.origin;
+  return q - glm::dot(q, ray.direction) * ray.direction;
+}
 
 glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dvec3>& normals) {
   auto feasible = [&](const glm::dvec3& x) {

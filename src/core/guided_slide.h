@@ -2,6 +2,7 @@
 // a part from a valid pose toward a goal pose, sliding along the contacts that block it with
 // exact time-of-impact legs, as a chamfer guides a real bolt into its hole.
 #pragma once
+#include <optional>
 #include <vector>
 
 #include "geometry/camera.h"
@@ -25,6 +26,16 @@ struct SlideResult {
   int constraints = 0;          // independent contact normals active at the end
   std::vector<glm::dvec3> normals;  // the contact normals met, in order
 };
+
+// The offset of point p from the ray's line, orthogonal to the ray (zero when p is on it).
+glm::dvec3 ray_offset(const Ray& ray, const glm::dvec3& p);
+
+// A pose the contacts pin down (a bolt centred in its hole) is a rational point that rounded
+// doubles approach only to within ulps, while a zero-clearance fit admits no pose off it: the
+// nearest points of coarser dyadic grids (2^-32 .. 2^-48 m, where scene coordinates usually
+// live) within `tolerance` of t, the first that does not penetrate (exact check), or nothing.
+std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
+                                         double tolerance);
 
 // Projection of v onto the cone {x : dot(n_i, x) >= 0 for all i} (nearest point), by
 // enumerating active sets of up to three normals. Exact enough for steering: the legs it

@@ -1,0 +1,64 @@
+// Channels: the line of a rank-two contact set, lateral confinement, the nearest point to a ray.
+#include "src/core/channel.h"
+
+#include <cmath>
+
+namespace ofs {
+
+std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals) {
+  // Each pair of independent normals proposes its cross product; the proposal orthogonal to
+  // the most normals wins (the walls of a hole, not the facets of its chamfer). Ties: the
+  // pair furthest from parallel.
+  std::optional<glm::dvec3> best;
+  int best_support = 0;
+  double best_len = 0.0;
+  std::vector<glm::dvec3> unit;
+  for (const auto& n : normals)
+    if (glm::length(n) > 0) unit.push_back(glm::normalize(n));
+  for (std::size_t i = 0; i < unit.size(); ++i)
+    for (std::size_t j = i + 1; j < unit.size(); ++j) {
+      const glm::dvec3 c = glm::cross(unit[i], unit[j]);
+      const double len = glm::length(c);
+      if (len < 1e-6) continue;
+      const glm::dvec3 u = c / len;
+      int support = 0;
+      for (const auto& n : unit) support += std::abs(glm::dot(n, u)) <= 1e-6;
+      if (support > best_support || (support == best_support && len > best_len))
+        best = u, best_support = support, best_len = len;
+    }
+  if (!best) return std::nullopt;
+  glm::dvec3 u = *best;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(u[i]) < 1e-9) u[i] = 0.0;
+  return glm::normalize(u);
+}
+
+bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
+                        const glm::dvec3& axis, double reach) {
+  // An orthonormal pair spanning the plane orthogonal to the axis.
+  const glm::dvec3 helper = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 p = glm::normalize(glm::cross(axis, helper));
+  const glm::dvec3 q = glm::cross(axis, p);
+  for (int k = 0; k < 8; ++k) {
+    const double a = k * M_PI / 4.0;
+    const glm::dvec3 w = std::cos(a) * p + std::sin(a) * q;
+    const Impact imp = time_of_impact(mover, t, w, 0.0, reach, scene, ImpactUntil::FirstPenetration);
+    if (!imp.hit) return false;
+  }
+  return true;
+}
+
+std::optional<LineToRay> nearest_on_line(const glm::dvec3& g, const glm::dvec3& axis, const Ray& ray) {
+  const glm::dvec3 w = g - ray.origin;
+  const double b = glm::dot(axis, ray.direction), d = glm::dot(axis, w), e = glm::dot(ray.direction, w);
+  const double sin2 = 1.0 - b * b;
+  if (sin2 <= 1e-12) return std::nullopt;
+  LineToRay r;
+  r.s = (b * e - d) / sin2;
+  r.sin2 = sin2;
+  const glm::dvec3 x = w + r.s * axis;
+  r.distance = glm::length(x - glm::dot(x, ray.direction) * ray.direction);
+  return r;
+}
+
+}  // namespace ofs
