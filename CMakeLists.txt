@@ -103,7 +103,10 @@ if(OFS_VIEWER_SRC)
   # cli_common.cpp: the same camera rules (camera_for, fit_depth_range) as `ofs replay`.
   add_executable(ofs-viewer ${OFS_VIEWER_SRC} src/cli/cli_common.cpp)
   target_link_libraries(ofs-viewer PRIVATE ofs_core glfw PkgConfig::IMGUI PkgConfig::STB)
-  if(TARGET test_viewer)
-    add_dependencies(test_viewer ofs-viewer)
-  endif()
+  # The viewer tests start ofs-viewer and compare with ofs replay: both must be current.
+  foreach(t test_viewer test_viewer_input)
+    if(TARGET ${t})
+      add_dependencies(${t} ofs-viewer)
+    endif()
+  endforeach()
 endif()
