@@ -26,6 +26,9 @@ constexpr double kGrazing = 0.1;
 constexpr double kSlideAllowancePx = 5.0;
 // The least depth gain (pixels) that makes a deepening slide a move rather than a skate.
 constexpr double kDeepenGainPx = 4.0;
+// A part held by its contacts (in a channel, or pinned in a pocket) stays held until the
+// cursor is this far (pixels) from its grab point: then the user is pulling it out.
+constexpr double kBreakawayPx = 40.0;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -247,15 +250,15 @@ void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, cons
 // deeper while the grab point stays within the slide allowance of the ray (so that a shaft
 // pushed in bottoms out although the cursor is a few pixels short, as a part on a surface
 // rests on the surface behind it), as far as the contacts let it: no surface choice, no pop.
-// Leaves the channel when the part comes out of it or the cursor is more than 40
-// px away from it (the user pulls it out: the usual rules take over).
+// Leaves the channel when the part comes out of it or the cursor is kBreakawayPx away from
+// it (the user pulls it out: the usual rules take over).
 std::optional<glm::dvec3> DragSession::follow_channel(const glm::dvec3& from, const Ray& ray) {
   if (!channel_) return std::nullopt;
   const glm::dvec3 u = *channel_;
   const auto near = nearest_on_line(grab_point(from), u, ray);
   if (!near || near->sin2 < 0.067) return std::nullopt;  // within 15 deg of the ray: the plane rules apply
   const double pixel = pixel_size_at(from, ray);
-  if (near->distance > 40.0 * pixel) {
+  if (near->distance > kBreakawayPx * pixel) {
     channel_.reset();
     return std::nullopt;
   }
@@ -429,7 +432,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       if (auto deeper = deepen(t2)) t2 = *deeper;
     } else if (auto deeper = deepen(t_prev, &pinned_deeper)) {
       t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
-    } else if (pinned || pinned_deeper) {
+    } else if ((pinned || pinned_deeper) &&
+               glm::length(ray_offset(ray, grab_point(t_prev))) <= kBreakawayPx * pixel_size_at(t_prev, ray)) {
       t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
       step.moves += " pinned";
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {

@@ -1,0 +1,156 @@
+// The pieces that seat a part in a fit: channels (a line the contacts hold the part on), the
+// fit snap (flush face pairs vote for the centring correction), and the breakaway of a part
+// held in a pocket once the cursor is far from it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "drag_harness.h"
+#include "geometry/builtin_params.h"
+#include "src/core/channel.h"
+#include "src/core/fit_snap.h"
+
+using namespace ofs;
+using namespace ofs::testing;
+using namespace ofs::builtin;
+
+namespace {
+
+struct Bolt {
+  Scene scene;
+  std::size_t bolt = 0;
+  std::unique_ptr<ExactMover> mover;
+  std::unique_ptr<ExactStatic> plate;
+  explicit Bolt(const char* name) : scene(make_builtin_scene(name)) {
+    bolt = scene.part_index("bolt");
+    mover = std::make_unique<ExactMover>(scene.parts[bolt]);
+    plate = std::make_unique<ExactStatic>(scene, std::vector<std::size_t>{scene.part_index("plate")});
+  }
+  // The translation that puts the bolt on the hole's axis, its tip dy below the plate's top.
+  static glm::dvec3 on_axis(double dy) { return {kHoleX - kBoltStartX, -dy, kHoleZ - kBoltStartZ}; }
+};
+
+const double kReach = 6.7e-4;  // 5 px at the bolt's depth in the drag tests
+
+}  // namespace
+
+TEST(Channel, AxisOfAHolesWallNormalsIsTheHoleAxisExactly) {
+  // Wall normals of a 48-gon hole around y, plus two chamfer facets that lean inward.
+  std::vector<glm::dvec3> normals;
+  for (int k = 0; k < 6; ++k) {
+    const double a = (k + 0.5) * 2.0 * M_PI / 48.0;
+    normals.push_back({-std::cos(a), 0.0, -std::sin(a)});
+  }
+  normals.push_back(glm::normalize(glm::dvec3(-1, 1, 0)));
+  normals.push_back(glm::normalize(glm::dvec3(0, 1, -1)));
+  auto u = channel_axis(normals);
+  ASSERT_TRUE(u);
+  EXPECT_EQ(u->x, 0.0);
+  EXPECT_EQ(u->z, 0.0);
+  EXPECT_EQ(std::abs(u->y), 1.0);
+  EXPECT_FALSE(channel_axis({{1, 0, 0}}));
+  EXPECT_FALSE(channel_axis({{1, 0, 0}, {1, 0, 0}}));
+}
+
+TEST(Channel, NearestPointOfALineToARay) {
+  const Ray ray{{0, 0, 5}, {0, 0, -1}};
+  auto n = nearest_on_line({1, 2, 0}, {0, 1, 0}, ray);
+  ASSERT_TRUE(n);
+  EXPECT_DOUBLE_EQ(n->s, -2.0);
+  EXPECT_DOUBLE_EQ(n->distance, 1.0);
+  EXPECT_DOUBLE_EQ(n->sin2, 1.0);
+  EXPECT_FALSE(nearest_on_line({1, 2, 0}, {0, 0, 1}, ray));  // parallel
+}
+
+TEST(Channel, AShaftInItsHoleIsHeldSidewaysAPartOnTheFloorIsNot) {
+  Bolt tight("bolt-plate"), loose("bolt-plate-loose");
+  const glm::dvec3 down(0, -1, 0);
+  EXPECT_TRUE(laterally_confined(*tight.mover, *tight.plate, Bolt::on_axis(0.006), down, kReach));
+  EXPECT_TRUE(laterally_confined(*loose.mover, *loose.plate, Bolt::on_axis(0.006), down, kReach));
+  // Resting beside the hole on the plate's top: free sideways.
+  EXPECT_FALSE(laterally_confined(*tight.mover, *tight.plate, glm::dvec3(0.0), down, kReach));
+}
+
+TEST(FitSnap, CentresAShaftStuckAtTheMouthOfAZeroClearanceHole) {
+  Bolt b("bolt-plate");
+  FitSnap fit(b.scene, b.bolt);
+  // Off the axis by 2.2e-5 and 2.8e-5 m with the tip in the chamfer: Separate, and it cannot go in.
+  const glm::dvec3 stuck = Bolt::on_axis(0.00196) + glm::dvec3(2.17e-5, 0.0, 2.83e-5);
+  ASSERT_EQ(classify(*b.mover, stuck, *b.plate), Relation::Separate);
+  ASSERT_TRUE(time_of_impact(*b.mover, stuck, {0, -1, 0}, 0.0, 0.01, *b.plate, ImpactUntil::FirstPenetration).hit);
+  auto f = fit.flush_pose(*b.mover, *b.plate, stuck, kReach);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->translation.x, kHoleX - kBoltStartX);  // exactly on the axis
+  EXPECT_EQ(f->translation.z, kHoleZ - kBoltStartZ);
+  EXPECT_LE(std::abs(f->translation.y - stuck.y), std::ldexp(1.0, -32));  // along the axis: onto the grid only
+  EXPECT_EQ(f->axis, glm::dvec3(0, -1, 0) * (f->axis.y < 0 ? 1.0 : -1.0));
+  // From there it goes all the way down, in contact.
+  const Impact in = time_of_impact(*b.mover, f->translation, {0, -1, 0}, 0.0, 0.05, *b.plate, ImpactUntil::FirstPenetration);
+  ASSERT_TRUE(in.hit);
+  EXPECT_EQ(in.translation.y, -kShaftLength);
+  EXPECT_EQ(classify(*b.mover, in.translation, *b.plate), Relation::Contact);
+}
+
+TEST(FitSnap, CentresALooseShaftWithEqualClearance) {
+  Bolt b("bolt-plate-loose");
+  FitSnap fit(b.scene, b.bolt);
+  const glm::dvec3 stuck = Bolt::on_axis(0.00145) + glm::dvec3(4.0e-4, 0.0, -4.4e-4);
+  auto f = fit.flush_pose(*b.mover, *b.plate, stuck, kReach);
+  ASSERT_TRUE(f);
+  const double off = std::hypot(f->translation.x - (kHoleX - kBoltStartX), f->translation.z - (kHoleZ - kBoltStartZ));
+  EXPECT_LE(off, 1e-9);  // the middle of the clearance, on the dyadic grid
+  EXPECT_NE(classify(*b.mover, f->translation, *b.plate), Relation::Penetrating);
+}
+
+TEST(FitSnap, NothingToCentreOnAFlatFloor) {
+  Scene s = make_builtin_scene("blocks");
+  FitSnap fit(s, s.part_index("P"));
+  // P resting on its block: flush with it, but no walls around an axis to centre between.
+  for (const auto& c : fit.corrections(s.parts[s.part_index("P")].translation, 0.01)) EXPECT_LT(c.prism, 3);
+}
+
+TEST(DragFits, SeatedFromSixtyDegreesThroughAChannelAndLiftedBackAlongIt) {
+  Scene s = make_builtin_scene("bolt-plate");
+  const double t = 60.0 * M_PI / 180.0, dist = 0.16;
+  const Camera cam = look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
+  const Viewport vp{800, 600};
+  const glm::dvec3 head_top{kBoltStartX, kBoltStartY + kShaftLength + kHeadHeight, kBoltStartZ};
+  const glm::dvec2 press = pixel_of(cam, vp, head_top);
+  const glm::dvec2 over = pixel_of(cam, vp, {kHoleX, head_top.y, kHoleZ});
+  const glm::dvec2 seated = pixel_of(cam, vp, {kHoleX, head_top.y - kShaftLength, kHoleZ});
+  const glm::dvec2 half = pixel_of(cam, vp, {kHoleX, head_top.y - 0.5 * kShaftLength, kHoleZ});
+  DragRun r = drag(s, "bolt", cam, vp, {press, over, {over.x, seated.y}, {over.x, half.y}}, "ofs", 20);
+  bool channel = false, seated_once = false;
+  for (const DragStep& st : r.steps) {
+    EXPECT_NE(st.relation, Relation::Penetrating);
+    channel = channel || st.moves.find("channel") != std::string::npos;
+    seated_once = seated_once || st.translation.y == -kShaftLength;
+  }
+  EXPECT_TRUE(channel);
+  EXPECT_TRUE(seated_once);
+  // Back up to half depth: still on the axis, in contact, about halfway up.
+  const glm::dvec3 fin = r.final_translation;
+  EXPECT_EQ(fin.x, kHoleX - kBoltStartX);
+  EXPECT_EQ(fin.z, kHoleZ - kBoltStartZ);
+  EXPECT_NEAR(fin.y, -0.5 * kShaftLength, 0.15 * kShaftLength);
+  EXPECT_EQ(r.steps.back().relation, Relation::Contact);
+}
+
+TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
+  // The lounge's seat cushion pushed into its backrest: held while the cursor is near (the
+  // contacts pin it), popped out once the cursor is 40 px from its grab point.
+  Scene s = make_builtin_scene("lounge");
+  const Camera cam = s.cameras.at(0);
+  const Viewport vp{800, 600};
+  const std::vector<glm::dvec2> path{pixel_of(cam, vp, {0.0, 0.43, 0.3}), pixel_of(cam, vp, {0.15, 0.43, -0.1})};
+  DragRun r = drag(s, "seat-cushion", cam, vp, path, "ofs", 59);
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_NE(r.steps.front().moves.find("pinned"), std::string::npos);
+  std::size_t first_out = r.steps.size();
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    EXPECT_NE(r.steps[i].relation, Relation::Penetrating) << "step " << i;
+    if (first_out == r.steps.size() && r.steps[i].moves.find("pinned") == std::string::npos) first_out = i;
+  }
+  ASSERT_LT(first_out, r.steps.size()) << "never broke away";
+  EXPECT_NE(r.final_translation, s.parts[s.part_index("seat-cushion")].translation);
+}
