@@ -298,9 +298,13 @@ struct PairLine {
   bool has_exit = false;
   SValue exit_s;
 };
+// want_exact: the exact pass, with SValue::exact filled for the values listed in `values`
+// (bits below; the others then hold enclosures only). Without it: intervals (the exact pass
+// only when an interval sign is uncertain), every iv tight (a point when exactly a double).
+enum : unsigned { kLineLo = 1, kLineHi = 2, kLinePen = 4, kLineExit = 8, kLineAll = 15 };
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
                    double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
-                   bool want_exact);
+                   bool want_exact, unsigned values = kLineAll);
 
 // A cheap exact certificate that pair_line(...).pen is false for a pair whose planes are
 // certainly not parallel: some direction n (a face normal or an edge cross product) on which,

@@ -103,8 +103,14 @@ inline glm::dvec3 constraint_normal(const P3<EX>& n, int ks) {
   if (!(len > 0) || !std::isfinite(len)) return glm::dvec3(0.0);
   return (ks > 0 ? -1.0 : 1.0) * v / len;
 }
-inline SValue to_svalue(const Fr& f, bool want_exact) {
+inline SValue to_svalue(const Fr& f, bool want_exact, bool tight = true) {
   SValue s;
+  if (!want_exact && !tight) {
+    // An enclosure only (no Gmpq): the caller does not use this value.
+    Protect protect;
+    s.iv = IA(CGAL::to_interval(f.n)) / IA(CGAL::to_interval(f.d));
+    return s;
+  }
   Q qv = Q(f.n) / Q(f.d);
   s.iv = IA(CGAL::to_interval(qv));
   if (want_exact) {
@@ -116,7 +122,10 @@ inline SValue to_svalue(const Fr& f, bool want_exact) {
 
 PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
                       double s_min, double s_max, const glm::dvec3 bd[3], const glm::dvec3& q,
-                      bool closed_both, bool want_exact) {
+                      bool closed_both, bool want_exact, unsigned values) {
+  // Exact values asked for: only those in `values`; the others get a plain enclosure.
+  auto want = [&](unsigned bit) { return want_exact && (values & bit); };
+  auto tight = [&](unsigned bit) { return !want_exact || (values & bit); };
   PairLine out;
   const P3<EX> a[3] = {P3<EX>(ad[0]), P3<EX>(ad[1]), P3<EX>(ad[2])};
   const P3<EX> b[3] = {P3<EX>(bd[0]), P3<EX>(bd[1]), P3<EX>(bd[2])};
@@ -172,19 +181,19 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
   if (less(hi, lo)) return out;
   if (out.lo_axis < 0) out.lo_n = out.raw_n;
   out.touch = true;
-  out.lo = to_svalue(lo, want_exact);
-  out.hi = to_svalue(hi, want_exact);
+  out.lo = to_svalue(lo, want(kLineLo), tight(kLineLo));
+  out.hi = to_svalue(hi, want(kLineHi), tight(kLineHi));
   if (out.raw_axis < 0) out.raw_axis = ax.parallel ? 3 : 1;
   const Fr fmin = fr(s_min), fmax = fr(s_max);
   if (!ax.parallel) {
     if (strict && has_olo && less(olo, ohi)) {
       out.has_exit = true;
-      out.exit_s = to_svalue(ohi, want_exact);
+      out.exit_s = to_svalue(ohi, want(kLineExit), tight(kLineExit));
       Fr entry = less(olo, fmin) ? fmin : olo;
       Fr stop = less(ohi, fmax) ? ohi : fmax;
       if (less(entry, stop)) {
         out.pen = true;
-        out.pen_s = to_svalue(entry, want_exact);
+        out.pen_s = to_svalue(entry, want(kLinePen), tight(kLinePen));
         out.pen_axis = less(olo, fmin) ? -1 : olo_axis;
         out.pen_n = olo_n;
       }
@@ -193,7 +202,7 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
     if (normal_moves) {
       if ((!has_olo || less(olo, s_plane)) && (!has_ohi || less(s_plane, ohi))) {
         out.pen = true;
-        out.pen_s = to_svalue(s_plane, want_exact);
+        out.pen_s = to_svalue(s_plane, want(kLinePen), tight(kLinePen));
         out.pen_axis = 3;
         out.pen_n = plane_n;
       }
@@ -202,7 +211,7 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
       Fr stop = less(ohi, fmax) ? ohi : fmax;
       if (less(entry, stop)) {
         out.pen = true;
-        out.pen_s = to_svalue(entry, want_exact);
+        out.pen_s = to_svalue(entry, want(kLinePen), tight(kLinePen));
         out.pen_axis = less(olo, fmin) ? -1 : 4;
         out.pen_n = olo_n;
       }
@@ -215,7 +224,7 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
 
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
                    double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
-                   bool want_exact) {
+                   bool want_exact, unsigned values) {
   if (!want_exact) {
     Protect protect;
     try {
@@ -223,7 +232,7 @@ PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3
     } catch (const Uncertain&) {
     }
   }
-  return pair_line_ex(a, t0, d, s_min, s_max, b, q, closed_both, want_exact);
+  return pair_line_ex(a, t0, d, s_min, s_max, b, q, closed_both, want_exact, values);
 }
 
 }  // namespace exact

@@ -230,7 +230,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   auto exact_value = [&](const Cand& cd, Q& v) {
     glm::dvec3 a[3], b[3];
     c.tri(cd.mt, cd.ut, a, b);
-    const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cd.ut), c.closed_both(cd.ut), true);
+    const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cd.ut), c.closed_both(cd.ut), true,
+                                  until == ImpactUntil::FirstTouch ? kLineLo : kLinePen);
     const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
     if (ok) v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
     return ok;
@@ -337,7 +338,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   glm::dvec3 a[3], b[3];
   c.tri(cands[win].mt, cands[win].ut, a, b);
   const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cands[win].ut),
-                                c.closed_both(cands[win].ut), true);
+                                c.closed_both(cands[win].ut), true, 0u);  // axes and normals only
   int axis = until == ImpactUntil::FirstTouch ? pl.lo_axis : pl.pen_axis;
   imp.normal = until == ImpactUntil::FirstTouch ? pl.lo_n : pl.pen_n;
   if (axis < 0) axis = pl.raw_axis;
