@@ -21,7 +21,8 @@
 //      (For (5): M inside P would put M in {y <= c} n {y >= c}, a flat solid.)
 // So such a part contributes Contact or nothing: its pairs are only tested for touching,
 // and once one touches, none of its pairs (and no BVH subtree holding only its triangles) is
-// visited again. This is exact (the box comparison is an exact sign of sums of doubles), and
+// visited again. Before that, only pairs whose triangles both reach the separating plane can
+// touch (every common point lies on it), so the others are dropped by double comparisons. This is exact (the box comparison is an exact sign of sums of doubles), and
 // it turns the common resting contact (a box on a floor, a cushion on a frame) from an
 // enumeration of every touching coplanar pair into a search for the first touching pair.
 #include <algorithm>
@@ -41,11 +42,38 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   std::vector<char> touched(s.parts.size(), 0);
   // Parts whose exact box is weakly separated from the mover's (see the header): touch only.
   std::vector<char> sep(s.parts.size(), 0);
-  for (std::size_t pi = 0; pi < s.parts.size(); ++pi)
-    sep[pi] = s.parts[pi].tri_count > 0 && boxes_weakly_separated(m.box, t, s.parts[pi].rest, s.parts[pi].offset);
-  auto done_with = [&](std::uint32_t node) {
-    const std::uint32_t p = s.node_part[node];
-    return p != ExactStatic::Impl::kMixed && sep[p] && touched[p];
+  // Every touch of a separated part lies on the separating plane x_k = c: the mover's extreme
+  // face of its box (lo_k when it is on the + side) and the part's (hi_k) must both be on it,
+  // exactly (else the part is never touched: `done`), and a pair can touch only if both its
+  // triangles reach it: the mover triangle's exact box shares the mover's extreme coordinate
+  // and a static vertex has the part's (the translations are common to each side, so these
+  // are plain double comparisons).
+  std::vector<std::int8_t> sep_axis(s.parts.size(), 0), sep_side(s.parts.size(), 0);
+  std::vector<char> done(s.parts.size(), 0);  // separated: touched already, or never touching
+  for (std::size_t pi = 0; pi < s.parts.size(); ++pi) {
+    const ExactStatic::Impl::PartRec& part = s.parts[pi];
+    int k = 0, side = 0;
+    sep[pi] = part.tri_count > 0 && boxes_weakly_separated(m.box, t, part.rest, part.offset, &k, &side);
+    sep_axis[pi] = static_cast<std::int8_t>(k);
+    sep_side[pi] = static_cast<std::int8_t>(side);
+    if (sep[pi])
+      done[pi] = (side > 0 ? exact_sum_cmp(m.box.lo[k], t[k], part.rest.hi[k], part.offset[k])
+                           : exact_sum_cmp(part.rest.lo[k], part.offset[k], m.box.hi[k], t[k])) != 0;
+  }
+  auto mover_reaches = [&](const Box& b, std::size_t p) {
+    const int k = sep_axis[p];
+    return sep_side[p] > 0 ? b.lo[k] == m.box.lo[k] : b.hi[k] == m.box.hi[k];
+  };
+  // Node pairs: none for a part that is done; else the mover node must reach the plane, and
+  // the static node (padded world box) must not be strictly short of the mover's extreme.
+  auto skip = [&](std::uint32_t i, std::uint32_t j) {
+    const std::uint32_t p = s.node_part[j];
+    if (p == ExactStatic::Impl::kMixed || !sep[p]) return false;
+    if (done[p] || !mover_reaches(m.set.bvh.nodes[i].box, p)) return true;
+    const int k = sep_axis[p];
+    const Box& sb = s.set.bvh.nodes[j].box;
+    return sep_side[p] > 0 ? exact_sum_cmp(m.box.lo[k], t[k], sb.hi[k], 0.0) == 1
+                           : exact_sum_cmp(sb.lo[k], 0.0, m.box.hi[k], t[k]) == 1;
   };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sample_mover;  // (mover tri, part)
   std::vector<std::uint32_t> sample_static;                           // static tri
@@ -56,11 +84,15 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const std::uint32_t pi = s.part_of[ut];
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
     if (sep[pi]) {
-      if (touched[pi]) return false;
+      if (done[pi] || !mover_reaches(m.set.boxes[mt], pi)) return false;
+      const int k = sep_axis[pi];
+      const double ext = sep_side[pi] > 0 ? std::max({b[0][k], b[1][k], b[2][k]})
+                                          : std::min({b[0][k], b[1][k], b[2][k]});
+      if (ext != (sep_side[pi] > 0 ? part.rest.hi[k] : part.rest.lo[k])) return false;
       PairState st;
       if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, false, st))
         st = pair_state(a, t, b, part.offset);
-      if (st.touch) any_touch = true, touched[pi] = 1;
+      if (st.touch) any_touch = true, touched[pi] = 1, done[pi] = 1;
       return false;
     }
     const bool both_closed = m.closed && part.closed;
@@ -79,7 +111,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     if (st.mover_behind) sample_mover.emplace_back(mt, pi);
     if (st.static_behind) sample_static.push_back(ut);
     return false;
-  }, done_with);
+  }, skip);
   if (pen) return Relation::Penetrating;
 
   // (4) boundary-only touches from the inner side: exact centroid tests.

@@ -195,13 +195,18 @@ inline int exact_sum_cmp(double a, double b, double c, double d) {
 
 // Are the exact boxes a + ta and b + tb (rest boxes, translations added exactly) weakly
 // separated by a plane orthogonal to a coordinate axis (they may touch on it, no more)?
+// axis, side (optional): the first such axis k, and side = +1 when a is on the + side of the
+// plane (a.lo_k + ta_k >= b.hi_k + tb_k), -1 when on the - side.
 inline bool boxes_weakly_separated(const Box& a, const glm::dvec3& ta, const Box& b,
-                                   const glm::dvec3& tb) {
+                                   const glm::dvec3& tb, int* axis = nullptr, int* side = nullptr) {
   for (int k = 0; k < 3; ++k) {
     const int c1 = exact_sum_cmp(a.lo[k], ta[k], b.hi[k], tb[k]);
-    if (c1 == 0 || c1 == 1) return true;
-    const int c2 = exact_sum_cmp(b.lo[k], tb[k], a.hi[k], ta[k]);
-    if (c2 == 0 || c2 == 1) return true;
+    const int c2 = c1 == 0 || c1 == 1 ? 2 : exact_sum_cmp(b.lo[k], tb[k], a.hi[k], ta[k]);
+    if (c1 == 0 || c1 == 1 || c2 == 0 || c2 == 1) {
+      if (axis) *axis = k;
+      if (side) *side = c1 == 0 || c1 == 1 ? 1 : -1;
+      return true;
+    }
   }
   return false;
 }
@@ -338,9 +343,9 @@ Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const
 // ---- tree-vs-tree traversal ----
 // Calls leaf(mover_tri, static_tri) for every pair whose boxes overlap, where the mover's node
 // boxes are mapped to world by mover_box(rest_box); leaf returns true to stop.
-// skip_static(j): drop every pair below static node j (checked when the pair is popped).
+// skip(i, j): drop every pair below mover node i and static node j (checked when popped).
 template <class MB, class F, class S>
-bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip_static) {
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip) {
   const Bvh& mover = ms.bvh;
   const Bvh& stat = ss.bvh;
   if (mover.empty() || stat.empty()) return false;
@@ -352,7 +357,7 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
     stack.pop_back();
     const Bvh::Node& a = mover.nodes[i];
     const Bvh::Node& b = stat.nodes[j];
-    if (skip_static(j) || !overlap(mover_box(a.box), b.box)) continue;
+    if (skip(i, j) || !overlap(mover_box(a.box), b.box)) continue;
     if (a.count && b.count) {
       for (std::uint32_t x = a.first; x < a.first + a.count; ++x) {
         const std::uint32_t mt = mover.prim[x];
@@ -378,7 +383,7 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
 }
 template <class MB, class F>
 bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf) {
-  return traverse_pairs(ms, ss, mover_box, leaf, [](std::uint32_t) { return false; });
+  return traverse_pairs(ms, ss, mover_box, leaf, [](std::uint32_t, std::uint32_t) { return false; });
 }
 
 // classify on the implementation structures (exact_classify.cpp).
