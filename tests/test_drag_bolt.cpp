@@ -76,9 +76,15 @@ TEST_P(BoltTightFit, LooseSeatsWithinTheClearance) {
   expect_seated(r, false);
 }
 
-// Straight down the hole's axis, 35 and 60 degrees off it; on the axis and 1 to 3 px off it.
-INSTANTIATE_TEST_SUITE_P(Views, BoltTightFit,
-                         ::testing::Values(std::make_tuple(0.0, 0.0, 0.0), std::make_tuple(0.0, 2.0, -2.0),
-                                           std::make_tuple(35.0, 0.0, 0.0), std::make_tuple(35.0, -2.0, 1.0),
-                                           std::make_tuple(60.0, 0.0, 0.0), std::make_tuple(60.0, 1.0, -2.0),
-                                           std::make_tuple(60.0, -3.0, 0.0)));
+// Straight down the hole's axis, 35 and 60 degrees off it; on the axis and 3 px off it in
+// eight directions on screen (the cursor then ends 3 px off the seated head as well).
+std::vector<std::tuple<double, double, double>> views_and_offsets() {
+  std::vector<std::tuple<double, double, double>> v;
+  for (double tilt : {0.0, 35.0, 60.0}) {
+    v.emplace_back(tilt, 0.0, 0.0);
+    for (int k = 0; k < 8; ++k)
+      v.emplace_back(tilt, std::round(30.0 * std::cos(k * M_PI / 4.0)) / 10.0, std::round(30.0 * std::sin(k * M_PI / 4.0)) / 10.0);
+  }
+  return v;
+}
+INSTANTIATE_TEST_SUITE_P(Views, BoltTightFit, ::testing::ValuesIn(views_and_offsets()));

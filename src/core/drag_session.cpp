@@ -223,7 +223,8 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
 // Channel following. The line comes from the last slide's motion (a slide down a hole moves
 // exactly along its axis once the contacts have centred the shaft); it counts as a channel
 // when the part can move along it and cannot move sideways by the slide allowance.
-void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray) {
+void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
+                                      bool held_further_in) {
   if (channel_) return;
   const double pixel = pixel_size_at(t, ray);
   const double reach = kSlideAllowancePx * pixel;
@@ -235,7 +236,7 @@ void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, cons
     for (int i = 0; i < 3; ++i)
       if (std::abs(u[i]) < 1e-9 * glm::length(u)) u[i] = 0.0;
     u = glm::normalize(u);
-      if (!laterally_confined(*exact_mover_, *exact_static_, t, u, reach)) continue;
+      if (!held_further_in && !laterally_confined(*exact_mover_, *exact_static_, t, u, reach)) continue;
     // A channel holds on along its line: one allowance further in a free direction the part
     // is still held (a funnel or a chamfer is free outward but holds nothing there).
     for (const glm::dvec3& d : {u, -u})
@@ -396,9 +397,18 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // Centred by flush face pairs (a shaft stuck at its hole's mouth), then on along the fit's
   // channel: only when that goes in.
   auto fit_in = [&]() -> std::optional<glm::dvec3> {
-    auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, t_prev, kSlideAllowancePx * pixel_size_at(t_prev, ray));
+    // Within twice the allowance of where the part is, on a line that passes within the
+    // allowance of the cursor's ray (the channel then takes it along).
+    const double pixel = pixel_size_at(t_prev, ray);
+    auto near_cursor = [&](const FitSnap::Flush& f) {
+      auto n = nearest_on_line(grab_point(f.translation), f.axis, ray);
+      const double d = n ? n->distance : glm::length(ray_offset(ray, grab_point(f.translation)));
+      return d <= kSlideAllowancePx * pixel;
+    };
+    auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, t_prev, 2.0 * kSlideAllowancePx * pixel, near_cursor);
     if (!flush || flush->translation == t_prev) return std::nullopt;
-    maybe_enter_channel({flush->axis}, flush->translation, ray);
+    // The fit's walls define the line: at a chamfered mouth the part is held only further in.
+    maybe_enter_channel({flush->axis}, flush->translation, ray, true);
     if (!channel_) return std::nullopt;
     auto along = follow_channel(flush->translation, ray);
     if (!along) {

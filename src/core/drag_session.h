@@ -94,8 +94,11 @@ class DragSession {
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
   // After a step that slid: enter a channel when one of the candidate lines (from the
-  // slides' contact normals and motion) is free at `t` and the part cannot move sideways off it.
-  void maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray);
+  // slides' contact normals and motion) is free at `t` and the part cannot move sideways off
+  // it, there and one allowance further along (only there when `held_further_in`: a fit's
+  // walls gave the line and the part is at its chamfered mouth).
+  void maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
+                           bool held_further_in = false);
   double pixel_size_at(const glm::dvec3& t, const Ray& ray) const;
   void check_pixel(glm::dvec2 pixel) const;
 

@@ -173,7 +173,8 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
 }
 
 std::optional<FitSnap::Flush> FitSnap::flush_pose(const ExactMover& mover, const ExactStatic& scene,
-                                                  const glm::dvec3& t, double reach) const {
+                                                  const glm::dvec3& t, double reach,
+                                                  const std::function<bool(const Flush&)>& wanted) const {
   const std::vector<Correction> cs = corrections(t, reach);
   for (std::size_t k = 0; k < cs.size() && k < 8; ++k) {
     Flush f;
@@ -184,6 +185,7 @@ std::optional<FitSnap::Flush> FitSnap::flush_pose(const ExactMover& mover, const
     // The centre of a fit is where the scene's coordinates live (a dyadic grid) rather than
     // the rounded solution: a shaft 1e-18 off its hole's axis cannot go in.
     f.translation = t + cs[k].d;
+    if (wanted && !wanted(f)) continue;
     if (auto s = snap_to_dyadic(mover, scene, f.translation, 1e-6 * reach)) {
       f.translation = *s;
       return f;

@@ -3,6 +3,7 @@
 // found by voting, so that a part stuck at the mouth of a zero-clearance fit, off its axis by
 // less than a pixel or two, can be centred and go in. The exact core checks every proposal.
 #pragma once
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -37,8 +38,10 @@ class FitSnap {
     glm::dvec3 translation{0.0};
     glm::dvec3 axis{0.0};  // the correction's axis (a hole's), components below 1e-9 dropped
   };
+  // `wanted`, when given, must also accept the pose and its axis (the drag: the fit's line
+  // passes near the cursor's ray).
   std::optional<Flush> flush_pose(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                                  double reach) const;
+                                  double reach, const std::function<bool(const Flush&)>& wanted = {}) const;
 
  private:
   struct Plane {
