@@ -72,9 +72,37 @@ FitSnap::FitSnap(const Scene& scene, std::size_t part) : scene_(scene), part_(pa
   for (std::size_t i = 0; i < p.mesh.triangles.size(); ++i) {
     if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
     const glm::uvec3 tri = p.mesh.triangles[i];
-    if (auto n = unit_normal(rest_[tri.x], rest_[tri.y], rest_[tri.z]))
+    if (auto n = unit_normal(rest_[tri.x], rest_[tri.y], rest_[tri.z])) {
       mover_planes_[i] = Plane{*n, glm::dot(*n, rest_[tri.x])};
+      by_normal_[cell_of(*n)].push_back(static_cast<std::uint32_t>(i));
+    }
   }
+  static_parts_.resize(scene.parts.size());
+  for (std::size_t i = 0; i < scene.parts.size(); ++i)
+    if (i != part) static_parts_[i].bounds = scene.part_bounds(i);
+}
+
+std::int64_t FitSnap::cell_of(const glm::dvec3& n) {
+  auto q = [](double v) { return static_cast<std::int64_t>(std::floor(v * 1e4)) + 20000; };
+  return (q(n.x) * 40001 + q(n.y)) * 40001 + q(n.z);
+}
+
+const std::vector<FitSnap::StaticTri>& FitSnap::static_tris(std::size_t pi) const {
+  StaticPart& sp = static_parts_[pi];
+  if (sp.ready) return sp.tris;
+  const Part& p = scene_.parts[pi];
+  sp.tris.resize(p.mesh.triangles.size());
+  for (std::size_t i = 0; i < p.mesh.triangles.size(); ++i) {
+    StaticTri& st = sp.tris[i];
+    if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
+    const glm::uvec3 tri = p.mesh.triangles[i];
+    const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
+    st.lo = glm::min(a, glm::min(b, c));
+    st.hi = glm::max(a, glm::max(b, c));
+    if (auto n = unit_normal(a, b, c)) st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
+  }
+  sp.ready = true;
+  return sp.tris;
 }
 
 std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, double reach) const {
@@ -91,29 +119,35 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
   const double same = 1e-9 * reach;
   for (std::size_t pi = 0; pi < scene_.parts.size(); ++pi) {
     if (pi == part_) continue;
-    const Part& sp = scene_.parts[pi];
-    for (std::size_t i = 0; i < sp.mesh.triangles.size(); ++i) {
-      if (i < sp.info.degenerate.size() && sp.info.degenerate[i]) continue;
-      const glm::uvec3 tri = sp.mesh.triangles[i];
-      const glm::dvec3 a = sp.world_vertex(tri.x), b = sp.world_vertex(tri.y), c = sp.world_vertex(tri.z);
+    Box3 pb;
+    pb.lo = static_parts_[pi].bounds.min, pb.hi = static_parts_[pi].bounds.max;
+    if (static_parts_[pi].bounds.empty || !pb.overlaps(mover_box, reach)) continue;
+    for (const StaticTri& st : static_tris(pi)) {
+      if (!st.ok) continue;
       Box3 sb;
-      sb.add(a), sb.add(b), sb.add(c);
+      sb.lo = st.lo, sb.hi = st.hi;
       if (!sb.overlaps(mover_box, reach)) continue;
-      auto n = unit_normal(a, b, c);
-      if (!n) continue;
-      const double h = glm::dot(*n, a);
-      for (std::size_t j = 0; j < mover_planes_.size(); ++j) {
-        const Plane& mpl = mover_planes_[j];
-        if (glm::dot(mpl.n, *n) > -1.0 + 1e-9) continue;  // not antiparallel
-        // The mover face's plane at t is  mpl.n . x = mpl.h + mpl.n . t, i.e. (n = -mpl.n)
-        // n . x = -(mpl.h + mpl.n . t); coplanar with the static face when n . d = need.
-        const double need = h + (mpl.h + glm::dot(mpl.n, t));
-        if (std::abs(need) > reach || !sb.overlaps(mover_tri_boxes[j], reach)) continue;
-        bool known = false;
-        for (const Constraint& k : cons)
-          if (glm::length(k.n - *n) < 1e-9 && std::abs(k.e - need) <= same) known = true;
-        if (!known) cons.push_back({*n, need});
-      }
+      // Mover faces with the opposite normal: the cells around -n (1e-4 wide, the tolerance
+      // of 1e-9 in the dot product is ~4.5e-5 in angle).
+      const glm::dvec3 m = -st.n;
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            auto it = by_normal_.find(cell_of(m + 1e-4 * glm::dvec3(dx, dy, dz)));
+            if (it == by_normal_.end()) continue;
+            for (std::uint32_t j : it->second) {
+              const Plane& mpl = mover_planes_[j];
+              if (glm::dot(mpl.n, st.n) > -1.0 + 1e-9) continue;  // not antiparallel
+              // The mover face's plane at t is  mpl.n . x = mpl.h + mpl.n . t, i.e. (n = -mpl.n)
+              // n . x = -(mpl.h + mpl.n . t); coplanar with the static face when n . d = need.
+              const double need = st.h + (mpl.h + glm::dot(mpl.n, t));
+              if (std::abs(need) > reach || !sb.overlaps(mover_tri_boxes[j], reach)) continue;
+              bool known = false;
+              for (const Constraint& k : cons)
+                if (glm::length(k.n - st.n) < 1e-9 && std::abs(k.e - need) <= same) known = true;
+              if (!known) cons.push_back({st.n, need});
+            }
+          }
     }
   }
   std::sort(cons.begin(), cons.end(), [](const Constraint& x, const Constraint& y) { return std::abs(x.e) < std::abs(y.e); });

@@ -3,8 +3,10 @@
 // found by voting, so that a part stuck at the mouth of a zero-clearance fit, off its axis by
 // less than a pixel or two, can be centred and go in. The exact core checks every proposal.
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "geometry/exact.h"
@@ -18,12 +20,13 @@ class FitSnap {
   // triangles are skipped. Cost: O(mover triangles).
   FitSnap(const Scene& scene, std::size_t part);
 
-  // Corrections d with |d| <= reach, best first: each makes two face pairs (a static face
-  // near the part and a mover face with the opposite normal, within 1e-9) coplanar; ranked
-  // by how many pairs it makes coplanar (a zero-clearance hole's walls all agree on its
-  // centre), then by how many run along its axis (the walls of a hole), then by |d|.
-  // Cost: O(static triangles) to find the faces near the part at t (box test), plus O(P^3)
-  // over the P planar pairs within reach (at most 64 kept, the nearest).
+  // Corrections d with |d| <= reach, best first: first the equal-clearance centrings for the
+  // axes most face pairs run along (a hole's walls); then each correction that makes two face
+  // pairs (a static face near the part and a mover face with the opposite normal, within
+  // 1e-9) coplanar, ranked by how many pairs it makes coplanar, then by how many run along
+  // its axis, then by |d|. Cost: O(triangles of the static parts whose bounds are near the
+  // part at t; their world data is cached on first use), plus O(P^3) over the P flush pairs
+  // within reach (at most 64 kept, the nearest, for the voting).
   struct Correction {
     glm::dvec3 d{0.0};     // the sideways correction
     glm::dvec3 axis{0.0};  // unit line along which the two proposing face pairs stay flush
@@ -48,10 +51,25 @@ class FitSnap {
     glm::dvec3 n;  // unit normal
     double h;      // n . x on the plane (mover: at rest)
   };
+  struct StaticTri {
+    glm::dvec3 lo{0.0}, hi{0.0}, n{0.0};  // world box, unit normal
+    double h = 0.0;
+    bool ok = false;  // not degenerate
+  };
+  struct StaticPart {
+    Bounds bounds;
+    bool ready = false;
+    std::vector<StaticTri> tris;  // computed on first use: only parts near the mover pay
+  };
+  static std::int64_t cell_of(const glm::dvec3& n);  // 1e-4 grid cell of a unit normal
+  const std::vector<StaticTri>& static_tris(std::size_t part) const;
+
   const Scene& scene_;
   std::size_t part_;
   std::vector<Plane> mover_planes_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> by_normal_;  // mover faces by normal cell
   std::vector<glm::dvec3> rest_;
+  mutable std::vector<StaticPart> static_parts_;
 };
 
 }  // namespace ofs
