@@ -97,6 +97,7 @@ int run_demo(const std::vector<std::string>& argv) {
       {"fig3-chair-under-table", {"mouse-ray", "visible", "ofs"}},
       {"fig5-step", {"ofs"}},
       {"bolt-0deg", {"ofs"}},
+      {"bolt-60deg", {"ofs"}},
       {"assembly-post-onto-base", {"ofs"}}};
   for (const auto& [scenario, techniques] : runs)
     for (const Scenario& sc : paper_scenarios())
