@@ -100,13 +100,20 @@ void run_case(const Case& c, int rounds, std::mt19937& rng) {
   ASSERT_NE(old_bytes, new_bytes);
   ASSERT_GT(old_bytes.size(), 1000u);
   // Delays from 0 to twice an uninterrupted save (plus the fork): kills before, during and after.
-  std::uniform_int_distribution<long> d(0, 2 * save_us.count() + 2000);
+  // A loaded machine makes the forked save slower than the one timed here: while no kill has
+  // landed after the rename, the range doubles every 10 rounds (up to 8 times as many rounds).
+  long hi = 2 * save_us.count() + 2000;
   Tally tally;
-  for (int r = 0; r < rounds && !::testing::Test::HasFailure(); ++r)
-    kill_one(c, target, old_bytes, new_bytes, std::chrono::microseconds(d(rng)), tally, r);
+  int done = 0;
+  for (; done < 8 * rounds && !::testing::Test::HasFailure(); ++done) {
+    if (done >= rounds && tally.old_file > 0 && tally.new_file > 0) break;
+    if (done > 0 && done % 10 == 0 && tally.new_file == 0) hi *= 2;
+    std::uniform_int_distribution<long> d(0, hi);
+    kill_one(c, target, old_bytes, new_bytes, std::chrono::microseconds(d(rng)), tally, done);
+  }
   std::printf("%s: save %ld us; %d kills left the old file, %d the new one; %d temporary files left behind\n",
               c.name.c_str(), long(save_us.count()), tally.old_file, tally.new_file, tally.leftovers);
-  EXPECT_EQ(tally.old_file + tally.new_file, rounds);
+  EXPECT_EQ(tally.old_file + tally.new_file, done);
   // The kills landed on both sides of the rename (so the test exercised interrupted saves).
   EXPECT_GT(tally.old_file, 0) << c.name;
   EXPECT_GT(tally.new_file, 0) << c.name;

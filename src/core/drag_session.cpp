@@ -382,6 +382,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // Every accepted slide leaves its contact normals and its motion, from which a channel may
   // be recognised after the step.
   std::vector<glm::dvec3> met, lines;
+  bool pinned_now = false;
   auto slide = [&](const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind, bool* pinned = nullptr,
                    const std::vector<glm::dvec3>& supports = {}) {
     auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met);
@@ -432,7 +433,17 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     for (auto f : {prev_face, step.surface_face})
       if (f)
         if (auto plane = face_plane(scene_, *f)) supports.push_back(plane->normal);
-    if (auto fitted = fit_in()) {
+    const bool held = glm::length(ray_offset(ray, grab_point(t_prev))) <= kBreakawayPx * pixel_size_at(t_prev, ray);
+    const glm::dvec3 push = t2 - t_prev;
+    // Pinned last step at this very pose and pushed the same way again (within 15 degrees):
+    // the same contacts hold it; the slides are not redone.
+    const bool same_push = pin_memo_ && pin_memo_->pose == t_prev && push != glm::dvec3(0.0) &&
+                           glm::dot(glm::normalize(push), pin_memo_->push) > std::cos(glm::radians(15.0));
+    if (same_push && held) {
+      t2 = t_prev;
+      step.moves += " pinned";
+      pinned_now = true;
+    } else if (auto fitted = fit_in()) {
       t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
     } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
@@ -442,10 +453,11 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       if (auto deeper = deepen(t2)) t2 = *deeper;
     } else if (auto deeper = deepen(t_prev, &pinned_deeper)) {
       t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
-    } else if ((pinned || pinned_deeper) &&
-               glm::length(ray_offset(ray, grab_point(t_prev))) <= kBreakawayPx * pixel_size_at(t_prev, ray)) {
+    } else if ((pinned || pinned_deeper) && held) {
       t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
       step.moves += " pinned";
+      pinned_now = true;
+      if (push != glm::dvec3(0.0)) pin_memo_ = PinMemo{t_prev, glm::normalize(push)};
     } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
                  SurfaceChoiceOptions neg = so;
                  neg.allow_negative = true;
@@ -465,6 +477,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       step.moves += " kept";
     }
   }
+  if (!pinned_now) pin_memo_.reset();
   if (!lines.empty()) {
     // The channel's line: the one the contact normals agree on, else the last slide's motion.
     std::vector<glm::dvec3> candidates;

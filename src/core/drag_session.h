@@ -126,6 +126,11 @@ class DragSession {
   double begin_ms_ = 0.0;
   bool stuck_ = false;           // pressed while interpenetrating: free until clear
   std::optional<glm::dvec3> channel_;  // the line the contacts confine the part to, if any
+  struct PinMemo {
+    glm::dvec3 pose;  // where the last step left the part pinned
+    glm::dvec3 push;  // the unit direction it was pushed in
+  };
+  std::optional<PinMemo> pin_memo_;
 };
 
 }  // namespace ofs
