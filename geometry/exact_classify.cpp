@@ -20,8 +20,10 @@
 //      imply that the interiors overlap, and int M is in {y > c}, int P in {y < c}: disjoint.
 //      (For (5): M inside P would put M in {y <= c} n {y >= c}, a flat solid.)
 // So such a part contributes Contact or nothing: its pairs are only tested for touching,
-// and once one touches, none of its pairs (and no BVH subtree holding only its triangles) is
-// visited again. Before that, only pairs whose triangles both reach the separating plane can
+// and once any separated part touches (Contact is then the least answer; separated parts can
+// add nothing else), no separated part's pairs (and no BVH subtree holding only their
+// triangles) are visited again; when no part that is not separated meets the mover's box,
+// the traversal stops at that first touch. Before that, only pairs whose triangles both reach the separating plane can
 // touch (every common point lies on it), so the others are dropped by double comparisons. This is exact (the box comparison is an exact sign of sums of doubles), and
 // it turns the common resting contact (a box on a floor, a cushion on a frame) from an
 // enumeration of every touching coplanar pair into a search for the first touching pair.
@@ -60,6 +62,13 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
       done[pi] = (side > 0 ? exact_sum_cmp(m.box.lo[k], t[k], part.rest.hi[k], part.offset[k])
                            : exact_sum_cmp(part.rest.lo[k], part.offset[k], m.box.hi[k], t[k])) != 0;
   }
+  // Parts that are not separated and whose world box meets the mover's: the only ones whose
+  // pairs can prove Penetrating. Once a separated part touches (any_touch) and none of these
+  // exists, the answer is Contact and the traversal stops.
+  std::size_t n_open = 0;
+  for (std::size_t pi = 0; pi < s.parts.size(); ++pi)
+    if (!sep[pi] && s.parts[pi].tri_count > 0 && overlap(mworld, s.parts[pi].box)) ++n_open;
+  bool all_sep_done = false;
   auto mover_reaches = [&](const Box& b, std::size_t p) {
     const int k = sep_axis[p];
     return sep_side[p] > 0 ? b.lo[k] == m.box.lo[k] : b.hi[k] == m.box.hi[k];
@@ -69,7 +78,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   auto skip = [&](std::uint32_t i, std::uint32_t j) {
     const std::uint32_t p = s.node_part[j];
     if (p == ExactStatic::Impl::kMixed || !sep[p]) return false;
-    if (done[p] || !mover_reaches(m.set.bvh.nodes[i].box, p)) return true;
+    if (done[p] || all_sep_done || !mover_reaches(m.set.bvh.nodes[i].box, p)) return true;
     const int k = sep_axis[p];
     const Box& sb = s.set.bvh.nodes[j].box;
     return sep_side[p] > 0 ? exact_sum_cmp(m.box.lo[k], t[k], sb.hi[k], 0.0) == 1
@@ -84,7 +93,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const std::uint32_t pi = s.part_of[ut];
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
     if (sep[pi]) {
-      if (done[pi] || !mover_reaches(m.set.boxes[mt], pi)) return false;
+      if (done[pi] || all_sep_done || !mover_reaches(m.set.boxes[mt], pi)) return false;
       const int k = sep_axis[pi];
       const double ext = sep_side[pi] > 0 ? std::max({b[0][k], b[1][k], b[2][k]})
                                           : std::min({b[0][k], b[1][k], b[2][k]});
@@ -92,8 +101,11 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
       PairState st;
       if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, false, st))
         st = pair_state(a, t, b, part.offset);
-      if (st.touch) any_touch = true, touched[pi] = 1, done[pi] = 1;
-      return false;
+      if (!st.touch) return false;
+      // Any touch settles Contact for every separated part: they contribute nothing else.
+      any_touch = true, touched[pi] = 1, all_sep_done = true;
+      return n_open == 0;  // nothing left that could penetrate: stop
+
     }
     const bool both_closed = m.closed && part.closed;
     // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.

@@ -272,3 +272,31 @@ TEST(ExactClassify, BoxSeparatedPartsOnlyTouch) {
   EXPECT_EQ(classify_meshes(kCube, {top}, {0, 0, 0}), Relation::Contact);
   EXPECT_EQ(classify_meshes(kCube, {top}, {0, -0.5, 0}), Relation::Penetrating);
 }
+
+// Once any box-separated part touches, Contact is settled for every separated part and the
+// traversal stops unless a part that is not separated (and meets the mover's box) remains:
+// such a part must still be searched in full (crossings, containment), in either order.
+TEST(ExactClassify, AnyTouchSettlesSeparatedPartsOnly) {
+  const Mesh wall = box_mesh({1, -1, -2}, {2, 3, 2});      // touches the cube's +x face
+  const Mesh back = box_mesh({-2, -1, -3}, {2, 3, 0});     // touches its -z face
+  const Mesh far_post = box_mesh({-1.5, 0, 1.5}, {-1.2, 2, 1.8});  // separated, not touching
+  // Only separated parts, several touching, one not: Contact in every order.
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, wall, back, far_post}, {0, 0, 0}), Relation::Contact);
+  EXPECT_EQ(classify_meshes(kCube, {far_post, back, wall, kFloor}, {0, 0, 0}), Relation::Contact);
+  // Separated touches plus a part that is not separated and is crossed by 1e-12: Penetrating.
+  const Mesh post = box_mesh({0.4, 0.5, 0.4}, {0.6, 3, 0.6});  // through the cube's top
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, wall, back, post}, {0, 0, 0}), Relation::Penetrating);
+  EXPECT_EQ(classify_meshes(kCube, {post, back, wall, kFloor}, {0, 0, 0}), Relation::Penetrating);
+  const Mesh above = box_mesh({0.4, 1 + 1e-12, 0.4}, {0.6, 3, 0.6});  // separated: not crossed
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, wall, above}, {0, 0, 0}), Relation::Contact);
+  // A part that is not separated, overlaps the cube's box but does not touch it (an
+  // octahedron whose box corner dips into the cube's): still Contact.
+  const Mesh octa = octahedron_mesh({1.45, 1.45, 0.5}, 0.6);
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, octa}, {0, 0, 0}), Relation::Contact);
+  EXPECT_EQ(classify_meshes(kCube, {octa, kFloor}, {0, 0, 0}), Relation::Contact);
+  // Resting on a separated floor inside a closed shell that nothing touches (rule 5,
+  // containment): Penetrating, although the floor's touch comes first.
+  const Mesh shell = box_mesh({-1.9, -0.5, -1.9}, {1.9, 2.5, 1.9});
+  EXPECT_EQ(classify_meshes(kCube, {kFloor, shell}, {0, 0, 0}), Relation::Penetrating);
+  EXPECT_EQ(classify_meshes(kCube, {shell, kFloor}, {0, 0, 0}), Relation::Penetrating);
+}
