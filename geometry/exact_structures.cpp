@@ -103,9 +103,13 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
   const std::vector<glm::dvec3> v = part.world_vertices_at_rest();
   const std::uint32_t base = static_cast<std::uint32_t>(set.verts.size());
   set.verts.insert(set.verts.end(), v.begin(), v.end());
-  set.tris.reserve(set.tris.size() + part.mesh.triangles.size());
-  set.flt.reserve(set.flt.size() + part.mesh.triangles.size());
-  if (tri_index) tri_index->reserve(tri_index->size() + part.mesh.triangles.size());
+  // Grown geometrically: an exact reserve per part would copy everything once per part.
+  auto grow = [n = part.mesh.triangles.size()](auto& vec) {
+    if (vec.capacity() < vec.size() + n) vec.reserve(std::max(vec.size() + n, 2 * vec.capacity()));
+  };
+  grow(set.tris);
+  grow(set.flt);
+  if (tri_index) grow(*tri_index);
   for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i) {
     const glm::uvec3& tr = part.mesh.triangles[i];
     if (tr.x >= v.size() || tr.y >= v.size() || tr.z >= v.size())
