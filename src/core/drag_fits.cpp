@@ -1,0 +1,124 @@
+// DragSession's tight-fit guidance: guided slides (approach, pull, deepen) with their
+// acceptance rules, and channels (entering one, following the cursor along it).
+#include <cmath>
+
+#include "src/core/channel.h"
+#include "src/core/drag_session.h"
+#include "src/core/drag_tuning.h"
+#include "src/core/guided_slide.h"
+
+namespace ofs {
+
+using namespace tuning;
+
+// The tight-fit guidance (god-object): slides along blocking contacts, keeping the grab
+// point within a few pixels of the cursor. Approach: from the last valid pose toward a goal
+// that would penetrate, as far as the contacts allow, when two or more contacts guide it.
+// Deepen: on along the ray from a pose
+// the snap left blocked, accepted only when the slide ends blocked again (not in free
+// space) after getting deeper than it strayed sideways, and either came to rest in a pocket
+// (converged), ran in a channel (two or more independent contacts: a shaft in its hole), or
+// went deep (three times the sideways allowance): the bolt drops in, a part resting on a
+// floor does not skate away.
+double DragSession::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
+  const double depth = std::max(glm::dot(grab_point(t) - ray.origin, ray.direction), 1e-9);
+  return 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
+}
+
+std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
+                                                    SlideKind kind, bool* pinned,
+                                                    const std::vector<glm::dvec3>& supports,
+                                                    std::vector<glm::dvec3>* met) const {
+  const double pixel = pixel_size_at(from, ray);
+  SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
+  SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
+  const double gain = glm::dot(r.translation - from, ray.direction);
+  if (pinned) *pinned = r.converged && r.constraints >= 3;
+  // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
+  if (glm::length(r.translation - from) < 0.25 * pixel) return std::nullopt;
+  bool accept = false;
+  if (kind == SlideKind::Approach) {
+    // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
+    // shaft's walls); a part pushed into a single wall pops, as in the paper.
+    bool on_support = !r.normals.empty();
+    for (const auto& n : r.normals) {
+      bool along = false;
+      for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;  // within ~15 deg (facets of a chamfer)
+      on_support = on_support && along;
+    }
+    accept = r.constraints >= 2 || on_support;  // a fit, or still sliding on its support
+  } else if (kind == SlideKind::Pull) {
+    // Pull: sideways toward the mouse ray, accepted when a fit guides it (a chamfer into its
+    // hole) and it brings the grab point a pixel or more nearer the cursor, losing at most half that in depth.
+    const double w0 = glm::length(ray_offset(ray, grab_point(from)));
+    const double w1 = glm::length(ray_offset(ray, grab_point(r.translation)));
+    accept = r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
+  } else {
+    const double min_gain = kDeepenGainPx * pixel;
+    accept = !r.reached_goal && gain > min_gain && (r.converged || r.constraints >= 2 || gain > 3.0 * min_gain);
+  }
+  if (!accept) return std::nullopt;
+  if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());
+  return r.translation;
+}
+
+// Channel following. The line comes from the last slide's motion (a slide down a hole moves
+// exactly along its axis once the contacts have centred the shaft); it counts as a channel
+// when the part can move along it and cannot move sideways by the slide allowance.
+void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
+                                      bool held_further_in) {
+  if (channel_) return;
+  const double pixel = pixel_size_at(t, ray);
+  const double reach = kSlideAllowancePx * pixel;
+  auto free_along = [&](const glm::dvec3& d) {
+    return !time_of_impact(*exact_mover_, t, d, 0.0, reach, *exact_static_, ImpactUntil::FirstPenetration).hit;
+  };
+  for (glm::dvec3 u : lines) {
+    if (glm::length(u) == 0.0) continue;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(u[i]) < 1e-9 * glm::length(u)) u[i] = 0.0;
+    u = glm::normalize(u);
+      if (!held_further_in && !laterally_confined(*exact_mover_, *exact_static_, t, u, reach)) continue;
+    // A channel holds on along its line: one allowance further in a free direction the part
+    // is still held (a funnel or a chamfer is free outward but holds nothing there).
+    for (const glm::dvec3& d : {u, -u})
+      if (free_along(d) && laterally_confined(*exact_mover_, *exact_static_, t + reach * d, u, reach)) {
+        channel_ = u;
+        return;
+      }
+  }
+}
+
+// In a channel the part goes to the point of the channel's line nearest the mouse ray, and on
+// deeper while the grab point stays within the slide allowance of the ray (so that a shaft
+// pushed in bottoms out although the cursor is a few pixels short, as a part on a surface
+// rests on the surface behind it), as far as the contacts let it: no surface choice, no pop.
+// Leaves the channel when the part comes out of it or the cursor is kBreakawayPx away from
+// it (the user pulls it out: the usual rules take over).
+std::optional<glm::dvec3> DragSession::follow_channel(const glm::dvec3& from, const Ray& ray) {
+  if (!channel_) return std::nullopt;
+  const glm::dvec3 u = *channel_;
+  const auto near = nearest_on_line(grab_point(from), u, ray);
+  if (!near || near->sin2 < 0.067) return std::nullopt;  // within 15 deg of the ray: the plane rules apply
+  const double pixel = pixel_size_at(from, ray);
+  if (near->distance > kBreakawayPx * pixel) {
+    channel_.reset();
+    return std::nullopt;
+  }
+  const double deeper = glm::dot(u, ray.direction) > 0 ? 1.0 : -1.0;
+  const double cap = kSlideAllowancePx * pixel;
+  const double s = near->s + deeper * std::sqrt(std::max(cap * cap - near->distance * near->distance, 0.0) / near->sin2);
+  if (std::abs(s) < 0.25 * pixel) return from;  // stays; the channel holds it
+  SlideCap unlimited{ray, grab_press_ - start_translation_, HUGE_VAL};
+  const SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, from + s * u, unlimited);
+  // Out of the hole: nothing touches and nothing holds it sideways any more (a loose fit
+  // floats inside its clearance without touching).
+  if (relation_at(r.translation) == Relation::Separate &&
+      !laterally_confined(*exact_mover_, *exact_static_, r.translation, u, kSlideAllowancePx * pixel)) {
+    channel_.reset();
+    return std::nullopt;
+  }
+  return r.translation;
+}
+
+}  // namespace ofs
