@@ -3,6 +3,7 @@
 // The files are generated here, in a temporary folder, from small JSON documents.
 #include <gtest/gtest.h>
 
+#include "shell.h"
 #include "temp_dir.h"
 
 #include <sys/wait.h>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -31,13 +33,7 @@ struct Result {
 Result run_info(const std::string& scene) {
   const std::string cmd = std::string("'") + OFS_CLI + "' info '" + scene + "' 2>&1 >/dev/null";
   Result r;
-  FILE* f = ::popen(cmd.c_str(), "r");
-  if (!f) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) r.err.append(buf, n);
-  const int st = ::pclose(f);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::tie(r.err, r.status) = ofs::testing::capture(cmd);
   return r;
 }
 

@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shell.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/error.h"
 #include "geometry/gltf_load.h"
@@ -110,17 +111,7 @@ void expect_shifted(const Bounds& before, const Bounds& after, const glm::dvec3&
   }
 }
 
-// stdout and exit status of a shell command.
-std::pair<std::string, int> capture(const std::string& cmd) {
-  std::string out;
-  FILE* f = ::popen(cmd.c_str(), "r");
-  if (!f) return {out, -1};
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
-  const int st = ::pclose(f);
-  return {out, WIFEXITED(st) ? WEXITSTATUS(st) : -1};
-}
+using ofs::testing::capture;
 
 bool validator_installed() {
   return std::system("command -v node >/dev/null 2>&1") == 0 &&

@@ -8,9 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
+#include "shell.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/scene_io.h"
 
@@ -27,13 +29,7 @@ Result run(const std::string& args) {
   const fs::path err_file = fs::temp_directory_path() / ("ofs_replay_err_" + std::to_string(::getpid()));
   const std::string cmd = std::string("env -u DISPLAY '") + OFS_CLI + "' " + args + " 2>'" + err_file.string() + "'";
   Result r;
-  FILE* f = ::popen(cmd.c_str(), "r");
-  if (!f) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(f);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::tie(r.out, r.status) = ofs::testing::capture(cmd);
   std::ifstream e(err_file);
   r.err.assign(std::istreambuf_iterator<char>(e), {});
   fs::remove(err_file);

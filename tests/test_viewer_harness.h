@@ -25,6 +25,7 @@
 #include <stb/stb_image.h>
 
 #include "geometry/camera.h"
+#include "shell.h"
 #include "geometry/scene_io.h"
 
 namespace ofs_viewer_test {
@@ -43,18 +44,8 @@ inline std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-inline int exit_status(int st) { return WIFEXITED(st) ? WEXITSTATUS(st) : -1; }
-
-// stdout of a shell command, and its exit status.
-inline std::pair<std::string, int> capture(const std::string& cmd) {
-  std::string out;
-  FILE* f = ::popen(cmd.c_str(), "r");
-  if (!f) return {out, -1};
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
-  return {out, exit_status(::pclose(f))};
-}
+using ofs::testing::capture;
+using ofs::testing::exit_status;
 
 struct TempDir {
   fs::path path;
