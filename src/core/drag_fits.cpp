@@ -11,20 +11,20 @@ namespace ofs {
 
 using namespace tuning;
 
-// The tight-fit guidance (god-object): slides along blocking contacts, keeping the grab
-// point within a few pixels of the cursor. Approach: from the last valid pose toward a goal
-// that would penetrate, as far as the contacts allow, when two or more contacts guide it.
-// Deepen: on along the ray from a pose
-// the snap left blocked, accepted only when the slide ends blocked again (not in free
-// space) after getting deeper than it strayed sideways, and either came to rest in a pocket
-// (converged), ran in a channel (two or more independent contacts: a shaft in its hole), or
-// went deep (three times the sideways allowance): the bolt drops in, a part resting on a
-// floor does not skate away.
+// The size of a pixel (world units) at the depth of the grab point of pose t.
 double DragSession::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
   const double depth = std::max(glm::dot(grab_point(t) - ray.origin, ray.direction), 1e-9);
   return 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
 }
 
+// The tight-fit guidance (god-object): slides along blocking contacts, keeping the grab
+// point within the slide allowance of the cursor's ray. Approach: from the last valid pose
+// toward a goal that would penetrate, accepted when two or more contacts guide it (a fit) or
+// it slides on its support. Pull: sideways toward the ray, accepted when a fit guides it
+// nearer the cursor. Deepen: on along the ray from a pose the snap left blocked, accepted
+// when it gets kDeepenGainPx deeper and ends blocked again (not in free space): came to rest
+// in a pocket (converged), ran in a channel (two or more independent contacts: a shaft in its
+// hole), or went three times that deep. The bolt drops in; a part on a floor does not skate.
 std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                                     SlideKind kind, bool* pinned,
                                                     const std::vector<glm::dvec3>& supports,
@@ -48,8 +48,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
     }
     accept = r.constraints >= 2 || on_support;  // a fit, or still sliding on its support
   } else if (kind == SlideKind::Pull) {
-    // Pull: sideways toward the mouse ray, accepted when a fit guides it (a chamfer into its
-    // hole) and it brings the grab point a pixel or more nearer the cursor, losing at most half that in depth.
+    // A chamfer into its hole: a pixel or more nearer the cursor, losing at most half that in depth.
     const double w0 = glm::length(ray_offset(ray, grab_point(from)));
     const double w1 = glm::length(ray_offset(ray, grab_point(r.translation)));
     accept = r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
@@ -62,9 +61,10 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   return r.translation;
 }
 
-// Channel following. The line comes from the last slide's motion (a slide down a hole moves
-// exactly along its axis once the contacts have centred the shaft); it counts as a channel
-// when the part can move along it and cannot move sideways by the slide allowance.
+// Channel entry. The candidate lines come from the contact normals the slides met (a hole's
+// walls) or the last slide's motion (down a hole, exactly along its axis once the contacts
+// have centred the shaft); one counts as a channel when the part can move along it and cannot
+// move sideways off it by the slide allowance, here and one allowance further along.
 void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
                                       bool held_further_in) {
   if (channel_) return;
