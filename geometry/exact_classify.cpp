@@ -27,6 +27,13 @@
 // touch (every common point lies on it), so the others are dropped by double comparisons. This is exact (the box comparison is an exact sign of sums of doubles), and
 // it turns the common resting contact (a box on a floor, a cushion on a frame) from an
 // enumeration of every touching coplanar pair into a search for the first touching pair.
+//
+// Search order. While some part that is not separated meets the mover's box, the traversal
+// descends first into the node pairs whose boxes interpenetrate most deeply (traverse_pairs'
+// deep_first), so that a penetration (it stops at the first certain crossing) is found early:
+// a cushion sunk into a frame whose top is a fan of slivers, each sliver's box covering many
+// cushion triangles that it does not touch, went from ~240 pairs tested to 1. Only the order
+// changes; every pair that could matter is still visited unless the answer is settled.
 #include <algorithm>
 
 #include "geometry/exact_kernel.h"
@@ -123,7 +130,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     if (st.mover_behind) sample_mover.emplace_back(mt, pi);
     if (st.static_behind) sample_static.push_back(ut);
     return false;
-  }, skip);
+  }, skip, /*deep_first=*/n_open > 0);
   if (pen) return Relation::Penetrating;
 
   // (4) boundary-only touches from the inner side: exact centroid tests.

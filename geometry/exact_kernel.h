@@ -341,11 +341,40 @@ Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const
                       const Box& set_box, const glm::dvec3& box_shift);
 
 // ---- tree-vs-tree traversal ----
+// How deeply two boxes interpenetrate, scale-free: the product over the axes of (overlap
+// extent) / (the smaller box's extent) (an axis where that extent is 0 counts 1), in [0, 1],
+// -1 when they do not overlap; returned as num / den (den > 0) to spare the divisions. A
+// heuristic for the traversal order only (rounding does not matter).
+inline void overlap_ratio(const Box& a, const Box& b, double& num, double& den) {
+  num = den = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::min(a.hi[k], b.hi[k]) - std::max(a.lo[k], b.lo[k]);
+    if (!(e >= 0)) {
+      num = -1.0;
+      return;
+    }
+    const double m = std::min(a.hi[k] - a.lo[k], b.hi[k] - b.lo[k]);
+    if (m > 0) num *= e, den *= m;
+  }
+}
+// Does box pair (a1, b1) interpenetrate more deeply than (a2, b2) (overlap_ratio)?
+inline bool deeper(const Box& a1, const Box& b1, const Box& a2, const Box& b2) {
+  double n1, d1, n2, d2;
+  overlap_ratio(a1, b1, n1, d1);
+  overlap_ratio(a2, b2, n2, d2);
+  return n1 * d2 > n2 * d1;
+}
 // Calls leaf(mover_tri, static_tri) for every pair whose boxes overlap, where the mover's node
 // boxes are mapped to world by mover_box(rest_box); leaf returns true to stop.
 // skip(i, j): drop every pair below mover node i and static node j (checked when popped).
+// deep_first: at each split, descend first into the child pair whose boxes overlap more
+// deeply (overlap_ratio, `deeper`): a search that stops at its first witness (a crossing) reaches one
+// sooner, since a pair of boxes that barely overlap (a sliver of a fan-triangulated face
+// next to a small triangle) rarely holds touching triangles. Only the order changes: every
+// overlapping pair is still visited unless leaf stops.
 template <class MB, class F, class S>
-bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip) {
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip,
+                    bool deep_first = false) {
   const Bvh& mover = ms.bvh;
   const Bvh& stat = ss.bvh;
   if (mover.empty() || stat.empty()) return false;
@@ -371,13 +400,13 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
     }
     const glm::dvec3 ea = a.box.hi - a.box.lo, eb = b.box.hi - b.box.lo;
     const bool split_a = !a.count && (b.count || ea.x + ea.y + ea.z >= eb.x + eb.y + eb.z);
-    if (split_a) {
-      stack.emplace_back(a.first, j);
-      stack.emplace_back(a.first + 1, j);
-    } else {
-      stack.emplace_back(i, b.first);
-      stack.emplace_back(i, b.first + 1);
-    }
+    std::pair<std::uint32_t, std::uint32_t> c1(a.first, j), c2(a.first + 1, j);
+    if (!split_a) c1 = {i, b.first}, c2 = {i, b.first + 1};
+    if (deep_first && deeper(mover_box(mover.nodes[c1.first].box), stat.nodes[c1.second].box,
+                             mover_box(mover.nodes[c2.first].box), stat.nodes[c2.second].box))
+      std::swap(c1, c2);
+    stack.push_back(c1);
+    stack.push_back(c2);  // popped first
   }
   return false;
 }

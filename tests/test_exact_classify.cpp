@@ -4,6 +4,7 @@
 // shaft through a plate, and degenerate / non-manifold static meshes.
 #include <gtest/gtest.h>
 
+#include "geometry/builtin_scenes.h"
 #include "geometry/error.h"
 #include "geometry/exact.h"
 #include "test_exact_meshes.h"
@@ -299,4 +300,47 @@ TEST(ExactClassify, AnyTouchSettlesSeparatedPartsOnly) {
   const Mesh shell = box_mesh({-1.9, -0.5, -1.9}, {1.9, 2.5, 1.9});
   EXPECT_EQ(classify_meshes(kCube, {kFloor, shell}, {0, 0, 0}), Relation::Penetrating);
   EXPECT_EQ(classify_meshes(kCube, {shell, kFloor}, {0, 0, 0}), Relation::Penetrating);
+}
+
+// The deep-first traversal order (used while a part that is not box-separated remains) only
+// reorders the search: a small cube over the slivers of a fan-triangulated top face (near its
+// corners, where every sliver's box covers the cube) is Contact resting on it, Separate lifted
+// by 1e-12, Penetrating sunk by 1e-12 or 1e-3, also while touching a separated wall.
+TEST(ExactClassify, FanTopSliversEveryOrder) {
+  const Mesh slab = fan_slab_mesh(0.8, 0.6, -0.1, 0.0, 12);
+  ASSERT_TRUE(compute_mesh_info(slab).closed);
+  const Mesh cube = box_mesh({0, 0, 0}, {0.05, 0.05, 0.05});
+  const Mesh wall = box_mesh({0.8, -0.5, -1}, {1, 0.5, 1});  // its -x face at the slab's rim
+  int n = 0;
+  for (double x : {-0.8, -0.61, -0.3, 0.0, 0.37, 0.75})
+    for (double z : {-0.6, -0.43, 0.0, 0.21, 0.55}) {
+      SCOPED_TRACE("x=" + std::to_string(x) + " z=" + std::to_string(z));
+      EXPECT_EQ(classify_meshes(cube, {slab}, {x, 0, z}), Relation::Contact);
+      EXPECT_EQ(classify_meshes(cube, {slab}, {x, 1e-12, z}), Relation::Separate);
+      EXPECT_EQ(classify_meshes(cube, {slab}, {x, -1e-12, z}), Relation::Penetrating);
+      EXPECT_EQ(classify_meshes(cube, {slab}, {x, -1e-3, z}), Relation::Penetrating);
+      ++n;
+    }
+  EXPECT_EQ(n, 30);
+  // Against the wall (box-separated, touching) and sunk into the slab, in both orders.
+  EXPECT_EQ(classify_meshes(cube, {wall, slab}, {0.75, -1e-12, 0.55}), Relation::Penetrating);
+  EXPECT_EQ(classify_meshes(cube, {slab, wall}, {0.75, -1e-12, -0.6}), Relation::Penetrating);
+  EXPECT_EQ(classify_meshes(cube, {slab, wall}, {0.75, 0, 0.21}), Relation::Contact);
+}
+
+// builtin:lounge, the benchmark's poses (bench_exact BM_LoungeClassify): the seat cushion
+// resting on the frame (and against the backrest's foot and both armrest tubes) is Contact,
+// also lifted by 1e-12 or 1e-3 (the side contacts remain); sunk by 1e-12 or 1e-3 into the
+// frame (not box-separated: the deep-first search): Penetrating.
+TEST(ExactClassify, LoungeCushionPoses) {
+  const Scene scene = make_builtin_scene("lounge");
+  const std::size_t mover = scene.find_part("seat-cushion").value();
+  ExactStatic st(scene, all_but(scene, mover));
+  ExactMover mv(scene.parts[mover]);
+  const glm::dvec3 t = scene.parts[mover].translation;
+  EXPECT_EQ(classify(mv, t, st), Relation::Contact);
+  EXPECT_EQ(classify(mv, t + glm::dvec3(0, 1e-12, 0), st), Relation::Contact);
+  EXPECT_EQ(classify(mv, t + glm::dvec3(0, 1e-3, 0), st), Relation::Contact);
+  EXPECT_EQ(classify(mv, t + glm::dvec3(0, -1e-12, 0), st), Relation::Penetrating);
+  EXPECT_EQ(classify(mv, t + glm::dvec3(0, -1e-3, 0), st), Relation::Penetrating);
 }

@@ -1,5 +1,6 @@
 // Small mesh builders shared by the exact-core tests: boxes, octahedra, tetrahedra, an n-gon
-// shaft and a plate with the matching zero-clearance hole, and a scene wrapper.
+// shaft and a plate with the matching zero-clearance hole, a slab with fan-triangulated caps,
+// and a scene wrapper.
 #pragma once
 #include <cmath>
 #include <string>
@@ -102,6 +103,34 @@ inline Mesh plate_mesh(int n, double r, double R, double y0, double y1) {
   m.triangles = tris;
   // Orient by the top annulus: its normal must be +y; if not, flip all.
   const glm::dvec3 a = m.vertices[tris[0].x], b = m.vertices[tris[0].y], c = m.vertices[tris[0].z];
+  if (glm::cross(b - a, c - a).y < 0)
+    for (auto& t : m.triangles) std::swap(t.y, t.z);
+  return m;
+}
+
+// Closed slab [-hx, hx] x [y0, y1] x [-hz, hz] whose top and bottom faces are fans from their
+// centres to n points per side of the rim (long slivers, like a lathe's or a rounded slab's
+// cap), with one quad (two triangles) per rim segment on the sides. Outward oriented.
+inline Mesh fan_slab_mesh(double hx, double hz, double y0, double y1, int n) {
+  Mesh m;
+  std::vector<glm::dvec2> rim;  // counter-clockwise seen from +y... fixed below by a check
+  for (int i = 0; i < n; ++i) rim.push_back({-hx + 2 * hx * i / n, -hz});
+  for (int i = 0; i < n; ++i) rim.push_back({hx, -hz + 2 * hz * i / n});
+  for (int i = 0; i < n; ++i) rim.push_back({hx - 2 * hx * i / n, hz});
+  for (int i = 0; i < n; ++i) rim.push_back({-hx, hz - 2 * hz * i / n});
+  const unsigned r = static_cast<unsigned>(rim.size());
+  for (const auto& p : rim) m.vertices.push_back({p.x, y1, p.y});  // top rim 0..r-1
+  for (const auto& p : rim) m.vertices.push_back({p.x, y0, p.y});  // bottom rim r..2r-1
+  m.vertices.push_back({0, y1, 0});                                  // 2r: top centre
+  m.vertices.push_back({0, y0, 0});                                  // 2r+1: bottom centre
+  for (unsigned i = 0; i < r; ++i) {
+    const unsigned j = (i + 1) % r;
+    m.triangles.push_back({2 * r, j, i});              // top (normal +y for this rim order)
+    m.triangles.push_back({2 * r + 1, r + i, r + j});  // bottom
+    m.triangles.push_back({i, j, r + j});              // side quad
+    m.triangles.push_back({i, r + j, r + i});
+  }
+  const glm::dvec3 a = m.vertices[2 * r], b = m.vertices[1], c = m.vertices[0];
   if (glm::cross(b - a, c - a).y < 0)
     for (auto& t : m.triangles) std::swap(t.y, t.z);
   return m;
