@@ -5,6 +5,7 @@
 #include "src/core/channel.h"
 #include "src/core/drag_session.h"
 #include "src/core/drag_tuning.h"
+#include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
 
 namespace ofs {
@@ -119,6 +120,27 @@ std::optional<glm::dvec3> DragSession::follow_channel(const glm::dvec3& from, co
     return std::nullopt;
   }
   return r.translation;
+}
+
+// Centred by flush face pairs (a shaft stuck at its hole's mouth), then on along the fit's
+// channel: only when that goes in. The correction may reach twice the slide allowance from
+// where the part is, onto a line that passes within the allowance of the cursor's ray (the
+// channel then takes it along the line).
+std::optional<glm::dvec3> DragSession::fit_into(const glm::dvec3& from, const Ray& ray) {
+  const double pixel = pixel_size_at(from, ray);
+  auto near_cursor = [&](const FitSnap::Flush& f) {
+    auto n = nearest_on_line(grab_point(f.translation), f.axis, ray);
+    const double d = n ? n->distance : glm::length(ray_offset(ray, grab_point(f.translation)));
+    return d <= kSlideAllowancePx * pixel;
+  };
+  auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, from, 2.0 * kSlideAllowancePx * pixel, near_cursor);
+  if (!flush || flush->translation == from) return std::nullopt;
+  // The fit's walls define the line: at a chamfered mouth the part is held only further in.
+  maybe_enter_channel({flush->axis}, flush->translation, ray, true);
+  if (!channel_) return std::nullopt;
+  auto along = follow_channel(flush->translation, ray);
+  if (!along) channel_.reset();
+  return along;
 }
 
 }  // namespace ofs

@@ -73,7 +73,8 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
   // A part that already interpenetrates at the press (as some files are stored) moves freely
   // until it is clear, so that it can be dragged out; from then on the usual rules hold.
-  stuck_ = relation_at(start_translation_) == Relation::Penetrating;
+  last_relation_ = relation_at(start_translation_);
+  stuck_ = last_relation_ == Relation::Penetrating;
   scene_size_ = std::max(2.0 * scene.bounds().radius(), 1e-6);
   // Float linear depth of the two passes agrees to a few ulps on a shared surface; a tie
   // within this tolerance keeps the current surface.
@@ -179,7 +180,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   // the framebuffer check it is the ground truth reported beside it, and not timed.
   const double total_before_truth = ms_since(t0);
   const auto tc = Clock::now();
-  step.relation = relation_at(translation_);
+  step.relation = last_relation_ = relation_at(translation_);
   if (step.relation != Relation::Penetrating) stuck_ = false;
   if (options_.collision == CollisionCheck::Exact) tm.check_ms += ms_since(tc);
   step.pixel = pixel;
@@ -194,11 +195,16 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const glm::dvec3 t_prev = translation_;
   const std::optional<std::uint32_t> prev_face = current_face_;
   const auto tch = Clock::now();
-  if (auto along = follow_channel(t_prev, ray)) {
+  std::optional<glm::dvec3> along = follow_channel(t_prev, ray);
+  // A part left hovering on its surface (a shaft's tip in a hole's chamfered mouth) may be
+  // at the mouth of a fit: centred and taken in before the plane move carries it off.
+  const bool hovering = last_relation_ == Relation::Separate && current_face_;
+  if (!along && hovering && (along = fit_into(t_prev, ray))) step.moves = "fit ";
+  if (along) {
     step.mode = StepMode::Surface;
     step.surface_face = current_face_;
     step.translation = *along;
-    step.moves = "channel";
+    step.moves += "channel";
     tm.move_ms = ms_since(tch);
     return step;
   }
@@ -276,30 +282,6 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr) {
     return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned);
   };
-  // Centred by flush face pairs (a shaft stuck at its hole's mouth), then on along the fit's
-  // channel: only when that goes in.
-  auto fit_in = [&]() -> std::optional<glm::dvec3> {
-    // Within twice the allowance of where the part is, on a line that passes within the
-    // allowance of the cursor's ray (the channel then takes it along).
-    const double pixel = pixel_size_at(t_prev, ray);
-    auto near_cursor = [&](const FitSnap::Flush& f) {
-      auto n = nearest_on_line(grab_point(f.translation), f.axis, ray);
-      const double d = n ? n->distance : glm::length(ray_offset(ray, grab_point(f.translation)));
-      return d <= kSlideAllowancePx * pixel;
-    };
-    auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, t_prev, 2.0 * kSlideAllowancePx * pixel, near_cursor);
-    if (!flush || flush->translation == t_prev) return std::nullopt;
-    // The fit's walls define the line: at a chamfered mouth the part is held only further in.
-    maybe_enter_channel({flush->axis}, flush->translation, ray, true);
-    if (!channel_) return std::nullopt;
-    auto along = follow_channel(flush->translation, ray);
-    if (!along) {
-      channel_.reset();
-      return std::nullopt;
-    }
-    step.moves += " fit channel";
-    return along;
-  };
   if (!penetrating && step.mode == StepMode::Surface) {
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped, step.moves += " snap";
     // A snap blocked short of a fit (a shaft over its hole, off-axis by a pixel): slide on.
@@ -324,8 +306,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       t2 = t_prev;
       step.moves += " pinned";
       pinned_now = true;
-    } else if (auto fitted = fit_in()) {
+    } else if (auto fitted = fit_into(t_prev, ray)) {
       t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
+      step.moves += " fit channel";
     } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
       if (auto deeper = deepen(t2)) t2 = *deeper;

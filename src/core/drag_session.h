@@ -93,6 +93,8 @@ class DragSession {
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
+  // The fit snap from `from`, then on along the fit's channel (entered); nothing if it does not go in.
+  std::optional<glm::dvec3> fit_into(const glm::dvec3& from, const Ray& ray);
   // After a step that slid: enter a channel when one of the candidate lines (from the
   // slides' contact normals and motion) is free at `t` and the part cannot move sideways off
   // it, there and one allowance further along (only there when `held_further_in`: a fit's
@@ -125,6 +127,7 @@ class DragSession {
   double tie_tolerance_ = 0.0;   // raster depth tolerance
   double begin_ms_ = 0.0;
   bool stuck_ = false;           // pressed while interpenetrating: free until clear
+  Relation last_relation_ = Relation::Separate;  // of the last step's pose
   std::optional<glm::dvec3> channel_;  // the line the contacts confine the part to, if any
   struct PinMemo {
     glm::dvec3 pose;  // where the last step left the part pinned
