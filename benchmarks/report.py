@@ -14,6 +14,9 @@ import subprocess
 import sys
 
 GOALS = {
+    "exact_query_ms": 1.0,    # issue 3: classify / toi near contact, median each
+    "exact_vs_fcl": 1.0,      # issue 3: ours / FCL collide() on the same pose
+    "build_1M_ms": 300.0,     # issue 3: structure build at grab, 1M triangles
     "latency_step_ms": 4.0,   # issue 4: ofs step on lounge at 800x600
     "step_13k_ms": 4.0,       # issue 5: step at 13k static triangles
     "step_1M_ms": 16.0,       # issue 5: step at 1M
@@ -29,7 +32,13 @@ def load(results, name):
         data = json.load(f)
     entries = {}
     for b in data.get("benchmarks", []):
-        key = re.sub(r"/iterations:\d+$", "", b["name"])
+        if b.get("run_type") == "aggregate":
+            if b.get("aggregate_name") != "median":
+                continue  # repeated runs: the median stands for the benchmark
+            name = b["run_name"]
+        else:
+            name = b["name"]
+        key = re.sub(r"/iterations:\d+$", "", name)
         key = re.sub(r"/real_time$", "", key)
         entries[key] = b
     return {"context": data.get("context", {}), "b": entries}
@@ -371,6 +380,47 @@ plot 'latency.dat' u 1:2 w lp pt 7 t 'step median', 'latency.dat' u 1:3 w lp pt 
             rows.append([key, f"{num(e.get('real_time'))} {e.get('time_unit', '')}",
                          ", ".join(f"{k}={num(v) if not isinstance(v, str) else v}" for k, v in counters.items())])
         md.append(table(["benchmark", "time", "counters"], rows))
+        repeated = any(e.get("run_type") == "aggregate" for e in exa["b"].values())
+        md.append(("\nTimes are medians of 5 repetitions. " if repeated else "\nTimes are single runs. ") +
+                  "Ratios are taken within this one run; FCL's *misclassified* counts a collision reported for "
+                  "an exact Contact or Separate pose (or none for a Penetrating one).\n\n")
+        eb = exa["b"]
+
+        def us(key):
+            e = eb.get(key)
+            if not e or e.get("error_occurred"):
+                return None
+            scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[e.get("time_unit", "ns")]
+            return e["real_time"] * scale
+
+        rows, ratios = [], []
+        for ours, fcl, what in [("BM_Classify/0", "BM_FclCollide/0", "10k on 100k, gap 1e-3"),
+                                ("BM_Classify/1", "BM_FclCollide/1", "10k on 100k, resting (gap 0)"),
+                                ("BM_Classify/2", "BM_FclCollide/2", "10k on 100k, penetration 1e-3"),
+                                ("BM_LoungeClassify/0", "BM_FclLoungeCollide/0", "lounge cushion, gap 1e-3"),
+                                ("BM_LoungeClassify/1", "BM_FclLoungeCollide/1", "lounge cushion, resting"),
+                                ("BM_LoungeClassify/2", "BM_FclLoungeCollide/2", "lounge cushion, penetration 1e-3")]:
+            o, f = us(ours), us(fcl)
+            r = o / f if o is not None and f else None
+            ratios.append((what, r))
+            mis = eb.get(fcl, {}).get("misclassified")
+            rows.append([what, num(o), num(f), num(r), num(mis) if mis is not None else "n/a"])
+        md.append(table(["pose", "classify us", "FCL collide us", "ours ÷ FCL", "FCL misclassified"], rows))
+        md.append("\nGoals (issue 3):\n\n")
+        lines = []
+        for key in ["BM_Classify/0", "BM_Classify/1", "BM_Classify/2", "BM_Toi/0", "BM_Toi/1", "BM_Toi/2",
+                    "BM_LoungeClassify/0", "BM_LoungeClassify/1", "BM_LoungeClassify/2", "BM_LoungeToi"]:
+            v = us(key)
+            lines.append(goal_line(f"{key} (median)", None if v is None else v / 1e3, GOALS["exact_query_ms"]))
+        for what, r in ratios:
+            lines.append(goal_line(f"ours ÷ FCL, {what}", r, GOALS["exact_vs_fcl"], unit="×"))
+        b1m = us("BM_BuildStatic/289")
+        lines.append(goal_line("structure build at 1M triangles", None if b1m is None else b1m / 1e3,
+                               GOALS["build_1M_ms"]))
+        for line in lines:
+            md.append(line + "\n")
+            if "missed" in line or "not measured" in line:
+                missed.append(line[2:])
 
     md.append("\n## Goals missed\n")
     if missed:

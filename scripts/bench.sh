@@ -29,8 +29,11 @@ mkdir -p "$OUT"
 for p in "${PROGRAMS[@]}"; do
   t0=$(date +%s)
   echo "== bench: $p (quick=$QUICK)"
-  # Progress goes to stderr (shown); the JSON goes to a file.
-  if ! "$BUILD/$p" --benchmark_format=json --benchmark_out_format=json --benchmark_out="$OUT/$p.json" >/dev/null; then
+  # Progress goes to stderr (shown); the JSON goes to a file. The microbenchmarks of the exact
+  # core run 5 times and report medians (the others time whole drags, once each).
+  extra=()
+  [ "$p" = bench_exact ] && [ "$QUICK" = 0 ] && extra=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
+  if ! "$BUILD/$p" "${extra[@]}" --benchmark_format=json --benchmark_out_format=json --benchmark_out="$OUT/$p.json" >/dev/null; then
     echo "bench: $p failed" >&2
     exit 1
   fi
