@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <random>
 
 #include "geometry/exact.h"
@@ -46,26 +47,50 @@ Mesh random_shape(std::mt19937& rng) {
                          grid(rng, 1, 4, 0.25));
 }
 
+// One or two random static shapes and a random mover, with the core's structures and the
+// independent reference built on them (the rng is drawn in that order).
+struct RandomScene {
+  std::vector<Mesh> statics;
+  Mesh mover;
+  Scene s;
+  std::unique_ptr<ExactStatic> st;
+  std::unique_ptr<ExactMover> mv;
+  std::unique_ptr<ReferenceConvexScene> ref;
+  explicit RandomScene(std::mt19937& rng) {
+    const int nstat = std::uniform_int_distribution<int>(1, 2)(rng);
+    for (int i = 0; i < nstat; ++i) statics.push_back(random_shape(rng));
+    mover = random_shape(rng);
+    std::vector<Part> parts;
+    for (int i = 0; i < nstat; ++i) parts.push_back(make_part("s" + std::to_string(i), statics[i]));
+    parts.push_back(make_part("m", mover));
+    s = make_scene(parts);
+    st = std::make_unique<ExactStatic>(s, all_but(s, s.parts.size() - 1));
+    mv = std::make_unique<ExactMover>(s.parts.back());
+    ref = std::make_unique<ReferenceConvexScene>(mover, statics);
+  }
+  RandomScene(const RandomScene&) = delete;
+  RandomScene& operator=(const RandomScene&) = delete;
+};
+
+// The seed: OFS_PROPERTY_SEED from the environment, else `fallback`.
+unsigned property_seed(unsigned fallback) {
+  if (const char* env = std::getenv("OFS_PROPERTY_SEED")) return static_cast<unsigned>(std::strtoul(env, nullptr, 10));
+  return fallback;
+}
+
 }  // namespace
 
 TEST(ExactProperty, RandomConvexMeshesAgreeWithEpeckReference) {
-  unsigned seed = 20240601u;
-  if (const char* env = std::getenv("OFS_PROPERTY_SEED")) seed = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
+  const unsigned seed = property_seed(20240601u);
   std::mt19937 rng(seed);
   std::map<Relation, int> counts;
   int trials = 0;
   for (int scene_i = 0; scene_i < 1000 && !HasFailure(); ++scene_i) {
-    const int nstat = std::uniform_int_distribution<int>(1, 2)(rng);
-    std::vector<Mesh> statics;
-    for (int i = 0; i < nstat; ++i) statics.push_back(random_shape(rng));
-    const Mesh mover = random_shape(rng);
-    std::vector<Part> parts;
-    for (int i = 0; i < nstat; ++i) parts.push_back(make_part("s" + std::to_string(i), statics[i]));
-    parts.push_back(make_part("m", mover));
-    Scene s = make_scene(parts);
-    ExactStatic st(s, all_but(s, s.parts.size() - 1));
-    ExactMover mv(s.parts.back());
-    const ReferenceConvexScene ref(mover, statics);
+    const RandomScene rs(rng);
+    const Scene& s = rs.s;
+    const ExactStatic& st = *rs.st;
+    const ExactMover& mv = *rs.mv;
+    const ReferenceConvexScene& ref = *rs.ref;
     for (int k = 0; k < 9; ++k) {
       // Near contact: t on the 1/8 grid within the range where the bounding boxes overlap.
       const Bounds sb = s.bounds();
@@ -101,23 +126,16 @@ TEST(ExactProperty, RandomConvexMeshesAgreeWithEpeckReference) {
 // does not penetrate, the hit flag and s (rounded to nearest, as reported) agree exactly, and
 // the stored pose never penetrates. Directions on the grid, sometimes non-dyadic (0.1 steps).
 TEST(ExactProperty, TimeOfImpactAgreesWithMinkowskiReference) {
-  unsigned seed = 20240602u;
-  if (const char* env = std::getenv("OFS_PROPERTY_SEED")) seed = static_cast<unsigned>(std::strtoul(env, nullptr, 10));
+  const unsigned seed = property_seed(20240602u);
   std::mt19937 rng(seed);
   std::map<int, int> counts;  // 0 miss, 1 hit (FirstTouch); 2 miss, 3 hit (FirstPenetration)
   int queries = 0, touch_ties = 0, from_contact = 0;
   for (int scene_i = 0; scene_i < 400 && !HasFailure(); ++scene_i) {
-    const int nstat = std::uniform_int_distribution<int>(1, 2)(rng);
-    std::vector<Mesh> statics;
-    for (int i = 0; i < nstat; ++i) statics.push_back(random_shape(rng));
-    const Mesh mover = random_shape(rng);
-    std::vector<Part> parts;
-    for (int i = 0; i < nstat; ++i) parts.push_back(make_part("s" + std::to_string(i), statics[i]));
-    parts.push_back(make_part("m", mover));
-    Scene s = make_scene(parts);
-    ExactStatic st(s, all_but(s, s.parts.size() - 1));
-    ExactMover mv(s.parts.back());
-    const ReferenceConvexScene ref(mover, statics);
+    const RandomScene rs(rng);
+    const Scene& s = rs.s;
+    const ExactStatic& st = *rs.st;
+    const ExactMover& mv = *rs.mv;
+    const ReferenceConvexScene& ref = *rs.ref;
     const Bounds sb = s.bounds();
     const Bounds mb = s.part_bounds(s.parts.size() - 1);
     for (int k = 0; k < 4; ++k) {
