@@ -181,13 +181,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   } else if (fa.axis >= 0 || fb.axis >= 0) {
     parallel = false;
   } else {
-    bool z;
-    double ec;
-    const V c = cross_eb(fa.n, fb.n, ec, z);
-    // cross_eb's bound assumes inputs with relative errors u; add the normals' own errors.
-    const V an = vabs(fa.n), bn = vabs(fb.n);
-    const double e = ec + fa.en * 2 * vmax(bn) + fb.en * 2 * vmax(an) + 2 * fa.en * fb.en;
-    if (sgn(c.x, e) != 2 || sgn(c.y, e) != 2 || sgn(c.z, e) != 2) {
+    if (normals_certainly_cross(fa.n, fa.en, fb.n, fb.en)) {
       parallel = false;
     } else if (fa.nx_ok && fb.nx_ok) {
       const V& m = fa.nx;

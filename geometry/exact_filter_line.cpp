@@ -30,12 +30,7 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
   } else if (fa.axis >= 0 || fb.axis >= 0) {
     parallel = false;
   } else {
-    bool z;
-    double ec;
-    const V c = cross_eb(fa.n, fb.n, ec, z);
-    const V an = vabs(fa.n), bn = vabs(fb.n);
-    const double e = ec + fa.en * 2 * vmax(bn) + fb.en * 2 * vmax(an) + 2 * fa.en * fb.en;
-    if (sgn(c.x, e) == 2 && sgn(c.y, e) == 2 && sgn(c.z, e) == 2) return false;
+    if (!normals_certainly_cross(fa.n, fa.en, fb.n, fb.en)) return false;  // possibly parallel: exact path
     parallel = false;
   }
   const V D = t0 - q;

@@ -106,6 +106,18 @@ inline V cross_eb(const V& a, const V& b, double& ec, bool& zero_exact) {
   return c;
 }
 
+// True when the rounded plane normals na, nb (componentwise errors <= ena, enb) are certainly
+// not parallel: some component of na x nb is certainly non-zero. False: possibly parallel.
+inline bool normals_certainly_cross(const V& na, double ena, const V& nb, double enb) {
+  bool z;
+  double ec;
+  const V c = cross_eb(na, nb, ec, z);
+  // cross_eb's bound assumes inputs with relative errors u; add the normals' own errors.
+  const V an = vabs(na), bn = vabs(nb);
+  const double e = ec + ena * 2 * vmax(bn) + enb * 2 * vmax(an) + 2 * ena * enb;
+  return sgn(c.x, e) != 2 || sgn(c.y, e) != 2 || sgn(c.z, e) != 2;
+}
+
 // Gap signs along an axis c (error ec): g1 = max_k c.(a_k - b_l + D) over k, l, and
 // g2 = max c.(b_l - a_k - D). da[k] = a_k - a0, db[l] = b_l - b0 (rounded, errors u|.|), x0 =
 // a0 - b0 + D with errors ex0.
