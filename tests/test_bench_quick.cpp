@@ -42,8 +42,13 @@ std::map<std::string, nlohmann::json> run_quick(const std::string& name) {
   EXPECT_TRUE(fs::exists(exe)) << "benchmark program not built: " << exe;
   if (!fs::exists(exe)) return {};
   const fs::path json = out_dir() / (name + ".json");
-  const std::string cmd = "OFS_BENCH_QUICK=1 '" + exe.string() + "' --quick --benchmark_out_format=json --benchmark_out='" +
-                          json.string() + "' > /dev/null 2> '" + (out_dir() / (name + ".log")).string() + "'";
+  // Under `make test-asan`, LeakSanitizer's exit-time scan of these programs can crash in the
+  // dynamic TLS of Mesa's dlopen'ed driver ("Tracer caught signal 11", a sanitizer bug that
+  // depends on the memory layout); the library code they run is leak-checked by the other
+  // tests, so the children run without it (ASAN_OPTIONS is ignored by normal builds).
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 OFS_BENCH_QUICK=1 '" + exe.string() +
+                          "' --quick --benchmark_out_format=json --benchmark_out='" + json.string() + "' > /dev/null 2> '" +
+                          (out_dir() / (name + ".log")).string() + "'";
   EXPECT_EQ(run(cmd), 0) << cmd;
   std::ifstream in(json);
   EXPECT_TRUE(in.good()) << "no JSON from " << name;
