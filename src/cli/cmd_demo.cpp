@@ -35,7 +35,7 @@ std::string replay_scenario(const Scenario& sc, const std::string& technique, co
   o.technique = parse_technique(technique);
   DragSession session(scene, renderer, part, cam, kVp, keys.at(0), o);
   std::vector<glm::dvec2> path;
-  const int between = 12;
+  const int between = 30;  // events between the scenario's points, as in the task benchmark
   for (std::size_t i = 1; i < keys.size(); ++i)
     for (int k = 1; k <= between + 1; ++k)
       path.push_back(glm::round(keys[i - 1] + (keys[i] - keys[i - 1]) * (double(k) / (between + 1))));
