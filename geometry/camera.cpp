@@ -1,6 +1,7 @@
 // Camera maths shared by every room: view/projection matrices, pixel rays, option parsing.
 #include "geometry/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -47,6 +48,10 @@ glm::dvec3 Camera::project(const Viewport& vp, const glm::dvec3& world) const {
 }
 
 double Camera::eye_depth(const glm::dvec3& world) const { return glm::dot(world - eye, forward()); }
+
+double Camera::pixel_size(const Viewport& vp, double depth) const {
+  return 2.0 * depth * std::tan(glm::radians(fov_deg) * 0.5) / std::max(vp.height, 1);
+}
 
 namespace {
 

@@ -39,6 +39,9 @@ struct Camera {
   glm::dvec3 project(const Viewport& vp, const glm::dvec3& world) const;
   // Linear eye-space depth of a world point: distance along forward() from the eye.
   double eye_depth(const glm::dvec3& world) const;
+  // World size of one pixel at linear eye depth `depth` (vertical field of view over the
+  // viewport's height; a viewport height below 1 counts as 1).
+  double pixel_size(const Viewport& vp, double depth) const;
 };
 
 // Parses "eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG" (any order; all four keys required).

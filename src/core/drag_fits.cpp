@@ -14,8 +14,7 @@ using namespace tuning;
 
 // The size of a pixel (world units) at the depth of the grab point of pose t.
 double DragSession::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
-  const double depth = std::max(glm::dot(grab_point(t) - ray.origin, ray.direction), 1e-9);
-  return 2.0 * depth * std::tan(glm::radians(camera_.fov_deg) * 0.5) / viewport_.height;
+  return camera_.pixel_size(viewport_, std::max(glm::dot(grab_point(t) - ray.origin, ray.direction), 1e-9));
 }
 
 // The tight-fit guidance (god-object): slides along blocking contacts, keeping the grab

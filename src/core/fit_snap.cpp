@@ -211,6 +211,9 @@ std::optional<FitSnap::Flush> FitSnap::flush_pose(const ExactMover& mover, const
                                                   const std::function<bool(const Flush&)>& wanted) const {
   const std::vector<Correction> cs = corrections(t, reach);
   for (std::size_t k = 0; k < cs.size() && k < 8; ++k) {
+    // A fit holds the part on every side: three or more face pairs run along its axis. The
+    // others (a part against a floor and a wall) are not tried: no exact query is spent.
+    if (cs[k].prism < 3) continue;
     Flush f;
     f.axis = cs[k].axis;
     for (int i = 0; i < 3; ++i)

@@ -35,8 +35,9 @@ class FitSnap {
   };
   std::vector<Correction> corrections(const glm::dvec3& t, double reach) const;
 
-  // The first correction whose pose t + d (snapped onto the nearest dyadic grid point where
-  // one is within 1e-6 reach, see snap_to_dyadic) does not penetrate (exact classification).
+  // The first correction with three or more face pairs along its axis (a fit, not a floor and
+  // a wall) whose pose t + d (snapped onto the nearest dyadic grid point where one is within
+  // 1e-6 reach, see snap_to_dyadic) does not penetrate (exact classification), among the best 8.
   struct Flush {
     glm::dvec3 translation{0.0};
     glm::dvec3 axis{0.0};  // the correction's axis (a hole's), components below 1e-9 dropped

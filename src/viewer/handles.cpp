@@ -82,8 +82,7 @@ HandleFrame handle_frame(const glm::dvec3& origin, const Camera& camera, const V
   HandleFrame h;
   h.origin = origin;
   const double depth = std::max(camera.eye_depth(origin), 1e-6);
-  const double per_pixel = 2.0 * depth * std::tan(glm::radians(camera.fov_deg) * 0.5) / std::max(vp.height, 1);
-  h.length = 90.0 * per_pixel;
+  h.length = 90.0 * camera.pixel_size(vp, depth);
   return h;
 }
 

@@ -104,7 +104,7 @@ void pan(Camera& c, const Viewport& vp, double dx, double dy) {
   const glm::dvec3 right = glm::normalize(glm::cross(f, c.up));
   const glm::dvec3 up = glm::cross(right, f);
   const double dist = glm::length(c.target - c.eye);
-  const double per_pixel = 2.0 * dist * std::tan(glm::radians(c.fov_deg) * 0.5) / std::max(vp.height, 1);
+  const double per_pixel = c.pixel_size(vp, dist);
   const glm::dvec3 move = (-dx * right + dy * up) * per_pixel;
   c.eye += move;
   c.target += move;
