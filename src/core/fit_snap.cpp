@@ -10,15 +10,13 @@ namespace ofs {
 
 namespace {
 
-struct Box3 {
-  glm::dvec3 lo{HUGE_VAL}, hi{-HUGE_VAL};
-  void add(const glm::dvec3& p) { lo = glm::min(lo, p), hi = glm::max(hi, p); }
-  bool overlaps(const Box3& o, double pad) const {
-    for (int k = 0; k < 3; ++k)
-      if (lo[k] > o.hi[k] + pad || o.lo[k] > hi[k] + pad) return false;
-    return true;
-  }
-};
+// Whether two boxes come within `pad` of each other (never for an empty one).
+bool near(const Bounds& a, const Bounds& b, double pad) {
+  if (a.empty || b.empty) return false;
+  for (int k = 0; k < 3; ++k)
+    if (a.min[k] > b.max[k] + pad || b.min[k] > a.max[k] + pad) return false;
+  return true;
+}
 
 // Unit normal of a triangle, or nothing when it is (numerically) degenerate.
 std::optional<glm::dvec3> unit_normal(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
@@ -97,8 +95,7 @@ const std::vector<FitSnap::StaticTri>& FitSnap::static_tris(std::size_t pi) cons
     if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
     const glm::uvec3 tri = p.mesh.triangles[i];
     const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
-    st.lo = glm::min(a, glm::min(b, c));
-    st.hi = glm::max(a, glm::max(b, c));
+    st.box.add(a), st.box.add(b), st.box.add(c);
     if (auto n = unit_normal(a, b, c)) st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
   }
   sp.ready = true;
@@ -107,9 +104,9 @@ const std::vector<FitSnap::StaticTri>& FitSnap::static_tris(std::size_t pi) cons
 
 std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, double reach) const {
   const Part& mp = scene_.parts[part_];
-  Box3 mover_box;
+  Bounds mover_box;
   for (const auto& v : rest_) mover_box.add(v + t);
-  std::vector<Box3> mover_tri_boxes(mp.mesh.triangles.size());
+  std::vector<Bounds> mover_tri_boxes(mp.mesh.triangles.size());
   for (std::size_t i = 0; i < mp.mesh.triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) mover_tri_boxes[i].add(rest_[mp.mesh.triangles[i][k]] + t);
 
@@ -119,14 +116,9 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
   const double same = 1e-9 * reach;
   for (std::size_t pi = 0; pi < scene_.parts.size(); ++pi) {
     if (pi == part_) continue;
-    Box3 pb;
-    pb.lo = static_parts_[pi].bounds.min, pb.hi = static_parts_[pi].bounds.max;
-    if (static_parts_[pi].bounds.empty || !pb.overlaps(mover_box, reach)) continue;
+    if (!near(static_parts_[pi].bounds, mover_box, reach)) continue;
     for (const StaticTri& st : static_tris(pi)) {
-      if (!st.ok) continue;
-      Box3 sb;
-      sb.lo = st.lo, sb.hi = st.hi;
-      if (!sb.overlaps(mover_box, reach)) continue;
+      if (!st.ok || !near(st.box, mover_box, reach)) continue;
       // Mover faces with the opposite normal: the cells around -n (1e-4 wide, the tolerance
       // of 1e-9 in the dot product is ~4.5e-5 in angle).
       const glm::dvec3 m = -st.n;
@@ -141,7 +133,7 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
               // The mover face's plane at t is  mpl.n . x = mpl.h + mpl.n . t, i.e. (n = -mpl.n)
               // n . x = -(mpl.h + mpl.n . t); coplanar with the static face when n . d = need.
               const double need = st.h + (mpl.h + glm::dot(mpl.n, t));
-              if (std::abs(need) > reach || !sb.overlaps(mover_tri_boxes[j], reach)) continue;
+              if (std::abs(need) > reach || !near(st.box, mover_tri_boxes[j], reach)) continue;
               bool known = false;
               for (const Constraint& k : cons)
                 if (glm::length(k.n - st.n) < 1e-9 && std::abs(k.e - need) <= same) known = true;

@@ -53,7 +53,8 @@ class FitSnap {
     double h;      // n . x on the plane (mover: at rest)
   };
   struct StaticTri {
-    glm::dvec3 lo{0.0}, hi{0.0}, n{0.0};  // world box, unit normal
+    Bounds box;            // world box
+    glm::dvec3 n{0.0};     // unit normal
     double h = 0.0;
     bool ok = false;  // not degenerate
   };
