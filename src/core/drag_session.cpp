@@ -389,6 +389,13 @@ DragStep DragSession::step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings
   current_face_.reset();
   t1 = move_on_plane(free_plane_normal(), ray);
   step.translation = t1 ? *t1 : translation_;
+  // The part stays in front of everything: a free-space move into something (no surface to
+  // land on found, a bolt over its hole's mouth) is popped in front of it along the ray, or
+  // not made.
+  if (t1 && relation_at(*t1) == Relation::Penetrating) {
+    auto popped = pop_along(*t1, ray);
+    step.translation = popped ? *popped : translation_;
+  }
   return step;
 }
 
