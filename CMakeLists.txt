@@ -40,6 +40,13 @@ file(GLOB OFS_GEOMETRY_SRC CONFIGURE_DEPENDS geometry/*.cpp)
 add_library(ofs_geometry STATIC ${OFS_GEOMETRY_SRC})
 target_include_directories(ofs_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ofs_geometry PUBLIC glm::glm PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+# OpenCASCADE (STEP, IGES, BREP import) is used only by geometry/cad_load.cpp. Its headers are
+# SYSTEM (they trip -Wdeprecated in C++17); the TK* libraries come with their dependencies.
+find_package(OpenCASCADE REQUIRED CONFIG)
+target_include_directories(ofs_geometry SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+set(OFS_OCCT_LIBS TKXDESTEP TKXDEIGES TKSTEP TKSTEPBase TKIGES TKXCAF TKLCAF TKCAF TKCDF TKXSBase TKShHealing
+    TKMesh TKTopAlgo TKGeomBase TKBRep TKG3d TKG2d TKMath TKernel)
+target_link_libraries(ofs_geometry PRIVATE ${OFS_OCCT_LIBS})
 
 # ---- render/: how things look in pixels (no CGAL) ----
 file(GLOB OFS_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)

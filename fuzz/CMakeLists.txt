@@ -18,6 +18,7 @@ find_package(CGAL REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(OpenCASCADE REQUIRED CONFIG)  # geometry/cad_load.cpp (STEP, IGES, BREP)
 
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 file(GLOB GEOMETRY_SRC CONFIGURE_DEPENDS ${OFS_ROOT}/geometry/*.cpp)
@@ -25,7 +26,10 @@ list(FILTER GEOMETRY_SRC EXCLUDE REGEX "/exact_[^/]*\\.cpp$")
 add_library(ofs_geometry_fuzz STATIC ${GEOMETRY_SRC})
 target_include_directories(ofs_geometry_fuzz PUBLIC ${OFS_ROOT})
 target_compile_options(ofs_geometry_fuzz PRIVATE ${SAN} -fsanitize=fuzzer-no-link)
-target_link_libraries(ofs_geometry_fuzz PUBLIC glm::glm CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_include_directories(ofs_geometry_fuzz SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(ofs_geometry_fuzz PUBLIC glm::glm CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+  TKXDESTEP TKXDEIGES TKSTEP TKSTEPBase TKIGES TKXCAF TKLCAF TKCAF TKCDF TKXSBase TKShHealing TKMesh TKTopAlgo
+  TKGeomBase TKBRep TKG3d TKG2d TKMath TKernel)
 
 add_executable(fuzz_load fuzz_load.cpp)
 target_compile_options(fuzz_load PRIVATE ${SAN} -fsanitize=fuzzer)

@@ -1,8 +1,13 @@
-// libFuzzer target for the scene loader (load_scene: glTF .glb/.gltf, STL, OBJ, OFF, PLY).
-// Each input is written to a private temporary folder under an extension chosen from its first
-// bytes ("glTF" -> .glb, '{' -> .gltf, "ply" -> .ply, "OFF" near the start -> .off, "solid" ->
+// libFuzzer target for the scene loader (load_scene: glTF .glb/.gltf, STL, OBJ, OFF, PLY, and
+// STEP, IGES, BREP through OpenCASCADE). Each input is written to a private temporary folder
+// under an extension chosen from its first bytes ("glTF" -> .glb, '{' -> .gltf, "ply" -> .ply,
+// "ISO-10303-21" -> .step, "DBRep_DrawableShape" or "CASCADE Topology" -> .brep, an 80-column
+// first line with 'S' or 'G' in column 73 -> .igs, "OFF" near the start -> .off, "solid" ->
 // .stl, a line starting v/f/#/o/g -> .obj, else binary .stl), so real model files and the
-// tests/data/bad corpus work unchanged as seeds. The contract under test: load_scene either
+// tests/data/bad corpus work unchanged as seeds. OCCT reads CAD inputs in a child process (see
+// geometry/cad_load.h): its crashes and hangs come back as error lines, and OCCT's own code is
+// not instrumented, so those inputs exercise our pre-checks, the checks on OCCT's model and
+// the child's protocol. The contract under test: load_scene either
 // returns a scene or throws ofs::Error with a one-line message naming the file; anything else
 // (another exception, a crash, a sanitizer report, a leak, a time-out) is a bug.
 // Built and run by scripts/fuzz.sh (clang, -fsanitize=fuzzer,address,undefined).
@@ -44,6 +49,9 @@ const char* extension_for(const std::uint8_t* d, std::size_t n) {
   while (i < n && (d[i] == ' ' || d[i] == '\n' || d[i] == '\r' || d[i] == '\t')) ++i;
   if (i < n && d[i] == '{') return ".gltf";
   if (starts(d, n, "ply")) return ".ply";
+  if (starts(d + i, n - i, "ISO-10303-21")) return ".step";
+  if (starts(d, n, "DBRep_DrawableShape") || starts(d, n, "CASCADE Topology")) return ".brep";
+  if (n > 73 && (d[72] == 'S' || d[72] == 'G') && std::memchr(d, '\n', 72) == nullptr) return ".igs";
   for (std::size_t k = 0; k + 3 <= n && k < 16; ++k)
     if (std::memcmp(d + k, "OFF", 3) == 0) return ".off";
   if (starts(d + i, n - i, "solid")) return ".stl";

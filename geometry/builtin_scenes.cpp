@@ -1,5 +1,11 @@
 // Built-in scenes (geometry/builtin_scenes.h), generated in code.
 //
+// turned-pin and turned-pin-stored are the exception to the grid rule below: float-authored
+// fits turned 20 deg off vertical with float32 world coordinates (geometry/builtin_turned.h):
+// turned-pin has a pin (41-gon) beside a 0.3% clearance hole (48-gon), chamfered;
+// turned-pin-stored has the pin (17-gon) seated in a 24-gon hole with 0.4% interference (as a
+// CAD export stores a press fit), and a wall standing beside the hole.
+//
 // THE BUILT-IN SCENES, in one place. Metres, +Y up, glTF's right-handed frame. Every part is a
 // closed, manifold, welded, outward-oriented mesh built by geometry/mesh_builders.h; every vertex
 // and placement is on the 2^-32 m grid, so moving a part by a grid translation is exact. Each
@@ -72,6 +78,7 @@
 #include <utility>
 
 #include "geometry/builtin_params.h"
+#include "geometry/builtin_turned.h"
 #include "geometry/error.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
@@ -263,6 +270,14 @@ void build_chair_assembly(Scene& s) {
   add_part(s, "armrest-right", arm, {-0.3, 0.0, -0.65});
 }
 
+// A turned fit as a built-in scene (keeping the registry's source name).
+void take_turned(Scene& s, const TurnedFitParams& p) {
+  const std::string source = s.source;
+  s = make_turned_fit(p);
+  s.source = source;
+  s.cameras.clear();  // the registry adds the default camera
+}
+
 struct Entry {
   const char* name;
   std::function<void(Scene&)> build;
@@ -277,6 +292,13 @@ const std::vector<Entry>& registry() {
       {"bolt-plate-loose", [](Scene& s) { build_bolt_plate(s, builtin::kLooseHoleRadius); }},
       {"lounge", build_lounge},
       {"chair-assembly", build_chair_assembly},
+      // Float-authored turned fits (geometry/builtin_turned.h): not on the grid, float32.
+      {"turned-pin", [](Scene& s) { take_turned(s, TurnedFitParams{}); }},
+      {"turned-pin-stored", [](Scene& s) {
+         TurnedFitParams p;
+         p.clearance = -0.004, p.hole_segments = 24, p.pin_segments = 17, p.seated = true, p.wall = true;
+         take_turned(s, p);
+       }},
   };
   return entries;
 }

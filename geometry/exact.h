@@ -6,6 +6,19 @@
 // exact predicates on the vertices as stored (doubles) plus the translation as given (doubles),
 // with v + t evaluated exactly. Contact (touching surfaces, coplanar resting faces, a
 // zero-clearance shaft in its hole) is never Penetrating. Open meshes have no inside.
+//
+// Contact tolerance (geometry/tolerance.h). Each static part carries an allowance r >= 0 (the
+// scene's tolerance eps, or for a pair stored interfering its measured depth + eps). A triangle
+// pair (T of the mover at x, U static) penetrates at r when no translation y in the cube
+// [-r, r]^3 separates their relative interiors: x lies in the interior of P = U (+) (-T) shrunk
+// by that cube, i.e. every facet gap g of P exceeds r |n|_1 (|n|_1 = |n_x| + |n_y| + |n_z|
+// of the facet's normal n), which stays a rational test decided exactly. The closed-solid rules
+// take the same margin: a coplanar same-orientation overlap must be deeper than r in the plane,
+// and an inner-side triangle must reach deeper than r |n|_1 behind the face it touches. Rule 5
+// (containment) needs no touch and is unchanged. Touching (Contact) does not depend on r; r = 0
+// is exact contact. Time of impact (FirstPenetration), back-out and every query built on them
+// use the same allowances, so a part resting on a float32 face tilted off every axis is in
+// Contact, slides on it, and stays within r of it.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -32,6 +45,22 @@ class ExactStatic {
   ~ExactStatic();
   ExactStatic(ExactStatic&&) noexcept;
   std::size_t triangle_count() const;
+
+  // The parts of the set: k indexes the `parts` list given at construction.
+  std::size_t part_count() const;
+  std::size_t scene_part(std::size_t k) const;
+  // The contact tolerance eps >= 0 (header above): every part's allowance becomes eps and its
+  // volume rules are on. Default 0. Throws ofs::Error for a negative or non-finite eps.
+  void set_tolerance(double eps);
+  // Part k's allowance r >= 0 (a stored interference: its depth + eps) and whether the
+  // closed-solid volume rules (2)-(5) apply to it (off for a stored containment, which no
+  // depth measures). Throws ofs::Error for k out of range or a bad r.
+  void set_allowance(std::size_t k, double r, bool volume_rules = true);
+  double allowance(std::size_t k) const;
+  bool volume_rules(std::size_t k) const;
+  // Leaves part k out of every query (as if it were not in the set), or brings it back.
+  void ignore_part(std::size_t k, bool ignored = true);
+
   struct Impl;
   const Impl& impl() const { return *impl_; }
 
@@ -131,6 +160,36 @@ struct ClosestPoints {
 };
 ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                              std::optional<std::uint32_t> only_static_face = std::nullopt);
+
+// classify against static part k alone (the others left out), at its allowance.
+Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                       std::size_t k);
+
+// One static part's contact with the mover, for interference reports and stored pairs.
+struct PartContact {
+  std::size_t part = 0;        // k: index into the static set's parts
+  std::size_t scene_part = 0;  // index into scene.parts
+  Relation relation = Relation::Separate;  // the part alone, at its allowance
+  // How deep the deepest triangle pair penetrates (the largest r at which it still would: the
+  // max-norm depth of the header above), an upper bound in doubles; 0 when no pair does.
+  double depth = 0.0;
+  // The witness: a point where that pair meets (rounded), the static face (global id) and the
+  // mover face (triangle index in its part); for a contact without depth, a touching pair.
+  glm::dvec3 point{0.0};
+  std::uint32_t static_face = 0, mover_face = 0;
+};
+// Every static part that the mover at t touches or penetrates (containment included), in
+// part order. Cost: one full traversal of the overlapping pairs (no early exit), the depth of
+// each penetrating pair, and one classify per part whose box meets the mover's.
+std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t,
+                                       const ExactStatic& scene);
+// Stored interference: every part that penetrates the mover at t at its allowance (the scene's
+// tolerance eps, set before) gets the allowance depth + eps, and if the volume rules still
+// make it penetrate, they are turned off for it; so the mover at t is not Penetrating, may be
+// pulled apart along the fit and pushed back to exactly t, but no pair may go deeper than it
+// was stored (+ eps). Returns those parts' contacts as measured (relation Penetrating).
+std::vector<PartContact> allow_stored_interference(const ExactMover& mover, const glm::dvec3& t,
+                                                   ExactStatic& scene, double eps);
 
 // The supporting plane of a scene face through its stored vertices: unit normal (outward for
 // CCW faces) and a point on it. Nothing for a degenerate (zero-area) face, decided exactly.

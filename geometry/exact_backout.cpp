@@ -57,8 +57,10 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
   auto box = [&](const Box& b) { return swept(b, t, dir, 0.0, far, pad); };
   traverse_pairs(c.m.set, c.s.set, box, [&](std::uint32_t mt, std::uint32_t ut) {
     glm::dvec3 a[3], b[3];
+    if (c.ignored(ut)) return false;
     c.tri(mt, ut, a, b);
-    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ut), c.closed_both(ut), false);
+    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ut), c.closed_both(ut), false,
+                                  kLineAll, c.r(ut));
     if (!pl.touch) return false;
     events.push_back({pl.hi.iv, mt, ut, false});
     if (pl.pen && pl.has_exit) {
@@ -80,7 +82,8 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
     if (++tries > 256) break;
     glm::dvec3 a[3], b[3];
     c.tri(ev.mt, ev.ut, a, b);
-    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ev.ut), c.closed_both(ev.ut), true);
+    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ev.ut), c.closed_both(ev.ut), true,
+                                  kLineAll, c.r(ev.ut));
     if (!pl.touch) continue;
     const Q sx = ev.crossing_exit ? pl.exit_s.exact : pl.hi.exact;
     if (ev.crossing_exit && !pl.has_exit) continue;

@@ -6,8 +6,22 @@
 // face's plane and touches that face's open interior (the octahedron sunk to its equator);
 // (4) a triangle lies on the inner side of a touching face's plane but touches it only at the
 // face's boundary, and its exact centroid is strictly inside the other solid (ray parity);
-// (5) nothing of a closed static part touches the mover, and a vertex of one lies strictly
-// inside the other (containment). Contact when some pair touches and none of these holds.
+// (5) for a closed shell S of one side and a closed shell R of the other (a connected
+// component of the welded mesh, every edge with two triangles; whether or not the part as a
+// whole is closed) that no pair of theirs touches, where R's box holds S's: a vertex of S lies
+// strictly inside the other side's solid, the one bounded by all of its closed shells (ray
+// parity over them: a shell in a cavity is outside it) (containment, both ways; a vertex on
+// that solid's surface proves nothing and the next one is tried). Contact when some pair
+// touches and none of these holds.
+// Why (5) (exact_inside.cpp, shell_containment). Sound on its own: around a vertex strictly
+// inside the other side's solid lies that solid's open interior, and the vertex's own side's
+// solid meets every neighbourhood of it, so the interiors overlap (the untouched condition only
+// saves work). Complete where nothing touches: a connected closed shell S that touches none of
+// the other side's closed shells lies in one region of their complement, so its vertices are
+// all strictly inside that solid or all outside; if inside, the innermost closed shell R around
+// it holds it, and R's box holds S's. If S is outside, does not cross and the interiors still
+// overlap, some closed shell of the other side lies in S's solid: the reverse test. Touching
+// pairs are for rules (1)-(4). Boxes that do not nest cost one comparison per shell.
 //
 // Pruning (box-separated parts). Let the exact boxes of the mover M (rest vertices + t) and of
 // a static part P (rest vertices + its offset) be weakly separated by an axis plane y = c:
@@ -41,7 +55,8 @@
 namespace ofs {
 namespace exact {
 
-Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s) {
+Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
+                       std::size_t only) {
   if (m.set.tris.empty() || s.set.tris.empty()) return Relation::Separate;
   const double pad = pad_for(std::max(m.scale + max_abs(t), s.scale));
   const Box mworld = shifted(m.box, t, pad);
@@ -49,6 +64,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
 
   bool any_touch = false, pen = false;
   std::vector<char> touched(s.parts.size(), 0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> touched_shells;  // (mover, static) shell pairs
   // Parts whose exact box is weakly separated from the mover's (see the header): touch only.
   std::vector<char> sep(s.parts.size(), 0);
   // Every touch of a separated part lies on the separating plane x_k = c: the mover's extreme
@@ -62,6 +78,11 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   for (std::size_t pi = 0; pi < s.parts.size(); ++pi) {
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
     int k = 0, side = 0;
+    if (part.ignored || (only != static_cast<std::size_t>(-1) && pi != only)) {
+      // Not in the query: treated as a separated part that never touches.
+      sep[pi] = done[pi] = 1;
+      continue;
+    }
     sep[pi] = part.tri_count > 0 && boxes_weakly_separated(m.box, t, part.rest, part.offset, &k, &side);
     sep_axis[pi] = static_cast<std::int8_t>(k);
     sep_side[pi] = static_cast<std::int8_t>(side);
@@ -114,17 +135,20 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
       return n_open == 0;  // nothing left that could penetrate: stop
 
     }
-    const bool both_closed = m.closed && part.closed;
+    // The volume rules (2)-(5) need both parts closed (and are off for a stored containment).
+    const bool both_closed = m.closed && part.closed && part.volume_rules;
     // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.
     const int skip = touched[pi] ? (both_closed ? 1 : 0) : -1;
-    PairState st;
-    if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, st, skip))
-      st = pair_state(a, t, b, part.offset, skip);
+    const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
+                                       both_closed, skip, part.allowance);
     if (!st.touch) return false;
     any_touch = true;
     touched[pi] = 1;
+    if ((m.shells.size() > 1 || part.shell_count > 1) &&  // (one shell each: touched[pi] says it)
+        (touched_shells.empty() || touched_shells.back() != std::make_pair(m.shell_of[mt], s.shell_of[ut])))
+      touched_shells.emplace_back(m.shell_of[mt], s.shell_of[ut]);
     if (st.cross) return pen = true;
-    if (!(m.closed && part.closed)) return false;
+    if (!both_closed) return false;
     if (st.coplanar_overlap && st.same_orientation) return pen = true;
     if (st.mover_behind_in_face || st.static_behind_in_face) return pen = true;
     if (st.mover_behind) sample_mover.emplace_back(mt, pi);
@@ -152,25 +176,9 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
       return Relation::Penetrating;
   }
 
-  // (5) containment with closed parts that nothing touches.
-  if (m.closed) {
-    for (std::size_t pi = 0; pi < s.parts.size(); ++pi) {
-      const ExactStatic::Impl::PartRec& part = s.parts[pi];
-      if (touched[pi] || sep[pi] || !part.closed || part.tri_count == 0 || !overlap(mworld, part.box)) continue;
-      // A mover vertex inside the part? (only possible when the part's box holds the mover's)
-      const glm::dvec3 mv = m.set.a(0, 0);
-      if (contains(shifted(part.box, glm::dvec3(0.0), 2 * pad), mworld) &&
-          point_in_solid(&mv, 1, t, s.set, part.first_tri, part.tri_count, part.offset, part.box,
-                         glm::dvec3(0.0)) == Inside::In)
-        return Relation::Penetrating;
-      // A part vertex inside the mover?
-      const glm::dvec3 sv = s.set.a(part.first_tri, 0);
-      if (contains(shifted(mworld, glm::dvec3(0.0), 2 * pad), part.box) &&
-          point_in_solid(&sv, 1, part.offset, m.set, 0, static_cast<std::uint32_t>(m.set.tris.size()),
-                         t, mworld, t) == Inside::In)
-        return Relation::Penetrating;
-    }
-  }
+  // (5) containment, per closed shell, both ways (see the header; exact_inside.cpp).
+  if (m.closed_tris > 0 && shell_containment(m, t, s, sep, touched, touched_shells, mworld, pad))
+    return Relation::Penetrating;
   return any_touch ? Relation::Contact : Relation::Separate;
 }
 
@@ -185,12 +193,12 @@ bool candidates_penetrate(const ExactMover::Impl& m, const glm::dvec3& t, const 
   for (std::uint32_t ut : tris) {
     const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
     const ExactStatic::Impl::PartRec& part = s.parts[s.part_of[ut]];
-    const bool both_closed = m.closed && part.closed;
+    if (part.ignored) continue;
+    const bool both_closed = m.closed && part.closed && part.volume_rules;
     const bool pen = traverse_mover(m.set, s.set.boxes[ut], mover_box, [&](std::uint32_t mt) {
       const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
-      PairState st;
-      if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, st))
-        st = pair_state(a, t, b, part.offset);
+      const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
+                                         both_closed, -1, part.allowance);
       if (!st.touch) return false;
       if (st.cross) return true;
       if (!both_closed) return false;

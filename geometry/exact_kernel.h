@@ -57,6 +57,13 @@ inline EX nmin(const EX& a, const EX& b) { return a < b ? a : b; }
 inline EX nmax(const EX& a, const EX& b) { return a < b ? b : a; }
 inline Q nmin(const Q& a, const Q& b) { return a < b ? a : b; }
 inline Q nmax(const Q& a, const Q& b) { return a < b ? b : a; }
+inline IA nabs(const IA& x) { return CGAL::abs(x); }
+inline EX nabs(const EX& x) { return CGAL::sign(x) == CGAL::NEGATIVE ? -x : x; }
+inline Q nabs(const Q& x) { return CGAL::sign(x) == CGAL::NEGATIVE ? -x : x; }
+// r * |n|_1: by how much an erosion by the cube [-r, r]^3 shifts the gap on axis n.
+template <class NT> inline NT erosion_on(const P3<NT>& n, double r) {
+  return NT(r) * (nabs(n.x) + nabs(n.y) + nabs(n.z));
+}
 // Exact zero test of a vector (throws Uncertain for an interval that cannot decide).
 template <class NT> inline bool is_zero(const P3<NT>& a) {
   if (surely_nonzero(a.x) || surely_nonzero(a.y) || surely_nonzero(a.z)) return false;
@@ -133,6 +140,16 @@ struct TriSet {
   glm::dvec3 a(std::uint32_t t, int k) const { return verts[tris[t][k]]; }
 };
 
+// A shell of a part: a connected component of its welded mesh (MeshInfo::shell), stored as a
+// contiguous range of its set's triangles; each part's closed shells come first, then the open
+// ones (and last, as one open shell, triangles the mesh info calls degenerate).
+struct ShellRec {
+  std::uint32_t first_tri = 0, tri_count = 0;
+  bool closed = false;  // every edge of the shell has exactly two triangles
+  Box rest;             // exact box of its rest vertices (no translation, no padding)
+  Box box;              // static shells: world box at the part's translation (padded)
+};
+
 }  // namespace exact
 
 struct ExactStatic::Impl {
@@ -145,11 +162,21 @@ struct ExactStatic::Impl {
     exact::Box rest;  // exact box of its rest vertices (no translation, no padding)
     std::uint32_t first_face = 0, face_count = 0;  // the part's global face ids
     std::uint32_t face_base = 0;                   // offset of its entries in tri_of_face
+    // Its shells: shells[first_shell, first_shell + shell_count), the closed ones first; the
+    // triangles of its closed shells are [first_tri, first_tri + closed_tris).
+    std::uint32_t first_shell = 0, shell_count = 0, closed_tris = 0;
+    // Contact tolerance (geometry/tolerance.h): the mover's pairs with this part penetrate
+    // only deeper than `allowance` (the scene's eps, or a stored interference's depth + eps).
+    double allowance = 0.0;
+    bool volume_rules = true;  // false: rules (2)-(5) skipped (a stored containment)
+    bool ignored = false;      // not part of the query at all (ExactStatic::ignore_part)
   };
   exact::TriSet set;                  // rest vertices of all parts (transform applied)
   std::vector<std::uint32_t> face_id;  // global face id per triangle of set
   std::vector<std::uint32_t> part_of;  // index into parts per triangle
   std::vector<PartRec> parts;
+  std::vector<exact::ShellRec> shells;  // every part's shells, in part order
+  std::vector<std::uint32_t> shell_of;  // index into shells per triangle of set
   // Per global face id of each part (at face_base + id - first_face): the set triangle, or
   // kNoTri for a degenerate face.
   std::vector<std::uint32_t> tri_of_face;
@@ -168,6 +195,9 @@ struct ExactMover::Impl {
   exact::TriSet set;                  // rest vertices (transform applied, translation not)
   std::vector<std::uint32_t> tri_index;  // triangle index within the part per set triangle
   bool closed = false;
+  std::vector<exact::ShellRec> shells;  // its shells, the closed ones first
+  std::vector<std::uint32_t> shell_of;  // index into shells per triangle of set
+  std::uint32_t closed_tris = 0;        // triangles [0, closed_tris): its closed shells
   exact::Box box;  // rest box
   double scale = 1.0;
 };
@@ -228,8 +258,13 @@ struct PairState {
 // Penetrating evidence; a coplanar pair then reports nothing (touch = false) unless
 // skip_coplanar == 1 (both parts closed) and the faces have the same orientation (which can
 // overlap with positive area). -1: the full state.
+// r >= 0: the erosion radius (the pair's allowance): `cross` then means the interiors cross
+// deeper than r (x in the interior of P shrunk by the cube [-r, r]^3: every facet gap
+// > r * |n|_1); coplanar_overlap means an in-plane overlap deeper than r (the same on the
+// in-plane axes); the inner-side flags need the triangle to reach deeper than r * |n|_1 behind
+// the plane. `touch` does not depend on r. r = 0: exact contact.
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                     const glm::dvec3& q, int skip_coplanar = -1);
+                     const glm::dvec3& q, int skip_coplanar = -1, double r = 0.0);
 
 // The same decision as pair_state, by the floating-point filter only (no intervals, no exact
 // arithmetic; call in round-to-nearest mode). Returns false when undecided (the caller then runs
@@ -239,6 +274,27 @@ PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec
 bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
                      bool need_behind, PairState& st, int skip_coplanar = -1);
+
+// The pair's state at erosion radius r: the double filter first (it decides r = 0; a pair it
+// finds not penetrating at r = 0 is not penetrating at any r >= 0), then pair_state with r for
+// undecided pairs and for penetration evidence that r may remove.
+inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
+                               const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
+                               bool need_behind, int skip_coplanar, double r) {
+  PairState st;
+  if (!pair_state_fast(a, fa, t, b, fb, q, need_behind, st, skip_coplanar))
+    return pair_state(a, t, b, q, skip_coplanar, r);
+  if (r > 0 && (st.cross || st.coplanar_overlap || st.mover_behind || st.static_behind))
+    return pair_state(a, t, b, q, skip_coplanar, r);
+  return st;
+}
+
+// How deep the pair penetrates: the largest r at which pair_state(..., r) still reports
+// penetration evidence (a crossing, a same-orientation coplanar overlap when closed_both, an
+// inner-side touch of the open face when closed_both), as an upper bound in doubles; 0 when
+// there is none at r = 0. Used to record stored interference (the pair's allowance).
+double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
+                  const glm::dvec3& q, bool closed_both);
 
 // An exact rational value (num[0] + ... + num[nn-1]) / den with den > 0, all doubles (sums
 // and products exact: the filter only builds one where no product can overflow or underflow).
@@ -307,9 +363,11 @@ struct PairLine {
 // (bits below; the others then hold enclosures only). Without it: intervals (the exact pass
 // only when an interval sign is uncertain), every iv tight (a point when exactly a double).
 enum : unsigned { kLineLo = 1, kLineHi = 2, kLinePen = 4, kLineExit = 8, kLineAll = 15 };
+// r >= 0: the erosion radius (as for pair_state): pen, pen_s and the exit then refer to the
+// crossing (or coplanar overlap) deeper than r; touch, lo and hi do not depend on r.
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
                    double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
-                   bool want_exact, unsigned values = kLineAll);
+                   bool want_exact, unsigned values = kLineAll, double r = 0.0);
 
 // A cheap exact certificate that pair_line(...).pen is false for a pair whose planes are
 // certainly not parallel: some direction n (a face normal or an edge cross product) on which,
@@ -335,10 +393,33 @@ enum class Inside { Out, In, Boundary };
 // of `set`, each placed at rest + off? X = (p[0] + p[1] + p[2]) / 3 + poff when np == 3 (a
 // centroid, kept exact), X = p[0] + poff when np == 1. set_box: the solid's world box;
 // box_shift: what to add to the set's BVH boxes to make them world (the mover's offset, or 0
-// for the static set whose boxes are already world). Boundary when X lies on a triangle.
+// for the static set whose boxes are already world). The range may be any union of closed
+// shells (one shell, or a part's closed shells: a shell inside a cavity shell is then outside).
+// Boundary exactly when X lies on one of the triangles; otherwise the ray is re-shot (a fixed
+// list of directions, then the rational directions (+-1, +-m, +-m^2), m = 2, 3, ...: a plane
+// through X holds at most 16 of them, so a direction that meets no edge, vertex or plane
+// through X is reached) until the parity is decided.
 Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const TriSet& set,
                       std::uint32_t first_tri, std::uint32_t tri_count, const glm::dvec3& off,
                       const Box& set_box, const glm::dvec3& box_shift);
+
+// Rule (5) of classify (exact_classify.cpp's header), containment per closed shell, both ways:
+// for each closed mover shell S and closed shell R of a static part (not skip_part, with
+// volume_rules) with no touching pair (touched_shells: the (mover shell, static shell) pairs
+// seen touching, sorted here; for a mover and a part of one shell each, touched[part] says it),
+// where R's box holds S's box: true when a vertex of S is strictly inside the solid of the
+// part's closed shells; and the same with the roles swapped. mworld: the mover's world box at
+// t, padded by pad. Cost: one box comparison per shell when no boxes nest, then a ray cast
+// (point_in_solid) per nested shell, trying at most 8 vertices that lie on the other surface.
+bool shell_containment(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
+                       const std::vector<char>& skip_part, const std::vector<char>& touched,
+                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& touched_shells,
+                       const Box& mworld, double pad);
+// Could the mover at t hold a closed static shell in its closed shells' boxes, or the reverse
+// (parts with volume_rules; ignored parts skipped)? False proves that rule (5) cannot apply at
+// t however the surfaces touch (a time of impact may then skip its verifying classify).
+bool shells_may_nest(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
+                     double pad);
 
 // ---- tree-vs-tree traversal ----
 // How deeply two boxes interpenetrate, scale-free: the product over the axes of (overlap
@@ -416,7 +497,9 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
 }
 
 // classify on the implementation structures (exact_classify.cpp).
-Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s);
+// only: when set, the query sees that static part alone (as if the others were ignored).
+Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
+                       std::size_t only = static_cast<std::size_t>(-1));
 // Calls leaf(mover_tri) for every mover triangle whose box, mapped to world by mover_box,
 // overlaps box b; leaf returns true to stop.
 template <class MB, class F>
@@ -470,7 +553,13 @@ struct ToiCtx {
     }
   }
   const glm::dvec3& q(std::uint32_t ut) const { return s.parts[s.part_of[ut]].offset; }
-  bool closed_both(std::uint32_t ut) const { return m.closed && s.parts[s.part_of[ut]].closed; }
+  // Both closed, with the volume rules on for the pair (off for a stored containment).
+  bool closed_both(std::uint32_t ut) const {
+    const ExactStatic::Impl::PartRec& p = s.parts[s.part_of[ut]];
+    return m.closed && p.closed && p.volume_rules;
+  }
+  double r(std::uint32_t ut) const { return s.parts[s.part_of[ut]].allowance; }  // erosion
+  bool ignored(std::uint32_t ut) const { return s.parts[s.part_of[ut]].ignored; }
 };
 // Interval [e0, e1] of s in [s0, s1] where box a (rest) + t0 + s*d can overlap box b, widened
 // for rounding (pad). False when empty.

@@ -149,13 +149,15 @@ struct Hybrid {
       default: return cross(NB, EB[j]);
     }
   }
-  void gaps_ex(int kind, int i, int j, int& s1, int& s2) {
+  // Exact signs of the two gaps on an axis, less the erosion r * |n|_1 (r = 0: the gaps).
+  void gaps_ex(int kind, int i, int j, int& s1, int& s2, double r = 0.0) {
     const P3<EX> n = axis_ex(kind, i, j);
     EX a0 = dot(n, A[0]), a1 = dot(n, A[1]), a2 = dot(n, A[2]);
     EX b0 = dot(n, B[0]), b1 = dot(n, B[1]), b2 = dot(n, B[2]);
     EX ot = dot(n, TE), oq = dot(n, QE);
-    s1 = CGAL::sign(nmax(a0, nmax(a1, a2)) + ot - nmin(b0, nmin(b1, b2)) - oq);
-    s2 = CGAL::sign(nmax(b0, nmax(b1, b2)) + oq - nmin(a0, nmin(a1, a2)) - ot);
+    const EX w = r > 0 ? erosion_on(n, r) : EX(0.0);
+    s1 = CGAL::sign(nmax(a0, nmax(a1, a2)) + ot - nmin(b0, nmin(b1, b2)) - oq - w);
+    s2 = CGAL::sign(nmax(b0, nmax(b1, b2)) + oq - nmin(a0, nmin(a1, a2)) - ot - w);
   }
 };
 

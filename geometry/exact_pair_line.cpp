@@ -14,7 +14,7 @@ namespace {
 // ---- along a line: interval pass (values as intervals, no axis bookkeeping) ----
 PairLine pair_line_ia(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
                       double s_min, double s_max, const glm::dvec3 bd[3], const glm::dvec3& q,
-                      bool closed_both) {
+                      bool closed_both, double r) {
   PairLine out;
   const P3<IA> a[3] = {P3<IA>(ad[0]), P3<IA>(ad[1]), P3<IA>(ad[2])};
   const P3<IA> b[3] = {P3<IA>(bd[0]), P3<IA>(bd[1]), P3<IA>(bd[2])};
@@ -33,25 +33,32 @@ PairLine pair_line_ia(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
     IA ot = dot(n, T0), oq = dot(n, Qv), k = dot(n, D);
     IA G1 = ax.amax[i] + ot - ax.bmin[i] - oq, G2 = ax.bmax[i] + oq - ax.amin[i] - ot;
     const bool in_open = !(ax.parallel && i == 0);
+    // The open (penetration) set's gaps: eroded by r |n|_1.
+    const IA w = in_open && r > 0 ? erosion_on(n, r) : IA(0.0);
+    const IA G1o = G1 - w, G2o = G2 - w;
     if (!surely_nonzero(k)) {
       if (!bool(k == 0)) throw Uncertain("uncertain zero");
       if (bool(G1 < 0) || bool(G2 < 0)) return out;
-      if (in_open && !(bool(G1 > 0) && bool(G2 > 0))) strict = false;
+      if (in_open && !(bool(G1o > 0) && bool(G2o > 0))) strict = false;
       continue;
     }
-    IA L, H;
+    IA L, H, Lo, Ho;
     if (k.inf() > 0) {
       L = -G1 / k;
       H = G2 / k;
+      Lo = -G1o / k;
+      Ho = G2o / k;
     } else {
       L = -G2 / -k;
       H = G1 / -k;
+      Lo = -G2o / -k;
+      Ho = G1o / -k;
     }
     lo = nmax(lo, L);
     hi = nmin(hi, H);
     if (in_open) {
-      olo = has_olo ? nmax(olo, L) : L;
-      ohi = has_ohi ? nmin(ohi, H) : H;
+      olo = has_olo ? nmax(olo, Lo) : Lo;
+      ohi = has_ohi ? nmin(ohi, Ho) : Ho;
       has_olo = has_ohi = true;
     } else {
       normal_moves = true;
@@ -122,7 +129,7 @@ inline SValue to_svalue(const Fr& f, bool want_exact, bool tight = true) {
 
 PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
                       double s_min, double s_max, const glm::dvec3 bd[3], const glm::dvec3& q,
-                      bool closed_both, bool want_exact, unsigned values) {
+                      bool closed_both, bool want_exact, unsigned values, double r) {
   // Exact values asked for: only those in `values`; the others get a plain enclosure.
   auto want = [&](unsigned bit) { return want_exact && (values & bit); };
   auto tight = [&](unsigned bit) { return !want_exact || (values & bit); };
@@ -143,14 +150,18 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
     EX ot = dot(n, T0), oq = dot(n, Qv), k = dot(n, D);
     EX G1 = ax.amax[i] + ot - ax.bmin[i] - oq, G2 = ax.bmax[i] + oq - ax.amin[i] - ot;
     const bool in_open = !(ax.parallel && i == 0);
+    const EX w = in_open && r > 0 ? erosion_on(n, r) : EX(0.0);
+    const EX G1o = G1 - w, G2o = G2 - w;  // the open set's gaps, eroded by r |n|_1
     const int ks = CGAL::sign(k);
     if (ks == 0) {
       if (G1 < 0 || G2 < 0) return out;
-      if (in_open && !(G1 > 0 && G2 > 0)) strict = false;
+      if (in_open && !(G1o > 0 && G2o > 0)) strict = false;
       continue;
     }
     Fr L = ks > 0 ? Fr{-G1, k} : Fr{-G2, -k};
     Fr H = ks > 0 ? Fr{G2, k} : Fr{G1, -k};
+    const Fr Lo = r > 0 ? (ks > 0 ? Fr{-G1o, k} : Fr{-G2o, -k}) : L;
+    const Fr Ho = r > 0 ? (ks > 0 ? Fr{G2o, k} : Fr{G1o, -k}) : H;
     // Ties keep the earlier axis: face normals (vertex-face) come before edge x edge.
     if (!has_raw || less(raw, L)) {
       raw = L;
@@ -165,12 +176,12 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
     }
     if (less(H, hi)) hi = H;
     if (in_open) {
-      if (!has_olo || less(olo, L)) {
-        olo = L;
+      if (!has_olo || less(olo, Lo)) {
+        olo = Lo;
         olo_axis = ax.kind[i];
         olo_n = constraint_normal(n, ks);
       }
-      if (!has_ohi || less(H, ohi)) ohi = H;
+      if (!has_ohi || less(Ho, ohi)) ohi = Ho;
       has_olo = has_ohi = true;
     } else {
       normal_moves = true;
@@ -224,15 +235,15 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
 
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
                    double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
-                   bool want_exact, unsigned values) {
+                   bool want_exact, unsigned values, double r) {
   if (!want_exact) {
     Protect protect;
     try {
-      return pair_line_ia(a, t0, d, s_min, s_max, b, q, closed_both);
+      return pair_line_ia(a, t0, d, s_min, s_max, b, q, closed_both, r);
     } catch (const Uncertain&) {
     }
   }
-  return pair_line_ex(a, t0, d, s_min, s_max, b, q, closed_both, want_exact, values);
+  return pair_line_ex(a, t0, d, s_min, s_max, b, q, closed_both, want_exact, values, r);
 }
 
 }  // namespace exact

@@ -5,6 +5,7 @@
 // edge normals), so the tests are rational in the inputs. This file: the pair's state at one
 // translation (pair_state), in intervals first, with only the uncertain signs redone in Mpzf.
 // Along a line: exact_pair_line.cpp; start-of-line certificates: exact_pair_start.cpp.
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/exact_pair_axes.h"
@@ -39,7 +40,7 @@ bool feature_in_open_triangle(const P3<NT>* f, int nf, const P3<NT> w[3], const 
 
 template <class NT>
 PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
-                        const glm::dvec3& q) {
+                        const glm::dvec3& q, double r = 0.0) {
   PairState st;
   const P3<NT> a[3] = {P3<NT>(ad[0]), P3<NT>(ad[1]), P3<NT>(ad[2])};
   const P3<NT> b[3] = {P3<NT>(bd[0]), P3<NT>(bd[1]), P3<NT>(bd[2])};
@@ -69,18 +70,24 @@ PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::
   for (int i = 0; i < ax.count; ++i)
     if (bool(g1[i] < 0) || bool(g2[i] < 0)) return st;
   st.touch = true;
+  // The erosion of each axis's gaps (0 for exact contact).
+  auto w = [&](int i) { return r > 0 ? erosion_on(ax.n[i], r) : NT(0.0); };
   if (!ax.parallel) {
     bool all_pos = true;
     for (int i = 0; i < ax.count && all_pos; ++i)
-      if (!(bool(g1[i] > 0) && bool(g2[i] > 0))) all_pos = false;
+      if (!(bool(g1[i] > w(i)) && bool(g2[i] > w(i)))) all_pos = false;
     if (all_pos) {
       st.cross = true;
       return st;
     }
+    bool all_pos0 = true;  // crossing, but not deeper than r: no inner-side rule applies
+    for (int i = 0; i < ax.count && all_pos0; ++i)
+      if (!(bool(g1[i] > 0) && bool(g2[i] > 0))) all_pos0 = false;
+    if (all_pos0) return st;
     const P3<NT> at[3] = {a[0] + T, a[1] + T, a[2] + T};
     const P3<NT> bq[3] = {b[0] + Qv, b[1] + Qv, b[2] + Qv};
     // Axis 1 is n_U: g1 == 0 means T lies on the closed inner side of U's plane.
-    if (bool(g1[1] == 0)) {
+    if (bool(g1[1] == 0) && bool(g2[1] > w(1))) {  // ... and reaches deeper than r behind it
       st.mover_behind = true;
       P3<NT> f[2];
       int nf = 0;
@@ -89,7 +96,7 @@ PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::
       st.mover_behind_in_face = feature_in_open_triangle(f, nf, bq, ax.nb);
     }
     // Axis 0 is n_T: g2 == 0 means U lies on the closed inner side of T's plane.
-    if (bool(g2[0] == 0)) {
+    if (bool(g2[0] == 0) && bool(g1[0] > w(0))) {
       st.static_behind = true;
       P3<NT> f[2];
       int nf = 0;
@@ -102,7 +109,7 @@ PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::
     if (bool(g1[0] == 0) && bool(g2[0] == 0)) {
       bool all_pos = true;
       for (int i = 1; i < ax.count && all_pos; ++i)
-        if (!(bool(g1[i] > 0) && bool(g2[i] > 0))) all_pos = false;
+        if (!(bool(g1[i] > w(i)) && bool(g2[i] > w(i)))) all_pos = false;
       st.coplanar_overlap = all_pos;
     }
   }
@@ -119,7 +126,7 @@ bool zero_hybrid(const P3<IA>& v, F&& ex) {
 }
 
 PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
-                            const glm::dvec3& q, int skip_coplanar) {
+                            const glm::dvec3& q, int skip_coplanar, double r) {
   PairState st;
   Hybrid H(ad, t, bd, q);
   struct Ax {
@@ -187,14 +194,25 @@ PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const g
     if (s1[k] < 0 || s2[k] < 0) return st;
   }
   st.touch = true;
+  // Are the gaps of axes [from, count) all deeper than the erosion r * |n|_1? (Called only
+  // when they are all positive, r > 0.)
+  auto eroded_pos = [&](int from) {
+    for (int k = from; k < count; ++k) {
+      const IA w = erosion_on(H.axis_ia(axes[k].kind, axes[k].i, axes[k].j), r);
+      int e1 = sign_or_2(axes[k].g1 - w), e2 = sign_or_2(axes[k].g2 - w);
+      if (e1 == 2 || e2 == 2) H.gaps_ex(axes[k].kind, axes[k].i, axes[k].j, e1, e2, r);
+      if (e1 <= 0 || e2 <= 0) return false;
+    }
+    return true;
+  };
   if (!parallel) {
     bool all_pos = true;
     for (int k = 0; k < count && all_pos; ++k) all_pos = s1[k] > 0 && s2[k] > 0;
     if (all_pos) {
-      st.cross = true;
+      st.cross = r <= 0 || eroded_pos(0);
       return st;
     }
-    if (s1[1] == 0 || s2[0] == 0) return pair_state_nt<EX>(ad, t, bd, q);  // inner-side touch
+    if (s1[1] == 0 || s2[0] == 0) return pair_state_nt<EX>(ad, t, bd, q, r);  // inner-side touch
     return st;
   }
   const bool opp = sign_or_2(dot(H.na, H.nb)) < 0;
@@ -202,17 +220,69 @@ PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const g
   if (s1[0] == 0 && s2[0] == 0) {
     bool all_pos = true;
     for (int k = 1; k < count && all_pos; ++k) all_pos = s1[k] > 0 && s2[k] > 0;
-    st.coplanar_overlap = all_pos;
+    st.coplanar_overlap = all_pos && (r <= 0 || eroded_pos(1));
   }
   return st;
 }
 
+// pair_depth's measures over one number type (IA: an enclosure; Q: exact), given which
+// penetration evidence the pair shows at r = 0. Throws Uncertain (IA) where undecided.
+template <class NT>
+NT pair_depth_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
+                 const glm::dvec3& q, const PairState& st) {
+  const P3<NT> a[3] = {P3<NT>(ad[0]), P3<NT>(ad[1]), P3<NT>(ad[2])};
+  const P3<NT> b[3] = {P3<NT>(bd[0]), P3<NT>(bd[1]), P3<NT>(bd[2])};
+  const P3<NT> T(t), Qv(q);
+  Axes<NT> ax;
+  build_axes(a, b, ax, const_axis_d(ad), const_axis_d(bd));
+  auto gap = [&](int i, int which) {
+    const NT ot = dot(ax.n[i], T), oq = dot(ax.n[i], Qv);
+    return which == 1 ? ax.amax[i] + ot - ax.bmin[i] - oq : ax.bmax[i] + oq - ax.amin[i] - ot;
+  };
+  auto l1 = [&](int i) { return nabs(ax.n[i].x) + nabs(ax.n[i].y) + nabs(ax.n[i].z); };
+  // The largest r with every gap of axes [from, count) > r |n|_1: min over them of gap / |n|_1.
+  auto min_over = [&](int from) {
+    NT m = nmin(gap(from, 1), gap(from, 2)) / l1(from);
+    for (int i = from + 1; i < ax.count; ++i) m = nmin(m, nmin(gap(i, 1), gap(i, 2)) / l1(i));
+    return m;
+  };
+  NT depth(0.0);
+  if (!ax.parallel) {
+    if (st.cross) depth = nmax(depth, min_over(0));
+    if (st.mover_behind_in_face) depth = nmax(depth, gap(1, 2) / l1(1));
+    if (st.static_behind_in_face) depth = nmax(depth, gap(0, 1) / l1(0));
+  } else if (st.coplanar_overlap && st.same_orientation && ax.count > 1) {
+    depth = nmax(depth, min_over(1));
+  }
+  return depth;
+}
+
 }  // namespace
 
+double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
+                  const glm::dvec3& q, bool closed_both) {
+  const PairState st = pair_state(a, t, b, q);
+  const bool any = st.cross || (closed_both && ((st.coplanar_overlap && st.same_orientation) ||
+                                                st.mover_behind_in_face || st.static_behind_in_face));
+  if (!any) return 0.0;
+  PairState use = st;
+  if (!closed_both) use.coplanar_overlap = use.mover_behind_in_face = use.static_behind_in_face = false;
+  {
+    Protect protect;
+    try {
+      const IA d = pair_depth_nt<IA>(a, t, b, q, use);
+      if (std::isfinite(d.sup())) return std::max(0.0, d.sup());
+    } catch (const Uncertain&) {
+    }
+  }
+  const Q d = pair_depth_nt<Q>(a, t, b, q, use);
+  return std::max(0.0, CGAL::to_interval(d).second);
+}
+
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                     const glm::dvec3& q, int skip_coplanar) {
+                     const glm::dvec3& q, int skip_coplanar, double r) {
   Protect protect;  // the exact parts (Mpzf) are integer arithmetic: rounding mode is harmless
-  return pair_state_hybrid(a, t, b, q, skip_coplanar);
+  return pair_state_hybrid(a, t, b, q, skip_coplanar, r);
 }
 
 }  // namespace exact

@@ -20,9 +20,13 @@ namespace ofs {
 // Output: Penetrating when
 //   (a) two non-coplanar triangles share a point interior to both (a transversal crossing;
 //       counts for open meshes too), or, when both meshes are closed,
-//   (b) coplanar triangles of the same orientation overlap with positive area, or
-//   (c) a sample point of one surface (every vertex, edge midpoint and triangle centroid) lies
-//       strictly inside the other solid (exact ray parity, the ray re-cast on degeneracies);
+//   (b) coplanar triangles of the same orientation overlap with positive area, or, per closed
+//       shell (a part's connected components by shared edges after welding equal positions,
+//       found here, whose every edge has two triangles; all of a part stated closed), whether
+//       or not the parts are closed as a whole,
+//   (c) a sample point of one side's closed shells (every vertex, edge midpoint and triangle
+//       centroid) lies strictly inside the solid bounded by the other side's closed shells
+//       (exact ray parity over all of them, the ray re-cast on degeneracies);
 // else Contact when some pair of triangles touches; else Separate.
 // Completeness: (a)-(c) are exact and together find every interpenetration of closed
 // polyhedra except one whose every overlap is bounded by face boundaries (no crossing) with no
@@ -32,6 +36,26 @@ namespace ofs {
 // Throws ofs::Error for an index out of range. Cost: seconds for 10^3 x 10^3 triangles in contact.
 Relation reference_classify(const Scene& scene, std::size_t moving_part, const glm::dvec3& t,
                             const std::vector<std::size_t>& static_parts);
+
+// The same with a contact tolerance (geometry/tolerance.h): static part k may interfere with
+// the mover down to allowance[k] >= 0 (the tolerance, or a stored pair's depth + tolerance).
+// (a) counts only when the pair's interiors cross at each of the 8 corners y of the cube
+// [-r, r]^3 added to the mover (the open crossing set is convex: a cube lies in it iff its
+// corners do, so this is "no translation of max-norm <= r separates them": the core's
+// definition, per triangle pair); (b) only at r = 0; (c) at r > 0 only for closed shells that
+// touch nothing of the other side (containment, as the core's rule 5).
+// skip_volume[k] (optional): no (b) or (c) for part k (a stored containment). The single
+// `tolerance` overload gives every part that allowance. Throws as above, and for a negative
+// allowance or a size mismatch. Cost: up to 8 times the above on crossing pairs.
+Relation reference_classify(const Scene& scene, std::size_t moving_part, const glm::dvec3& t,
+                            const std::vector<std::size_t>& static_parts, double tolerance);
+Relation reference_classify(const Scene& scene, std::size_t moving_part, const glm::dvec3& t,
+                            const std::vector<std::size_t>& static_parts, const std::vector<double>& allowance,
+                            const std::vector<bool>& skip_volume = {});
+// How deep the mover at t interferes with part `other`: the largest r at which some pair still
+// crosses by (a) at allowance r, by bisection (to 1e-7 of the pair's size); 0 when no pair
+// crosses. Cost: a bisection of 8-corner tests per crossing pair that can raise the maximum.
+double reference_depth(const Scene& scene, std::size_t moving_part, const glm::dvec3& t, std::size_t other);
 
 }  // namespace ofs
 

@@ -97,28 +97,78 @@ void build_rec(BuildCtx& c, std::uint32_t node, std::uint32_t first, std::uint32
   c.out.nodes[node].box = box;
 }
 
-// Rest vertices of a part and its non-degenerate triangles appended to set.
+// Rest vertices of a part and its non-degenerate triangles appended to set, grouped by shell
+// (MeshInfo::shell; the part's own info when it is filled in for this mesh, else computed):
+// its closed shells first, in shell order, then its open shells, then the triangles the info
+// calls degenerate (one open group; the exact test here may keep one). Each non-empty group
+// is appended to shells (first_tri in set's numbering) and every triangle's shell index to
+// shell_of; closed_tris counts the triangles of the closed shells. tri_index (optional) gets
+// the part's triangle index per appended triangle.
 // Throws ofs::Error on an index out of range.
-void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_index) {
+void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_index,
+                 std::vector<ShellRec>& shells, std::vector<std::uint32_t>& shell_of,
+                 std::uint32_t& closed_tris) {
   const std::vector<glm::dvec3> v = part.world_vertices_at_rest();
-  const std::uint32_t base = static_cast<std::uint32_t>(set.verts.size());
-  set.verts.insert(set.verts.end(), v.begin(), v.end());
-  // Grown geometrically: an exact reserve per part would copy everything once per part.
-  auto grow = [n = part.mesh.triangles.size()](auto& vec) {
-    if (vec.capacity() < vec.size() + n) vec.reserve(std::max(vec.size() + n, 2 * vec.capacity()));
-  };
-  grow(set.tris);
-  grow(set.flt);
-  if (tri_index) grow(*tri_index);
-  for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i) {
+  const std::size_t nf = part.mesh.triangles.size();
+  for (std::size_t i = 0; i < nf; ++i) {
     const glm::uvec3& tr = part.mesh.triangles[i];
     if (tr.x >= v.size() || tr.y >= v.size() || tr.z >= v.size())
       throw Error("part '" + part.name + "': triangle " + std::to_string(i) +
                   " indexes a vertex out of range (" + std::to_string(v.size()) + " vertices)");
+  }
+  MeshInfo computed;
+  const bool own = part.info.degenerate.size() == nf && part.info.shell.size() == nf;
+  if (!own) computed = compute_mesh_info(part.mesh);
+  const MeshInfo& info = own ? part.info : computed;
+  // Group of each shell: closed shells 0..nc-1, open ones after, degenerate ones last (ns).
+  const std::size_t ns = info.shell_closed.size();
+  std::vector<std::uint32_t> group(ns + 1);
+  std::uint32_t ng = 0;
+  for (std::size_t k = 0; k < ns; ++k)
+    if (info.shell_closed[k]) group[k] = ng++;
+  const std::uint32_t n_closed_groups = ng;
+  for (std::size_t k = 0; k < ns; ++k)
+    if (!info.shell_closed[k]) group[k] = ng++;
+  group[ns] = ng++;
+  auto group_of = [&](std::size_t i) {
+    const std::uint32_t sh = info.shell[i];
+    return group[sh < ns ? sh : ns];
+  };
+  // Counting sort of the triangles by group (stable: each shell keeps the mesh's order).
+  std::vector<std::uint32_t> start(ng + 1, 0), order(nf);
+  for (std::size_t i = 0; i < nf; ++i) ++start[group_of(i) + 1];
+  for (std::uint32_t g = 0; g < ng; ++g) start[g + 1] += start[g];
+  for (std::size_t i = 0; i < nf; ++i) order[start[group_of(i)]++] = static_cast<std::uint32_t>(i);
+
+  const std::uint32_t base = static_cast<std::uint32_t>(set.verts.size());
+  set.verts.insert(set.verts.end(), v.begin(), v.end());
+  // Grown geometrically: an exact reserve per part would copy everything once per part.
+  auto grow = [n = nf](auto& vec) {
+    if (vec.capacity() < vec.size() + n) vec.reserve(std::max(vec.size() + n, 2 * vec.capacity()));
+  };
+  grow(set.tris);
+  grow(set.flt);
+  grow(shell_of);
+  if (tri_index) grow(*tri_index);
+  closed_tris = 0;
+  std::uint32_t cur = 0xffffffffu;
+  for (const std::uint32_t i : order) {
+    const glm::uvec3& tr = part.mesh.triangles[i];
     if (degenerate(v[tr.x], v[tr.y], v[tr.z])) continue;
+    const std::uint32_t g = group_of(i);
+    if (g != cur) {
+      cur = g;
+      ShellRec sh;
+      sh.first_tri = static_cast<std::uint32_t>(set.tris.size());
+      sh.closed = g < n_closed_groups;
+      shells.push_back(sh);
+    }
+    ++shells.back().tri_count;
+    if (shells.back().closed) ++closed_tris;
+    shell_of.push_back(static_cast<std::uint32_t>(shells.size() - 1));
     set.tris.push_back(glm::uvec3(tr.x + base, tr.y + base, tr.z + base));
     set.flt.push_back(make_tri_filter(v[tr.x], v[tr.y], v[tr.z]));
-    if (tri_index) tri_index->push_back(static_cast<std::uint32_t>(i));
+    if (tri_index) tri_index->push_back(i);
   }
 }
 
@@ -187,8 +237,10 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     rec.offset = part.translation;
     rec.closed = exact::part_closed(part);
     rec.first_tri = static_cast<std::uint32_t>(s.set.tris.size());
+    rec.first_shell = static_cast<std::uint32_t>(s.shells.size());
     std::vector<std::uint32_t> idx;
-    exact::append_part(part, s.set, &idx);
+    exact::append_part(part, s.set, &idx, s.shells, s.shell_of, rec.closed_tris);
+    rec.shell_count = static_cast<std::uint32_t>(s.shells.size()) - rec.first_shell;
     rec.tri_count = static_cast<std::uint32_t>(s.set.tris.size()) - rec.first_tri;
     rec.first_face = part.first_face;
     rec.face_count = static_cast<std::uint32_t>(part.mesh.triangles.size());
@@ -211,10 +263,12 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     exact::Box b;
     for (int k = 0; k < 3; ++k) b.add(s.set.a(static_cast<std::uint32_t>(i), k));
     s.parts[s.part_of[i]].rest.add(b);
+    s.shells[s.shell_of[i]].rest.add(b);
     const glm::dvec3& off = s.parts[s.part_of[i]].offset;
     b = exact::shifted(b, off, pad);
     s.set.boxes[i] = b;
     s.parts[s.part_of[i]].box.add(b);
+    s.shells[s.shell_of[i]].box.add(b);
     s.bounds.add(b);
   }
   s.set.bvh.build(s.set.boxes);
@@ -267,7 +321,7 @@ std::size_t ExactStatic::triangle_count() const { return impl_->set.tris.size();
 
 ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  exact::append_part(part, m.set, &m.tri_index);
+  exact::append_part(part, m.set, &m.tri_index, m.shells, m.shell_of, m.closed_tris);
   m.closed = exact::part_closed(part);
   double scale = 0.0;
   for (const auto& v : m.set.verts) scale = std::max(scale, exact::max_abs(v));
@@ -278,6 +332,7 @@ ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
     for (int k = 0; k < 3; ++k) b.add(m.set.a(static_cast<std::uint32_t>(i), k));
     m.set.boxes[i] = b;
     m.box.add(b);
+    m.shells[m.shell_of[i]].rest.add(b);
   }
   m.set.bvh.build(m.set.boxes);
 }

@@ -43,9 +43,14 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   // exact_classify.cpp's header), so none of its pairs can be a candidate. This drops the
   // resting contacts a slide along a floor or a frame starts from.
   std::vector<char> apart(c.s.parts.size(), 0);
-  bool any_left = false;
+  bool any_left = false, any_allowance = false;
   for (std::size_t pi = 0; pi < c.s.parts.size(); ++pi) {
     const ExactStatic::Impl::PartRec& part = c.s.parts[pi];
+    if (part.ignored) {
+      apart[pi] = 1;
+      continue;
+    }
+    if (until == ImpactUntil::FirstPenetration && part.allowance > 0) any_allowance = true;
     if (until == ImpactUntil::FirstPenetration && part.tri_count > 0) {
       for (int k = 0; k < 3 && !apart[pi]; ++k) {
         const bool keeps = d[k] == 0.0 || s_min >= 0.0;
@@ -121,9 +126,24 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     // The filter decides the pair's touch lo (FirstTouch) or its penetration start (a pair
     // that can only touch is no candidate); "touch" below is the candidate flag of the mode.
     const LineMode mode = until == ImpactUntil::FirstTouch ? LineMode::Touch : LineMode::Penetration;
+    // The pair's allowance (erosion radius) for penetration; the filter decides r = 0 only.
+    const double r = mode == LineMode::Penetration ? c.r(ut) : 0.0;
     Frac frac;
-    if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li,
-                       ls, best_sup, cut_ties, mode, c.closed_both(ut), &frac)) {
+    if (r > 0) {
+      // Not penetrating at r = 0 (decided by the filter or a start certificate): nor deeper
+      // than r. Otherwise: where the crossing deeper than r starts.
+      if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch,
+                         li, ls, HUGE_VAL, HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
+          !touch)
+        return;
+      if (pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut))) return;
+      const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false,
+                                    kLineAll, r);
+      if (!pl.pen) return;
+      v = pl.pen_s.iv;
+      frac = Frac();
+    } else if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut),
+                              touch, li, ls, best_sup, cut_ties, mode, c.closed_both(ut), &frac)) {
       if (!touch) return;
       // Touching at the start already (lo enclosed by [lo_s, lo_s + rounding]): exactly lo_s?
       if (li == lo_s && ls > li && pair_lo_is_start(a, t0, d, lo_s, b, c.q(ut))) ls = li;
@@ -231,7 +251,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     glm::dvec3 a[3], b[3];
     c.tri(cd.mt, cd.ut, a, b);
     const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cd.ut), c.closed_both(cd.ut), true,
-                                  until == ImpactUntil::FirstTouch ? kLineLo : kLinePen);
+                                  until == ImpactUntil::FirstTouch ? kLineLo : kLinePen,
+                                  until == ImpactUntil::FirstTouch ? 0.0 : c.r(cd.ut));
     const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
     if (ok) v = until == ImpactUntil::FirstTouch ? pl.lo.exact : pl.pen_s.exact;
     return ok;
@@ -309,7 +330,9 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   // containment, which needs the mover's box inside a closed part's box (or the reverse) at s
   // as well (closed inclusion). Without such a box containment the pose touches and does not
   // penetrate: Contact, without a classify. Otherwise round and verify (round_pose).
-  bool exact_pose = !std::isfinite(s_min) || best > Q(s_min);
+  // (With allowances the open set is still open, but the argument's containment step is not
+  // made for eroded pairs: those poses are verified.)
+  bool exact_pose = !any_allowance && (!std::isfinite(s_min) || best > Q(s_min));
   glm::dvec3 pose(0.0);
   for (int i = 0; i < 3 && exact_pose; ++i) {
     const Q x = Q(t0[i]) + best * Q(d[i]);
@@ -317,17 +340,10 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     exact_pose = iv.first == iv.second && Q(iv.first) == x;
     pose[i] = iv.first;
   }
-  if (exact_pose && c.m.closed) {
+  if (exact_pose) {
+    // Containment (rule 5) is checked per closed shell: any pair of shells whose boxes nest.
     const double cpad = pad_for(std::max(c.m.scale + max_abs(pose), c.s.scale));
-    const Box mworld = shifted(c.m.box, pose, cpad);
-    for (const ExactStatic::Impl::PartRec& part : c.s.parts) {
-      if (!part.closed || part.tri_count == 0) continue;
-      if (contains(shifted(part.box, glm::dvec3(0.0), 2 * cpad), mworld) ||
-          contains(shifted(mworld, glm::dvec3(0.0), 2 * cpad), part.box)) {
-        exact_pose = false;
-        break;
-      }
-    }
+    if (shells_may_nest(c.m, pose, c.s, cpad)) exact_pose = false;
   }
   if (exact_pose) {
     imp.translation = pose;
@@ -338,7 +354,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   glm::dvec3 a[3], b[3];
   c.tri(cands[win].mt, cands[win].ut, a, b);
   const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cands[win].ut),
-                                c.closed_both(cands[win].ut), true, 0u);  // axes and normals only
+                                c.closed_both(cands[win].ut), true, 0u,  // axes and normals only
+                                until == ImpactUntil::FirstTouch ? 0.0 : c.r(cands[win].ut));
   int axis = until == ImpactUntil::FirstTouch ? pl.lo_axis : pl.pen_axis;
   imp.normal = until == ImpactUntil::FirstTouch ? pl.lo_n : pl.pen_n;
   if (axis < 0) axis = pl.raw_axis;

@@ -181,6 +181,8 @@ void Converter::add_primitive(const tinygltf::Primitive& p, const std::string& w
 // another tool keeps its floats); otherwise a note says it was ignored.
 void Converter::use_double_positions(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh,
                                      std::size_t base) {
+  const bool float32_before = scene_.float32_data;
+  scene_.float32_data = true;  // unless the lossless copy below replaces the floats
   if (!p.extras.IsObject() || !p.extras.Has("ofs_positions_f64")) return;
   const tinygltf::Value& x = p.extras.Get("ofs_positions_f64");
   const std::size_t nv = mesh.vertices.size() - base;
@@ -205,6 +207,7 @@ void Converter::use_double_positions(const tinygltf::Primitive& p, const std::st
     exact[i] = glm::dvec3(v[0], v[1], v[2]);
   }
   std::copy(exact.begin(), exact.end(), mesh.vertices.begin() + static_cast<std::ptrdiff_t>(base));
+  scene_.float32_data = float32_before;
 }
 
 glm::dmat4 Converter::local(int node) const {

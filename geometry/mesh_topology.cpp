@@ -33,6 +33,7 @@ std::vector<std::uint32_t> weld(const std::vector<glm::dvec3>& v) {
 
 struct DirectedEdge {
   std::uint32_t a, b;
+  std::uint32_t tri = 0;  // index into the welded triangle list (not compared)
   bool operator<(const DirectedEdge& o) const { return a != o.a ? a < o.a : b < o.b; }
   bool operator==(const DirectedEdge& o) const { return a == o.a && b == o.b; }
 };
@@ -59,7 +60,10 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
 
   const std::vector<std::uint32_t> id = weld(mesh.vertices);
   std::vector<std::array<std::uint32_t, 3>> tris;  // welded, non-degenerate
+  std::vector<std::uint32_t> face_of;              // input triangle per entry of tris
   tris.reserve(nf);
+  face_of.reserve(nf);
+  info.shell.assign(nf, MeshInfo::kNoShell);
   for (std::size_t f = 0; f < nf; ++f) {
     const glm::uvec3& t = mesh.triangles[f];
     if (CGAL::collinear(pts[t.x], pts[t.y], pts[t.z])) {
@@ -68,6 +72,7 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
       continue;
     }
     tris.push_back({id[t.x], id[t.y], id[t.z]});
+    face_of.push_back(static_cast<std::uint32_t>(f));
   }
   if (tris.empty()) return info;  // nothing to be closed or manifold about
 
@@ -75,16 +80,23 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
   // non-manifold edge.
   std::vector<DirectedEdge> directed;
   directed.reserve(tris.size() * 3);
-  for (const auto& t : tris)
-    for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      directed.push_back({tris[i][k], tris[i][(k + 1) % 3], static_cast<std::uint32_t>(i)});
   std::sort(directed.begin(), directed.end());
   bool oriented = std::adjacent_find(directed.begin(), directed.end()) == directed.end();
 
   // Undirected edge uses.
   std::vector<DirectedEdge> undirected(directed.size());
   for (std::size_t i = 0; i < directed.size(); ++i)
-    undirected[i] = {std::min(directed[i].a, directed[i].b), std::max(directed[i].a, directed[i].b)};
+    undirected[i] = {std::min(directed[i].a, directed[i].b), std::max(directed[i].a, directed[i].b),
+                     directed[i].tri};
   std::sort(undirected.begin(), undirected.end());
+  // Shells: triangles sharing an undirected edge are in one component; a component with an
+  // edge used other than twice is open.
+  UnionFind comp;
+  comp.parent.resize(tris.size());
+  std::iota(comp.parent.begin(), comp.parent.end(), 0u);
   bool closed = true, edge_manifold = true;
   for (std::size_t i = 0; i < undirected.size();) {
     std::size_t j = i;
@@ -92,7 +104,25 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
     std::size_t uses = j - i;
     if (uses != 2) closed = false;
     if (uses > 2) edge_manifold = false;
+    for (std::size_t k = i + 1; k < j; ++k) comp.unite(undirected[i].tri, undirected[k].tri);
     i = j;
+  }
+  {
+    std::vector<std::uint32_t> label(tris.size(), MeshInfo::kNoShell);  // by root
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      std::uint32_t& l = label[comp.find(static_cast<std::uint32_t>(i))];
+      if (l == MeshInfo::kNoShell) {
+        l = static_cast<std::uint32_t>(info.shell_closed.size());
+        info.shell_closed.push_back(true);
+      }
+      info.shell[face_of[i]] = l;
+    }
+    for (std::size_t i = 0; i < undirected.size();) {
+      std::size_t j = i;
+      while (j < undirected.size() && undirected[j] == undirected[i]) ++j;
+      if (j - i != 2) info.shell_closed[label[comp.find(undirected[i].tri)]] = false;
+      i = j;
+    }
   }
 
   // Vertex-manifold: the link of every vertex (the opposite edges of its triangles) forms a

@@ -10,6 +10,10 @@ namespace ofs {
 // collinear or repeated, decided by an exact predicate). Vertices at equal positions are
 // welded before edges are counted, so a mesh split per face (as glTF exporters often write
 // it) still counts as closed. Degenerate triangles are ignored for closed/manifold.
+// Also the shells: `shell` sized #F (the connected component of each non-degenerate triangle,
+// by shared welded edges; a vertex alone does not connect; kNoShell for degenerate ones),
+// numbered by first triangle, and `shell_closed` per shell (each of its edges used exactly
+// twice). A slab and a cube floating above it in one mesh: two shells, both closed.
 // Cost: O(#F log #F). Safe on any input whose indices are in range.
 // Example: MeshInfo info = compute_mesh_info(part.mesh);
 MeshInfo compute_mesh_info(const Mesh& mesh);

@@ -26,6 +26,13 @@ struct MeshInfo {
   bool manifold = false;  // edge-manifold and vertex-manifold, consistently oriented
   std::size_t degenerate_triangles = 0;  // zero-area triangles (exactly collinear vertices)
   std::vector<bool> degenerate;          // per triangle; degenerate faces are never chosen as surfaces
+  // Shells: the connected components of the welded mesh (triangles sharing an edge), numbered
+  // 0, 1, ... in the order of their first triangle. shell is per triangle (kNoShell for a
+  // degenerate one); shell_closed per shell: every edge of the shell has exactly two triangles.
+  // closed == (every shell is closed) when there is at least one shell.
+  static constexpr std::uint32_t kNoShell = 0xffffffffu;
+  std::vector<std::uint32_t> shell;
+  std::vector<bool> shell_closed;
 };
 
 struct Part {
@@ -64,6 +71,10 @@ struct Scene {
   std::vector<Part> parts;
   std::vector<Camera> cameras;   // the first is the default view
   std::vector<std::string> notes;  // ignored extensions, degenerate triangles, renamed nodes ...
+  // How far the stored coordinates can be trusted, for the default contact tolerance
+  // (geometry/tolerance.h). Loaders set these; built-in scenes are exact (neither set).
+  bool float32_data = false;  // some part's positions were read as float32 (glTF, STL, text files)
+  double deflection = 0.0;    // chordal deflection of a tessellated CAD import (m), else 0
 
   // Assigns face-id ranges in part order and builds the face -> part table. Call after
   // adding or removing parts (loaders and builders do).

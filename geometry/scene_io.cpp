@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "geometry/builtin_scenes.h"
+#include "geometry/cad_load.h"
 #include "geometry/error.h"
 #include "geometry/gltf_load.h"
 #include "geometry/gltf_save.h"
@@ -22,7 +23,9 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path) { return load_scene(path, LoadOptions{}); }
+
+Scene load_scene(const std::string& path, const LoadOptions& options) {
   Scene scene;
   const std::string prefix = "builtin:";
   if (path.rfind(prefix, 0) == 0) {
@@ -34,11 +37,16 @@ Scene load_scene(const std::string& path) {
       scene = load_gltf(path);
     } else if (ext == ".stl" || ext == ".obj" || ext == ".off" || ext == ".ply") {
       scene.parts.push_back(load_mesh_file(path));
+      scene.float32_data = true;  // STL is float32; OBJ/OFF/PLY text is usually printed from floats
+    } else if (ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep") {
+      CadOptions cad;
+      cad.deflection = options.deflection;
+      scene = load_cad(path, cad);
     } else {
       std::error_code ec;
       if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
       throw Error(path + ": unknown scene file type '" + ext +
-                  "' (expected .gltf, .glb, .stl, .obj, .off, .ply or builtin:NAME)");
+                  "' (expected .gltf, .glb, .stl, .obj, .off, .ply, .step, .stp, .iges, .igs, .brep or builtin:NAME)");
     }
     scene.source = path;
   }
@@ -55,12 +63,16 @@ Scene load_scene(const std::string& path) {
 }
 
 Scene load_scene(const std::string& path, SourceDocument& document) {
+  return load_scene(path, document, LoadOptions{});
+}
+
+Scene load_scene(const std::string& path, SourceDocument& document, const LoadOptions& options) {
   document = SourceDocument{};
   const std::string ext = lower_extension(path);
   std::shared_ptr<const GltfContainer> c;
   if (path.rfind("builtin:", 0) != 0 && (ext == ".gltf" || ext == ".glb"))
     c = std::make_shared<const GltfContainer>(read_gltf_container(path));
-  Scene scene = load_scene(path);
+  Scene scene = load_scene(path, options);
   if (c) document = SourceDocument{path, std::move(c)};
   return scene;
 }

@@ -7,14 +7,26 @@
 
 namespace ofs {
 
-// Loads "builtin:NAME", a glTF 2.0 file (.gltf with external or data-URI buffers, .glb), or a
-// single-part STL / OBJ / OFF / PLY file. The scene is finalized, names are unique, every
-// part's MeshInfo is computed, and notes record what was ignored (material-only required
+// Loads "builtin:NAME", a glTF 2.0 file (.gltf with external or data-URI buffers, .glb), a
+// single-part STL / OBJ / OFF / PLY file, or a STEP / IGES / BREP file (.step .stp .iges .igs
+// .brep, any letter case; tessellated through OpenCASCADE, see geometry/cad_load.h: metres,
+// turned from Z-up to +Y up, scene.deflection set). The scene is finalized, names are unique,
+// every part's MeshInfo is computed, and notes record what was ignored (material-only required
 // extensions, degenerate triangles, renamed nodes).
 // Throws ofs::Error with one line naming the file and the problem for any malformed input
 // (missing file, not glTF, truncated, out-of-range indices or accessors, NaN coordinates,
 // no triangles, geometry-changing required extensions, ...). Safe on untrusted input.
 Scene load_scene(const std::string& path);
+
+// What a load may be told (the CLI's and the viewer's --deflection).
+struct LoadOptions {
+  // CAD files only: the tessellation's absolute chordal deflection in metres; 0 = the default,
+  // 0.001 x the model's bounding-box diagonal (geometry/cad_load.h). Other formats ignore it.
+  double deflection = 0.0;
+};
+
+// load_scene with options. Throws as load_scene.
+Scene load_scene(const std::string& path, const LoadOptions& options);
 
 struct GltfContainer;  // geometry/gltf_load.h
 
@@ -31,6 +43,7 @@ struct SourceDocument {
 // load_scene, and for a glTF file also its document in `document` (read from the same path
 // just before it is parsed; empty for other sources). Throws as load_scene.
 Scene load_scene(const std::string& path, SourceDocument& document);
+Scene load_scene(const std::string& path, SourceDocument& document, const LoadOptions& options);
 
 // Writes the scene as glTF (.gltf or .glb, by the extension of `out_path`). If the scene came
 // from a glTF file, the original document is kept member for member and only the moved parts'

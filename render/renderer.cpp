@@ -454,7 +454,10 @@ ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewpo
     glUniform1ui(m.color_first, g.first_face);
     glm::vec3 c = part_color(i);
     glUniform3f(m.color_rgb, c.x, c.y, c.z);
-    glUniform1f(m.color_tint, options.highlight_part && *options.highlight_part == i ? 0.45f : 0.0f);
+    const bool tinted = (options.highlight_part && *options.highlight_part == i) ||
+                        std::find(options.also_highlight.begin(), options.also_highlight.end(), i) !=
+                            options.also_highlight.end();
+    glUniform1f(m.color_tint, tinted ? 0.45f : 0.0f);
     glBindVertexArray(g.vao);
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
   }

@@ -41,6 +41,7 @@ struct PixelRect {
 struct ColorOptions {
   std::optional<std::uint32_t> highlight_face;   // global face id drawn in a highlight colour
   std::optional<std::uint32_t> highlight_part;   // part drawn paler (mixed 45% toward a warm white)
+  std::vector<std::uint32_t> also_highlight;      // more parts drawn paler the same way (a pair)
   std::vector<bool> hidden;                      // per part; hidden parts are not drawn
 };
 

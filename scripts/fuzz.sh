@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer target fuzz/fuzz_load.cpp with clang (-fsanitize=fuzzer,address,undefined)
 # in build-fuzz/ and runs it for FUZZ_SECONDS (default 60), seeded with the real models in
-# ../shared/data/gltf (small ones, buffers embedded as data URIs or packed as .glb) and the
-# malformed corpus tests/data/bad. New interesting inputs go to build-fuzz/corpus (kept between
+# ../shared/data/gltf (small ones, buffers embedded as data URIs or packed as .glb), the small
+# STEP/IGES/BREP files of Debian's occt-misc (/usr/share/opencascade/data, when installed) and the
+# malformed corpus tests/data/bad (its CAD files included). New interesting inputs go to build-fuzz/corpus (kept between
 # runs, not committed). A crash, leak, time-out (> 10 s) or out-of-memory (> 2 GB) input is
 # copied to tests/data/bad/fuzz-<kind>-<sha1 prefix>.<ext> and the script exits 1: fix the
 # loader, then list the file in FUZZ_FOUND in scripts/make_bad_corpus.py with the words its
@@ -62,6 +63,12 @@ for root, _, files in os.walk(src):
             body = struct.pack("<2I", len(j), 0x4E4F534A) + j + struct.pack("<2I", len(b), 0x004E4942) + b
             open(os.path.join(out, "model-%s.glb" % stem), "wb").write(b"glTF" + struct.pack("<2I", 2, 12 + len(body)) + body)
 PY
+# Real CAD files (not in the repository: Debian's occt-misc), the small ones.
+OCCT_DATA=${OCCT_DATA:-/usr/share/opencascade/data}
+if [ -d "$OCCT_DATA" ]; then
+  find "$OCCT_DATA" -type f \( -name '*.step' -o -name '*.stp' -o -name '*.iges' -o -name '*.igs' -o -name '*.brep' \) \
+    -size -128k -exec sh -c 'cp "$1" "$2/cad-$(basename "$1")"' _ {} "$SEEDS" \;
+fi
 echo "fuzz.sh: $(ls "$SEEDS" | wc -l) seeds, running for ${SECONDS_TO_RUN}s"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
@@ -79,7 +86,7 @@ for a in "$ARTIFACTS"/*; do
   ext=$(python3 -c "
 import sys; d=open(sys.argv[1],'rb').read()
 s=d.lstrip(b' \t\r\n')
-print('.glb' if d[:4]==b'glTF' else '.gltf' if s[:1]==b'{' else '.ply' if d[:3]==b'ply' else '.off' if b'OFF' in d[:18] else '.stl' if s[:5]==b'solid' else '.obj' if s[:1] in (b'v',b'f',b'#',b'o',b'g') else '.stl')" "$a")
+print('.glb' if d[:4]==b'glTF' else '.gltf' if s[:1]==b'{' else '.ply' if d[:3]==b'ply' else '.step' if s[:12]==b'ISO-10303-21' else '.brep' if d[:19]==b'DBRep_DrawableShape' or d[:16]==b'CASCADE Topology' else '.igs' if len(d)>73 and d[72:73] in (b'S',b'G') and b'\n' not in d[:72] else '.off' if b'OFF' in d[:18] else '.stl' if s[:5]==b'solid' else '.obj' if s[:1] in (b'v',b'f',b'#',b'o',b'g') else '.stl')" "$a")
   dest="tests/data/bad/fuzz-$kind-$(sha1sum "$a" | cut -c1-12)$ext"
   cp "$a" "$dest"
   echo "fuzz.sh: $kind input saved as $dest" >&2

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs OFS's build and test dependencies from Debian 12 packages (idempotent:
 # packages already present are skipped; apt-get runs only when something is missing).
+# OpenCASCADE 7.6 (STEP/IGES/BREP import): its CMake config names libtbb.so, which none of the
+# libocct-*-dev packages pulls in, hence libtbb-dev; occt-misc holds the CAD files the tests read
+# (/usr/share/opencascade/data) and OCCT's message texts.
 set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config git ccache clang libclang-rt-14-dev
@@ -8,6 +11,8 @@ PKGS=(
   libglm-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   libimgui-dev
+  libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
+  libocct-ocaf-dev libocct-data-exchange-dev libocct-visualization-dev libtbb-dev occt-misc
   libgtest-dev libgmock-dev libbenchmark-dev libfcl-dev
   xvfb xauth xdotool x11-apps
   gnuplot-nox

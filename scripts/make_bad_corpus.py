@@ -2,7 +2,8 @@
 """Generates tests/data/bad/: small malformed scene files, one problem each, and
 tests/data/bad/EXPECTED.tsv (file name, TAB, words the one-line error must contain, '|'
 separated). tests/test_bad_corpus.cpp runs `ofs info` on every file listed there and checks
-exit 2, one stderr line naming the file and those words, under 1 s and 200 MB.
+exit 2, one stderr line naming the file and those words, under 1 s and 200 MB (STEP, IGES and
+BREP files too: OpenCASCADE reads them in a child process).
 
 Usage: python3 scripts/make_bad_corpus.py [OUT_DIR]   (default: tests/data/bad next to this
 script). Deterministic: the same bytes every run. Files named fuzz-*.* in OUT_DIR (crashes and
@@ -100,6 +101,127 @@ def glb_doc(doc, bin_len):
     d = copy.deepcopy(doc)
     d["buffers"] = [{"byteLength": bin_len}]
     return d
+
+
+# ---- CAD (STEP, IGES, BREP) ----
+
+def step_box(sx=10.0, sy=20.0, sz=30.0, name="box", scale=1.0):
+    """A valid AP214 STEP file (text): one MANIFOLD_SOLID_BREP box [0,sx]x[0,sy]x[0,sz] mm (x scale),
+    followed by the entity list, so that variants can break one thing each."""
+    ents = []
+
+    def add(text):
+        ents.append(text)
+        return "#%d" % len(ents)
+    ac = add("APPLICATION_CONTEXT('automotive design')")
+    add("APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,%s)" % ac)
+    pc = add("PRODUCT_CONTEXT('',%s,'mechanical')" % ac)
+    pr = add("PRODUCT('%s','%s','',(%s))" % (name, name, pc))
+    pdf = add("PRODUCT_DEFINITION_FORMATION('','',%s)" % pr)
+    pdc = add("PRODUCT_DEFINITION_CONTEXT('part definition',%s,'design')" % ac)
+    pd = add("PRODUCT_DEFINITION('design','',%s,%s)" % (pdf, pdc))
+    pds = add("PRODUCT_DEFINITION_SHAPE('','',%s)" % pd)
+    sdr = len(ents)
+    add(None)
+    mm = add("( LENGTH_UNIT() NAMED_UNIT(*) SI_UNIT(.MILLI.,.METRE.) )")
+    rad = add("( NAMED_UNIT(*) PLANE_ANGLE_UNIT() SI_UNIT($,.RADIAN.) )")
+    sr = add("( NAMED_UNIT(*) SI_UNIT($,.STERADIAN.) SOLID_ANGLE_UNIT() )")
+    unc = add("UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-07),%s,'distance_accuracy_value','confusion accuracy')" % mm)
+    ctx = add("( GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((%s)) "
+              "GLOBAL_UNIT_ASSIGNED_CONTEXT((%s,%s,%s)) REPRESENTATION_CONTEXT('',''))" % (unc, mm, rad, sr))
+
+    def pt(p):
+        return add("CARTESIAN_POINT('',(%s))" % ",".join("%.1f" % (c * scale) if abs(c * scale) < 1e6 else "%.1E" % (c * scale) for c in p))
+
+    def dr(d):
+        return add("DIRECTION('',(%s))" % ",".join("%.1f" % c for c in d))
+    corners = {(i, j, k): (i * sx, j * sy, k * sz) for i in (0, 1) for j in (0, 1) for k in (0, 1)}
+    vtx = {key: add("VERTEX_POINT('',%s)" % pt(p)) for key, p in sorted(corners.items())}
+    edges = {}
+
+    def edge(a, b):
+        if (b, a) in edges:
+            return edges[(b, a)], ".F."
+        pa, pb = corners[a], corners[b]
+        d = [pb[m] - pa[m] for m in range(3)]
+        length = max(abs(c) for c in d)
+        v = add("VECTOR('',%s,%s)" % (dr([c / length for c in d]), "%.1f" % (length * scale) if length * scale < 1e6 else "%.1E" % (length * scale)))
+        line = add("LINE('',%s,%s)" % (pt(pa), v))
+        edges[(a, b)] = add("EDGE_CURVE('',%s,%s,%s,.T.)" % (vtx[a], vtx[b], line))
+        return edges[(a, b)], ".T."
+    quads = [((0, 0, -1), [(0, 0, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0)]),
+             ((0, 0, 1), [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]),
+             ((0, -1, 0), [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)]),
+             ((0, 1, 0), [(0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 1, 0)]),
+             ((-1, 0, 0), [(0, 0, 0), (0, 0, 1), (0, 1, 1), (0, 1, 0)]),
+             ((1, 0, 0), [(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)])]
+    faces = []
+    for n, q in quads:
+        oes = []
+        for m in range(4):
+            e, sense = edge(q[m], q[(m + 1) % 4])
+            oes.append(add("ORIENTED_EDGE('',*,*,%s,%s)" % (e, sense)))
+        bound = add("FACE_OUTER_BOUND('',%s,.T.)" % add("EDGE_LOOP('',(%s))" % ",".join(oes)))
+        ref = (1, 0, 0) if n[0] == 0 else (0, 1, 0)
+        plane = add("PLANE('',%s)" % add("AXIS2_PLACEMENT_3D('',%s,%s,%s)" % (pt(corners[q[0]]), dr(n), dr(ref))))
+        faces.append(add("ADVANCED_FACE('',(%s),%s,.T.)" % (bound, plane)))
+    solid = add("MANIFOLD_SOLID_BREP('%s',%s)" % (name, add("CLOSED_SHELL('',(%s))" % ",".join(faces))))
+    origin = add("AXIS2_PLACEMENT_3D('',%s,%s,%s)" % (pt((0, 0, 0)), dr((0, 0, 1)), dr((1, 0, 0))))
+    rep = add("ADVANCED_BREP_SHAPE_REPRESENTATION('',(%s,%s),%s)" % (origin, solid, ctx))
+    ents[sdr] = "SHAPE_DEFINITION_REPRESENTATION(%s,%s)" % (pds, rep)
+    return ents
+
+
+STEP_HEAD = ("ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('ofs bad corpus'),'2;1');\n"
+             "FILE_NAME('corpus.step','2024-01-01T00:00:00',(''),(''),'','','');\n"
+             "FILE_SCHEMA(('AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }'));\nENDSEC;\nDATA;\n")
+STEP_TAIL = "ENDSEC;\nEND-ISO-10303-21;\n"
+
+
+def step_text(ents, extra=()):
+    body = "".join("#%d = %s;\n" % (i + 1, e) for i, e in enumerate(ents))
+    body += "".join("%s;\n" % e for e in extra)
+    return STEP_HEAD + body + STEP_TAIL
+
+
+def find_entity(ents, prefix, nth=0):
+    hits = [i for i, e in enumerate(ents) if e.startswith(prefix)]
+    return hits[nth]
+
+
+def iges_text(entities, drop_terminate=False, d_edit=None, global_params=None):
+    """An IGES file (fixed 80 columns): `entities` is a list of (type, "params;") in order;
+    d_edit(lines) may change the directory records (a list of 72-column strings) in place."""
+    def rec(data, letter, n):
+        return "%-72s%s%7d\n" % (data, letter, n)
+    g = global_params or ("1H,,1H;,6Hcorpus,10Hcorpus.igs,3Hofs,3Hofs,32,38,6,308,15,6Hcorpus,1.,2,2HMM,1,0.01,"
+                          "15H20240101.000000,1E-07,100.,3Hofs,,11,0,15H20240101.000000;")
+    s_lines = [rec("ofs bad corpus", "S", 1)]
+    g_lines = [rec(g[i:i + 72], "G", k + 1) for k, i in enumerate(range(0, len(g), 72))]
+    d, pl = [], []
+    for k, (etype, params) in enumerate(entities):
+        de = 2 * k + 1
+        chunks = [params[i:i + 64] for i in range(0, len(params), 64)] or [""]
+        first = len(pl) + 1
+        for c in chunks:
+            pl.append("%-64s%8d" % (c, de))
+        d.append("%8d%8d%8d%8d%8d%8d%8d%8d%8s" % (etype, first, 0, 0, 0, 0, 0, 0, "00000000"))
+        d.append("%8d%8d%8d%8d%8d%8s%8s%8s%8d" % (etype, 0, 0, len(chunks), 0, "", "", "", 0))
+    if d_edit:
+        d_edit(d)
+    d_lines = [rec(x, "D", k + 1) for k, x in enumerate(d)]
+    p_lines = [rec(x, "P", k + 1) for k, x in enumerate(pl)]
+    t = "S%7dG%7dD%7dP%7d" % (len(s_lines), len(g_lines), len(d_lines), len(p_lines))
+    out = "".join(s_lines + g_lines + d_lines + p_lines)
+    if not drop_terminate:
+        out += rec(t, "T", 1)
+    return out
+
+
+BREP_HEAD = ("DBRep_DrawableShape\n\nCASCADE Topology V3, (c) Open Cascade\nLocations 0\nCurve2ds 0\nCurves 0\n"
+             "Polygon3D 0\nPolygonOnTriangulations 0\nSurfaces 0\nTriangulations 0\n\n")
+BREP_VERTEX = BREP_HEAD + "TShapes 1\nVe\n1e-07\n1 2 3\n0 0\n\n1101101\n*\n\n+1 0 \n"
+BREP_EMPTY_COMPOUND = BREP_HEAD + "TShapes 1\nCo\n\n1100000\n*\n\n+1 0 \n"
 
 
 def main():
@@ -357,6 +479,73 @@ def main():
     put("ply-truncated-vertices.ply", ply_head + "0 0 0\n1 0\n", "cannot parse")
     put("ply-binary-truncated.ply", ply_head.replace("ascii", "binary_little_endian") + "\0\0\0\0", "cannot parse")
     put("ply-negative-count.ply", ply_head.replace("vertex 3", "vertex -3"), "bad element count")
+
+    # ---- CAD: STEP, IGES, BREP (read by OpenCASCADE in a child process) ----
+    for ext in ("step", "stp", "iges", "igs", "brep"):
+        put("empty." + ext, b"", "empty")
+    box = step_box()
+    good_step = step_text(box)
+    put("step-truncated.step", good_step[: len(good_step) * 3 // 5], "truncated", "END-ISO-10303-21")
+    put("step-truncated-mid-entity.step", good_step[: len(good_step) // 2] + "\n" + STEP_TAIL, "Incorrect syntax")
+    put("step-not-step.step", bytes(range(256)) * 4, "not a STEP file")
+    put("step-header-only.step", STEP_HEAD + STEP_TAIL, "no entities")
+    e = list(box); i = find_entity(e, "CARTESIAN_POINT")
+    e[i] = "CARTESIAN_POINT('',(@@@,\x01\x02,#))"
+    put("step-garbage-entity.step", step_text(e), "Incorrect syntax")
+    e = list(box); i = find_entity(e, "CARTESIAN_POINT")
+    e[i] = "CARTESIAN_POINT('',('one','two','three'))"
+    put("step-entity-wrong-types.step", step_text(e), "#%d" % (i + 1))
+    e = list(box); i = find_entity(e, "ADVANCED_BREP_SHAPE_REPRESENTATION")
+    j = find_entity(e, "AXIS2_PLACEMENT_3D", -1)
+    e[i] = "ADVANCED_BREP_SHAPE_REPRESENTATION('',(#%d),%s)" % (j + 1, e[i].rsplit(",", 1)[1].rstrip(")"))
+    put("step-no-solid.step", step_text(e), "no solid or face")
+    e = list(box); i = find_entity(e, "CLOSED_SHELL")
+    e[i] = "CLOSED_SHELL('',())"
+    put("step-empty-shell.step", step_text(e), "no solid or face")
+    e = list(box); i = find_entity(e, "LINE")
+    k = find_entity(e, "CARTESIAN_POINT")
+    e[i] = "B_SPLINE_CURVE_WITH_KNOTS('',2000000000,(#%d,#%d),.UNSPECIFIED.,.F.,.F.,(1,1),(0.,1.),.UNSPECIFIED.)" % (k + 1, k + 1)
+    put("step-bspline-absurd-degree.step", step_text(e), "B-spline degree 2000000000")
+    e = list(box); i = find_entity(e, "LINE")
+    e[i] = ("B_SPLINE_CURVE_WITH_KNOTS('',1,(#%d,#%d),.UNSPECIFIED.,.F.,.F.,(2,1000000000,2),(0.,0.5,1.),"
+            ".UNSPECIFIED.)" % (k + 1, k + 1))
+    put("step-bspline-absurd-multiplicities.step", step_text(e), "knot multiplicities")
+    e = list(box); i = find_entity(e, "EDGE_CURVE")
+    e[i] = e[i].replace(e[i].split(",")[3], "#99999")
+    put("step-dangling-reference.step", step_text(e), "Unresolved Reference", "#99999")
+    put("step-huge-coordinates.step", step_text(step_box(scale=1e300)), "read only in part", "failed to transfer")
+    put("step-absurd-size.step", step_text(step_box(scale=1e9)), "bounding box", "across")
+    e = list(box); e[0] = "APPLICATION_CONTEXT(" + "(" * 20000 + ")" * 20000 + ")"
+    put("step-deeply-nested.step", step_text(e), "entity #1", "malformed")
+    # IGES: a line entity alone (no face), then one broken thing each.
+    line = [(110, "110,0.,0.,0.,10.,0.,0.;")]
+    put("iges-line-only.iges", iges_text(line), "no solid or face")
+    put("iges-no-terminate.iges", iges_text(line, drop_terminate=True), "truncated")
+    put("iges-not-iges.igs", "this is not an IGES file\n" * 20, "not an IGES file")
+
+    def garbage_type(d):
+        d[0] = "  ab#cd!" + d[0][8:]
+    put("iges-bad-directory.iges", iges_text(line, d_edit=garbage_type), "directory entry 1", "not an integer")
+
+    def pointer_past(d):
+        d[0] = d[0][:8] + "%8d" % 999999 + d[0][16:]
+    put("iges-directory-pointer-past-end.iges", iges_text(line, d_edit=pointer_past), "parameter pointer 999999")
+
+    def count_past(d):
+        d[1] = d[1][:24] + "%8d" % 99999999 + d[1][32:]
+    put("iges-directory-count-huge.iges", iges_text(line, d_edit=count_past), "parameter record count 99999999")
+    put("iges-odd-directory.iges", iges_text(line, d_edit=lambda d: d.pop()), "odd number")
+    put("iges-bspline-absurd-count.iges",
+        iges_text([(126, "126,2000000000,3,0,0,1,0,0.,0.,0.,0.,1.,1.,1.,1.;")]), "B-spline", "2000000000")
+    put("iges-garbage-parameters.iges", iges_text([(110, "110,abc,@@,0.,1H,;")]), "entity D1", "malformed")
+    # BREP: OCCT's text format.
+    put("brep-binary-garbage.brep", bytes((i * 37 + 11) % 256 for i in range(4096)), "not a BREP file")
+    put("brep-vertex-only.brep", BREP_VERTEX, "no solid or face")
+    put("brep-empty-compound.brep", BREP_EMPTY_COMPOUND, "no solid or face")
+    put("brep-absurd-counts.brep", BREP_VERTEX.replace("Locations 0", "Locations 2000000000"),
+        "Locations", "2000000000")
+    put("brep-truncated.brep", BREP_VERTEX[: len(BREP_VERTEX) - 30], "truncated BREP")
+    put("brep-garbage-tshape.brep", BREP_VERTEX.replace("Ve\n", "Zz\n"), "OCCT failed reading it")
 
     for name, words in FUZZ_FOUND.items():
         if not os.path.exists(os.path.join(OUT, name)):

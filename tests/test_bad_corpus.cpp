@@ -2,11 +2,14 @@
 // the fuzz-* files scripts/fuzz.sh found): `ofs info FILE` on every file listed in
 // tests/data/bad/EXPECTED.tsv must print exactly one stderr line "ofs info: FILE: ..." holding
 // the listed words, exit with status 2 (never a signal), within 1 s of wall time and 200 MB of
-// memory. Memory: the child runs under RLIMIT_AS = 200 MB (so an allocation beyond it fails
-// instead of succeeding lazily) and its peak RSS (wait4) is checked too. Under ASan/UBSan
-// (make test-asan) the address-space limit cannot be used (the sanitizer reserves terabytes of
-// shadow address space) and start-up is slower: there only the peak RSS is checked, against
-// 200 MB plus the sanitizer's own overhead, and the time bound is 5 s.
+// memory. CAD files (STEP, IGES, BREP) too: OpenCASCADE (loaded by every ofs run, about 0.1 s)
+// reads them in a child process, capped in memory and stopped at 5 s, and the corpus's take
+// about 0.2 s in all; at least 10 of them must be listed. Memory: the child runs under
+// RLIMIT_AS = 200 MB (so an allocation beyond it fails instead of succeeding lazily; the reading
+// grandchild inherits it) and its peak RSS (wait4, grandchildren included) is checked too.
+// Under ASan/UBSan (make test-asan) the address-space limit cannot be used (the sanitizer
+// reserves terabytes of shadow address space) and start-up is slower: there only the peak RSS
+// is checked, against 200 MB plus the sanitizer's own overhead, and the time bound is 5 s.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -16,6 +19,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -46,6 +50,12 @@ const fs::path kDir = fs::path(OFS_SOURCE_DIR) / "tests" / "data" / "bad";
 constexpr double kMaxSeconds = kSanitized ? 5.0 : 1.0;
 constexpr long kMaxMemoryBytes = 200l << 20;
 constexpr long kMaxRssKb = kSanitized ? 200l * 1024 + 300l * 1024 : 200l * 1024;
+
+bool is_cad(const std::string& file) {
+  std::string ext = fs::path(file).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep";
+}
 
 struct Entry {
   std::string file;
@@ -167,6 +177,9 @@ TEST(BadCorpusList, CoversTheFolder) {
   std::set<std::string> listed;
   for (const Entry& e : read_expected()) listed.insert(e.file);
   EXPECT_GE(listed.size(), 50u);
+  std::size_t cad = 0;
+  for (const std::string& n : listed) cad += is_cad(n);
+  EXPECT_GE(cad, 10u) << "the corpus needs at least 10 broken STEP/IGES/BREP files";
   std::set<std::string> present;
   for (const auto& f : fs::directory_iterator(kDir)) {
     const std::string n = f.path().filename().string();
@@ -180,7 +193,7 @@ TEST(BadCorpusList, CoversTheFolder) {
 // A device named like a scene file (/dev/zero behind a .glb or .stl link) is refused before it
 // is read, instead of being read forever.
 TEST(BadCorpusList, DeviceBehindASceneNameIsRefused) {
-  for (const char* ext : {".glb", ".gltf", ".stl", ".obj"}) {
+  for (const char* ext : {".glb", ".gltf", ".stl", ".obj", ".step", ".igs", ".brep"}) {
     const fs::path link = fs::temp_directory_path() / ("ofs_bad_corpus_zero_" + std::to_string(::getpid()) + ext);
     std::error_code ec;
     fs::remove(link, ec);

@@ -181,8 +181,30 @@ TEST(MeshBuilders, GridValuesAddExactly) {
 // ---- scenes ----
 
 TEST(BuiltinScenes, NamesInDocumentationOrder) {
-  EXPECT_EQ(builtin_scene_names(), (std::vector<std::string>{"blocks", "chair-table", "step", "bolt-plate",
-                                                             "bolt-plate-loose", "lounge", "chair-assembly"}));
+  EXPECT_EQ(builtin_scene_names(),
+            (std::vector<std::string>{"blocks", "chair-table", "step", "bolt-plate", "bolt-plate-loose", "lounge",
+                                      "chair-assembly", "turned-pin", "turned-pin-stored"}));
+}
+
+// The grid-exact scenes (every vertex on the 2^-32 m grid, parts only touching); the turned
+// ones are float-authored on purpose (geometry/builtin_turned.h).
+bool grid_exact(const std::string& name) { return name.rfind("turned-", 0) != 0; }
+
+TEST(BuiltinScenes, TurnedScenesAreFloatDataAsACadExportWritesThem) {
+  for (const std::string name : {"turned-pin", "turned-pin-stored"}) {
+    Scene s = make_builtin_scene(name);
+    EXPECT_TRUE(s.float32_data) << name;
+    for (const Part& p : s.parts)
+      for (const dvec3& v : p.mesh.vertices)
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(double(float(v[k])), v[k]) << name << "/" << p.name;
+    // No face of the block lies in a coordinate plane (turned off every axis).
+    const Part& block = part(s, "block");
+    for (const auto& t : block.mesh.triangles) {
+      const dvec3 n = glm::cross(block.mesh.vertices[t.y] - block.mesh.vertices[t.x],
+                                 block.mesh.vertices[t.z] - block.mesh.vertices[t.x]);
+      EXPECT_FALSE((n.x == 0 && n.y == 0) || (n.y == 0 && n.z == 0) || (n.x == 0 && n.z == 0)) << name;
+    }
+  }
 }
 
 TEST(BuiltinScenes, EveryPartIsClosedManifoldWeldedAndOutward) {
@@ -241,6 +263,7 @@ TEST(BuiltinScenes, DefaultCameraSeesEveryPart) {
 // Parts only touch at rest: no two bounding boxes overlap with positive volume.
 TEST(BuiltinScenes, NoTwoPartsOverlap) {
   for (const auto& name : builtin_scene_names()) {
+    if (!grid_exact(name)) continue;
     Scene s = make_builtin_scene(name);
     for (std::size_t i = 0; i < s.parts.size(); ++i)
       for (std::size_t j = i + 1; j < s.parts.size(); ++j) {
@@ -279,6 +302,7 @@ TEST(BuiltinScenes, PartsRestExactlyOnTheirSupports) {
   }
   // Every part is either listed or is a scene's bottom (floor, plate, background).
   for (const auto& name : builtin_scene_names()) {
+    if (!grid_exact(name)) continue;
     Scene s = make_builtin_scene(name);
     for (const auto& p : s.parts)
       if (p.name != "floor" && p.name != "plate" && p.name != "background") {

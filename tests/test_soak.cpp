@@ -13,16 +13,20 @@
 //    down and checked for transversal crossings only, in chunks of 64 moved triangles against
 //    the static triangles overlapping each chunk's box (containment needs the whole solid; the
 //    large parts of the real models are open meshes, which have no inside anyway).
-// The real models are split by material into parts that interpenetrate at rest; those parts
-// are lifted apart first (separate_parts), so every drag starts from a clean pose. Drags end
-// committed, so the scenes drift into new configurations. Memory: resident set size after the
+// The real models are split by material into parts that interpenetrate at rest, and the
+// float-authored turned scenes store a press fit: they are dragged as stored. Each drag uses
+// the session's contact tolerance and stored pairs (src/core/drag_session.h); the reference
+// gets the same tolerance and, for each stored pair, its own brute-force depth at the press
+// (geometry/exact_reference.h's reference_depth; the core's where that would take too long),
+// so "never penetrates" reads: no interference deeper than the tolerance that was not stored,
+// and none deeper than stored. Drags end committed, so the scenes drift into new
+// configurations. Memory: resident set size after the
 // first round of drags (every scene loaded, every structure built once) and at the end must
 // differ by less than kRssSlackMb (not under ASan, whose quarantine holds freed memory; there
 // LeakSanitizer checks for leaks at exit instead).
 // Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~15 s; `make soak` runs 10000),
 // OFS_SOAK_SEED (default 20240607), OFS_SOAK_TRACE=1 (each drag and step on stderr, for a
-// crash), OFS_SOAK_RAW_MODELS=1 (models as stored, drags also from
-// penetrating starts: shows what the technique does with a part that starts inside another).
+// crash), OFS_SOAK_SEPARATE=1 (the real models lifted apart first, drags only from clean starts).
 // A failure prints seed, scene, part, camera and step, translations as hex floats.
 #include <gtest/gtest.h>
 
@@ -126,6 +130,7 @@ Part cut_part(const Part& src, const std::vector<glm::dvec3>& world, const std::
 // Triangles of one part near the mover, with their boxes.
 struct Near {
   const Part* part;
+  std::size_t index = 0;  // in the scene (cut parts)
   std::vector<glm::dvec3> world;
   std::vector<std::size_t> tris;
   std::vector<Box> boxes;
@@ -134,11 +139,26 @@ struct Near {
 
 Relation worse(Relation a, Relation b) { return int(a) > int(b) ? a : b; }
 
-Relation reference(Scene& mini) {
+// What the reference allows each static part (by scene part index): the drag's tolerance, or
+// for a pair stored interfering at the press its depth there (measured by the reference) plus
+// the tolerance, with the volume rules off for a stored containment.
+struct Allowances {
+  std::vector<double> r;
+  std::vector<bool> skip_volume;
+};
+
+// mini.parts[0] is the mover; source[k] the scene part of mini.parts[k].
+Relation reference(Scene& mini, const std::vector<std::size_t>& source, const Allowances* allow) {
   mini.finalize();
   std::vector<std::size_t> others;
-  for (std::size_t i = 1; i < mini.parts.size(); ++i) others.push_back(i);
-  return reference_classify(mini, 0, mini.parts[0].translation, others);
+  std::vector<double> r;
+  std::vector<bool> skip;
+  for (std::size_t i = 1; i < mini.parts.size(); ++i) {
+    others.push_back(i);
+    r.push_back(allow ? allow->r[source[i]] : 0.0);
+    skip.push_back(allow ? bool(allow->skip_volume[source[i]]) : false);
+  }
+  return reference_classify(mini, 0, mini.parts[0].translation, others, r, skip);
 }
 
 // The independent check: exact_reference on the triangles a plain loop finds near the mover.
@@ -147,7 +167,7 @@ Relation reference(Scene& mini) {
 // triangles (in centroid order along the longest axis) against the static triangles whose
 // boxes overlap the chunk's box.
 Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
-                     std::size_t whole_part_triangles = kWholePartTriangles) {
+                     std::size_t whole_part_triangles = kWholePartTriangles, const Allowances* allow = nullptr) {
   const Part& m = scene.parts[mover];
   const std::vector<glm::dvec3> mw = m.world_vertices_at_rest();
   const bool mover_whole = m.triangle_count() <= whole_part_triangles;
@@ -157,11 +177,12 @@ Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
   Relation result = Relation::Separate;
   Scene whole;
   whole.parts.push_back(Part());  // the mover, filled in below when there is a whole static part
+  std::vector<std::size_t> whole_source{mover};
   std::vector<Near> cut;
   for (std::size_t i = 0; i < scene.parts.size(); ++i) {
     if (i == mover) continue;
     const Part& s = scene.parts[i];
-    Near n{&s, s.world_vertices_at_rest(), {}, {}, s.translation};
+    Near n{&s, i, s.world_vertices_at_rest(), {}, {}, s.translation};
     for (std::size_t k = 0; k < s.mesh.triangles.size(); ++k) {
       const Box b = tri_box(n.world, s.mesh.triangles[k], s.translation);
       if (b.overlaps(mbox)) n.tris.push_back(k), n.boxes.push_back(b);
@@ -171,7 +192,9 @@ Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
       std::vector<std::size_t> all(s.triangle_count());
       for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
       whole.parts.push_back(cut_part(s, n.world, all, s.translation, s.info.closed));
+      whole_source.push_back(i);
     } else {
+      n.index = i;
       cut.push_back(std::move(n));
     }
   }
@@ -179,7 +202,7 @@ Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
   for (std::size_t k = 0; k < mall.size(); ++k) mall[k] = k;
   if (whole.parts.size() > 1) {
     whole.parts[0] = cut_part(m, mw, mall, t, m.info.closed);
-    result = worse(result, reference(whole));
+    result = worse(result, reference(whole, whole_source, allow));
     if (result == Relation::Penetrating) return result;
   }
   if (cut.empty()) return result;
@@ -194,14 +217,15 @@ Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
     for (std::size_t k : chunk) cbox.add(mboxes[k]);
     Scene mini;
     mini.parts.push_back(cut_part(m, mw, chunk, t, false));
+    std::vector<std::size_t> source{mover};
     for (const Near& n : cut) {
       std::vector<std::size_t> keep;
       for (std::size_t j = 0; j < n.tris.size(); ++j)
         if (n.boxes[j].overlaps(cbox)) keep.push_back(n.tris[j]);
-      if (!keep.empty()) mini.parts.push_back(cut_part(*n.part, n.world, keep, n.translation, false));
+      if (!keep.empty()) mini.parts.push_back(cut_part(*n.part, n.world, keep, n.translation, false)), source.push_back(n.index);
     }
     if (mini.parts.size() < 2) continue;
-    result = worse(result, reference(mini));
+    result = worse(result, reference(mini, source, allow));
     if (result == Relation::Penetrating) return result;
   }
   return result;
@@ -237,10 +261,12 @@ glm::dvec2 clamp_px(glm::dvec2 p) {
 
 struct Stats {
   long steps = 0, drags = 0, contacts = 0, popped = 0, surface = 0, skipped_start = 0, misses = 0;
-  long brute_checks = 0;
+  long brute_checks = 0, stored_pairs = 0;
 };
 
-bool raw_models() { return env_long("OFS_SOAK_RAW_MODELS", 0) != 0; }
+// OFS_SOAK_SEPARATE=1: lift the real models' interfering parts apart first (the drags then
+// start clean) instead of dragging them as stored, with their stored interference.
+bool separated_models() { return env_long("OFS_SOAK_SEPARATE", 0) != 0; }
 
 Relation classify_now(const Scene& scene, std::size_t part, const glm::dvec3& t) {
   std::vector<std::size_t> others;
@@ -281,7 +307,7 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
     const glm::dvec3 c = (p.world_vertex(tri.x) + p.world_vertex(tri.y) + p.world_vertex(tri.z)) / 3.0;
     const glm::dvec3 px = cam.project(kVp, c);
     if (!(px.x >= 0 && px.y >= 0 && px.x < kVp.width && px.y < kVp.height && px.z > cam.znear)) continue;
-    if (!raw_models() && classify_now(scene, part, p.translation) == Relation::Penetrating) {
+    if (separated_models() && classify_now(scene, part, p.translation) == Relation::Penetrating) {
       ++st.skipped_start;
       continue;
     }
@@ -299,7 +325,21 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
     for (std::size_t k = 0; k < scene.parts.size(); ++k)
       if (k != part) others.push_back(k);
     const ExactMover mover(p);
-    const ExactStatic statics(scene, others);
+    ExactStatic statics(scene, others);
+    // The session's tolerance and stored pairs (as stored: models are not separated), and the
+    // reference's own measure of each stored pair's depth at the press.
+    const double tol = session->tolerance();
+    statics.set_tolerance(tol);
+    allow_stored_interference(mover, p.translation, statics, tol);
+    Allowances allow{std::vector<double>(scene.parts.size(), tol), std::vector<bool>(scene.parts.size(), false)};
+    for (const StoredPair& sp : session->stored_pairs()) {
+      const Part& o = scene.parts[sp.part];
+      // The reference's brute-force depth where it is affordable; past that the core's (stated).
+      const bool small = double(p.triangle_count()) * double(o.triangle_count()) <= 4e6;
+      allow.r[sp.part] = (small ? reference_depth(scene, part, p.translation, sp.part) : sp.depth) + tol;
+      allow.skip_volume[sp.part] = sp.volume;
+      ++st.stored_pairs;
+    }
     // The mouse path: a random walk through a few waypoints, in pixel steps of 1..12.
     glm::dvec2 at = press;
     std::vector<glm::dvec2> path;
@@ -329,7 +369,7 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
       const DragStep step = session->update(path[i]);
       const glm::dvec3 t = session->part_translation();
       const Relation exact = classify(mover, t, statics);
-      const Relation brute = brute_force(scene, part, t);
+      const Relation brute = brute_force(scene, part, t, kWholePartTriangles, &allow);
       ++st.steps, ++st.brute_checks;
       st.contacts += exact == Relation::Contact;
       st.popped += step.mode == StepMode::Popped;
@@ -366,7 +406,7 @@ std::vector<SoakScene> load_scenes() {
     SoakScene s;
     s.name = name;
     s.scene = load_scene(path);
-    if (path.rfind("builtin:", 0) != 0 && !raw_models()) separate_parts(s.scene);
+    if (path.rfind("builtin:", 0) != 0 && separated_models()) separate_parts(s.scene);
     for (std::size_t i = 0; i < s.scene.parts.size(); ++i)
       if (s.scene.parts[i].triangle_count() <= kMaxMoverTriangles && s.scene.parts[i].triangle_count() > 0)
         s.movers.push_back(i);
@@ -419,9 +459,10 @@ TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
   const double rss_end = rss_mb();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("soak: seed %ld, %ld steps in %ld drags (%.1f s; %ld contacts, %ld surface, %ld popped steps; %ld presses "
-              "missed, %ld starts skipped as penetrating); RSS %.1f MB after round 1, %.1f MB at the end\n",
+              "missed, %ld starts skipped as penetrating, %ld stored pairs); RSS %.1f MB after round 1, %.1f MB at "
+              "the end\n",
               seed, st.steps, st.drags, secs, st.contacts, st.surface, st.popped, st.misses, st.skipped_start,
-              rss_after_first_round, rss_end);
+              st.stored_pairs, rss_after_first_round, rss_end);
   for (std::size_t k = 0; k < scenes.size(); ++k) std::printf("  %-18s %ld steps\n", scenes[k].name.c_str(), per_scene[k]);
   EXPECT_GE(st.steps, total);
   for (std::size_t k = 0; k < scenes.size(); ++k)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "geometry/error.h"
+#include "geometry/tolerance.h"
 
 namespace ofs::cli {
 
@@ -59,6 +60,41 @@ Camera camera_for_parsed(const Scene& scene, const std::optional<Camera>& camera
   }
   fit_depth_range(cam, scene);
   return cam;
+}
+
+std::optional<double> parse_tolerance_option(const std::optional<std::string>& tolerance_opt) {
+  if (!tolerance_opt) return std::nullopt;
+  double v = 0.0;
+  try {
+    std::size_t used = 0;
+    v = std::stod(*tolerance_opt, &used);
+    if (used != tolerance_opt->size()) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw Error("--tolerance: '" + *tolerance_opt + "' is not a length (a number of metres >= 0)");
+  }
+  if (!(v >= 0.0) || !std::isfinite(v))
+    throw Error("--tolerance: '" + *tolerance_opt + "' must be a finite length >= 0");
+  return v;
+}
+
+double tolerance_for(const Scene& scene, const std::optional<std::string>& tolerance_opt) {
+  if (auto v = parse_tolerance_option(tolerance_opt)) return *v;
+  return default_tolerance(scene);
+}
+
+LoadOptions load_options_for(const std::optional<std::string>& deflection_opt) {
+  LoadOptions o;
+  if (!deflection_opt) return o;
+  try {
+    std::size_t used = 0;
+    o.deflection = std::stod(*deflection_opt, &used);
+    if (used != deflection_opt->size()) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw Error("--deflection: '" + *deflection_opt + "' is not a length (a number of metres > 0)");
+  }
+  if (!(o.deflection > 0.0) || !std::isfinite(o.deflection))
+    throw Error("--deflection: '" + *deflection_opt + "' must be a finite length > 0 (metres)");
+  return o;
 }
 
 }  // namespace ofs::cli

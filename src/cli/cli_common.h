@@ -6,6 +6,7 @@
 
 #include "geometry/camera.h"
 #include "geometry/scene.h"
+#include "geometry/scene_io.h"
 
 namespace ofs::cli {
 
@@ -37,5 +38,17 @@ Camera camera_for_parsed(const Scene& scene, const std::optional<Camera>& camera
 //            covers an eye inside the scene, where dmin <= 0)
 // An empty scene leaves the camera unchanged. O(1) after Scene::bounds() (O(vertices)).
 void fit_depth_range(Camera& camera, const Scene& scene);
+
+// The contact tolerance a command uses: --tolerance LENGTH (metres, >= 0, finite) when given,
+// else default_tolerance(scene) (geometry/tolerance.h). Throws ofs::Error("--tolerance: ...")
+// naming the text when it is not such a length.
+double tolerance_for(const Scene& scene, const std::optional<std::string>& tolerance_opt);
+// The --tolerance value parsed on its own (nothing when absent), to reject it before loading.
+std::optional<double> parse_tolerance_option(const std::optional<std::string>& tolerance_opt);
+
+// The load options from --deflection LENGTH (the CAD tessellation's chordal deflection in
+// metres: finite, > 0; absent: the default, 0.001 x the model's diagonal; see
+// geometry/cad_load.h). Throws ofs::Error("--deflection: ...") naming the text when malformed.
+LoadOptions load_options_for(const std::optional<std::string>& deflection_opt);
 
 }  // namespace ofs::cli

@@ -2,7 +2,9 @@
 // current pose, closed, manifold, degenerate triangles, first face id), cameras and notes.
 // JSON schema: {"scene": S, "parts": [{"name", "triangles", "bounds": {"min": [x,y,z],
 // "max": [x,y,z]}, "closed", "manifold", "degenerate_triangles", "first_face"}],
-// "cameras": [{"name", "eye", "target", "up", "fov_deg"}], "notes": [strings]}.
+// "cameras": [{"name", "eye", "target", "up", "fov_deg"}], "tolerance": {"length", "from"},
+// "deflection": metres or null, "notes": [strings]}. A CAD file's parts are named after its
+// products (geometry/cad_load.h); --deflection LENGTH sets its tessellation.
 #include <iomanip>
 #include <sstream>
 #include <iostream>
@@ -10,12 +12,13 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/scene_io.h"
+#include "src/cli/cli_common.h"
 #include "src/cli/command.h"
 
 namespace ofs::cli {
 namespace {
 
-constexpr const char* kUsage = "info SCENE [--json]";
+constexpr const char* kUsage = "info SCENE [--json] [--tolerance LENGTH] [--deflection LENGTH]";
 
 nlohmann::ordered_json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
@@ -26,9 +29,17 @@ std::string text(const glm::dvec3& v) {
 }
 
 int run_info(const std::vector<std::string>& argv) {
-  Args args(argv, {}, {"--json"});
+  Args args(argv, {"--tolerance", "--deflection"}, {"--json"});
   args.expect_positional(1, kUsage);
-  const Scene scene = load_scene(args.positional()[0]);
+  parse_tolerance_option(args.get("--tolerance"));
+  const LoadOptions load = load_options_for(args.get("--deflection"));
+  const Scene scene = load_scene(args.positional()[0], load);
+  // The contact tolerance commands use on this scene (geometry/tolerance.h), and its source.
+  const double tol = tolerance_for(scene, args.get("--tolerance"));
+  const char* tol_from = args.get("--tolerance") ? "--tolerance"
+                         : scene.deflection > 0 ? "tessellation deflection"
+                         : scene.float32_data  ? "4 float32 ulps of the largest coordinate"
+                                               : "exact data";
   if (args.has("--json")) {
     nlohmann::ordered_json j;
     j["scene"] = scene.source;
@@ -48,6 +59,9 @@ int run_info(const std::vector<std::string>& argv) {
     for (const Camera& c : scene.cameras)
       j["cameras"].push_back({{"name", c.name}, {"eye", vec(c.eye)}, {"target", vec(c.target)},
                               {"up", vec(c.up)}, {"fov_deg", c.fov_deg}});
+    j["tolerance"] = {{"length", tol}, {"from", tol_from}};
+    // CAD imports: the tessellation's chordal deflection (m); null for other sources.
+    j["deflection"] = scene.deflection > 0 ? nlohmann::ordered_json(scene.deflection) : nlohmann::ordered_json();
     j["notes"] = scene.notes;
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -63,6 +77,8 @@ int run_info(const std::vector<std::string>& argv) {
     if (p.info.degenerate_triangles) std::cout << ", " << p.info.degenerate_triangles << " degenerate";
     std::cout << "\n";
   }
+  std::cout << "  contact tolerance: " << tol << " m (" << tol_from << ")\n";
+  if (scene.deflection > 0) std::cout << "  tessellation deflection: " << scene.deflection << " m\n";
   for (const Camera& c : scene.cameras)
     std::cout << "  camera '" << c.name << "': eye " << text(c.eye) << " target " << text(c.target) << " up "
               << text(c.up) << " fov " << c.fov_deg << " deg\n";

@@ -1,6 +1,6 @@
-// ofs render SCENE --out FILE.png [--camera ...] [--size WxH] [--buffers PREFIX]: a lit colour
-// image of the scene and, with --buffers, false-colour PNGs of the front-pass item and depth
-// buffers of all parts (PREFIX-item.png, PREFIX-depth.png).
+// ofs render SCENE --out FILE.png [--camera ...] [--size WxH] [--buffers PREFIX]
+// [--deflection LENGTH]: a lit colour image of the scene and, with --buffers, false-colour PNGs
+// of the front-pass item and depth buffers of all parts (PREFIX-item.png, PREFIX-depth.png).
 #include <iostream>
 
 #include "geometry/error.h"
@@ -16,16 +16,17 @@ namespace {
 
 constexpr const char* kUsage =
     "render SCENE --out FILE.png [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"] "
-    "[--size WxH] [--buffers PREFIX]";
+    "[--size WxH] [--buffers PREFIX] [--deflection LENGTH]";
 
 int run_render(const std::vector<std::string>& argv) {
-  Args args(argv, {"--out", "--camera", "--size", "--buffers"}, {});
+  Args args(argv, {"--out", "--camera", "--size", "--buffers", "--deflection"}, {});
   args.expect_positional(1, kUsage);
   auto out = args.get("--out");
   if (!out || out->empty()) throw Error("--out FILE.png is required (usage: ofs " + std::string(kUsage) + ")");
   Viewport vp = viewport_for(args.get("--size"));
   std::optional<Camera> camera_opt = parse_camera_option(args.get("--camera"));
-  Scene scene = load_scene(args.positional()[0]);
+  const LoadOptions load = load_options_for(args.get("--deflection"));
+  Scene scene = load_scene(args.positional()[0], load);
   Camera camera = camera_for_parsed(scene, camera_opt, vp);
 
   GlContext::shared_headless();

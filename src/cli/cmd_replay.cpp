@@ -51,11 +51,12 @@ nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
-                   "--save", "--steps"},
+                   "--save", "--steps", "--tolerance", "--deflection"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
-      "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT]";
+      "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT] [--tolerance L] "
+      "[--deflection L]";
   args.expect_positional(1, usage);
   if (!args.get("--part")) throw Error("--part NAME is required");
   if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
@@ -74,7 +75,11 @@ int run_replay(const std::vector<std::string>& argv) {
     }
   }
   std::vector<glm::dvec2> path = interpolate(parse_path(*args.get("--path")), steps);
-  Scene scene = load_scene(args.positional()[0]);
+  parse_tolerance_option(args.get("--tolerance"));  // a bad value fails before the load
+  const LoadOptions load = load_options_for(args.get("--deflection"));
+  Scene scene = load_scene(args.positional()[0], load);
+  options.tolerance = tolerance_for(scene, args.get("--tolerance"));
+  options.report_engaged = true;
   const std::size_t part = scene.part_index(*args.get("--part"));
   Camera camera = camera_for(scene, args.get("--camera"), vp);
 
@@ -92,6 +97,11 @@ int run_replay(const std::vector<std::string>& argv) {
                    {"fov_deg", camera.fov_deg}};
   out["grab"] = {{"pixel", {path[0].x, path[0].y}}, {"point", vec(session.grab_point_at_press())}};
   out["begin_ms"] = session.begin_ms();
+  out["tolerance"] = session.tolerance();
+  // Pairs stored interfering (deeper than the tolerance) at the press: each may stay as deep.
+  out["stored"] = nlohmann::json::array();
+  for (const StoredPair& sp : session.stored_pairs())
+    out["stored"].push_back({{"part", scene.parts[sp.part].name}, {"depth", sp.depth}, {"volume", sp.volume}});
   auto frames = args.get("--frames");
   if (frames) std::filesystem::create_directories(*frames);
   nlohmann::json steps_json = nlohmann::json::array();
@@ -111,6 +121,8 @@ int run_replay(const std::vector<std::string>& argv) {
     s["contact"] = st.relation == Relation::Contact;
     s["penetrating"] = st.relation == Relation::Penetrating;
     last_penetrating = st.relation == Relation::Penetrating;
+    s["engaged"] = nlohmann::json::array();  // stored pairs still interfering here
+    for (std::size_t e : st.engaged) s["engaged"].push_back(scene.parts[e].name);
     s["ms"] = st.timings.total_ms;
     s["timings"] = {{"back_render_ms", st.timings.back_render_ms}, {"surface_ms", st.timings.surface_ms},
                     {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms}};
@@ -146,7 +158,7 @@ int run_replay(const std::vector<std::string>& argv) {
 OFS_COMMAND("replay",
             "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
             "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
-            "[--save OUT]",
+            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH]",
             run_replay);
 
 }  // namespace ofs::cli

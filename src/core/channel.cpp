@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "src/core/drag_tuning.h"
+
 namespace ofs {
 
 std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals) {
@@ -19,10 +21,10 @@ std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals) {
     for (std::size_t j = i + 1; j < unit.size(); ++j) {
       const glm::dvec3 c = glm::cross(unit[i], unit[j]);
       const double len = glm::length(c);
-      if (len < 1e-6) continue;
+      if (len < tuning::kOrthogonal) continue;
       const glm::dvec3 u = c / len;
       int support = 0;
-      for (const auto& n : unit) support += std::abs(glm::dot(n, u)) <= 1e-6;
+      for (const auto& n : unit) support += std::abs(glm::dot(n, u)) <= tuning::kOrthogonal;
       if (support > best_support || (support == best_support && len > best_len))
         best = u, best_support = support, best_len = len;
     }

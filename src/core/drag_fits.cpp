@@ -80,12 +80,21 @@ void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, cons
     u = glm::normalize(u);
       if (!held_further_in && !laterally_confined(*exact_mover_, *exact_static_, t, u, reach)) continue;
     // A channel holds on along its line: one allowance further in a free direction the part
-    // is still held (a funnel or a chamfer is free outward but holds nothing there).
-    for (const glm::dvec3& d : {u, -u})
-      if (free_along(d) && laterally_confined(*exact_mover_, *exact_static_, t + reach * d, u, reach)) {
-        channel_ = u;
-        return;
+    // is still held (a funnel or a chamfer is free outward but holds nothing there). At a
+    // chamfered mouth (held_further_in) the walls may begin deeper: two and four allowances in.
+    for (const glm::dvec3& d : {u, -u}) {
+      if (!free_along(d)) continue;
+      for (double k : {1.0, 2.0, 4.0}) {
+        if (k > 1.0 && (!held_further_in ||
+                        time_of_impact(*exact_mover_, t, d, 0.0, k * reach, *exact_static_,
+                                       ImpactUntil::FirstPenetration).hit))
+          break;
+        if (laterally_confined(*exact_mover_, *exact_static_, t + k * reach * d, u, reach)) {
+          channel_ = u;
+          return;
+        }
       }
+    }
   }
 }
 
@@ -132,7 +141,10 @@ std::optional<glm::dvec3> DragSession::fit_into(const glm::dvec3& from, const Ra
     const double d = n ? n->distance : glm::length(ray_offset(ray, grab_point(f.translation)));
     return d <= kSlideAllowancePx * pixel;
   };
-  auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, from, 2.0 * kSlideAllowancePx * pixel, near_cursor);
+  // A round fit's ring centre may be further (a shaft off its bore's axis by more than the
+  // chamfer at a steep view): the fit's line must still pass near the cursor.
+  auto flush = fit_->flush_pose(*exact_mover_, *exact_static_, from, 2.0 * kSlideAllowancePx * pixel, near_cursor,
+                                kRingReachPx * pixel);
   if (!flush || flush->translation == from) return std::nullopt;
   // The fit's walls define the line: at a chamfered mouth the part is held only further in.
   maybe_enter_channel({flush->axis}, flush->translation, ray, true);
@@ -140,6 +152,27 @@ std::optional<glm::dvec3> DragSession::fit_into(const glm::dvec3& from, const Ra
   auto along = follow_channel(flush->translation, ray);
   if (!along) channel_.reset();
   return along;
+}
+
+// The plain mouth of a round fit: centred by the rings, then down the bore's axis.
+std::optional<glm::dvec3> DragSession::drop_into(const glm::dvec3& from, const Ray& ray) {
+  const double pixel = pixel_size_at(from, ray);
+  for (const FitSnap::Correction& c : fit_->ring_centrings(from, kRingReachPx * pixel)) {
+    const glm::dvec3 centred = from + c.d;
+    // The centred part is where the cursor is (within the allowance), not merely on a line
+    // through it: seen down a bore, every line along it passes near the ray somewhere.
+    if (glm::length(ray_offset(ray, grab_point(centred))) > kSlideAllowancePx * pixel ||
+        relation_at(centred) == Relation::Penetrating)
+      continue;
+    // Down the bore's axis, not the ray: a ray a pixel off the axis drifts sideways by more
+    // than a tight clearance over the bore's depth.
+    const glm::dvec3 down = glm::dot(c.axis, ray.direction) > 0.0 ? c.axis : -c.axis;
+    const Impact imp = time_of_impact(*exact_mover_, centred, down, 0.0, 2.0 * scene_size_, *exact_static_,
+                                      ImpactUntil::FirstPenetration);
+    if (!imp.hit) continue;
+    if (glm::dot(imp.translation - from, ray.direction) > kDeepenGainPx * pixel) return imp.translation;
+  }
+  return std::nullopt;
 }
 
 }  // namespace ofs

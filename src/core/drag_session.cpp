@@ -6,6 +6,7 @@
 
 #include "geometry/error.h"
 #include "geometry/raycast.h"
+#include "geometry/tolerance.h"
 #include "src/core/channel.h"
 #include "src/core/drag_tuning.h"
 #include "src/core/fit_snap.h"
@@ -67,14 +68,22 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     if (i != part) others.push_back(i);
   exact_static_ = std::make_unique<ExactStatic>(scene, others);
   exact_mover_ = std::make_unique<ExactMover>(scene.parts[part]);
+  // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
+  // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
+  tolerance_ = options.tolerance ? *options.tolerance : default_tolerance(scene);
+  exact_static_->set_tolerance(tolerance_);
+  for (const PartContact& c : allow_stored_interference(*exact_mover_, start_translation_, *exact_static_, tolerance_)) {
+    stored_.push_back({c.scene_part, c.depth, !exact_static_->volume_rules(c.part)});
+    stored_k_.push_back(c.part);
+  }
   fit_ = std::make_unique<FitSnap>(scene, part);
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
-  // A part that already interpenetrates at the press (as some files are stored) moves freely
-  // until it is clear, so that it can be dragged out; from then on the usual rules hold.
   last_relation_ = relation_at(start_translation_);
-  stuck_ = last_relation_ == Relation::Penetrating;
+  // The framebuffer check cannot tell a stored fit from a new collision: with it, a part
+  // pressed while interfering moves without the check until it is clear.
+  stuck_ = options.collision == CollisionCheck::Framebuffer && !stored_.empty();
   scene_size_ = std::max(2.0 * scene.bounds().radius(), 1e-6);
   // Float linear depth of the two passes agrees to a few ulps on a shared surface; a tie
   // within this tolerance keeps the current surface.
@@ -83,6 +92,20 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
 }
 
 DragSession::~DragSession() = default;
+
+std::vector<std::size_t> DragSession::engaged_at(const glm::dvec3& t) const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < stored_.size(); ++i) {
+    const std::size_t k = stored_k_[i];
+    const double r = exact_static_->allowance(k);
+    const bool vol = exact_static_->volume_rules(k);
+    exact_static_->set_allowance(k, tolerance_, true);
+    const bool deeper = classify_part(*exact_mover_, t, *exact_static_, k) == Relation::Penetrating;
+    exact_static_->set_allowance(k, r, vol);
+    if (deeper) out.push_back(stored_[i].part);
+  }
+  return out;
+}
 
 void DragSession::commit(Scene& scene) const { scene.parts[part_].translation = translation_; }
 
@@ -181,7 +204,8 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   const double total_before_truth = ms_since(t0);
   const auto tc = Clock::now();
   step.relation = last_relation_ = relation_at(translation_);
-  if (step.relation != Relation::Penetrating) stuck_ = false;
+  if (stuck_ && engaged_at(translation_).empty()) stuck_ = false;
+  if (options_.report_engaged) step.engaged = engaged_at(translation_);
   if (options_.collision == CollisionCheck::Exact) tm.check_ms += ms_since(tc);
   step.pixel = pixel;
   step.translation = translation_ - start_translation_;
@@ -282,10 +306,16 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr) {
     return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned);
   };
+  // After a move that rests on something: a snap blocked short of a fit (a shaft over its
+  // hole, off-axis by a pixel) slides on; resting on the plain (unchamfered) mouth of a round
+  // fit, which nothing guides it into, it is centred on the bore's axis and goes down it.
+  auto settle = [&](glm::dvec3& t) {
+    if (auto slid = deepen(t)) t = *slid;
+    else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
+  };
   if (!penetrating && step.mode == StepMode::Surface) {
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped, step.moves += " snap";
-    // A snap blocked short of a fit (a shaft over its hole, off-axis by a pixel): slide on.
-    if (auto slid = deepen(t2)) t2 = *slid;
+    settle(t2);
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
@@ -311,10 +341,10 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       step.moves += " fit channel";
     } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
-      if (auto deeper = deepen(t2)) t2 = *deeper;
+      settle(t2);
     } else if (auto pulled = slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull)) {
       t2 = *pulled;  // toward the cursor, guided by a fit (a steep view of a chamfer)
-      if (auto deeper = deepen(t2)) t2 = *deeper;
+      settle(t2);
     } else if (auto deeper = deepen(t_prev, &pinned_deeper)) {
       t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
     } else if ((pinned || pinned_deeper) && held) {

@@ -26,6 +26,19 @@ struct DragOptions {
   CollisionCheck collision = CollisionCheck::Exact;
   // Image side (pixels) of the framebuffer check, taken along the camera's view direction.
   int framebuffer_resolution = 512;
+  // The contact tolerance (geometry/tolerance.h); unset: default_tolerance(scene). 0 is exact
+  // contact (today's behaviour on grid-exact scenes).
+  std::optional<double> tolerance;
+  // Fill DragStep::engaged (one exact query per stored pair and step; the replay asks for it).
+  bool report_engaged = false;
+};
+
+// A pair (the dragged part, another part) that already interfered at the press deeper than the
+// tolerance: during the drag it may interfere no deeper than `depth` + tolerance.
+struct StoredPair {
+  std::size_t part = 0;  // the other part (index into scene.parts)
+  double depth = 0.0;    // as stored (max-norm depth of its deepest triangle pair; geometry/exact.h)
+  bool volume = false;   // a containment the depth does not measure: the volume rules are off for it
 };
 
 enum class StepMode { Surface, Free, Popped };
@@ -45,6 +58,9 @@ struct DragStep {
   // What moved the part, in order, space-separated (for tests and diagnostics): plane, snap,
   // approach, pull, deepen, channel, pinned, landed, popped, kept, free.
   std::string moves;
+  // With DragOptions::report_engaged: the stored pairs (scene part indices) that still
+  // interfere deeper than the tolerance at this pose.
+  std::vector<std::size_t> engaged;
 };
 
 class DragSession {
@@ -63,6 +79,8 @@ class DragSession {
   const glm::dvec3& grab_point_at_press() const { return grab_press_; }
   std::size_t part() const { return part_; }
   double begin_ms() const { return begin_ms_; }
+  double tolerance() const { return tolerance_; }
+  const std::vector<StoredPair>& stored_pairs() const { return stored_; }
   // Writes the session's pose into the scene (the release). A session that is never
   // committed leaves the scene as it was (a cancelled drag).
   void commit(Scene& scene) const;
@@ -93,6 +111,10 @@ class DragSession {
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
+  // A round fit's ring centring (FitSnap::ring_centrings) from `from`, then the snap down the
+  // fit's axis: only when the fit's line passes near the cursor and that gets kDeepenGainPx deeper
+  // (into the bore, not skating on its rim); nothing otherwise.
+  std::optional<glm::dvec3> drop_into(const glm::dvec3& from, const Ray& ray);
   // The fit snap from `from`, then on along the fit's channel (entered); nothing if it does not go in.
   std::optional<glm::dvec3> fit_into(const glm::dvec3& from, const Ray& ray);
   // After a step that slid: enter a channel when one of the candidate lines (from the
@@ -126,7 +148,13 @@ class DragSession {
   double scene_size_ = 1.0;      // bounding-sphere diameter: bounds for snaps and pops
   double tie_tolerance_ = 0.0;   // raster depth tolerance
   double begin_ms_ = 0.0;
-  bool stuck_ = false;           // pressed while interpenetrating: free until clear
+  // Framebuffer check only (it cannot measure a stored interference): pressed while
+  // interpenetrating, the part moves without the check until clear.
+  bool stuck_ = false;
+  double tolerance_ = 0.0;
+  std::vector<StoredPair> stored_;
+  std::vector<std::size_t> stored_k_;  // their indices in exact_static_
+  std::vector<std::size_t> engaged_at(const glm::dvec3& t) const;
   Relation last_relation_ = Relation::Separate;  // of the last step's pose
   std::optional<glm::dvec3> channel_;  // the line the contacts confine the part to, if any
   struct PinMemo {

@@ -16,5 +16,15 @@ inline constexpr double kDeepenGainPx = 4.0;
 // A part held by its contacts (in a channel, or pinned in a pocket) stays held until the
 // cursor is this far (pixels) from its grab point: then the user is pulling it out.
 inline constexpr double kBreakawayPx = 40.0;
+// How far (pixels) a round fit's centring may move the part toward its bore's axis (the fit
+// snap's ring centring): a separately tessellated shaft stuck on a chamfer at a steep view can
+// be further off than the slide allowance; the axis must still pass near the cursor.
+inline constexpr double kRingReachPx = 24.0;
+// Two contact normals count as orthogonal (a hole's wall to its axis) or as one direction when
+// |cos| (or |sin|) of their angle is below this: 1e-3 (0.06 deg). Exact data gives exact zeros;
+// float32 vertices tilt a small facet's normal by up to ~1e-5 (a turned CAD export), while the
+// features these tests separate (a wall from a 45-degree chamfer, the facets of a 48-gon) differ
+// by degrees.
+inline constexpr double kOrthogonal = 1e-3;
 
 }  // namespace ofs::tuning

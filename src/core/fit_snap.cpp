@@ -1,6 +1,8 @@
 // Fit snap: voting over flush face pairs for the sideways correction into a fit.
 #include "src/core/fit_snap.h"
 
+#include "src/core/drag_tuning.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,7 +44,7 @@ std::optional<FitSnap::Correction> centre_on(const std::vector<Constraint>& cons
   int walls = 0;
   glm::dvec2 sum(0.0);
   for (const Constraint& k : cons) {
-    if (std::abs(glm::dot(k.n, axis)) > 1e-6) continue;
+    if (std::abs(glm::dot(k.n, axis)) > tuning::kOrthogonal) continue;
     const glm::dvec3 row(glm::dot(k.n, p), glm::dot(k.n, q), -1.0);
     ata += glm::outerProduct(row, row);
     atb += row * k.e;
@@ -78,6 +80,41 @@ FitSnap::FitSnap(const Scene& scene, std::size_t part) : scene_(scene), part_(pa
   static_parts_.resize(scene.parts.size());
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
     if (i != part) static_parts_[i].bounds = scene.part_bounds(i);
+  find_mover_axes();
+}
+
+// The part's own round axes (a shaft's): among its 48 largest faces, the cross products of
+// pairs of normals, by the area of those faces orthogonal to them (within tuning::kOrthogonal);
+// the best two distinct ones whose faces surround them (normals' mean inside the disc).
+void FitSnap::find_mover_axes() {
+  const Part& p = scene_.parts[part_];
+  std::vector<std::pair<double, std::size_t>> by_area;
+  for (std::size_t i = 0; i < p.mesh.triangles.size(); ++i) {
+    if (mover_planes_[i].n == glm::dvec3(0.0)) continue;
+    const glm::uvec3 tri = p.mesh.triangles[i];
+    by_area.emplace_back(0.5 * glm::length(glm::cross(rest_[tri.y] - rest_[tri.x], rest_[tri.z] - rest_[tri.x])), i);
+  }
+  std::sort(by_area.begin(), by_area.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  if (by_area.size() > 48) by_area.resize(48);
+  std::vector<std::pair<double, glm::dvec3>> cands;
+  for (std::size_t i = 0; i < by_area.size(); ++i)
+    for (std::size_t j = i + 1; j < by_area.size(); ++j) {
+      const glm::dvec3 c = glm::cross(mover_planes_[by_area[i].second].n, mover_planes_[by_area[j].second].n);
+      const double len = glm::length(c);
+      if (len < 0.05) continue;
+      const glm::dvec3 u = c / len;
+      bool seen = false;
+      for (const auto& a : cands) seen = seen || std::abs(glm::dot(a.second, u)) > 1.0 - 1e-3;
+      if (seen) continue;
+      double support = 0.0;
+      glm::dvec3 nsum(0.0);
+      for (const auto& [area, k] : by_area)
+        if (std::abs(glm::dot(mover_planes_[k].n, u)) <= tuning::kOrthogonal)
+          support += area, nsum += area * mover_planes_[k].n;
+      if (support > 0.0 && glm::length(nsum) <= 0.5 * support) cands.emplace_back(support, u);
+    }
+  std::stable_sort(cands.begin(), cands.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (std::size_t k = 0; k < cands.size() && k < 2; ++k) mover_axes_.push_back(cands[k].second);
 }
 
 std::int64_t FitSnap::cell_of(const glm::dvec3& n) {
@@ -165,7 +202,7 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
       int support = 0, prism = 0;
       for (const Constraint& k : cons) {
         support += std::abs(glm::dot(k.n, d) - k.e) <= tol;
-        prism += std::abs(glm::dot(k.n, axis)) <= 1e-6;
+        prism += std::abs(glm::dot(k.n, axis)) <= tuning::kOrthogonal;
       }
       props.push_back({d, axis, support, prism});
     }
@@ -187,7 +224,7 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
     for (const auto& a : axes) seen = seen || std::abs(glm::dot(a.second, p.axis)) > 1.0 - 1e-12;
     if (seen) continue;
     int walls = 0;
-    for (const Constraint& k : all) walls += std::abs(glm::dot(k.n, p.axis)) <= 1e-6;
+    for (const Constraint& k : all) walls += std::abs(glm::dot(k.n, p.axis)) <= tuning::kOrthogonal;
     axes.emplace_back(walls, p.axis);
   }
   std::stable_sort(axes.begin(), axes.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
@@ -198,11 +235,121 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
   return props;
 }
 
+std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, double reach) const {
+  std::vector<Correction> out;
+  if (mover_axes_.empty()) return out;
+  const Part& mp = scene_.parts[part_];
+  Bounds mover_box;
+  for (const auto& v : rest_) mover_box.add(v + t);
+  // Static triangles: near the part's box (to find the axis), or within the box grown by the
+  // part's size (a bore's far wall, when the part sits off its axis at the mouth).
+  struct Near {
+    glm::dvec3 n, centroid;
+    double area;
+    glm::dvec3 lo, hi;  // world box
+    bool close;         // within reach of the part's box
+  };
+  const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
+  std::vector<Near> tris_near;
+  for (std::size_t pi = 0; pi < scene_.parts.size(); ++pi) {
+    if (pi == part_ || !near(static_parts_[pi].bounds, mover_box, grow)) continue;
+    const std::vector<StaticTri>& tris = static_tris(pi);
+    const Part& sp = scene_.parts[pi];
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      const StaticTri& st = tris[i];
+      if (!st.ok || !near(st.box, mover_box, grow)) continue;
+      const glm::uvec3 tri = sp.mesh.triangles[i];
+      const glm::dvec3 p0 = sp.world_vertex(tri.x), p1 = sp.world_vertex(tri.y), p2 = sp.world_vertex(tri.z);
+      tris_near.push_back({st.n, (p0 + p1 + p2) / 3.0, 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0)),
+                           st.box.min, st.box.max, near(st.box, mover_box, reach)});
+    }
+  }
+  constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
+  for (const glm::dvec3& seed : mover_axes_) {
+    // Refine the axis on the static faces near the part running roughly along its axis: the
+    // direction their normals are most orthogonal to (the smallest eigenvector of
+    // sum area n n^T, by inverse iteration from the part's axis).
+    glm::dmat3 m(0.0);
+    int rough = 0;
+    for (const Near& nt : tris_near)
+      if (nt.close && std::abs(glm::dot(nt.n, seed)) <= kSeed) m += nt.area * glm::outerProduct(nt.n, nt.n), ++rough;
+    if (rough < 3) continue;
+    const double tr = m[0][0] + m[1][1] + m[2][2];
+    if (!(tr > 0.0)) continue;
+    const glm::dmat3 shifted_inv = glm::inverse(m + glm::dmat3(1e-9 * tr));
+    glm::dvec3 a = seed;
+    for (int it = 0; it < 6; ++it) {
+      const glm::dvec3 next = shifted_inv * a;
+      if (!(glm::length(next) > 0.0) || !std::isfinite(glm::length(next))) break;
+      a = glm::normalize(next);
+    }
+    if (glm::dot(a, seed) < 0.0) a = -a;
+    auto flat = [&](const glm::dvec3& v) { return v - glm::dot(v, a) * a; };
+    // The part's ring: its faces along the axis, their area-weighted centre, the largest
+    // distance of their vertices from the line through it, and their extent along it.
+    glm::dvec3 cm(0.0), msum(0.0);
+    double area_m = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL;
+    std::vector<glm::dvec3> ring_pts;
+    for (std::size_t i = 0; i < mp.mesh.triangles.size(); ++i) {
+      const Plane& pl = mover_planes_[i];
+      if (pl.n == glm::dvec3(0.0) || std::abs(glm::dot(pl.n, a)) > kRing) continue;
+      const glm::uvec3 tri = mp.mesh.triangles[i];
+      const glm::dvec3 p0 = rest_[tri.x] + t, p1 = rest_[tri.y] + t, p2 = rest_[tri.z] + t;
+      const double ar = 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
+      cm += ar * (p0 + p1 + p2) / 3.0;
+      area_m += ar;
+      msum += ar * pl.n;
+      for (const glm::dvec3& q : {p0, p1, p2}) {
+        ring_pts.push_back(q);
+        lo = std::min(lo, glm::dot(q, a)), hi = std::max(hi, glm::dot(q, a));
+      }
+    }
+    if (!(area_m > 0.0) || glm::length(msum) > 0.5 * area_m) continue;  // not round along a
+    cm /= area_m;
+    double radius = 0.0;
+    for (const glm::dvec3& q : ring_pts) radius = std::max(radius, glm::length(flat(q - cm)));
+    // The static ring: faces along the axis around the part's ring (within its radius and the
+    // reach of it, within a ring length of its extent along the axis), surrounding it (their normals'
+    // area-weighted mean well inside the unit disc), and its area-weighted centre.
+    glm::dvec3 cs(0.0), nsum(0.0);
+    double area_s = 0.0;
+    int walls = 0;
+    for (const Near& nt : tris_near) {
+      if (std::abs(glm::dot(nt.n, a)) > kRing) continue;
+      if (glm::length(flat(nt.centroid - cm)) > radius + 2.0 * reach) continue;
+      double tlo = HUGE_VAL, thi = -HUGE_VAL;
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 corner{c & 1 ? nt.hi.x : nt.lo.x, c & 2 ? nt.hi.y : nt.lo.y, c & 4 ? nt.hi.z : nt.lo.z};
+        tlo = std::min(tlo, glm::dot(corner, a)), thi = std::max(thi, glm::dot(corner, a));
+      }
+      // (A ring length either way: a shaft resting on a bore's mouth is centred before it enters.)
+      if (thi < lo - (hi - lo) - reach || tlo > hi + (hi - lo) + reach) continue;
+      cs += nt.area * nt.centroid;
+      nsum += nt.area * nt.n;
+      area_s += nt.area;
+      ++walls;
+    }
+    if (walls < 3 || !(area_s > 0.0) || glm::length(nsum) > 0.5 * area_s) continue;
+    Correction c;
+    c.d = flat(cs / area_s - cm);
+    c.axis = a;
+    c.support = c.prism = walls;
+    if (glm::length(c.d) <= reach) out.push_back(c);
+  }
+  return out;
+}
+
 std::optional<FitSnap::Flush> FitSnap::flush_pose(const ExactMover& mover, const ExactStatic& scene,
                                                   const glm::dvec3& t, double reach,
-                                                  const std::function<bool(const Flush&)>& wanted) const {
-  const std::vector<Correction> cs = corrections(t, reach);
-  for (std::size_t k = 0; k < cs.size() && k < 8; ++k) {
+                                                  const std::function<bool(const Flush&)>& wanted,
+                                                  double ring_reach) const {
+  std::vector<Correction> cs = corrections(t, reach);
+  // Round fits whose faces are not flush (tessellated separately) come after those that are.
+  const std::vector<Correction> rings = ring_centrings(t, std::max(reach, ring_reach));
+  std::size_t flush_count = 0;
+  for (const Correction& c : cs) flush_count += c.support >= 3 ? 1 : 0;
+  cs.insert(cs.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(flush_count, 8)), rings.begin(), rings.end());
+  for (std::size_t k = 0; k < cs.size() && k < 8 + rings.size(); ++k) {
     // A fit holds the part on every side: three or more face pairs run along its axis. The
     // others (a part against a floor and a wall) are not tried: no exact query is spent.
     if (cs[k].prism < 3) continue;

@@ -35,6 +35,16 @@ class FitSnap {
   };
   std::vector<Correction> corrections(const glm::dvec3& t, double reach) const;
 
+  // Round fits tessellated separately (a 41-gon pin in a 48-gon bore: no face pairs are flush).
+  // For each of the part's own round axes (its walls surround it: a shaft's, found once at
+  // construction), the static faces near the part within ~3 deg of running along it refine the
+  // axis (the direction their normals are most orthogonal to), those within ~1 deg of it form
+  // the static ring when they surround it, and the part's faces along it its ring; the
+  // correction orthogonal to the axis puts the part's ring centre (area-weighted centroid) on
+  // the static ring's. One correction per axis (support = prism = the static walls), at most
+  // two. Cost: O(near static triangles + mover triangles).
+  std::vector<Correction> ring_centrings(const glm::dvec3& t, double reach) const;
+
   // The first correction with three or more face pairs along its axis (a fit, not a floor and
   // a wall) whose pose t + d (snapped onto the nearest dyadic grid point where one is within
   // 1e-6 reach, see snap_to_dyadic) does not penetrate (exact classification), among the best 8.
@@ -44,8 +54,10 @@ class FitSnap {
   };
   // `wanted`, when given, must also accept the pose and its axis (the drag: the fit's line
   // passes near the cursor's ray).
+  // ring_reach: how far the ring centrings (ring_centrings) may reach, when more than `reach`.
   std::optional<Flush> flush_pose(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                                  double reach, const std::function<bool(const Flush&)>& wanted = {}) const;
+                                  double reach, const std::function<bool(const Flush&)>& wanted = {},
+                                  double ring_reach = 0.0) const;
 
  private:
   struct Plane {
@@ -64,6 +76,7 @@ class FitSnap {
     std::vector<StaticTri> tris;  // computed on first use: only parts near the mover pay
   };
   static std::int64_t cell_of(const glm::dvec3& n);  // 1e-4 grid cell of a unit normal
+  void find_mover_axes();
   const std::vector<StaticTri>& static_tris(std::size_t part) const;
 
   const Scene& scene_;
@@ -71,6 +84,7 @@ class FitSnap {
   std::vector<Plane> mover_planes_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> by_normal_;  // mover faces by normal cell
   std::vector<glm::dvec3> rest_;
+  std::vector<glm::dvec3> mover_axes_;  // the part's round axes (find_mover_axes), best first
   mutable std::vector<StaticPart> static_parts_;
 };
 

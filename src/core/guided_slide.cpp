@@ -1,6 +1,8 @@
 // Guided slide: contact-constrained projection with exact legs.
 #include "src/core/guided_slide.h"
 
+#include "src/core/drag_tuning.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -48,8 +50,9 @@ int independent_count(const std::vector<glm::dvec3>& normals) {
   for (std::size_t i = 1; i < normals.size(); ++i) {
     if (rank == 1) {
       glm::dvec3 c = glm::cross(a, normals[i]);
-      if (glm::length(c) > 1e-9) plane = c, rank = 2;
-    } else if (rank == 2 && std::abs(glm::dot(plane, normals[i])) > 1e-9 * glm::length(plane)) {
+      if (glm::length(c) > tuning::kOrthogonal * glm::length(a) * glm::length(normals[i])) plane = c, rank = 2;
+    } else if (rank == 2 &&
+               std::abs(glm::dot(plane, normals[i])) > tuning::kOrthogonal * glm::length(plane) * glm::length(normals[i])) {
       return 3;
     }
   }

@@ -71,7 +71,7 @@ std::string window_title(const App& app) {
 void open_scene(App& app, const std::string& path) {
   if (path.empty()) return fail(app, "open: no file name given");
   if (app.drag) return fail(app, "open: finish the drag first");
-  if (!app.loader.start(path)) return fail(app, "open: still loading " + app.loader.path());
+  if (!app.loader.start(path, app.options.load)) return fail(app, "open: still loading " + app.loader.path());
   app.loading_path = path;
   say(app, "loading " + path);
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/exact.h"
+#include "geometry/interference.h"
 #include "geometry/scene.h"
 #include "geometry/scene_io.h"
 #include "render/renderer.h"
@@ -77,6 +78,15 @@ struct App {
   Technique technique;              // panel / keys 1-5
   Technique axis_technique;         // the axis or plane used by `axis` drags on the part
   CollisionCheck collision = CollisionCheck::Exact;
+  // The contact tolerance (geometry/tolerance.h): nothing = the scene's default (the panel's
+  // "auto"), else the length set by --tolerance or the panel's field.
+  std::optional<double> tolerance;
+  double auto_tolerance = 0.0;     // default_tolerance of the scene (cached: tolerance_of)
+  std::string auto_tolerance_key;  // which scene it was computed for
+  // The interference report (geometry/interference.h) of the scene as last checked (the panel's
+  // button), and the pair clicked in it (highlighted, its first part selected).
+  std::optional<InterferenceReport> interference;
+  std::optional<std::size_t> interference_pick;
   std::optional<Drag> drag;
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;

@@ -9,6 +9,7 @@
 
 #include "geometry/error.h"
 #include "geometry/raycast.h"
+#include "geometry/tolerance.h"
 #include "src/viewer/actions.h"
 #include "src/viewer/depth_stops.h"
 
@@ -33,6 +34,10 @@ void ensure_exact(App& app, Drag& d) {
     if (i != d.part) others.push_back(i);
   d.exact_static = std::make_unique<ExactStatic>(app.scene, others);
   d.exact_mover = std::make_unique<ExactMover>(app.scene.parts[d.part]);
+  // The same tolerance and stored interference as the drag session's (src/core/drag_session.h).
+  const double tol = tolerance_of(app);
+  d.exact_static->set_tolerance(tol);
+  allow_stored_interference(*d.exact_mover, d.start.translation, *d.exact_static, tol);
 }
 
 double scene_extent(const Scene& s) { return std::max(2.0 * s.bounds().radius(), 1e-6); }
@@ -75,6 +80,16 @@ bool rebase(App& app, Drag& d, const Technique& t) {
 
 }  // namespace
 
+double tolerance_of(App& app) {
+  if (app.tolerance) return *app.tolerance;
+  const std::string key = app.scene.source + "#" + std::to_string(app.scene.face_count());
+  if (app.auto_tolerance_key != key) {
+    app.auto_tolerance = default_tolerance(app.scene);
+    app.auto_tolerance_key = key;
+  }
+  return app.auto_tolerance;
+}
+
 ShowDragPose::ShowDragPose(App& a) : app(a) {
   if (app.drag) {
     saved = app.scene.parts[app.drag->part].translation;
@@ -111,6 +126,7 @@ bool press(App& app, glm::dvec2 wp) {
   d.vp = v.viewport();
   const glm::dvec2 p = view_pixel(v.rect, wp);
   d.options.collision = app.collision;
+  d.options.tolerance = tolerance_of(app);
   // A handle of the selected part (axis technique) comes first.
   if (app.technique.kind == TechniqueKind::Axis && app.selected) {
     const std::size_t part = *app.selected;

@@ -28,6 +28,9 @@ void lift(App& app, bool on);
 void release(App& app);
 // Esc: ends the drag and leaves the part at its start pose.
 void cancel(App& app);
+// The contact tolerance drags use: the panel's / --tolerance value, else the scene's default
+// (geometry/tolerance.h, computed once per opened scene).
+double tolerance_of(App& app);
 // The scene as shown this frame: the dragged part at its drag pose (restored by the guard).
 struct ShowDragPose {
   explicit ShowDragPose(App& app);

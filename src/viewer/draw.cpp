@@ -49,6 +49,16 @@ void draw_views(App& app) {
     } else if (app.selected) {
       co.highlight_part = *app.selected;
     }
+    if (!app.drag && app.interference && app.interference_pick) {
+      // The pair clicked in the interference panel: both parts.
+      const InterferenceReport& rep = *app.interference;
+      const std::size_t k = *app.interference_pick;
+      const PairReport* r = k < rep.interferences.size() ? &rep.interferences[k]
+                            : k - rep.interferences.size() < rep.contacts.size()
+                                ? &rep.contacts[k - rep.interferences.size()]
+                                : nullptr;
+      if (r) co.also_highlight = {static_cast<std::uint32_t>(r->a), static_cast<std::uint32_t>(r->b)};
+    }
     for (int i : views) {
       View& v = app.layout.views[i];
       if (v.rect.empty()) continue;

@@ -10,11 +10,11 @@ namespace ofs::viewer {
 
 namespace {
 
-LoadResult load(std::string path) {
+LoadResult load(std::string path, LoadOptions options) {
   LoadResult r;
   r.path = path;
   try {
-    r.scene = load_scene(path, r.document);
+    r.scene = load_scene(path, r.document, options);
     if (r.scene->parts.empty()) {
       r.scene.reset();
       r.error = path + ": the scene has no parts";
@@ -31,11 +31,11 @@ LoadResult load(std::string path) {
 
 }  // namespace
 
-bool SceneLoader::start(const std::string& path) {
+bool SceneLoader::start(const std::string& path, const LoadOptions& options) {
   if (busy()) return false;
   path_ = path;
   started_ = std::chrono::steady_clock::now();
-  future_ = std::async(std::launch::async, load, path);
+  future_ = std::async(std::launch::async, load, path, options);
   return true;
 }
 

@@ -20,9 +20,9 @@ struct LoadResult {
 
 class SceneLoader {
  public:
-  // Starts loading `path` on a worker thread. Returns false (and starts nothing) while an
-  // earlier load is still running.
-  bool start(const std::string& path);
+  // Starts loading `path` on a worker thread (with `options`: the --deflection of CAD files).
+  // Returns false (and starts nothing) while an earlier load is still running.
+  bool start(const std::string& path, const LoadOptions& options = LoadOptions{});
   bool busy() const { return future_.valid(); }
   // The result once the worker is done (then the loader is idle again); nothing while busy
   // or idle. Never throws: every failure of load_scene (ofs::Error, bad_alloc, ...) becomes

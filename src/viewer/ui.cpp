@@ -8,6 +8,7 @@
 #include <imgui_stdlib.h>
 
 #include "src/viewer/actions.h"
+#include "src/viewer/drag.h"
 
 namespace ofs::viewer {
 
@@ -16,6 +17,20 @@ namespace {
 void remember_rect(App& app) {
   const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
   app.ui_rects.push_back({int(std::floor(p.x)), int(std::floor(p.y)), int(std::ceil(s.x)) + 1, int(std::ceil(s.y)) + 1});
+}
+
+// Runs the interference report on the scene as it stands (on this thread: about a drag
+// start per part) and shows it in the Interference panel.
+void check_interference_now(App& app) {
+  try {
+    app.interference = check_interference(app.scene, tolerance_of(app));
+    app.interference_pick.reset();
+    say(app, "interference check: " + std::to_string(app.interference->interferences.size()) + " interfering pairs, " +
+                 std::to_string(app.interference->contacts.size()) + " in contact");
+  } catch (const std::exception& e) {
+    fail(app, std::string("interference check: ") + e.what());
+  }
+  app.dirty_views = true;
 }
 
 const char* kTechniques[] = {"ofs", "visible", "mouse-ray", "view-plane", "axis"};
@@ -71,6 +86,28 @@ void main_panel(App& app) {
     app.modal = Modal::SaveAs;
     app.modal_opened = false;
   }
+  if (app.has_scene) {
+    // The contact tolerance: auto (from the data) or a length; and the interference check.
+    bool automatic = !app.tolerance;
+    if (ImGui::Checkbox("auto", &automatic)) {
+      app.tolerance.reset();
+      if (!automatic) app.tolerance = tolerance_of(app);
+    }
+    ImGui::SameLine();
+    double tol = tolerance_of(app);
+    ImGui::SetNextItemWidth(110);
+    if (automatic) {
+      ImGui::Text("tolerance %.3g m", tol);
+    } else if (ImGui::InputDouble("tolerance m", &tol, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+      if (tol >= 0.0 && std::isfinite(tol)) {
+        app.tolerance = tol;
+        say(app, "contact tolerance " + std::to_string(tol) + " m");
+      } else {
+        fail(app, "tolerance: must be a finite length >= 0");
+      }
+    }
+    if (ImGui::Button("Check interference")) check_interference_now(app);
+  }
   if (app.has_scene && app.selected) {
     ImGui::Text("selected: %s", app.scene.parts[*app.selected].name.c_str());
     if (ImGui::Button("Rotate +Y [R]")) rotate_selected(app, 1, 1);
@@ -81,6 +118,47 @@ void main_panel(App& app) {
   }
   remember_rect(app);
   ImGui::End();
+}
+
+// The interference report (geometry/interference.h) as last checked: interfering pairs (with
+// depth) then contacts; a click on a pair selects its first part and highlights both.
+void interference_panel(App& app) {
+  if (!app.interference || !app.has_scene) return;
+  const InterferenceReport& rep = *app.interference;
+  ImGui::SetNextWindowPos(ImVec2(8, float(app.height) - 48), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  bool open = true;
+  ImGui::Begin("Interference", &open, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Text("%zu interfering, %zu in contact (tolerance %.3g m)", rep.interferences.size(), rep.contacts.size(),
+              rep.tolerance);
+  ImGui::BeginChild("pairs", ImVec2(0, 160));
+  const std::size_t n = rep.interferences.size() + rep.contacts.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool inter = k < rep.interferences.size();
+    const PairReport& r = inter ? rep.interferences[k] : rep.contacts[k - rep.interferences.size()];
+    if (r.a >= app.scene.parts.size() || r.b >= app.scene.parts.size()) continue;
+    char label[512];
+    if (inter)
+      std::snprintf(label, sizeof label, "%s / %s: %.3g m##%zu", app.scene.parts[r.a].name.c_str(),
+                    app.scene.parts[r.b].name.c_str(), r.depth, k);
+    else
+      std::snprintf(label, sizeof label, "%s / %s: contact##%zu", app.scene.parts[r.a].name.c_str(),
+                    app.scene.parts[r.b].name.c_str(), k);
+    if (inter) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.35f, 0.25f, 1));
+    if (ImGui::Selectable(label, app.interference_pick == k)) {
+      app.interference_pick = k;
+      app.selected = r.a;
+      app.dirty_views = true;
+      say(app, std::string(inter ? "interference" : "contact") + ": '" + app.scene.parts[r.a].name + "' and '" +
+                   app.scene.parts[r.b].name + "'");
+    }
+    if (inter) ImGui::PopStyleColor();
+  }
+  ImGui::EndChild();
+  remember_rect(app);
+  ImGui::End();
+  if (!open) app.interference.reset(), app.interference_pick.reset(), app.dirty_views = true;
 }
 
 void stats_panel(App& app) {
@@ -220,6 +298,7 @@ void quit_modal(App& app) {
 void draw_ui(App& app) {
   app.ui_rects.clear();
   main_panel(app);
+  interference_panel(app);
   stats_panel(app);
   status_line(app);
   loading_panel(app);

@@ -9,8 +9,9 @@ namespace ofs::viewer {
 const char* viewer_usage() {
   return "usage: ofs-viewer [SCENE] [--size WxH] [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"]\n"
          "                  [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] [--collision exact|framebuffer]\n"
-         "                  [--screenshot FILE] [--four-view]\n"
-         "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off or .ply (default builtin:chair-assembly)\n"
+         "                  [--screenshot FILE] [--four-view] [--deflection LENGTH]\n"
+         "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply, .step, .stp, .iges, .igs or .brep\n"
+         "         (default builtin:chair-assembly); --deflection: CAD tessellation in metres\n"
          "  keys: 1-5 technique, Tab four-view, F frame, R/Shift+R/E rotate, Ctrl+Z/Y undo/redo,\n"
          "        Ctrl+S save, Ctrl+Shift+S save as, Ctrl+O open, F12 screenshot, Ctrl+Q quit\n";
 }
@@ -52,6 +53,8 @@ ViewerOptions parse_viewer_options(int argc, const char* const* argv) {
     } else if (a == "--screenshot") {
       o.screenshot = value();
       if (o.screenshot.empty()) throw Error("--screenshot: the file name is empty");
+    } else if (a == "--deflection") {
+      o.load = cli::load_options_for(value());
     } else if (a == "--four-view") {
       o.four_view = true;
     } else if (a.size() > 1 && a[0] == '-') {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "geometry/camera.h"
+#include "geometry/scene_io.h"
 #include "src/core/technique.h"
 
 namespace ofs::viewer {
@@ -17,6 +18,7 @@ struct ViewerOptions {
   CollisionCheck collision = CollisionCheck::Exact;
   std::string screenshot = "ofs-viewer-screenshot.png";  // where F12 writes
   bool four_view = false;                // --four-view: start in the four-view layout
+  LoadOptions load;                      // --deflection LENGTH: CAD tessellation (every file opened)
   bool help = false;
 };
 
@@ -24,7 +26,8 @@ struct ViewerOptions {
 const char* viewer_usage();
 
 // Parses argv (argv[0] is the program). Options: [SCENE] --size WxH --camera "eye=.. target=..
-// up=.. fov=.." --technique T --collision exact|framebuffer --screenshot FILE --four-view --help.
+// up=.. fov=.." --technique T --collision exact|framebuffer --screenshot FILE --four-view
+// --deflection LENGTH --help.
 // Throws ofs::Error with one line naming the bad argument (unknown option, missing value,
 // malformed size / camera / technique, a second SCENE). Safe on untrusted input.
 ViewerOptions parse_viewer_options(int argc, const char* const* argv);

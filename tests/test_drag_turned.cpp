@@ -1,0 +1,100 @@
+// Float-authored loose fits in general orientations (geometry/builtin_turned.h): a pin brought
+// over its hole, from straight down the hole's axis and from 35 and 60 degrees off it, seats on
+// the axis within the clearance with its head on the block, and no step penetrates deeper than
+// the contact tolerance, by the independent Epeck reference (geometry/exact_reference.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "drag_harness.h"
+#include "geometry/builtin_turned.h"
+#include "geometry/exact_reference.h"
+#include "geometry/tolerance.h"
+
+using namespace ofs;
+using namespace ofs::testing;
+
+namespace {
+
+const Viewport kVp{800, 600};
+constexpr double kHeadH = 0.006;
+
+// A camera `tilt_deg` off the hole's axis (in the turned frame), looking at the hole's mouth.
+Camera turned_camera(const TurnedFitInfo& info, double tilt_deg) {
+  const double t = tilt_deg * M_PI / 180.0, dist = 0.16;
+  const glm::dvec3 eye = info.hole_top + info.rotation * glm::dvec3(0.0, dist * std::cos(t), dist * std::sin(t));
+  Camera c = look_at(eye, info.hole_top, 30.0);
+  c.up = info.rotation * (tilt_deg == 0.0 ? glm::dvec3(0, 0, -1) : glm::dvec3(0, 1, 0));
+  return c;
+}
+
+struct Case {
+  double tilt, clearance;
+  bool chamfer;
+  double turn_deg;
+  glm::dvec3 turn_axis;
+};
+
+std::string name_of(const ::testing::TestParamInfo<Case>& i) {
+  const Case& c = i.param;
+  return "tilt" + std::to_string(int(c.tilt)) + "_clear" + std::to_string(int(std::round(c.clearance * 1000))) +
+         "permil_" + (c.chamfer ? "chamfered" : "plain") + "_turn" + std::to_string(int(c.turn_deg));
+}
+
+}  // namespace
+
+class TurnedFitDrag : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TurnedFitDrag, SeatsOnTheAxisWithinTheClearanceNeverPenetrating) {
+  const Case c = GetParam();
+  TurnedFitParams p;
+  p.clearance = c.clearance;
+  // Tessellated as a CAD export would for such a fit: the hole's chord sag below a third of the
+  // clearance (else its polygon's flats would close the clearance), the pin separately.
+  p.hole_segments = std::max(48, int(std::ceil(M_PI / std::acos(1.0 - c.clearance / 3.0))));
+  p.pin_segments = p.hole_segments - 7;
+  p.chamfer = c.chamfer;
+  p.turn_deg = c.turn_deg;
+  p.turn_axis = c.turn_axis;
+  TurnedFitInfo info;
+  Scene s = make_turned_fit(p, &info);
+  const double eps = default_tolerance(s);
+  const Camera cam = turned_camera(info, c.tilt);
+  const glm::dvec3 head_top = info.pin_tip + (info.shaft_length + kHeadH) * info.axis;
+  const glm::dvec2 press = pixel_of(cam, kVp, head_top);
+  const glm::dvec2 over = pixel_of(cam, kVp, info.hole_top + (info.shaft_length + kHeadH) * info.axis);
+  std::vector<glm::dvec2> path{press, over};
+  if (c.tilt != 0.0) path.push_back({over.x, pixel_of(cam, kVp, info.hole_top + kHeadH * info.axis).y});
+  const DragRun run = drag(s, "pin", cam, kVp, path, "ofs", 20);
+  // Every step: no penetration deeper than the tolerance, by the independent reference.
+  const std::size_t pin = s.part_index("pin"), block = s.part_index("block");
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    const glm::dvec3 t = s.parts[pin].translation + run.steps[i].translation;
+    ASSERT_NE(reference_classify(s, pin, t, {block}, eps), Relation::Penetrating) << "step " << i;
+    ASSERT_NE(run.steps[i].relation, Relation::Penetrating) << "step " << i;
+  }
+  // Seated: the head on the block's top (within the tolerance) and the tip on the axis within
+  // the radial clearance.
+  const glm::dvec3 tip = info.pin_tip + run.final_translation;
+  const double along = glm::dot(tip - info.hole_top, info.axis);
+  const double off_axis = glm::length((tip - info.hole_top) - along * info.axis);
+  EXPECT_NEAR(along, -info.shaft_length, 4 * eps + 1e-9) << "head not on the block";
+  EXPECT_LE(off_axis, info.hole_radius - info.pin_radius * std::cos(M_PI / p.pin_segments) + 4 * eps)
+      << "off the axis";
+  EXPECT_EQ(run.steps.back().relation, Relation::Contact);
+}
+
+std::vector<Case> turned_cases() {
+  std::vector<Case> v;
+  const glm::dvec3 axes[] = {{0.3, 0.2, 0.9}, {-0.7, 0.1, 0.4}, {0.5, -0.3, -0.6}};
+  int k = 0;
+  for (double tilt : {0.0, 35.0, 60.0})
+    for (double clearance : {0.001, 0.003, 0.005})
+      for (bool chamfer : {true, false}) {
+        if (!chamfer && clearance == 0.003) continue;
+        v.push_back({tilt, clearance, chamfer, 17.0 + 7.0 * (k % 3), axes[k % 3]});
+        ++k;
+      }
+  return v;
+}
+INSTANTIATE_TEST_SUITE_P(Fits, TurnedFitDrag, ::testing::ValuesIn(turned_cases()), name_of);
