@@ -59,7 +59,12 @@ glm::dmat3 rotation(glm::dvec3 axis, double deg) {
   return glm::dmat3(1.0) + s * K + (1.0 - c) * (K * K);
 }
 
-double f32(double v) { return static_cast<double>(static_cast<float>(v)); }
+// Rounded to float32 through a volatile store: GCC 12 at -O2 folded the plain cast pair away
+// here (the loop below kept the doubles), which a test caught.
+double f32(double v) {
+  volatile float f = static_cast<float>(v);
+  return static_cast<double>(f);
+}
 
 void add_turned(Scene& s, const std::string& name, const Mesh& local, const glm::dvec3& at, const glm::dmat3& R) {
   Part p;

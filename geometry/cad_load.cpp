@@ -304,20 +304,29 @@ void check_brep_bytes(const std::string& path, const std::string& b) {
   }
   if (found == 0) throw Error(path + ": BREP file has no sections (truncated?)");
   if (b.find("TShapes") == std::string::npos) throw Error(path + ": truncated BREP file (no TShapes section)");
-  // The file ends with the root shape: orientation, shape index, location index ("+1 0"). OCCT
-  // reads a file cut before it forever.
-  std::size_t z = b.find_last_not_of(" \t\r\n");
-  const std::size_t a = b.find_last_of('\n', z);
-  const std::string last = b.substr(a == std::string::npos ? 0 : a + 1, z - (a == std::string::npos ? 0 : a + 1) + 1);
-  std::istringstream root(last);
-  std::string orient;
-  long long shape_index = -1, location_index = -1;
-  root >> orient >> location_index;
-  if (orient.size() >= 2 && std::string("+-ie").find(orient[0]) != std::string::npos)
-    shape_index = std::atoll(orient.c_str() + 1);
-  if (shape_index < 1 || location_index < 0 || orient.find_first_not_of("0123456789", 1) != std::string::npos ||
-      !(root >> std::ws).eof())
-    throw Error(path + ": truncated BREP file (it does not end with its root shape)");
+  // The file ends with the root shape: orientation, shape index, location index ("+1 0"), then
+  // for files written by Draw a line "0". OCCT reads a file cut before the root forever.
+  auto is_root = [](const std::string& line) {
+    std::istringstream in(line);
+    std::string orient;
+    long long location = -1;
+    if (!(in >> orient >> location) || !(in >> std::ws).eof() || location < 0 || orient.size() < 2) return false;
+    return std::string("+-ie").find(orient[0]) != std::string::npos &&
+           orient.find_first_not_of("0123456789", 1) == std::string::npos;
+  };
+  bool root = false;
+  std::size_t end = b.size();
+  for (int k = 0; k < 4 && !root && end > 0; ++k) {
+    const std::size_t z = b.find_last_not_of(" \t\r\n", end - 1);
+    if (z == std::string::npos) break;
+    const std::size_t a = b.find_last_of('\n', z);
+    const std::size_t from = a == std::string::npos ? 0 : a + 1;
+    const std::string line = b.substr(from, z - from + 1);
+    root = is_root(line);
+    if (line.find_first_not_of("0123456789 \t") != std::string::npos) break;  // neither "0" nor the root
+    end = from;
+  }
+  if (!root) throw Error(path + ": truncated BREP file (it does not end with its root shape)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -937,6 +946,9 @@ bool write_all(int fd, const std::string& s) {
                              pid_t parent) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(1);  // the parent died before prctl
+  // A crash in OCCT kills this child and the parent reports the signal: no handler inherited
+  // from the parent (a sanitizer's, libFuzzer's) may report it as the parent's own.
+  for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGTRAP, SIGPIPE}) ::signal(sig, SIG_DFL);
   const int null = ::open("/dev/null", O_RDWR);
   if (null >= 0) {
     ::dup2(null, 0);
@@ -1013,7 +1025,8 @@ Scene load_isolated(const std::string& path, Format f, const CadOptions& opt, st
   while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
   }
   if (timed_out)
-    throw Error(path + ": reading it took longer than " + fmt(budget) + " s (stopped; OCCT spins on this file)");
+    throw Error(path + ": reading and tessellating it took longer than " + fmt(budget) +
+                " s (stopped; a coarser --deflection is faster)");
   if (WIFSIGNALED(st))
     throw Error(path + ": OCCT crashed reading it (signal " + std::to_string(WTERMSIG(st)) + ", " +
                 clean_text(strsignal(WTERMSIG(st))) + ")");

@@ -158,6 +158,10 @@ std::optional<glm::dvec3> DragSession::fit_into(const glm::dvec3& from, const Ra
 std::optional<glm::dvec3> DragSession::drop_into(const glm::dvec3& from, const Ray& ray) {
   const double pixel = pixel_size_at(from, ray);
   for (const FitSnap::Correction& c : fit_->ring_centrings(from, kRingReachPx * pixel)) {
+    // Seen within 15 degrees of the bore's axis (where channels are not used); from steeper
+    // angles fit_into centres the part and a channel takes it in.
+    const double along = glm::dot(c.axis, ray.direction);
+    if (1.0 - along * along >= 0.067) continue;
     const glm::dvec3 centred = from + c.d;
     // The centred part is where the cursor is (within the allowance), not merely on a line
     // through it: seen down a bore, every line along it passes near the ray somewhere.

@@ -111,8 +111,8 @@ class DragSession {
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
-  // A round fit's ring centring (FitSnap::ring_centrings) from `from`, then the snap down the
-  // fit's axis: only when the fit's line passes near the cursor and that gets kDeepenGainPx deeper
+  // Seen within 15 degrees of a round fit's axis: its ring centring (FitSnap::ring_centrings)
+  // from `from`, then the snap down the fit's axis: only when the fit's line passes near the cursor and that gets kDeepenGainPx deeper
   // (into the bore, not skating on its rim); nothing otherwise.
   std::optional<glm::dvec3> drop_into(const glm::dvec3& from, const Ray& ray);
   // The fit snap from `from`, then on along the fit's channel (entered); nothing if it does not go in.
