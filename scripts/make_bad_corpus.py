@@ -546,6 +546,12 @@ def main():
         "Locations", "2000000000")
     put("brep-truncated.brep", BREP_VERTEX[: len(BREP_VERTEX) - 30], "truncated BREP")
     put("brep-garbage-tshape.brep", BREP_VERTEX.replace("Ve\n", "Zz\n"), "OCCT failed reading it")
+    # Found by scripts/fuzz.sh (mutated BREP seeds, minimized): OCCT 7.6's BREP reader dereferences
+    # a null curve here (SIGSEGV). The reading child dies; ofs reports it in one line.
+    put("brep-occt-segfault.brep", "CASCADE Topology V1, (c) Matra-Datavision\nLocations 0\nCurve2ds 16\n" +
+        "1 0 0 0 1 \n1 0 0 1 0 \n1 1 0 0 1 \n1 0 1 1 0 \n" * 4 + "Curves 16\n7 0 0  1 2 2  "
+        "1.7956650000000001 3.3199999999999998 0.84999999999999998  1.9370430000000001 4.75 1.1801410000000001 \n"
+        " 0 2 1 2\n 0 8 1 8\nTShapes 41\n+1 0 \n", "OCCT crashed reading it", "signal 11")
 
     for name, words in FUZZ_FOUND.items():
         if not os.path.exists(os.path.join(OUT, name)):
