@@ -306,7 +306,7 @@ double reference_depth(const Scene& scene, std::size_t moving_part, const glm::d
       const CGAL::Bbox_3 bi = m.boxes[i], bj = s.boxes[j];
       double lo = depth, hi = 0.0;
       for (int k = 0; k < 3; ++k) hi = std::max({hi, bi.max(k) - bi.min(k), bj.max(k) - bj.min(k)});
-      for (int it = 0; it < 60 && hi - lo > 1e-7 * hi; ++it) {
+      for (int it = 0; it < 80 && hi - lo > 1e-13 * hi; ++it) {
         const double mid = 0.5 * (lo + hi);
         (crosses_deeper(m.tris[i], s.tris[j], cube_corners(mid)) ? lo : hi) = mid;
       }

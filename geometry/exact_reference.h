@@ -53,7 +53,7 @@ Relation reference_classify(const Scene& scene, std::size_t moving_part, const g
                             const std::vector<std::size_t>& static_parts, const std::vector<double>& allowance,
                             const std::vector<bool>& skip_volume = {});
 // How deep the mover at t interferes with part `other`: the largest r at which some pair still
-// crosses by (a) at allowance r, by bisection (to 1e-7 of the pair's size); 0 when no pair
+// crosses by (a) at allowance r, by bisection (a lower bound, to 1e-13 of the pair's size); 0 when no pair
 // crosses. Cost: a bisection of 8-corner tests per crossing pair that can raise the maximum.
 double reference_depth(const Scene& scene, std::size_t moving_part, const glm::dvec3& t, std::size_t other);
 

@@ -139,10 +139,10 @@ std::vector<PartContact> allow_stored_interference(const ExactMover& mover, cons
   std::vector<PartContact> stored;
   for (const PartContact& c : part_contacts(mover, t, scene)) {
     if (c.relation != Relation::Penetrating) continue;
+    // depth is an upper bound of every pair's exact depth and the erosion test is exact and
+    // strict (gap > r |n|_1), so at the stored pose no pair crosses deeper than r.
     const double r = std::max(scene.allowance(c.part), c.depth + eps);
-    // A little above the measured bound, so that rounding in r * |n|_1 never re-creates the
-    // crossing at exactly the stored pose (the bound is already an upper bound).
-    scene.set_allowance(c.part, r + 4 * std::numeric_limits<double>::epsilon() * r, true);
+    scene.set_allowance(c.part, r, true);
     if (classify_impl(mover.impl(), t, scene.impl(), c.part) == Relation::Penetrating)
       scene.set_allowance(c.part, scene.allowance(c.part), false);
     stored.push_back(c);

@@ -408,7 +408,9 @@ TEST(CadCli, BrokenFilesExit2WithOneLine) {
     EXPECT_EQ(status, 2) << e.path() << ": " << out;
     EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
     EXPECT_EQ(out.rfind("ofs info: " + e.path().string() + ": ", 0), 0u) << out;
-    // In process too: the same one-line error, never another exception or a crash.
+    // In process too (except where OCCT itself crashes, which only the child survives): a
+    // one-line error, never another exception.
+    if (out.find("OCCT crashed") != std::string::npos) continue;
     ofs::CadOptions in;
     in.isolate = false;
     try {
@@ -419,6 +421,34 @@ TEST(CadCli, BrokenFilesExit2WithOneLine) {
     }
   }
   EXPECT_GE(n, 10u);
+}
+
+// Every sample file of occt-misc (STEP, IGES, BREP; terrain.brep aside: a 3.4 MB B-spline that
+// takes about 45 s to tessellate at the default deflection, so it is stopped at its time budget)
+// loads, or fails in one line naming it (edge.brep and asahi.brep hold no face).
+TEST(CadCli, EveryOcctSampleLoadsOrFailsInOneLine) {
+  if (!fs::is_directory(kData)) GTEST_SKIP() << kData << " is missing (occt-misc)";
+  std::size_t loaded = 0, failed = 0;
+  for (const char* dir : {"step", "iges", "occ"}) {
+    if (!fs::is_directory(kData / dir)) continue;
+    for (const auto& e : fs::directory_iterator(kData / dir)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".step" && ext != ".iges" && ext != ".brep") continue;
+      if (e.path().filename() == "terrain.brep") continue;
+      auto [out, status] = ofs::testing::capture(std::string(OFS_CLI) + " info '" + e.path().string() + "' 2>&1");
+      if (status == 0) {
+        ++loaded;
+        EXPECT_NE(out.find(" parts, "), std::string::npos) << out;
+      } else {
+        ++failed;
+        EXPECT_EQ(status, 2) << e.path() << ": " << out;
+        EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+        EXPECT_EQ(out.find("OCCT crashed"), std::string::npos) << out;
+      }
+    }
+  }
+  EXPECT_GE(loaded, 30u) << failed << " failed";
+  EXPECT_LE(failed, 2u);
 }
 
 }  // namespace

@@ -336,7 +336,9 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
       const Part& o = scene.parts[sp.part];
       // The reference's brute-force depth where it is affordable; past that the core's (stated).
       const bool small = double(p.triangle_count()) * double(o.triangle_count()) <= 4e6;
-      allow.r[sp.part] = (small ? reference_depth(scene, part, p.translation, sp.part) : sp.depth) + tol;
+      // (The bisected depth is a lower bound within ~1e-12 of the pair's size: a relative slack
+      // of 1e-9 keeps a part slid to exactly its allowance from reading deeper than stored.)
+      allow.r[sp.part] = (small ? reference_depth(scene, part, p.translation, sp.part) * (1 + 1e-9) : sp.depth) + tol;
       allow.skip_volume[sp.part] = sp.volume;
       ++st.stored_pairs;
     }
