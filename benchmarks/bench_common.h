@@ -298,6 +298,8 @@ inline void step_counters(benchmark::State& st, const std::vector<DragStep>& ste
   st.counters[prefix + "steps"] = double(steps.size());
   st.counters[prefix + "step_median_ms"] = steps.empty() ? 0 : median(total);
   st.counters[prefix + "step_p95_ms"] = steps.empty() ? 0 : quantile(total, 0.95);
+  st.counters[prefix + "step_p99_ms"] = steps.empty() ? 0 : quantile(total, 0.99);
+  st.counters[prefix + "step_max_ms"] = steps.empty() ? 0 : *std::max_element(total.begin(), total.end());
   st.counters[prefix + "back_render_ms"] = steps.empty() ? 0 : median(back);
   st.counters[prefix + "surface_ms"] = steps.empty() ? 0 : median(surf);
   st.counters[prefix + "move_ms"] = steps.empty() ? 0 : median(move);

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "bench_common.h"
+#include "geometry/builtin_turned.h"
+#include "geometry/scene_io.h"
 
 using namespace ofs;
 using namespace ofs::bench;
@@ -20,11 +22,18 @@ namespace {
 const Viewport kVp{800, 600};
 
 void latency(benchmark::State& st, const std::string& part, glm::dvec3 press_world, glm::dvec3 goal_world,
-             CollisionCheck check) {
+             CollisionCheck check, const std::string& source = "builtin:lounge") {
   GlContext::shared_headless();
-  const Scene scene = make_builtin_scene("lounge");
+  Scene scene;
+  try {
+    scene = load_scene(source);
+  } catch (const std::exception& e) {
+    st.SkipWithError(e.what());  // the report counts the row's goal as missed
+    return;
+  }
   Renderer renderer(scene);
-  const Camera cam = scene.cameras.at(0);
+  const Camera cam = scene.cameras.empty() ? auto_camera(scene.bounds().center(), scene.bounds().radius(), kVp)
+                                           : scene.cameras.front();
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 8 : 120);
   const std::vector<glm::dvec2> path{pixel_of(cam, kVp, press_world), pixel_of(cam, kVp, goal_world)};
   DragResult r;
@@ -56,6 +65,39 @@ int main(int argc, char** argv) {
       latency(st, "seat-cushion", {0.0, 0.43, 0.3}, {0.15, 0.43, -0.1}, c);
     })->Iterations(1)->Unit(benchmark::kMillisecond);
   }
+  // Float-authored turned data (issue 11): builtin:turned-assembly (13k triangles), pin 2 from
+  // beside its block over block 3's hole; and a STEP import (linkrods.step from occt-misc), a
+  // part dragged across the others.
+  {
+    TurnedFitInfo info;
+    make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
+    const glm::dmat3 R = info.rotation;
+    const glm::dvec3 press = R * glm::dvec3(0.1 + 0.025, 0.056, 0.0);  // pin 2's head top
+    const glm::dvec3 goal = R * glm::dvec3(0.2, 0.056, 0.0);          // over block 3's hole
+    for (CollisionCheck c : {CollisionCheck::Exact, CollisionCheck::Framebuffer})
+      benchmark::RegisterBenchmark(("latency/turned-assembly/pin-2/" + std::string(to_string(c))).c_str(),
+                                   [=](benchmark::State& st) {
+                                     latency(st, "pin-2", press, goal, c, "builtin:turned-assembly");
+                                   })->Iterations(1)->Unit(benchmark::kMillisecond);
+  }
+  benchmark::RegisterBenchmark("latency/step-linkrods/part/exact", [](benchmark::State& st) {
+    const std::string path = "/usr/share/opencascade/data/step/linkrods.step";
+    Scene s;
+    try {
+      s = load_scene(path);
+    } catch (const std::exception& e) {
+      st.SkipWithError(e.what());
+      return;
+    }
+    // The smallest part, from its centre toward the scene's centre (across the others).
+    std::size_t part = 0;
+    for (std::size_t i = 1; i < s.parts.size(); ++i)
+      if (s.parts[i].triangle_count() < s.parts[part].triangle_count()) part = i;
+    const Bounds b = s.part_bounds(part);
+    latency(st, s.parts[part].name, glm::dvec3(b.center().x, b.max.y, b.center().z),
+            s.bounds().center() + glm::dvec3(0.0, s.bounds().max.y - s.bounds().center().y, 0.0),
+            CollisionCheck::Exact, path);
+  })->Iterations(1)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

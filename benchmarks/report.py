@@ -21,7 +21,11 @@ GOALS = {
     "step_13k_ms": 4.0,       # issue 5: step at 13k static triangles
     "step_1M_ms": 16.0,       # issue 5: step at 1M
     "begin_1M_ms": 500.0,     # issue 5: drag start at 1M
+    "float_step_ms": 4.0,     # issue 11: float-authored turned assembly / STEP import, 13k: median
+    "float_p99_ms": 16.0,     # issue 11: the same, p99
 }
+# Issue 11's rows: float-authored data (every row must be measured; a missing one is missed).
+FLOAT_ROWS = ["latency/turned-assembly/pin-2/exact", "latency/step-linkrods/part/exact"]
 
 
 def load(results, name):
@@ -268,25 +272,42 @@ plot 'accuracy.dat' u 1:2 w lp pt 7 lc rgb '#cc4444' t 'framebuffer FP rate', \\
     # ---- latency (issue 4) ----
     if lat:
         b = lat["b"]
-        md.append("## Drag step latency on lounge (issue 4)\n")
-        md.append("`ofs` technique, builtin:lounge (13,212 triangles), 800×600, default camera; breakdown = medians of "
+        md.append("## Drag step latency (issues 4 and 11)\n")
+        md.append("`ofs` technique, 800×600, the scene's default camera (else the automatic one): builtin:lounge "
+                  "(13,212 triangles), builtin:turned-assembly (13,242), linkrods.step; breakdown = medians of "
                   "DragStep::timings (back-face render incl. readback, surface choice, exact move/snap, check).\n\n")
         rows = []
         for key, e in sorted(b.items()):
             if e.get("error_occurred"):
-                rows.append([key[8:], "—", "—", "—", "—", "—", "—", "—", f"refused: {e.get('error_message', '')}"])
+                rows.append([key[8:], "—", "—", "—", "—", "—", "—", "—", "—", "—", f"refused: {e.get('error_message', '')}"])
                 continue
             rows.append([key[8:], num(e["steps"]), num(e["step_median_ms"]), num(e["step_p95_ms"]),
+                         num(e.get("step_p99_ms")), num(e.get("step_max_ms")),
                          num(e["back_render_ms"]), num(e["surface_ms"]), num(e["move_ms"]), num(e["check_ms"]),
                          f"{num(e['begin_ms'])} ms begin, {num(e['penetrating_steps'])} penetrating steps"])
-        md.append(table(["drag / check", "steps", "median ms", "p95 ms", "back render", "surface", "move", "check",
-                         "notes"], rows))
+        md.append(table(["drag / check", "steps", "median ms", "p95 ms", "p99 ms", "max ms", "back render", "surface",
+                         "move", "check", "notes"], rows))
         md.append("\n")
         for key, e in sorted(b.items()):
-            if key.endswith("/exact") and not e.get("error_occurred"):
+            if key.endswith("/exact") and not e.get("error_occurred") and key.startswith("latency/lounge"):
                 line = goal_line(f"median step, {key[8:]}", e["step_median_ms"], GOALS["latency_step_ms"])
                 md.append(line + "\n")
                 if "missed" in line:
+                    missed.append(line[2:])
+        # Issue 11: float-authored turned data and a STEP import (median and p99 of the step).
+        md.append("\nFloat-authored data (issue 11): builtin:turned-assembly (13,242 triangles, turned 20° and "
+                  "rounded to float32, one pin stored in a press fit) and linkrods.step (occt-misc) imported "
+                  "through OpenCASCADE.\n\n")
+        for key in FLOAT_ROWS:
+            e = b.get(key)
+            ok = e is not None and not e.get("error_occurred")
+            for what, field, goal in [("median", "step_median_ms", GOALS["float_step_ms"]),
+                                      ("p99", "step_p99_ms", GOALS["float_p99_ms"])]:
+                line = goal_line(f"{what} step, {key[8:]}", e.get(field) if ok else None, goal)
+                if not ok and e is not None:
+                    line += f" ({e.get('error_message', 'not run')})"
+                md.append(line + "\n")
+                if "missed" in line or "not measured" in line:
                     missed.append(line[2:])
 
     # ---- scaling ----

@@ -1,10 +1,12 @@
 // Built-in scenes (geometry/builtin_scenes.h), generated in code.
 //
-// turned-pin and turned-pin-stored are the exception to the grid rule below: float-authored
-// fits turned 20 deg off vertical with float32 world coordinates (geometry/builtin_turned.h):
-// turned-pin has a pin (41-gon) beside a 0.3% clearance hole (48-gon), chamfered;
-// turned-pin-stored has the pin (17-gon) seated in a 24-gon hole with 0.4% interference (as a
-// CAD export stores a press fit), and a wall standing beside the hole.
+// turned-pin, turned-pin-stored and turned-assembly are the exception to the grid rule below:
+// float-authored fits turned 20 deg off vertical with float32 world coordinates
+// (geometry/builtin_turned.h): turned-pin has a pin (41-gon) beside a 0.3% clearance hole
+// (48-gon), chamfered; turned-pin-stored has the pin (17-gon) seated in a 24-gon hole with 0.4%
+// interference (as a CAD export stores a press fit), and a wall standing beside the hole;
+// turned-assembly has 7 such fits (96-gon holes, 89-gon pins, ~13k triangles) on a floor plate,
+// the first pin stored seated with a 0.2% press fit.
 //
 // THE BUILT-IN SCENES, in one place. Metres, +Y up, glTF's right-handed frame. Every part is a
 // closed, manifold, welded, outward-oriented mesh built by geometry/mesh_builders.h; every vertex
@@ -298,6 +300,12 @@ const std::vector<Entry>& registry() {
          TurnedFitParams p;
          p.clearance = -0.004, p.hole_segments = 24, p.pin_segments = 17, p.seated = true, p.wall = true;
          take_turned(s, p);
+       }},
+      {"turned-assembly", [](Scene& s) {
+         const std::string source = s.source;
+         s = make_turned_assembly(7);
+         s.source = source;
+         s.cameras.clear();
        }},
   };
   return entries;

@@ -112,4 +112,41 @@ Scene make_turned_fit(const TurnedFitParams& prm, TurnedFitInfo* info) {
   return s;
 }
 
+Scene make_turned_assembly(int fits, const glm::dvec3& turn_axis, double turn_deg, TurnedFitInfo* info) {
+  if (fits < 1) throw Error("turned assembly: needs at least one fit");
+  const glm::dmat3 R = rotation(turn_axis, turn_deg);
+  const UnitCircle hc = circle_of(96, 0.013), pc = circle_of(89, 0.071);
+  Scene s;
+  s.source = "builtin:turned-assembly";
+  const double spacing = 0.1, x_end = spacing * (fits - 1);
+  // The floor plate lies below the blocks, clear of the seated pin's tip (1 mm below it).
+  const double floor_top = kThick - kShaft - 0.001;
+  add_turned(s, "floor", make_box({-0.06, floor_top - 0.01, -0.06}, {x_end + 0.06, floor_top, 0.06}), glm::dvec3(0.0), R);
+  for (int k = 0; k < fits; ++k) {
+    const glm::dvec3 at(spacing * k, 0.0, 0.0);
+    const bool seated = k == 0;
+    const double clearance = seated ? -0.002 : 0.003;
+    add_turned(s, "block-" + std::to_string(k + 1), block_mesh(kR * (1.0 + clearance), hc, true), at, R);
+    const glm::dvec3 pin_at = at + (seated ? glm::dvec3(0.0, kThick - kShaft, 0.0) : glm::dvec3(kPinAt, kThick, 0.0));
+    add_turned(s, "pin-" + std::to_string(k + 1), pin_mesh(pc, true), pin_at, R);
+    if (seated && info) {
+      info->rotation = R;
+      info->axis = R * glm::dvec3(0, 1, 0);
+      info->hole_top = R * (at + glm::dvec3(0, kThick, 0));
+      info->pin_tip = R * pin_at;
+      info->seat_translation = glm::dvec3(0.0);
+      info->pin_radius = kR;
+      info->hole_radius = kR * (1.0 + clearance);
+      info->shaft_length = kShaft;
+    }
+  }
+  s.float32_data = true;
+  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
+  s.finalize();
+  Camera cam = auto_camera(s.bounds().center(), s.bounds().radius(), Viewport{800, 600}, 45.0);
+  cam.name = "default";
+  s.cameras.push_back(cam);
+  return s;
+}
+
 }  // namespace ofs

@@ -38,4 +38,15 @@ struct TurnedFitInfo {
 // 8 segments, or a zero turn axis.
 Scene make_turned_fit(const TurnedFitParams& params, TurnedFitInfo* info = nullptr);
 
+// A float-authored turned assembly for benchmarks and soaks: `fits` blocks in a row along the
+// turned x axis (0.1 apart) above a "floor" plate (its top 1 mm below the seated pin's tip;
+// the blocks hover, as parts placed in a CAD assembly do), each with a chamfered hole (96-gon, clearance
+// 0.3%) and its pin (89-gon) beside it; the first pin is stored seated with a 0.2% press fit
+// (interfering, as CAD exports store them). Parts "floor", "block-K", "pin-K" (K = 1..fits).
+// About 1,850 triangles a fit (7 fits: ~13k). The same turn and float32 rounding as
+// make_turned_fit; info (optional) describes fit 1 (its pin seated). Throws ofs::Error for
+// fits < 1.
+Scene make_turned_assembly(int fits, const glm::dvec3& turn_axis = {0.3, 0.2, 0.9}, double turn_deg = 20.0,
+                           TurnedFitInfo* info = nullptr);
+
 }  // namespace ofs

@@ -183,7 +183,7 @@ TEST(MeshBuilders, GridValuesAddExactly) {
 TEST(BuiltinScenes, NamesInDocumentationOrder) {
   EXPECT_EQ(builtin_scene_names(),
             (std::vector<std::string>{"blocks", "chair-table", "step", "bolt-plate", "bolt-plate-loose", "lounge",
-                                      "chair-assembly", "turned-pin", "turned-pin-stored"}));
+                                      "chair-assembly", "turned-pin", "turned-pin-stored", "turned-assembly"}));
 }
 
 // The grid-exact scenes (every vertex on the 2^-32 m grid, parts only touching); the turned
@@ -191,14 +191,14 @@ TEST(BuiltinScenes, NamesInDocumentationOrder) {
 bool grid_exact(const std::string& name) { return name.rfind("turned-", 0) != 0; }
 
 TEST(BuiltinScenes, TurnedScenesAreFloatDataAsACadExportWritesThem) {
-  for (const std::string name : {"turned-pin", "turned-pin-stored"}) {
+  for (const std::string name : {"turned-pin", "turned-pin-stored", "turned-assembly"}) {
     Scene s = make_builtin_scene(name);
     EXPECT_TRUE(s.float32_data) << name;
     for (const Part& p : s.parts)
       for (const dvec3& v : p.mesh.vertices)
         for (int k = 0; k < 3; ++k) ASSERT_EQ(double(float(v[k])), v[k]) << name << "/" << p.name;
     // No face of the block lies in a coordinate plane (turned off every axis).
-    const Part& block = part(s, "block");
+    const Part& block = part(s, s.find_part("block") ? "block" : "block-1");
     for (const auto& t : block.mesh.triangles) {
       const dvec3 n = glm::cross(block.mesh.vertices[t.y] - block.mesh.vertices[t.x],
                                  block.mesh.vertices[t.z] - block.mesh.vertices[t.x]);
