@@ -1,6 +1,7 @@
 // Soak: seeded random drags (random part, random camera around the scene, random mouse paths,
 // mostly toward other parts) with the OFS technique and the exact check, on the built-in scenes
-// and on the real models SheenChair, GlamVelvetSofa, ToyCar and OrientationTest. After every
+// (the float-authored turned ones included), the real models SheenChair, GlamVelvetSofa, ToyCar
+// and OrientationTest, and two CAD assemblies imported from occt-misc's BREP files. After every
 // step the moved part's pose is checked twice:
 //  - with the exact core: classify(ExactMover, t, ExactStatic) is not Penetrating (and equals
 //    the relation the step reports);
@@ -37,6 +38,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -48,6 +50,7 @@
 #include "geometry/error.h"
 #include "geometry/exact_reference.h"
 #include "geometry/scene_io.h"
+#include "geometry/scene_merge.h"
 
 using namespace ofs;
 
@@ -404,6 +407,22 @@ std::vector<SoakScene> load_scenes() {
   sources.push_back({"GlamVelvetSofa", m + "GlamVelvetSofa/glTF-Binary/GlamVelvetSofa.glb"});
   sources.push_back({"ToyCar", m + "ToyCar/glTF/ToyCar.gltf"});
   sources.push_back({"OrientationTest", m + "OrientationTest/glTF/OrientationTest.gltf"});
+  // Real CAD assemblies imported through OpenCASCADE (occt-misc), merged from their files, as
+  // stored (the mal screw, nut and rod interfere at their fits).
+  const std::string occ = "/usr/share/opencascade/data/occ/";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cad{
+      {"occ-mal", {"mal_vis.brep", "mal_ecrou.brep", "mal_tige.brep"}}, {"occ-pump", {"Pump_Nut.brep", "Pump_TopCover.brep"}}};
+  for (const auto& [name, files] : cad) {
+    std::vector<Scene> parts;
+    for (const std::string& f : files)
+      if (std::filesystem::exists(occ + f)) parts.push_back(load_scene(occ + f));
+    if (parts.size() != files.size()) continue;  // occt-misc missing: the count check below says so
+    SoakScene s;
+    s.name = name;
+    s.scene = merge_scenes(std::move(parts), occ + files.front());
+    for (std::size_t i = 0; i < s.scene.parts.size(); ++i) s.movers.push_back(i);
+    out.push_back(std::move(s));
+  }
   for (const auto& [name, path] : sources) {
     SoakScene s;
     s.name = name;
@@ -441,7 +460,7 @@ TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
   ASSERT_GT(total, 0);
   GlContext::shared_headless();
   std::vector<SoakScene> scenes = load_scenes();
-  ASSERT_EQ(scenes.size(), builtin_scene_names().size() + 4);
+  ASSERT_EQ(scenes.size(), builtin_scene_names().size() + 4 + 2) << "every scene loads (occt-misc installed?)";
   for (SoakScene& s : scenes) s.renderer = std::make_unique<Renderer>(s.scene);
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
   Stats st;
