@@ -277,13 +277,18 @@ Relation reference_classify(const Scene& scene, std::size_t moving_part, const g
     // the other side's closed shells (whole parts when closed, else their closed shells). At
     // r > 0 only for shells that touch nothing of the other side (containment): where the
     // surfaces touch, the pair rule (a) with its margin decides.
+    // (A shell that touches nothing of the other surface lies wholly inside or outside it: at
+    // r > 0 one sample per such shell decides.)
     if (!volume || m.solid.tris.empty() || s.solid.tris.empty()) continue;
-    for (std::size_t k2 = 0; k2 < m.samples.size(); ++k2)
-      if ((r == 0.0 || !m_touched.count(m.sample_shell[k2])) && strictly_inside(s.solid, m.samples[k2]))
-        return Relation::Penetrating;
-    for (std::size_t k2 = 0; k2 < s.samples.size(); ++k2)
-      if ((r == 0.0 || !s_touched.count(s.sample_shell[k2])) && strictly_inside(m.solid, s.samples[k2]))
-        return Relation::Penetrating;
+    auto contained = [&](const Solid& a, const std::set<unsigned>& touched, const Closed& other) {
+      std::set<unsigned> tried;
+      for (std::size_t k2 = 0; k2 < a.samples.size(); ++k2) {
+        if (r > 0.0 && (touched.count(a.sample_shell[k2]) || !tried.insert(a.sample_shell[k2]).second)) continue;
+        if (strictly_inside(other, a.samples[k2])) return true;
+      }
+      return false;
+    };
+    if (contained(m, m_touched, s.solid) || contained(s, s_touched, m.solid)) return Relation::Penetrating;
   }
   return touch ? Relation::Contact : Relation::Separate;
 }

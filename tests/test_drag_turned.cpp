@@ -84,6 +84,12 @@ TEST_P(TurnedFitDrag, SeatsOnTheAxisWithinTheClearanceNeverPenetrating) {
   EXPECT_EQ(run.steps.back().relation, Relation::Contact);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;  // every third case under ASan (make test-asan): ~5x slower
+#else
+constexpr bool kSanitized = false;
+#endif
+
 std::vector<Case> turned_cases() {
   std::vector<Case> v;
   const glm::dvec3 axes[] = {{0.3, 0.2, 0.9}, {-0.7, 0.1, 0.4}, {0.5, -0.3, -0.6}};
@@ -92,7 +98,7 @@ std::vector<Case> turned_cases() {
     for (double clearance : {0.001, 0.003, 0.005})
       for (bool chamfer : {true, false}) {
         if (!chamfer && clearance == 0.003) continue;
-        v.push_back({tilt, clearance, chamfer, 17.0 + 7.0 * (k % 3), axes[k % 3]});
+        if (!kSanitized || k % 3 == 0) v.push_back({tilt, clearance, chamfer, 17.0 + 7.0 * (k % 3), axes[k % 3]});
         ++k;
       }
   return v;

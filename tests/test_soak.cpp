@@ -25,7 +25,8 @@
 // first round of drags (every scene loaded, every structure built once) and at the end must
 // differ by less than kRssSlackMb (not under ASan, whose quarantine holds freed memory; there
 // LeakSanitizer checks for leaks at exit instead).
-// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~15 s; `make soak` runs 10000),
+// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~1 min; 300 under ASan; `make soak`
+// runs 10000),
 // OFS_SOAK_SEED (default 20240607), OFS_SOAK_TRACE=1 (each drag and step on stderr, for a
 // crash), OFS_SOAK_SEPARATE=1 (the real models lifted apart first, drags only from clean starts).
 // A failure prints seed, scene, part, camera and step, translations as hex floats.
@@ -402,7 +403,11 @@ std::vector<SoakScene> load_scenes() {
   std::vector<SoakScene> out;
   const std::string m = std::string(OFS_SHARED_DIR) + "/data/gltf/";
   std::vector<std::pair<std::string, std::string>> sources;
-  for (const std::string& n : builtin_scene_names()) sources.push_back({n, "builtin:" + n});
+  // (builtin:turned-assembly is the latency benchmark's scene: its 13k float-authored
+  // triangles overlap in box so much that the brute force takes seconds a step; its fits are
+  // those of turned-pin and turned-pin-stored, which are soaked.)
+  for (const std::string& n : builtin_scene_names())
+    if (n != "turned-assembly") sources.push_back({n, "builtin:" + n});
   sources.push_back({"SheenChair", m + "SheenChair/glTF/SheenChair.gltf"});
   sources.push_back({"GlamVelvetSofa", m + "GlamVelvetSofa/glTF-Binary/GlamVelvetSofa.glb"});
   sources.push_back({"ToyCar", m + "ToyCar/glTF/ToyCar.gltf"});
@@ -455,23 +460,27 @@ TEST(Soak, BruteForceSeesContactSeparationAndPenetration) {
 }
 
 TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
-  const long total = env_long("OFS_SOAK_STEPS", 1000);
+  // Under ASan (make test-asan) the brute force runs ~5x slower: 300 steps there by default.
+  const long total = env_long("OFS_SOAK_STEPS", kSanitized ? 300 : 1000);
   const long seed = env_long("OFS_SOAK_SEED", 20240607);
   ASSERT_GT(total, 0);
   GlContext::shared_headless();
   std::vector<SoakScene> scenes = load_scenes();
-  ASSERT_EQ(scenes.size(), builtin_scene_names().size() + 4 + 2) << "every scene loads (occt-misc installed?)";
+  ASSERT_EQ(scenes.size(), builtin_scene_names().size() - 1 + 4 + 2) << "every scene loads (occt-misc installed?)";
   for (SoakScene& s : scenes) s.renderer = std::make_unique<Renderer>(s.scene);
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
   Stats st;
   std::vector<long> per_scene(scenes.size(), 0);
+  std::vector<double> per_scene_s(scenes.size(), 0.0);
   const auto t0 = std::chrono::steady_clock::now();
   double rss_after_first_round = 0.0;
   std::size_t round_robin = 0;
   int idle = 0;
   while (st.steps < total && !::testing::Test::HasFailure()) {
     const std::size_t k = round_robin++ % scenes.size();
+    const auto d0 = std::chrono::steady_clock::now();
     const int n = random_drag(scenes[k], rng, seed, int(std::min<long>(kStepsPerDrag, total - st.steps)), st);
+    per_scene_s[k] += std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
     per_scene[k] += n;
     idle = n > 0 ? 0 : idle + 1;
     ASSERT_LT(idle, 5 * int(scenes.size())) << "no press hits a part any more (seed " << seed << ")";
@@ -484,7 +493,8 @@ TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
               "the end\n",
               seed, st.steps, st.drags, secs, st.contacts, st.surface, st.popped, st.misses, st.skipped_start,
               st.stored_pairs, rss_after_first_round, rss_end);
-  for (std::size_t k = 0; k < scenes.size(); ++k) std::printf("  %-18s %ld steps\n", scenes[k].name.c_str(), per_scene[k]);
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    std::printf("  %-18s %ld steps, %.1f s\n", scenes[k].name.c_str(), per_scene[k], per_scene_s[k]);
   EXPECT_GE(st.steps, total);
   for (std::size_t k = 0; k < scenes.size(); ++k)
     EXPECT_GT(per_scene[k], 0) << scenes[k].name << " got no drag steps (seed " << seed << ")";
