@@ -401,3 +401,23 @@ TEST(ViewerInput, DroppedFilesOpenAndABadOneKeepsTheScene) {
 }
 
 }  // namespace
+
+// The interference panel (issue 11): the button checks the scene as it stands; the stored press
+// fit of builtin:turned-pin-stored is listed with its depth, and a click on it selects the
+// first part of the pair (both are drawn highlighted).
+TEST(ViewerInput, InterferencePanelListsTheStoredFitAndSelectsIt) {
+  REQUIRE_X_TOOLS();
+  TempDir dir("interference");
+  std::ostringstream body;
+  // The main panel's button (the panel is at the window's top left; its layout is fixed), then
+  // the first row of the Interference panel (below it).
+  body << "sleep 0.5; xdotool mousemove 82 270; sleep 0.3; xdotool click 1\n"
+       << "wait_for 'ofs-viewer: interference check: 1 interfering pairs, 1 in contact'\n"
+       << "xdotool mousemove 60 380; sleep 0.3; xdotool click 1\n"
+       << "wait_for \"ofs-viewer: interference: 'block' and 'pin'\"\n"
+       << "xdotool key F12; wait_for 'ofs-viewer: screenshot'; xdotool key ctrl+q\n";
+  const Session s = run_viewer(dir.path, "builtin:turned-pin-stored --size 1200x760 --screenshot shot.png", body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  EXPECT_NE(s.out.find("interference: 'block' and 'pin'"), std::string::npos) << s.out;
+  EXPECT_TRUE(fs::exists(dir.path / "shot.png"));
+}

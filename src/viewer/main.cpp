@@ -96,6 +96,7 @@ int run(int argc, char** argv) {
   app.axis_technique = ofs::parse_technique("axis:XZ");
   if (app.technique.kind == ofs::TechniqueKind::Axis) app.axis_technique = app.technique;
   app.collision = app.options.collision;
+  app.tolerance = app.options.tolerance;
   app.layout.four = app.options.four_view;
 
   install_input(app);  // before ImGui's, which chain to these

@@ -1,6 +1,7 @@
 // ImGui panels.
 #include "src/viewer/ui.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <GLFW/glfw3.h>
@@ -125,15 +126,17 @@ void main_panel(App& app) {
 void interference_panel(App& app) {
   if (!app.interference || !app.has_scene) return;
   const InterferenceReport& rep = *app.interference;
-  ImGui::SetNextWindowPos(ImVec2(8, float(app.height) - 48), ImGuiCond_Always, ImVec2(0, 1));
+  // Below the main panel (drawn first this frame; its height changes with the selection).
+  const float below = app.ui_rects.empty() ? 312.0f : float(app.ui_rects.front().y0 + app.ui_rects.front().height + 4);
+  ImGui::SetNextWindowPos(ImVec2(8, below), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
   bool open = true;
   ImGui::Begin("Interference", &open, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
-  ImGui::Text("%zu interfering, %zu in contact (tolerance %.3g m)", rep.interferences.size(), rep.contacts.size(),
-              rep.tolerance);
-  ImGui::BeginChild("pairs", ImVec2(0, 160));
+  ImGui::Text("%zu interfering, %zu in contact", rep.interferences.size(), rep.contacts.size());
+  ImGui::TextDisabled("tolerance %.3g m; click a pair to show it", rep.tolerance);
   const std::size_t n = rep.interferences.size() + rep.contacts.size();
+  ImGui::BeginChild("pairs", ImVec2(0, std::min(160.0f, ImGui::GetTextLineHeightWithSpacing() * float(n) + 8.0f)));
   for (std::size_t k = 0; k < n; ++k) {
     const bool inter = k < rep.interferences.size();
     const PairReport& r = inter ? rep.interferences[k] : rep.contacts[k - rep.interferences.size()];
@@ -189,6 +192,14 @@ void status_line(App& app) {
                                           : *d.relation == Relation::Penetrating ? "PENETRATING" : "separate";
     ImGui::Text("[%s | %s] dragging '%s': %s, %s", d.options.technique.name().c_str(), to_string(app.collision),
                 app.scene.parts[d.part].name.c_str(), d.mode.c_str(), contact);
+    if (d.session && !d.session->stored_pairs().empty()) {
+      // Pairs stored interfering (a press fit as exported): they may stay as deep, no deeper.
+      std::string names;
+      for (const StoredPair& sp : d.session->stored_pairs())
+        names += (names.empty() ? "'" : ", '") + app.scene.parts[sp.part].name + "'";
+      ImGui::SameLine();
+      ImGui::Text("(stored fit with %s)", names.c_str());
+    }
   } else {
     ImGui::Text("[%s | %s]", tech.c_str(), to_string(app.collision));
   }
