@@ -376,8 +376,9 @@ PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3
 // non-zero n is valid: a point of the open crossing set (the interior of the pair's Minkowski
 // difference) has every support gap > 0. Intervals first, Mpzf only for the undecided axes.
 // False when it finds no certificate (the caller runs pair_line) or the planes may be parallel.
+// r >= 0: the same for the crossing deeper than r (a shrinking gap already <= r |n|_1).
 bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
-                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q);
+                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q, double r = 0.0);
 
 // Is the lower end of the pair's touch interval (pair_line's lo, and pen_s when pen) exactly
 // s_min? For a pair whose planes are certainly not parallel: every axis's entering gap (the

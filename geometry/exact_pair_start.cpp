@@ -12,7 +12,7 @@ namespace {
 
 // See pair_cannot_penetrate_after (exact_kernel.h).
 bool cannot_penetrate_after(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
-                            double s_min, const glm::dvec3 bd[3], const glm::dvec3& q) {
+                            double s_min, const glm::dvec3 bd[3], const glm::dvec3& q, double r) {
   Hybrid H(ad, t0, bd, q);
   const P3<IA> nn = cross(H.na, H.nb);
   if (!(surely_nonzero(nn.x) || surely_nonzero(nn.y) || surely_nonzero(nn.z))) return false;
@@ -35,7 +35,10 @@ bool cannot_penetrate_after(const glm::dvec3 ad[3], const glm::dvec3& t0, const 
       todo[nt++] = {kind, i, j};  // (k may be 0: a constant axis, decided exactly below)
       return false;
     }
-    const IA gl = k.inf() > 0 ? G2 - smin * k : G1 + smin * k;
+    // With erosion r the eroded set needs every gap > r |n|_1: a shrinking gap already <= that
+    // stays so.
+    const IA w = r > 0 ? erosion_on(n, r) : IA(0.0);
+    const IA gl = (k.inf() > 0 ? G2 - smin * k : G1 + smin * k) - w;
     if (gl.sup() <= 0) return true;
     if (gl.inf() <= 0) todo[nt++] = {kind, i, j};
     return false;
@@ -56,11 +59,12 @@ bool cannot_penetrate_after(const glm::dvec3 ad[3], const glm::dvec3& t0, const 
     const EX G1 = nmax(a0, nmax(a1, a2)) + ot - nmin(b0, nmin(b1, b2)) - oq;
     const EX G2 = nmax(b0, nmax(b1, b2)) + oq - nmin(a0, nmin(a1, a2)) - ot;
     const int ks = CGAL::sign(k);
+    const EX w = r > 0 ? erosion_on(n, r) : EX(0.0);
     if (ks == 0) {
-      if (CGAL::sign(G1) <= 0 || CGAL::sign(G2) <= 0) return true;  // never strictly inside
+      if (CGAL::sign(G1 - w) <= 0 || CGAL::sign(G2 - w) <= 0) return true;  // never strictly inside
       continue;
     }
-    const EX gl = ks > 0 ? G2 - SE * k : G1 + SE * k;
+    const EX gl = (ks > 0 ? G2 - SE * k : G1 + SE * k) - w;
     if (CGAL::sign(gl) <= 0) return true;
   }
   return false;
@@ -121,10 +125,10 @@ bool pair_lo_is_start(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dv
 }
 
 bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
-                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q) {
+                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q, double r) {
   if (!std::isfinite(s_min)) return false;
   Protect protect;
-  return cannot_penetrate_after(a, t0, d, s_min, b, q);
+  return cannot_penetrate_after(a, t0, d, s_min, b, q, r);
 }
 
 }  // namespace exact

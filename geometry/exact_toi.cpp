@@ -132,11 +132,13 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (r > 0) {
       // Not penetrating at r = 0 (decided by the filter or a start certificate): nor deeper
       // than r. Otherwise: where the crossing deeper than r starts.
+      // (The r = 0 entry is a lower bound of the eroded one: the filter's cut above best_sup
+      // holds for both.)
       if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch,
-                         li, ls, HUGE_VAL, HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
+                         li, ls, best_sup, HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
           !touch)
         return;
-      if (pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut))) return;
+      if (pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut), r)) return;
       const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false,
                                     kLineAll, r);
       if (!pl.pen) return;
