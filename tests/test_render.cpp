@@ -4,6 +4,8 @@
 // not need a display server (see kNoDisplay and the NoDisplay test).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -346,7 +348,8 @@ struct CliRun {
 };
 
 CliRun run_cli(const std::string& args) {
-  std::string errfile = testing::TempDir() + "ofs_render_stderr.txt";
+  // One file per test process: ctest runs the RenderCli tests in parallel processes.
+  std::string errfile = testing::TempDir() + "ofs_render_stderr_" + std::to_string(::getpid()) + ".txt";
   std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY \"" OFS_CLI "\" " + args + " >/dev/null 2>\"" + errfile + "\"";
   int status = std::system(cmd.c_str());
   std::ifstream in(errfile);

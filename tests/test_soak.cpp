@@ -25,7 +25,7 @@
 // first round of drags (every scene loaded, every structure built once) and at the end must
 // differ by less than kRssSlackMb (not under ASan, whose quarantine holds freed memory; there
 // LeakSanitizer checks for leaks at exit instead).
-// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~1 min; 300 under ASan; `make soak`
+// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~1 min; 200 under ASan; `make soak`
 // runs 10000),
 // OFS_SOAK_SEED (default 20240607), OFS_SOAK_TRACE=1 (each drag and step on stderr, for a
 // crash), OFS_SOAK_SEPARATE=1 (the real models lifted apart first, drags only from clean starts).
@@ -64,7 +64,8 @@ constexpr bool kSanitized = false;
 #endif
 constexpr std::size_t kWholePartTriangles = 3000;  // reference gets the whole part (closed or not)
 constexpr std::size_t kMaxMoverTriangles = 100000;
-constexpr int kStepsPerDrag = 25;
+// Under ASan (~5x slower) shorter drags and fewer steps, so that every scene still gets drags.
+constexpr int kStepsPerDrag = kSanitized ? 12 : 25;
 constexpr double kRssSlackMb = 48.0;
 const Viewport kVp{320, 240};
 
@@ -460,8 +461,8 @@ TEST(Soak, BruteForceSeesContactSeparationAndPenetration) {
 }
 
 TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
-  // Under ASan (make test-asan) the brute force runs ~5x slower: 300 steps there by default.
-  const long total = env_long("OFS_SOAK_STEPS", kSanitized ? 300 : 1000);
+  // Under ASan (make test-asan) the brute force runs ~5x slower: 200 steps there by default.
+  const long total = env_long("OFS_SOAK_STEPS", kSanitized ? 200 : 1000);
   const long seed = env_long("OFS_SOAK_SEED", 20240607);
   ASSERT_GT(total, 0);
   GlContext::shared_headless();
