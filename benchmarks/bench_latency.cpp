@@ -12,6 +12,7 @@
 
 #include "bench_common.h"
 #include "geometry/builtin_turned.h"
+#include "geometry/raycast.h"
 #include "geometry/scene_io.h"
 
 using namespace ofs;
@@ -89,14 +90,27 @@ int main(int argc, char** argv) {
       st.SkipWithError(e.what());
       return;
     }
-    // The smallest part, from its centre toward the scene's centre (across the others).
+    // The smallest part, pressed where the view's ray through a triangle's centroid hits it,
+    // dragged across the scene's centre.
     std::size_t part = 0;
     for (std::size_t i = 1; i < s.parts.size(); ++i)
       if (s.parts[i].triangle_count() < s.parts[part].triangle_count()) part = i;
-    const Bounds b = s.part_bounds(part);
-    latency(st, s.parts[part].name, glm::dvec3(b.center().x, b.max.y, b.center().z),
-            s.bounds().center() + glm::dvec3(0.0, s.bounds().max.y - s.bounds().center().y, 0.0),
-            CollisionCheck::Exact, path);
+    const Camera cam = s.cameras.empty() ? auto_camera(s.bounds().center(), s.bounds().radius(), kVp) : s.cameras.front();
+    const Part& p = s.parts[part];
+    std::optional<glm::dvec3> press;
+    for (std::size_t k = 0; k < p.triangle_count() && !press; k += std::max<std::size_t>(1, p.triangle_count() / 64)) {
+      const glm::uvec3 t = p.mesh.triangles[k];
+      const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
+      const glm::dvec2 px = pixel_of(cam, kVp, c);
+      if (auto hit = raycast_part(s, part, cam.ray(kVp, px + glm::dvec2(0.5)))) press = hit->point;
+    }
+    if (!press) {
+      st.SkipWithError("no pixel of the part is visible");
+      return;
+    }
+    // To the other side of the scene's centre (a single part: over its own former place).
+    const glm::dvec3 goal = 2.0 * s.bounds().center() - *press;
+    latency(st, p.name, *press, goal, CollisionCheck::Exact, path);
   })->Iterations(1)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -297,7 +297,9 @@ plot 'accuracy.dat' u 1:2 w lp pt 7 lc rgb '#cc4444' t 'framebuffer FP rate', \\
         # Issue 11: float-authored turned data and a STEP import (median and p99 of the step).
         md.append("\nFloat-authored data (issue 11): builtin:turned-assembly (13,242 triangles, turned 20° and "
                   "rounded to float32, one pin stored in a press fit) and linkrods.step (occt-misc) imported "
-                  "through OpenCASCADE.\n\n")
+                  "through OpenCASCADE. linkrods.step holds one part, so its row times a drag with nothing "
+                  "to meet (rendering, surface choice, snaps against nothing): an easy case, not evidence "
+                  "for assemblies; the turned assembly is the representative row.\n\n")
         for key in FLOAT_ROWS:
             e = b.get(key)
             ok = e is not None and not e.get("error_occurred")
