@@ -77,6 +77,16 @@ void add_turned(Scene& s, const std::string& name, const Mesh& local, const glm:
   s.parts.push_back(std::move(p));
 }
 
+// Float32 data as loaded: mesh facts, face ids and a default camera framing everything.
+void finish(Scene& s) {
+  s.float32_data = true;
+  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
+  s.finalize();
+  Camera cam = auto_camera(s.bounds().center(), s.bounds().radius(), Viewport{800, 600}, 45.0);
+  cam.name = "default";
+  s.cameras.push_back(cam);
+}
+
 }  // namespace
 
 Scene make_turned_fit(const TurnedFitParams& prm, TurnedFitInfo* info) {
@@ -93,12 +103,7 @@ Scene make_turned_fit(const TurnedFitParams& prm, TurnedFitInfo* info) {
   const glm::dvec3 pin_at = prm.seated ? glm::dvec3(0.0, kThick - kShaft, 0.0) : glm::dvec3(kPinAt, kThick, 0.0);
   add_turned(s, "pin", pin_mesh(pc, prm.chamfer), pin_at, R);
   if (prm.wall) add_turned(s, "wall", make_box({-0.048, kThick, -0.03}, {-0.028, kThick + 0.03, 0.03}), glm::dvec3(0.0), R);
-  s.float32_data = true;
-  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
-  s.finalize();
-  Camera cam = auto_camera(s.bounds().center(), s.bounds().radius(), Viewport{800, 600}, 45.0);
-  cam.name = "default";
-  s.cameras.push_back(cam);
+  finish(s);
   if (info) {
     info->rotation = R;
     info->axis = R * glm::dvec3(0, 1, 0);
@@ -140,12 +145,7 @@ Scene make_turned_assembly(int fits, const glm::dvec3& turn_axis, double turn_de
       info->shaft_length = kShaft;
     }
   }
-  s.float32_data = true;
-  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
-  s.finalize();
-  Camera cam = auto_camera(s.bounds().center(), s.bounds().radius(), Viewport{800, 600}, 45.0);
-  cam.name = "default";
-  s.cameras.push_back(cam);
+  finish(s);
   return s;
 }
 

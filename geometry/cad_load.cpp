@@ -78,23 +78,14 @@
 
 #include "geometry/error.h"
 #include "geometry/mesh_topology.h"
+#include "geometry/sanitizer.h"
 
 namespace ofs {
 namespace {
 
 namespace fs = std::filesystem;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = kAddressSanitizer;  // geometry/sanitizer.h
 
 constexpr std::uintmax_t kMaxFileBytes = 512ull << 20;
 constexpr int kMaxEntities = 20'000'000;

@@ -2,7 +2,6 @@
 // report (depth and witness per part), and stored interference (geometry/exact.h).
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "geometry/error.h"

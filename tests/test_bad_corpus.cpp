@@ -12,6 +12,8 @@
 // is checked, against 200 MB plus the sanitizer's own overhead, and the time bound is 5 s.
 #include <gtest/gtest.h>
 
+#include "geometry/sanitizer.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -34,17 +36,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = ofs::kAddressSanitizer;  // geometry/sanitizer.h
 
 const fs::path kDir = fs::path(OFS_SOURCE_DIR) / "tests" / "data" / "bad";
 constexpr double kMaxSeconds = kSanitized ? 5.0 : 1.0;

@@ -26,21 +26,8 @@ using namespace ofs;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("ofs_check_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("env -u DISPLAY '") + OFS_CLI + "' " + args + " 2>'" + err_file.string() + "'";
-  Result r;
-  std::tie(r.out, r.status) = ofs::testing::capture(cmd);
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  fs::remove(err_file);
-  return r;
-}
+using Result = ofs::testing::CliResult;
+Result run(const std::string& args) { return ofs::testing::run_ofs(args, "check"); }
 
 void expect_one_line(const Result& r, const std::string& words) {
   EXPECT_EQ(r.status, 2) << r.err;

@@ -9,6 +9,7 @@
 #include "drag_harness.h"
 #include "geometry/builtin_turned.h"
 #include "geometry/exact_reference.h"
+#include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
 
 using namespace ofs;
@@ -84,11 +85,8 @@ TEST_P(TurnedFitDrag, SeatsOnTheAxisWithinTheClearanceNeverPenetrating) {
   EXPECT_EQ(run.steps.back().relation, Relation::Contact);
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // every third case under ASan (make test-asan): ~5x slower
-#else
-constexpr bool kSanitized = false;
-#endif
+// Every third case under ASan (make test-asan): ~5x slower.
+constexpr bool kSanitized = kAddressSanitizer;
 
 std::vector<Case> turned_cases() {
   std::vector<Case> v;

@@ -20,21 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("ofs_replay_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("env -u DISPLAY '") + OFS_CLI + "' " + args + " 2>'" + err_file.string() + "'";
-  Result r;
-  std::tie(r.out, r.status) = ofs::testing::capture(cmd);
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  fs::remove(err_file);
-  return r;
-}
+using Result = ofs::testing::CliResult;
+Result run(const std::string& args) { return ofs::testing::run_ofs(args, "replay"); }
 
 const char* kCam = "--camera \"eye=0,3,3 target=0,0.6,0 up=0,1,0 fov=45\" --size 800x600";
 

@@ -51,17 +51,14 @@
 #include "geometry/error.h"
 #include "geometry/exact_reference.h"
 #include "geometry/scene_io.h"
+#include "geometry/sanitizer.h"
 #include "geometry/scene_merge.h"
 
 using namespace ofs;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;  // ASan keeps freed memory in quarantine: RSS is not flat
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = kAddressSanitizer;  // ASan keeps freed memory in quarantine: RSS is not flat
 constexpr std::size_t kWholePartTriangles = 3000;  // reference gets the whole part (closed or not)
 constexpr std::size_t kMaxMoverTriangles = 100000;
 // Under ASan (~5x slower) shorter drags and fewer steps, so that every scene still gets drags.

@@ -156,12 +156,20 @@ std::optional<glm::dvec3> DragSession::fit_into(const glm::dvec3& from, const Ra
 
 // The plain mouth of a round fit: centred by the rings, then down the bore's axis.
 std::optional<glm::dvec3> DragSession::drop_into(const glm::dvec3& from, const Ray& ray) {
+  // Seen within 15 degrees of the bore's axis (where channels are not used); from steeper
+  // angles fit_into centres the part and a channel takes it in. The part's own round axes
+  // (the bore's lie within a few degrees of them) decide before the scene is scanned: this
+  // runs on every resting step.
+  auto seen_along = [&](const glm::dvec3& a, double sin2_max) {
+    const double along = glm::dot(a, ray.direction);
+    return 1.0 - along * along < sin2_max;
+  };
+  bool any = false;
+  for (const glm::dvec3& a : fit_->round_axes()) any = any || seen_along(a, 0.1);
+  if (!any) return std::nullopt;
   const double pixel = pixel_size_at(from, ray);
   for (const FitSnap::Correction& c : fit_->ring_centrings(from, kRingReachPx * pixel)) {
-    // Seen within 15 degrees of the bore's axis (where channels are not used); from steeper
-    // angles fit_into centres the part and a channel takes it in.
-    const double along = glm::dot(c.axis, ray.direction);
-    if (1.0 - along * along >= 0.067) continue;
+    if (!seen_along(c.axis, 0.067)) continue;
     const glm::dvec3 centred = from + c.d;
     // The centred part is where the cursor is (within the allowance), not merely on a line
     // through it: seen down a bore, every line along it passes near the ray somewhere.

@@ -44,6 +44,9 @@ class FitSnap {
   // the static ring's. One correction per axis (support = prism = the static walls), at most
   // two. Cost: O(near static triangles + mover triangles).
   std::vector<Correction> ring_centrings(const glm::dvec3& t, double reach) const;
+  // The part's own round axes (unit, at most two; empty for a part with none), the seeds of
+  // ring_centrings: a caller can skip the scan when none suits it.
+  const std::vector<glm::dvec3>& round_axes() const { return mover_axes_; }
 
   // The first correction with three or more face pairs along its axis (a fit, not a floor and
   // a wall) whose pose t + d (snapped onto the nearest dyadic grid point where one is within
