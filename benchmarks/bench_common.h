@@ -276,12 +276,32 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
     return r;
   }
   r.begin_ms = s->begin_ms();
+  if (env_int("OFS_BENCH_TRACE", 0))
+    for (const glm::dvec2& p : path) std::fprintf(stderr, "path pixel %.1f,%.1f\n", p.x, p.y);
   for (std::size_t i = 1; i < path.size(); ++i)
     for (int k = 1; k <= between + 1; ++k) {
       const glm::dvec2 p = glm::round(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / (between + 1)));
       r.steps.push_back(s->update(p));
+      // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves): which steps cost.
+      if (env_int("OFS_BENCH_TRACE", 0))
+        std::fprintf(stderr, "step %zu: %.3f ms  move %.3f check %.3f  classify %llu toi %llu pairs %llu slow %llu  [%s]\n",
+                     r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.move_ms,
+                     r.steps.back().timings.check_ms, (unsigned long long)r.steps.back().queries.classify,
+                     (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
+                     (unsigned long long)r.steps.back().queries.slow_pairs, r.steps.back().moves.c_str());
     }
   r.final_translation = s->part_translation();
+  if (env_int("OFS_BENCH_TRACE", 0)) {
+    std::vector<std::size_t> others;
+    for (std::size_t i = 0; i < scene.parts.size(); ++i)
+      if (i != part) others.push_back(i);
+    ExactStatic st(scene, others);
+    st.set_tolerance(s->tolerance());
+    ExactMover mv(scene.parts[part]);
+    for (const PartContact& c : part_contacts(mv, r.final_translation, st))
+      std::fprintf(stderr, "final contact: %s %s depth %g\n", scene.parts[c.scene_part].name.c_str(),
+                   to_string(c.relation), c.depth);
+  }
   return r;
 }
 

@@ -60,6 +60,10 @@ class ExactStatic {
   bool volume_rules(std::size_t k) const;
   // Leaves part k out of every query (as if it were not in the set), or brings it back.
   void ignore_part(std::size_t k, bool ignored = true);
+  // Global face ids of the set's (non-degenerate, not ignored) triangles whose world boxes
+  // meet the closed box [lo, hi], in no particular order. Cost: one walk of the tree's nodes
+  // that meet the box (the near-field queries of the drag's fit snap).
+  std::vector<std::uint32_t> faces_near(const glm::dvec3& lo, const glm::dvec3& hi) const;
 
   struct Impl;
   const Impl& impl() const { return *impl_; }

@@ -57,6 +57,7 @@ namespace exact {
 
 Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
                        std::size_t only) {
+  ++exact_stats().classify;
   if (m.set.tris.empty() || s.set.tris.empty()) return Relation::Separate;
   const double pad = pad_for(std::max(m.scale + max_abs(t), s.scale));
   const Box mworld = shifted(m.box, t, pad);
@@ -116,6 +117,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   std::vector<std::uint32_t> sample_static;                           // static tri
   auto mover_box = [&](const Box& b) { return shifted(b, t, pad); };
   traverse_pairs(m.set, s.set, mover_box, [&](std::uint32_t mt, std::uint32_t ut) {
+    ++exact_stats().pairs;
     const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
     const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
     const std::uint32_t pi = s.part_of[ut];
@@ -135,6 +137,14 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
       return n_open == 0;  // nothing left that could penetrate: stop
 
     }
+    // Once this part (one shell each) or this pair of shells has touched, a pair matters only
+    // for penetration evidence: one cheaply certified clear at the part's allowance is skipped
+    // (a face resting on a face in a general orientation: many pairs in contact).
+    if (touched[pi] &&
+        ((m.shells.size() <= 1 && part.shell_count <= 1) ||
+         (!touched_shells.empty() && touched_shells.back() == std::make_pair(m.shell_of[mt], s.shell_of[ut]))) &&
+        pair_clear_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, part.allowance))
+      return false;
     // The volume rules (2)-(5) need both parts closed (and are off for a stored containment).
     const bool both_closed = m.closed && part.closed && part.volume_rules;
     // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.

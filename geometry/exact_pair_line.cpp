@@ -236,6 +236,7 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
 PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
                    double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
                    bool want_exact, unsigned values, double r) {
+  ++exact_stats().slow_pairs;
   if (!want_exact) {
     Protect protect;
     try {

@@ -281,6 +281,7 @@ double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b
 
 PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
                      const glm::dvec3& q, int skip_coplanar, double r) {
+  ++exact_stats().slow_pairs;
   Protect protect;  // the exact parts (Mpzf) are integer arithmetic: rounding mode is harmless
   return pair_state_hybrid(a, t, b, q, skip_coplanar, r);
 }

@@ -272,6 +272,7 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     s.bounds.add(b);
   }
   s.set.bvh.build(s.set.boxes);
+  exact::build_slabs(s.set, [&](std::uint32_t t) { return s.parts[s.part_of[t]].offset; });
   // Node parts, children after parents in the node array: fill from the back.
   const std::vector<exact::Bvh::Node>& nodes = s.set.bvh.nodes;
   s.node_part.assign(nodes.size(), Impl::kMixed);
@@ -315,6 +316,34 @@ std::vector<std::uint32_t> ExactStatic::Impl::tris_of_faces(const std::vector<st
   return out;
 }
 
+std::vector<std::uint32_t> ExactStatic::faces_near(const glm::dvec3& lo, const glm::dvec3& hi) const {
+  const Impl& s = *impl_;
+  std::vector<std::uint32_t> out;
+  const exact::Bvh& bvh = s.set.bvh;
+  if (bvh.empty()) return out;
+  exact::Box q;
+  q.lo = lo, q.hi = hi;
+  std::vector<std::uint32_t> stack{0};
+  while (!stack.empty()) {
+    const std::uint32_t n = stack.back();
+    stack.pop_back();
+    const exact::Bvh::Node& nd = bvh.nodes[n];
+    if (!exact::overlap(nd.box, q)) continue;
+    const std::uint32_t p = s.node_part[n];
+    if (p != Impl::kMixed && s.parts[p].ignored) continue;
+    if (!nd.count) {
+      stack.push_back(nd.first);
+      stack.push_back(nd.first + 1);
+      continue;
+    }
+    for (std::uint32_t x = nd.first; x < nd.first + nd.count; ++x) {
+      const std::uint32_t t = bvh.prim[x];
+      if (!s.parts[s.part_of[t]].ignored && exact::overlap(s.set.boxes[t], q)) out.push_back(s.face_id[t]);
+    }
+  }
+  return out;
+}
+
 ExactStatic::~ExactStatic() = default;
 ExactStatic::ExactStatic(ExactStatic&&) noexcept = default;
 std::size_t ExactStatic::triangle_count() const { return impl_->set.tris.size(); }
@@ -335,6 +364,7 @@ ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
     m.shells[m.shell_of[i]].rest.add(b);
   }
   m.set.bvh.build(m.set.boxes);
+  exact::build_slabs(m.set, [](std::uint32_t) { return glm::dvec3(0.0); });
 }
 
 ExactMover::~ExactMover() = default;

@@ -73,7 +73,7 @@ TEST(Channel, AShaftInItsHoleIsHeldSidewaysAPartOnTheFloorIsNot) {
 
 TEST(FitSnap, CentresAShaftStuckAtTheMouthOfAZeroClearanceHole) {
   Bolt b("bolt-plate");
-  FitSnap fit(b.scene, b.bolt);
+  FitSnap fit(b.scene, b.bolt, *b.plate);
   // Off the axis by 2.2e-5 and 2.8e-5 m with the tip in the chamfer: Separate, and it cannot go in.
   const glm::dvec3 stuck = Bolt::on_axis(0.00196) + glm::dvec3(2.17e-5, 0.0, 2.83e-5);
   ASSERT_EQ(classify(*b.mover, stuck, *b.plate), Relation::Separate);
@@ -93,7 +93,7 @@ TEST(FitSnap, CentresAShaftStuckAtTheMouthOfAZeroClearanceHole) {
 
 TEST(FitSnap, CentresALooseShaftWithEqualClearance) {
   Bolt b("bolt-plate-loose");
-  FitSnap fit(b.scene, b.bolt);
+  FitSnap fit(b.scene, b.bolt, *b.plate);
   const glm::dvec3 stuck = Bolt::on_axis(0.00145) + glm::dvec3(4.0e-4, 0.0, -4.4e-4);
   auto f = fit.flush_pose(*b.mover, *b.plate, stuck, kReach);
   ASSERT_TRUE(f);
@@ -104,7 +104,11 @@ TEST(FitSnap, CentresALooseShaftWithEqualClearance) {
 
 TEST(FitSnap, NothingToCentreOnAFlatFloor) {
   Scene s = make_builtin_scene("blocks");
-  FitSnap fit(s, s.part_index("P"));
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    if (i != s.part_index("P")) others.push_back(i);
+  const ExactStatic rest(s, others);
+  FitSnap fit(s, s.part_index("P"), rest);
   // P resting on its block: flush with it, but no walls around an axis to centre between.
   for (const auto& c : fit.corrections(s.parts[s.part_index("P")].translation, 0.01)) EXPECT_LT(c.prism, 3);
 }

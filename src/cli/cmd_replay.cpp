@@ -126,6 +126,8 @@ int run_replay(const std::vector<std::string>& argv) {
     s["ms"] = st.timings.total_ms;
     s["timings"] = {{"back_render_ms", st.timings.back_render_ms}, {"surface_ms", st.timings.surface_ms},
                     {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms}};
+    s["queries"] = {{"classify", st.queries.classify}, {"toi", st.queries.toi}, {"pairs", st.queries.pairs},
+                    {"slow_pairs", st.queries.slow_pairs}};
     steps_json.push_back(s);
     if (frames) {
       Scene shown = scene;

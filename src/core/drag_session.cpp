@@ -76,7 +76,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     stored_.push_back({c.scene_part, c.depth, !exact_static_->volume_rules(c.part)});
     stored_k_.push_back(c.part);
   }
-  fit_ = std::make_unique<FitSnap>(scene, part);
+  fit_ = std::make_unique<FitSnap>(scene, part, *exact_static_, tolerance_);
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
@@ -188,6 +188,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   const auto t0 = Clock::now();
   check_pixel(pixel);
   const Ray ray = ray_at(pixel);
+  const ExactStats q0 = exact_stats();
   StepTimings tm;
   DragStep step;
   switch (options_.technique.kind) {
@@ -211,6 +212,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   step.translation = translation_ - start_translation_;
   tm.total_ms = options_.collision == CollisionCheck::Exact ? ms_since(t0) : total_before_truth;
   step.timings = tm;
+  step.queries = exact_stats() - q0;
   return step;
 }
 
@@ -232,6 +234,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     tm.move_ms = ms_since(tch);
     return step;
   }
+  // (The failed channel and fit attempts count as move time.)
+  const double guide_ms = ms_since(tch);
   auto tb = Clock::now();
   // The back-face image. The paper renders it at the previous pose and shifts it by the mouse
   // delta; where the part is on a surface we do better at the same cost: render it where
@@ -379,7 +383,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     candidates.push_back(lines.back());
     maybe_enter_channel(candidates, t2, ray);
   }
-  tm.move_ms = ms_since(tmv);
+  tm.move_ms = guide_ms + ms_since(tmv);
   step.translation = t2;
   return step;
 }

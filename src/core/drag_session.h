@@ -11,6 +11,7 @@
 
 #include "geometry/camera.h"
 #include "geometry/exact.h"
+#include "geometry/exact_stats.h"
 #include "geometry/scene.h"
 #include "render/renderer.h"
 #include "src/core/collision_check.h"
@@ -55,6 +56,9 @@ struct DragStep {
   std::optional<std::uint32_t> surface_face;  // global face id of the movement surface
   Relation relation = Relation::Separate;     // exact classification of the resulting pose
   StepTimings timings;
+  // The exact core's work in this step (queries and triangle pairs, geometry/exact_stats.h),
+  // the final classification and stored-pair checks included: deterministic, unlike timings.
+  ExactStats queries;
   // What moved the part, in order, space-separated (for tests and diagnostics): plane, snap,
   // approach, pull, deepen, channel, pinned, landed, popped, kept, free.
   std::string moves;

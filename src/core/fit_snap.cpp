@@ -65,21 +65,25 @@ std::optional<FitSnap::Correction> centre_on(const std::vector<Constraint>& cons
 
 }  // namespace
 
-FitSnap::FitSnap(const Scene& scene, std::size_t part) : scene_(scene), part_(part) {
+FitSnap::FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others, double tolerance)
+    : scene_(scene), part_(part), others_(others), tolerance_(tolerance) {
   const Part& p = scene.parts[part];
   rest_ = p.world_vertices_at_rest();
+  for (const glm::dvec3& v : rest_) rest_box_.add(v);
+  size_ = std::max(glm::length(rest_box_.max - rest_box_.min), 1e-300);
   mover_planes_.resize(p.mesh.triangles.size(), Plane{glm::dvec3(0.0), 0.0});
+  rest_tri_boxes_.resize(p.mesh.triangles.size());
   for (std::size_t i = 0; i < p.mesh.triangles.size(); ++i) {
-    if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
     const glm::uvec3 tri = p.mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) rest_tri_boxes_[i].add(rest_[tri[k]]);
+    if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
     if (auto n = unit_normal(rest_[tri.x], rest_[tri.y], rest_[tri.z])) {
       mover_planes_[i] = Plane{*n, glm::dot(*n, rest_[tri.x])};
-      by_normal_[cell_of(*n)].push_back(static_cast<std::uint32_t>(i));
+      auto q = [](double v) { return static_cast<std::int64_t>(std::floor(v * 1e3)); };
+      by_normal_[cell_key(q(n->x), q(n->y), q(n->z))].push_back(static_cast<std::uint32_t>(i));
     }
   }
-  static_parts_.resize(scene.parts.size());
-  for (std::size_t i = 0; i < scene.parts.size(); ++i)
-    if (i != part) static_parts_[i].bounds = scene.part_bounds(i);
+  slot_.assign(scene.face_count(), -1);
   find_mover_axes();
 }
 
@@ -117,75 +121,108 @@ void FitSnap::find_mover_axes() {
   for (std::size_t k = 0; k < cands.size() && k < 2; ++k) mover_axes_.push_back(cands[k].second);
 }
 
-std::int64_t FitSnap::cell_of(const glm::dvec3& n) {
-  auto q = [](double v) { return static_cast<std::int64_t>(std::floor(v * 1e4)) + 20000; };
-  return (q(n.x) * 40001 + q(n.y)) * 40001 + q(n.z);
+std::int64_t FitSnap::cell_key(std::int64_t qx, std::int64_t qy, std::int64_t qz) {
+  return ((qx + 2000) * 4001 + (qy + 2000)) * 4001 + (qz + 2000);
 }
 
-const std::vector<FitSnap::StaticTri>& FitSnap::static_tris(std::size_t pi) const {
-  StaticPart& sp = static_parts_[pi];
-  if (sp.ready) return sp.tris;
-  const Part& p = scene_.parts[pi];
-  sp.tris.resize(p.mesh.triangles.size());
-  for (std::size_t i = 0; i < p.mesh.triangles.size(); ++i) {
-    StaticTri& st = sp.tris[i];
-    if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
-    const glm::uvec3 tri = p.mesh.triangles[i];
-    const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
-    st.box.add(a), st.box.add(b), st.box.add(c);
-    if (auto n = unit_normal(a, b, c)) st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
+const FitSnap::StaticTri& FitSnap::static_tri(std::uint32_t face) const {
+  if (slot_[face] >= 0) return tris_[static_cast<std::size_t>(slot_[face])];
+  slot_[face] = static_cast<std::int32_t>(tris_.size());
+  StaticTri st;
+  const FaceRef ref = scene_.face(face);
+  const Part& p = scene_.parts[ref.part];
+  const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
+  const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
+  st.box.add(a), st.box.add(b), st.box.add(c);
+  st.centroid = (a + b + c) / 3.0;
+  st.area = 0.5 * glm::length(glm::cross(b - a, c - a));
+  const bool degenerate = ref.triangle < p.info.degenerate.size() && p.info.degenerate[ref.triangle];
+  if (auto n = unit_normal(a, b, c); n && !degenerate) {
+    st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
+    // Mover faces with the opposite normal (within 1e-9 in the dot product: |n + m| < 4.5e-5):
+    // the 1e-3 cell of -n, and its neighbours along each axis where -n lies within 1e-4 of
+    // the cell's side.
+    const glm::dvec3 m = -st.n;
+    std::int64_t lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      const double f = m[k] * 1e3, q = std::floor(f);
+      lo[k] = hi[k] = static_cast<std::int64_t>(q);
+      if (f - q < 0.1) --lo[k];
+      if (f - q > 0.9) ++hi[k];
+    }
+    st.first_partner = static_cast<std::uint32_t>(partners_.size());
+    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+          auto it = by_normal_.find(cell_key(x, y, z));
+          if (it == by_normal_.end()) continue;
+          for (std::uint32_t j : it->second)
+            if (glm::dot(mover_planes_[j].n, st.n) <= -1.0 + 1e-9) partners_.push_back(j);
+        }
+    std::sort(partners_.begin() + st.first_partner, partners_.end());
+    st.partner_count = static_cast<std::uint32_t>(partners_.size()) - st.first_partner;
   }
-  sp.ready = true;
-  return sp.tris;
+  tris_.push_back(st);
+  return tris_.back();
+}
+
+std::vector<std::uint32_t> FitSnap::faces_near(const glm::dvec3& t, double pad) const {
+  std::vector<std::uint32_t> faces = others_.faces_near(rest_box_.min + t - pad, rest_box_.max + t + pad);
+  std::sort(faces.begin(), faces.end());  // face order: the results do not depend on the tree
+  return faces;
 }
 
 std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, double reach) const {
-  const Part& mp = scene_.parts[part_];
-  Bounds mover_box;
-  for (const auto& v : rest_) mover_box.add(v + t);
-  std::vector<Bounds> mover_tri_boxes(mp.mesh.triangles.size());
-  for (std::size_t i = 0; i < mp.mesh.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) mover_tri_boxes[i].add(rest_[mp.mesh.triangles[i][k]] + t);
+  Bounds mover_box = rest_box_;
+  mover_box.min += t, mover_box.max += t;
 
   // Flush pairs: a static face near the part and a mover face with the opposite normal whose
   // planes are within reach of each other; one constraint per distinct (normal, offset).
-  std::vector<Constraint> cons;
-  const double same = 1e-9 * reach;
-  for (std::size_t pi = 0; pi < scene_.parts.size(); ++pi) {
-    if (pi == part_) continue;
-    if (!near(static_parts_[pi].bounds, mover_box, reach)) continue;
-    for (const StaticTri& st : static_tris(pi)) {
-      if (!st.ok || !near(st.box, mover_box, reach)) continue;
-      // Mover faces with the opposite normal: the cells around -n (1e-4 wide, the tolerance
-      // of 1e-9 in the dot product is ~4.5e-5 in angle).
-      const glm::dvec3 m = -st.n;
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            auto it = by_normal_.find(cell_of(m + 1e-4 * glm::dvec3(dx, dy, dz)));
-            if (it == by_normal_.end()) continue;
-            for (std::uint32_t j : it->second) {
-              const Plane& mpl = mover_planes_[j];
-              if (glm::dot(mpl.n, st.n) > -1.0 + 1e-9) continue;  // not antiparallel
-              // The mover face's plane at t is  mpl.n . x = mpl.h + mpl.n . t, i.e. (n = -mpl.n)
-              // n . x = -(mpl.h + mpl.n . t); coplanar with the static face when n . d = need.
-              const double need = st.h + (mpl.h + glm::dot(mpl.n, t));
-              if (std::abs(need) > reach || !near(st.box, mover_tri_boxes[j], reach)) continue;
-              bool known = false;
-              for (const Constraint& k : cons)
-                if (glm::length(k.n - st.n) < 1e-9 && std::abs(k.e - need) <= same) known = true;
-              if (!known) cons.push_back({st.n, need});
-            }
-          }
+  std::vector<Constraint> raw;
+  for (std::uint32_t face : faces_near(t, reach)) {
+    const StaticTri& st = static_tri(face);
+    if (!st.ok || !st.partner_count || !near(st.box, mover_box, reach)) continue;
+    for (std::uint32_t x = st.first_partner; x < st.first_partner + st.partner_count; ++x) {
+      const std::uint32_t j = partners_[x];
+      const Plane& mpl = mover_planes_[j];
+      // The mover face's plane at t is  mpl.n . x = mpl.h + mpl.n . t, i.e. (n = -mpl.n)
+      // n . x = -(mpl.h + mpl.n . t); coplanar with the static face when n . d = need.
+      const double need = st.h + (mpl.h + glm::dot(mpl.n, t));
+      if (std::abs(need) > reach) continue;
+      Bounds tb = rest_tri_boxes_[j];
+      tb.min += t, tb.max += t;
+      if (near(st.box, tb, reach)) raw.push_back({st.n, need});
     }
   }
-  std::sort(cons.begin(), cons.end(), [](const Constraint& x, const Constraint& y) { return std::abs(x.e) < std::abs(y.e); });
+  // One constraint per plane: pairs whose offsets agree within the contact tolerance (and
+  // 1e-9 of the reach) and whose normals within that tolerance over the part's size are one
+  // (a flat face tessellated into many triangles, its float32 normals a few ulps apart).
+  // Swept in offset order, each compared with the kept ones of nearly the same offset.
+  const double same = std::max(1e-9 * reach, tolerance_);
+  const double same_n = std::max(1e-9, tolerance_ / size_);
+  std::sort(raw.begin(), raw.end(), [](const Constraint& x, const Constraint& y) { return x.e < y.e; });
+  std::vector<Constraint> cons;
+  for (const Constraint& r : raw) {
+    bool known = false;
+    for (std::size_t k = cons.size(); k-- > 0 && cons[k].e >= r.e - same && !known;)
+      known = glm::length(cons[k].n - r.n) < same_n;
+    if (!known) cons.push_back(r);
+  }
+  std::stable_sort(cons.begin(), cons.end(), [](const Constraint& x, const Constraint& y) { return std::abs(x.e) < std::abs(y.e); });
   const std::vector<Constraint> all = cons;  // centring weighs every wall
   if (cons.size() > 64) cons.resize(64);
 
   // Each independent pair of constraints proposes the correction in their span; the others vote.
   std::vector<Correction> props;
-  const double tol = 1e-7 * reach;
+  const double tol = std::max(1e-7 * reach, tolerance_);
+  // Proposals by their tol-wide cell: a duplicate (within tol) lies in one of the 27 around.
+  struct CellHash {
+    std::size_t operator()(const glm::i64vec3& q) const {
+      return std::hash<std::int64_t>()(q.x * 73856093 ^ q.y * 19349663 ^ q.z * 83492791);
+    }
+  };
+  std::unordered_map<glm::i64vec3, std::vector<std::uint32_t>, CellHash> by_cell;
+  auto cell = [&](const glm::dvec3& d) { return glm::i64vec3(glm::floor(d / tol)); };
   for (std::size_t i = 0; i < cons.size(); ++i)
     for (std::size_t j = i + 1; j < cons.size(); ++j) {
       const double c = glm::dot(cons[i].n, cons[j].n);
@@ -194,10 +231,17 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
       const double a = (cons[i].e - c * cons[j].e) / det, b = (cons[j].e - c * cons[i].e) / det;
       const glm::dvec3 d = a * cons[i].n + b * cons[j].n;
       if (glm::length(d) > reach) continue;
+      const glm::i64vec3 q = cell(d);
       bool dup = false;
-      for (const Correction& p : props)
-        if (glm::length(p.d - d) <= tol) dup = true;
+      for (int dx = -1; dx <= 1 && !dup; ++dx)
+        for (int dy = -1; dy <= 1 && !dup; ++dy)
+          for (int dz = -1; dz <= 1 && !dup; ++dz) {
+            auto it = by_cell.find(q + glm::i64vec3(dx, dy, dz));
+            if (it == by_cell.end()) continue;
+            for (std::uint32_t k : it->second) dup = dup || glm::length(props[k].d - d) <= tol;
+          }
       if (dup) continue;
+      by_cell[q].push_back(static_cast<std::uint32_t>(props.size()));
       const glm::dvec3 axis = glm::normalize(glm::cross(cons[i].n, cons[j].n));
       int support = 0, prism = 0;
       for (const Constraint& k : cons) {
@@ -251,18 +295,10 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
   };
   const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
   std::vector<Near> tris_near;
-  for (std::size_t pi = 0; pi < scene_.parts.size(); ++pi) {
-    if (pi == part_ || !near(static_parts_[pi].bounds, mover_box, grow)) continue;
-    const std::vector<StaticTri>& tris = static_tris(pi);
-    const Part& sp = scene_.parts[pi];
-    for (std::size_t i = 0; i < tris.size(); ++i) {
-      const StaticTri& st = tris[i];
-      if (!st.ok || !near(st.box, mover_box, grow)) continue;
-      const glm::uvec3 tri = sp.mesh.triangles[i];
-      const glm::dvec3 p0 = sp.world_vertex(tri.x), p1 = sp.world_vertex(tri.y), p2 = sp.world_vertex(tri.z);
-      tris_near.push_back({st.n, (p0 + p1 + p2) / 3.0, 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0)),
-                           st.box.min, st.box.max, near(st.box, mover_box, reach)});
-    }
+  for (std::uint32_t face : faces_near(t, grow)) {
+    const StaticTri& st = static_tri(face);
+    if (!st.ok || !near(st.box, mover_box, grow)) continue;
+    tris_near.push_back({st.n, st.centroid, st.area, st.box.min, st.box.max, near(st.box, mover_box, reach)});
   }
   constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
   for (const glm::dvec3& seed : mover_axes_) {

@@ -17,16 +17,20 @@ namespace ofs {
 class FitSnap {
  public:
   // Precomputes the moving part's face planes at rest (unit normals, offsets). Degenerate
-  // triangles are skipped. Cost: O(mover triangles).
-  FitSnap(const Scene& scene, std::size_t part);
+  // triangles are skipped. `others` holds the static parts (every part but this one, as the
+  // drag's exact check has them): its tree finds the static faces near the part. `tolerance`:
+  // the contact tolerance eps (geometry/tolerance.h); face pairs within it are one plane.
+  // Cost: O(mover triangles). Scene and others must outlive the FitSnap.
+  FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others, double tolerance = 0.0);
 
   // Corrections d with |d| <= reach, best first: first the equal-clearance centrings for the
   // axes most face pairs run along (a hole's walls); then each correction that makes two face
   // pairs (a static face near the part and a mover face with the opposite normal, within
-  // 1e-9) coplanar, ranked by how many pairs it makes coplanar, then by how many run along
-  // its axis, then by |d|. Cost: O(triangles of the static parts whose bounds are near the
-  // part at t; their world data is cached on first use), plus O(P^3) over the P flush pairs
-  // within reach (at most 64 kept, the nearest, for the voting).
+  // 1e-9; pairs whose planes agree within eps count once) coplanar, ranked by how many pairs it makes coplanar, then by how many run along
+  // its axis, then by |d|. Cost: one tree query for the static faces within reach of the
+  // part's box at t (each face's plane and its antiparallel mover faces are found once, on its
+  // first use, and cached), plus O(P^3) over the P flush pairs within reach (at most 64 kept,
+  // the nearest, for the voting).
   struct Correction {
     glm::dvec3 d{0.0};     // the sideways correction
     glm::dvec3 axis{0.0};  // unit line along which the two proposing face pairs stay flush
@@ -42,7 +46,7 @@ class FitSnap {
   // the static ring when they surround it, and the part's faces along it its ring; the
   // correction orthogonal to the axis puts the part's ring centre (area-weighted centroid) on
   // the static ring's. One correction per axis (support = prism = the static walls), at most
-  // two. Cost: O(near static triangles + mover triangles).
+  // two. Cost: one tree query for the static faces near the part, O(those + mover triangles).
   std::vector<Correction> ring_centrings(const glm::dvec3& t, double reach) const;
   // The part's own round axes (unit, at most two; empty for a part with none), the seeds of
   // ring_centrings: a caller can skip the scan when none suits it.
@@ -67,28 +71,36 @@ class FitSnap {
     glm::dvec3 n;  // unit normal
     double h;      // n . x on the plane (mover: at rest)
   };
+  // A static face's world data and its flush partners, cached on first use.
   struct StaticTri {
-    Bounds box;            // world box
-    glm::dvec3 n{0.0};     // unit normal
+    Bounds box;                  // world box
+    glm::dvec3 n{0.0};           // unit normal
     double h = 0.0;
+    glm::dvec3 centroid{0.0};
+    double area = 0.0;
+    std::uint32_t first_partner = 0, partner_count = 0;  // mover faces antiparallel to it (in partners_)
     bool ok = false;  // not degenerate
   };
-  struct StaticPart {
-    Bounds bounds;
-    bool ready = false;
-    std::vector<StaticTri> tris;  // computed on first use: only parts near the mover pay
-  };
-  static std::int64_t cell_of(const glm::dvec3& n);  // 1e-4 grid cell of a unit normal
+  static std::int64_t cell_key(std::int64_t qx, std::int64_t qy, std::int64_t qz);  // 1e-3 grid cell
   void find_mover_axes();
-  const std::vector<StaticTri>& static_tris(std::size_t part) const;
+  const StaticTri& static_tri(std::uint32_t face) const;
+  // The static faces whose boxes come within `pad` of the part's box at t, by face id.
+  std::vector<std::uint32_t> faces_near(const glm::dvec3& t, double pad) const;
 
   const Scene& scene_;
   std::size_t part_;
+  const ExactStatic& others_;
+  double tolerance_ = 0.0;
+  double size_ = 1.0;  // the diagonal of the part's box
   std::vector<Plane> mover_planes_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> by_normal_;  // mover faces by normal cell
   std::vector<glm::dvec3> rest_;
+  Bounds rest_box_;                    // the part's box at rest
+  std::vector<Bounds> rest_tri_boxes_;  // its triangles' boxes at rest
   std::vector<glm::dvec3> mover_axes_;  // the part's round axes (find_mover_axes), best first
-  mutable std::vector<StaticPart> static_parts_;
+  mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
+  mutable std::vector<StaticTri> tris_;
+  mutable std::vector<std::uint32_t> partners_;
 };
 
 }  // namespace ofs

@@ -1,0 +1,21 @@
+// Work counters of the exact core, per thread: how many queries and triangle pairs a code
+// path costs (profiles, the drag step's breakdown, benchmarks). Counting costs a few increments.
+#pragma once
+#include <cstdint>
+
+namespace ofs {
+
+struct ExactStats {
+  std::uint64_t classify = 0;    // classify calls (every entry point, per-part ones included)
+  std::uint64_t toi = 0;         // time_of_impact calls (inside pop and back-out too)
+  std::uint64_t pairs = 0;       // triangle pairs whose boxes met, evaluated by a query
+  std::uint64_t slow_pairs = 0;  // of those, decided in intervals or exactly (the filter could not)
+  ExactStats operator-(const ExactStats& o) const {
+    return {classify - o.classify, toi - o.toi, pairs - o.pairs, slow_pairs - o.slow_pairs};
+  }
+};
+
+// This thread's counters since it started (never reset: take differences).
+ExactStats& exact_stats();
+
+}  // namespace ofs
