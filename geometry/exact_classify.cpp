@@ -224,7 +224,13 @@ bool candidates_penetrate(const ExactMover::Impl& m, const glm::dvec3& t, const 
 }  // namespace exact
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
-  return exact::classify_impl(mover.impl(), t, scene.impl());
+  const ExactStatic::Impl& s = scene.impl();
+  const std::uint64_t id = mover.impl().id;
+  for (const ExactStatic::Impl::Memo& e : s.memo)
+    if (e.mover == id && e.generation == s.generation && e.t == t) return e.relation;
+  const Relation r = exact::classify_impl(mover.impl(), t, s);
+  s.memo[s.memo_next++ % 8] = {id, s.generation, t, r};
+  return r;
 }
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,

@@ -207,9 +207,22 @@ struct ExactStatic::Impl {
   static constexpr std::uint32_t kMixed = 0xffffffffu;
   exact::Box bounds;                  // world box of everything (padded)
   double scale = 1.0;                 // max |coordinate| seen, for filter padding
+  // classify's memo of its last answers (the drag asks the same pose again within a step):
+  // keyed by the mover's id and the exact translation, valid while `generation` (bumped by
+  // every change of allowances, volume rules or ignored parts) is unchanged. Queries on one
+  // ExactStatic are not to run concurrently.
+  struct Memo {
+    std::uint64_t mover = 0, generation = 0;
+    glm::dvec3 t{0.0};
+    Relation relation = Relation::Separate;
+  };
+  mutable Memo memo[8];
+  mutable unsigned memo_next = 0;
+  std::uint64_t generation = 1;
 };
 
 struct ExactMover::Impl {
+  std::uint64_t id = 0;               // unique per mover made in this process (classify's memo)
   exact::TriSet set;                  // rest vertices (transform applied, translation not)
   std::vector<std::uint32_t> tri_index;  // triangle index within the part per set triangle
   bool closed = false;

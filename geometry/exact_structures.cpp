@@ -2,6 +2,7 @@
 // triangle sets (rest vertices, exact degeneracy filter, padded boxes) and their BVHs; plus
 // to_string(Relation) and face_plane.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -350,6 +351,8 @@ std::size_t ExactStatic::triangle_count() const { return impl_->set.tris.size();
 
 ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  static std::atomic<std::uint64_t> next_id{1};
+  m.id = next_id++;
   exact::append_part(part, m.set, &m.tri_index, m.shells, m.shell_of, m.closed_tris);
   m.closed = exact::part_closed(part);
   double scale = 0.0;

@@ -33,6 +33,7 @@ void ExactStatic::set_tolerance(double eps) {
     p.allowance = eps;
     p.volume_rules = true;
   }
+  ++impl_->generation;
 }
 
 void ExactStatic::set_allowance(std::size_t k, double r, bool volume_rules) {
@@ -40,6 +41,7 @@ void ExactStatic::set_allowance(std::size_t k, double r, bool volume_rules) {
   check_radius(r, "allowance");
   impl_->parts[k].allowance = r;
   impl_->parts[k].volume_rules = volume_rules;
+  ++impl_->generation;
 }
 
 double ExactStatic::allowance(std::size_t k) const {
@@ -55,6 +57,7 @@ bool ExactStatic::volume_rules(std::size_t k) const {
 void ExactStatic::ignore_part(std::size_t k, bool ignored) {
   if (k >= impl_->parts.size()) throw Error("exact static set: part " + std::to_string(k) + " out of range");
   impl_->parts[k].ignored = ignored;
+  ++impl_->generation;
 }
 
 Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
