@@ -8,9 +8,12 @@
 // Environment: OFS_BENCH_STEPS (events per drag, default 120; quick 8).
 #include <benchmark/benchmark.h>
 
+#include <functional>
+#include <optional>
 #include <string>
 
 #include "bench_common.h"
+#include "geometry/builtin_curved.h"
 #include "geometry/builtin_turned.h"
 #include "geometry/raycast.h"
 #include "geometry/scene_io.h"
@@ -51,6 +54,63 @@ void latency(benchmark::State& st, const std::string& part, glm::dvec3 press_wor
   st.counters["penetrating_steps"] = pen;
 }
 
+// Drags `part` of a generated scene along `path` (world points, the first pressed), `steps`
+// events in all, with the exact check; the latency counters of every drag's steps together
+// (several drags: one after the other, each from the scene as generated).
+struct DragPlan {
+  std::string part;
+  std::vector<glm::dvec3> path;  // world points: the press, then the cursor's way
+  std::optional<Camera> camera;  // else the scene's default camera
+};
+void latency_generated(benchmark::State& st, const std::function<Scene()>& make, const std::vector<DragPlan>& plans) {
+  GlContext::shared_headless();
+  const Scene scene = make();
+  Renderer renderer(scene);
+  const int steps = env_int("OFS_BENCH_STEPS", quick() ? 8 : 120);
+  const int per_drag = std::max(1, steps / static_cast<int>(plans.size()));
+  std::vector<DragStep> all;
+  double begin = 0.0;
+  int pen = 0;
+  for (auto _ : st)
+    for (const DragPlan& plan : plans) {
+      const Camera cam = plan.camera ? *plan.camera : scene.cameras.front();
+      std::vector<glm::dvec2> px;
+      for (const glm::dvec3& w : plan.path) px.push_back(pixel_of(cam, kVp, w));
+      const int between = std::max(0, per_drag / std::max<int>(1, static_cast<int>(px.size()) - 1) - 1);
+      DragResult r = run_drag(scene, renderer, scene.part_index(plan.part), cam, kVp, px, "ofs",
+                              CollisionCheck::Exact, between);
+      if (r.refused) {
+        st.SkipWithError(r.error.c_str());
+        return;
+      }
+      begin = std::max(begin, r.begin_ms);
+      for (const DragStep& s : r.steps) pen += s.relation == Relation::Penetrating;
+      all.insert(all.end(), r.steps.begin(), r.steps.end());
+    }
+  std::size_t tris = 0;
+  for (const Part& p : scene.parts) tris += p.triangle_count();
+  st.counters["begin_ms"] = begin;  // the slowest drag start
+  st.counters["triangles"] = double(tris);
+  step_counters(st, all);
+  st.counters["penetrating_steps"] = pen;
+}
+
+// The mover's top (where a user presses it) in the scene as generated.
+glm::dvec3 top_of(const Scene& s, const std::string& part) {
+  const Bounds b = s.part_bounds(s.part_index(part));
+  return {0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z)};
+}
+
+// Terrain rows: the mover pressed on its top and slid 1.2 m along +x over the bumps.
+void register_terrain(const char* name, int grid, const char* mover, int mover_tris) {
+  benchmark::RegisterBenchmark(name, [=](benchmark::State& st) {
+    auto make = [=] { return make_terrain_scene(grid, mover, mover_tris); };
+    const Scene probe = make();
+    const glm::dvec3 press = top_of(probe, "mover");
+    latency_generated(st, make, {{"mover", {press, press + glm::dvec3(1.2, 0.0, 0.0)}, std::nullopt}});
+  })->Iterations(1)->Unit(benchmark::kMillisecond);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,6 +141,34 @@ int main(int argc, char** argv) {
                                      latency(st, "pin-2", press, goal, c, "builtin:turned-assembly");
                                    })->Iterations(1)->Unit(benchmark::kMillisecond);
   }
+  // Curved and large scenes (issue 12): generated, float32 (geometry/builtin_curved.h).
+  register_terrain("latency/terrain-13k/ball/exact", 64, "ball", 4500);     // 8,960 + 4,480 triangles
+  register_terrain("latency/terrain-13k/torus/exact", 64, "torus", 4500);   // 8,960 + 4,608
+  register_terrain("latency/terrain-100k/ball/exact", 221, "ball", 4500);   // 100,334 + 4,480
+  register_terrain("latency/terrain-100k/torus/exact", 221, "torus", 4500);
+  register_terrain("latency/terrain-1m/ball/exact", 705, "ball", 4500);     // one static part of 1,002,510
+  register_terrain("latency/mover-10k/terrain/exact", 64, "ball", 10000);
+  register_terrain("latency/mover-100k/terrain/exact", 64, "ball", 100000);
+  benchmark::RegisterBenchmark("latency/channel/rounded/exact", [](benchmark::State& st) {
+    // The ball pressed on its top and led along the channel's centre line (0 to 90 deg).
+    std::vector<glm::dvec3> path;
+    for (double a = 0.0; a <= 90.0; a += 7.5) path.push_back(channel_point(a) + glm::dvec3(0.0, 0.06, 0.0));
+    latency_generated(st, make_channel_scene, {{"ball", path, std::nullopt}});
+  })->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("latency/turned-assembly-100k/pins/exact", [](benchmark::State& st) {
+    // 54 fits (~100k triangles): pins 2, 27 and 53, each from beside its block over the next
+    // block's hole, seen from close by (the view a user zooms to).
+    TurnedFitInfo info;
+    make_turned_assembly(54, {0.3, 0.2, 0.9}, 20.0, &info);
+    const glm::dmat3 R = info.rotation;
+    std::vector<DragPlan> plans;
+    for (int k : {2, 27, 53}) {
+      const double x0 = 0.1 * (k - 1);
+      const glm::dvec3 press = R * glm::dvec3(x0 + 0.025, 0.056, 0.0), goal = R * glm::dvec3(x0 + 0.1, 0.056, 0.0);
+      plans.push_back({"pin-" + std::to_string(k), {press, goal}, auto_camera(R * glm::dvec3(x0 + 0.05, 0.03, 0.0), 0.12, kVp)});
+    }
+    latency_generated(st, [] { return make_turned_assembly(54); }, plans);
+  })->Iterations(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("latency/step-linkrods/part/exact", [](benchmark::State& st) {
     const std::string path = "/usr/share/opencascade/data/step/linkrods.step";
     Scene s;

@@ -60,6 +60,11 @@ class ExactStatic {
   bool volume_rules(std::size_t k) const;
   // Leaves part k out of every query (as if it were not in the set), or brings it back.
   void ignore_part(std::size_t k, bool ignored = true);
+  // The cheap certificates that let time of impact and classify skip triangle pairs (a
+  // triangle's plane with the other side's vertices beyond it, or within the allowance of it;
+  // flat-node slabs; exact_toi.cpp, exact_classify.cpp). On by default; every answer is the
+  // same without them (tests compare), only slower.
+  void set_pair_certificates(bool on);
   // Global face ids of the set's (non-degenerate, not ignored) triangles whose world boxes
   // meet the closed box [lo, hi], in no particular order. Cost: one walk of the tree's nodes
   // that meet the box (the near-field queries of the drag's fit snap).

@@ -140,7 +140,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     // Once this part (one shell each) or this pair of shells has touched, a pair matters only
     // for penetration evidence: one cheaply certified clear at the part's allowance is skipped
     // (a face resting on a face in a general orientation: many pairs in contact).
-    if (touched[pi] &&
+    if (s.certificates && touched[pi] &&
         ((m.shells.size() <= 1 && part.shell_count <= 1) ||
          (!touched_shells.empty() && touched_shells.back() == std::make_pair(m.shell_of[mt], s.shell_of[ut]))) &&
         pair_clear_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, part.allowance))

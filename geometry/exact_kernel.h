@@ -217,6 +217,7 @@ struct ExactStatic::Impl {
     Relation relation = Relation::Separate;
   };
   mutable Memo memo[8];
+  bool certificates = true;  // ExactStatic::set_pair_certificates
   mutable unsigned memo_next = 0;
   std::uint64_t generation = 1;
 };

@@ -6,7 +6,8 @@
 namespace ofs {
 
 struct ExactStats {
-  std::uint64_t classify = 0;    // classify calls (every entry point, per-part ones included)
+  std::uint64_t classify = 0;    // classify evaluations: calls (memo hits excepted) and the
+                                 // verifications inside time of impact, pop and back-out
   std::uint64_t toi = 0;         // time_of_impact calls (inside pop and back-out too)
   std::uint64_t pairs = 0;       // triangle pairs whose boxes met, evaluated by a query
   std::uint64_t slow_pairs = 0;  // of those, decided in intervals or exactly (the filter could not)

@@ -200,7 +200,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   double min_r = HUGE_VAL;
   for (std::size_t pi = 0; pi < c.s.parts.size(); ++pi)
     if (!apart[pi] && c.s.parts[pi].tri_count > 0) min_r = std::min(min_r, c.s.parts[pi].allowance);
-  const bool cull = until == ImpactUntil::FirstPenetration && min_r > 0.0 && min_r < HUGE_VAL;
+  const bool cull = c.s.certificates && until == ImpactUntil::FirstPenetration && min_r > 0.0 && min_r < HUGE_VAL;
   const double cull_err = 1e-13 * (c.m.scale + max_abs(t0) + c.s.scale);
   auto culled = [&](std::uint32_t i, std::uint32_t j) {
     const NodeSlab& sa = c.m.set.slabs[i];
@@ -348,9 +348,11 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (apart_node(it.j)) continue;
     if (cull && culled(it.i, it.j)) continue;
     if (na.count && nb.count) {
-      if (leaves_apart(it.i, it.j)) continue;
-      unsigned mmask, umask;
-      plane_masks(na, nb, mmask, umask);
+      unsigned mmask = 0, umask = 0;
+      if (c.s.certificates) {
+        if (leaves_apart(it.i, it.j)) continue;
+        plane_masks(na, nb, mmask, umask);
+      }
       for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
         for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
           if ((mmask >> (x - na.first) & 1u) || (umask >> (y - nb.first) & 1u)) continue;

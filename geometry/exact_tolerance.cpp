@@ -54,6 +54,11 @@ bool ExactStatic::volume_rules(std::size_t k) const {
   return impl_->parts[k].volume_rules;
 }
 
+void ExactStatic::set_pair_certificates(bool on) {
+  impl_->certificates = on;
+  ++impl_->generation;
+}
+
 void ExactStatic::ignore_part(std::size_t k, bool ignored) {
   if (k >= impl_->parts.size()) throw Error("exact static set: part " + std::to_string(k) + " out of range");
   impl_->parts[k].ignored = ignored;

@@ -1,0 +1,163 @@
+// The cheap pair certificates of time of impact and classify (ExactStatic::set_pair_certificates:
+// a triangle's plane with the other leaf beyond it or within the allowance of it, flat-node
+// slabs, classify's clear pairs) never change an answer: on float32 data in general
+// orientations (turned fits resting on a tilted face, a ball on a bumpy terrain, a stored press
+// fit) and on exact grid data, every classify and time of impact agrees bit for bit with the
+// same query without them. Also the near-face query and the work counters the drag reports.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geometry/builtin_curved.h"
+#include "geometry/builtin_scenes.h"
+#include "geometry/builtin_turned.h"
+#include "geometry/exact.h"
+#include "geometry/exact_stats.h"
+#include "geometry/sanitizer.h"
+#include "geometry/tolerance.h"
+
+using namespace ofs;
+
+namespace {
+
+struct Queries {
+  Scene scene;
+  std::size_t part = 0;
+  std::unique_ptr<ExactMover> mover;
+  std::unique_ptr<ExactStatic> with, without;  // certificates on / off
+};
+
+Queries setup(Scene s, const std::string& part, std::optional<double> eps = std::nullopt) {
+  Queries u;
+  u.scene = std::move(s);
+  u.part = u.scene.part_index(part);
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < u.scene.parts.size(); ++i)
+    if (i != u.part) others.push_back(i);
+  u.mover = std::make_unique<ExactMover>(u.scene.parts[u.part]);
+  u.with = std::make_unique<ExactStatic>(u.scene, others);
+  u.without = std::make_unique<ExactStatic>(u.scene, others);
+  u.without->set_pair_certificates(false);
+  const double e = eps ? *eps : default_tolerance(u.scene);
+  for (ExactStatic* st : {u.with.get(), u.without.get()}) {
+    st->set_tolerance(e);
+    allow_stored_interference(*u.mover, u.scene.parts[u.part].translation, *st, e);
+  }
+  return u;
+}
+
+void expect_same(const Impact& a, const Impact& b, const std::string& what) {
+  ASSERT_EQ(a.hit, b.hit) << what;
+  if (!a.hit) return;
+  EXPECT_EQ(a.s, b.s) << what;
+  EXPECT_EQ(a.translation, b.translation) << what;
+  EXPECT_EQ(a.relation, b.relation) << what;
+  EXPECT_EQ(a.static_face, b.static_face) << what;
+  EXPECT_EQ(a.mover_face, b.mover_face) << what;
+  EXPECT_EQ(a.normal, b.normal) << what;
+}
+
+// Random poses around the part's rest (and around where it first touches going down `down`),
+// random directions and lengths: classify and both time-of-impact modes agree.
+void compare(Queries& u, const glm::dvec3& down, double size, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const glm::dvec3 rest = u.scene.parts[u.part].translation;
+  std::vector<glm::dvec3> bases{rest};
+  const Impact land = time_of_impact(*u.mover, rest, down, 0.0, 10.0 * size, *u.without, ImpactUntil::FirstPenetration);
+  if (land.hit) bases.push_back(land.translation);
+  int hits = 0;
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 base = bases[k % bases.size()];
+    // Offsets from ulps to a tenth of the part: resting, grazing and crossing poses.
+    const double mag = size * std::pow(10.0, -1.0 - 7.0 * (0.5 + 0.5 * uni(rng)));
+    const glm::dvec3 t = base + mag * glm::dvec3(uni(rng), uni(rng), uni(rng));
+    const std::string what = "pose " + std::to_string(k);
+    ASSERT_EQ(classify(*u.mover, t, *u.with), classify(*u.mover, t, *u.without)) << what;
+    glm::dvec3 d(uni(rng), uni(rng), uni(rng));
+    if (k % 4 == 0) d = down + 0.1 * d;                       // into the support
+    if (k % 4 == 1) d -= glm::dot(d, down) * down / glm::dot(down, down);  // along it
+    d *= size * (k % 3 == 0 ? 1e-6 : 0.3);                    // a nudge, or a long sweep
+    if (classify(*u.mover, t, *u.without) == Relation::Penetrating) continue;
+    for (ImpactUntil until : {ImpactUntil::FirstTouch, ImpactUntil::FirstPenetration}) {
+      const Impact a = time_of_impact(*u.mover, t, d, 0.0, 1.0, *u.with, until);
+      const Impact b = time_of_impact(*u.mover, t, d, 0.0, 1.0, *u.without, until);
+      expect_same(a, b, what + (until == ImpactUntil::FirstTouch ? " touch" : " penetration"));
+      hits += a.hit;
+    }
+  }
+  EXPECT_GT(hits, n / 4) << "the poses should meet the scene often";
+}
+
+const int kPoses = kAddressSanitizer ? 40 : 160;
+
+}  // namespace
+
+TEST(PairCertificates, TurnedPinOnATiltedFloat32FaceAgreesWithoutThem) {
+  TurnedFitInfo info;
+  for (double turn : {20.0, 37.0}) {
+    TurnedFitParams p;
+    p.turn_deg = turn;
+    Queries u = setup(make_turned_fit(p, &info), "pin");
+    compare(u, -info.axis, 0.03, kPoses, 7u + static_cast<unsigned>(turn));
+  }
+}
+
+TEST(PairCertificates, StoredPressFitAgreesWithoutThem) {
+  // turned-pin-stored: the pin seated 0.4% oversize (the allowance is its depth + eps).
+  Queries u = setup(make_builtin_scene("turned-pin-stored"), "pin");
+  compare(u, glm::dvec3(0, -1, 0), 0.03, kPoses, 11u);
+}
+
+TEST(PairCertificates, BallOnABumpyTerrainAgreesWithoutThem) {
+  Queries u = setup(make_terrain_scene(32, "ball", 800), "mover");
+  compare(u, glm::dvec3(0, -1, 0), 0.2, kPoses, 13u);
+}
+
+TEST(PairCertificates, ExactGridDataAtZeroToleranceAgreesWithoutThem) {
+  Queries u = setup(make_builtin_scene("bolt-plate"), "bolt", 0.0);
+  compare(u, glm::dvec3(0, -1, 0), 0.02, kPoses, 17u);
+}
+
+TEST(FacesNear, ReturnsEveryFaceWhoseBoxMeetsTheQuery) {
+  const Scene s = make_builtin_scene("turned-assembly");
+  std::vector<std::size_t> all;
+  for (std::size_t i = 1; i < s.parts.size(); ++i) all.push_back(i);  // all but the floor
+  const ExactStatic st(s, all);
+  const glm::dvec3 lo(0.08, 0.05, -0.02), hi(0.12, 0.07, 0.01);
+  std::vector<std::uint32_t> got = st.faces_near(lo, hi);
+  std::sort(got.begin(), got.end());
+  ASSERT_FALSE(got.empty());
+  std::size_t expected = 0;
+  for (std::size_t pi : all) {
+    const Part& p = s.parts[pi];
+    for (std::size_t k = 0; k < p.triangle_count(); ++k) {
+      Bounds b;
+      for (int c = 0; c < 3; ++c) b.add(p.world_vertex(p.mesh.triangles[k][c]));
+      const bool meets = b.min.x <= hi.x && lo.x <= b.max.x && b.min.y <= hi.y && lo.y <= b.max.y &&
+                         b.min.z <= hi.z && lo.z <= b.max.z;
+      const std::uint32_t f = p.first_face + static_cast<std::uint32_t>(k);
+      if (meets) {
+        ++expected;
+        EXPECT_TRUE(std::binary_search(got.begin(), got.end(), f)) << "face " << f << " missing";
+      }
+    }
+  }
+  // Only boxes padded by rounding are added: nothing far away.
+  EXPECT_LE(got.size(), expected + expected / 10 + 4);
+  for (std::uint32_t f : got) EXPECT_NE(s.face(f).part, 0u) << "the floor is not in the set";
+}
+
+TEST(ExactStats, CountQueriesAndPairs) {
+  Queries u = setup(make_builtin_scene("bolt-plate"), "bolt", 0.0);
+  const ExactStats a = exact_stats();
+  classify(*u.mover, glm::dvec3(0.0), *u.without);
+  EXPECT_EQ((exact_stats() - a).classify, 1u);
+  classify(*u.mover, glm::dvec3(0.0), *u.without);  // the same pose again: the memo answers
+  EXPECT_EQ((exact_stats() - a).classify, 1u);
+  time_of_impact(*u.mover, glm::dvec3(0.0), {0, -1, 0}, 0.0, 0.01, *u.without);
+  const ExactStats d = exact_stats() - a;
+  EXPECT_EQ(d.toi, 1u);
+  EXPECT_GT(d.pairs, 0u);
+  EXPECT_LE(d.slow_pairs, d.pairs);
+}
