@@ -4,7 +4,12 @@
 // For each: completed (1 if the part reached the scenario's target pose, 0 if not), the
 // number of steps whose exact classification was Penetrating, and the time per step.
 // Only `ofs` consults the collision check; the other techniques give the same poses with either
-// check (they are run anyway, so that the table is complete). A session that refuses the check
+// check (they are run anyway, so that the table is complete). fb_decided_steps: the steps whose
+// collision question the framebuffer check's image answered, "collision" or "free" alike
+// (framebuffer_check_tally().by_image over the drag; an ofs step asks the check at most once,
+// and a row with more check calls than steps is reported as an error). Not counted: steps that never ask the check (exact rows, the other
+// techniques, ofs steps that a channel or fit move ends before the check) and answers of the
+// check's CPU box pre-check. A session that refuses the check
 // is reported as an error. Environment: OFS_BENCH_BETWEEN (interpolated events between path
 // points, default 30; quick 1; quick mode also runs only
 // four scenarios with ofs and visible).
@@ -15,6 +20,7 @@
 #include <string>
 
 #include "bench_common.h"
+#include "src/core/collision_check.h"
 #include "src/core/scenarios.h"
 
 using namespace ofs;
@@ -33,9 +39,20 @@ void run(benchmark::State& st, const Scenario& sc, const std::string& technique,
   const std::size_t part = scene.part_index(sc.part);
   const int between = env_int("OFS_BENCH_BETWEEN", quick() ? 1 : 30);
   DragResult r;
-  for (auto _ : st) r = run_drag(scene, renderer, part, cam, kVp, path, technique, check, between);
+  FramebufferCheckTally fb;  // framebuffer check calls during the (last) drag
+  for (auto _ : st) {
+    const FramebufferCheckTally before = framebuffer_check_tally();
+    r = run_drag(scene, renderer, part, cam, kVp, path, technique, check, between);
+    const FramebufferCheckTally after = framebuffer_check_tally();
+    fb = {after.queries - before.queries, after.by_image - before.by_image};
+  }
   if (r.refused) {
     st.SkipWithError(r.error.c_str());
+    return;
+  }
+  // fb_decided_steps counts image answers; they are steps only while a step asks at most once.
+  if (fb.queries > r.steps.size()) {
+    st.SkipWithError("the framebuffer check was asked more than once per step: fb_decided_steps would count queries");
     return;
   }
   int pen = 0;
@@ -45,6 +62,7 @@ void run(benchmark::State& st, const Scenario& sc, const std::string& technique,
   st.counters["completed"] = sc.done(scene, part, r.final_translation, last) ? 1 : 0;
   st.counters["penetrating_steps"] = pen;
   st.counters["mean_step_ms"] = r.steps.empty() ? 0 : sum / double(r.steps.size());
+  st.counters["fb_decided_steps"] = double(fb.by_image);
   step_counters(st, r.steps);
 }
 

@@ -234,6 +234,7 @@ bool FramebufferCollision::penetrating(std::size_t moving_part, const glm::dvec3
   if (glGetError() != GL_NO_ERROR) throw Error("framebuffer collision: OpenGL error during the test");
   last_.samples_mover_edges = s1;
   last_.samples_static_edges = s2;
+  last_.decided_by = d1 || d2 ? Decision::Image : Decision::NoSolid;
   return s1 + s2 > 0;
 }
 

@@ -80,12 +80,22 @@ class FramebufferCollision {
   bool penetrating(std::size_t moving_part, const glm::dvec3& translation,
                    const std::vector<std::size_t>& static_parts);
 
+  // Which path gave the answer of a penetrating() call (Stats::decided_by):
+  //  BoxPreCheck: the CPU broad phase (step 0): no static part's box overlaps M's box grown by
+  //               a pixel (or M has no vertices); answered false, no GL work.
+  //  NoSolid:     boxes overlap but neither direction can run (no closed part among them and
+  //               M open); answered false, no image pass.
+  //  Image:       at least one image direction ran; the answer is its sample counts' (true or
+  //               false). Only these answers depend on the GPU image.
+  enum class Decision { BoxPreCheck, NoSolid, Image };
+
   // Diagnostics of the last query.
   struct Stats {
     std::uint64_t samples_mover_edges = 0;   // edge pixels of M found inside S
     std::uint64_t samples_static_edges = 0;  // edge pixels of S found inside M (0 if not run)
     int static_parts_drawn = 0;              // after the broad phase
-    double pixel_size = 0.0;                 // world size of one pixel (0: no GL pass ran)
+    double pixel_size = 0.0;                 // world size of one pixel (0: the broad phase decided)
+    Decision decided_by = Decision::BoxPreCheck;
   };
   const Stats& last() const { return last_; }
 

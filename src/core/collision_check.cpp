@@ -13,8 +13,17 @@ FramebufferCollisionChecker::FramebufferCollisionChecker(Renderer& renderer, con
   fb_.set_view_direction(view_direction);
 }
 
+namespace {
+thread_local FramebufferCheckTally tally;
+}  // namespace
+
+FramebufferCheckTally framebuffer_check_tally() { return tally; }
+
 Relation FramebufferCollisionChecker::relation(const glm::dvec3& t) {
-  return fb_.penetrating(part_, t, statics_) ? Relation::Penetrating : Relation::Separate;
+  const bool pen = fb_.penetrating(part_, t, statics_);
+  ++tally.queries;
+  if (fb_.last().decided_by == FramebufferCollision::Decision::Image) ++tally.by_image;
+  return pen ? Relation::Penetrating : Relation::Separate;
 }
 
 std::unique_ptr<CollisionChecker> make_collision_checker(CollisionCheck check, const ExactMover& mover,

@@ -3,6 +3,7 @@
 // framebuffer check of the paper's reference [11] (render/framebuffer_collision.h).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -57,6 +58,17 @@ class FramebufferCollisionChecker final : public CollisionChecker {
   std::size_t part_;
   std::vector<std::size_t> statics_;
 };
+
+// A tally of FramebufferCollisionChecker::relation calls made on this thread (by every such
+// checker, since the thread started), by the path that decided each one
+// (FramebufferCollision::Stats::decided_by). For callers that cannot reach a checker, such as a
+// DragSession's private one: benchmarks/bench_task.cpp takes the difference over one drag (its
+// fb_decided_steps). Never reset; take differences. The exact checker does not count here.
+struct FramebufferCheckTally {
+  std::uint64_t queries = 0;   // relation() calls
+  std::uint64_t by_image = 0;  // of which an image pass gave the answer (Decision::Image)
+};
+FramebufferCheckTally framebuffer_check_tally();
 
 // The checker for `check`: Exact wraps (mover, statics); Framebuffer makes a
 // FramebufferCollisionChecker for (renderer, scene, part, all other parts, view direction,
