@@ -1,6 +1,7 @@
 // Accuracy of the collision checks against the exact classification, on the seeded pose set
 // near contact (benchmarks/bench_common.h): false-positive / false-negative counts and rates
-// of the framebuffer test at 256^2 .. 2048^2 and of FCL collide(), overall and per category;
+// of the framebuffer test at 256^2 .. 2048^2 and of FCL collide() (behind the exact check's
+// whole-scene box pre-check, bench_common.h FclScene), overall and per category;
 // and the exact classification itself checked against the brute-force Epeck reference
 // (geometry/exact_reference.h) on a subsample.
 // Positives = poses the exact check calls Penetrating; a false positive is a Separate or Contact
@@ -39,6 +40,9 @@ struct Results {
   double ref_ms = 0;
   int poses = 0;
   std::map<std::string, double> total_ms;  // method -> time over all poses
+  // FCL behind the exact check's box pre-check: poses it answered, and those on which FCL's own
+  // answer (asked untimed, without the pre-check) differs (must be 0: the pre-check is sound).
+  int fcl_precheck_exits = 0, fcl_precheck_changed = 0;
   // framebuffer methods: separated poses by exact gap in pixels, and those called collisions
   std::map<std::string, std::map<std::string, int>> gap_poses, gap_fp;
 };
@@ -75,6 +79,8 @@ const Results& results() {
 #if OFS_HAVE_FCL
     std::vector<std::unique_ptr<FclScene>> fcl;
     for (const Scene& s : ps.scenes) fcl.push_back(std::make_unique<FclScene>(s));
+    std::vector<FclScene::Query> fclq;
+    for (const Subject& s : ps.subjects) fclq.push_back(fcl[s.scene]->query(s.part, s.statics));
     out.methods.push_back("fcl");
 #endif
     auto count = [&](const std::string& method, const Pose& p, bool collided) {
@@ -118,10 +124,16 @@ const Results& results() {
         }
       }
 #if OFS_HAVE_FCL
+      FclScene& f = *fcl[s.scene];
+      const std::size_t exits = f.precheck_exits;
       const auto tq = Clock::now();
-      const bool hit = fcl[s.scene]->collide(ps.scenes[s.scene], s.part, p.t, s.statics);
+      const bool hit = f.collide(fclq[p.subject], p.t);
       out.total_ms["fcl"] += ms_since(tq);
       count("fcl", p, hit);
+      if (f.precheck_exits != exits) {
+        out.fcl_precheck_exits++;
+        if (f.collide(fclq[p.subject], p.t, false) != hit) out.fcl_precheck_changed++;
+      }
 #endif
       if ((i + 1) % 500 == 0)
         std::fprintf(stderr, "  checked %zu / %zu poses (%.0f s)\n", i + 1, ps.poses.size(), ms_since(t0) / 1000);
@@ -167,6 +179,10 @@ void report_tally(benchmark::State& st, const std::string& method, const std::st
   st.counters["contact_fp"] = t.contact_fp;
   if (cat == "all" && r.total_ms.count(method) && r.poses)
     st.counters["mean_ms_per_pose"] = r.total_ms.at(method) / r.poses;
+  if (cat == "all" && method == "fcl") {
+    st.counters["precheck_exits"] = r.fcl_precheck_exits;
+    st.counters["precheck_changed"] = r.fcl_precheck_changed;
+  }
 }
 
 void report_gap(benchmark::State& st, const std::string& method, const std::string& bin) {

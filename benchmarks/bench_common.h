@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -78,9 +79,14 @@ inline double quantile(std::vector<double> v, double q) {
 inline double median(const std::vector<double>& v) { return quantile(v, 0.5); }
 
 // Records the GL renderer and FCL availability in the JSON context ("gl_renderer", "fcl").
-inline void add_context() {
-  benchmark::AddCustomContext("gl_renderer", GlContext::shared_headless().description());
+// gl = false: a program that renders nothing (bench_exact) leaves the GL renderer out.
+inline void add_context(bool gl = true) {
+  if (gl) benchmark::AddCustomContext("gl_renderer", GlContext::shared_headless().description());
+#if OFS_HAVE_FCL && defined(FCL_VERSION)
+  benchmark::AddCustomContext("fcl", FCL_VERSION);
+#else
   benchmark::AddCustomContext("fcl", OFS_HAVE_FCL ? "0.7" : "absent");
+#endif
   benchmark::AddCustomContext("quick", quick() ? "1" : "0");
 }
 
@@ -305,15 +311,40 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
   return r;
 }
 
-// Sets step-latency counters on a benchmark: median / p95 of total_ms and the breakdown medians.
-inline void step_counters(benchmark::State& st, const std::vector<DragStep>& steps, const std::string& prefix = "") {
-  std::vector<double> total, back, surf, move, check;
-  for (const DragStep& s : steps) {
+// Whether each step moved the part: its translation (since the press) differs from the previous
+// step's, the first step's from the press pose (zero). drag_starts: indices into `steps` where a
+// further drag begins (steps of several drags in one list), compared with zero too.
+inline std::vector<bool> moved_flags(const std::vector<DragStep>& steps,
+                                     const std::vector<std::size_t>& drag_starts = {}) {
+  std::vector<bool> moved(steps.size(), false);
+  glm::dvec3 prev(0.0);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (std::find(drag_starts.begin(), drag_starts.end(), i) != drag_starts.end()) prev = glm::dvec3(0.0);
+    moved[i] = steps[i].translation != prev;
+    prev = steps[i].translation;
+  }
+  return moved;
+}
+
+// Sets step-latency counters on a benchmark: median / p95 / p99 / max of total_ms and the
+// breakdown medians over every step; the same over the steps that moved the part only
+// (moved_steps, moved_median_ms, moved_p95_ms, moved_p99_ms, moved_max_ms; the times are left
+// out when no step moved, so that a report cannot read a drag that went nowhere as fast); and
+// every step's time and whether it moved (step_ms_NNN, step_moved_NNN, NNN = the step's index,
+// zero-padded to at least 3 digits), from which the report draws its histograms.
+// drag_starts: see moved_flags.
+inline void step_counters(benchmark::State& st, const std::vector<DragStep>& steps, const std::string& prefix = "",
+                          const std::vector<std::size_t>& drag_starts = {}) {
+  std::vector<double> total, back, surf, move, check, moved_total;
+  const std::vector<bool> moved = moved_flags(steps, drag_starts);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const DragStep& s = steps[i];
     total.push_back(s.timings.total_ms);
     back.push_back(s.timings.back_render_ms);
     surf.push_back(s.timings.surface_ms);
     move.push_back(s.timings.move_ms);
     check.push_back(s.timings.check_ms);
+    if (moved[i]) moved_total.push_back(s.timings.total_ms);
   }
   st.counters[prefix + "steps"] = double(steps.size());
   st.counters[prefix + "step_median_ms"] = steps.empty() ? 0 : median(total);
@@ -324,41 +355,156 @@ inline void step_counters(benchmark::State& st, const std::vector<DragStep>& ste
   st.counters[prefix + "surface_ms"] = steps.empty() ? 0 : median(surf);
   st.counters[prefix + "move_ms"] = steps.empty() ? 0 : median(move);
   st.counters[prefix + "check_ms"] = steps.empty() ? 0 : median(check);
+  st.counters[prefix + "moved_steps"] = double(moved_total.size());
+  if (!moved_total.empty()) {
+    st.counters[prefix + "moved_median_ms"] = median(moved_total);
+    st.counters[prefix + "moved_p95_ms"] = quantile(moved_total, 0.95);
+    st.counters[prefix + "moved_p99_ms"] = quantile(moved_total, 0.99);
+    st.counters[prefix + "moved_max_ms"] = *std::max_element(moved_total.begin(), moved_total.end());
+  }
+  const std::size_t width = std::max<std::size_t>(3, std::to_string(steps.empty() ? 0 : steps.size() - 1).size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    std::string idx = std::to_string(i);
+    idx.insert(0, width - idx.size(), '0');
+    st.counters[prefix + "step_ms_" + idx] = steps[i].timings.total_ms;
+    st.counters[prefix + "step_moved_" + idx] = moved[i] ? 1 : 0;
+  }
+}
+
+// The whole-scene box pre-check of the exact check (geometry/exact_classify.cpp: the mover's
+// world box, padded by 1e-12 of the coordinates' scale, against the static set's box), for
+// timing other checks behind the same test: false when the closed boxes are apart, so that
+// nothing can touch. lo/hi: the mover's box at rest (translation not applied); slo/shi: the
+// static side's world box.
+struct Box3 {
+  glm::dvec3 lo{std::numeric_limits<double>::infinity()}, hi{-std::numeric_limits<double>::infinity()};
+  void add(const glm::dvec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void add(const Box3& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
+  Box3 shifted(const glm::dvec3& t) const { return {lo + t, hi + t}; }
+  double scale() const {
+    return std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x), std::abs(hi.y), std::abs(hi.z)});
+  }
+};
+inline bool box_precheck_meets(const Box3& mover_rest, double mover_scale, const glm::dvec3& t, const Box3& statics,
+                               double statics_scale) {
+  const double at = std::max({std::abs(t.x), std::abs(t.y), std::abs(t.z)});
+  const double pad = 1e-12 * std::max(mover_scale + at, statics_scale) + 1e-300;
+  const Box3 m = mover_rest.shifted(t);
+  for (int k = 0; k < 3; ++k)
+    if (m.lo[k] - pad > statics.hi[k] || statics.lo[k] > m.hi[k] + pad) return false;
+  return true;
 }
 
 #if OFS_HAVE_FCL
-// FCL 0.7 (OBBRSS BVHs) for every part of a scene, at rest; queries place the mover at t.
+// FCL 0.7 (OBBRSS BVHs) for every part of a scene, each a collision object made once (as the
+// exact structures are): statics at their translations, the mover's transform set per query.
+// A query collides the mover with each static part in turn (stopping at the first collision):
+// on the realistic pose set that layout is FCL's faster one (against one merged BVH over the
+// statics, OFS_BENCH_FCL_LAYOUT=merged: slower at the median, the same at p95), so the default
+// does not favour the exact check.
 struct FclScene {
   std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> placed;  // part i at its translation
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> moving;  // part i, moved per query
+  std::vector<Box3> rest;   // part i's vertices at rest (translation not applied)
+  std::vector<Box3> world;  // ... at its translation
   explicit FclScene(const Scene& s) {
     for (const Part& p : s.parts) {
+      parts_.push_back(&p);
       auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       std::vector<fcl::Vector3d> v;
-      for (const auto& w : p.world_vertices_at_rest()) v.emplace_back(w.x, w.y, w.z);
+      Box3 r, w;
+      for (const auto& x : p.world_vertices_at_rest()) {
+        v.emplace_back(x.x, x.y, x.z);
+        r.add(x);
+        w.add(x + p.translation);
+      }
       std::vector<fcl::Triangle> tr;
       for (const auto& t : p.mesh.triangles) tr.emplace_back(t.x, t.y, t.z);
       m->beginModel(int(tr.size()), int(v.size()));
       m->addSubModel(v, tr);
       m->endModel();
       models.push_back(m);
+      fcl::Transform3d ts = fcl::Transform3d::Identity();
+      ts.translation() = fcl::Vector3d(p.translation.x, p.translation.y, p.translation.z);
+      placed.push_back(std::make_unique<fcl::CollisionObjectd>(m, ts));
+      moving.push_back(std::make_unique<fcl::CollisionObjectd>(m, fcl::Transform3d::Identity()));
+      rest.push_back(r);
+      world.push_back(w);
     }
   }
-  // fcl::collide of the mover at t against each static part at its translation.
-  bool collide(const Scene& s, std::size_t part, const glm::dvec3& t, const std::vector<std::size_t>& statics) const {
+  // A query's fixed side, prepared once (as ExactStatic is): the statics, their world box, and
+  // (OFS_BENCH_FCL_LAYOUT=merged) one BVH over all their triangles at their translations.
+  struct Query {
+    std::size_t part = 0;
+    std::vector<std::size_t> statics;
+    Box3 statics_box;
+    double mover_scale = 0, statics_scale = 0;
+    std::unique_ptr<fcl::CollisionObjectd> merged;
+  };
+  Query query(std::size_t part, const std::vector<std::size_t>& statics) const {
+    Query q;
+    q.part = part;
+    q.statics = statics;
+    for (std::size_t i : statics) q.statics_box.add(world[i]);
+    q.mover_scale = rest[part].scale();
+    q.statics_scale = q.statics_box.scale();
+    const char* layout = std::getenv("OFS_BENCH_FCL_LAYOUT");
+    if (layout && std::string(layout) == "merged") {
+      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Vector3d> v;
+      std::vector<fcl::Triangle> tr;
+      for (std::size_t i : statics) {
+        const Part& p = *parts_[i];
+        const std::size_t base = v.size();
+        for (const auto& x : p.world_vertices_at_rest()) {
+          const glm::dvec3 w = x + p.translation;
+          v.emplace_back(w.x, w.y, w.z);
+        }
+        for (const auto& t : p.mesh.triangles) tr.emplace_back(base + t.x, base + t.y, base + t.z);
+      }
+      m->beginModel(int(tr.size()), int(v.size()));
+      m->addSubModel(v, tr);
+      m->endModel();
+      q.merged = std::make_unique<fcl::CollisionObjectd>(m, fcl::Transform3d::Identity());
+    }
+    return q;
+  }
+  // Counts of the pre-check's early answers (a box apart) over this scene's queries.
+  std::size_t precheck_exits = 0;
+  // fcl::collide of the mover at t against each static part; with `precheck`, first the exact
+  // check's whole-scene box pre-check (box_precheck_meets), so that both are timed alike.
+  bool collide(const Query& q, const glm::dvec3& t, bool precheck = true) {
+    if (precheck && !box_precheck_meets(rest[q.part], q.mover_scale, t, q.statics_box, q.statics_scale)) {
+      ++precheck_exits;
+      return false;
+    }
     fcl::Transform3d tm = fcl::Transform3d::Identity();
     tm.translation() = fcl::Vector3d(t.x, t.y, t.z);
-    fcl::CollisionObjectd mo(models[part], tm);
-    for (std::size_t i : statics) {
-      fcl::Transform3d ts = fcl::Transform3d::Identity();
-      const glm::dvec3 o = s.parts[i].translation;
-      ts.translation() = fcl::Vector3d(o.x, o.y, o.z);
-      fcl::CollisionObjectd so(models[i], ts);
+    fcl::CollisionObjectd& mo = *moving[q.part];
+    mo.setTransform(tm);
+    mo.computeAABB();
+    if (q.merged) {
       fcl::CollisionRequestd req;
       fcl::CollisionResultd res;
-      if (fcl::collide(&mo, &so, req, res) > 0 || res.isCollision()) return true;
+      return fcl::collide(&mo, q.merged.get(), req, res) > 0 || res.isCollision();
+    }
+    for (std::size_t i : q.statics) {
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      if (fcl::collide(&mo, placed[i].get(), req, res) > 0 || res.isCollision()) return true;
     }
     return false;
   }
+
+ private:
+  std::vector<const Part*> parts_;
 };
 #endif
 

@@ -1,23 +1,34 @@
-// Exact core benchmarks: classify and time_of_impact (FirstTouch, and FirstPenetration slides
-// from a resting contact) for a ~10k-triangle mover against a ~100k-triangle scene near
-// contact (gap 1e-3, gap 0, penetration 1e-3) and for builtin:lounge;
-// the same poses through FCL 0.7 collide() (OBBRSS) with its misclassification count; and the
-// structure build time at grab for 10k / 100k / 1M triangles.
+// Exact core benchmarks.
+// Realistic (judged by the report): the seeded pose set near contact that bench_accuracy and
+// bench_framebuffer use (bench_common.h make_poses; the first OFS_BENCH_EXACT_POSES, default
+// 1000 as bench_framebuffer's, quick 12), each pose timed OFS_BENCH_EXACT_REPS times (default 5,
+// quick 2; the per-pose median) with classify and with FCL 0.7 collide() in alternating order:
+// realistic/exact/classify, realistic/fcl/collide, realistic/ratio/exact/fcl (the per-pose ratio
+// ours / FCL: its median and p95); and realistic/exact/toi, the drag's slide query
+// (time_of_impact FirstPenetration from each non-penetrating pose along a seeded horizontal
+// direction, up to 5% of the part's size).
+// Illustrations (curated, hand-made poses; no goal is judged on them): classify and
+// time_of_impact for a ~10k-triangle mover against a ~100k-triangle scene near contact (gap
+// 1e-3, gap 0, penetration 1e-3) and for builtin:lounge; the same poses through FCL with its
+// misclassification count; and the structure build time at grab for 10k / 100k / 1M triangles.
+// Like for like: every FCL call is timed behind the exact check's own whole-scene box pre-check
+// (bench_common.h box_precheck_meets), and classify is timed without its memo of recent answers
+// (the overload with candidates, given none, computes every time; a benchmark loop asking one
+// pose again would otherwise time a table lookup).
+// Quick mode (--quick or OFS_BENCH_QUICK=1): 0.01 s per microbenchmark, no 1M build, 12 poses.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <memory>
+#include <random>
 
+#include "bench_common.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/exact.h"
 #include "geometry/mesh_topology.h"
 
-#if __has_include(<fcl/fcl.h>)
-#include <fcl/fcl.h>
-#define OFS_FCL 1
-#endif
-
 using namespace ofs;
+using namespace ofs::bench;
 
 namespace {
 
@@ -88,10 +99,9 @@ void BM_Classify(benchmark::State& state) {
   Near& n = near_scene();
   const glm::dvec3 t = kLateral + glm::dvec3(0, kPoses[state.range(0)], 0);
   Relation r = Relation::Separate;
-  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*n.mv, t, *n.st));
+  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*n.mv, t, *n.st, Candidates{}));
   state.SetLabel(to_string(r));
 }
-BENCHMARK(BM_Classify)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_Toi(benchmark::State& state) {
   Near& n = near_scene();
@@ -101,7 +111,6 @@ void BM_Toi(benchmark::State& state) {
     benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, t0, {0, -1, 0}, -0.01, 0.01, *n.st));
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
 }
-BENCHMARK(BM_Toi)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // The drag's pattern: resting in contact, slide along the floor until something would be
 // penetrated (FirstPenetration): every resting pair touches at s = 0 and must be told from a
@@ -116,7 +125,6 @@ void BM_ToiPenetration(benchmark::State& state) {
                                                   ImpactUntil::FirstPenetration));
   state.SetLabel(std::string(imp.hit ? "hit s=" + std::to_string(imp.s) + " " : "miss ") + to_string(imp.relation));
 }
-BENCHMARK(BM_ToiPenetration)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 struct Lounge {
   Scene scene = make_builtin_scene("lounge");
@@ -144,10 +152,9 @@ void BM_LoungeClassify(benchmark::State& state) {
   Lounge& l = lounge();
   const glm::dvec3 t = l.scene.parts[l.mover].translation + glm::dvec3(0, kPoses[state.range(0)], 0);
   Relation r = Relation::Separate;
-  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*l.mv, t, *l.st));
+  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*l.mv, t, *l.st, Candidates{}));
   state.SetLabel(to_string(r));
 }
-BENCHMARK(BM_LoungeClassify)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_LoungeToi(benchmark::State& state) {
   Lounge& l = lounge();
@@ -157,7 +164,6 @@ void BM_LoungeToi(benchmark::State& state) {
     benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, {0, -1, 0}, 0.0, 0.01, *l.st));
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
 }
-BENCHMARK(BM_LoungeToi)->Unit(benchmark::kMicrosecond);
 
 // The seat cushion resting on the frame, slid along the frame (FirstPenetration, as the
 // drag's guided slide; it rests on the frame and touches the backrest's foot and both
@@ -171,7 +177,6 @@ void BM_LoungeToiPenetration(benchmark::State& state) {
     benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, d, 0.0, 0.5, *l.st, ImpactUntil::FirstPenetration));
   state.SetLabel(std::string(imp.hit ? "hit s=" + std::to_string(imp.s) + " " : "miss ") + to_string(imp.relation));
 }
-BENCHMARK(BM_LoungeToiPenetration)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_BuildStatic(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -184,94 +189,228 @@ void BM_BuildStatic(benchmark::State& state) {
   }
   state.SetLabel(std::to_string(12 * n * n) + " triangles");
 }
-// 12 n^2 triangles: n = 29 -> 10k, 91 -> 99k, 289 -> 1.0M.
-BENCHMARK(BM_BuildStatic)->Arg(29)->Arg(91)->Arg(289)->Unit(benchmark::kMillisecond);
 
-#ifdef OFS_FCL
-using FclModel = fcl::BVHModel<fcl::OBBRSSd>;
-std::shared_ptr<FclModel> fcl_model(const Part& p) {
-  auto m = std::make_shared<FclModel>();
-  std::vector<fcl::Vector3d> v;
-  for (const auto& x : p.world_vertices_at_rest()) v.emplace_back(x.x, x.y, x.z);
-  std::vector<fcl::Triangle> t;
-  for (const auto& x : p.mesh.triangles) t.emplace_back(x.x, x.y, x.z);
-  m->beginModel();
-  m->addSubModel(v, t);
-  m->endModel();
-  return m;
-}
-
-struct FclPair {
-  std::unique_ptr<fcl::CollisionObjectd> st, mv;
+#if OFS_HAVE_FCL
+// FCL for a scene's mover against the rest (bench_common.h FclScene: one collision object per
+// part, behind the box pre-check).
+struct FclSubject {
+  std::unique_ptr<FclScene> scene;
+  FclScene::Query q;
 };
-FclPair fcl_pair(const Scene& s, std::size_t mover, const std::vector<std::size_t>& stat) {
-  // One static model of the listed parts (all at their translations).
-  auto m = std::make_shared<FclModel>();
-  std::vector<fcl::Vector3d> v;
-  std::vector<fcl::Triangle> t;
-  for (std::size_t pi : stat) {
-    const Part& p = s.parts[pi];
-    const std::size_t base = v.size();
-    for (std::size_t i = 0; i < p.mesh.vertices.size(); ++i) {
-      const glm::dvec3 x = p.world_vertex(i);
-      v.emplace_back(x.x, x.y, x.z);
-    }
-    for (const auto& x : p.mesh.triangles) t.emplace_back(base + x.x, base + x.y, base + x.z);
-  }
-  m->beginModel();
-  m->addSubModel(v, t);
-  m->endModel();
-  FclPair f;
-  f.st = std::make_unique<fcl::CollisionObjectd>(m, fcl::Transform3d::Identity());
-  f.mv = std::make_unique<fcl::CollisionObjectd>(fcl_model(s.parts[mover]), fcl::Transform3d::Identity());
+FclSubject fcl_subject(const Scene& s, std::size_t mover) {
+  FclSubject f;
+  f.scene = std::make_unique<FclScene>(s);
+  std::vector<std::size_t> rest;
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    if (i != mover) rest.push_back(i);
+  f.q = f.scene->query(mover, rest);
   return f;
 }
 
-bool fcl_collides(FclPair& f, const glm::dvec3& t) {
-  fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.translation() = fcl::Vector3d(t.x, t.y, t.z);
-  f.mv->setTransform(tf);
-  f.mv->computeAABB();
-  fcl::CollisionRequestd req;
-  fcl::CollisionResultd res;
-  fcl::collide(f.mv.get(), f.st.get(), req, res);
-  return res.isCollision();
+void fcl_row(benchmark::State& state, FclSubject& f, const glm::dvec3& t, Relation exact) {
+  bool hit = false;
+  const std::size_t exits0 = f.scene->precheck_exits;
+  for (auto _ : state) benchmark::DoNotOptimize(hit = f.scene->collide(f.q, t));
+  // Misclassified: FCL "collision" for a pose that exactly is only Contact or Separate, or no
+  // collision for a Penetrating pose.
+  const bool wrong = hit != (exact == Relation::Penetrating);
+  state.SetLabel(std::string(hit ? "collision" : "free") + " exact=" + to_string(exact) +
+                 (wrong ? " MISCLASSIFIED" : ""));
+  state.counters["misclassified"] = wrong ? 1 : 0;
+  state.counters["precheck_exit"] = f.scene->precheck_exits != exits0 ? 1 : 0;
 }
 
 void BM_FclCollide(benchmark::State& state) {
   Near& n = near_scene();
-  static FclPair f = fcl_pair(n.scene, 1, {0});
+  static FclSubject f = fcl_subject(n.scene, 1);
   const glm::dvec3 t = kLateral + glm::dvec3(0, kPoses[state.range(0)], 0);
-  bool hit = false;
-  for (auto _ : state) benchmark::DoNotOptimize(hit = fcl_collides(f, t));
-  // Misclassified: FCL "collision" for a pose that exactly is only Contact or Separate, or no
-  // collision for a Penetrating pose.
-  const Relation exact = classify(*n.mv, t, *n.st);
-  const bool wrong = hit != (exact == Relation::Penetrating);
-  state.SetLabel(std::string(hit ? "collision" : "free") + " exact=" + to_string(exact) +
-                 (wrong ? " MISCLASSIFIED" : ""));
-  state.counters["misclassified"] = wrong ? 1 : 0;
+  fcl_row(state, f, t, classify(*n.mv, t, *n.st));
 }
-BENCHMARK(BM_FclCollide)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_FclLoungeCollide(benchmark::State& state) {
   Lounge& l = lounge();
-  std::vector<std::size_t> rest;
-  for (std::size_t i = 0; i < l.scene.parts.size(); ++i)
-    if (i != l.mover) rest.push_back(i);
-  static FclPair f = fcl_pair(l.scene, l.mover, rest);
+  static FclSubject f = fcl_subject(l.scene, l.mover);
   const glm::dvec3 t = l.scene.parts[l.mover].translation + glm::dvec3(0, kPoses[state.range(0)], 0);
-  bool hit = false;
-  for (auto _ : state) benchmark::DoNotOptimize(hit = fcl_collides(f, t));
-  const Relation exact = classify(*l.mv, t, *l.st);
-  const bool wrong = hit != (exact == Relation::Penetrating);
-  state.SetLabel(std::string(hit ? "collision" : "free") + " exact=" + to_string(exact) +
-                 (wrong ? " MISCLASSIFIED" : ""));
-  state.counters["misclassified"] = wrong ? 1 : 0;
+  fcl_row(state, f, t, classify(*l.mv, t, *l.st));
 }
-BENCHMARK(BM_FclLoungeCollide)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+#endif
+
+// ---- realistic: the seeded pose set ----
+
+struct Realistic {
+  int poses = 0, reps = 0;
+  std::vector<double> classify_ms, fcl_ms, ratio, toi_ms;  // per pose (median of the reps)
+  int toi_hits = 0;
+  int exact_precheck_exits = 0;  // poses whose exact answer the box pre-check alone could give
+  int fcl_precheck_exits = 0, fcl_precheck_changed = 0;  // (changed: must be 0)
+};
+
+const Realistic& realistic() {
+  static const Realistic r = [] {
+    Realistic out;
+    const int n = env_int("OFS_BENCH_EXACT_POSES", quick() ? 12 : 1000);
+    const unsigned seed = unsigned(env_int("OFS_BENCH_SEED", 2005));
+    out.reps = std::max(1, env_int("OFS_BENCH_EXACT_REPS", quick() ? 2 : 5));
+    std::fprintf(stderr, "bench_exact: generating %d poses (seed %u)\n", n, seed);
+    PoseSet ps = make_poses(n, seed);
+    out.poses = int(ps.poses.size());
+#if OFS_HAVE_FCL
+    std::vector<std::unique_ptr<FclScene>> fcl;
+    for (const Scene& s : ps.scenes) fcl.push_back(std::make_unique<FclScene>(s));
+    std::vector<FclScene::Query> fclq;
+    for (const Subject& s : ps.subjects) fclq.push_back(fcl[s.scene]->query(s.part, s.statics));
+#endif
+    const double floor_ms = 1e-6;  // clock resolution guard for the ratio
+    for (std::size_t i = 0; i < ps.poses.size(); ++i) {
+      const Pose& p = ps.poses[i];
+      const Subject& s = ps.subjects[p.subject];
+      std::vector<double> ce, cf, ct;
+      bool fcl_hit = false;
+#if OFS_HAVE_FCL
+      FclScene& f = *fcl[s.scene];
+      const std::size_t exits0 = f.precheck_exits;
+#endif
+      for (int k = 0; k < out.reps; ++k) {
+        auto time_exact = [&] {
+          const auto tq = Clock::now();
+          benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static, Candidates{}));
+          ce.push_back(ms_since(tq));
+        };
+#if OFS_HAVE_FCL
+        auto time_fcl = [&] {
+          const auto tq = Clock::now();
+          benchmark::DoNotOptimize(fcl_hit = f.collide(fclq[p.subject], p.t));
+          cf.push_back(ms_since(tq));
+        };
+        if ((i + k) % 2 == 0) time_exact(), time_fcl();
+        else time_fcl(), time_exact();
+#else
+        time_exact();
+#endif
+      }
+      out.classify_ms.push_back(median(ce));
+#if OFS_HAVE_FCL
+      if (f.precheck_exits != exits0) {
+        out.fcl_precheck_exits++;
+        if (f.collide(fclq[p.subject], p.t, false) != fcl_hit) out.fcl_precheck_changed++;
+      }
+      out.fcl_ms.push_back(median(cf));
+      out.ratio.push_back(std::max(out.classify_ms.back(), floor_ms) / std::max(out.fcl_ms.back(), floor_ms));
+#endif
+      {
+        Box3 mb, sb;
+        for (const glm::dvec3& v : ps.scene_of(p).parts[s.part].world_vertices_at_rest()) mb.add(v);
+        for (std::size_t j : s.statics) {
+          const Part& q = ps.scene_of(p).parts[j];
+          for (const glm::dvec3& v : q.world_vertices_at_rest()) sb.add(v + q.translation);
+        }
+        if (!box_precheck_meets(mb, mb.scale(), p.t, sb, sb.scale())) out.exact_precheck_exits++;
+      }
+      if (p.exact != Relation::Penetrating) {
+        std::mt19937 rng(seed ^ unsigned(2654435761u * (i + 1)));
+        const double a = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
+        const glm::dvec3 d(std::cos(a), 0.0, std::sin(a));
+        Impact imp;
+        for (int k = 0; k < out.reps; ++k) {
+          const auto tq = Clock::now();
+          benchmark::DoNotOptimize(imp = time_of_impact(*s.exact_mover, p.t, d, 0.0, 0.05 * s.size, *s.exact_static,
+                                                        ImpactUntil::FirstPenetration));
+          ct.push_back(ms_since(tq));
+        }
+        out.toi_ms.push_back(median(ct));
+        out.toi_hits += imp.hit;
+      }
+      if ((i + 1) % 250 == 0) std::fprintf(stderr, "  timed %zu / %zu poses\n", i + 1, ps.poses.size());
+    }
+    return out;
+  }();
+  return r;
+}
+
+void time_counters(benchmark::State& st, const std::vector<double>& v) {
+  st.counters["poses"] = double(v.size());
+  if (v.empty()) return;  // no times: the report reads the goal as not measured
+  st.counters["median_ms"] = median(v);
+  st.counters["p95_ms"] = quantile(v, 0.95);
+  st.counters["p99_ms"] = quantile(v, 0.99);
+  st.counters["max_ms"] = *std::max_element(v.begin(), v.end());
+}
+
+void BM_RealisticClassify(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(realistic());
+  const Realistic& r = realistic();
+  time_counters(st, r.classify_ms);
+  st.counters["reps"] = r.reps;
+  st.counters["precheck_exits"] = r.exact_precheck_exits;
+}
+void BM_RealisticToi(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(realistic());
+  const Realistic& r = realistic();
+  time_counters(st, r.toi_ms);
+  st.counters["reps"] = r.reps;
+  st.counters["hits"] = r.toi_hits;
+}
+#if OFS_HAVE_FCL
+void BM_RealisticFcl(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(realistic());
+  const Realistic& r = realistic();
+  time_counters(st, r.fcl_ms);
+  st.counters["reps"] = r.reps;
+  st.counters["precheck_exits"] = r.fcl_precheck_exits;
+  st.counters["precheck_changed"] = r.fcl_precheck_changed;
+}
+void BM_RealisticRatio(benchmark::State& st) {
+  for (auto _ : st) benchmark::DoNotOptimize(realistic());
+  const Realistic& r = realistic();
+  st.counters["poses"] = double(r.ratio.size());
+  if (r.ratio.empty()) return;
+  st.counters["median_ratio"] = median(r.ratio);
+  st.counters["p95_ratio"] = quantile(r.ratio, 0.95);
+}
 #endif
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  strip_quick_flag(argc, argv);
+  const bool q = quick();
+  // Microbenchmarks: Google Benchmark's own iteration count, at least 0.01 s each in quick
+  // mode (as a default flag, not MinTime(), which would rename the benchmarks).
+  std::vector<char*> args(argv, argv + argc);
+  std::string min_time = "--benchmark_min_time=0.01";
+  bool has_min_time = false;
+  for (int i = 1; i < argc; ++i) has_min_time |= std::string(argv[i]).rfind("--benchmark_min_time", 0) == 0;
+  if (q && !has_min_time) args.insert(args.begin() + 1, min_time.data());
+  int n_args = int(args.size());
+  args.push_back(nullptr);
+  benchmark::Initialize(&n_args, args.data());
+  add_context(false);
+  auto micro = [](benchmark::internal::Benchmark* b) { b->Unit(benchmark::kMicrosecond); };
+  micro(benchmark::RegisterBenchmark("BM_Classify", BM_Classify)->Arg(0)->Arg(1)->Arg(2));
+  micro(benchmark::RegisterBenchmark("BM_Toi", BM_Toi)->Arg(0)->Arg(1)->Arg(2));
+  micro(benchmark::RegisterBenchmark("BM_ToiPenetration", BM_ToiPenetration)->Arg(0)->Arg(1));
+  micro(benchmark::RegisterBenchmark("BM_LoungeClassify", BM_LoungeClassify)->Arg(0)->Arg(1)->Arg(2));
+  micro(benchmark::RegisterBenchmark("BM_LoungeToi", BM_LoungeToi));
+  micro(benchmark::RegisterBenchmark("BM_LoungeToiPenetration", BM_LoungeToiPenetration)->Arg(0)->Arg(1));
+  // 12 n^2 triangles: n = 29 -> 10k, 91 -> 99k, 289 -> 1.0M (not in quick mode).
+  auto* build = benchmark::RegisterBenchmark("BM_BuildStatic", BM_BuildStatic)->Arg(29)->Arg(91);
+  if (!q) build->Arg(289);
+  micro(build);
+  build->Unit(benchmark::kMillisecond);
+#if OFS_HAVE_FCL
+  micro(benchmark::RegisterBenchmark("BM_FclCollide", BM_FclCollide)->Arg(0)->Arg(1)->Arg(2));
+  micro(benchmark::RegisterBenchmark("BM_FclLoungeCollide", BM_FclLoungeCollide)->Arg(0)->Arg(1)->Arg(2));
+#endif
+  // The realistic rows: computed once, each reported once (not repeated by
+  // --benchmark_repetitions: their counters already are per-pose medians).
+  auto once = [](benchmark::internal::Benchmark* b) { b->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond); };
+  once(benchmark::RegisterBenchmark("realistic/exact/classify", BM_RealisticClassify));
+  once(benchmark::RegisterBenchmark("realistic/exact/toi", BM_RealisticToi));
+#if OFS_HAVE_FCL
+  once(benchmark::RegisterBenchmark("realistic/fcl/collide", BM_RealisticFcl));
+  once(benchmark::RegisterBenchmark("realistic/ratio/exact/fcl", BM_RealisticRatio));
+#endif
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,10 +1,13 @@
 // Speed of the collision checks on the same seeded poses as bench_accuracy (the first
 // OFS_BENCH_SPEED_POSES of that set, default 1000; quick 12): every pose is timed with the exact
-// classification, the framebuffer test at 256^2 .. 2048^2 and FCL collide(), one after the
-// other, so that the ratios are computed pose by pose in one run (median of the per-pose
-// ratios, not a ratio of medians). Reports median and p95 per method, overall and per category.
+// classification, the framebuffer test at 256^2 .. 2048^2 and FCL collide() (behind the exact
+// check's whole-scene box pre-check, as the exact check is: bench_common.h FclScene), one after
+// the other, so that the ratios are computed pose by pose in one run (median of the per-pose
+// ratios, not a ratio of medians). Reports median, p95, p99 and max per method, overall and per
+// category; the ratios' median and p95 (ratio/exact/fcl: ours / FCL, the "ours <= FCL" goal).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -26,6 +29,7 @@ struct Results {
   std::map<std::string, std::map<std::string, std::vector<double>>> ms;  // method -> category -> per-pose ms
   std::map<std::string, std::vector<double>> ratios;  // "a/b" -> per-pose ratio
   int poses = 0;
+  int fcl_precheck_exits = 0;  // FCL queries answered by the box pre-check
 };
 
 const Results& results() {
@@ -52,6 +56,8 @@ const Results& results() {
 #if OFS_HAVE_FCL
     std::vector<std::unique_ptr<FclScene>> fcl;
     for (const Scene& s : ps.scenes) fcl.push_back(std::make_unique<FclScene>(s));
+    std::vector<FclScene::Query> fclq;
+    for (const Subject& s : ps.subjects) fclq.push_back(fcl[s.scene]->query(s.part, s.statics));
     out.methods.push_back("fcl");
 #endif
     const auto t0 = Clock::now();
@@ -60,8 +66,6 @@ const Results& results() {
       const Subject& s = ps.subjects[p.subject];
       std::map<std::string, double> t;
       auto tq = Clock::now();
-      benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static));
-      t["exact"] = ms_since(tq);
       for (std::size_t k = 0; k < std::size(kResolutions); ++k) {
         FramebufferCollision& fb = *fbs[s.scene][k];
         fb.set_view_direction(p.view);
@@ -69,10 +73,26 @@ const Results& results() {
         benchmark::DoNotOptimize(fb.penetrating(s.part, p.t, s.statics));
         t[out.methods[1 + k]] = ms_since(tq);
       }
+      // The exact check and FCL back to back, in alternating order (each comes first on every
+      // other pose, after the framebuffer's GL work), so that neither always finds the caches
+      // the other warmed. The exact classification is asked without classify()'s memo of
+      // recent answers (the overload with candidates, given none, computes every time): the
+      // pose set was classified when it was made, and FCL keeps no such memo.
+      auto time_exact = [&] {
+        tq = Clock::now();
+        benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static, Candidates{}));
+        t["exact"] = ms_since(tq);
+      };
 #if OFS_HAVE_FCL
-      tq = Clock::now();
-      benchmark::DoNotOptimize(fcl[s.scene]->collide(ps.scenes[s.scene], s.part, p.t, s.statics));
-      t["fcl"] = ms_since(tq);
+      auto time_fcl = [&] {
+        tq = Clock::now();
+        benchmark::DoNotOptimize(fcl[s.scene]->collide(fclq[p.subject], p.t));
+        t["fcl"] = ms_since(tq);
+      };
+      if (i % 2 == 0) time_exact(), time_fcl();
+      else time_fcl(), time_exact();
+#else
+      time_exact();
 #endif
       for (const auto& [m, v] : t) {
         out.ms[m]["all"].push_back(v);
@@ -85,6 +105,9 @@ const Results& results() {
       if ((i + 1) % 250 == 0)
         std::fprintf(stderr, "  timed %zu / %zu poses (%.0f s)\n", i + 1, ps.poses.size(), ms_since(t0) / 1000);
     }
+#if OFS_HAVE_FCL
+    for (const auto& f : fcl) out.fcl_precheck_exits += int(f->precheck_exits);
+#endif
     return out;
   }();
   return r;
@@ -98,6 +121,9 @@ void report_speed(benchmark::State& st, const std::string& method, const std::st
   st.counters["poses"] = double(v.size());
   st.counters["median_ms"] = v.empty() ? 0.0 : median(v);
   st.counters["p95_ms"] = v.empty() ? 0.0 : quantile(v, 0.95);
+  st.counters["p99_ms"] = v.empty() ? 0.0 : quantile(v, 0.99);
+  st.counters["max_ms"] = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  if (method == "fcl" && cat == "all") st.counters["precheck_exits"] = r.fcl_precheck_exits;
 }
 
 void report_ratio(benchmark::State& st, const std::string& key) {

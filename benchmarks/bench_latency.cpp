@@ -69,6 +69,7 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 8 : 120);
   const int per_drag = std::max(1, steps / static_cast<int>(plans.size()));
   std::vector<DragStep> all;
+  std::vector<std::size_t> starts;  // where each further drag's steps begin in `all`
   double begin = 0.0;
   int pen = 0;
   for (auto _ : st)
@@ -84,6 +85,7 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
         return;
       }
       begin = std::max(begin, r.begin_ms);
+      if (!all.empty()) starts.push_back(all.size());
       for (const DragStep& s : r.steps) pen += s.relation == Relation::Penetrating;
       all.insert(all.end(), r.steps.begin(), r.steps.end());
     }
@@ -91,7 +93,7 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
   for (const Part& p : scene.parts) tris += p.triangle_count();
   st.counters["begin_ms"] = begin;  // the slowest drag start
   st.counters["triangles"] = double(tris);
-  step_counters(st, all);
+  step_counters(st, all, "", starts);
   st.counters["penetrating_steps"] = pen;
 }
 

@@ -4,12 +4,23 @@
 // 1M: 100 generated tori) with a 12-triangle cube dragged across the floor into the scene;
 // and against the moving part's size (a torus of 1k .. 100k triangles dragged on lounge).
 // Goals (issue 5): step <= 4 ms at 13k, <= 16 ms at 1M; drag start <= 0.5 s at 1M.
+// Machine references (issue 12: machines differ), measured in the same run so that each time
+// goal can also be stated as a ratio: reference/sort-1M (std::sort of 1,000,000 seeded uniform
+// floats: ref_sort_ms) and reference/memcpy-1M-tris (one memcpy of 1,000,000 triangles' vertex
+// data, 3 double-precision vertices each, 72 MB, into a buffer already touched: ref_memcpy_ms),
+// each the median of OFS_BENCH_REF_REPS runs (default 7; quick 3); and on every scaling row the
+// same two for that scene (ref_sort_ms: as many floats as its triangles have vertices;
+// ref_memcpy_ms: its triangles' vertex data).
 // Environment: OFS_BENCH_STEPS (events per drag, default 40; quick 4). Quick mode skips the
 // 100k and 1M scenes and the 100k mover.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "bench_common.h"
 
@@ -19,6 +30,58 @@ using namespace ofs::bench;
 namespace {
 
 const Viewport kVp{800, 600};
+
+// ---- machine references ----
+
+int ref_reps() { return std::max(1, env_int("OFS_BENCH_REF_REPS", quick() ? 3 : 7)); }
+
+// Median ms of std::sort over n seeded uniform floats (a fresh copy each run).
+double ref_sort_ms(std::size_t n) {
+  std::mt19937 rng(2005);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> src(n), work(n);
+  for (float& x : src) x = u(rng);
+  std::vector<double> ms;
+  for (int r = 0; r < ref_reps(); ++r) {
+    std::copy(src.begin(), src.end(), work.begin());
+    const auto t0 = Clock::now();
+    std::sort(work.begin(), work.end());
+    ms.push_back(ms_since(t0));
+    benchmark::DoNotOptimize(work.data());
+  }
+  return median(ms);
+}
+
+// Median ms of one memcpy of `triangles` triangles' vertex data (3 glm::dvec3 each).
+double ref_memcpy_ms(std::size_t triangles) {
+  const std::size_t bytes = triangles * 3 * sizeof(glm::dvec3);
+  std::vector<unsigned char> src(bytes, 1), dst(bytes, 0);  // both touched before timing
+  std::vector<double> ms;
+  for (int r = 0; r < ref_reps(); ++r) {
+    src[r % std::max<std::size_t>(bytes, 1)] = static_cast<unsigned char>(r);
+    const auto t0 = Clock::now();
+    std::memcpy(dst.data(), src.data(), bytes);
+    benchmark::ClobberMemory();
+    ms.push_back(ms_since(t0));
+    benchmark::DoNotOptimize(dst.data());
+  }
+  return median(ms);
+}
+
+void reference_sort(benchmark::State& st) {
+  double ms = 0;
+  for (auto _ : st) ms = ref_sort_ms(1000000);
+  st.counters["ref_sort_ms"] = ms;
+  st.counters["floats"] = 1000000;
+  st.counters["reps"] = ref_reps();
+}
+void reference_memcpy(benchmark::State& st) {
+  double ms = 0;
+  for (auto _ : st) ms = ref_memcpy_ms(1000000);
+  st.counters["ref_memcpy_ms"] = ms;
+  st.counters["bytes"] = double(1000000) * 3 * sizeof(glm::dvec3);
+  st.counters["reps"] = ref_reps();
+}
 
 // k x k tori (2 * ms * ns triangles each) lying on y = 0, 1 m apart.
 Scene tori_scene(int k, int ms, int ns) {
@@ -95,6 +158,12 @@ void run_case(benchmark::State& st, Case& c) {
     if (i != c.part) statics += c.scene.parts[i].triangle_count();
   st.counters["static_triangles"] = double(statics);
   st.counters["mover_triangles"] = double(mover);
+  st.counters["static_parts"] = double(c.scene.parts.size() - 1);
+  st.counters["viewport_width"] = kVp.width;
+  st.counters["viewport_height"] = kVp.height;
+  // This machine's speed on this scene's data, measured beside the drag (see the header).
+  st.counters["ref_sort_ms"] = ref_sort_ms(3 * (statics + mover));
+  st.counters["ref_memcpy_ms"] = ref_memcpy_ms(statics + mover);
   st.counters["begin_ms"] = r.begin_ms;
   step_counters(st, r.steps);
   int pen = 0;
@@ -155,6 +224,8 @@ int main(int argc, char** argv) {
   strip_quick_flag(argc, argv);
   benchmark::Initialize(&argc, argv);
   add_context();
+  benchmark::RegisterBenchmark("reference/sort-1M", reference_sort)->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("reference/memcpy-1M-tris", reference_memcpy)->Iterations(1)->Unit(benchmark::kMillisecond);
   std::vector<std::string> sizes{"1k", "13k"};
   if (!quick()) sizes.insert(sizes.end(), {"100k", "1M"});
   for (const std::string& s : sizes)

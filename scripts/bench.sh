@@ -3,6 +3,9 @@
 # benchmarks/REPORT.md and its PNG plots (benchmarks/report.py, gnuplot).
 # Usage: scripts/bench.sh [--quick] [BUILD_DIR]   (or OFS_BENCH_QUICK=1; BUILD defaults to build)
 # Quick mode runs tiny sizes (seconds; what CI and tests/test_bench_quick use).
+# OFS_BENCH_RESULTS (default benchmarks/results) and OFS_BENCH_REPORT (default
+# benchmarks/REPORT.md; its plots go beside it) send a trial run elsewhere. The results folder
+# may also hold viewer.json, the viewer's own timings (format: benchmarks/report.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 QUICK="${OFS_BENCH_QUICK:-0}"
@@ -10,7 +13,7 @@ BUILD="${BUILD:-build}"
 for a in "$@"; do
   case "$a" in
     --quick) QUICK=1 ;;
-    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
     *) BUILD="$a" ;;
   esac
 done
@@ -24,8 +27,9 @@ echo "== bench: configure and build ($BUILD)"
 [ -f "$BUILD/CMakeCache.txt" ] || cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD" -j"$JOBS" --target "${PROGRAMS[@]}"
 
-OUT=benchmarks/results
-mkdir -p "$OUT"
+OUT="${OFS_BENCH_RESULTS:-benchmarks/results}"
+REPORT="${OFS_BENCH_REPORT:-benchmarks/REPORT.md}"
+mkdir -p "$OUT" "$(dirname "$REPORT")"
 for p in "${PROGRAMS[@]}"; do
   t0=$(date +%s)
   echo "== bench: $p (quick=$QUICK)"
@@ -41,6 +45,6 @@ for p in "${PROGRAMS[@]}"; do
 done
 
 echo "== bench: report"
-python3 benchmarks/report.py --results "$OUT" --out benchmarks/REPORT.md --plots benchmarks \
+python3 benchmarks/report.py --results "$OUT" --out "$REPORT" --plots "$(dirname "$REPORT")" \
   --elapsed "$(( $(date +%s) - start ))"
-echo "== bench: done in $(( $(date +%s) - start )) s: benchmarks/REPORT.md"
+echo "== bench: done in $(( $(date +%s) - start )) s: $REPORT"

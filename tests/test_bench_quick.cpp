@@ -86,6 +86,28 @@ TEST(BenchQuick, SpeedReportsMediansAndPairwiseRatios) {
   EXPECT_GT(b["ratio/fb256/exact"]["poses"].get<double>(), 0);
 }
 
+TEST(BenchQuick, ExactRunsItsMicrobenchmarksAndTheRealisticPoses) {
+  auto b = run_quick("bench_exact");
+  for (const char* n : {"BM_Classify/0", "BM_Classify/2", "BM_Toi/1", "BM_LoungeClassify/1", "BM_BuildStatic/29",
+                        "realistic/exact/classify", "realistic/exact/toi"})
+    ASSERT_TRUE(b.count(n)) << n;
+  EXPECT_FALSE(b.count("BM_BuildStatic/289")) << "quick mode builds no 1M structure";
+  const auto& c = b["realistic/exact/classify"];
+  EXPECT_GT(c["poses"].get<double>(), 0);
+  EXPECT_GT(c["p95_ms"].get<double>(), 0);
+  EXPECT_GE(c["p95_ms"].get<double>(), c["median_ms"].get<double>());
+  if (b.count("BM_FclCollide/0")) {  // built with FCL
+    for (const char* n : {"realistic/fcl/collide", "realistic/ratio/exact/fcl", "BM_FclLoungeCollide/2"})
+      ASSERT_TRUE(b.count(n)) << n;
+    // The box pre-check in front of FCL never changes FCL's answer.
+    EXPECT_EQ(b["realistic/fcl/collide"]["precheck_changed"].get<double>(), 0);
+    EXPECT_EQ(b["realistic/ratio/exact/fcl"]["poses"].get<double>(), c["poses"].get<double>());
+    EXPECT_GT(b["realistic/ratio/exact/fcl"]["p95_ratio"].get<double>(), 0);
+    // The gap pose is answered by the pre-check for FCL as for the exact check.
+    EXPECT_EQ(b["BM_FclCollide/0"]["precheck_exit"].get<double>(), 1);
+  }
+}
+
 TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
   auto s = run_quick("bench_scaling");
   for (const char* n : {"scaling/static/1k", "scaling/static/13k", "scaling/mover/1000"}) {
@@ -94,9 +116,28 @@ TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
     EXPECT_GT(s[n]["steps"].get<double>(), 0) << n;
   }
   EXPECT_EQ(s["scaling/static/13k"]["static_triangles"].get<double>(), 13212);
+  // The machine references beside the absolute times.
+  for (const char* n : {"reference/sort-1M", "reference/memcpy-1M-tris"}) ASSERT_TRUE(s.count(n)) << n;
+  EXPECT_GT(s["reference/sort-1M"]["ref_sort_ms"].get<double>(), 0);
+  EXPECT_GT(s["reference/memcpy-1M-tris"]["ref_memcpy_ms"].get<double>(), 0);
+  EXPECT_GT(s["scaling/static/13k"]["ref_sort_ms"].get<double>(), 0);
+  EXPECT_GT(s["scaling/static/13k"]["ref_memcpy_ms"].get<double>(), 0);
   auto l = run_quick("bench_latency");
   ASSERT_TRUE(l.count("latency/lounge/ottoman/exact"));
   EXPECT_FALSE(l["latency/lounge/ottoman/exact"].value("error_occurred", false));
+  {
+    // Moved-only step counters and every step's time (the report's histograms).
+    const auto& o = l["latency/lounge/ottoman/exact"];
+    ASSERT_TRUE(o.contains("moved_steps"));
+    EXPECT_LE(o["moved_steps"].get<double>(), o["steps"].get<double>());
+    EXPECT_GT(o["moved_steps"].get<double>(), 0) << "the ottoman's drag moves it";
+    EXPECT_TRUE(o.contains("moved_median_ms") && o.contains("moved_p99_ms") && o.contains("moved_max_ms"));
+    EXPECT_TRUE(o.contains("step_ms_000") && o.contains("step_moved_000"));
+    const int steps = static_cast<int>(o["steps"].get<double>());
+    char last[32];
+    std::snprintf(last, sizeof last, "step_ms_%03d", steps - 1);
+    EXPECT_TRUE(o.contains(last)) << last;
+  }
   EXPECT_TRUE(l.count("latency/lounge/ottoman/framebuffer"));
   auto t = run_quick("bench_task");
   for (const char* n : {"task/fig5-step/ofs/exact", "task/bolt-35deg/ofs/exact", "task/assembly-post-onto-base/visible/exact"}) {
@@ -109,6 +150,7 @@ TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
   // folder), so this one makes the accuracy and speed results itself.
   run_quick("bench_accuracy");
   run_quick("bench_framebuffer");
+  run_quick("bench_exact");
   const fs::path report = out_dir() / "REPORT.md";
   const std::string cmd = "python3 '" + std::string(OFS_SOURCE_DIR) + "/benchmarks/report.py' --results '" +
                           out_dir().string() + "' --out '" + report.string() + "' --plots '" + out_dir().string() +
@@ -117,8 +159,17 @@ TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
   std::ifstream in(report);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const char* section : {"## Machine", "## Accuracy", "## Speed on the same poses", "## Drag step latency",
-                              "## Scaling", "## Task level", "## Goals missed"})
+                              "## Scaling", "## Task level", "## Exact core vs FCL", "## Goals"})
     EXPECT_NE(text.find(section), std::string::npos) << section;
   EXPECT_TRUE(fs::exists(out_dir() / "accuracy.png"));
   EXPECT_TRUE(fs::exists(out_dir() / "latency.png"));
+  EXPECT_TRUE(fs::exists(out_dir() / "hist" / "latency-lounge-ottoman-exact.png"));
+  // Every goal line names its source; a goal without data is missed, never left out (the
+  // viewer's goals need benchmarks/results/viewer.json, which this test does not make).
+  EXPECT_NE(text.find("ours ≤ FCL"), std::string::npos);
+  EXPECT_NE(text.find("realistic/ratio/exact/fcl"), std::string::npos);
+  EXPECT_NE(text.find("latency/terrain-1m/ball/exact"), std::string::npos);
+  const auto viewer = text.find("viewer.json");
+  ASSERT_NE(viewer, std::string::npos);
+  EXPECT_NE(text.find("**missed**", viewer), std::string::npos);
 }

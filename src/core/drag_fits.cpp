@@ -31,6 +31,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
                                                     std::vector<glm::dvec3>* met) const {
   const double pixel = pixel_size_at(from, ray);
   SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
+  cap.leave_contacts = kind == SlideKind::Approach;
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
   if (pinned) *pinned = r.converged && r.constraints >= 3;

@@ -204,7 +204,20 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       break;
     }
     Impact imp = time_of_impact(mover, r.translation, v, 0.0, s_max, scene, ImpactUntil::FirstPenetration);
+    // Contacts the leg moves away from (v leaves their half-space's boundary) are left behind
+    // once it has moved: only the ones it slides along stay active (a ball over a bumpy, finely
+    // tessellated surface meets a new facet every leg; the old ones no longer hold it).
+    auto leave_behind = [&] {
+      if (!cap.leave_contacts) return;
+      const double vl = glm::length(v);
+      normals.erase(std::remove_if(normals.begin(), normals.end(),
+                                   [&](const glm::dvec3& n) {
+                                     return glm::dot(n, v) > tuning::kOrthogonal * glm::length(n) * vl;
+                                   }),
+                    normals.end());
+    };
     if (imp.hit) {
+      if (imp.s > 0.0) leave_behind();
       r.translation = imp.translation;
       bool known = false;
       for (const auto& n : normals) known = known || glm::length(n - imp.normal) < 1e-12;
@@ -223,6 +236,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       r.converged = true;  // rounding of the leg's end would penetrate: stay
       break;
     }
+    leave_behind();
     r.translation = next;
     if (s_max < 1.0) {
       r.capped = true;

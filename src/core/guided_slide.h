@@ -16,6 +16,10 @@ struct SlideCap {
   Ray ray;
   glm::dvec3 grab_minus_translation{0.0};  // grab point = translation + this
   double max_distance = 0.0;
+  // Contacts a leg moves away from are dropped once it has moved (only those it slides along
+  // stay active): for a part sliding over a finely tessellated curved surface, which meets a new
+  // facet every leg. Off: every contact met stays a constraint (the slides into fits).
+  bool leave_contacts = false;
 };
 
 struct SlideResult {
