@@ -182,6 +182,8 @@ void BM_BuildStatic(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Scene s;
   s.parts.push_back(part("floor", grid_box({-1, -0.2, -1}, {1, 0, 1}, n)));
+  // The mesh facts a loaded scene carries (computed once at load, not at the grab).
+  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
   s.finalize();
   for (auto _ : state) {
     ExactStatic st(s, {0});

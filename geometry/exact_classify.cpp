@@ -50,6 +50,7 @@
 // changes; every pair that could matter is still visited unless the answer is settled.
 #include <algorithm>
 
+#include "geometry/exact_certificates.h"
 #include "geometry/exact_kernel.h"
 
 namespace ofs {

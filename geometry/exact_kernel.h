@@ -139,7 +139,6 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
 struct NodeSlab {
   static constexpr double kNotFlat = 0.1;
   glm::dvec3 n{0.0};
-  glm::dvec3 area{0.0};  // the sum of the node's triangles' cross products (n is its direction)
   double lo = 0.0, hi = 0.0;
   double dev = kNotFlat;
 };
@@ -153,10 +152,9 @@ struct TriSet {
   std::vector<NodeSlab> slabs;  // per node of bvh (build_slabs)
   glm::dvec3 a(std::uint32_t t, int k) const { return verts[tris[t][k]]; }
 };
-// Fills set.slabs for set.bvh (built): offset(t) is triangle t's translation (zero for a mover).
-// Cost: O(triangles + nodes).
-template <class Offset>
-void build_slabs(TriSet& set, Offset&& offset);
+// Fills set.slabs for set.bvh (built). part_of/offsets (a static set): triangle t's translation is
+// offsets[part_of[t]]; null (a mover): zero. Cost: O(triangles + nodes). (exact_certificates.cpp)
+void build_slabs(TriSet& set, const std::vector<std::uint32_t>* part_of, const std::vector<glm::dvec3>* offsets);
 
 // A shell of a part: a connected component of its welded mesh (MeshInfo::shell), stored as a
 // contiguous range of its set's triangles; each part's closed shells come first, then the open
@@ -273,79 +271,6 @@ inline bool boxes_weakly_separated(const Box& a, const glm::dvec3& ta, const Box
   return false;
 }
 
-// The smallest and largest of w . x over the box (its support).
-inline double box_support_min(const glm::dvec3& w, const Box& b) {
-  return std::min(w.x * b.lo.x, w.x * b.hi.x) + std::min(w.y * b.lo.y, w.y * b.hi.y) +
-         std::min(w.z * b.lo.z, w.z * b.hi.z);
-}
-inline double box_support_max(const glm::dvec3& w, const Box& b) { return -box_support_min(-w, b); }
-
-template <class Offset>
-void build_slabs(TriSet& set, Offset&& offset) {
-  const std::vector<Bvh::Node>& nodes = set.bvh.nodes;
-  set.slabs.assign(nodes.size(), NodeSlab());
-  // Rounding margins, generous: 1e-13 of the magnitudes involved (a double's error is ~1e-16).
-  auto box_scale = [](const Box& b) { return std::max(max_abs(b.lo), max_abs(b.hi)) + 1e-300; };
-  for (std::size_t ni = nodes.size(); ni-- > 0;) {
-    const Bvh::Node& nd = nodes[ni];
-    NodeSlab& sl = set.slabs[ni];
-    sl.dev = NodeSlab::kNotFlat;
-    if (nd.count) {
-      glm::dvec3 area(0.0);
-      bool ok = true;
-      for (std::uint32_t x = nd.first; x < nd.first + nd.count && ok; ++x) {
-        const std::uint32_t t = set.bvh.prim[x];
-        const glm::dvec3 e1 = set.a(t, 1) - set.a(t, 0), e2 = set.a(t, 2) - set.a(t, 0);
-        const glm::dvec3 c = glm::cross(e1, e2);
-        ok = std::isfinite(glm::length(c)) && glm::length(c) > 0.0;
-        area += c;
-      }
-      const double al = glm::length(area);
-      if (!ok || !(al > 0.0) || !std::isfinite(al)) continue;
-      const glm::dvec3 n = area / al;
-      double dev = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL, sc = 1e-300;
-      for (std::uint32_t x = nd.first; x < nd.first + nd.count; ++x) {
-        const std::uint32_t t = set.bvh.prim[x];
-        const glm::dvec3 e1 = set.a(t, 1) - set.a(t, 0), e2 = set.a(t, 2) - set.a(t, 0);
-        const glm::dvec3 c = glm::cross(e1, e2);
-        const double len = glm::length(c);
-        // The computed unit normal is within ~1e-15 |e1| |e2| / |c| of the exact one.
-        dev = std::max(dev, glm::length(c / len - n) + 1e-14 * glm::length(e1) * glm::length(e2) / len);
-        const glm::dvec3 off = offset(t);
-        for (int k = 0; k < 3; ++k) {
-          const glm::dvec3 v = set.a(t, k) + off;
-          lo = std::min(lo, glm::dot(n, v)), hi = std::max(hi, glm::dot(n, v));
-          sc = std::max(sc, max_abs(set.a(t, k)) + max_abs(off));
-        }
-      }
-      if (!(dev < NodeSlab::kNotFlat)) continue;
-      sl.n = n, sl.area = area, sl.dev = dev + 1e-15;
-      sl.lo = lo - 1e-13 * sc, sl.hi = hi + 1e-13 * sc;
-      continue;
-    }
-    const NodeSlab& a = set.slabs[nd.first];
-    const NodeSlab& b = set.slabs[nd.first + 1];
-    if (!(a.dev < NodeSlab::kNotFlat) || !(b.dev < NodeSlab::kNotFlat)) continue;
-    const glm::dvec3 area = a.area + b.area;
-    const double al = glm::length(area);
-    if (!(al > 0.0) || !std::isfinite(al)) continue;
-    const glm::dvec3 n = area / al;
-    double dev = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL, sc = 1e-300;
-    for (int k = 0; k < 2; ++k) {
-      const NodeSlab& c = k ? b : a;
-      const Box& cb = nodes[nd.first + k].box;
-      const glm::dvec3 dn = n - c.n;  // n . x = c.n . x + dn . x over the child's box
-      dev = std::max(dev, c.dev + glm::length(dn));
-      lo = std::min(lo, c.lo + box_support_min(dn, cb));
-      hi = std::max(hi, c.hi + box_support_max(dn, cb));
-      sc = std::max(sc, box_scale(cb));
-    }
-    if (!(dev < NodeSlab::kNotFlat)) continue;
-    sl.n = n, sl.area = area, sl.dev = dev + 1e-15;
-    sl.lo = lo - 1e-13 * sc, sl.hi = hi + 1e-13 * sc;
-  }
-}
-
 // ---- the per-pair primitive (exact_pairs.cpp) ----
 
 // Relation of one mover triangle (offset t) and one static triangle (offset q).
@@ -392,32 +317,6 @@ inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const
   if (r > 0 && (st.cross || st.coplanar_overlap || st.mover_behind || st.static_behind))
     return pair_state(a, t, b, q, skip_coplanar, r);
   return st;
-}
-
-// A cheap certificate that pair_state(..., r) reports no penetration evidence (no crossing
-// deeper than r, no same-orientation coplanar overlap, no inner-side touch deeper than r): each
-// triangle lies on the outer side (its CCW normal's) of the other's plane, or within r |n|_1
-// behind it (moved by y = r sign(n), max-norm r, it is weakly outside: the pair cannot cross
-// deeper than r, and neither reaches deeper than r behind the other), and their exact normals
-// cannot point the same way. Doubles with error margins (the filter's normal bounds); false
-// when unsure or either filter is not ok. Says nothing about touching.
-inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
-                          const TriFilter& fb, const glm::dvec3& q, double r) {
-  if (!fa.ok || !fb.ok) return false;
-  const double la = glm::length(fa.n), lb = glm::length(fb.n);
-  if (glm::length(fa.n / la - fb.n / lb) <= 8.0 * (fa.en / la + fb.en / lb) + 1e-12) return false;  // may face the same way
-  double scale = max_abs(t) + max_abs(q);
-  for (int k = 0; k < 3; ++k) scale += std::max(max_abs(a[k]), max_abs(b[k]));
-  auto outside = [&](const glm::dvec3& n, double en, const glm::dvec3& origin, const glm::dvec3* p,
-                     const glm::dvec3& shift) {
-    const double allow = r > 0.0 ? r * (1.0 - 1e-9) * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) : 0.0;
-    const double err = 4.0 * scale * (en + 1e-14 * max_abs(n));
-    for (int k = 0; k < 3; ++k)
-      if (!(glm::dot(n, p[k] + shift - origin) > err - allow)) return false;
-    return true;
-  };
-  // The mover triangle (at t) against the static plane (at q), and the static against the mover's.
-  return outside(fb.n, fb.en, b[0] + q, a, t) && outside(fa.n, fa.en, a[0] + t, b, q);
 }
 
 // How deep the pair penetrates: the largest r at which pair_state(..., r) still reports

@@ -273,7 +273,11 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     s.bounds.add(b);
   }
   s.set.bvh.build(s.set.boxes);
-  exact::build_slabs(s.set, [&](std::uint32_t t) { return s.parts[s.part_of[t]].offset; });
+  {
+    std::vector<glm::dvec3> offsets;
+    for (const Impl::PartRec& p : s.parts) offsets.push_back(p.offset);
+    exact::build_slabs(s.set, &s.part_of, &offsets);
+  }
   // Node parts, children after parents in the node array: fill from the back.
   const std::vector<exact::Bvh::Node>& nodes = s.set.bvh.nodes;
   s.node_part.assign(nodes.size(), Impl::kMixed);
@@ -367,7 +371,7 @@ ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
     m.shells[m.shell_of[i]].rest.add(b);
   }
   m.set.bvh.build(m.set.boxes);
-  exact::build_slabs(m.set, [](std::uint32_t) { return glm::dvec3(0.0); });
+  exact::build_slabs(m.set, nullptr, nullptr);
 }
 
 ExactMover::~ExactMover() = default;

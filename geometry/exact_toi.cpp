@@ -9,6 +9,7 @@
 #include <queue>
 
 #include "geometry/error.h"
+#include "geometry/exact_certificates.h"
 #include "geometry/exact_kernel.h"
 
 namespace ofs {
@@ -188,152 +189,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       });
     }
   }
-  // The allowance cull (FirstPenetration with allowance r > 0): a flat mover node facing a
-  // flat static node (unit normals within 0.1 of opposite, exact_kernel.h NodeSlab) whose
-  // points stay on the outer side of the static node's slab, short of its top by at most
-  // r (1 - 1e-9), over the whole remaining interval. Moved by y = r sign(n) (max-norm r,
-  // n . y = r |n|_1 >= r), the mover node is weakly separated from the static node by the plane
-  // n . x = hi: no pair of the two crosses deeper than r (the header's definition), and none is
-  // coplanar with the same orientation (their normals point apart): none is a candidate. This
-  // drops the resting contacts of a slide on a face in a general orientation (float32 data,
-  // where the axis-plane test above finds nothing) in whole subtrees.
-  double min_r = HUGE_VAL;
-  for (std::size_t pi = 0; pi < c.s.parts.size(); ++pi)
-    if (!apart[pi] && c.s.parts[pi].tri_count > 0) min_r = std::min(min_r, c.s.parts[pi].allowance);
-  const bool cull = c.s.certificates && until == ImpactUntil::FirstPenetration && min_r > 0.0 && min_r < HUGE_VAL;
-  const double cull_err = 1e-13 * (c.m.scale + max_abs(t0) + c.s.scale);
-  auto culled = [&](std::uint32_t i, std::uint32_t j) {
-    const NodeSlab& sa = c.m.set.slabs[i];
-    const NodeSlab& sb = c.s.set.slabs[j];
-    if (!(sa.dev < NodeSlab::kNotFlat) || !(sb.dev < NodeSlab::kNotFlat)) return false;
-    const glm::dvec3 w = sb.n + sa.n;
-    if (!(glm::length(w) < NodeSlab::kNotFlat)) return false;
-    const std::uint32_t p = c.s.node_part[j];
-    const double r = p != ExactStatic::Impl::kMixed ? c.s.parts[p].allowance : min_r;
-    if (!(r > 0.0)) return false;
-    // The mover node's least n . x: n . x = w . x - sa.n . x >= min over its box of w . x - sa.hi.
-    const double nd = glm::dot(sb.n, d), s1 = std::min(hi_s, best_sup);
-    const double mmin = box_support_min(w, A.nodes[i].box) - sa.hi + glm::dot(sb.n, t0) + std::min(lo_s * nd, s1 * nd);
-    const double err = cull_err + 1e-13 * std::max(std::abs(lo_s), std::abs(s1)) * max_abs(d);
-    return mmin + r * (1.0 - 1e-9) - err >= sb.hi;
-  };
-  // Leaf pairs: a flat leaf's slab separates it from the other leaf's vertices (exact support,
-  // swept over the remaining interval): strictly outside the slab, no pair of the two touches
-  // at any s of it. Either side's slab may separate (a shaft's facets and its bore's wall, in
-  // any orientation, where the boxes of the tilted facets overlap).
-  auto leaves_apart = [&](std::uint32_t i, std::uint32_t j) {
-    const Bvh::Node& na = A.nodes[i];
-    const Bvh::Node& nb = B.nodes[j];
-    const double s1 = std::min(hi_s, best_sup);
-    const double err = cull_err + 1e-13 * std::max(std::abs(lo_s), std::abs(s1)) * max_abs(d);
-    // Static slab vs the mover's vertices at t0 + s d.
-    if (const NodeSlab& sb = c.s.set.slabs[j]; sb.dev < NodeSlab::kNotFlat) {
-      const double nd = glm::dot(sb.n, d);
-      const double base = glm::dot(sb.n, t0);
-      const double sweep_lo = std::min(lo_s * nd, s1 * nd), sweep_hi = std::max(lo_s * nd, s1 * nd);
-      double mn = HUGE_VAL, mx = -HUGE_VAL;
-      for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
-        for (int k = 0; k < 3; ++k) {
-          const double v = glm::dot(sb.n, c.m.set.a(A.prim[x], k));
-          mn = std::min(mn, v), mx = std::max(mx, v);
-        }
-      if (mn + base + sweep_lo - err > sb.hi || mx + base + sweep_hi + err < sb.lo) return true;
-    }
-    // Mover slab (rest frame, at t0 + s d) vs the static vertices.
-    if (const NodeSlab& sa = c.m.set.slabs[i]; sa.dev < NodeSlab::kNotFlat) {
-      const double nd = glm::dot(sa.n, d);
-      const double base = glm::dot(sa.n, t0);
-      const double lo = sa.lo + base + std::min(lo_s * nd, s1 * nd) - err;
-      const double hi = sa.hi + base + std::max(lo_s * nd, s1 * nd) + err;
-      double mn = HUGE_VAL, mx = -HUGE_VAL;
-      for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
-        const std::uint32_t ut = B.prim[y];
-        const glm::dvec3& off = c.s.parts[c.s.part_of[ut]].offset;
-        for (int k = 0; k < 3; ++k) {
-          const double v = glm::dot(sa.n, c.s.set.a(ut, k) + off);
-          mn = std::min(mn, v), mx = std::max(mx, v);
-        }
-      }
-      if (mn > hi || mx < lo) return true;
-    }
-    return false;
-  };
-  // Then per triangle: one whose plane has every vertex of the other leaf strictly on one side,
-  // over the whole remaining interval, meets none of its triangles (bit set in the mask). With
-  // an allowance r (FirstPenetration): the other leaf within r |n|_1 of one side is enough, when
-  // none of its triangles can face the same way (a coplanar same-orientation overlap): moved
-  // by y = r sign(n) (max-norm r) it is weakly on that side, so no pair crosses deeper than r
-  // (the header's definition). A part resting on a face in a general orientation (float32
-  // data: its vertices within rounding of the plane, either side) touches, and is dropped so.
-  // The filter's normals (with their error bounds) and generous rounding margins keep it certain.
-  auto plane_masks = [&](const Bvh::Node& na, const Bvh::Node& nb, unsigned& mmask, unsigned& umask) {
-    const double s1 = std::min(hi_s, best_sup);
-    const double ds = std::max(std::abs(lo_s), std::abs(s1)) * max_abs(d);
-    mmask = umask = 0;
-    glm::dvec3 mv[12], uv[12];  // the mover leaf's rest vertices; the static leaf's world vertices
-    glm::dvec3 mn_unit[4], un_unit[4];
-    double mn_err[4], un_err[4];
-    int nm = 0, nu = 0;
-    double sm = 0.0, su = 0.0, r_leaf = HUGE_VAL;
-    auto unit_of = [](const TriFilter& f, glm::dvec3& u, double& e) {
-      const double len = glm::length(f.n);
-      u = f.n / len;
-      e = 8.0 * f.en / len + 1e-12;  // the exact unit normal is within e of u
-    };
-    for (std::uint32_t x = na.first; x < na.first + na.count; ++x) {
-      for (int k = 0; k < 3; ++k) mv[nm] = c.m.set.a(A.prim[x], k), sm = std::max(sm, max_abs(mv[nm++]));
-      unit_of(c.m.set.flt[A.prim[x]], mn_unit[x - na.first], mn_err[x - na.first]);
-    }
-    for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
-      const std::uint32_t ut = B.prim[y];
-      const glm::dvec3& off = c.s.parts[c.s.part_of[ut]].offset;
-      for (int k = 0; k < 3; ++k) uv[nu] = c.s.set.a(ut, k) + off, su = std::max(su, max_abs(uv[nu++]) + max_abs(off));
-      unit_of(c.s.set.flt[ut], un_unit[y - nb.first], un_err[y - nb.first]);
-      r_leaf = std::min(r_leaf, until == ImpactUntil::FirstPenetration ? c.r(ut) : 0.0);
-    }
-    const double scale = sm + su + max_abs(t0) + ds;
-    // Values n . (p - origin) + sign_s * s (n . d) for s in [lo_s, s1]; allow: r |n|_1, or 0.
-    auto plane_apart = [&](const glm::dvec3& n, double en, const glm::dvec3& origin, const glm::dvec3* pts, int np,
-                           double sign_s, double allow) {
-      const double nd = sign_s * glm::dot(n, d);
-      const double sw_lo = std::min(lo_s * nd, s1 * nd), sw_hi = std::max(lo_s * nd, s1 * nd);
-      const double err = 4.0 * scale * (en + 1e-14 * max_abs(n));
-      double mn = HUGE_VAL, mx = -HUGE_VAL;
-      for (int k = 0; k < np; ++k) {
-        const double v = glm::dot(n, pts[k] - origin);
-        mn = std::min(mn, v), mx = std::max(mx, v);
-      }
-      return mn + sw_lo > err - allow || mx + sw_hi < allow - err;
-    };
-    // Can a triangle of the other leaf face the same way as this one (exact normals equal)?
-    auto same_way = [](const glm::dvec3& u, double e, const glm::dvec3* us, const double* es, int n) {
-      for (int k = 0; k < n; ++k)
-        if (glm::length(u - us[k]) <= e + es[k]) return true;
-      return false;
-    };
-    auto allowance = [&](double r, const glm::dvec3& n) { return r > 0.0 ? r * (1.0 - 1e-9) * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) : 0.0; };
-    for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
-      const std::uint32_t ut = B.prim[y];
-      const TriFilter& f = c.s.set.flt[ut];
-      if (!f.ok) continue;
-      const int ky = static_cast<int>(y - nb.first);
-      const double r = until == ImpactUntil::FirstPenetration &&
-                               !same_way(un_unit[ky], un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
-                           ? c.r(ut)
-                           : 0.0;
-      // Mover vertices at t0 + s d against the static plane through its world vertex.
-      if (plane_apart(f.n, f.en, uv[3 * ky] - t0, mv, nm, 1.0, allowance(r, f.n))) umask |= 1u << ky;
-    }
-    for (std::uint32_t x = na.first; x < na.first + na.count; ++x) {
-      const TriFilter& f = c.m.set.flt[A.prim[x]];
-      if (!f.ok) continue;
-      const int kx = static_cast<int>(x - na.first);
-      const double r = r_leaf < HUGE_VAL && !same_way(mn_unit[kx], mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
-                           ? r_leaf
-                           : 0.0;
-      if (plane_apart(f.n, f.en, mv[3 * kx] + t0, uv, nu, -1.0, allowance(r, f.n))) mmask |= 1u << kx;
-    }
-  };
+  // Pair certificates (exact_certificates.h): node and leaf pairs that hold no candidate.
+  const ToiCertificates cert(c, t0, d, lo_s, hi_s, until, apart);
   auto is_cand = [&](std::uint32_t ut) {
     return !cand_tris.empty() && std::binary_search(cand_tris.begin(), cand_tris.end(), ut);
   };
@@ -346,12 +203,13 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     const Bvh::Node& na = A.nodes[it.i];
     const Bvh::Node& nb = B.nodes[it.j];
     if (apart_node(it.j)) continue;
-    if (cull && culled(it.i, it.j)) continue;
+    if (cert.nodes_clear(it.i, it.j, std::min(hi_s, best_sup))) continue;
     if (na.count && nb.count) {
       unsigned mmask = 0, umask = 0;
-      if (c.s.certificates) {
-        if (leaves_apart(it.i, it.j)) continue;
-        plane_masks(na, nb, mmask, umask);
+      if (cert.on()) {
+        const double s1 = std::min(hi_s, best_sup);
+        if (cert.leaves_apart(it.i, it.j, s1)) continue;
+        cert.plane_masks(it.i, it.j, s1, mmask, umask);
       }
       for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
         for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {

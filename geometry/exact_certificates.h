@@ -1,0 +1,84 @@
+// Cheap certificates that let the exact queries skip triangle pairs which cannot matter (doubles
+// with generous error margins: they change speed, never an answer; DESIGN.md "Pair
+// certificates", tests/test_exact_certificates.cpp): flat-node slabs, triangle planes with the
+// other side's vertices beyond them or within the allowance of them, and classify's clear pairs.
+// Internal to geometry/exact_*.cpp.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "geometry/exact_kernel.h"
+
+namespace ofs::exact {
+
+// The smallest and largest of w . x over the box (its support).
+inline double box_support_min(const glm::dvec3& w, const Box& b) {
+  return std::min(w.x * b.lo.x, w.x * b.hi.x) + std::min(w.y * b.lo.y, w.y * b.hi.y) +
+         std::min(w.z * b.lo.z, w.z * b.hi.z);
+}
+inline double box_support_max(const glm::dvec3& w, const Box& b) { return -box_support_min(-w, b); }
+
+// A cheap certificate that pair_state(..., r) reports no penetration evidence (no crossing
+// deeper than r, no same-orientation coplanar overlap, no inner-side touch deeper than r): each
+// triangle lies on the outer side (its CCW normal's) of the other's plane, or within r |n|_1
+// behind it (moved by y = r sign(n), max-norm r, it is weakly outside: the pair cannot cross
+// deeper than r, and neither reaches deeper than r behind the other), and their exact normals
+// cannot point the same way. Doubles with error margins (the filter's normal bounds); false
+// when unsure or either filter is not ok. Says nothing about touching.
+inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
+                          const TriFilter& fb, const glm::dvec3& q, double r) {
+  if (!fa.ok || !fb.ok) return false;
+  const double la = glm::length(fa.n), lb = glm::length(fb.n);
+  if (glm::length(fa.n / la - fb.n / lb) <= 8.0 * (fa.en / la + fb.en / lb) + 1e-12) return false;  // may face the same way
+  double scale = max_abs(t) + max_abs(q);
+  for (int k = 0; k < 3; ++k) scale += std::max(max_abs(a[k]), max_abs(b[k]));
+  auto outside = [&](const glm::dvec3& n, double en, const glm::dvec3& origin, const glm::dvec3* p,
+                     const glm::dvec3& shift) {
+    const double allow = r > 0.0 ? r * (1.0 - 1e-9) * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) : 0.0;
+    const double err = 4.0 * scale * (en + 1e-14 * max_abs(n));
+    for (int k = 0; k < 3; ++k)
+      if (!(glm::dot(n, p[k] + shift - origin) > err - allow)) return false;
+    return true;
+  };
+  // The mover triangle (at t) against the static plane (at q), and the static against the mover's.
+  return outside(fb.n, fb.en, b[0] + q, a, t) && outside(fa.n, fa.en, a[0] + t, b, q);
+}
+
+// Time of impact's certificates for one query (t0 + s d, s in [lo_s, hi_s]); s1 is the end of
+// the interval still open (the best bound so far). All false when the static set's
+// certificates are off.
+class ToiCertificates {
+ public:
+  // apart: the static parts the query already dropped (by part index).
+  ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s, double hi_s,
+                  ImpactUntil until, const std::vector<char>& apart);
+  bool on() const { return c_.s.certificates; }
+  // FirstPenetration with an allowance r > 0: a flat mover node facing a flat static node
+  // (unit normals within 0.1 of opposite) whose points stay on the outer side of the static
+  // node's slab, short of its top by at most r (1 - 1e-9), over [lo_s, s1]. Moved by
+  // y = r sign(n) (max-norm r, n . y = r |n|_1 >= r), the mover node is weakly separated from the
+  // static node by the plane n . x = hi: no pair of the two crosses deeper than r, and none is
+  // coplanar with the same orientation (their normals point apart): none is a candidate.
+  bool nodes_clear(std::uint32_t mover_node, std::uint32_t static_node, double s1) const;
+  // Leaf nodes: a flat leaf's slab with the other leaf's vertices strictly outside it over
+  // [lo_s, s1] (either side's slab): no pair of the two touches.
+  bool leaves_apart(std::uint32_t mover_leaf, std::uint32_t static_leaf, double s1) const;
+  // Per triangle of two leaves (bit k: the leaf's k-th triangle): one whose plane has every
+  // vertex of the other leaf strictly on one side over [lo_s, s1] meets none of its triangles;
+  // with an allowance r (FirstPenetration), within r |n|_1 of one side is enough when no
+  // triangle of the other leaf can face the same way (moved by a max-norm r it is weakly on
+  // that side: no pair crosses deeper than r, none is a same-orientation coplanar overlap).
+  void plane_masks(std::uint32_t mover_leaf, std::uint32_t static_leaf, double s1, unsigned& mover_mask,
+                   unsigned& static_mask) const;
+
+ private:
+  const ToiCtx& c_;
+  glm::dvec3 t0_, d_;
+  double lo_s_, hi_s_;
+  ImpactUntil until_;
+  double min_r_ = HUGE_VAL;  // the least allowance of the parts in the query
+  bool cull_ = false;        // nodes_clear applies
+  double err_ = 0.0;         // rounding margin of the query's magnitudes
+};
+
+}  // namespace ofs::exact
