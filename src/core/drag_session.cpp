@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <future>
+#include <tuple>
 
 #include "geometry/error.h"
 #include "geometry/raycast.h"
@@ -62,12 +64,16 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
 
   std::vector<bool> include(scene.parts.size(), true);
   include[part] = false;
-  static_front_ = renderer_.front(scene, camera_, viewport_, include);
   std::vector<std::size_t> others;
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
     if (i != part) others.push_back(i);
-  exact_static_ = std::make_unique<ExactStatic>(scene, others);
-  exact_mover_ = std::make_unique<ExactMover>(scene.parts[part]);
+  // The exact structures are built on a second thread while this one renders the static
+  // front image (GL stays on the thread that owns the context); the scene is only read.
+  auto exact_build = std::async(std::launch::async, [&scene, &others, part] {
+    return std::make_pair(std::make_unique<ExactStatic>(scene, others), std::make_unique<ExactMover>(scene.parts[part]));
+  });
+  static_front_ = renderer_.front(scene, camera_, viewport_, include);
+  std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
   tolerance_ = options.tolerance ? *options.tolerance : default_tolerance(scene);
