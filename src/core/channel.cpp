@@ -41,7 +41,9 @@ bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const
   const glm::dvec3 helper = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   const glm::dvec3 p = glm::normalize(glm::cross(axis, helper));
   const glm::dvec3 q = glm::cross(axis, p);
-  for (int k = 0; k < 8; ++k) {
+  // Opposite directions first (0, 180, 90, 270, 45, 225, 135, 315 degrees): a part resting on
+  // one side (a ball on a floor) is free on the other, and the first free leg ends the test.
+  for (int k : {0, 4, 2, 6, 1, 5, 3, 7}) {
     const double a = k * M_PI / 4.0;
     const glm::dvec3 w = std::cos(a) * p + std::sin(a) * q;
     const Impact imp = time_of_impact(mover, t, w, 0.0, reach, scene, ImpactUntil::FirstPenetration);
