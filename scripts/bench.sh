@@ -5,7 +5,8 @@
 # Quick mode runs tiny sizes (seconds; what CI and tests/test_bench_quick use).
 # OFS_BENCH_RESULTS (default benchmarks/results) and OFS_BENCH_REPORT (default
 # benchmarks/REPORT.md; its plots go beside it) send a trial run elsewhere. The results folder
-# may also hold viewer.json, the viewer's own timings (format: benchmarks/report.py).
+# also gets viewer.json, the viewer's own timings (scripts/bench_viewer.sh, where xvfb-run and
+# xdotool exist; format: benchmarks/report.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 QUICK="${OFS_BENCH_QUICK:-0}"
@@ -43,6 +44,21 @@ for p in "${PROGRAMS[@]}"; do
   fi
   echo "   $p: $(( $(date +%s) - t0 )) s"
 done
+
+# The viewer's own timings under Xvfb (scripts/bench_viewer.sh), where xvfb-run and xdotool
+# exist. A failure here only leaves viewer.json out, so the report says "not measured".
+rm -f "$OUT/viewer.json"
+if command -v xvfb-run >/dev/null && command -v xdotool >/dev/null; then
+  t0=$(date +%s)
+  echo "== bench: viewer (quick=$QUICK)"
+  if scripts/bench_viewer.sh --out "$OUT/viewer.json" "$BUILD"; then
+    echo "   viewer: $(( $(date +%s) - t0 )) s"
+  else
+    echo "bench: the viewer timing failed; viewer.json not written (not measured)" >&2
+  fi
+else
+  echo "== bench: viewer skipped (xvfb-run or xdotool not installed; not measured)"
+fi
 
 echo "== bench: report"
 python3 benchmarks/report.py --results "$OUT" --out "$REPORT" --plots "$(dirname "$REPORT")" \

@@ -4,7 +4,7 @@
 // handles (an arrow moves along one axis only, a square in one plane only, exactly), and files
 // dropped on the window through a real XDND drop (tests/tools/xdnd_drop.c, compiled here with
 // the system C compiler and Xlib). Poses are checked against the exact library (classify) and
-// `ofs replay`, and in the saved files.
+// `ofs replay`, and in the saved files; and the viewer's own timings (--timings).
 // Skipped (with a message) where xvfb-run, xdotool or (for the drop) cc / Xlib is missing.
 #include "tests/test_viewer_harness.h"
 
@@ -398,6 +398,43 @@ TEST(ViewerInput, DroppedFilesOpenAndABadOneKeepsTheScene) {
   const ofs::Scene kept = ofs::load_scene((dir.path / "kept.gltf").string());
   ASSERT_EQ(kept.parts.size(), 3u);
   EXPECT_TRUE(kept.find_part("table") && kept.find_part("chair") && kept.find_part("floor"));
+}
+
+// --timings FILE (issue 12 item 3): the viewer's own frame, grab and drag-frame times, written
+// as JSON when it exits (src/viewer/timings.h; scripts/bench_viewer.sh runs it on ToyCar and
+// benchmarks/report.py reads the file as viewer.json).
+TEST(ViewerInput, TimingsRecordFramesTheGrabAndTheDragFrames) {
+  REQUIRE_X_TOOLS();
+  Fixture f("timings");
+  const ofs::Camera cam = ofs::parse_camera(kCamera);
+  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
+  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  const fs::path file = f.dir.path / "timings.json";
+  std::ostringstream body;
+  body << "sleep 0.5\n" << drag_lines(press, {4, 3}, 10, false)
+       << "xdotool key ctrl+q; sleep 0.7; xdotool key d; wait_for 'ofs-viewer: timings'\n";  // d: quit, not saving
+  const Session s = run_viewer(f.dir.path, f.args() + " --timings '" + file.string() + "'", body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  EXPECT_NE(s.out.find("ofs-viewer: timings " + file.string() + "\n"), std::string::npos) << s.out;
+  ASSERT_TRUE(parse_moved(s.out)) << s.out << s.err;
+  const json j = json::parse(read_text(file), nullptr, false);
+  ASSERT_TRUE(j.is_object()) << read_text(file);
+  EXPECT_EQ(j.value("scene", ""), f.doc.string());
+  EXPECT_EQ(j.value("width", 0), kVp.width);
+  EXPECT_EQ(j.value("height", 0), kVp.height);
+  EXPECT_EQ(j.value("triangles", std::size_t(0)), std::size_t(f.scene.face_count()));
+  EXPECT_EQ(j.value("dragged", ""), "chair");
+  EXPECT_EQ(j.value("grabs", 0), 1);
+  for (const char* k : {"frame_ms_median", "grab_ms", "drag_frame_ms_p95", "grab_session_ms", "scene_ms_median"}) {
+    ASSERT_TRUE(j.contains(k) && j[k].is_number()) << k << " " << j.dump();
+    EXPECT_GT(j[k].get<double>(), 0.0) << k;
+  }
+  EXPECT_GE(j["grab_ms"].get<double>(), j["grab_session_ms"].get<double>());  // the first frame is in grab_ms
+  EXPECT_LE(j["frame_ms_median"].get<double>(), j["frame_ms_max"].get<double>());
+  EXPECT_LE(j["drag_frame_ms_p95"].get<double>(), j["drag_frame_ms_max"].get<double>());
+  EXPECT_GE(j.value("frames", 0), 5);  // idle frames before the press, and the drag's
+  EXPECT_GE(j.value("drag_frames", 0), 1);
+  EXPECT_GE(j.value("drag_moves", 0), j.value("drag_frames", 0));
 }
 
 }  // namespace

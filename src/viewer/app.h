@@ -2,6 +2,7 @@
 // drawing) read and change: the open scene and its renderer, the views, the selection, the drag
 // in progress, the undo history, the loader and the messages shown.
 #pragma once
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "src/viewer/handles.h"
 #include "src/viewer/history.h"
 #include "src/viewer/scene_loader.h"
+#include "src/viewer/timings.h"
 #include "src/viewer/viewer_options.h"
 #include "src/viewer/views.h"
 
@@ -91,6 +93,10 @@ struct App {
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;
   glm::dvec2 cursor{0.0};  // window pixels
+  // During a drag: the latest cursor position not stepped yet, and when the first of the
+  // events it stands for came (flush_move steps it: one drag step a frame, as events come).
+  std::optional<glm::dvec2> pending_move;
+  std::chrono::steady_clock::time_point pending_since{};
 
   SceneLoader loader;
   std::string loading_path;
@@ -113,6 +119,7 @@ struct App {
   int screenshot_count = 0;
   std::vector<PixelRect> ui_rects;  // the panels' window rectangles last frame (mouse goes to them)
   bool title_dirty = true;
+  ViewerTimings timings;  // --timings FILE: recorded while running, written at exit
 };
 
 // Messages: shown in the status line; errors also go to stderr, notes to stdout (one line each,

@@ -30,7 +30,9 @@ bool over_ui(const App& app, glm::dvec2 p) {
 bool text_input_active() { return ImGui::GetCurrentContext() && ImGui::GetIO().WantTextInput; }
 
 void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
+  const auto t0 = ViewerTimings::Clock::now();
   App& app = app_of(w);
+  flush_move(app);
   if (app.modal != Modal::None) return;
   if (action == GLFW_PRESS) {
     if (over_ui(app, app.cursor) || app.drag || app.camera_drag.view >= 0) return;
@@ -38,7 +40,7 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
     if (button == GLFW_MOUSE_BUTTON_MIDDLE || (button == GLFW_MOUSE_BUTTON_LEFT && alt)) {
       app.camera_drag = {view_at(app.layout, app.cursor), button == GLFW_MOUSE_BUTTON_MIDDLE && shift, app.cursor};
     } else if (button == GLFW_MOUSE_BUTTON_LEFT) {
-      press(app, app.cursor);
+      if (press(app, app.cursor)) app.timings.grabbed(t0, app.scene.parts[app.drag->part].name);
     }
   } else if (action == GLFW_RELEASE) {
     if (button == GLFW_MOUSE_BUTTON_LEFT && app.drag) release(app);
@@ -47,11 +49,29 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
   }
 }
 
+}  // namespace
+
+void flush_move(App& app) {
+  if (!app.pending_move) return;
+  const glm::dvec2 p = *app.pending_move;
+  app.pending_move.reset();
+  if (!app.drag) return;
+  const std::size_t steps = app.drag->path.size();
+  move(app, p);
+  if (app.drag && app.drag->path.size() != steps) app.timings.moved(app.pending_since);  // the part was stepped
+}
+
+namespace {
+
 void on_cursor(GLFWwindow* w, double x, double y) {
   App& app = app_of(w);
   const glm::dvec2 p(x, y), prev = app.cursor;
   app.cursor = p;
-  if (app.drag) return move(app, p);
+  if (app.drag) {
+    if (!app.pending_move) app.pending_since = ViewerTimings::Clock::now();
+    app.pending_move = p;  // stepped once this frame (flush_move)
+    return;
+  }
   if (app.camera_drag.view >= 0) {
     View& v = app.layout.views[app.camera_drag.view];
     const glm::dvec2 d = p - prev;
@@ -76,6 +96,7 @@ void on_cursor(GLFWwindow* w, double x, double y) {
 
 void on_scroll(GLFWwindow* w, double, double dy) {
   App& app = app_of(w);
+  flush_move(app);
   if (app.modal != Modal::None || dy == 0.0) return;
   if (app.drag) return depth_pop(app, dy > 0 ? 1 : -1);
   if (over_ui(app, app.cursor)) return;
@@ -87,6 +108,7 @@ void on_scroll(GLFWwindow* w, double, double dy) {
 
 void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   App& app = app_of(w);
+  flush_move(app);
   if (std::getenv("OFS_VIEWER_TRACE"))
     std::printf("ofs-viewer: key %d action %d mods %d modal %d text %d\n", key, action, mods, int(app.modal),
                 int(text_input_active()));

@@ -17,5 +17,10 @@ void install_key_queue(App& app);
 // Once a frame, before ImGui_ImplGlfw_NewFrame. Returns whether events are still queued (the
 // main loop then polls instead of waiting).
 bool drain_input(App& app);
+// Steps the drag to the latest cursor position, if one is pending. Cursor events during a drag
+// are coalesced: each frame steps once, to where the cursor is (a step slower than the events'
+// rate would otherwise queue them, and one frame would run dozens of steps). Called once a
+// frame and before any other input is handled (a release, a key, the wheel act after the move).
+void flush_move(App& app);
 
 }  // namespace ofs::viewer

@@ -18,8 +18,10 @@
 //   lifted onto the free-space plane (axis:PLANE), mode free | back on the surfaces (T)
 //   saved PATH    undo|redo LABEL 'NAME' translation X,Y,Z    rotated 'NAME' 90 degrees ...
 //   screenshot PATH    drag cancelled; the part is back at its start pose
+//   timings FILE (at exit, with --timings FILE: src/viewer/timings.h)
 // (translations: %.17g doubles, relative to the part's pose at the press).
 // stderr, errors: "ofs-viewer: " + one line naming the file or argument and what is wrong.
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -92,6 +94,8 @@ int run(int argc, char** argv) {
   glfwSwapInterval(1);
   std::cout << "ofs-viewer: rendering with " << reinterpret_cast<const char*>(glGetString(GL_RENDERER)) << ", OpenGL "
             << reinterpret_cast<const char*>(glGetString(GL_VERSION)) << std::endl;
+  app.timings.on = !app.options.timings.empty();
+  app.timings.renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   app.technique = app.options.technique;
   app.axis_technique = ofs::parse_technique("axis:XZ");
   if (app.technique.kind == ofs::TechniqueKind::Axis) app.axis_technique = app.technique;
@@ -119,6 +123,7 @@ int run(int argc, char** argv) {
     if (keys_pending || app.loader.busy() || app.drag || app.modal != Modal::None || !announced) glfwPollEvents();
     else glfwWaitEventsTimeout(0.1);
     keys_pending = drain_input(app);
+    flush_move(app);
     if (glfwWindowShouldClose(app.window)) {
       glfwSetWindowShouldClose(app.window, GLFW_FALSE);
       request_quit(app);
@@ -136,6 +141,10 @@ int run(int argc, char** argv) {
       glfwSetWindowTitle(app.window, title.c_str());
       app.title_dirty = false;
     }
+    const auto frame_start = ViewerTimings::Clock::now();
+    // Timing: every frame outside a drag re-renders the views (a drag re-renders them at each step).
+    if (app.timings.on && !app.drag) app.dirty_views = true;
+    const bool render_scene = app.dirty_views && app.has_scene && app.renderer;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -147,6 +156,9 @@ int run(int argc, char** argv) {
     glClearColor(0.85f, 0.85f, 0.86f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (app.timings.on) glFinish();
+    const double draw_ms =
+        std::chrono::duration<double, std::milli>(ViewerTimings::Clock::now() - frame_start).count();
     if (app.screenshot) {
       app.screenshot = false;
       std::string path = app.options.screenshot;
@@ -162,13 +174,30 @@ int run(int argc, char** argv) {
         fail(app, e.what());
       }
     }
+    const auto swap_start = ViewerTimings::Clock::now();
     glfwSwapBuffers(app.window);
+    if (app.timings.on) {
+      glFinish();
+      const double swap_ms =
+          std::chrono::duration<double, std::milli>(ViewerTimings::Clock::now() - swap_start).count();
+      app.timings.frame_done(draw_ms, app.last_render_ms, swap_ms, render_scene);
+    }
     if (!announced && app.has_scene && !app.loader.busy()) {
       announced = true;
       say(app, "ready");
     } else if (!announced && !app.has_scene && !app.loader.busy()) {
       announced = true;
       say(app, "ready (no scene; open one from the panel or drop a file)");
+    }
+  }
+  int status = 0;
+  if (app.timings.on) {
+    try {
+      write_timings(app, app.options.timings);
+      std::cout << "ofs-viewer: timings " << app.options.timings << std::endl;
+    } catch (const ofs::Error& e) {
+      std::cerr << "ofs-viewer: " << e.what() << std::endl;
+      status = 2;
     }
   }
   app.loader.wait();
@@ -181,7 +210,7 @@ int run(int argc, char** argv) {
   ImGui::DestroyContext();
   glfwDestroyWindow(app.window);
   glfwTerminate();
-  return 0;
+  return status;
 }
 
 }  // namespace

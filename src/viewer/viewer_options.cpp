@@ -10,9 +10,13 @@ const char* viewer_usage() {
   return "usage: ofs-viewer [SCENE] [--size WxH] [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"]\n"
          "                  [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] [--collision exact|framebuffer]\n"
          "                  [--screenshot FILE] [--four-view] [--deflection LENGTH] [--tolerance LENGTH]\n"
+         "                  [--timings FILE]\n"
          "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply, .step, .stp, .iges, .igs or .brep\n"
          "         (default builtin:chair-assembly); --deflection: CAD tessellation in metres;\n"
-         "         --tolerance: contact tolerance in metres (default: from the data)\n"
+         "         --tolerance: contact tolerance in metres (default: from the data);\n"
+         "         --timings: record the viewer's own frame, grab and drag-frame times and write them\n"
+         "         as JSON to FILE at exit (views re-rendered every frame outside drags; format:\n"
+         "         benchmarks/report.py)\n"
          "  keys: 1-5 technique, Tab four-view, F frame, R/Shift+R/E rotate, Ctrl+Z/Y undo/redo,\n"
          "        Ctrl+S save, Ctrl+Shift+S save as, Ctrl+O open, F12 screenshot, Ctrl+Q quit\n";
 }
@@ -54,6 +58,9 @@ ViewerOptions parse_viewer_options(int argc, const char* const* argv) {
     } else if (a == "--screenshot") {
       o.screenshot = value();
       if (o.screenshot.empty()) throw Error("--screenshot: the file name is empty");
+    } else if (a == "--timings") {
+      o.timings = value();
+      if (o.timings.empty()) throw Error("--timings: the file name is empty");
     } else if (a == "--tolerance") {
       o.tolerance = cli::parse_tolerance_option(value());
     } else if (a == "--deflection") {

@@ -17,6 +17,7 @@ struct ViewerOptions {
   Technique technique;                   // --technique (default ofs)
   CollisionCheck collision = CollisionCheck::Exact;
   std::string screenshot = "ofs-viewer-screenshot.png";  // where F12 writes
+  std::string timings;                   // --timings FILE: the viewer's own timings, JSON, written at exit
   bool four_view = false;                // --four-view: start in the four-view layout
   LoadOptions load;                      // --deflection LENGTH: CAD tessellation (every file opened)
   std::optional<double> tolerance;       // --tolerance LENGTH: the contact tolerance (else the data's)
@@ -28,7 +29,7 @@ const char* viewer_usage();
 
 // Parses argv (argv[0] is the program). Options: [SCENE] --size WxH --camera "eye=.. target=..
 // up=.. fov=.." --technique T --collision exact|framebuffer --screenshot FILE --four-view
-// --deflection LENGTH --tolerance LENGTH --help.
+// --deflection LENGTH --tolerance LENGTH --timings FILE --help.
 // Throws ofs::Error with one line naming the bad argument (unknown option, missing value,
 // malformed size / camera / technique, a second SCENE). Safe on untrusted input.
 ViewerOptions parse_viewer_options(int argc, const char* const* argv);
