@@ -635,21 +635,23 @@ plot 'accuracy.dat' u 1:2 w lp pt 7 lc rgb '#cc4444' t 'framebuffer FP rate', \\
     for row in FLOAT_ROWS:
         md.append(step_goal("median step", row, "median", GOALS["float_step_ms"]) + "\n")
         md.append(step_goal("p99 step", row, "p99", GOALS["float_p99_ms"]) + "\n")
-    md.append("\nCurved and large scenes (issue 12): the 13k rows (terrain-13k, channel, mover-10k):\n\n")
-    for row in ROWS_13K:
-        md.append(step_goal("median step", row, "median", GOALS["g13k_median_ms"]) + "\n")
-        md.append(step_goal("p99 step", row, "p99", GOALS["g13k_p99_ms"]) + "\n")
-        md.append(step_goal("max step", row, "max", GOALS["g13k_max_ms"]) + "\n")
-    md.append("\nThe 100k rows (terrain-100k, mover-100k, turned-assembly-100k):\n\n")
-    for row in ROWS_100K:
-        md.append(step_goal("median step", row, "median", GOALS["g100k_median_ms"]) + "\n")
-        md.append(step_goal("p99 step", row, "p99", GOALS["g100k_p99_ms"]) + "\n")
-        md.append(step_goal("drag start", row, "begin", GOALS["g100k_begin_ms"]) + "\n")
-    md.append("\nThe 1M row (terrain-1m):\n\n")
-    for row in ROWS_1M:
-        md.append(step_goal("median step", row, "median", GOALS["g1m_median_ms"]) + "\n")
-        md.append(step_goal("p99 step", row, "p99", GOALS["g1m_p99_ms"]) + "\n")
-        md.append(step_goal("drag start", row, "begin", GOALS["g1m_begin_ms"]) + "\n")
+    # Issue 12's size classes: (heading, rows, the goals judged on each row).
+    size_classes = [
+        ("\nCurved and large scenes (issue 12): the 13k rows (terrain-13k, channel, mover-10k):\n\n", ROWS_13K,
+         [("median step", "median", "g13k_median_ms"), ("p99 step", "p99", "g13k_p99_ms"),
+          ("max step", "max", "g13k_max_ms")]),
+        ("\nThe 100k rows (terrain-100k, mover-100k, turned-assembly-100k):\n\n", ROWS_100K,
+         [("median step", "median", "g100k_median_ms"), ("p99 step", "p99", "g100k_p99_ms"),
+          ("drag start", "begin", "g100k_begin_ms")]),
+        ("\nThe 1M row (terrain-1m):\n\n", ROWS_1M,
+         [("median step", "median", "g1m_median_ms"), ("p99 step", "p99", "g1m_p99_ms"),
+          ("drag start", "begin", "g1m_begin_ms")]),
+    ]
+    for heading, rows, goals in size_classes:
+        md.append(heading)
+        for row in rows:
+            for what, stat, goal in goals:
+                md.append(step_goal(what, row, stat, GOALS[goal]) + "\n")
     # histograms: one per latency row with its steps' times
     for key in sorted(b):
         e = b[key]

@@ -4,25 +4,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/builtin_float32.h"
 #include "geometry/error.h"
 #include "geometry/mesh_builders.h"
-#include "geometry/mesh_topology.h"
 
 namespace ofs {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Rounded to float32 through a volatile store (GCC folds a plain cast pair away).
-double f32(double v) {
-  volatile float f = static_cast<float>(v);
-  return static_cast<double>(f);
-}
-
 void add_part(Scene& s, const std::string& name, Mesh mesh, const glm::dvec3& at) {
   Part p;
   p.name = name;
-  for (glm::dvec3& v : mesh.vertices) v = {f32(v.x + at.x), f32(v.y + at.y), f32(v.z + at.z)};
+  for (glm::dvec3& v : mesh.vertices) v = to_float32(v + at);
   p.mesh = std::move(mesh);
   s.parts.push_back(std::move(p));
 }
@@ -93,12 +87,6 @@ Camera view(const glm::dvec3& eye, const glm::dvec3& target) {
   return cam;
 }
 
-void finish(Scene& s, const Camera& cam) {
-  s.float32_data = true;
-  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
-  s.finalize();
-  s.cameras.push_back(cam);
-}
 
 }  // namespace
 
@@ -131,7 +119,7 @@ Scene make_terrain_scene(int grid, const std::string& mover, int mover_triangles
     ground = std::max(ground, terrain_height(-0.6 + v.x, v.z) + 0.003);  // (the grid's chords lie below)
   }
   add_part(s, "mover", m, glm::dvec3(-0.6, ground - lo + 0.01, 0.0));
-  finish(s, view({0.0, 1.3, 1.6}, {0.0, 0.0, 0.0}));
+  finish_float32_scene(s, view({0.0, 1.3, 1.6}, {0.0, 0.0, 0.0}));
   return s;
 }
 
@@ -157,7 +145,7 @@ Scene make_channel_scene() {
   add_part(s, "wall-inner", wall(0.5 - 0.034 - 0.005), glm::dvec3(0.0));
   add_part(s, "wall-outer", wall(0.5 + 0.034 + 0.005), glm::dvec3(0.0));
   add_part(s, "ball", ball_mesh(0.03, 4480), channel_point(0.0) + glm::dvec3(0.0, 0.03, 0.0));
-  finish(s, view({0.55, 0.6, 0.55}, {0.3, 0.0, 0.3}));
+  finish_float32_scene(s, view({0.55, 0.6, 0.55}, {0.3, 0.0, 0.3}));
   return s;
 }
 

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "geometry/builtin_float32.h"
 #include "geometry/error.h"
 #include "geometry/mesh_builders.h"
-#include "geometry/mesh_topology.h"
 
 namespace ofs {
 namespace {
@@ -59,32 +59,15 @@ glm::dmat3 rotation(glm::dvec3 axis, double deg) {
   return glm::dmat3(1.0) + s * K + (1.0 - c) * (K * K);
 }
 
-// Rounded to float32 through a volatile store: GCC 12 at -O2 folded the plain cast pair away
-// here (the loop below kept the doubles), which a test caught.
-double f32(double v) {
-  volatile float f = static_cast<float>(v);
-  return static_cast<double>(f);
-}
-
 void add_turned(Scene& s, const std::string& name, const Mesh& local, const glm::dvec3& at, const glm::dmat3& R) {
   Part p;
   p.name = name;
   p.mesh = local;
   for (glm::dvec3& v : p.mesh.vertices) {
     const glm::dvec3 w = R * (v + at);
-    v = {f32(w.x), f32(w.y), f32(w.z)};
+    v = to_float32(w);
   }
   s.parts.push_back(std::move(p));
-}
-
-// Float32 data as loaded: mesh facts, face ids and a default camera framing everything.
-void finish(Scene& s) {
-  s.float32_data = true;
-  for (Part& p : s.parts) p.info = compute_mesh_info(p.mesh);
-  s.finalize();
-  Camera cam = auto_camera(s.bounds().center(), s.bounds().radius(), Viewport{800, 600}, 45.0);
-  cam.name = "default";
-  s.cameras.push_back(cam);
 }
 
 }  // namespace
@@ -103,7 +86,7 @@ Scene make_turned_fit(const TurnedFitParams& prm, TurnedFitInfo* info) {
   const glm::dvec3 pin_at = prm.seated ? glm::dvec3(0.0, kThick - kShaft, 0.0) : glm::dvec3(kPinAt, kThick, 0.0);
   add_turned(s, "pin", pin_mesh(pc, prm.chamfer), pin_at, R);
   if (prm.wall) add_turned(s, "wall", make_box({-0.048, kThick, -0.03}, {-0.028, kThick + 0.03, 0.03}), glm::dvec3(0.0), R);
-  finish(s);
+  finish_float32_scene(s);
   if (info) {
     info->rotation = R;
     info->axis = R * glm::dvec3(0, 1, 0);
@@ -145,7 +128,7 @@ Scene make_turned_assembly(int fits, const glm::dvec3& turn_axis, double turn_de
       info->shaft_length = kShaft;
     }
   }
-  finish(s);
+  finish_float32_scene(s);
   return s;
 }
 

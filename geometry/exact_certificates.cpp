@@ -99,7 +99,7 @@ bool ToiCertificates::nodes_clear(std::uint32_t i, std::uint32_t j, double s1) c
   const double nd = glm::dot(sb.n, d_);
   const double mmin = box_support_min(w, c_.m.set.bvh.nodes[i].box) - sa.hi + glm::dot(sb.n, t0_) +
                       std::min(lo_s_ * nd, s1 * nd);
-  const double err = err_ + 1e-13 * std::max(std::abs(lo_s_), std::abs(s1)) * max_abs(d_);
+  const double err = err_at(s1);
   return mmin + r * (1.0 - 1e-9) - err >= sb.hi;
 }
 
@@ -108,7 +108,7 @@ bool ToiCertificates::leaves_apart(std::uint32_t i, std::uint32_t j, double s1) 
   const Bvh& B = c_.s.set.bvh;
   const Bvh::Node& na = A.nodes[i];
   const Bvh::Node& nb = B.nodes[j];
-  const double err = err_ + 1e-13 * std::max(std::abs(lo_s_), std::abs(s1)) * max_abs(d_);
+  const double err = err_at(s1);
   // Static slab vs the mover's vertices at t0 + s d.
   if (const NodeSlab& sb = c_.s.set.slabs[j]; sb.dev < NodeSlab::kNotFlat) {
     const double nd = glm::dot(sb.n, d_);

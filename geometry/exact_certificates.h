@@ -79,6 +79,8 @@ class ToiCertificates {
   double min_r_ = HUGE_VAL;  // the least allowance of the parts in the query
   bool cull_ = false;        // nodes_clear applies
   double err_ = 0.0;         // rounding margin of the query's magnitudes
+  // The rounding margin of n . x along the line up to s1 (unit n).
+  double err_at(double s1) const { return err_ + 1e-13 * std::max(std::abs(lo_s_), std::abs(s1)) * max_abs(d_); }
 };
 
 }  // namespace ofs::exact

@@ -106,6 +106,11 @@ struct Fixture {
     fs::copy_file(orig, doc);
     scene = ofs::load_scene(orig.string());
   }
+  // A pixel on the chair's seat (under kCamera), where the drags press.
+  glm::dvec2 chair_press(const ofs::Camera& cam) const {
+    const ofs::Bounds chair = scene.part_bounds(scene.part_index("chair"));
+    return pixel_on_part(scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  }
   std::string args() const {
     return "'" + doc.string() + "' --size 960x640 --camera '" + kCamera + "'";
   }
@@ -115,8 +120,7 @@ TEST(ViewerInput, DepthPopStepsToTheNextContactAlongTheRay) {
   REQUIRE_X_TOOLS();
   Fixture f("depthpop");
   const ofs::Camera cam = ofs::parse_camera(kCamera);
-  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
-  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  const glm::dvec2 press = f.chair_press(cam);
   // Toward the table: the drag slides the chair under it (on the floor); along the ray through
   // the last pixel, the table is the nearer contact. The wheel: farther first (there is none),
   // then nearer (against the table).
@@ -187,8 +191,7 @@ TEST(ViewerInput, ShiftLiftsOntoTheFreeSpacePlaneThroughTheGrabPoint) {
   REQUIRE_X_TOOLS();
   Fixture f("lift");
   const ofs::Camera cam = ofs::parse_camera(kCamera);
-  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
-  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  const glm::dvec2 press = f.chair_press(cam);
   std::ostringstream body;
   body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
        << "xdotool keydown shift; wait_for 'ofs-viewer: lifted'; sleep 0.2\n"
@@ -235,8 +238,7 @@ TEST(ViewerInput, RepeatedSavesAndATurnGoIntoTheOpenedFile) {
   REQUIRE_X_TOOLS();
   Fixture f("resave");
   const ofs::Camera cam = ofs::parse_camera(kCamera);
-  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
-  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  const glm::dvec2 press = f.chair_press(cam);
   std::ostringstream body;
   body << drag_lines(press, {4, 3}, 8, false) << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1\n"
        << drag_lines(press + glm::dvec2(32, 24), {5, 2}, 8, false)  // the grab point followed the cursor
@@ -407,8 +409,7 @@ TEST(ViewerInput, TimingsRecordFramesTheGrabAndTheDragFrames) {
   REQUIRE_X_TOOLS();
   Fixture f("timings");
   const ofs::Camera cam = ofs::parse_camera(kCamera);
-  const ofs::Bounds chair = f.scene.part_bounds(f.scene.part_index("chair"));
-  const glm::dvec2 press = pixel_on_part(f.scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
+  const glm::dvec2 press = f.chair_press(cam);
   const fs::path file = f.dir.path / "timings.json";
   std::ostringstream body;
   body << "sleep 0.5\n" << drag_lines(press, {4, 3}, 10, false)

@@ -283,22 +283,21 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
   std::vector<Correction> out;
   if (mover_axes_.empty()) return out;
   const Part& mp = scene_.parts[part_];
-  Bounds mover_box;
-  for (const auto& v : rest_) mover_box.add(v + t);
+  Bounds mover_box = rest_box_;
+  mover_box.min += t, mover_box.max += t;
   // Static triangles: near the part's box (to find the axis), or within the box grown by the
   // part's size (a bore's far wall, when the part sits off its axis at the mouth).
   struct Near {
-    glm::dvec3 n, centroid;
-    double area;
-    glm::dvec3 lo, hi;  // world box
-    bool close;         // within reach of the part's box
+    const StaticTri* tri;
+    bool close;  // within reach of the part's box
   };
   const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
+  const std::vector<std::uint32_t> faces = faces_near(t, grow);
+  for (std::uint32_t face : faces) static_tri(face);  // cached first: tris_ stops growing
   std::vector<Near> tris_near;
-  for (std::uint32_t face : faces_near(t, grow)) {
+  for (std::uint32_t face : faces) {
     const StaticTri& st = static_tri(face);
-    if (!st.ok || !near(st.box, mover_box, grow)) continue;
-    tris_near.push_back({st.n, st.centroid, st.area, st.box.min, st.box.max, near(st.box, mover_box, reach)});
+    if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back({&st, near(st.box, mover_box, reach)});
   }
   constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
   for (const glm::dvec3& seed : mover_axes_) {
@@ -307,8 +306,10 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     // sum area n n^T, by inverse iteration from the part's axis).
     glm::dmat3 m(0.0);
     int rough = 0;
-    for (const Near& nt : tris_near)
-      if (nt.close && std::abs(glm::dot(nt.n, seed)) <= kSeed) m += nt.area * glm::outerProduct(nt.n, nt.n), ++rough;
+    for (const Near& nr : tris_near) {
+      const StaticTri& nt = *nr.tri;
+      if (nr.close && std::abs(glm::dot(nt.n, seed)) <= kSeed) m += nt.area * glm::outerProduct(nt.n, nt.n), ++rough;
+    }
     if (rough < 3) continue;
     const double tr = m[0][0] + m[1][1] + m[2][2];
     if (!(tr > 0.0)) continue;
@@ -350,12 +351,14 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     glm::dvec3 cs(0.0), nsum(0.0);
     double area_s = 0.0;
     int walls = 0;
-    for (const Near& nt : tris_near) {
+    for (const Near& nr : tris_near) {
+      const StaticTri& nt = *nr.tri;
       if (std::abs(glm::dot(nt.n, a)) > kRing) continue;
       if (glm::length(flat(nt.centroid - cm)) > radius + 2.0 * reach) continue;
       double tlo = HUGE_VAL, thi = -HUGE_VAL;
       for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 corner{c & 1 ? nt.hi.x : nt.lo.x, c & 2 ? nt.hi.y : nt.lo.y, c & 4 ? nt.hi.z : nt.lo.z};
+        const glm::dvec3 corner{c & 1 ? nt.box.max.x : nt.box.min.x, c & 2 ? nt.box.max.y : nt.box.min.y,
+                                c & 4 ? nt.box.max.z : nt.box.min.z};
         tlo = std::min(tlo, glm::dot(corner, a)), thi = std::max(thi, glm::dot(corner, a));
       }
       // (A ring length either way: a shaft resting on a bore's mouth is centred before it enters.)
