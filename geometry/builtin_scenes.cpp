@@ -1,6 +1,6 @@
 // Built-in scenes (geometry/builtin_scenes.h), generated in code.
 //
-// turned-pin, turned-pin-stored and turned-assembly are the exception to the grid rule below:
+// turned-pin, turned-pin-stored, turned-assembly and turned-chair-backrest are the exception to the grid rule below:
 // float-authored fits turned 20 deg off vertical with float32 world coordinates
 // (geometry/builtin_turned.h): turned-pin has a pin (41-gon) beside a 0.3% clearance hole
 // (48-gon), chamfered; turned-pin-stored has the pin (17-gon) seated in a 24-gon hole with 0.4%
@@ -74,11 +74,17 @@
 //   backrest       rounded panel 0.44 x 0.56, 0.05 thick, lying flat at (-0.9, 0.3).
 //   armrest-left/-right  T-shaped: a 0.03 x 0.2 x 0.05 bar under a 0.06 x 0.03 x 0.25 pad, standing
 //                  at (-0.6, -0.5) and (-0.3, -0.65).
+// chair-backrest, wall-shelf (issue 13: a pop lands on a supporting surface; the scenes are
+//   documented in geometry/builtin_furniture.h): a chair whose backrest (up to y = 1.0) is taller
+//   than the table top (y = 0.75), standing on the floor in front of the table with its backrest
+//   toward it, and a raised platform; a picture frame on a wall, with a shelf on the wall to its
+//   right, and a crate on the floor in front of the wall. turned-chair-backrest is the chair scene turned 25 deg about +Y in float32.
 #include "geometry/builtin_scenes.h"
 
 #include <functional>
 #include <utility>
 
+#include "geometry/builtin_furniture.h"
 #include "geometry/builtin_params.h"
 #include "geometry/builtin_turned.h"
 #include "geometry/error.h"
@@ -272,13 +278,15 @@ void build_chair_assembly(Scene& s) {
   add_part(s, "armrest-right", arm, {-0.3, 0.0, -0.65});
 }
 
-// A turned fit as a built-in scene (keeping the registry's source name).
-void take_turned(Scene& s, const TurnedFitParams& p) {
+// A generated scene as a built-in scene (keeping the registry's source name).
+void take_generated(Scene& s, Scene made) {
   const std::string source = s.source;
-  s = make_turned_fit(p);
+  s = std::move(made);
   s.source = source;
   s.cameras.clear();  // the registry adds the default camera
 }
+
+void take_turned(Scene& s, const TurnedFitParams& p) { take_generated(s, make_turned_fit(p)); }
 
 struct Entry {
   const char* name;
@@ -301,12 +309,11 @@ const std::vector<Entry>& registry() {
          p.clearance = -0.004, p.hole_segments = 24, p.pin_segments = 17, p.seated = true, p.wall = true;
          take_turned(s, p);
        }},
-      {"turned-assembly", [](Scene& s) {
-         const std::string source = s.source;
-         s = make_turned_assembly(7);
-         s.source = source;
-         s.cameras.clear();
-       }},
+      // The pop's support rule (geometry/builtin_furniture.h).
+      {"chair-backrest", [](Scene& s) { take_generated(s, make_chair_backrest_scene()); }},
+      {"turned-chair-backrest", [](Scene& s) { take_generated(s, make_chair_backrest_scene(25.0)); }},
+      {"wall-shelf", [](Scene& s) { take_generated(s, make_wall_shelf_scene()); }},
+      {"turned-assembly", [](Scene& s) { take_generated(s, make_turned_assembly(7)); }},
   };
   return entries;
 }

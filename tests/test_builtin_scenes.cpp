@@ -183,7 +183,8 @@ TEST(MeshBuilders, GridValuesAddExactly) {
 TEST(BuiltinScenes, NamesInDocumentationOrder) {
   EXPECT_EQ(builtin_scene_names(),
             (std::vector<std::string>{"blocks", "chair-table", "step", "bolt-plate", "bolt-plate-loose", "lounge",
-                                      "chair-assembly", "turned-pin", "turned-pin-stored", "turned-assembly"}));
+                                      "chair-assembly", "turned-pin", "turned-pin-stored", "chair-backrest",
+                                      "turned-chair-backrest", "wall-shelf", "turned-assembly"}));
 }
 
 // The grid-exact scenes (every vertex on the 2^-32 m grid, parts only touching); the turned
@@ -290,8 +291,21 @@ TEST(BuiltinScenes, PartsRestExactlyOnTheirSupports) {
       {"lounge", "armrest-right", "frame"}, {"lounge", "ottoman", "floor"},
       {"chair-assembly", "base", "floor"},  {"chair-assembly", "post", "floor"},
       {"chair-assembly", "seat", "floor"},  {"chair-assembly", "backrest", "floor"},
-      {"chair-assembly", "armrest-left", "floor"}, {"chair-assembly", "armrest-right", "floor"}};
+      {"chair-assembly", "armrest-left", "floor"}, {"chair-assembly", "armrest-right", "floor"},
+      {"chair-backrest", "table", "floor"}, {"chair-backrest", "platform", "floor"},
+      {"chair-backrest", "chair", "floor"}, {"wall-shelf", "crate", "floor"}};
+  // Parts hung on a wall (its front face at its highest z): their lowest z is the wall's.
+  const std::vector<std::tuple<std::string, std::string, std::string>> hangs{
+      {"wall-shelf", "picture", "wall"}, {"wall-shelf", "shelf", "wall"}};
   std::map<std::string, std::set<std::string>> covered;
+  for (const auto& [scene, p, wall] : hangs) {
+    Scene s = make_builtin_scene(scene);
+    Bounds a = bounds(s, p), b = bounds(s, wall);
+    EXPECT_EQ(a.min.z, b.max.z) << scene << ": " << p << " on " << wall;
+    EXPECT_TRUE(a.min.x < b.max.x && b.min.x < a.max.x && a.min.y < b.max.y && b.min.y < a.max.y)
+        << scene << ": " << p << " is not in front of " << wall;
+    covered[scene].insert(p);
+  }
   for (const auto& [scene, p, support] : rests) {
     Scene s = make_builtin_scene(scene);
     Bounds a = bounds(s, p), b = bounds(s, support);
@@ -300,12 +314,12 @@ TEST(BuiltinScenes, PartsRestExactlyOnTheirSupports) {
         << scene << ": " << p << " is not above " << support;
     covered[scene].insert(p);
   }
-  // Every part is either listed or is a scene's bottom (floor, plate, background).
+  // Every part is either listed or is a scene's bottom (floor, plate, background, wall).
   for (const auto& name : builtin_scene_names()) {
     if (!grid_exact(name)) continue;
     Scene s = make_builtin_scene(name);
     for (const auto& p : s.parts)
-      if (p.name != "floor" && p.name != "plate" && p.name != "background") {
+      if (p.name != "floor" && p.name != "plate" && p.name != "background" && p.name != "wall") {
         EXPECT_TRUE(covered[name].count(p.name)) << name << "/" << p.name << " rests on nothing listed";
       }
   }

@@ -142,7 +142,9 @@ TEST(DragFits, SeatedFromSixtyDegreesThroughAChannelAndLiftedBackAlongIt) {
 
 TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
   // The lounge's seat cushion pushed into its backrest: held while the cursor is near (the
-  // contacts pin it), popped out once the cursor is 40 px from its grab point.
+  // contacts pin it); once the cursor is 40 px from its grab point it is no longer pinned, and
+  // with no support in reach behind the backrest it stays on the frame, stopped at the backrest
+  // (issue 13: not popped into mid-air in front of it).
   Scene s = make_builtin_scene("lounge");
   const Camera cam = s.cameras.at(0);
   const Viewport vp{800, 600};
@@ -150,11 +152,18 @@ TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
   DragRun r = drag(s, "seat-cushion", cam, vp, path, "ofs", 59);
   ASSERT_FALSE(r.steps.empty());
   EXPECT_NE(r.steps.front().moves.find("pinned"), std::string::npos);
+  const std::size_t cushion = s.part_index("seat-cushion");
+  const double on_frame = s.part_bounds(s.part_index("frame")).max.y;
   std::size_t first_out = r.steps.size();
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
     EXPECT_NE(r.steps[i].relation, Relation::Penetrating) << "step " << i;
     if (first_out == r.steps.size() && r.steps[i].moves.find("pinned") == std::string::npos) first_out = i;
+    Scene at = s;
+    at.parts[cushion].translation += r.steps[i].translation;
+    EXPECT_EQ(at.part_bounds(cushion).min.y, on_frame) << "step " << i << " [" << r.steps[i].moves << "]";
   }
-  ASSERT_LT(first_out, r.steps.size()) << "never broke away";
-  EXPECT_NE(r.final_translation, s.parts[s.part_index("seat-cushion")].translation);
+  ASSERT_LT(first_out, 60u) << "never broke away";
+  EXPECT_TRUE(r.steps[first_out].moves.find("stopped") != std::string::npos ||
+              r.steps[first_out].moves.find("landed") != std::string::npos)
+      << r.steps[first_out].moves;
 }

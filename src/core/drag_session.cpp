@@ -86,6 +86,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = scene.parts[part].world_vertices_at_rest();
+  for (const glm::dvec3& v : rest_vertices_) rest_box_.add(v);
   last_relation_ = relation_at(start_translation_);
   // The framebuffer check cannot tell a stored fit from a new collision: with it, a part
   // pressed while interfering moves without the check until it is clear.
@@ -153,41 +154,21 @@ std::optional<glm::dvec3> DragSession::snap_along(const glm::dvec3& t, const Ray
   return imp.translation;
 }
 
-std::optional<glm::dvec3> DragSession::pop_along(const glm::dvec3& t, const Ray& ray) const {
-  auto imp = pop_toward(*exact_mover_, t, -ray.direction, *exact_static_);
-  if (!imp) return std::nullopt;
-  return imp->translation;
-}
-
-// The pop onto a surface (the paper's negative mindiff): for each surface in front, best
-// first, that faces the viewer, place the part along the mouse ray (toward the viewer: the
-// grab point stays under the cursor) where it rests on that surface's plane, settled exactly
-// by a short time of impact; the first that ends in contact on that plane wins (the chair
-// pushed into a table leg lands on the table top). Nothing if none does.
-std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dvec3& t,
-                                                                  const std::vector<SurfaceCandidate>& cands,
-                                                                  const Ray& ray) const {
-  const glm::dvec3 d = ray.direction;
-  const double settle = 1e-7 * scene_size_;
-  for (const SurfaceCandidate& c : cands) {
-    auto plane = face_plane(scene_, c.face);
-    if (!plane) continue;
-    const glm::dvec3 n = plane->normal;
-    const double nd = glm::dot(n, d);
-    if (nd >= -1e-9) continue;  // faces away from the viewer, or seen edge-on
-    const double h = glm::dot(n, plane->point);
-    double lowest = INFINITY;
-    for (const auto& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + t));
-    const glm::dvec3 placed = t + ((h - lowest) / nd) * d;
-    const glm::dvec3 above = placed - settle * d;
-    if (relation_at(above) == Relation::Penetrating) continue;
-    Impact imp = time_of_impact(*exact_mover_, above, d, 0.0, 4.0, *exact_static_, ImpactUntil::FirstPenetration);
-    if (!imp.hit) continue;
-    double rest = INFINITY;
-    for (const auto& v : rest_vertices_) rest = std::min(rest, glm::dot(n, v + imp.translation));
-    if (std::abs(rest - h) <= 1e-9 * scene_size_) return Landing{imp.translation, c.face};
-  }
-  return std::nullopt;
+bool DragSession::move_blocked(const glm::dvec3& from, const glm::dvec3& to) const {
+  const auto at = [&](const glm::dvec3& t) { return checker_->relation(t) == Relation::Penetrating; };
+  if (at(to)) return true;
+  if (checker_->kind() != CollisionCheck::Exact) return false;  // the paper's check, at the end alone
+  // A move longer than a quarter of the part's width along it could jump over what lies between:
+  // the poses on the way, that far apart (at most kMoveSubsteps of them), are checked too.
+  const glm::dvec3 m = to - from;
+  const double len = glm::length(m);
+  const glm::dvec3 ext = rest_box_.max - rest_box_.min;
+  const double width = glm::dot(glm::abs(m / len), ext);
+  if (!(len > kSubstepWidth * width)) return false;
+  const int n = std::min(kMoveSubsteps, int(std::ceil(len / (kSubstepWidth * width))));
+  for (int k = 1; k < n; ++k)
+    if (at(from + (double(k) / n) * m)) return true;
+  return false;
 }
 
 DragStep DragSession::update(glm::dvec2 pixel) {
@@ -258,14 +239,29 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   tm.back_render_ms = ms_since(tb);
   auto ts = Clock::now();
   SurfaceChoiceOptions so;
-  if (!predicted) {
+  auto paper_shift = [&] {
     so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
     so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
-  }
+  };
+  if (!predicted) paper_shift();
   so.current_face = current_face_;
   so.tie_tolerance = tie_tolerance_;
   std::vector<SurfaceCandidate> cands = choose_surface(static_front_, back, so);
   tm.surface_ms = ms_since(ts);
+  if (cands.empty() && predicted) {
+    // Where the slide would take it the part is hidden behind the scene (pushed behind a
+    // table): that is not free space. The paper's image, at the last pose shifted by the mouse
+    // delta, says what is behind it.
+    tb = Clock::now();
+    back = renderer_.back(scene_, part_, t_prev, camera_, viewport_,
+                          renderer_.screen_rect(part_, t_prev, camera_, viewport_, 1));
+    tm.back_render_ms += ms_since(tb);
+    ts = Clock::now();
+    paper_shift();
+    cands = choose_surface(static_front_, back, so);
+    tm.surface_ms += ms_since(ts);
+  }
+  cands = supported_surfaces(cands, ray);
 
   auto tmv = Clock::now();
   std::optional<glm::dvec3> t1;
@@ -297,8 +293,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   step.moves = step.mode == StepMode::Free ? "free" : "plane";
   const auto tc = Clock::now();
   // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,
-  // the slide and the pop stay exact either way).
-  bool penetrating = !stuck_ && checker_->relation(t2) == Relation::Penetrating;
+  // the slide and the pop stay exact either way). The exact check sweeps the move from the
+  // last pose: a quick mouse jump does not carry the part through the table.
+  bool penetrating = !stuck_ && move_blocked(t_prev, t2);
   tm.check_ms += ms_since(tc);
   // Every accepted slide leaves its contact normals and its motion, from which a channel may
   // be recognised after the step.
@@ -362,23 +359,28 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       step.moves += " pinned";
       pinned_now = true;
       if (push != glm::dvec3(0.0)) pin_memo_ = PinMemo{t_prev, glm::normalize(push)};
-    } else if (auto landed = land_on_surfaces(t2, choose_surface(static_front_, back, [&] {
-                 SurfaceChoiceOptions neg = so;
-                 neg.allow_negative = true;
-                 neg.max_candidates = 8;
-                 return neg;
-               }()), ray)) {
-      t2 = landed->translation;
-      step.moves += " landed";
-      step.mode = StepMode::Popped;
-      step.surface_face = current_face_ = landed->face;
-    } else if (auto popped = pop_along(t2, ray)) {
-      t2 = *popped;  // no surface to land on: just in front of what was hit, along the ray
-      step.moves += " popped";
-      step.mode = StepMode::Popped;
     } else {
-      t2 = t_prev;  // nowhere to go along this ray: keep the last valid pose
-      step.moves += " kept";
+      // The paper's pop, onto a supporting surface, else stopped at the obstacle (drag_pop.cpp).
+      const PopOutcome out = pop_or_stop(t_prev, t2, back, so, ray, prev_face ? prev_face : step.surface_face);
+      t2 = out.translation;
+      switch (out.kind) {
+        case PopOutcome::Landed:
+          step.moves += " landed";
+          step.mode = StepMode::Popped;
+          step.surface_face = current_face_ = out.face;
+          break;
+        case PopOutcome::Stopped:
+          step.moves += " stopped";
+          step.surface_face = current_face_ = out.face;
+          break;
+        case PopOutcome::Popped:
+          step.moves += " popped";  // no surface to land on: just in front of what was hit, along the ray
+          step.mode = StepMode::Popped;
+          break;
+        case PopOutcome::Kept:
+          step.moves += " kept";  // nowhere to go along this ray: keep the last valid pose
+          break;
+      }
     }
   }
   if (!pinned_now) pin_memo_.reset();
@@ -412,7 +414,7 @@ DragStep DragSession::step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings
   if (!cands.empty())
     if (auto plane = face_plane(scene_, cands[0].face)) t1 = move_on_plane(plane->normal, ray);
   if (t1) {
-    if (auto landed = land_on_surfaces(*t1, cands, ray)) {
+    if (auto landed = land_on_surfaces(*t1, cands, ray, int(cands.size()), false)) {
       step.mode = StepMode::Surface;
       step.surface_face = current_face_ = landed->face;
       step.translation = landed->translation;

@@ -32,6 +32,8 @@ struct DragOptions {
   std::optional<double> tolerance;
   // Fill DragStep::engaged (one exact query per stored pair and step; the replay asks for it).
   bool report_engaged = false;
+  // The scene's up (glTF: +Y): a popped part lands on faces within tuning::kSupportDeg of it.
+  glm::dvec3 up{0.0, 1.0, 0.0};
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -100,13 +102,35 @@ class DragSession {
   DragStep step_mouse_ray(const Ray& ray, glm::dvec2 pixel);
   DragStep step_constrained(const Ray& ray);
   std::optional<glm::dvec3> snap_along(const glm::dvec3& t, const Ray& ray) const;
+  // Step 5's check of a move: whether `to` penetrates; with the exact check, a move longer than
+  // tuning::kSubstepWidth of the part's width along it is also checked at poses on the way (a
+  // quick mouse jump does not carry the part through a table).
+  bool move_blocked(const glm::dvec3& from, const glm::dvec3& to) const;
   std::optional<glm::dvec3> pop_along(const glm::dvec3& t, const Ray& ray) const;
   struct Landing {
     glm::dvec3 translation;
     std::uint32_t face;
   };
   std::optional<Landing> land_on_surfaces(const glm::dvec3& t, const std::vector<SurfaceCandidate>& cands,
-                                          const Ray& ray) const;
+                                          const Ray& ray, int tries, bool rise_only) const;
+  // The pop (src/core/drag_pop.cpp). up: what supports the part (the scene's up, or the wall it
+  // slides on); on_surface: it was on a surface, so with no support it stops at the obstacle.
+  struct PopSupport {
+    glm::dvec3 up;
+    bool on_surface;
+  };
+  struct PopOutcome {
+    enum Kind { Landed, Stopped, Popped, Kept } kind;
+    glm::dvec3 translation;
+    std::optional<std::uint32_t> face;  // the surface it is on afterwards (none: in front of what was hit)
+  };
+  PopSupport pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const;
+  std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands,
+                                                 const PopSupport& support, const Ray& ray) const;
+  std::vector<SurfaceCandidate> supported_surfaces(const std::vector<SurfaceCandidate>& cands, const Ray& ray) const;
+  glm::dvec3 stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const;
+  PopOutcome pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
+                         SurfaceChoiceOptions so, const Ray& ray, std::optional<std::uint32_t> was_on) const;
   enum class SlideKind { Approach, Pull, Deepen };
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                          SlideKind kind, bool* pinned = nullptr,
@@ -146,6 +170,7 @@ class DragSession {
   glm::dvec3 start_translation_{0.0};
   glm::dvec3 translation_{0.0};  // the part's world translation now (all poses are world translations)
   std::vector<glm::dvec3> rest_vertices_;  // the part's world vertices at rest (for mouse-ray)
+  Bounds rest_box_;                        // their box
   glm::dvec3 grab_press_{0.0};   // grab point at the press (world)
   glm::dvec2 prev_pixel_{0.0};
   std::optional<std::uint32_t> current_face_;

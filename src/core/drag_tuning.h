@@ -26,5 +26,20 @@ inline constexpr double kRingReachPx = 24.0;
 // features these tests separate (a wall from a 45-degree chamfer, the facets of a 48-gon) differ
 // by degrees.
 inline constexpr double kOrthogonal = 1e-3;
+// A face supports a popped part when its normal (toward the viewer) is within this angle
+// (degrees) of the drag's up: the scene's +Y, or the wall the part slides on. Steeper faces are
+// walls: a pop lands on them only when the part was in free space (issue 13).
+inline constexpr double kSupportDeg = 45.0;
+// How many of the pop's candidate faces (best first, supporting ones before the others) are
+// placed and settled exactly at most, and how many the raster proposes to choose them from.
+inline constexpr int kLandingTries = 8;
+inline constexpr int kLandingCandidates = 64;
+// A move longer than this fraction of the part's box width along it is checked at poses that
+// far apart on the way too (at most kMoveSubsteps poses): the discrete check at the end alone
+// lets a quick mouse jump carry a chair through a table.
+inline constexpr double kSubstepWidth = 0.25;
+inline constexpr int kMoveSubsteps = 16;
+// Exact legs of a part stopped at an obstacle sliding on along it (within its surface).
+inline constexpr int kStopLegs = 4;
 
 }  // namespace ofs::tuning

@@ -1,0 +1,144 @@
+// DragSession's pop (the paper's negative mindiff) and where a popped part lands: on a surface
+// that supports it (issue 13), else stopped at the obstacle, else (from free space) in front of
+// whatever the mouse ray meets.
+#include <algorithm>
+#include <cmath>
+
+#include "src/core/drag_session.h"
+#include "src/core/drag_tuning.h"
+
+namespace ofs {
+
+using namespace tuning;
+
+std::optional<glm::dvec3> DragSession::pop_along(const glm::dvec3& t, const Ray& ray) const {
+  auto imp = pop_toward(*exact_mover_, t, -ray.direction, *exact_static_);
+  if (!imp) return std::nullopt;
+  return imp->translation;
+}
+
+// The pop onto a surface: for each candidate in turn that faces the viewer, place the part
+// along the mouse ray (toward the viewer: the grab point stays under the cursor) where it rests
+// on that surface's plane, settled exactly by a short time of impact; the first that ends in
+// contact on that plane wins. rise_only (the pop): only planes above the part's lowest point. Candidates whose plane was already tried are skipped (a
+// tessellated table top gives the same pose for each of its triangles); at most `tries` planes.
+std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dvec3& t,
+                                                                  const std::vector<SurfaceCandidate>& cands,
+                                                                  const Ray& ray, int tries, bool rise_only) const {
+  const glm::dvec3 d = ray.direction;
+  const double settle = 1e-7 * scene_size_;
+  std::vector<std::pair<glm::dvec3, double>> tried;
+  for (const SurfaceCandidate& c : cands) {
+    if (int(tried.size()) >= tries) break;
+    auto plane = face_plane(scene_, c.face);
+    if (!plane) continue;
+    const glm::dvec3 n = plane->normal;
+    const double nd = glm::dot(n, d);
+    if (nd >= -1e-9) continue;  // faces away from the viewer, or seen edge-on
+    const double h = glm::dot(n, plane->point);
+    if (std::find(tried.begin(), tried.end(), std::make_pair(n, h)) != tried.end()) continue;
+    tried.emplace_back(n, h);
+    double lowest = INFINITY;
+    for (const auto& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + t));
+    // The pop rises onto a plane, toward the viewer: one at the part's height is the move that
+    // failed (the floor it slides on: beyond an obstacle it would land the part on the far side
+    // of it), one below it is behind the part (the surface choice's, not the pop's).
+    if (rise_only && h - lowest <= std::max(tolerance_, 1e-9 * scene_size_)) continue;
+    const glm::dvec3 placed = t + ((h - lowest) / nd) * d;
+    const glm::dvec3 above = placed - settle * d;
+    if (relation_at(above) == Relation::Penetrating) continue;
+    Impact imp = time_of_impact(*exact_mover_, above, d, 0.0, 4.0, *exact_static_, ImpactUntil::FirstPenetration);
+    if (!imp.hit) continue;
+    double rest = INFINITY;
+    for (const auto& v : rest_vertices_) rest = std::min(rest, glm::dot(n, v + imp.translation));
+    // On the plane: within the contact tolerance (a part settles up to it into what it rests on).
+    if (std::abs(rest - h) <= tolerance_ + 1e-9 * scene_size_) return Landing{imp.translation, c.face};
+  }
+  return std::nullopt;
+}
+
+// The drag's up where the part was: the scene's up while it rests on a face within
+// kSupportDeg of it (a floor, a table top, a ramp), else that face's normal (a wall, a
+// ceiling: a picture stays on its wall). No face: the scene's up, from free space.
+DragSession::PopSupport DragSession::pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const {
+  const glm::dvec3 up = glm::normalize(options_.up);
+  if (!was_on) return PopSupport{up, false};
+  auto plane = face_plane(scene_, *was_on);
+  if (!plane) return PopSupport{up, false};
+  glm::dvec3 n = plane->normal;
+  if (glm::dot(n, ray.direction) > 0.0) n = -n;  // the side the part rests on: the viewer's
+  if (glm::dot(n, up) >= std::cos(glm::radians(kSupportDeg))) return PopSupport{up, true};
+  return PopSupport{n, true};
+}
+
+// The pop's candidates in the order they are tried: the faces that support the part (normal
+// within kSupportDeg of support.up), best first; then, only for a part coming from free space,
+// the others.
+std::vector<SurfaceCandidate> DragSession::supporting_first(const std::vector<SurfaceCandidate>& cands,
+                                                            const PopSupport& support, const Ray& ray) const {
+  const double cos_max = std::cos(glm::radians(kSupportDeg));
+  std::vector<SurfaceCandidate> supporting, others;
+  for (const SurfaceCandidate& c : cands) {
+    auto plane = face_plane(scene_, c.face);
+    if (!plane) continue;
+    const glm::dvec3 n = glm::dot(plane->normal, ray.direction) > 0.0 ? -plane->normal : plane->normal;
+    (glm::dot(n, support.up) >= cos_max ? supporting : others).push_back(c);
+  }
+  if (!support.on_surface) supporting.insert(supporting.end(), others.begin(), others.end());
+  return supporting;
+}
+
+// The movement surface of a part on a surface (issue 13): the raster's candidates that support
+// it (a floor, a table top; for a part on a wall, faces parallel to that wall), best first. A
+// part on the floor next to a wall does not take the wall (it would climb it); where no
+// candidate supports it, it stays on the face it is on. From free space: the raster's order.
+std::vector<SurfaceCandidate> DragSession::supported_surfaces(const std::vector<SurfaceCandidate>& cands,
+                                                              const Ray& ray) const {
+  const PopSupport support = pop_support(current_face_, ray);
+  if (!support.on_surface || cands.empty()) return cands;
+  std::vector<SurfaceCandidate> out = supporting_first(cands, support, ray);
+  if (out.empty()) out.push_back(SurfaceCandidate{*current_face_, 0.0, cands.front().x, cands.front().y});
+  return out;
+}
+
+// Stopped at the obstacle (SolidWorks' "stop at collision"): from the last valid pose along the
+// step's move as far as it goes without penetrating, then on along the obstacle within the
+// surface the part rests on (normal `on`): the rest of the move along the line where the two
+// meet, a few exact legs (a cushion drawn out diagonally slides along the armrest it touches).
+glm::dvec3 DragSession::stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const {
+  glm::dvec3 t = from, goal = to;
+  for (int leg = 0; leg < kStopLegs && goal != t; ++leg) {
+    const Impact imp = time_of_impact(*exact_mover_, t, goal - t, 0.0, 1.0, *exact_static_, ImpactUntil::FirstPenetration);
+    if (!imp.hit) return goal;
+    t = imp.translation;
+    const glm::dvec3 line = glm::cross(on, imp.normal);  // exactly in an axis plane's plane
+    const double len = glm::length(line);
+    if (!(len > 1e-9)) break;  // the obstacle lies along the surface: nothing to slide along
+    const glm::dvec3 u = line / len;
+    goal = t + glm::dot(goal - t, u) * u;
+  }
+  return t;
+}
+
+// Where a part whose move `t2` would penetrate goes when no fit guides it: onto the first
+// supporting surface in front (the chair pushed into a table leg lands on the table top); where
+// none is reachable, stopped at the obstacle on the surface it was on; from free space, onto any
+// surface in front, else in front of what the ray meets (pop_along), else its last valid pose.
+DragSession::PopOutcome DragSession::pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
+                                                 SurfaceChoiceOptions so, const Ray& ray,
+                                                 std::optional<std::uint32_t> was_on) const {
+  const PopSupport support = pop_support(was_on, ray);
+  so.allow_negative = true;
+  so.max_candidates = kLandingCandidates;
+  const std::vector<SurfaceCandidate> cands = supporting_first(choose_surface(static_front_, back, so), support, ray);
+  if (auto landed = land_on_surfaces(t2, cands, ray, support.on_surface ? kLandingTries : 2 * kLandingTries, true))
+    return PopOutcome{PopOutcome::Landed, landed->translation, landed->face};
+  if (support.on_surface) {
+    const glm::dvec3 on = face_plane(scene_, *was_on)->normal;  // on_surface: was_on has a plane
+    return PopOutcome{PopOutcome::Stopped, stop_at_obstacle(t_prev, t2, on), was_on};
+  }
+  if (auto popped = pop_along(t2, ray)) return PopOutcome{PopOutcome::Popped, *popped, std::nullopt};
+  return PopOutcome{PopOutcome::Kept, t_prev, std::nullopt};
+}
+
+}  // namespace ofs
