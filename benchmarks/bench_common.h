@@ -290,8 +290,9 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
       r.steps.push_back(s->update(p));
       // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves): which steps cost.
       if (env_int("OFS_BENCH_TRACE", 0))
-        std::fprintf(stderr, "step %zu: %.3f ms  move %.3f check %.3f  classify %llu toi %llu pairs %llu slow %llu  [%s]\n",
-                     r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.move_ms,
+        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f  classify %llu toi %llu pairs %llu slow %llu  [%s]\n",
+                     r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.back_render_ms,
+                     r.steps.back().timings.surface_ms, r.steps.back().timings.move_ms,
                      r.steps.back().timings.check_ms, (unsigned long long)r.steps.back().queries.classify,
                      (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
                      (unsigned long long)r.steps.back().queries.slow_pairs, r.steps.back().moves.c_str());

@@ -62,7 +62,7 @@ struct DragStep {
   // the final classification and stored-pair checks included: deterministic, unlike timings.
   ExactStats queries;
   // What moved the part, in order, space-separated (for tests and diagnostics): plane, snap,
-  // approach, pull, deepen, channel, pinned, landed, popped, kept, free.
+  // approach, pull, deepen, channel, pinned, landed, stopped, popped, kept, free.
   std::string moves;
   // With DragOptions::report_engaged: the stored pairs (scene part indices) that still
   // interfere deeper than the tolerance at this pose.
