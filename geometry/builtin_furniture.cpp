@@ -96,4 +96,27 @@ Scene make_wall_shelf_scene() {
   return s;
 }
 
+Scene make_tray_cups_scene() {
+  Scene s;
+  add_part(s, "floor", make_box(snap_to_grid(dvec3(-2.0, -0.05, -2.0)), snap_to_grid(dvec3(2.0, 0.0, 2.0))), dvec3(0.0));
+  BoxList table{{{-0.8, 0.72, -0.4}, {0.8, 0.75, 0.4}}};
+  for (double x : {-0.8, 0.75})
+    for (double z : {-0.4, 0.35}) table.push_back({{x, 0.0, z}, {x + 0.05, 0.72, z + 0.05}});
+  add_part(s, "table", make_box_union(snapped(table)), dvec3(0.0));
+  add_part(s, "cabinet",
+           make_box_union(snapped({{{0.3, 0.92, -0.4}, {0.7, 1.6, 0.4}},
+                                   {{0.3, 0.75, -0.4}, {0.7, 0.92, -0.36}},
+                                   {{0.3, 0.75, 0.36}, {0.7, 0.92, 0.4}}})),
+           dvec3(0.0));
+  add_part(s, "tray", make_box(snap_to_grid(dvec3(-0.2, 0.0, -0.15)), snap_to_grid(dvec3(0.2, 0.02, 0.15))),
+           {-0.55, 0.75, 0.0});
+  const UnitCircle circle = unit_circle(24);
+  auto cup = [&](double h) { return make_lathe({{0.0, 0.0}, {g(0.04), 0.0}, {g(0.04), g(h)}, {0.0, g(h)}}, circle); };
+  add_part(s, "cup-1", cup(0.1), {-0.65, 0.77, -0.07});
+  add_part(s, "cup-2", cup(0.1), {-0.65, 0.77, 0.07});
+  add_part(s, "cup-3", cup(0.2), {-0.45, 0.77, 0.0});
+  finish_grid_scene(s);
+  return s;
+}
+
 }  // namespace ofs

@@ -31,4 +31,13 @@ double chair_backrest_table_top();
 // cameras.
 Scene make_wall_shelf_scene();
 
+// Ride-along (issue 15): parts "floor", "table" (top 1.6 x 0.8 at y in [0.72, 0.75], centred at
+// the origin), "cabinet" standing on the table (x in [0.3, 0.7]: a body y in [0.92, 1.6] over
+// z in [-0.4, 0.4] on two side panels at |z| in [0.36, 0.4], leaving an opening y in [0.75,
+// 0.92], |z| < 0.36 under it), "tray" (0.4 x 0.3, 0.02 thick, on the table at x in [-0.75,
+// -0.35], |z| <= 0.15) and three cups standing on the tray (cylinders of radius 0.04, 24-gons):
+// "cup-1" (0.1 high) at (-0.65, -0.07), "cup-2" (0.1 high) at (-0.65, 0.07), "cup-3" (0.2 high,
+// taller than the opening) at (-0.45, 0). Grid-exact; finished, without cameras.
+Scene make_tray_cups_scene();
+
 }  // namespace ofs

@@ -78,7 +78,9 @@
 //   documented in geometry/builtin_furniture.h): a chair whose backrest (up to y = 1.0) is taller
 //   than the table top (y = 0.75), standing on the floor in front of the table with its backrest
 //   toward it, and a raised platform; a picture frame on a wall, with a shelf on the wall to its
-//   right, and a crate on the floor in front of the wall. turned-chair-backrest is the chair scene turned 25 deg about +Y in float32.
+//   right, and a crate on the floor in front of the wall.
+// tray-cups (issue 15: ride-along; geometry/builtin_furniture.h): a tray with three cups on a
+//   table, and a cabinet on the table whose opening the tall cup does not pass. turned-chair-backrest is the chair scene turned 25 deg about +Y in float32.
 #include "geometry/builtin_scenes.h"
 
 #include <functional>
@@ -313,6 +315,7 @@ const std::vector<Entry>& registry() {
       {"chair-backrest", [](Scene& s) { take_generated(s, make_chair_backrest_scene()); }},
       {"turned-chair-backrest", [](Scene& s) { take_generated(s, make_chair_backrest_scene(25.0)); }},
       {"wall-shelf", [](Scene& s) { take_generated(s, make_wall_shelf_scene()); }},
+      {"tray-cups", [](Scene& s) { take_generated(s, make_tray_cups_scene()); }},
       {"turned-assembly", [](Scene& s) { take_generated(s, make_turned_assembly(7)); }},
   };
   return entries;

@@ -92,7 +92,8 @@ struct Renderer::Impl {
   ItemDepth read_item_depth(const PixelRect& r, const Viewport& vp);
   ItemDepth item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
                       const PixelRect& rect, bool back_faces, std::size_t back_part,
-                      const glm::dvec3& back_translation, const std::vector<bool>* include);
+                      const glm::dvec3& back_translation, const std::vector<bool>* include,
+                      const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group = nullptr);
 };
 
 static void validate_viewport(const Viewport& vp) {
@@ -304,7 +305,8 @@ ItemDepth Renderer::Impl::read_item_depth(const PixelRect& r, const Viewport& vp
 ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
                                     const PixelRect& rect_in, bool back_faces, std::size_t back_part,
                                     const glm::dvec3& back_translation,
-                                    const std::vector<bool>* include) {
+                                    const std::vector<bool>* include,
+                                    const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group) {
   if (scene.parts.size() != parts.size())
     throw Error("renderer: the scene has " + std::to_string(scene.parts.size()) +
                 " parts but the renderer was built for " + std::to_string(parts.size()));
@@ -347,7 +349,9 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
     glBindVertexArray(g.vao);
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
   };
-  if (back_faces) {
+  if (back_faces && back_group) {
+    for (const auto& [i, t] : *back_group) draw(i, t);
+  } else if (back_faces) {
     draw(back_part, back_translation);
   } else {
     for (std::size_t i = 0; i < parts.size(); ++i)
@@ -379,6 +383,30 @@ ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3&
     throw Error("renderer: part index " + std::to_string(part) + " is out of range (scene has " +
                 std::to_string(impl_->parts.size()) + " parts)");
   return impl_->item_pass(scene, camera, vp, rect, true, part, translation, nullptr);
+}
+
+ItemDepth Renderer::back(const Scene& scene, const std::vector<std::size_t>& parts,
+                         const std::vector<glm::dvec3>& translations, const Camera& camera, const Viewport& vp,
+                         const PixelRect& rect) {
+  if (parts.size() != translations.size())
+    throw Error("renderer: " + std::to_string(parts.size()) + " parts but " + std::to_string(translations.size()) +
+                " translations");
+  std::vector<std::pair<std::size_t, glm::dvec3>> group;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    if (parts[k] >= impl_->parts.size())
+      throw Error("renderer: part index " + std::to_string(parts[k]) + " is out of range (scene has " +
+                  std::to_string(impl_->parts.size()) + " parts)");
+    group.emplace_back(parts[k], translations[k]);
+  }
+  return impl_->item_pass(scene, camera, vp, rect, true, 0, glm::dvec3(0.0), nullptr, &group);
+}
+
+PixelRect bounding_union(const PixelRect& a, const PixelRect& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  const int x0 = std::min(a.x0, b.x0), y0 = std::min(a.y0, b.y0);
+  const int x1 = std::max(a.x0 + a.width, b.x0 + b.width), y1 = std::max(a.y0 + a.height, b.y0 + b.height);
+  return PixelRect{x0, y0, x1 - x0, y1 - y0};
 }
 
 Renderer::PartMesh Renderer::part_mesh(std::size_t part) const {

@@ -37,6 +37,8 @@ struct PixelRect {
   int x0 = 0, y0 = 0, width = 0, height = 0;
   bool empty() const { return width <= 0 || height <= 0; }
 };
+// The smallest rectangle holding both (an empty one adds nothing).
+PixelRect bounding_union(const PixelRect& a, const PixelRect& b);
 
 struct ColorOptions {
   std::optional<std::uint32_t> highlight_face;   // global face id drawn in a highlight colour
@@ -95,6 +97,12 @@ class Renderer {
                   const std::vector<bool>& include, const PixelRect& rect);
   ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
                  const Camera& camera, const Viewport& vp, const PixelRect& rect);
+  // (b) for several parts moving together (a ride-along group), parts[k] at translations[k],
+  // in one pass: each pixel keeps the farthest back face of any of them. Throws ofs::Error for
+  // a part out of range or sizes that differ.
+  ItemDepth back(const Scene& scene, const std::vector<std::size_t>& parts,
+                 const std::vector<glm::dvec3>& translations, const Camera& camera, const Viewport& vp,
+                 const PixelRect& rect);
   // Conservative screen rectangle of part `part` at `translation`: the projected corners of
   // its rest bounds (cached at upload) shifted by `translation`, rounded outward, grown by
   // `margin` pixels and clipped to the viewport. If any corner is not in front of the near

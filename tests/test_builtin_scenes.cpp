@@ -184,7 +184,7 @@ TEST(BuiltinScenes, NamesInDocumentationOrder) {
   EXPECT_EQ(builtin_scene_names(),
             (std::vector<std::string>{"blocks", "chair-table", "step", "bolt-plate", "bolt-plate-loose", "lounge",
                                       "chair-assembly", "turned-pin", "turned-pin-stored", "chair-backrest",
-                                      "turned-chair-backrest", "wall-shelf", "turned-assembly"}));
+                                      "turned-chair-backrest", "wall-shelf", "tray-cups", "turned-assembly"}));
 }
 
 // The grid-exact scenes (every vertex on the 2^-32 m grid, parts only touching); the turned
@@ -293,7 +293,10 @@ TEST(BuiltinScenes, PartsRestExactlyOnTheirSupports) {
       {"chair-assembly", "seat", "floor"},  {"chair-assembly", "backrest", "floor"},
       {"chair-assembly", "armrest-left", "floor"}, {"chair-assembly", "armrest-right", "floor"},
       {"chair-backrest", "table", "floor"}, {"chair-backrest", "platform", "floor"},
-      {"chair-backrest", "chair", "floor"}, {"wall-shelf", "crate", "floor"}};
+      {"chair-backrest", "chair", "floor"}, {"wall-shelf", "crate", "floor"},
+      {"tray-cups", "table", "floor"},      {"tray-cups", "cabinet", "table"},
+      {"tray-cups", "tray", "table"},       {"tray-cups", "cup-1", "tray"},
+      {"tray-cups", "cup-2", "tray"},       {"tray-cups", "cup-3", "tray"}};
   // Parts hung on a wall (its front face at its highest z): their lowest z is the wall's.
   const std::vector<std::tuple<std::string, std::string, std::string>> hangs{
       {"wall-shelf", "picture", "wall"}, {"wall-shelf", "shelf", "wall"}};

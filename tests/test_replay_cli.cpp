@@ -14,6 +14,7 @@
 
 #include "shell.h"
 #include "geometry/builtin_scenes.h"
+#include "geometry/camera.h"
 #include "geometry/scene_io.h"
 
 namespace fs = std::filesystem;
@@ -98,4 +99,31 @@ TEST(ReplayCli, BadInputIsOneClearLine) {
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --technique warp " + kCam), "unknown technique 'warp'");
   expect_one_line(run(base + "--part P --path \"475,200 3x0,200\" " + kCam), "'3x0,200' is not a pixel");
   expect_one_line(run(base + "--path \"475,200 300,200\" " + kCam), "--part NAME is required");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group maybe " + kCam), "--group: 'maybe' is not on or off");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group on --collision framebuffer " + kCam),
+                  "--group on needs --collision exact");
+}
+
+TEST(ReplayCli, GroupOnListsTheRidersAndMovesThemWithThePart) {
+  // The tray of builtin:tray-cups pressed on its top and pushed in +x: its three cups ride.
+  const std::string cam = "--camera \"eye=-0.3,2,1.5 target=0,0.75,0 up=0,1,0 fov=45\" --size 800x600";
+  const ofs::Scene s = ofs::make_builtin_scene("tray-cups");
+  const ofs::Camera c = ofs::parse_camera("eye=-0.3,2,1.5 target=0,0.75,0 up=0,1,0 fov=45");
+  const glm::dvec3 a = c.project({800, 600}, {-0.72, 0.77, 0.12}), b = c.project({800, 600}, {-0.5, 0.77, 0.12});
+  const std::string path = std::to_string(int(a.x)) + "," + std::to_string(int(a.y)) + " " + std::to_string(int(b.x)) +
+                           "," + std::to_string(int(b.y));
+  for (const char* group : {"on", "off"}) {
+    Result r = run("replay builtin:tray-cups --part tray --path \"" + path + "\" --steps 3 --group " + group + " " + cam);
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    if (std::string(group) == "off") {
+      EXPECT_TRUE(j["riders"].empty());
+      EXPECT_FALSE(j["steps"].back().contains("riders"));
+      continue;
+    }
+    EXPECT_EQ(j["riders"], nlohmann::json({"cup-1", "cup-2", "cup-3"}));
+    for (const auto& st : j["steps"])
+      for (const char* cup : {"cup-1", "cup-2", "cup-3"}) EXPECT_EQ(st["riders"][cup], st["translation"]) << cup;
+    EXPECT_GT(j["final"]["translation"][0].get<double>(), 0.1);
+  }
 }

@@ -459,3 +459,47 @@ TEST(ViewerInput, InterferencePanelListsTheStoredFitAndSelectsIt) {
   EXPECT_NE(s.out.find("interference: 'block' and 'pin'"), std::string::npos) << s.out;
   EXPECT_TRUE(fs::exists(dir.path / "shot.png"));
 }
+
+TEST(ViewerInput, ATrayDraggedWithRideAlongCarriesItsCupsAndUndoesAsOneStep) {
+  // Ride-along is on by default: the tray's three cups move with it, are tinted during the drag,
+  // undo (Ctrl+Z) puts all four back and redo moves all four again; the save writes every
+  // moved node. G turns it off: the next drag moves the tray alone.
+  REQUIRE_X_TOOLS();
+  TempDir dir("ride-along");
+  const fs::path doc = dir.path / "tray.gltf", first = dir.path / "orig.gltf";
+  ASSERT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:tray-cups '" + first.string() + "'").second, 0);
+  fs::copy_file(first, doc);
+  const ofs::Scene orig = ofs::load_scene(doc.string());
+  const char* camera = "eye=-0.3,2,1.5 target=0,0.75,0 up=0,1,0 fov=45";
+  const ofs::Camera cam = ofs::parse_camera(camera);
+  const glm::dvec2 press = pixel_on_part(orig, "tray", cam, {-0.72, 0.77, 0.12});
+  std::ostringstream body;
+  body << drag_lines(press, {4, 0}, 10, true) << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo move'\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1; cp tray.gltf undone.gltf\n"
+       << "xdotool key ctrl+y; wait_for 'ofs-viewer: redo move'\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
+       << "xdotool key g; wait_for 'ofs-viewer: ride-along off'\n"
+       << drag_lines(press + glm::dvec2(40, 0), {4, 0}, 6, false) << "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
+  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot tray-drag.png --camera '" + camera + "'", body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  const std::vector<Moved> moves = parse_all_moved(s.out);
+  ASSERT_EQ(moves.size(), 2u) << s.out;
+  EXPECT_NE(s.out.find("riders 3 (replay with --group on)"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("undo move 'tray' translation"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("with 3 riders"), std::string::npos) << s.out;
+  EXPECT_GT(moves[0].translation.x, 0.05);
+  // The saved file (after the redo): the tray and every cup moved by the same translation.
+  const ofs::Scene saved = ofs::load_scene(doc.string());
+  for (const char* name : {"tray", "cup-1", "cup-2", "cup-3"}) {
+    const glm::dvec3 off = saved_offset(orig, saved, name);
+    EXPECT_LE(glm::length(off - moves[0].translation), 1e-12) << name << " moved by " << vec(off);
+  }
+  // Saved after the undo: every part back where it was.
+  const ofs::Scene undone = ofs::load_scene((dir.path / "undone.gltf").string());
+  for (const ofs::Part& p : orig.parts) EXPECT_EQ(saved_offset(orig, undone, p.name), glm::dvec3(0.0)) << p.name;
+  EXPECT_EQ(node_named(doc, "cabinet"), node_named(first, "cabinet"));
+  keep_screenshot(dir.path / "tray-drag.png");
+  // The second drag, ride-along off: no riders reported.
+  const std::string second = s.out.substr(s.out.rfind("ofs-viewer: moved part"));
+  EXPECT_EQ(second.find("riders"), std::string::npos) << second;
+}

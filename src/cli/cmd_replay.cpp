@@ -51,18 +51,24 @@ nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
-                   "--save", "--steps", "--tolerance", "--deflection"},
+                   "--save", "--steps", "--tolerance", "--deflection", "--group"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
       "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT] [--tolerance L] "
-      "[--deflection L]";
+      "[--deflection L] [--group on|off]";
   args.expect_positional(1, usage);
   if (!args.get("--part")) throw Error("--part NAME is required");
   if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
   DragOptions options;
   options.technique = parse_technique(args.get("--technique").value_or("ofs"));
   options.collision = parse_collision(args.get("--collision").value_or("exact"));
+  if (auto g = args.get("--group")) {
+    if (*g != "on" && *g != "off") throw Error("--group: '" + *g + "' is not on or off");
+    options.group = *g == "on";
+    if (options.group && options.collision != CollisionCheck::Exact)
+      throw Error("--group on needs --collision exact (the framebuffer check sees one part)");
+  }
   Viewport vp = parse_size(args.get("--size").value_or("800x600"));
   int steps = 0;
   if (auto s = args.get("--steps")) {
@@ -102,6 +108,9 @@ int run_replay(const std::vector<std::string>& argv) {
   out["stored"] = nlohmann::json::array();
   for (const StoredPair& sp : session.stored_pairs())
     out["stored"].push_back({{"part", scene.parts[sp.part].name}, {"depth", sp.depth}, {"volume", sp.volume}});
+  // The ride-along group (--group on): found at the press, each moved by the part's translation.
+  out["riders"] = nlohmann::json::array();
+  for (std::size_t r : session.riders()) out["riders"].push_back(scene.parts[r].name);
   auto frames = args.get("--frames");
   if (frames) std::filesystem::create_directories(*frames);
   nlohmann::json steps_json = nlohmann::json::array();
@@ -121,6 +130,11 @@ int run_replay(const std::vector<std::string>& argv) {
     s["contact"] = st.relation == Relation::Contact;
     s["penetrating"] = st.relation == Relation::Penetrating;
     last_penetrating = st.relation == Relation::Penetrating;
+    if (!session.riders().empty()) {
+      s["riders"] = nlohmann::json::object();  // each rider's translation since the press (the part's)
+      for (std::size_t r : session.riders())
+        s["riders"][scene.parts[r].name] = vec(session.rider_translation(r) - scene.parts[r].translation);
+    }
     s["engaged"] = nlohmann::json::array();  // stored pairs still interfering here
     for (std::size_t e : st.engaged) s["engaged"].push_back(scene.parts[e].name);
     s["ms"] = st.timings.total_ms;
@@ -131,7 +145,7 @@ int run_replay(const std::vector<std::string>& argv) {
     steps_json.push_back(s);
     if (frames) {
       Scene shown = scene;
-      shown.parts[part].translation = session.part_translation();
+      session.commit(shown);
       ColorOptions co;
       co.highlight_face = st.surface_face;
       char name[64];
@@ -160,7 +174,7 @@ int run_replay(const std::vector<std::string>& argv) {
 OFS_COMMAND("replay",
             "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
             "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
-            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH]",
+            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off]",
             run_replay);
 
 }  // namespace ofs::cli

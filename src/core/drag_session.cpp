@@ -13,6 +13,7 @@
 #include "src/core/drag_tuning.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
+#include "src/core/ride_along.h"
 #include "src/core/surface_choice.h"
 
 namespace ofs {
@@ -62,21 +63,30 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   grab_press_ = hit->point;
   prev_pixel_ = press;
 
+  tolerance_ = options.tolerance ? *options.tolerance : default_tolerance(scene);
+  // The ride-along group (src/core/ride_along.h): with the exact check only (the framebuffer
+  // method checks one part's image).
+  if (options.group && options.collision == CollisionCheck::Exact)
+    riders_ = options.riders ? *options.riders : find_riders(scene, part, options.up, tolerance_);
+  for (std::size_t r : riders_)
+    if (r >= scene.parts.size() || r == part) throw Error("rider index " + std::to_string(r) + " is not another part");
   std::vector<bool> include(scene.parts.size(), true);
   include[part] = false;
+  for (std::size_t r : riders_) include[r] = false;
   std::vector<std::size_t> others;
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
-    if (i != part) others.push_back(i);
+    if (include[i]) others.push_back(i);
+  // The moving part: the dragged one, or the group as one part (translated by the same delta).
+  mover_part_ = riders_.empty() ? scene.parts[part] : group_part(scene, part, riders_);
   // The exact structures are built on a second thread while this one renders the static
   // front image (GL stays on the thread that owns the context); the scene is only read.
-  auto exact_build = std::async(std::launch::async, [&scene, &others, part] {
-    return std::make_pair(std::make_unique<ExactStatic>(scene, others), std::make_unique<ExactMover>(scene.parts[part]));
+  auto exact_build = std::async(std::launch::async, [this, &scene, &others] {
+    return std::make_pair(std::make_unique<ExactStatic>(scene, others), std::make_unique<ExactMover>(mover_part_));
   });
   static_front_ = renderer_.front(scene, camera_, viewport_, include);
   std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
-  tolerance_ = options.tolerance ? *options.tolerance : default_tolerance(scene);
   exact_static_->set_tolerance(tolerance_);
   for (const PartContact& c : allow_stored_interference(*exact_mover_, start_translation_, *exact_static_, tolerance_)) {
     stored_.push_back({c.scene_part, c.depth, !exact_static_->volume_rules(c.part)});
@@ -85,7 +95,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   fit_ = std::make_unique<FitSnap>(scene, part, *exact_static_, tolerance_);
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
-  rest_vertices_ = scene.parts[part].world_vertices_at_rest();
+  rest_vertices_ = mover_part_.world_vertices_at_rest();
   for (const glm::dvec3& v : rest_vertices_) rest_box_.add(v);
   last_relation_ = relation_at(start_translation_);
   // The framebuffer check cannot tell a stored fit from a new collision: with it, a part
@@ -114,7 +124,29 @@ std::vector<std::size_t> DragSession::engaged_at(const glm::dvec3& t) const {
   return out;
 }
 
-void DragSession::commit(Scene& scene) const { scene.parts[part_].translation = translation_; }
+void DragSession::commit(Scene& scene) const {
+  for (std::size_t r : riders_) scene.parts[r].translation = rider_translation(r);
+  scene.parts[part_].translation = translation_;
+}
+
+glm::dvec3 DragSession::rider_translation(std::size_t r) const {
+  return scene_.parts[r].translation + (translation_ - start_translation_);
+}
+
+// The back-face image at pose t (step 2), in the moving part's (or group's) screen rectangle.
+ItemDepth DragSession::back_image(const glm::dvec3& t) const {
+  if (riders_.empty())
+    return renderer_.back(scene_, part_, t, camera_, viewport_, renderer_.screen_rect(part_, t, camera_, viewport_, 1));
+  std::vector<std::size_t> parts{part_};
+  std::vector<glm::dvec3> at{t};
+  PixelRect rect = renderer_.screen_rect(part_, t, camera_, viewport_, 1);
+  for (std::size_t r : riders_) {
+    parts.push_back(r);
+    at.push_back(scene_.parts[r].translation + (t - start_translation_));
+    rect = bounding_union(rect, renderer_.screen_rect(r, at.back(), camera_, viewport_, 1));
+  }
+  return renderer_.back(scene_, parts, at, camera_, viewport_, rect);
+}
 
 void DragSession::check_pixel(glm::dvec2 p) const {
   if (!(p.x >= 0 && p.y >= 0 && p.x < viewport_.width && p.y < viewport_.height))
@@ -234,8 +266,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (auto plane = face_plane(scene_, *current_face_))
       if (auto t = move_on_plane(plane->normal, ray)) t_image = *t, predicted = true;
   // Only the part's screen rectangle is rendered and read back.
-  ItemDepth back = renderer_.back(scene_, part_, t_image, camera_, viewport_,
-                                  renderer_.screen_rect(part_, t_image, camera_, viewport_, 1));
+  ItemDepth back = back_image(t_image);
   tm.back_render_ms = ms_since(tb);
   auto ts = Clock::now();
   SurfaceChoiceOptions so;
@@ -253,8 +284,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     // table): that is not free space. The paper's image, at the last pose shifted by the mouse
     // delta, says what is behind it.
     tb = Clock::now();
-    back = renderer_.back(scene_, part_, t_prev, camera_, viewport_,
-                          renderer_.screen_rect(part_, t_prev, camera_, viewport_, 1));
+    back = back_image(t_prev);
     tm.back_render_ms += ms_since(tb);
     ts = Clock::now();
     paper_shift();
@@ -399,8 +429,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
 DragStep DragSession::step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   DragStep step;
   auto tb = Clock::now();
-  ItemDepth back = renderer_.back(scene_, part_, translation_, camera_, viewport_,
-                                  renderer_.screen_rect(part_, translation_, camera_, viewport_, 1));
+  ItemDepth back = back_image(translation_);
   tm.back_render_ms = ms_since(tb);
   SurfaceChoiceOptions so;
   so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));

@@ -34,6 +34,13 @@ struct DragOptions {
   bool report_engaged = false;
   // The scene's up (glTF: +Y): a popped part lands on faces within tuning::kSupportDeg of it.
   glm::dvec3 up{0.0, 1.0, 0.0};
+  // Ride-along (src/core/ride_along.h): the parts resting on the dragged part, or held in a fit
+  // of it, found at the press, move with it as one (exact check only; ignored with the
+  // framebuffer check, which sees one part).
+  bool group = false;
+  // The group given rather than found (a drag restarted mid-way keeps the group of its press):
+  // scene indices of the riders, at their scene translations moved as the part was.
+  std::optional<std::vector<std::size_t>> riders;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -84,15 +91,20 @@ class DragSession {
   const glm::dvec3& part_translation() const { return translation_; }  // the pose, exactly
   const glm::dvec3& grab_point_at_press() const { return grab_press_; }
   std::size_t part() const { return part_; }
+  // The ride-along group's other parts (scene indices; empty without DragOptions::group) and
+  // a rider's pose now: its translation at the press moved as the part moved.
+  const std::vector<std::size_t>& riders() const { return riders_; }
+  glm::dvec3 rider_translation(std::size_t rider) const;
   double begin_ms() const { return begin_ms_; }
   double tolerance() const { return tolerance_; }
   const std::vector<StoredPair>& stored_pairs() const { return stored_; }
-  // Writes the session's pose into the scene (the release). A session that is never
-  // committed leaves the scene as it was (a cancelled drag).
+  // Writes the session's pose into the scene (the release), the riders' too. A session that is
+  // never committed leaves the scene as it was (a cancelled drag).
   void commit(Scene& scene) const;
 
  private:
   Ray ray_at(glm::dvec2 pixel) const;
+  ItemDepth back_image(const glm::dvec3& t) const;
   Relation relation_at(const glm::dvec3& t) const;
   glm::dvec3 grab_point(const glm::dvec3& t) const { return grab_press_ + (t - start_translation_); }
   glm::dvec3 free_plane_normal() const;
@@ -169,7 +181,9 @@ class DragSession {
   std::unique_ptr<CollisionChecker> checker_;
   glm::dvec3 start_translation_{0.0};
   glm::dvec3 translation_{0.0};  // the part's world translation now (all poses are world translations)
-  std::vector<glm::dvec3> rest_vertices_;  // the part's world vertices at rest (for mouse-ray)
+  std::vector<std::size_t> riders_;
+  Part mover_part_;  // the dragged part, or its group as one part (ride_along.h: group_part)
+  std::vector<glm::dvec3> rest_vertices_;  // its world vertices at rest
   Bounds rest_box_;                        // their box
   glm::dvec3 grab_press_{0.0};   // grab point at the press (world)
   glm::dvec2 prev_pixel_{0.0};

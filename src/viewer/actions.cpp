@@ -49,6 +49,10 @@ std::string vec_text(const glm::dvec3& v) {
   return b;
 }
 
+std::string riders_text(const Edit& e) {
+  return e.riders.empty() ? std::string() : " with " + std::to_string(e.riders.size()) + " riders";
+}
+
 void apply_pose(App& app, std::size_t part, const PartPose& pose) {
   Part& p = app.scene.parts[part];
   const bool turned = p.transform != pose.transform;
@@ -154,8 +158,9 @@ void undo(App& app) {
   const Edit* e = app.history.undo();
   if (!e) return say(app, "nothing to undo");
   apply_pose(app, e->part, e->before);
+  for (const PartMove& m : e->riders) apply_pose(app, m.part, m.before);
   say(app, "undo " + e->label + " '" + app.scene.parts[e->part].name + "' translation " +
-               vec_text(e->before.translation));
+               vec_text(e->before.translation) + riders_text(*e));
 }
 
 void redo(App& app) {
@@ -163,8 +168,9 @@ void redo(App& app) {
   const Edit* e = app.history.redo();
   if (!e) return say(app, "nothing to redo");
   apply_pose(app, e->part, e->after);
+  for (const PartMove& m : e->riders) apply_pose(app, m.part, m.after);
   say(app, "redo " + e->label + " '" + app.scene.parts[e->part].name + "' translation " +
-               vec_text(e->after.translation));
+               vec_text(e->after.translation) + riders_text(*e));
 }
 
 void rotate_selected(App& app, int axis, int sign) {
@@ -178,7 +184,7 @@ void rotate_selected(App& app, int axis, int sign) {
     if (penetrates_with(app.scene, part, m))
       return fail(app, std::string("rotate: '") + p.name + "' turned about " + names[axis] +
                            " would penetrate its neighbours; not turned");
-    Edit e{part, {p.translation, p.transform}, {p.translation, m}, "rotate"};
+    Edit e{part, {p.translation, p.transform}, {p.translation, m}, "rotate", {}};
     app.history.push(e);
     apply_pose(app, part, e.after);
     say(app, std::string("rotated '") + p.name + "' 90 degrees " + (sign > 0 ? "+" : "-") + "about " + names[axis]);

@@ -48,6 +48,10 @@ struct Drag {
   std::unique_ptr<ExactStatic> exact_static;
   std::unique_ptr<ExactMover> exact_mover;
   std::optional<Relation> relation;  // of the pose shown now
+  // The ride-along group (App::group, src/core/ride_along.h), found at the press and fixed for
+  // the drag: moved by the same delta as the part, checked with it, one undo step with it.
+  std::vector<std::size_t> riders;
+  std::vector<glm::dvec3> rider_start;  // their translations at the press
   std::string mode;                  // "grab" | "surface" | "free" (Shift-lift too) | "popped" | "depth-pop" | "handle"
 };
 
@@ -80,6 +84,7 @@ struct App {
   Technique technique;              // panel / keys 1-5
   Technique axis_technique;         // the axis or plane used by `axis` drags on the part
   CollisionCheck collision = CollisionCheck::Exact;
+  bool group = true;  // key G: parts resting on the dragged part (or held in its fits) ride along
   // The contact tolerance (geometry/tolerance.h): nothing = the scene's default (the panel's
   // "auto"), else the length set by --tolerance or the panel's field.
   std::optional<double> tolerance;

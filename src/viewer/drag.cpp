@@ -11,6 +11,7 @@
 #include "geometry/raycast.h"
 #include "geometry/tolerance.h"
 #include "src/viewer/actions.h"
+#include "src/core/ride_along.h"
 #include "src/viewer/depth_stops.h"
 
 namespace ofs::viewer {
@@ -31,9 +32,11 @@ void ensure_exact(App& app, Drag& d) {
   if (d.exact_static) return;
   std::vector<std::size_t> others;
   for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
-    if (i != d.part) others.push_back(i);
+    if (i != d.part && std::find(d.riders.begin(), d.riders.end(), i) == d.riders.end()) others.push_back(i);
   d.exact_static = std::make_unique<ExactStatic>(app.scene, others);
-  d.exact_mover = std::make_unique<ExactMover>(app.scene.parts[d.part]);
+  // A group moves as one part (src/core/ride_along.h), as in the drag session.
+  d.exact_mover = std::make_unique<ExactMover>(d.riders.empty() ? app.scene.parts[d.part]
+                                                                 : group_part(app.scene, d.part, d.riders));
   // The same tolerance and stored interference as the drag session's (src/core/drag_session.h).
   const double tol = tolerance_of(app);
   d.exact_static->set_tolerance(tol);
@@ -61,21 +64,27 @@ Technique lift_technique(const Camera& c) {
 // Starts a new session from the pose shown now at the last pixel (Depth-Pop, lift). Returns
 // false (keeping the old session) if that pixel no longer hits the part.
 bool rebase(App& app, Drag& d, const Technique& t) {
-  const glm::dvec3 keep = app.scene.parts[d.part].translation;
-  app.scene.parts[d.part].translation = d.translation;
+  ShowDragPose shown(app);  // the part and its riders where the drag has them now
   DragOptions o = d.options;
   o.technique = t;
+  if (!d.riders.empty()) o.riders = d.riders;  // the press's group, kept
   try {
-    auto s = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, d.camera, d.vp, d.path.back(), o);
-    app.scene.parts[d.part].translation = keep;
-    d.session = std::move(s);
+    d.session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, d.camera, d.vp, d.path.back(), o);
     d.replayable = false;
     return true;
   } catch (const Error& e) {
-    app.scene.parts[d.part].translation = keep;
     fail(app, e.what());
     return false;
   }
+}
+
+// The ride-along group of a press (App::group; the exact check only).
+void find_group(App& app, Drag& d) {
+  d.riders.clear();
+  if (app.group && app.collision == CollisionCheck::Exact)
+    d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app));
+  d.rider_start.clear();
+  for (std::size_t r : d.riders) d.rider_start.push_back(app.scene.parts[r].translation);
 }
 
 }  // namespace
@@ -92,13 +101,21 @@ double tolerance_of(App& app) {
 
 ShowDragPose::ShowDragPose(App& a) : app(a) {
   if (app.drag) {
-    saved = app.scene.parts[app.drag->part].translation;
-    app.scene.parts[app.drag->part].translation = app.drag->translation;
+    const Drag& d = *app.drag;
+    saved = app.scene.parts[d.part].translation;
+    app.scene.parts[d.part].translation = d.translation;
+    for (std::size_t k = 0; k < d.riders.size(); ++k) {
+      saved_riders.push_back(app.scene.parts[d.riders[k]].translation);
+      app.scene.parts[d.riders[k]].translation = d.rider_start[k] + (d.translation - d.start.translation);
+    }
   }
 }
 
 ShowDragPose::~ShowDragPose() {
-  if (app.drag) app.scene.parts[app.drag->part].translation = saved;
+  if (!app.drag) return;
+  app.scene.parts[app.drag->part].translation = saved;
+  for (std::size_t k = 0; k < app.drag->riders.size() && k < saved_riders.size(); ++k)
+    app.scene.parts[app.drag->riders[k]].translation = saved_riders[k];
 }
 
 std::optional<std::size_t> pick_part(const App& app, glm::dvec2 wp) {
@@ -141,6 +158,7 @@ bool press(App& app, glm::dvec2 wp) {
       d.handle = h;
       d.handle_frame = hf;
       d.handle_grab = *g;
+      find_group(app, d);
       d.options.technique = handle_technique(h);
       d.path = {p};
       d.replayable = false;
@@ -166,6 +184,8 @@ bool press(App& app, glm::dvec2 wp) {
   d.options.technique = drag_technique(app);
   d.path = {p};
   try {
+    find_group(app, d);
+    if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
     d.session = std::make_unique<DragSession>(app.scene, *app.renderer, *part, d.camera, d.vp, p, d.options);
   } catch (const Error& e) {
     fail(app, e.what());
@@ -279,7 +299,13 @@ void release(App& app) {
   }
   if (final_t == d.start.translation) return;
   const Part& p = app.scene.parts[d.part];
-  Edit e{d.part, d.start, {final_t, p.transform}, "move"};
+  Edit e{d.part, d.start, {final_t, p.transform}, "move", {}};
+  for (std::size_t k = 0; k < d.riders.size(); ++k) {
+    Part& r = app.scene.parts[d.riders[k]];
+    const glm::dvec3 to = d.rider_start[k] + (final_t - d.start.translation);
+    e.riders.push_back({d.riders[k], {d.rider_start[k], r.transform}, {to, r.transform}});
+    r.translation = to;
+  }
   app.history.push(e);
   app.scene.parts[d.part].translation = final_t;
   app.title_dirty = true;
@@ -292,7 +318,8 @@ void release(App& app) {
                to_string(d.options.collision) + " view " + to_string(app.layout.views[d.view].kind) + " size " +
                std::to_string(d.vp.width) + "x" + std::to_string(d.vp.height) + " camera \"" + camera_text(d.camera) +
                "\" path \"" + path.str() + "\" replayable " + (d.replayable ? "yes" : "no") + " translation " + t +
-               (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode);
+               (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode
+               + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)"));
 }
 
 void cancel(App& app) {

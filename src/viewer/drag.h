@@ -31,12 +31,14 @@ void cancel(App& app);
 // The contact tolerance drags use: the panel's / --tolerance value, else the scene's default
 // (geometry/tolerance.h, computed once per opened scene).
 double tolerance_of(App& app);
-// The scene as shown this frame: the dragged part at its drag pose (restored by the guard).
+// The scene as shown this frame: the dragged part (and its riders) at the drag pose (restored
+// by the guard).
 struct ShowDragPose {
   explicit ShowDragPose(App& app);
   ~ShowDragPose();
   App& app;
   glm::dvec3 saved{0.0};
+  std::vector<glm::dvec3> saved_riders;
 };
 
 }  // namespace ofs::viewer

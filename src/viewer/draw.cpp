@@ -45,6 +45,7 @@ void draw_views(App& app) {
     ColorOptions co;
     if (app.drag) {
       co.highlight_part = app.drag->part;
+      for (std::size_t r : app.drag->riders) co.also_highlight.push_back(static_cast<std::uint32_t>(r));
       if (app.drag->last) co.highlight_face = app.drag->last->surface_face;
     } else if (app.selected) {
       co.highlight_part = *app.selected;

@@ -18,10 +18,16 @@ struct PartPose {
   bool operator!=(const PartPose& o) const { return !(*this == o); }
 };
 
+struct PartMove {
+  std::size_t part = 0;
+  PartPose before, after;
+};
+
 struct Edit {
   std::size_t part = 0;
   PartPose before, after;
   std::string label;  // "move", "rotate", ...
+  std::vector<PartMove> riders;  // parts that rode along (a ride-along group): undone and redone with it
 };
 
 // A linear history with a cursor; pushing after an undo drops the redo tail. Tracks which

@@ -164,6 +164,10 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
       app.dirty_views = true;
       return;
     case GLFW_KEY_F: return frame_selection(app);
+    case GLFW_KEY_G:
+      if (app.drag) return fail(app, "ride-along: the group is fixed for the drag; toggle it before the press");
+      app.group = !app.group;
+      return say(app, std::string("ride-along ") + (app.group ? "on" : "off"));
     case GLFW_KEY_R: return rotate_selected(app, 1, shift ? -1 : 1);
     case GLFW_KEY_E: {
       const int vi = view_at(app.layout, app.cursor);

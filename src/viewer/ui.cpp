@@ -108,6 +108,12 @@ void main_panel(App& app) {
       }
     }
     if (ImGui::Button("Check interference")) check_interference_now(app);
+    // Ride-along (src/core/ride_along.h), on the same row so the panel keeps its height.
+    ImGui::SameLine();
+    if (ImGui::Checkbox("group [G]", &app.group)) say(app, std::string("ride-along ") + (app.group ? "on" : "off"));
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("ride-along: parts resting on the dragged part, or held in its fits, move with it "
+                        "(exact collision only)");
   }
   if (app.has_scene && app.selected) {
     ImGui::Text("selected: %s", app.scene.parts[*app.selected].name.c_str());
@@ -192,6 +198,10 @@ void status_line(App& app) {
                                           : *d.relation == Relation::Penetrating ? "PENETRATING" : "separate";
     ImGui::Text("[%s | %s] dragging '%s': %s, %s", d.options.technique.name().c_str(), to_string(app.collision),
                 app.scene.parts[d.part].name.c_str(), d.mode.c_str(), contact);
+    if (!d.riders.empty()) {
+      ImGui::SameLine();
+      ImGui::Text("(with %zu riding)", d.riders.size());
+    }
     if (d.session && !d.session->stored_pairs().empty()) {
       // Pairs stored interfering (a press fit as exported): they may stay as deep, no deeper.
       std::string names;

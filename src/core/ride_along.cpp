@@ -1,0 +1,105 @@
+// Ride-along groups (src/core/ride_along.h).
+#include "src/core/ride_along.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/error.h"
+#include "geometry/exact.h"
+#include "geometry/mesh_topology.h"
+
+namespace ofs {
+namespace {
+
+// World box of part i at its translation, grown by `pad`.
+Bounds grown_box(const Scene& s, std::size_t i, double pad) {
+  Bounds b = s.part_bounds(i);
+  b.min -= glm::dvec3(pad), b.max += glm::dvec3(pad);
+  return b;
+}
+
+bool boxes_meet(const Bounds& a, const Bounds& b) {
+  for (int k = 0; k < 3; ++k)
+    if (a.max[k] < b.min[k] || b.max[k] < a.min[k]) return false;
+  return !a.empty && !b.empty;
+}
+
+// Blocked within `reach` along unit direction d: the exact first penetration comes that soon.
+bool blocked(const ExactMover& m, const glm::dvec3& t, const glm::dvec3& d, double reach, const ExactStatic& group) {
+  const Impact imp = time_of_impact(m, t, d, 0.0, reach, group, ImpactUntil::FirstPenetration);
+  return imp.hit;
+}
+
+// Two unit directions across `up`.
+std::pair<glm::dvec3, glm::dvec3> across(const glm::dvec3& up) {
+  const glm::dvec3 a = std::abs(up.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1);
+  const glm::dvec3 u = glm::normalize(glm::cross(up, a));
+  return {u, glm::normalize(glm::cross(up, u))};
+}
+
+}  // namespace
+
+std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up_in,
+                                     double tolerance) {
+  if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
+  const glm::dvec3 up = glm::normalize(up_in);
+  const auto [u, v] = across(up);
+  std::vector<std::size_t> group{part}, riders;
+  std::vector<bool> in(scene.parts.size(), false);
+  in[part] = true;
+  for (std::size_t done = 0; done < group.size();) {
+    // One round: every part touching the group found so far, against that group.
+    const std::size_t round_end = group.size();
+    const ExactStatic statics = [&] {
+      ExactStatic st(scene, group);
+      st.set_tolerance(tolerance);
+      return st;
+    }();
+    std::vector<std::size_t> found;
+    for (std::size_t p = 0; p < scene.parts.size(); ++p) {
+      if (in[p] || scene.parts[p].mesh.triangles.empty()) continue;
+      const double size = std::max(2.0 * scene.part_bounds(p).radius(), 1e-12);
+      const double reach = tolerance + 1e-9 * size;
+      const Bounds pb = grown_box(scene, p, reach);
+      bool near = false;
+      for (std::size_t g = done; g < round_end && !near; ++g) near = boxes_meet(pb, grown_box(scene, group[g], reach));
+      // (A part tried in an earlier round is tried again only near the parts that joined since.)
+      if (!near) continue;
+      const ExactMover m(scene.parts[p]);
+      const glm::dvec3 t = scene.parts[p].translation;
+      const bool rests = blocked(m, t, -up, reach, statics);
+      const bool held = !rests && classify(m, t, statics) != Relation::Separate && blocked(m, t, u, reach, statics) &&
+                        blocked(m, t, -u, reach, statics) && blocked(m, t, v, reach, statics) &&
+                        blocked(m, t, -v, reach, statics);
+      if (rests || held) found.push_back(p);
+    }
+    done = round_end;
+    for (std::size_t p : found) {
+      in[p] = true;
+      group.push_back(p);
+      riders.push_back(p);
+    }
+  }
+  return riders;
+}
+
+Part group_part(const Scene& scene, std::size_t part, const std::vector<std::size_t>& riders) {
+  const Part& base = scene.parts.at(part);
+  Part g;
+  g.name = base.name;
+  g.transform = glm::dmat4(1.0);
+  g.translation = base.translation;
+  g.first_face = base.first_face;
+  auto add = [&](const Part& p) {
+    const std::uint32_t off = static_cast<std::uint32_t>(g.mesh.vertices.size());
+    const glm::dvec3 d = p.translation - base.translation;
+    for (const glm::dvec3& w : p.world_vertices_at_rest()) g.mesh.vertices.push_back(w + d);
+    for (const auto& tri : p.mesh.triangles) g.mesh.triangles.emplace_back(tri.x + off, tri.y + off, tri.z + off);
+  };
+  add(base);
+  for (std::size_t r : riders) add(scene.parts.at(r));
+  g.info = compute_mesh_info(g.mesh);
+  return g;
+}
+
+}  // namespace ofs

@@ -1,0 +1,31 @@
+// Ride-along groups (issue 15): the parts that move with a dragged part because they rest on it
+// (a tray's cups, a base's post and the seat on the post) or are held in a fit of it (a bolt in
+// its hole), found once at the press from exact contact, and the group as one moving part.
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/scene.h"
+
+namespace ofs {
+
+// The riders of scene.parts[part], in the order found (parts resting on the part first, then on
+// those). A part P rides when it touches the group so far and either rests on it (moved by any
+// amount against `up` it would penetrate the group: exact time of impact from its pose, blocked
+// within `reach`) or is held in a fit of it (blocked within `reach` in all four directions
+// across `up`). Only the group counts: a part also standing on the floor still rides its tray;
+// a part the group rests on (the floor, the tray under a dragged cup) does not ride.
+// reach = tolerance + 1e-9 x the part's size when 0. Throws ofs::Error for a part out of range.
+// Cost: box tests, then per candidate one exact structure and up to six exact queries.
+std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up,
+                                     double tolerance);
+
+// The group as one part: the meshes of `part` and `riders`, each at its world rest pose moved by
+// its translation less the part's, so that the group's translation is the part's. (Exact when
+// those differences and sums are exact in doubles, as on the built-in scenes' grid; on float
+// data within the contact tolerance.)
+Part group_part(const Scene& scene, std::size_t part, const std::vector<std::size_t>& riders);
+
+}  // namespace ofs

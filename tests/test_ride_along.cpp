@@ -1,0 +1,160 @@
+// Issue 15 part 1: ride-along groups from the contact graph. A tray carries its cups and the
+// tall cup stops the group at a cabinet's opening; a base carries its post and the seat on the
+// post (a chain); a plate carries the bolt seated in it; with the group off the riders stay.
+// No part of a group ever penetrates, by the independent reference (geometry/exact_reference.h).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "geometry/builtin_params.h"
+#include "geometry/exact_reference.h"
+#include "src/core/ride_along.h"
+#include "tests/drag_harness.h"
+
+using namespace ofs;
+using namespace ofs::testing;
+
+namespace {
+
+const Viewport kVp{800, 600};
+
+std::vector<std::string> names(const Scene& s, const std::vector<std::size_t>& idx) {
+  std::vector<std::string> out;
+  for (std::size_t i : idx) out.push_back(s.parts[i].name);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A drag with DragOptions::group: the steps, and the scene as committed at the release.
+struct GroupRun {
+  std::vector<DragStep> steps;
+  std::vector<std::size_t> riders;
+  std::vector<std::vector<glm::dvec3>> poses;  // per step: every part's translation
+  Scene after;
+};
+
+GroupRun drag_group(const Scene& scene, const std::string& part, const Camera& cam, const std::vector<glm::dvec2>& path,
+                    bool group, int between) {
+  GlContext::shared_headless();
+  Renderer renderer(scene);
+  DragOptions o;
+  o.technique = parse_technique("ofs");
+  o.group = group;
+  DragSession s(scene, renderer, scene.part_index(part), cam, kVp, path.at(0), o);
+  GroupRun run;
+  run.riders = s.riders();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (int k = 1; k <= between + 1; ++k) {
+      run.steps.push_back(s.update(glm::round(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / (between + 1)))));
+      Scene at = scene;
+      s.commit(at);
+      std::vector<glm::dvec3> pose;
+      for (const Part& p : at.parts) pose.push_back(p.translation);
+      run.poses.push_back(pose);
+    }
+  run.after = scene;
+  s.commit(run.after);
+  return run;
+}
+
+// Every part of the group at step pose `pose` against every part outside it, by the reference.
+void expect_group_clear(const Scene& s, const std::vector<std::size_t>& group, const std::vector<glm::dvec3>& pose,
+                        const std::string& where) {
+  Scene at = s;
+  for (std::size_t i = 0; i < at.parts.size(); ++i) at.parts[i].translation = pose[i];
+  std::vector<std::size_t> outside;
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    if (std::find(group.begin(), group.end(), i) == group.end()) outside.push_back(i);
+  for (std::size_t g : group)
+    ASSERT_NE(reference_classify(at, g, at.parts[g].translation, outside), Relation::Penetrating)
+        << where << ": " << s.parts[g].name;
+}
+
+Camera tray_camera() { return look_at({-0.3, 2.0, 1.5}, {0.0, 0.75, 0.0}); }
+
+}  // namespace
+
+TEST(RideAlong, RidersAreWhatRestsOnThePartAndWhatRestsOnThose) {
+  Scene s = make_builtin_scene("tray-cups");
+  EXPECT_EQ(names(s, find_riders(s, s.part_index("tray"), {0, 1, 0}, 0.0)),
+            (std::vector<std::string>{"cup-1", "cup-2", "cup-3"}));
+  // The table carries the tray, its cups and the cabinet; a cup carries nothing; the floor
+  // under the table does not ride it.
+  EXPECT_EQ(names(s, find_riders(s, s.part_index("table"), {0, 1, 0}, 0.0)),
+            (std::vector<std::string>{"cabinet", "cup-1", "cup-2", "cup-3", "tray"}));
+  EXPECT_TRUE(find_riders(s, s.part_index("cup-1"), {0, 1, 0}, 0.0).empty());
+  // With "up" along -Y the table "rests" on the tray, and the floor on the table's legs.
+  EXPECT_EQ(names(s, find_riders(s, s.part_index("tray"), {0, -1, 0}, 0.0)),
+            (std::vector<std::string>{"floor", "table"}));
+}
+
+TEST(RideAlong, ATrayCarriesItsCupsAndTheTallCupStopsTheGroupAtTheCabinet) {
+  const Scene s = make_builtin_scene("tray-cups");
+  const Camera cam = tray_camera();
+  const std::size_t tray = s.part_index("tray"), tall = s.part_index("cup-3");
+  // Pressed on the tray's top between the cups, pushed in +x toward the cabinet's opening.
+  const glm::dvec3 press{-0.72, 0.77, 0.12};
+  const GroupRun run = drag_group(s, "tray", cam, {pixel_of(cam, kVp, press), pixel_of(cam, kVp, press + glm::dvec3(0.9, 0, 0))},
+                                  true, 40);
+  ASSERT_EQ(names(s, run.riders), (std::vector<std::string>{"cup-1", "cup-2", "cup-3"}));
+  std::vector<std::size_t> group{tray};
+  group.insert(group.end(), run.riders.begin(), run.riders.end());
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    expect_group_clear(s, group, run.poses[i], "step " + std::to_string(i));
+    // Every rider moved exactly as the tray did.
+    for (std::size_t r : run.riders)
+      ASSERT_EQ(run.poses[i][r] - s.parts[r].translation, run.poses[i][tray] - s.parts[tray].translation) << "step " << i;
+  }
+  // Stopped with the tall cup against the cabinet's body (x = 0.3), still on the table.
+  Scene end = run.after;
+  const Bounds cup = end.part_bounds(tall), body = s.part_bounds(s.part_index("cabinet"));
+  EXPECT_EQ(end.part_bounds(tray).min.y, s.part_bounds(tray).min.y);
+  EXPECT_EQ(cup.max.x, body.min.x);
+  EXPECT_GT(end.parts[tray].translation.x - s.parts[tray].translation.x, 0.3);
+}
+
+TEST(RideAlong, WithTheGroupOffTheCupsStayWhereTheyAre) {
+  const Scene s = make_builtin_scene("tray-cups");
+  const Camera cam = tray_camera();
+  const glm::dvec3 press{-0.72, 0.77, 0.12};
+  const GroupRun run = drag_group(s, "tray", cam, {pixel_of(cam, kVp, press), pixel_of(cam, kVp, press + glm::dvec3(0.3, 0, 0))},
+                                  false, 20);
+  EXPECT_TRUE(run.riders.empty());
+  for (const char* c : {"cup-1", "cup-2", "cup-3"})
+    EXPECT_EQ(run.after.parts[s.part_index(c)].translation, s.parts[s.part_index(c)].translation) << c;
+  EXPECT_NE(run.after.parts[s.part_index("tray")].translation, s.parts[s.part_index("tray")].translation);
+}
+
+TEST(RideAlong, ABaseCarriesItsPostAndTheSeatOnThePost) {
+  // The office chair assembled (the paper's Figure 8 done): the post on the base's column, the
+  // seat on the post. Dragging the base takes both along, a chain of two.
+  Scene s = make_builtin_scene("chair-assembly");
+  const std::size_t base = s.part_index("base"), post = s.part_index("post"), seat = s.part_index("seat");
+  const Bounds bb = s.part_bounds(base), pb = s.part_bounds(post), sb = s.part_bounds(seat);
+  s.parts[post].translation = {bb.center().x - pb.center().x, bb.max.y - pb.min.y, bb.center().z - pb.center().z};
+  const Bounds pb2 = s.part_bounds(post);
+  s.parts[seat].translation = {pb2.center().x - sb.center().x, pb2.max.y - sb.min.y, pb2.center().z - sb.center().z};
+  ASSERT_EQ(relation_of(s, "seat", s.parts[seat].translation), Relation::Contact);
+  EXPECT_EQ(names(s, find_riders(s, base, {0, 1, 0}, 0.0)), (std::vector<std::string>{"post", "seat"}));
+  const Camera cam = s.cameras.at(0);
+  const glm::dvec3 arm{bb.center().x + 0.012, 0.2, bb.center().z + 0.026};  // the column's side
+  const GroupRun run = drag_group(s, "base", cam, {pixel_of(cam, kVp, arm), pixel_of(cam, kVp, arm + glm::dvec3(-0.3, 0, 0.25))},
+                                  true, 30);
+  ASSERT_EQ(names(s, run.riders), (std::vector<std::string>{"post", "seat"}));
+  for (std::size_t i = 0; i < run.steps.size(); ++i)
+    expect_group_clear(s, {base, post, seat}, run.poses[i], "step " + std::to_string(i));
+  const glm::dvec3 moved = run.after.parts[base].translation - s.parts[base].translation;
+  EXPECT_GT(glm::length(moved), 0.1);
+  EXPECT_EQ(run.after.parts[seat].translation - s.parts[seat].translation, moved);
+  EXPECT_EQ(run.after.parts[post].translation - s.parts[post].translation, moved);
+}
+
+TEST(RideAlong, APlateCarriesTheBoltSeatedInIt) {
+  Scene s = make_builtin_scene("bolt-plate");
+  using namespace builtin;
+  const std::size_t bolt = s.part_index("bolt");
+  s.parts[bolt].translation = {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ};
+  ASSERT_EQ(relation_of(s, "bolt", s.parts[bolt].translation), Relation::Contact);
+  EXPECT_EQ(names(s, find_riders(s, s.part_index("plate"), {0, 1, 0}, 0.0)), (std::vector<std::string>{"bolt"}));
+}
