@@ -266,13 +266,15 @@ struct DragResult {
 
 // Press at path[0], `between` interpolated events plus one at each further point, release.
 // The scene is not changed. Errors at begin are returned (refused), not thrown.
+// clearance: with the live clearance readout (DragOptions::clearance).
 inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& cam,
                            const Viewport& vp, const std::vector<glm::dvec2>& path, const std::string& technique,
-                           CollisionCheck collision = CollisionCheck::Exact, int between = 0) {
+                           CollisionCheck collision = CollisionCheck::Exact, int between = 0, bool clearance = false) {
   DragResult r;
   DragOptions o;
   o.technique = parse_technique(technique);
   o.collision = collision;
+  o.clearance = clearance;
   std::unique_ptr<DragSession> s;
   try {
     s = std::make_unique<DragSession>(scene, renderer, part, cam, vp, path.at(0), o);
@@ -290,10 +292,13 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
       r.steps.push_back(s->update(p));
       // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves): which steps cost.
       if (env_int("OFS_BENCH_TRACE", 0))
-        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f  classify %llu toi %llu pairs %llu slow %llu  [%s]\n",
+        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  classify %llu toi %llu pairs %llu slow %llu  [%s]\n",
                      r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.back_render_ms,
                      r.steps.back().timings.surface_ms, r.steps.back().timings.move_ms,
-                     r.steps.back().timings.check_ms, (unsigned long long)r.steps.back().queries.classify,
+                     r.steps.back().timings.check_ms, r.steps.back().timings.clearance_ms,
+                     to_string(r.steps.back().relation),
+                     r.steps.back().clearance ? r.steps.back().clearance->distance : -1.0,
+                     (unsigned long long)r.steps.back().queries.classify,
                      (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
                      (unsigned long long)r.steps.back().queries.slow_pairs, r.steps.back().moves.c_str());
     }
@@ -336,7 +341,7 @@ inline std::vector<bool> moved_flags(const std::vector<DragStep>& steps,
 // drag_starts: see moved_flags.
 inline void step_counters(benchmark::State& st, const std::vector<DragStep>& steps, const std::string& prefix = "",
                           const std::vector<std::size_t>& drag_starts = {}) {
-  std::vector<double> total, back, surf, move, check, moved_total;
+  std::vector<double> total, back, surf, move, check, clear, moved_total;
   const std::vector<bool> moved = moved_flags(steps, drag_starts);
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const DragStep& s = steps[i];
@@ -345,6 +350,7 @@ inline void step_counters(benchmark::State& st, const std::vector<DragStep>& ste
     surf.push_back(s.timings.surface_ms);
     move.push_back(s.timings.move_ms);
     check.push_back(s.timings.check_ms);
+    clear.push_back(s.timings.clearance_ms);
     if (moved[i]) moved_total.push_back(s.timings.total_ms);
   }
   st.counters[prefix + "steps"] = double(steps.size());
@@ -356,6 +362,8 @@ inline void step_counters(benchmark::State& st, const std::vector<DragStep>& ste
   st.counters[prefix + "surface_ms"] = steps.empty() ? 0 : median(surf);
   st.counters[prefix + "move_ms"] = steps.empty() ? 0 : median(move);
   st.counters[prefix + "check_ms"] = steps.empty() ? 0 : median(check);
+  if (!clear.empty() && *std::max_element(clear.begin(), clear.end()) > 0.0)
+    st.counters[prefix + "clearance_ms"] = median(clear);  // the readout's own time (DragOptions::clearance)
   st.counters[prefix + "moved_steps"] = double(moved_total.size());
   if (!moved_total.empty()) {
     st.counters[prefix + "moved_median_ms"] = median(moved_total);

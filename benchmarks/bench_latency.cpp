@@ -62,7 +62,8 @@ struct DragPlan {
   std::vector<glm::dvec3> path;  // world points: the press, then the cursor's way
   std::optional<Camera> camera;  // else the scene's default camera
 };
-void latency_generated(benchmark::State& st, const std::function<Scene()>& make, const std::vector<DragPlan>& plans) {
+void latency_generated(benchmark::State& st, const std::function<Scene()>& make, const std::vector<DragPlan>& plans,
+                       bool clearance = false) {
   GlContext::shared_headless();
   const Scene scene = make();
   Renderer renderer(scene);
@@ -79,7 +80,7 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
       for (const glm::dvec3& w : plan.path) px.push_back(pixel_of(cam, kVp, w));
       const int between = std::max(0, per_drag / std::max<int>(1, static_cast<int>(px.size()) - 1) - 1);
       DragResult r = run_drag(scene, renderer, scene.part_index(plan.part), cam, kVp, px, "ofs",
-                              CollisionCheck::Exact, between);
+                              CollisionCheck::Exact, between, clearance);
       if (r.refused) {
         st.SkipWithError(r.error.c_str());
         return;
@@ -104,12 +105,13 @@ glm::dvec3 top_of(const Scene& s, const std::string& part) {
 }
 
 // Terrain rows: the mover pressed on its top and slid 1.2 m along +x over the bumps.
-void register_terrain(const char* name, int grid, const char* mover, int mover_tris) {
+// clearance: with the live clearance readout on (issue 15).
+void register_terrain(const char* name, int grid, const char* mover, int mover_tris, bool clearance = false) {
   benchmark::RegisterBenchmark(name, [=](benchmark::State& st) {
     auto make = [=] { return make_terrain_scene(grid, mover, mover_tris); };
     const Scene probe = make();
     const glm::dvec3 press = top_of(probe, "mover");
-    latency_generated(st, make, {{"mover", {press, press + glm::dvec3(1.2, 0.0, 0.0)}, std::nullopt}});
+    latency_generated(st, make, {{"mover", {press, press + glm::dvec3(1.2, 0.0, 0.0)}, std::nullopt}}, clearance);
   })->Iterations(1)->Unit(benchmark::kMillisecond);
 }
 
@@ -146,6 +148,7 @@ int main(int argc, char** argv) {
   // Curved and large scenes (issue 12): generated, float32 (geometry/builtin_curved.h).
   register_terrain("latency/terrain-13k/ball/exact", 64, "ball", 4500);     // 8,960 + 4,480 triangles
   register_terrain("latency/terrain-13k/torus/exact", 64, "torus", 4500);   // 8,960 + 4,608
+  register_terrain("latency/terrain-13k/ball-clearance/exact", 64, "ball", 4500, true);  // the readout on
   register_terrain("latency/terrain-100k/ball/exact", 221, "ball", 4500);   // 100,334 + 4,480
   register_terrain("latency/terrain-100k/torus/exact", 221, "torus", 4500);
   register_terrain("latency/terrain-1m/ball/exact", 705, "ball", 4500);     // one static part of 1,002,510

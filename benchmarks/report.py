@@ -77,8 +77,9 @@ LOUNGE_ROWS = ["latency/lounge/ottoman/exact", "latency/lounge/seat-cushion/exac
 # Issue 11's rows: float-authored data.
 FLOAT_ROWS = ["latency/turned-assembly/pin-2/exact", "latency/step-linkrods/part/exact"]
 # Issue 12's rows, by size class.
+# (terrain-13k/ball-clearance: the same drag with the live clearance readout on, issue 15.)
 ROWS_13K = ["latency/terrain-13k/ball/exact", "latency/terrain-13k/torus/exact", "latency/channel/rounded/exact",
-            "latency/mover-10k/terrain/exact"]
+            "latency/mover-10k/terrain/exact", "latency/terrain-13k/ball-clearance/exact"]
 ROWS_100K = ["latency/terrain-100k/ball/exact", "latency/terrain-100k/torus/exact",
              "latency/mover-100k/terrain/exact", "latency/turned-assembly-100k/pins/exact"]
 ROWS_1M = ["latency/terrain-1m/ball/exact"]

@@ -162,13 +162,31 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
                                const ExactStatic& scene);
 
 // Closest points between the mover at t and the static scene (or one static face).
+// The feature of its triangle each closest point lies on: a vertex, an edge, or the interior.
+enum class ClosestFeature { Vertex, Edge, Face };
+const char* to_string(ClosestFeature f);
 struct ClosestPoints {
   double distance = 0.0;          // 0 when touching or penetrating
   glm::dvec3 on_mover{0.0}, on_static{0.0};
   std::uint32_t static_face = 0, mover_face = 0;
+  // Which features realise it (within 1e-9 of the coordinates' scale: a point that close to a
+  // vertex or an edge is on it): where the distance is realised over an area or a segment
+  // (parallel faces straight across, parallel edges side by side), Face-Face or Edge-Edge;
+  // otherwise where the two points lie. Meaningful when distance > 0.
+  ClosestFeature mover_feature = ClosestFeature::Face, static_feature = ClosestFeature::Face;
 };
+// Cost: a depth-first branch-and-bound over the two trees by box distance (doubles; the
+// distance is exact to the rounding of a triangle-triangle distance), then one classify to make
+// a touch exactly 0: about one classify plus the triangle pairs within the distance found.
 ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                              std::optional<std::uint32_t> only_static_face = std::nullopt);
+// The same over the whole static scene when classify(mover, t, scene) is already known (the drag
+// has it for every step): no classify again. Contact, when the last classify of that pose on
+// this set found it: the touching pair it met, O(1) (a part resting on a surface). Otherwise
+// the search stops at the first pair closer than `stop_within` (Contact or Penetrating: the
+// distance is 0 anyway; Separate: the distance found is then within stop_within of the least).
+ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, Relation known,
+                             double stop_within);
 
 // classify against static part k alone (the others left out), at its allowance.
 Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,

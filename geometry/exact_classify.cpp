@@ -65,6 +65,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   if (!overlap(mworld, s.bounds)) return Relation::Separate;
 
   bool any_touch = false, pen = false;
+  std::uint32_t wit_mt = 0, wit_ut = 0;  // the first touching pair (the witness, for Contact)
   std::vector<char> touched(s.parts.size(), 0);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> touched_shells;  // (mover, static) shell pairs
   // Parts whose exact box is weakly separated from the mover's (see the header): touch only.
@@ -134,6 +135,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
         st = pair_state(a, t, b, part.offset);
       if (!st.touch) return false;
       // Any touch settles Contact for every separated part: they contribute nothing else.
+      if (!any_touch) wit_mt = mt, wit_ut = ut;
       any_touch = true, touched[pi] = 1, all_sep_done = true;
       return n_open == 0;  // nothing left that could penetrate: stop
 
@@ -153,6 +155,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
                                        both_closed, skip, part.allowance);
     if (!st.touch) return false;
+    if (!any_touch) wit_mt = mt, wit_ut = ut;
     any_touch = true;
     touched[pi] = 1;
     if ((m.shells.size() > 1 || part.shell_count > 1) &&  // (one shell each: touched[pi] says it)
@@ -190,6 +193,8 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   // (5) containment, per closed shell, both ways (see the header; exact_inside.cpp).
   if (m.closed_tris > 0 && shell_containment(m, t, s, sep, touched, touched_shells, mworld, pad))
     return Relation::Penetrating;
+  if (any_touch && only == static_cast<std::size_t>(-1))
+    s.witness = ExactStatic::Impl::Witness{m.id, s.generation, t, wit_mt, wit_ut, true};
   return any_touch ? Relation::Contact : Relation::Separate;
 }
 
@@ -228,9 +233,13 @@ Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStati
   const ExactStatic::Impl& s = scene.impl();
   const std::uint64_t id = mover.impl().id;
   for (const ExactStatic::Impl::Memo& e : s.memo)
-    if (e.mover == id && e.generation == s.generation && e.t == t) return e.relation;
+    if (e.mover == id && e.generation == s.generation && e.t == t) {
+      if (e.witness.set) s.witness = e.witness;
+      return e.relation;
+    }
   const Relation r = exact::classify_impl(mover.impl(), t, s);
-  s.memo[s.memo_next++ % 8] = {id, s.generation, t, r};
+  s.memo[s.memo_next++ % 8] = {id, s.generation, t, r,
+                               s.witness.is(id, s.generation, t) ? s.witness : ExactStatic::Impl::Witness{}};
   return r;
 }
 

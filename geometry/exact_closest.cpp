@@ -4,6 +4,7 @@
 // classify says the mover touches or penetrates.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "geometry/error.h"
 #include "geometry/exact_kernel.h"
@@ -80,6 +81,65 @@ double box_distance2(const Box& a, const Box& b) {
   return d2;
 }
 
+// Where p (on triangle t) lies: within eps of a vertex, of an edge, or inside.
+ClosestFeature feature_of(const V& p, const V t[3], double eps) {
+  for (int k = 0; k < 3; ++k)
+    if (glm::length(p - t[k]) <= eps) return ClosestFeature::Vertex;
+  for (int k = 0; k < 3; ++k) {
+    const V a = t[k], e = t[(k + 1) % 3] - a;
+    const double ee = glm::dot(e, e);
+    if (!(ee > 0)) continue;
+    const double u = std::clamp(glm::dot(p - a, e) / ee, 0.0, 1.0);
+    if (glm::length(p - (a + u * e)) <= eps) return ClosestFeature::Edge;
+  }
+  return ClosestFeature::Face;
+}
+
+// The edges of triangle t (index k: t[k] to t[k+1]) that point p lies on, within eps.
+std::vector<int> edges_at(const V& p, const V t[3], double eps) {
+  std::vector<int> out;
+  for (int k = 0; k < 3; ++k) {
+    const V a = t[k], e = t[(k + 1) % 3] - a;
+    const double ee = glm::dot(e, e);
+    if (!(ee > 0)) continue;
+    const double u = std::clamp(glm::dot(p - a, e) / ee, 0.0, 1.0);
+    if (glm::length(p - (a + u * e)) <= eps) out.push_back(k);
+  }
+  return out;
+}
+
+// Parallel for reporting (1e-6 rad: a polygon's walls snapped to a grid or rounded to float32
+// stay "parallel faces" to the user).
+bool parallel(const V& u, const V& v) { return glm::length(glm::cross(u, v)) <= 1e-6 * glm::length(u) * glm::length(v); }
+
+// The features realising the distance d between triangles a and b at closest points pa, pb:
+// where the distance is realised over an area or a segment (parallel faces facing each other,
+// parallel edges side by side) the faces or edges, else where the points lie.
+void features_of(const V a[3], const V b[3], const V& pa, const V& pb, double d, double eps, ClosestFeature& fa,
+                 ClosestFeature& fb) {
+  fa = feature_of(pa, a, eps), fb = feature_of(pb, b, eps);
+  if (!(d > eps)) return;
+  const V na = glm::cross(a[1] - a[0], a[2] - a[0]), nb = glm::cross(b[1] - b[0], b[2] - b[0]);
+  const V w = pb - pa;
+  if (parallel(na, nb) && parallel(w, na)) {
+    fa = fb = ClosestFeature::Face;  // parallel planes, the points straight across
+    return;
+  }
+  for (int i : edges_at(pa, a, eps))
+    for (int j : edges_at(pb, b, eps)) {
+      const V ea = a[(i + 1) % 3] - a[i], eb = b[(j + 1) % 3] - b[j];
+      if (parallel(ea, eb) && std::abs(glm::dot(w, ea)) <= 1e-6 * glm::length(w) * glm::length(ea)) {
+        fa = fb = ClosestFeature::Edge;  // parallel edges, the points straight across
+        return;
+      }
+    }
+}
+
+// Higher for features that realise a distance over more (face-face, then edge-edge): of pairs
+// at the same distance (a box resting flat over another: its bottom face and the vertices of
+// its side faces), the report names the larger.
+int rank(ClosestFeature a, ClosestFeature b) { return int(a) + int(b); }
+
 }  // namespace
 
 double tri_tri_distance(const glm::dvec3 a[3], const glm::dvec3 b[3], glm::dvec3& pa, glm::dvec3& pb) {
@@ -105,8 +165,53 @@ double tri_tri_distance(const glm::dvec3 a[3], const glm::dvec3 b[3], glm::dvec3
 
 using namespace exact;
 
+const char* to_string(ClosestFeature f) {
+  switch (f) {
+    case ClosestFeature::Vertex: return "vertex";
+    case ClosestFeature::Edge: return "edge";
+    case ClosestFeature::Face: return "face";
+  }
+  return "?";
+}
+
+namespace {
+ClosestPoints closest_impl(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                           std::optional<std::uint32_t> only_static_face, std::optional<Relation> known,
+                           double stop_within);
+}  // namespace
+
 ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                              std::optional<std::uint32_t> only_static_face) {
+  return closest_impl(mover, t, scene, only_static_face, std::nullopt, 0.0);
+}
+
+ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, Relation known,
+                             double stop_within) {
+  const ExactMover::Impl& m = mover.impl();
+  const ExactStatic::Impl& s = scene.impl();
+  if (known == Relation::Contact && s.witness.is(m.id, s.generation, t)) {
+    // The touching pair the classify of this pose met: distance 0 there, its points and features.
+    V a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = m.set.a(s.witness.mt, k) + t;
+      b[k] = s.set.a(s.witness.ut, k) + s.parts[s.part_of[s.witness.ut]].offset;
+    }
+    ClosestPoints out;
+    tri_tri_distance(a, b, out.on_mover, out.on_static);
+    out.distance = 0.0;
+    out.mover_face = m.tri_index[s.witness.mt];
+    out.static_face = s.face_id[s.witness.ut];
+    const double eps = 1e-9 * (1.0 + m.scale + s.scale + glm::length(t));
+    out.mover_feature = feature_of(out.on_mover, a, eps), out.static_feature = feature_of(out.on_static, b, eps);
+    return out;
+  }
+  return closest_impl(mover, t, scene, std::nullopt, known, stop_within);
+}
+
+namespace {
+ClosestPoints closest_impl(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                           std::optional<std::uint32_t> only_static_face, std::optional<Relation> known,
+                           double stop_within) {
   const ExactMover::Impl& m = mover.impl();
   const ExactStatic::Impl& s = scene.impl();
   ClosestPoints out;
@@ -121,6 +226,7 @@ ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const
   }
   if (m.set.tris.empty() || s.set.tris.empty()) return out;
   double best2 = HUGE_VAL;
+  const double feature_eps = 1e-9 * (1.0 + m.scale + s.scale + glm::length(t));
   auto leaf = [&](std::uint32_t mt, std::uint32_t ut) {
     V a[3], b[3];
     for (int k = 0; k < 3; ++k) {
@@ -129,14 +235,28 @@ ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const
     }
     V pa, pb;
     const double d = tri_tri_distance(a, b, pa, pb);
-    if (d * d < best2) {
-      best2 = d * d;
-      out.distance = d;
-      out.on_mover = pa;
-      out.on_static = pb;
-      out.mover_face = m.tri_index[mt];
-      out.static_face = s.face_id[ut];
+    const bool tie = best2 < HUGE_VAL && std::abs(d - out.distance) <= 1e-12 * (1.0 + d);
+    if (!(d * d < best2) && !tie) return;
+    ClosestFeature fa, fb;
+    features_of(a, b, pa, pb, d, feature_eps, fa, fb);
+    // Within the tie band the larger features win (then the smaller distance): the same gap
+    // found through a neighbouring triangle's shared edge names the faces, not that edge.
+    // The distance stays the least found.
+    const double least = std::min(d, out.distance);
+    if (tie) {
+      const int r0 = rank(out.mover_feature, out.static_feature), r1 = rank(fa, fb);
+      if (r1 < r0 || (r1 == r0 && !(d < out.distance))) {
+        out.distance = least, best2 = least * least;
+        return;
+      }
     }
+    best2 = std::min(best2, d * d);
+    out.distance = std::min(d, least);
+    out.on_mover = pa;
+    out.on_static = pb;
+    out.mover_face = m.tri_index[mt];
+    out.static_face = s.face_id[ut];
+    out.mover_feature = fa, out.static_feature = fb;
   };
   // Best-first would be tighter; a depth-first branch-and-bound with box distances is enough.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0u, 0u}};
@@ -158,7 +278,8 @@ ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const
       }
     }
   } else {
-    while (!stack.empty()) {
+    const double stop2 = stop_within * stop_within;
+    while (!stack.empty() && !(best2 <= stop2)) {
       const auto [i, j] = stack.back();
       stack.pop_back();
       const Bvh::Node& na = A.nodes[i];
@@ -195,10 +316,11 @@ ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const
       for (int k = 0; k < 3; ++k) a[k] = m.set.a(mt, k);
       if (out.distance < 1e-6 * (1.0 + m.scale + s.scale) && pair_state(a, t, b, q).touch) out.distance = 0;
     }
-  } else if (classify_impl(m, t, s) != Relation::Separate) {
+  } else if ((known ? *known : classify_impl(m, t, s)) != Relation::Separate) {
     out.distance = 0;
   }
   return out;
 }
+}  // namespace
 
 }  // namespace ofs

@@ -209,10 +209,24 @@ struct ExactStatic::Impl {
   // keyed by the mover's id and the exact translation, valid while `generation` (bumped by
   // every change of allowances, volume rules or ignored parts) is unchanged. Queries on one
   // ExactStatic are not to run concurrently.
+  // A touching triangle pair (set indices) that a whole-set classify answering Contact met,
+  // for the pose it was asked about: the clearance of a part in contact is then that pair's
+  // (closest_points with a known relation), no search. Kept with the memo's answers too.
+  struct Witness {
+    std::uint64_t mover = 0, generation = 0;
+    glm::dvec3 t{0.0};
+    std::uint32_t mt = 0, ut = 0;
+    bool set = false;
+    bool is(std::uint64_t m, std::uint64_t g, const glm::dvec3& at) const {
+      return set && mover == m && generation == g && t == at;
+    }
+  };
+  mutable Witness witness;
   struct Memo {
     std::uint64_t mover = 0, generation = 0;
     glm::dvec3 t{0.0};
     Relation relation = Relation::Separate;
+    Witness witness;
   };
   mutable Memo memo[8];
   bool certificates = true;  // ExactStatic::set_pair_certificates

@@ -51,6 +51,15 @@ TEST(ReplayCli, PrintsTheDocumentedJson) {
     EXPECT_EQ(s["penetrating"], false);
     EXPECT_TRUE(s["surface"].is_null() || s["surface"]["part"] == "background");
     EXPECT_EQ(s["translation"].size(), 3u);
+    // The live clearance: P slides on the background (0 while it rests on it), named.
+    ASSERT_TRUE(s["clearance"].is_number());
+    EXPECT_GE(s["clearance"].get<double>(), 0.0);
+    if (s["contact"] == true) {
+      EXPECT_EQ(s["clearance"].get<double>(), 0.0);
+    }
+    EXPECT_EQ(s["clearance_part"], "background");
+    EXPECT_EQ(s["clearance_points"].size(), 2u);
+    EXPECT_EQ(s["clearance_features"].size(), 2u);
   }
   EXPECT_EQ(j["final"]["translation"], j["steps"].back()["translation"]);
   EXPECT_EQ(j["final"]["penetrating"], false);

@@ -86,6 +86,7 @@ int run_replay(const std::vector<std::string>& argv) {
   Scene scene = load_scene(args.positional()[0], load);
   options.tolerance = tolerance_for(scene, args.get("--tolerance"));
   options.report_engaged = true;
+  options.clearance = true;
   const std::size_t part = scene.part_index(*args.get("--part"));
   Camera camera = camera_for(scene, args.get("--camera"), vp);
 
@@ -135,11 +136,24 @@ int run_replay(const std::vector<std::string>& argv) {
       for (std::size_t r : session.riders())
         s["riders"][scene.parts[r].name] = vec(session.rider_translation(r) - scene.parts[r].translation);
     }
+    // The clearance (src/core/clearance.h): the gap to the nearest other part, 0 in contact, a
+    // stored fit's depth negated; that part, the two closest points and their features.
+    if (st.clearance) {
+      const Clearance& c = *st.clearance;
+      s["clearance"] = c.distance;
+      s["clearance_part"] = scene.parts[c.part].name;
+      s["clearance_points"] = {vec(c.on_moved), vec(c.on_other)};
+      s["clearance_features"] = {to_string(c.moved_feature), to_string(c.other_feature)};
+    } else {
+      s["clearance"] = nullptr;
+      s["clearance_part"] = nullptr;
+    }
     s["engaged"] = nlohmann::json::array();  // stored pairs still interfering here
     for (std::size_t e : st.engaged) s["engaged"].push_back(scene.parts[e].name);
     s["ms"] = st.timings.total_ms;
     s["timings"] = {{"back_render_ms", st.timings.back_render_ms}, {"surface_ms", st.timings.surface_ms},
-                    {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms}};
+                    {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms},
+                    {"clearance_ms", st.timings.clearance_ms}};
     s["queries"] = {{"classify", st.queries.classify}, {"toi", st.queries.toi}, {"pairs", st.queries.pairs},
                     {"slow_pairs", st.queries.slow_pairs}};
     steps_json.push_back(s);

@@ -227,9 +227,15 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   if (stuck_ && engaged_at(translation_).empty()) stuck_ = false;
   if (options_.report_engaged) step.engaged = engaged_at(translation_);
   if (options_.collision == CollisionCheck::Exact) tm.check_ms += ms_since(tc);
+  if (options_.clearance) {
+    const auto tcl = Clock::now();
+    step.clearance =
+        clearance_at(scene_, *exact_mover_, translation_, *exact_static_, tolerance_, !stored_.empty(), step.relation);
+    tm.clearance_ms = ms_since(tcl);
+  }
   step.pixel = pixel;
   step.translation = translation_ - start_translation_;
-  tm.total_ms = options_.collision == CollisionCheck::Exact ? ms_since(t0) : total_before_truth;
+  tm.total_ms = options_.collision == CollisionCheck::Exact ? ms_since(t0) : total_before_truth + tm.clearance_ms;
   step.timings = tm;
   step.queries = exact_stats() - q0;
   return step;

@@ -14,6 +14,7 @@
 #include "geometry/exact_stats.h"
 #include "geometry/scene.h"
 #include "render/renderer.h"
+#include "src/core/clearance.h"
 #include "src/core/collision_check.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
@@ -41,6 +42,9 @@ struct DragOptions {
   // The group given rather than found (a drag restarted mid-way keeps the group of its press):
   // scene indices of the riders, at their scene translations moved as the part was.
   std::optional<std::vector<std::size_t>> riders;
+  // Fill DragStep::clearance (src/core/clearance.h) at each step's pose: one closest-points
+  // query (and, with stored pairs, one contact traversal), timed as clearance_ms.
+  bool clearance = false;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -55,7 +59,7 @@ enum class StepMode { Surface, Free, Popped };
 const char* to_string(StepMode m);
 
 struct StepTimings {
-  double back_render_ms = 0, surface_ms = 0, move_ms = 0, check_ms = 0, total_ms = 0;
+  double back_render_ms = 0, surface_ms = 0, move_ms = 0, check_ms = 0, clearance_ms = 0, total_ms = 0;
 };
 
 struct DragStep {
@@ -74,6 +78,8 @@ struct DragStep {
   // With DragOptions::report_engaged: the stored pairs (scene part indices) that still
   // interfere deeper than the tolerance at this pose.
   std::vector<std::size_t> engaged;
+  // With DragOptions::clearance: the moved part's (or group's) clearance at this pose.
+  std::optional<Clearance> clearance;
 };
 
 class DragSession {

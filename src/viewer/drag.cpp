@@ -144,6 +144,7 @@ bool press(App& app, glm::dvec2 wp) {
   const glm::dvec2 p = view_pixel(v.rect, wp);
   d.options.collision = app.collision;
   d.options.tolerance = tolerance_of(app);
+  d.options.clearance = true;  // the status line's readout and the line between the closest points
   // A handle of the selected part (axis technique) comes first.
   if (app.technique.kind == TechniqueKind::Axis && app.selected) {
     const std::size_t part = *app.selected;

@@ -78,6 +78,19 @@ void draw_views(App& app) {
       const char* label = to_string(v.kind);
       bg->AddText(ImVec2(0.5f * (a.x + b.x) - 0.5f * ImGui::CalcTextSize(label).x, a.y + 6), IM_COL32(40, 40, 40, 255), label);
     }
+    if (app.drag && app.drag->view == i && app.drag->last && app.drag->last->clearance &&
+        app.drag->last->clearance->distance > 0.0) {
+      // The live clearance: a line between the two closest points, dots at its ends.
+      const Camera c = view_camera(v, app.scene);
+      const Clearance& cl = *app.drag->last->clearance;
+      const glm::dvec3 p = c.project(v.viewport(), cl.on_moved), q = c.project(v.viewport(), cl.on_other);
+      if (p.z > c.znear && q.z > c.znear) {
+        const ImVec2 pa(float(v.rect.x0 + p.x), float(v.rect.y0 + p.y)), qa(float(v.rect.x0 + q.x), float(v.rect.y0 + q.y));
+        bg->AddLine(pa, qa, IM_COL32(20, 120, 220, 255), 2.0f);
+        bg->AddCircleFilled(pa, 3.0f, IM_COL32(20, 120, 220, 255));
+        bg->AddCircleFilled(qa, 3.0f, IM_COL32(20, 120, 220, 255));
+      }
+    }
     const bool handles = app.technique.kind == TechniqueKind::Axis &&
                          ((app.drag && app.drag->handle != Handle::None) || (!app.drag && app.selected));
     if (handles) {

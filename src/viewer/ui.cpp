@@ -127,6 +127,14 @@ void main_panel(App& app) {
   ImGui::End();
 }
 
+// A length for the status line: mm below a metre, else m, 4 significant digits.
+std::string length_text(double m) {
+  char b[64];
+  if (std::abs(m) < 1.0) std::snprintf(b, sizeof b, "%.4g mm", m * 1000.0);
+  else std::snprintf(b, sizeof b, "%.4g m", m);
+  return b;
+}
+
 // The interference report (geometry/interference.h) as last checked: interfering pairs (with
 // depth) then contacts; a click on a pair selects its first part and highlights both.
 void interference_panel(App& app) {
@@ -201,6 +209,13 @@ void status_line(App& app) {
     if (!d.riders.empty()) {
       ImGui::SameLine();
       ImGui::Text("(with %zu riding)", d.riders.size());
+    }
+    if (d.last && d.last->clearance) {
+      // The live clearance (src/core/clearance.h): the gap, 0 in contact, a stored fit's depth negated.
+      const Clearance& c = *d.last->clearance;
+      ImGui::SameLine();
+      ImGui::Text("clearance %s to '%s' (%s-%s)", length_text(c.distance).c_str(), app.scene.parts[c.part].name.c_str(),
+                  to_string(c.moved_feature), to_string(c.other_feature));
     }
     if (d.session && !d.session->stored_pairs().empty()) {
       // Pairs stored interfering (a press fit as exported): they may stay as deep, no deeper.
