@@ -7,6 +7,7 @@
 
 #include "drag_harness.h"
 #include "geometry/builtin_params.h"
+#include "geometry/exact_reference.h"
 #include "src/core/channel.h"
 #include "src/core/fit_snap.h"
 
@@ -143,8 +144,9 @@ TEST(DragFits, SeatedFromSixtyDegreesThroughAChannelAndLiftedBackAlongIt) {
 TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
   // The lounge's seat cushion pushed into its backrest: held while the cursor is near (the
   // contacts pin it); once the cursor is 40 px from its grab point it is no longer pinned, and
-  // with no support in reach behind the backrest it stays on the frame, stopped at the backrest
-  // (issue 13: not popped into mid-air in front of it).
+  // it is never popped into mid-air in front of the backrest (issue 13): it stays on the frame,
+  // stopped at the backrest, or lands where it rests (across the armrests' tops, met along the
+  // ray). Resting: lowered by a micrometre it would penetrate (the independent reference).
   Scene s = make_builtin_scene("lounge");
   const Camera cam = s.cameras.at(0);
   const Viewport vp{800, 600};
@@ -160,7 +162,13 @@ TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
     if (first_out == r.steps.size() && r.steps[i].moves.find("pinned") == std::string::npos) first_out = i;
     Scene at = s;
     at.parts[cushion].translation += r.steps[i].translation;
-    EXPECT_EQ(at.part_bounds(cushion).min.y, on_frame) << "step " << i << " [" << r.steps[i].moves << "]";
+    const bool on_the_frame = at.part_bounds(cushion).min.y == on_frame;
+    std::vector<std::size_t> others;
+    for (std::size_t k = 0; k < s.parts.size(); ++k)
+      if (k != cushion) others.push_back(k);
+    EXPECT_TRUE(on_the_frame || reference_classify(s, cushion, at.parts[cushion].translation - glm::dvec3(0, 1e-6, 0),
+                                                   others) == Relation::Penetrating)
+        << "step " << i << " floats [" << r.steps[i].moves << "]";
   }
   ASSERT_LT(first_out, 60u) << "never broke away";
   EXPECT_TRUE(r.steps[first_out].moves.find("stopped") != std::string::npos ||

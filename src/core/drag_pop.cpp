@@ -121,8 +121,9 @@ glm::dvec3 DragSession::stop_at_obstacle(const glm::dvec3& from, const glm::dvec
 }
 
 // Where a part whose move `t2` would penetrate goes when no fit guides it: onto the first
-// supporting surface in front (the chair pushed into a table leg lands on the table top); where
-// none is reachable, stopped at the obstacle on the surface it was on; from free space, onto any
+// supporting surface in front (the chair pushed into a table leg lands on the table top), from
+// the part's image, else along the mouse ray (in front of what it meets, when that face supports
+// it); where none is reachable, stopped at the obstacle on the surface it was on; from free space, onto any
 // surface in front, else in front of what the ray meets (pop_along), else its last valid pose.
 DragSession::PopOutcome DragSession::pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
                                                  SurfaceChoiceOptions so, const Ray& ray,
@@ -134,6 +135,12 @@ DragSession::PopOutcome DragSession::pop_or_stop(const glm::dvec3& t_prev, const
   if (auto landed = land_on_surfaces(t2, cands, ray, support.on_surface ? kLandingTries : 2 * kLandingTries, true))
     return PopOutcome{PopOutcome::Landed, landed->translation, landed->face};
   if (support.on_surface) {
+    // Along the ray: in front of what the ray meets, if it rests on it there (the contact's
+    // constraint normal, not just the face's, within kSupportDeg of up: not hanging on an edge).
+    if (auto imp = pop_toward(*exact_mover_, t2, -ray.direction, *exact_static_);
+        imp && imp->hit && glm::dot(imp->normal, support.up) >= std::cos(glm::radians(kSupportDeg)) &&
+        !supporting_first({SurfaceCandidate{imp->static_face, 0.0, 0, 0}}, support, ray).empty())
+      return PopOutcome{PopOutcome::Landed, imp->translation, imp->static_face};
     const glm::dvec3 on = face_plane(scene_, *was_on)->normal;  // on_surface: was_on has a plane
     return PopOutcome{PopOutcome::Stopped, stop_at_obstacle(t_prev, t2, on), was_on};
   }
