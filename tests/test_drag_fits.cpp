@@ -146,11 +146,13 @@ TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
   // contacts pin it); once the cursor is 40 px from its grab point it is no longer pinned, and
   // it is never popped into mid-air in front of the backrest (issue 13): it stays on the frame,
   // stopped at the backrest, or lands where it rests (across the armrests' tops, met along the
-  // ray). Resting: lowered by a micrometre it would penetrate (the independent reference).
+  // ray), and drawn back toward the viewer it slides where it rests. Resting: lowered by a
+  // micrometre it would penetrate (the independent reference).
   Scene s = make_builtin_scene("lounge");
   const Camera cam = s.cameras.at(0);
   const Viewport vp{800, 600};
-  const std::vector<glm::dvec2> path{pixel_of(cam, vp, {0.0, 0.43, 0.3}), pixel_of(cam, vp, {0.15, 0.43, -0.1})};
+  const std::vector<glm::dvec2> path{pixel_of(cam, vp, {0.0, 0.43, 0.3}), pixel_of(cam, vp, {0.15, 0.43, -0.1}),
+                                     pixel_of(cam, vp, {0.1, 0.43, 0.75})};
   DragRun r = drag(s, "seat-cushion", cam, vp, path, "ofs", 59);
   ASSERT_FALSE(r.steps.empty());
   EXPECT_NE(r.steps.front().moves.find("pinned"), std::string::npos);
