@@ -180,7 +180,17 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
     normals.clear();
     return true;
   };
+  // Stagnation: legs that together went nowhere (a part pushed into a float32 wall, cycling
+  // between facet contacts a rounding apart) stop the slide as converged.
+  glm::dvec3 mark = r.translation;
   for (; leg < max_legs; ++leg) {
+    if (leg > 0 && leg % 8 == 0) {
+      if (glm::length(r.translation - mark) <= 1e-4 * cap.max_distance) {
+        r.converged = true;
+        break;
+      }
+      mark = r.translation;
+    }
     glm::dvec3 rem = goal - r.translation;
     if (glm::length(rem) <= 1e-12 * scale) {
       r.reached_goal = true;
