@@ -1,11 +1,14 @@
-// Dimensions of the built-in `bolt-plate` and `bolt-plate-loose` scenes (metres), exposed so
-// that tests and benchmarks can place the bolt on the hole's axis without hard-coding numbers.
+// Dimensions of the built-in scenes (metres) that tests and benchmarks need, mostly of
+// `bolt-plate` and `bolt-plate-loose` (to place the bolt on the hole's axis) and the tables' top.
 // Every value is on the 2^-32 m grid (snap_to_grid), so sums of them are exact doubles.
 // The scenes themselves are documented in builtin_scenes.cpp.
 #pragma once
 #include "geometry/mesh_builders.h"
 
 namespace ofs::builtin {
+
+// The tables' top (chair-table, chair-backrest, tray-cups): y in [0.72, kTableTop].
+constexpr double kTableTop = snap_to_grid(0.75);
 
 // Polygonisation shared by the hole and the shaft: unit_circle(kBoltSegments, kBoltPhase).
 // 48 segments put a vertex at every multiple of 7.5 deg, so the plate's square outline

@@ -74,19 +74,38 @@
 //   backrest       rounded panel 0.44 x 0.56, 0.05 thick, lying flat at (-0.9, 0.3).
 //   armrest-left/-right  T-shaped: a 0.03 x 0.2 x 0.05 bar under a 0.06 x 0.03 x 0.25 pad, standing
 //                  at (-0.6, -0.5) and (-0.3, -0.65).
-// chair-backrest, wall-shelf (issue 13: a pop lands on a supporting surface; the scenes are
-//   documented in geometry/builtin_furniture.h): a chair whose backrest (up to y = 1.0) is taller
-//   than the table top (y = 0.75), standing on the floor in front of the table with its backrest
-//   toward it, and a raised platform; a picture frame on a wall, with a shelf on the wall to its
-//   right, and a crate on the floor in front of the wall.
-// tray-cups (issue 15: ride-along; geometry/builtin_furniture.h): a tray with three cups on a
-//   table, and a cabinet on the table whose opening the tall cup does not pass. turned-chair-backrest is the chair scene turned 25 deg about +Y in float32.
+// chair-backrest (issue 13: a pop lands on a supporting surface)
+//   floor       x, z in [-2, 2].
+//   table       as chair-table's (top 1.2 x 0.8, y in [0.72, kTableTop = 0.75], four 0.05 legs).
+//   platform    a raised box x in [1.1, 1.9], z in [-0.8, 0.8], 0.15 high.
+//   chair       seat 0.44 x 0.44, y in [0.42, 0.46], four 0.04 legs, backrest 0.04 thick on the
+//               seat's -z edge (toward the table) up to y = 1.0, above the table's top; standing at
+//               (0, 0, 1.1): its backrest's back 0.48 from the table's front edge (z = 0.4).
+// turned-chair-backrest: the same turned 25 deg about +Y, every coordinate rounded to float32
+//   (horizontal faces stay exactly horizontal, no vertical face is axis-aligned).
+// wall-shelf (issue 13)
+//   wall        x in [-1.5, 1.5], y in [0, 2.5], front face z = 0 (facing +z).
+//   floor       x in [-1.5, 1.5], z in [0, 1.5], in front of the wall.
+//   shelf       x in [0.2, 1.0], y in [1.20, 1.23], z in [0, 0.25], on the wall.
+//   picture     a frame 0.4 wide, 0.3 high, 0.03 thick, x in [-0.9, -0.5], y in [1.1, 1.4], its back
+//               on the wall; pushed along the wall toward +x it meets the shelf's end.
+//   crate       a 0.3 cube on the floor at x = 0, z in [0.45, 0.75]; pushed toward the wall it meets
+//               a face whose top is far out of sight.
+// tray-cups (issue 15: ride-along)
+//   floor       x, z in [-2, 2].
+//   table       top 1.6 x 0.8, y in [0.72, 0.75], four 0.05 legs.
+//   cabinet     on the table, x in [0.3, 0.7]: a body y in [0.92, 1.6] over z in [-0.4, 0.4] on two
+//               side panels at |z| in [0.36, 0.4], leaving an opening y in [0.75, 0.92], |z| < 0.36.
+//   tray        0.4 x 0.3, 0.02 thick, on the table at x in [-0.75, -0.35], |z| <= 0.15.
+//   cup-1..3    cylinders of radius 0.04 (24-gons) on the tray: cup-1 and cup-2 0.1 high at
+//               (-0.65, -+0.07), cup-3 0.2 high (taller than the opening) at (-0.45, 0).
 #include "geometry/builtin_scenes.h"
 
+#include <cmath>
 #include <functional>
 #include <utility>
 
-#include "geometry/builtin_furniture.h"
+#include "geometry/builtin_float32.h"
 #include "geometry/builtin_params.h"
 #include "geometry/builtin_turned.h"
 #include "geometry/error.h"
@@ -133,16 +152,72 @@ void build_blocks(Scene& s) {
   add_part(s, "P", standing_box(0.2, 0.4, 0.2), {0.4, 0.8, 0.0});
 }
 
+// A table centred at the origin: its top [-hx, hx] x [-hz, hz] at y in [0.72, kTableTop] on four
+// 0.05 x 0.05 legs at its corners.
+Mesh table_mesh(double hx, double hz) {
+  BoxList table{{{-hx, 0.72, -hz}, {hx, builtin::kTableTop, hz}}};
+  for (double x : {-hx, hx - 0.05})
+    for (double z : {-hz, hz - 0.05}) table.push_back({{x, 0.0, z}, {x + 0.05, 0.72, z + 0.05}});
+  return make_box_union(table);
+}
+
 void build_chair_table(Scene& s) {
   add_floor(s, -1.5, 1.5, -1.5, 1.5);
-  BoxList table{{{-0.6, 0.72, -0.4}, {0.6, 0.75, 0.4}}};
-  for (double x : {-0.6, 0.55})
-    for (double z : {-0.4, 0.35}) table.push_back({{x, 0.0, z}, {x + 0.05, 0.72, z + 0.05}});
-  add_part(s, "table", make_box_union(table), {0.0, 0.0, 0.0});
+  add_part(s, "table", table_mesh(0.6, 0.4), {0.0, 0.0, 0.0});
   BoxList chair{{{-0.21, 0.40, -0.21}, {0.21, 0.44, 0.21}}, {{-0.21, 0.44, 0.17}, {0.21, 0.70, 0.21}}};
   for (double x : {-0.21, 0.17})
     for (double z : {-0.21, 0.17}) chair.push_back({{x, 0.0, z}, {x + 0.04, 0.40, z + 0.04}});
   add_part(s, "chair", make_box_union(chair), {0.0, 0.0, 0.95});
+}
+
+// ---- chair-backrest, wall-shelf, tray-cups: the pop's support rule and ride-along ----
+
+void build_chair_backrest(Scene& s) {
+  add_floor(s, -2.0, 2.0, -2.0, 2.0);
+  add_part(s, "table", table_mesh(0.6, 0.4), {0.0, 0.0, 0.0});
+  add_part(s, "platform", make_box({1.1, 0.0, -0.8}, {1.9, 0.15, 0.8}), {0.0, 0.0, 0.0});
+  BoxList chair{{{-0.22, 0.42, -0.22}, {0.22, 0.46, 0.22}}, {{-0.22, 0.46, -0.22}, {0.22, 1.0, -0.18}}};
+  for (double x : {-0.22, 0.18})
+    for (double z : {-0.22, 0.18}) chair.push_back({{x, 0.0, z}, {x + 0.04, 0.42, z + 0.04}});
+  add_part(s, "chair", make_box_union(chair), {0.0, 0.0, 1.1});
+}
+
+// Every vertex turned about +Y by `deg` into world coordinates (the part's transform folded
+// in), rounded to float32, as a CAD export in a general orientation stores them.
+void turn_to_float32(Scene& s, double deg) {
+  const double a = glm::radians(deg), c = std::cos(a), sn = std::sin(a);
+  for (Part& p : s.parts) {
+    for (dvec3& v : p.mesh.vertices) {
+      const dvec3 w = dvec3(p.transform * glm::dvec4(v, 1.0));
+      v = to_float32(dvec3(c * w.x + sn * w.z, w.y, -sn * w.x + c * w.z));
+    }
+    p.transform = glm::dmat4(1.0);
+  }
+  s.float32_data = true;
+}
+
+void build_wall_shelf(Scene& s) {
+  add_part(s, "wall", make_box({-1.5, 0.0, -0.1}, {1.5, 2.5, 0.0}), {0.0, 0.0, 0.0});
+  add_floor(s, -1.5, 1.5, 0.0, 1.5);
+  add_part(s, "shelf", make_box({0.2, 1.2, 0.0}, {1.0, 1.23, 0.25}), {0.0, 0.0, 0.0});
+  add_part(s, "picture", make_box({-0.2, -0.15, 0.0}, {0.2, 0.15, 0.03}), {-0.7, 1.25, 0.0});
+  add_part(s, "crate", standing_box(0.15, 0.3, 0.15), {0.0, 0.0, 0.6});
+}
+
+void build_tray_cups(Scene& s) {
+  add_floor(s, -2.0, 2.0, -2.0, 2.0);
+  add_part(s, "table", table_mesh(0.8, 0.4), {0.0, 0.0, 0.0});
+  add_part(s, "cabinet",
+           make_box_union({{{0.3, 0.92, -0.4}, {0.7, 1.6, 0.4}},
+                           {{0.3, 0.75, -0.4}, {0.7, 0.92, -0.36}},
+                           {{0.3, 0.75, 0.36}, {0.7, 0.92, 0.4}}}),
+           {0.0, 0.0, 0.0});
+  add_part(s, "tray", make_box({-0.2, 0.0, -0.15}, {0.2, 0.02, 0.15}), {-0.55, 0.75, 0.0});
+  const UnitCircle circle = unit_circle(24);
+  auto cup = [&](double h) { return make_lathe({{0.0, 0.0}, {0.04, 0.0}, {0.04, h}, {0.0, h}}, circle); };
+  add_part(s, "cup-1", cup(0.1), {-0.65, 0.77, -0.07});
+  add_part(s, "cup-2", cup(0.1), {-0.65, 0.77, 0.07});
+  add_part(s, "cup-3", cup(0.2), {-0.45, 0.77, 0.0});
 }
 
 void build_step(Scene& s) {
@@ -311,11 +386,11 @@ const std::vector<Entry>& registry() {
          p.clearance = -0.004, p.hole_segments = 24, p.pin_segments = 17, p.seated = true, p.wall = true;
          take_turned(s, p);
        }},
-      // The pop's support rule (geometry/builtin_furniture.h).
-      {"chair-backrest", [](Scene& s) { take_generated(s, make_chair_backrest_scene()); }},
-      {"turned-chair-backrest", [](Scene& s) { take_generated(s, make_chair_backrest_scene(25.0)); }},
-      {"wall-shelf", [](Scene& s) { take_generated(s, make_wall_shelf_scene()); }},
-      {"tray-cups", [](Scene& s) { take_generated(s, make_tray_cups_scene()); }},
+      // The pop's support rule, and ride-along.
+      {"chair-backrest", build_chair_backrest},
+      {"turned-chair-backrest", [](Scene& s) { build_chair_backrest(s), turn_to_float32(s, 25.0); }},
+      {"wall-shelf", build_wall_shelf},
+      {"tray-cups", build_tray_cups},
       {"turned-assembly", [](Scene& s) { take_generated(s, make_turned_assembly(7)); }},
   };
   return entries;

@@ -301,22 +301,19 @@ TEST(BuiltinScenes, PartsRestExactlyOnTheirSupports) {
   const std::vector<std::tuple<std::string, std::string, std::string>> hangs{
       {"wall-shelf", "picture", "wall"}, {"wall-shelf", "shelf", "wall"}};
   std::map<std::string, std::set<std::string>> covered;
-  for (const auto& [scene, p, wall] : hangs) {
-    Scene s = make_builtin_scene(scene);
-    Bounds a = bounds(s, p), b = bounds(s, wall);
-    EXPECT_EQ(a.min.z, b.max.z) << scene << ": " << p << " on " << wall;
-    EXPECT_TRUE(a.min.x < b.max.x && b.min.x < a.max.x && a.min.y < b.max.y && b.min.y < a.max.y)
-        << scene << ": " << p << " is not in front of " << wall;
-    covered[scene].insert(p);
-  }
-  for (const auto& [scene, p, support] : rests) {
+  // p's lowest coordinate along `axis` is the support's highest, their extents overlapping across it.
+  auto check = [&](const std::string& scene, const std::string& p, const std::string& support, int axis) {
     Scene s = make_builtin_scene(scene);
     Bounds a = bounds(s, p), b = bounds(s, support);
-    EXPECT_EQ(a.min.y, b.max.y) << scene << ": " << p << " on " << support;
-    EXPECT_TRUE(a.min.x < b.max.x && b.min.x < a.max.x && a.min.z < b.max.z && b.min.z < a.max.z)
-        << scene << ": " << p << " is not above " << support;
+    EXPECT_EQ(a.min[axis], b.max[axis]) << scene << ": " << p << " on " << support;
+    for (int k = 0; k < 3; ++k) {
+      if (k == axis) continue;
+      EXPECT_TRUE(a.min[k] < b.max[k] && b.min[k] < a.max[k]) << scene << ": " << p << " is not on " << support;
+    }
     covered[scene].insert(p);
-  }
+  };
+  for (const auto& [scene, p, wall] : hangs) check(scene, p, wall, 2);
+  for (const auto& [scene, p, support] : rests) check(scene, p, support, 1);
   // Every part is either listed or is a scene's bottom (floor, plate, background, wall).
   for (const auto& name : builtin_scene_names()) {
     if (!grid_exact(name)) continue;

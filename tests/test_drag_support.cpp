@@ -8,7 +8,7 @@
 #include <cmath>
 #include <string>
 
-#include "geometry/builtin_furniture.h"
+#include "geometry/builtin_params.h"
 #include "geometry/exact_reference.h"
 #include "geometry/tolerance.h"
 #include "tests/drag_harness.h"
@@ -77,7 +77,7 @@ void push_chair(const ChairCase& c) {
   Scene s = make_builtin_scene(c.scene);
   const std::size_t chair = s.part_index("chair"), table = s.part_index("table");
   const double eps = default_tolerance(s);
-  const double top = chair_backrest_table_top();
+  const double top = builtin::kTableTop;
   const Camera cam = orbit(turned({0.0, 0.4, 0.5}, c.turn_deg), c.elevation, c.azimuth + c.turn_deg, 3.4);
   const glm::dvec3 seat = turned({0.0, 0.46, 1.15}, c.turn_deg);
   const glm::dvec3 at_table = turned({0.0, 0.46, 0.35}, c.turn_deg);

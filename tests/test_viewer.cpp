@@ -16,9 +16,8 @@ TEST(Viewer, DragSaveUndoRedoMatchReplay) {
   REQUIRE_X_TOOLS();
   TempDir dir("drag");
   const fs::path orig = dir.path / "orig.gltf", doc = dir.path / "chair.gltf";
-  ASSERT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:chair-assembly '" + orig.string() + "'").second, 0);
-  fs::copy_file(orig, doc);
-  const ofs::Scene scene = ofs::load_scene(orig.string());
+  const ofs::Scene scene = export_builtin("chair-assembly", orig, doc);
+  ASSERT_FALSE(scene.parts.empty());
   const ofs::Viewport vp{960, 640};
   const glm::dvec2 press = part_pixel(scene, "seat", ofs::parse_camera(kCamera), vp);
 
@@ -81,9 +80,8 @@ TEST(Viewer, FourViewDragInTopViewRotateAndQuitAsks) {
   REQUIRE_X_TOOLS();
   TempDir dir("four");
   const fs::path orig = dir.path / "orig.gltf", doc = dir.path / "chair.gltf";
-  ASSERT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:chair-assembly '" + orig.string() + "'").second, 0);
-  fs::copy_file(orig, doc);
-  const ofs::Scene scene = ofs::load_scene(orig.string());
+  const ofs::Scene scene = export_builtin("chair-assembly", orig, doc);
+  ASSERT_FALSE(scene.parts.empty());
   // The top view's camera depends only on the scene and the window size: a first run reads it
   // from the viewer's output, and the press on the seat is computed from it.
   Session probe = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --four-view", "xdotool key ctrl+q\n");

@@ -90,6 +90,17 @@ inline Session run_viewer(const fs::path& dir, const std::string& args, const st
   return s;
 }
 
+// builtin:NAME exported as glTF to `orig`, and a copy at `doc` (the file a viewer session
+// edits, orig staying as written); the scene as loaded from orig. Fails the test (and returns
+// an empty scene) if the export does.
+inline ofs::Scene export_builtin(const std::string& name, const fs::path& orig, const fs::path& doc) {
+  const auto [out, status] = capture("'" + std::string(OFS_CLI) + "' export builtin:" + name + " '" + orig.string() + "'");
+  EXPECT_EQ(status, 0) << out;
+  if (status != 0) return ofs::Scene{};
+  fs::copy_file(orig, doc);
+  return ofs::load_scene(orig.string());
+}
+
 // The pixel of the top centre of part `name` of `scene` seen by `camera` in `vp`.
 inline glm::dvec2 part_pixel(const ofs::Scene& scene, const std::string& name, const ofs::Camera& camera,
                       const ofs::Viewport& vp) {

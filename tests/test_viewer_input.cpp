@@ -102,9 +102,7 @@ struct Fixture {
   explicit Fixture(const std::string& name) : dir(name) {
     orig = dir.path / "orig.gltf";
     doc = dir.path / "chair-table.gltf";
-    EXPECT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:chair-table '" + orig.string() + "'").second, 0);
-    fs::copy_file(orig, doc);
-    scene = ofs::load_scene(orig.string());
+    scene = export_builtin("chair-table", orig, doc);
   }
   // A pixel on the chair's seat (under kCamera), where the drags press.
   glm::dvec2 chair_press(const ofs::Camera& cam) const {
@@ -467,9 +465,8 @@ TEST(ViewerInput, ATrayDraggedWithRideAlongCarriesItsCupsAndUndoesAsOneStep) {
   REQUIRE_X_TOOLS();
   TempDir dir("ride-along");
   const fs::path doc = dir.path / "tray.gltf", first = dir.path / "orig.gltf";
-  ASSERT_EQ(capture("'" + std::string(OFS_CLI) + "' export builtin:tray-cups '" + first.string() + "'").second, 0);
-  fs::copy_file(first, doc);
-  const ofs::Scene orig = ofs::load_scene(doc.string());
+  const ofs::Scene orig = export_builtin("tray-cups", first, doc);
+  ASSERT_FALSE(orig.parts.empty());
   const char* camera = "eye=-0.3,2,1.5 target=0,0.75,0 up=0,1,0 fov=45";
   const ofs::Camera cam = ofs::parse_camera(camera);
   const glm::dvec2 press = pixel_on_part(orig, "tray", cam, {-0.72, 0.77, 0.12});

@@ -6,11 +6,9 @@
 
 namespace ofs {
 
-namespace {
-
-std::optional<Clearance> clearance_impl(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
-                                        const ExactStatic& statics, double tolerance, bool stored,
-                                        std::optional<Relation> relation) {
+std::optional<Clearance> clearance_at(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
+                                      const ExactStatic& statics, double tolerance, bool stored,
+                                      std::optional<Relation> relation) {
   if (statics.triangle_count() == 0) return std::nullopt;
   if (stored) {
     // A stored fit still interfering: the deepest such pair, its depth negated.
@@ -28,18 +26,6 @@ std::optional<Clearance> clearance_impl(const Scene& scene, const ExactMover& mo
   if (!(cp.distance < HUGE_VAL)) return std::nullopt;
   return Clearance{cp.distance, scene.face(cp.static_face).part, cp.on_mover, cp.on_static, cp.mover_feature,
                    cp.static_feature};
-}
-
-}  // namespace
-
-std::optional<Clearance> clearance_at(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
-                                      const ExactStatic& statics, double tolerance, bool stored) {
-  return clearance_impl(scene, mover, t, statics, tolerance, stored, std::nullopt);
-}
-
-std::optional<Clearance> clearance_at(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
-                                      const ExactStatic& statics, double tolerance, bool stored, Relation relation) {
-  return clearance_impl(scene, mover, t, statics, tolerance, stored, relation);
 }
 
 }  // namespace ofs

@@ -3,6 +3,7 @@
 // stored interference (a press fit as exported) still engaged reads as its depth, negated.
 #pragma once
 #include <cstddef>
+#include <optional>
 
 #include <glm/glm.hpp>
 
@@ -22,17 +23,15 @@ struct Clearance {
 };
 
 // The clearance of `mover` at world translation t from the parts of `statics` (at their
-// allowances: the tolerance, or a stored pair's), built from `scene`. stored: when some
-// pairs may be stored interfering (the drag's stored pairs), those deeper than `tolerance` are
-// measured first (one part_contacts traversal). Nothing when the static side is empty.
-// Cost: closest_points (geometry/exact.h), plus that traversal when `stored` is set.
+// allowances: the tolerance, or a stored pair's), built from `scene`. stored: when some pairs may
+// be stored interfering (the drag's stored pairs), those deeper than `tolerance` are measured
+// first (one part_contacts traversal). relation: classify(mover, t, statics) when known (the
+// drag has it each step): in contact the touching pair that classify met, else the first found,
+// settles it; apart, a gap found within `tolerance` is reported as it is (within the tolerance
+// of the least; geometry/exact.h's closest_points with a known relation). Nothing when the
+// static side is empty. Cost: closest_points (geometry/exact.h), plus that traversal.
 std::optional<Clearance> clearance_at(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
-                                      const ExactStatic& statics, double tolerance, bool stored);
-// The same when classify(mover, t, statics) is known (`relation`): in contact, the touching pair
-// that classify met, else the first found, settles it; apart, a gap found within `tolerance` is
-// reported as it is (within the tolerance of the least; geometry/exact.h's closest_points with a
-// known relation).
-std::optional<Clearance> clearance_at(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
-                                      const ExactStatic& statics, double tolerance, bool stored, Relation relation);
+                                      const ExactStatic& statics, double tolerance, bool stored,
+                                      std::optional<Relation> relation = std::nullopt);
 
 }  // namespace ofs

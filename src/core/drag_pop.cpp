@@ -57,6 +57,17 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
   return std::nullopt;
 }
 
+namespace {
+
+// n turned to the viewer's side (the side a part seen resting on that face is on).
+glm::dvec3 viewer_side(const glm::dvec3& n, const Ray& ray) { return glm::dot(n, ray.direction) > 0.0 ? -n : n; }
+
+bool within_support(const glm::dvec3& n, const glm::dvec3& up) {
+  return glm::dot(n, up) >= std::cos(glm::radians(kSupportDeg));
+}
+
+}  // namespace
+
 // The drag's up where the part was: the scene's up while it rests on a face within
 // kSupportDeg of it (a floor, a table top, a ramp), else that face's normal (a wall, a
 // ceiling: a picture stays on its wall). No face: the scene's up, from free space.
@@ -65,10 +76,13 @@ DragSession::PopSupport DragSession::pop_support(std::optional<std::uint32_t> wa
   if (!was_on) return PopSupport{up, false};
   auto plane = face_plane(scene_, *was_on);
   if (!plane) return PopSupport{up, false};
-  glm::dvec3 n = plane->normal;
-  if (glm::dot(n, ray.direction) > 0.0) n = -n;  // the side the part rests on: the viewer's
-  if (glm::dot(n, up) >= std::cos(glm::radians(kSupportDeg))) return PopSupport{up, true};
-  return PopSupport{n, true};
+  const glm::dvec3 n = viewer_side(plane->normal, ray);
+  return PopSupport{within_support(n, up) ? up : n, true};
+}
+
+bool DragSession::supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const {
+  auto plane = face_plane(scene_, face);
+  return plane && within_support(viewer_side(plane->normal, ray), support.up);
 }
 
 // The pop's candidates in the order they are tried: the faces that support the part (normal
@@ -76,14 +90,8 @@ DragSession::PopSupport DragSession::pop_support(std::optional<std::uint32_t> wa
 // the others.
 std::vector<SurfaceCandidate> DragSession::supporting_first(const std::vector<SurfaceCandidate>& cands,
                                                             const PopSupport& support, const Ray& ray) const {
-  const double cos_max = std::cos(glm::radians(kSupportDeg));
   std::vector<SurfaceCandidate> supporting, others;
-  for (const SurfaceCandidate& c : cands) {
-    auto plane = face_plane(scene_, c.face);
-    if (!plane) continue;
-    const glm::dvec3 n = glm::dot(plane->normal, ray.direction) > 0.0 ? -plane->normal : plane->normal;
-    (glm::dot(n, support.up) >= cos_max ? supporting : others).push_back(c);
-  }
+  for (const SurfaceCandidate& c : cands) (supports(c.face, support, ray) ? supporting : others).push_back(c);
   if (!support.on_surface) supporting.insert(supporting.end(), others.begin(), others.end());
   return supporting;
 }
@@ -123,8 +131,9 @@ glm::dvec3 DragSession::stop_at_obstacle(const glm::dvec3& from, const glm::dvec
 // Where a part whose move `t2` would penetrate goes when no fit guides it: onto the first
 // supporting surface in front (the chair pushed into a table leg lands on the table top), from
 // the part's image, else along the mouse ray (in front of what it meets, when that face supports
-// it); where none is reachable, stopped at the obstacle on the surface it was on; from free space, onto any
-// surface in front, else in front of what the ray meets (pop_along), else its last valid pose.
+// it); where none is reachable, stopped at the obstacle on the surface it was on; from free
+// space, onto any surface in front, else in front of what the ray meets (pop_along), else its
+// last valid pose.
 DragSession::PopOutcome DragSession::pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
                                                  SurfaceChoiceOptions so, const Ray& ray,
                                                  std::optional<std::uint32_t> was_on) const {
@@ -138,8 +147,7 @@ DragSession::PopOutcome DragSession::pop_or_stop(const glm::dvec3& t_prev, const
     // Along the ray: in front of what the ray meets, if it rests on it there (the contact's
     // constraint normal, not just the face's, within kSupportDeg of up: not hanging on an edge).
     if (auto imp = pop_toward(*exact_mover_, t2, -ray.direction, *exact_static_);
-        imp && imp->hit && glm::dot(imp->normal, support.up) >= std::cos(glm::radians(kSupportDeg)) &&
-        !supporting_first({SurfaceCandidate{imp->static_face, 0.0, 0, 0}}, support, ray).empty())
+        imp && imp->hit && within_support(imp->normal, support.up) && supports(imp->static_face, support, ray))
       return PopOutcome{PopOutcome::Landed, imp->translation, imp->static_face};
     const glm::dvec3 on = face_plane(scene_, *was_on)->normal;  // on_surface: was_on has a plane
     return PopOutcome{PopOutcome::Stopped, stop_at_obstacle(t_prev, t2, on), was_on};

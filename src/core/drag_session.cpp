@@ -129,8 +129,11 @@ void DragSession::commit(Scene& scene) const {
   scene.parts[part_].translation = translation_;
 }
 
-glm::dvec3 DragSession::rider_translation(std::size_t r) const {
-  return scene_.parts[r].translation + (translation_ - start_translation_);
+glm::dvec3 DragSession::rider_translation(std::size_t r) const { return rider_at(r, translation_); }
+
+// Rider r's translation when the part is at t: its own at the press, moved as the part was.
+glm::dvec3 DragSession::rider_at(std::size_t r, const glm::dvec3& t) const {
+  return scene_.parts[r].translation + (t - start_translation_);
 }
 
 // The back-face image at pose t (step 2), in the moving part's (or group's) screen rectangle.
@@ -142,7 +145,7 @@ ItemDepth DragSession::back_image(const glm::dvec3& t) const {
   PixelRect rect = renderer_.screen_rect(part_, t, camera_, viewport_, 1);
   for (std::size_t r : riders_) {
     parts.push_back(r);
-    at.push_back(scene_.parts[r].translation + (t - start_translation_));
+    at.push_back(rider_at(r, t));
     rect = bounding_union(rect, renderer_.screen_rect(r, at.back(), camera_, viewport_, 1));
   }
   return renderer_.back(scene_, parts, at, camera_, viewport_, rect);
@@ -329,8 +332,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   step.moves = step.mode == StepMode::Free ? "free" : "plane";
   const auto tc = Clock::now();
   // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,
-  // the slide and the pop stay exact either way). The exact check sweeps the move from the
-  // last pose: a quick mouse jump does not carry the part through the table.
+  // the slide and the pop stay exact either way). The exact check also looks at poses on the
+  // way of a long move: a quick mouse jump does not carry the part through the table.
   bool penetrating = !stuck_ && move_blocked(t_prev, t2);
   tm.check_ms += ms_since(tc);
   // Every accepted slide leaves its contact normals and its motion, from which a channel may

@@ -111,6 +111,7 @@ class DragSession {
  private:
   Ray ray_at(glm::dvec2 pixel) const;
   ItemDepth back_image(const glm::dvec3& t) const;
+  glm::dvec3 rider_at(std::size_t rider, const glm::dvec3& t) const;
   Relation relation_at(const glm::dvec3& t) const;
   glm::dvec3 grab_point(const glm::dvec3& t) const { return grab_press_ + (t - start_translation_); }
   glm::dvec3 free_plane_normal() const;
@@ -143,6 +144,8 @@ class DragSession {
     std::optional<std::uint32_t> face;  // the surface it is on afterwards (none: in front of what was hit)
   };
   PopSupport pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const;
+  // Whether scene face `face` (its normal on the viewer's side) is within kSupportDeg of support.up.
+  bool supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const;
   std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands,
                                                  const PopSupport& support, const Ray& ray) const;
   std::vector<SurfaceCandidate> supported_surfaces(const std::vector<SurfaceCandidate>& cands, const Ray& ray) const;

@@ -11,16 +11,10 @@
 namespace ofs {
 namespace {
 
-// World box of part i at its translation, grown by `pad`.
-Bounds grown_box(const Scene& s, std::size_t i, double pad) {
-  Bounds b = s.part_bounds(i);
-  b.min -= glm::dvec3(pad), b.max += glm::dvec3(pad);
-  return b;
-}
-
-bool boxes_meet(const Bounds& a, const Bounds& b) {
+// Whether the boxes come within `pad` of each other.
+bool boxes_meet(const Bounds& a, const Bounds& b, double pad) {
   for (int k = 0; k < 3; ++k)
-    if (a.max[k] < b.min[k] || b.max[k] < a.min[k]) return false;
+    if (a.max[k] + pad < b.min[k] || b.max[k] + pad < a.min[k]) return false;
   return !a.empty && !b.empty;
 }
 
@@ -44,6 +38,8 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
   if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
   const glm::dvec3 up = glm::normalize(up_in);
   const auto [u, v] = across(up);
+  std::vector<Bounds> box(scene.parts.size());  // each part's world box, once
+  for (std::size_t i = 0; i < box.size(); ++i) box[i] = scene.part_bounds(i);
   std::vector<std::size_t> group{part}, riders;
   std::vector<bool> in(scene.parts.size(), false);
   in[part] = true;
@@ -58,11 +54,9 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
     std::vector<std::size_t> found;
     for (std::size_t p = 0; p < scene.parts.size(); ++p) {
       if (in[p] || scene.parts[p].mesh.triangles.empty()) continue;
-      const double size = std::max(2.0 * scene.part_bounds(p).radius(), 1e-12);
-      const double reach = tolerance + 1e-9 * size;
-      const Bounds pb = grown_box(scene, p, reach);
+      const double reach = tolerance + 1e-9 * std::max(2.0 * box[p].radius(), 1e-12);
       bool near = false;
-      for (std::size_t g = done; g < round_end && !near; ++g) near = boxes_meet(pb, grown_box(scene, group[g], reach));
+      for (std::size_t g = done; g < round_end && !near; ++g) near = boxes_meet(box[p], box[group[g]], 2.0 * reach);
       // (A part tried in an earlier round is tried again only near the parts that joined since.)
       if (!near) continue;
       const ExactMover m(scene.parts[p]);
