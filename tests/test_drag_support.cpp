@@ -134,12 +134,13 @@ double lowest_z(const Scene& s, std::size_t part, const glm::dvec3& t) {
 }  // namespace
 
 // The picture slides on the wall (its up is the wall's normal, +z) into the shelf's end: it
-// stays parallel to the wall, its back on the wall or on the shelf's front (both face +z),
-// never on the shelf's top and never off the wall in mid-air.
+// stays on the wall at every step (its back at z = 0, on a face in the wall's plane), never
+// on the shelf's front 25 cm out nor on its top, and stops at the shelf's end (SolidWorks'
+// "stop at collision"), touching it.
 TEST(PopSupport, PictureSlidOnTheWallIntoAShelfStaysOnTheWall) {
   Scene s = make_builtin_scene("wall-shelf");
-  const std::size_t picture = s.part_index("picture");
-  const double shelf_front = s.part_bounds(s.part_index("shelf")).max.z;
+  const std::size_t picture = s.part_index("picture"), shelf = s.part_index("shelf");
+  const double shelf_end = s.part_bounds(shelf).min.x;
   for (double elevation : {0.0, 15.0, 30.0})
     for (double azimuth : {-20.0, 0.0, 20.0}) {
       SCOPED_TRACE("elevation " + std::to_string(int(elevation)) + " azimuth " + std::to_string(int(azimuth)));
@@ -152,15 +153,17 @@ TEST(PopSupport, PictureSlidOnTheWallIntoAShelfStaysOnTheWall) {
       for (std::size_t i = 0; i < run.steps.size(); ++i) {
         const glm::dvec3 t = s.parts[picture].translation + run.steps[i].translation;
         ASSERT_NE(reference_classify(s, picture, t, others, 0.0), Relation::Penetrating) << "step " << i;
-        const double z = lowest_z(s, picture, t);
-        EXPECT_TRUE(z == 0.0 || z == shelf_front) << "step " << i << ": back at z = " << z << " [" << run.steps[i].moves << "]";
+        EXPECT_EQ(lowest_z(s, picture, t), 0.0) << "step " << i << " [" << run.steps[i].moves << "]";
         ASSERT_TRUE(run.steps[i].surface_face) << "step " << i;
         const auto plane = face_plane(s, *run.steps[i].surface_face);
         ASSERT_TRUE(plane);
         EXPECT_EQ(plane->normal, glm::dvec3(0, 0, 1)) << "step " << i << " on face " << *run.steps[i].surface_face;
+        EXPECT_EQ(plane->point.z, 0.0) << "step " << i << " on face " << *run.steps[i].surface_face;
       }
+      const glm::dvec3 t = s.parts[picture].translation + run.final_translation;
       EXPECT_EQ(run.steps.back().relation, Relation::Contact);
-      EXPECT_GT(run.final_translation.x, 0.3);  // it went on, over the shelf's end
+      EXPECT_NEAR(s.part_bounds(picture).max.x + run.final_translation.x, shelf_end, 1e-9);  // stopped at its end
+      EXPECT_EQ(reference_classify(s, picture, t, {shelf}, 0.0), Relation::Contact);
     }
 }
 

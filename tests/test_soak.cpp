@@ -25,7 +25,8 @@
 // first round of drags (every scene loaded, every structure built once) and at the end must
 // differ by less than kRssSlackMb (not under ASan, whose quarantine holds freed memory; there
 // LeakSanitizer checks for leaks at exit instead).
-// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~1 min; 200 under ASan; `make soak`
+// Environment: OFS_SOAK_STEPS (default 1000, the CI run, ~1 min; 200 under ASan, at least one drag
+// per scene; `make soak`
 // runs 10000),
 // OFS_SOAK_SEED (default 20240607), OFS_SOAK_TRACE=1 (each drag and step on stderr, for a
 // crash), OFS_SOAK_SEPARATE=1 (the real models lifted apart first, drags only from clean starts).
@@ -458,13 +459,15 @@ TEST(Soak, BruteForceSeesContactSeparationAndPenetration) {
 }
 
 TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
-  // Under ASan (make test-asan) the brute force runs ~5x slower: 200 steps there by default.
-  const long total = env_long("OFS_SOAK_STEPS", kSanitized ? 200 : 1000);
-  const long seed = env_long("OFS_SOAK_SEED", 20240607);
-  ASSERT_GT(total, 0);
   GlContext::shared_headless();
   std::vector<SoakScene> scenes = load_scenes();
   ASSERT_EQ(scenes.size(), builtin_scene_names().size() - 1 + 4 + 2) << "every scene loads (occt-misc installed?)";
+  // Under ASan (make test-asan) the brute force runs ~5x slower: 200 steps there by default, and
+  // never fewer than one full drag per scene (a new scene must not push the last ones out).
+  const long one_round = long(scenes.size()) * kStepsPerDrag;
+  const long total = env_long("OFS_SOAK_STEPS", std::max<long>(kSanitized ? 200 : 1000, one_round));
+  const long seed = env_long("OFS_SOAK_SEED", 20240607);
+  ASSERT_GT(total, 0);
   for (SoakScene& s : scenes) s.renderer = std::make_unique<Renderer>(s.scene);
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
   Stats st;

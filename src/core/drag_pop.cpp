@@ -69,20 +69,36 @@ bool within_support(const glm::dvec3& n, const glm::dvec3& up) {
 }  // namespace
 
 // The drag's up where the part was: the scene's up while it rests on a face within
-// kSupportDeg of it (a floor, a table top, a ramp), else that face's normal (a wall, a
-// ceiling: a picture stays on its wall). No face: the scene's up, from free space.
+// kSupportDeg of it (a floor, a table top, a ramp), else that face's normal and plane (a wall,
+// a ceiling: a picture stays on its wall). No face: the scene's up, from free space.
 DragSession::PopSupport DragSession::pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const {
   const glm::dvec3 up = glm::normalize(options_.up);
-  if (!was_on) return PopSupport{up, false};
+  if (!was_on) return PopSupport{up, false, std::nullopt};
   auto plane = face_plane(scene_, *was_on);
-  if (!plane) return PopSupport{up, false};
+  if (!plane) return PopSupport{up, false, std::nullopt};
   const glm::dvec3 n = viewer_side(plane->normal, ray);
-  return PopSupport{within_support(n, up) ? up : n, true};
+  if (within_support(n, up)) return PopSupport{up, true, std::nullopt};
+  return PopSupport{n, true, FacePlane{n, plane->point}};
+}
+
+// Whether every corner of scene face `face` lies within the contact tolerance of `wall`'s plane
+// (a max-norm tolerance moves a point up to tolerance * |n|_1 along n), so that a picture on a
+// wall lands on that wall, tessellated or float32, and never on a shelf's front in front of it.
+bool DragSession::in_plane(std::uint32_t face, const FacePlane& wall) const {
+  const FaceRef ref = scene_.face(face);
+  const Part& part = scene_.parts[ref.part];
+  const glm::dvec3 n = wall.normal;
+  const double slack = tolerance_ * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) + 1e-9 * scene_size_;
+  const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
+  for (std::uint32_t v : {tr.x, tr.y, tr.z})
+    if (std::abs(glm::dot(part.world_vertex(v) - wall.point, n)) > slack) return false;
+  return true;
 }
 
 bool DragSession::supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const {
   auto plane = face_plane(scene_, face);
-  return plane && within_support(viewer_side(plane->normal, ray), support.up);
+  return plane && within_support(viewer_side(plane->normal, ray), support.up) &&
+         (!support.wall || in_plane(face, *support.wall));
 }
 
 // The pop's candidates in the order they are tried: the faces that support the part (normal
@@ -97,7 +113,7 @@ std::vector<SurfaceCandidate> DragSession::supporting_first(const std::vector<Su
 }
 
 // The movement surface of a part on a surface (issue 13): the raster's candidates that support
-// it (a floor, a table top; for a part on a wall, faces parallel to that wall), best first. A
+// it (a floor, a table top; for a part on a wall, faces in that wall's plane), best first. A
 // part on the floor next to a wall does not take the wall (it would climb it); where no
 // candidate supports it, it stays on the face it is on. From free space: the raster's order.
 std::vector<SurfaceCandidate> DragSession::supported_surfaces(const std::vector<SurfaceCandidate>& cands,

@@ -137,6 +137,7 @@ class DragSession {
   struct PopSupport {
     glm::dvec3 up;
     bool on_surface;
+    std::optional<FacePlane> wall;  // the steep face a wall-slider is on: it lands only in that plane
   };
   struct PopOutcome {
     enum Kind { Landed, Stopped, Popped, Kept } kind;
@@ -144,8 +145,10 @@ class DragSession {
     std::optional<std::uint32_t> face;  // the surface it is on afterwards (none: in front of what was hit)
   };
   PopSupport pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const;
-  // Whether scene face `face` (its normal on the viewer's side) is within kSupportDeg of support.up.
+  // Whether scene face `face` (its normal on the viewer's side) is within kSupportDeg of support.up
+  // and, for a part on a wall, lies in the wall's plane (within the contact tolerance).
   bool supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const;
+  bool in_plane(std::uint32_t face, const FacePlane& wall) const;
   std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands,
                                                  const PopSupport& support, const Ray& ray) const;
   std::vector<SurfaceCandidate> supported_surfaces(const std::vector<SurfaceCandidate>& cands, const Ray& ray) const;
