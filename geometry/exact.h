@@ -188,6 +188,27 @@ ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const
 ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, Relation known,
                              double stop_within);
 
+// Keep-clearance motion (issue 15): how far the mover at `from` can go along `move` (the
+// fraction s in [0, 1]) without coming closer than `clearance` to any static triangle, by the
+// Euclidean triangle-triangle distance (exact to its rounding), within `slack`: a triangle pair
+// blocks where its distance would drop below its level - slack, and the move stops where it
+// first reaches its level. A pair's level is `clearance`, or its distance at `from` where that
+// is less (a part pressed while resting on the floor, a stored fit): it may not come closer.
+// Per pair the distance along a translation is convex in s (the distance from a segment to a
+// convex Minkowski difference), so the first crossing is found by a convex bracket search and
+// bisection, and no move tunnels through anything, however long. normal: unit, from the
+// blocking static feature toward the mover at the stop (the static face's, turned against the
+// move, where the two touch). Cost: the triangle pairs whose swept boxes come within
+// `clearance` of each other, each a few dozen triangle-triangle distances.
+struct ClearanceImpact {
+  bool hit = false;
+  double s = 1.0;
+  glm::dvec3 normal{0.0};
+  std::uint32_t static_face = 0;
+};
+ClearanceImpact clearance_impact(const ExactMover& mover, const glm::dvec3& from, const glm::dvec3& move,
+                                 const ExactStatic& scene, double clearance, double slack);
+
 // classify against static part k alone (the others left out), at its allowance.
 Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                        std::size_t k);

@@ -23,13 +23,13 @@ struct DragRun {
 
 // Press at path[0], one update per further point (plus `between` interpolated events between
 // consecutive points), release; the scene is left unchanged unless `commit`.
-inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, const Viewport& vp,
-                    const std::vector<glm::dvec2>& path, const std::string& technique = "ofs",
-                    int between = 0, bool commit = false) {
+// The same with the drag's options given (technique, keep-clearance, ...).
+inline DragRun drag_with(Scene& scene, const std::string& part, const Camera& cam, const Viewport& vp,
+                         const std::vector<glm::dvec2>& path, const DragOptions& o, int between = 0,
+                         bool commit = false) {
   GlContext::shared_headless();
   Renderer renderer(scene);
-  DragOptions o;
-  o.technique = parse_technique(technique);
+  const std::string technique = o.technique.name();
   DragSession s(scene, renderer, scene.part_index(part), cam, vp, path.at(0), o);
   DragRun run;
   run.grab = s.grab_point_at_press();
@@ -47,6 +47,14 @@ inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, co
   run.final_translation = s.part_translation();
   if (commit) s.commit(scene);
   return run;
+}
+
+inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, const Viewport& vp,
+                    const std::vector<glm::dvec2>& path, const std::string& technique = "ofs",
+                    int between = 0, bool commit = false) {
+  DragOptions o;
+  o.technique = parse_technique(technique);
+  return drag_with(scene, part, cam, vp, path, o, between, commit);
 }
 
 // The exact relation of part `name` at world translation t against all other parts.

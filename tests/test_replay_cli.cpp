@@ -111,6 +111,29 @@ TEST(ReplayCli, BadInputIsOneClearLine) {
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group maybe " + kCam), "--group: 'maybe' is not on or off");
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group on --collision framebuffer " + kCam),
                   "--group on needs --collision exact");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance -0.01 " + kCam),
+                  "--keep-clearance: '-0.01' must be a finite length >= 0");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance 1cm " + kCam),
+                  "--keep-clearance: '1cm' is not a length");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance 0.01 --technique view-plane " + kCam),
+                  "--keep-clearance needs --technique ofs and --collision exact");
+}
+
+// --keep-clearance C: the JSON says C, and every step's clearance is C or more (exactly C while
+// P slides over its step: the clearance readout is the same exact distance).
+TEST(ReplayCli, KeepClearanceHoldsThePartAtC) {
+  Result r = run("replay builtin:blocks --part P --path \"475,200 300,200\" --steps 10 --keep-clearance 0.02 " +
+                 std::string(kCam));
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["keep_clearance"].get<double>(), 0.02);
+  ASSERT_EQ(j["steps"].size(), 11u);
+  for (const auto& st : j["steps"]) {
+    EXPECT_GE(st["clearance"].get<double>(), 0.02 - 1e-8) << st.dump();
+    EXPECT_FALSE(st["penetrating"].get<bool>());
+  }
+  EXPECT_NEAR(j["steps"][0]["clearance"].get<double>(), 0.02, 1e-8);
+  EXPECT_EQ(j["steps"][0]["clearance_part"], "background");
 }
 
 TEST(ReplayCli, GroupOnListsTheRidersAndMovesThemWithThePart) {

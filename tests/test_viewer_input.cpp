@@ -449,7 +449,7 @@ TEST(ViewerInput, InterferencePanelListsTheStoredFitAndSelectsIt) {
   // the first row of the Interference panel (below it).
   body << "sleep 0.5; xdotool mousemove 82 270; sleep 0.3; xdotool click 1\n"
        << "wait_for 'ofs-viewer: interference check: 1 interfering pairs, 1 in contact'\n"
-       << "xdotool mousemove 60 380; sleep 0.3; xdotool click 1\n"
+       << "xdotool mousemove 60 401; sleep 0.3; xdotool click 1\n"
        << "wait_for \"ofs-viewer: interference: 'block' and 'pin'\"\n"
        << "xdotool key F12; wait_for 'ofs-viewer: screenshot'; xdotool key ctrl+q\n";
   const Session s = run_viewer(dir.path, "builtin:turned-pin-stored --size 1200x760 --screenshot shot.png", body.str());
@@ -499,4 +499,34 @@ TEST(ViewerInput, ATrayDraggedWithRideAlongCarriesItsCupsAndUndoesAsOneStep) {
   // The second drag, ride-along off: no riders reported.
   const std::string second = s.out.substr(s.out.rfind("ofs-viewer: moved part"));
   EXPECT_EQ(second.find("riders"), std::string::npos) << second;
+}
+
+TEST(ViewerInput, KeepClearanceHoldsADraggedPartAtC) {
+  // --keep-clearance 0.02 (the panel's "keep clearance" field): P of builtin:blocks dragged over
+  // its step rides 0.02 above it; the viewer's line says so, and the replay CLI with the same
+  // clearance reproduces the drag.
+  REQUIRE_X_TOOLS();
+  TempDir dir("keep-clearance");
+  const fs::path doc = dir.path / "blocks.gltf", first = dir.path / "orig.gltf";
+  const ofs::Scene orig = export_builtin("blocks", first, doc);
+  ASSERT_FALSE(orig.parts.empty());
+  const char* camera = "eye=0,3,3 target=0,0.6,0 up=0,1,0 fov=45";
+  const ofs::Camera cam = ofs::parse_camera(camera);
+  const glm::dvec2 press = pixel_on_part(orig, "P", cam, {0.4, 1.2, 0.0});
+  const std::string body = drag_lines(press, {-3, 0}, 8, false) + "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
+  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --keep-clearance 0.02 --camera '" +
+                                             camera + "'", body);
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  const auto m = parse_moved(s.out);
+  ASSERT_TRUE(m) << s.out;
+  EXPECT_NE(s.out.find("keep-clearance 0.02"), std::string::npos) << s.out;
+  EXPECT_NEAR(m->translation.y, 0.02, 1e-6);  // C above the step's top (float32 data: within its tolerance)
+  EXPECT_LT(m->translation.x, -0.01);
+  const std::string cmd = "'" + std::string(OFS_CLI) + "' replay '" + doc.string() + "' --part P --technique " +
+                          m->technique + " --size " + m->size + " --camera '" + m->camera + "' --path '" + m->path +
+                          "' --keep-clearance 0.02";
+  const auto [out, status] = capture(cmd);
+  ASSERT_EQ(status, 0) << out;
+  const json j = json::parse(out);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(j["final"]["translation"][k].get<double>(), m->translation[k]) << k;
 }

@@ -62,19 +62,22 @@ Camera camera_for_parsed(const Scene& scene, const std::optional<Camera>& camera
   return cam;
 }
 
-std::optional<double> parse_tolerance_option(const std::optional<std::string>& tolerance_opt) {
-  if (!tolerance_opt) return std::nullopt;
+std::optional<double> parse_length_option(const std::string& flag, const std::optional<std::string>& text) {
+  if (!text) return std::nullopt;
   double v = 0.0;
   try {
     std::size_t used = 0;
-    v = std::stod(*tolerance_opt, &used);
-    if (used != tolerance_opt->size()) throw std::invalid_argument("");
+    v = std::stod(*text, &used);
+    if (used != text->size()) throw std::invalid_argument("");
   } catch (const std::exception&) {
-    throw Error("--tolerance: '" + *tolerance_opt + "' is not a length (a number of metres >= 0)");
+    throw Error(flag + ": '" + *text + "' is not a length (a number of metres >= 0)");
   }
-  if (!(v >= 0.0) || !std::isfinite(v))
-    throw Error("--tolerance: '" + *tolerance_opt + "' must be a finite length >= 0");
+  if (!(v >= 0.0) || !std::isfinite(v)) throw Error(flag + ": '" + *text + "' must be a finite length >= 0");
   return v;
+}
+
+std::optional<double> parse_tolerance_option(const std::optional<std::string>& tolerance_opt) {
+  return parse_length_option("--tolerance", tolerance_opt);
 }
 
 double tolerance_for(const Scene& scene, const std::optional<std::string>& tolerance_opt) {

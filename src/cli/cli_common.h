@@ -43,6 +43,9 @@ void fit_depth_range(Camera& camera, const Scene& scene);
 // else default_tolerance(scene) (geometry/tolerance.h). Throws ofs::Error("--tolerance: ...")
 // naming the text when it is not such a length.
 double tolerance_for(const Scene& scene, const std::optional<std::string>& tolerance_opt);
+// A length option (metres, finite, >= 0) parsed: nothing when absent; throws
+// ofs::Error("FLAG: ...") naming the text when it is not such a length.
+std::optional<double> parse_length_option(const std::string& flag, const std::optional<std::string>& text);
 // The --tolerance value parsed on its own (nothing when absent), to reject it before loading.
 std::optional<double> parse_tolerance_option(const std::optional<std::string>& tolerance_opt);
 

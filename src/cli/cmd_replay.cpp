@@ -51,12 +51,12 @@ nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
-                   "--save", "--steps", "--tolerance", "--deflection", "--group"},
+                   "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
       "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT] [--tolerance L] "
-      "[--deflection L] [--group on|off]";
+      "[--deflection L] [--group on|off] [--keep-clearance C]";
   args.expect_positional(1, usage);
   if (!args.get("--part")) throw Error("--part NAME is required");
   if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
@@ -68,6 +68,11 @@ int run_replay(const std::vector<std::string>& argv) {
     options.group = *g == "on";
     if (options.group && options.collision != CollisionCheck::Exact)
       throw Error("--group on needs --collision exact (the framebuffer check sees one part)");
+  }
+  if (auto c = parse_length_option("--keep-clearance", args.get("--keep-clearance"))) {
+    options.keep_clearance = *c;
+    if (*c > 0.0 && (options.technique.kind != TechniqueKind::Ofs || options.collision != CollisionCheck::Exact))
+      throw Error("--keep-clearance needs --technique ofs and --collision exact");
   }
   Viewport vp = parse_size(args.get("--size").value_or("800x600"));
   int steps = 0;
@@ -105,6 +110,7 @@ int run_replay(const std::vector<std::string>& argv) {
   out["grab"] = {{"pixel", {path[0].x, path[0].y}}, {"point", vec(session.grab_point_at_press())}};
   out["begin_ms"] = session.begin_ms();
   out["tolerance"] = session.tolerance();
+  out["keep_clearance"] = options.keep_clearance;
   // Pairs stored interfering (deeper than the tolerance) at the press: each may stay as deep.
   out["stored"] = nlohmann::json::array();
   for (const StoredPair& sp : session.stored_pairs())
@@ -188,7 +194,7 @@ int run_replay(const std::vector<std::string>& argv) {
 OFS_COMMAND("replay",
             "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
             "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
-            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off]",
+            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off] [--keep-clearance LENGTH]",
             run_replay);
 
 }  // namespace ofs::cli

@@ -11,6 +11,7 @@
 #include "geometry/tolerance.h"
 #include "src/core/channel.h"
 #include "src/core/drag_tuning.h"
+#include "src/core/step_clock.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
 #include "src/core/ride_along.h"
@@ -21,12 +22,6 @@ namespace ofs {
 using namespace tuning;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 std::string pixel_text(glm::dvec2 p) {
   auto num = [](double v) {
@@ -64,6 +59,11 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   prev_pixel_ = press;
 
   tolerance_ = options.tolerance ? *options.tolerance : default_tolerance(scene);
+  if (!(options.keep_clearance >= 0.0) || !std::isfinite(options.keep_clearance))
+    throw Error("keep-clearance must be a finite length >= 0, got " + std::to_string(options.keep_clearance));
+  if (options.keep_clearance > 0.0 &&
+      (options.technique.kind != TechniqueKind::Ofs || options.collision != CollisionCheck::Exact))
+    throw Error("keep-clearance needs the ofs technique with the exact check");
   // The ride-along group (src/core/ride_along.h): with the exact check only (the framebuffer
   // method checks one part's image).
   if (options.group && options.collision == CollisionCheck::Exact)
@@ -214,7 +214,9 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   StepTimings tm;
   DragStep step;
   switch (options_.technique.kind) {
-    case TechniqueKind::Ofs: step = step_ofs(ray, pixel, tm); break;
+    case TechniqueKind::Ofs:
+      step = options_.keep_clearance > 0.0 ? step_keep_clearance(ray, pixel, tm) : step_ofs(ray, pixel, tm);
+      break;
     case TechniqueKind::Visible: step = step_visible(ray, pixel, tm); break;
     case TechniqueKind::MouseRay: step = step_mouse_ray(ray, pixel); break;
     case TechniqueKind::ViewPlane:
@@ -244,26 +246,13 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   return step;
 }
 
-DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
-  DragStep step;
+// Steps 2 to 4 of the paper: the back-face image, the movement surface chosen from it (step.mode
+// and step.surface_face; current_face_ follows), and the move on that surface's plane or on the
+// free plane: the translation that puts the grab point under the cursor there (the last pose
+// where the ray is parallel to every plane). back and so are left as read, for the pop.
+glm::dvec3 DragSession::surface_move(const Ray& ray, glm::dvec2 pixel, StepTimings& tm, DragStep& step,
+                                     ItemDepth& back, SurfaceChoiceOptions& so) {
   const glm::dvec3 t_prev = translation_;
-  const std::optional<std::uint32_t> prev_face = current_face_;
-  const auto tch = Clock::now();
-  std::optional<glm::dvec3> along = follow_channel(t_prev, ray);
-  // A part left hovering on its surface (a shaft's tip in a hole's chamfered mouth) may be
-  // at the mouth of a fit: centred and taken in before the plane move carries it off.
-  const bool hovering = last_relation_ == Relation::Separate && current_face_;
-  if (!along && hovering && (along = fit_into(t_prev, ray))) step.moves = "fit ";
-  if (along) {
-    step.mode = StepMode::Surface;
-    step.surface_face = current_face_;
-    step.translation = *along;
-    step.moves += "channel";
-    tm.move_ms = ms_since(tch);
-    return step;
-  }
-  // (The failed channel and fit attempts count as move time.)
-  const double guide_ms = ms_since(tch);
   auto tb = Clock::now();
   // The back-face image. The paper renders it at the previous pose and shifts it by the mouse
   // delta; where the part is on a surface we do better at the same cost: render it where
@@ -275,10 +264,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (auto plane = face_plane(scene_, *current_face_))
       if (auto t = move_on_plane(plane->normal, ray)) t_image = *t, predicted = true;
   // Only the part's screen rectangle is rendered and read back.
-  ItemDepth back = back_image(t_image);
+  back = back_image(t_image);
   tm.back_render_ms = ms_since(tb);
   auto ts = Clock::now();
-  SurfaceChoiceOptions so;
   auto paper_shift = [&] {
     so.shift_x = static_cast<int>(std::lround(pixel.x - prev_pixel_.x));
     so.shift_y = static_cast<int>(std::lround(pixel.y - prev_pixel_.y));
@@ -302,7 +290,6 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   }
   cands = supported_surfaces(cands, ray);
 
-  auto tmv = Clock::now();
   std::optional<glm::dvec3> t1;
   if (cands.empty()) {
     step.mode = StepMode::Free;
@@ -327,8 +314,33 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       t1 = move_on_plane(free_plane_normal(), ray);
     }
   }
-  if (!t1) t1 = t_prev;  // the ray is parallel to every plane: stay
-  glm::dvec3 t2 = *t1;
+  return t1 ? *t1 : t_prev;  // the ray is parallel to every plane: stay
+}
+
+DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
+  DragStep step;
+  const glm::dvec3 t_prev = translation_;
+  const std::optional<std::uint32_t> prev_face = current_face_;
+  const auto tch = Clock::now();
+  std::optional<glm::dvec3> along = follow_channel(t_prev, ray);
+  // A part left hovering on its surface (a shaft's tip in a hole's chamfered mouth) may be
+  // at the mouth of a fit: centred and taken in before the plane move carries it off.
+  const bool hovering = last_relation_ == Relation::Separate && current_face_;
+  if (!along && hovering && (along = fit_into(t_prev, ray))) step.moves = "fit ";
+  if (along) {
+    step.mode = StepMode::Surface;
+    step.surface_face = current_face_;
+    step.translation = *along;
+    step.moves += "channel";
+    tm.move_ms = ms_since(tch);
+    return step;
+  }
+  // (The failed channel and fit attempts count as move time.)
+  const double guide_ms = ms_since(tch);
+  ItemDepth back;
+  SurfaceChoiceOptions so;
+  glm::dvec3 t2 = surface_move(ray, pixel, tm, step, back, so);
+  const auto tmv = Clock::now();
   step.moves = step.mode == StepMode::Free ? "free" : "plane";
   const auto tc = Clock::now();
   // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,

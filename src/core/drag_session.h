@@ -45,6 +45,11 @@ struct DragOptions {
   // Fill DragStep::clearance (src/core/clearance.h) at each step's pose: one closest-points
   // query (and, with stored pairs, one contact traversal), timed as clearance_ms.
   bool clearance = false;
+  // Stop at clearance C (src/core/drag_keep_clearance.cpp): > 0, the part (or group) never comes
+  // closer than C to any other part (Euclidean, within the tolerance); it slides at C above its
+  // surface and along what it meets, and stops where it would have popped. The OFS technique
+  // with the exact check only. 0: contact, the normal behaviour.
+  double keep_clearance = 0.0;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -117,6 +122,24 @@ class DragSession {
   glm::dvec3 free_plane_normal() const;
   std::optional<glm::dvec3> move_on_plane(const glm::dvec3& normal, const Ray& ray) const;
   DragStep step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm);
+  glm::dvec3 surface_move(const Ray& ray, glm::dvec2 pixel, StepTimings& tm, DragStep& step, ItemDepth& back,
+                          SurfaceChoiceOptions& so);
+  DragStep step_keep_clearance(const Ray& ray, glm::dvec2 pixel, StepTimings& tm);
+  // From `from` toward `to` keeping the clearance (and never penetrating), sliding on along what
+  // it meets for up to `legs` legs (within the plane of normal `on`, when given).
+  struct ClearMove {
+    glm::dvec3 translation;
+    bool blocked;  // it did not reach `to`
+  };
+  ClearMove keep_clear(const glm::dvec3& from, const glm::dvec3& to, const std::optional<glm::dvec3>& on,
+                       int legs) const;
+  double clearance_slack() const;
+  std::optional<glm::dvec3> at_clearance_over(std::uint32_t face, const Ray& ray) const;
+  bool clear_at(const glm::dvec3& t) const;
+  bool below_plane(const glm::dvec3& t, std::uint32_t face) const;
+  std::optional<glm::dvec3> centred_in(const glm::dvec3& from, const Ray& ray) const;
+  std::optional<glm::dvec3> deeper_along(const glm::dvec3& from, const Ray& ray) const;
+  std::optional<glm::dvec3> land_at_clearance(const glm::dvec3& t, std::uint32_t face, const Ray& ray) const;
   DragStep step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings& tm);
   DragStep step_mouse_ray(const Ray& ray, glm::dvec2 pixel);
   DragStep step_constrained(const Ray& ray);

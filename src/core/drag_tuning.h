@@ -41,5 +41,7 @@ inline constexpr double kSubstepWidth = 0.25;
 inline constexpr int kMoveSubsteps = 16;
 // Exact legs of a part stopped at an obstacle sliding on along it (within its surface).
 inline constexpr int kStopLegs = 4;
+// Legs of a keep-clearance part going on along the mouse ray (into a bore, along its facets).
+inline constexpr int kClearanceLegs = 12;
 
 }  // namespace ofs::tuning

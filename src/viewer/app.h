@@ -85,6 +85,9 @@ struct App {
   Technique axis_technique;         // the axis or plane used by `axis` drags on the part
   CollisionCheck collision = CollisionCheck::Exact;
   bool group = true;  // key G: parts resting on the dragged part (or held in its fits) ride along
+  // Stop at clearance C (the panel's field, --keep-clearance): OFS drags with the exact check keep
+  // this distance from every other part (DragOptions::keep_clearance); 0: contact.
+  double keep_clearance = 0.0;
   // The contact tolerance (geometry/tolerance.h): nothing = the scene's default (the panel's
   // "auto"), else the length set by --tolerance or the panel's field.
   std::optional<double> tolerance;

@@ -18,6 +18,13 @@ namespace ofs::viewer {
 
 namespace {
 
+// A length as the replay CLI reads it back (every digit).
+std::string number_text(double v) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.17g", v);
+  return t;
+}
+
 // View pixel for a window pixel, whole pixels (the event's pixel), clamped into the view.
 glm::dvec2 view_pixel(const PixelRect& r, glm::dvec2 window_pixel) {
   glm::dvec2 p = glm::floor(window_pixel) - glm::dvec2(r.x0, r.y0);
@@ -183,6 +190,8 @@ bool press(App& app, glm::dvec2 wp) {
   d.start = {app.scene.parts[*part].translation, app.scene.parts[*part].transform};
   d.translation = d.start.translation;
   d.options.technique = drag_technique(app);
+  if (d.options.technique.kind == TechniqueKind::Ofs && d.options.collision == CollisionCheck::Exact)
+    d.options.keep_clearance = app.keep_clearance;
   d.path = {p};
   try {
     find_group(app, d);
@@ -320,7 +329,8 @@ void release(App& app) {
                std::to_string(d.vp.width) + "x" + std::to_string(d.vp.height) + " camera \"" + camera_text(d.camera) +
                "\" path \"" + path.str() + "\" replayable " + (d.replayable ? "yes" : "no") + " translation " + t +
                (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode
-               + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)"));
+               + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)")
+               + (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : ""));
 }
 
 void cancel(App& app) {

@@ -101,6 +101,7 @@ int run(int argc, char** argv) {
   if (app.technique.kind == ofs::TechniqueKind::Axis) app.axis_technique = app.technique;
   app.collision = app.options.collision;
   app.tolerance = app.options.tolerance;
+  app.keep_clearance = app.options.keep_clearance;
   app.layout.four = app.options.four_view;
 
   install_input(app);  // before ImGui's, which chain to these

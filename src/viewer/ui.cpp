@@ -114,6 +114,20 @@ void main_panel(App& app) {
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("ride-along: parts resting on the dragged part, or held in its fits, move with it "
                         "(exact collision only)");
+    // Stop at clearance C (DragOptions::keep_clearance).
+    double keep = app.keep_clearance;
+    ImGui::SetNextItemWidth(110);
+    if (ImGui::InputDouble("keep clearance m", &keep, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+      if (keep >= 0.0 && std::isfinite(keep)) {
+        app.keep_clearance = keep;
+        say(app, keep > 0.0 ? "keep clearance " + std::to_string(keep) + " m" : std::string("keep clearance off (contact)"));
+      } else {
+        fail(app, "keep clearance: must be a finite length >= 0");
+      }
+    }
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("OFS drags with exact collision never come closer than this to any other part: they "
+                        "slide at this distance above surfaces and along what they meet (0: contact)");
   }
   if (app.has_scene && app.selected) {
     ImGui::Text("selected: %s", app.scene.parts[*app.selected].name.c_str());

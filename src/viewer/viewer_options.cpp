@@ -10,10 +10,11 @@ const char* viewer_usage() {
   return "usage: ofs-viewer [SCENE] [--size WxH] [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"]\n"
          "                  [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] [--collision exact|framebuffer]\n"
          "                  [--screenshot FILE] [--four-view] [--deflection LENGTH] [--tolerance LENGTH]\n"
-         "                  [--timings FILE]\n"
+         "                  [--keep-clearance LENGTH] [--timings FILE]\n"
          "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply, .step, .stp, .iges, .igs or .brep\n"
          "         (default builtin:chair-assembly); --deflection: CAD tessellation in metres;\n"
          "         --tolerance: contact tolerance in metres (default: from the data);\n"
+         "         --keep-clearance: OFS drags (exact collision) keep this distance from every part;\n"
          "         --timings: record the viewer's own frame, grab and drag-frame times and write them\n"
          "         as JSON to FILE at exit (views re-rendered every frame outside drags; format:\n"
          "         benchmarks/report.py)\n"
@@ -63,6 +64,8 @@ ViewerOptions parse_viewer_options(int argc, const char* const* argv) {
       if (o.timings.empty()) throw Error("--timings: the file name is empty");
     } else if (a == "--tolerance") {
       o.tolerance = cli::parse_tolerance_option(value());
+    } else if (a == "--keep-clearance") {
+      o.keep_clearance = *cli::parse_length_option("--keep-clearance", value());
     } else if (a == "--deflection") {
       o.load = cli::load_options_for(value());
     } else if (a == "--four-view") {

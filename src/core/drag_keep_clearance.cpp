@@ -1,0 +1,248 @@
+// DragSession's step under "stop at clearance C" (issue 15, DragOptions::keep_clearance): the
+// paper's surface choice and plane move, with the part held at C above its movement surface
+// instead of on it, every move checked continuously against the clearance
+// (geometry/exact.h's clearance_impact) and the exact check, and a blocked move sliding on along
+// what it met at C (collide and slide), then stopping: no pop, no fit guidance.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "src/core/drag_session.h"
+#include "src/core/drag_tuning.h"
+#include "src/core/guided_slide.h"
+#include "src/core/step_clock.h"
+
+namespace ofs {
+
+using namespace tuning;
+
+// How far below C a pair may come: the contact tolerance, plus the rounding of a distance.
+double DragSession::clearance_slack() const { return tolerance_ + 1e-9 * scene_size_; }
+
+namespace {
+
+// v without its component along unit n.
+glm::dvec3 off(const glm::dvec3& v, const glm::dvec3& n) { return v - glm::dot(v, n) * n; }
+
+// v along the line both unit normals allow (their cross product); zero when they are parallel.
+glm::dvec3 along_both(const glm::dvec3& v, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 line = glm::cross(a, b);
+  const double len = glm::length(line);
+  if (!(len > 1e-9)) return glm::dvec3(0.0);
+  const glm::dvec3 u = line / len;
+  return glm::dot(v, u) * u;
+}
+
+// The direction the rest of a blocked move may slide in: off the newest obstacle met that
+// leaves it clear of all the others met (within 1e-9 of its length), else along a crease of
+// two of them (a polygonal bore's neighbouring facets give its axis); within the plane `on`
+// when given. Zero when every way is blocked.
+glm::dvec3 slide_on(const glm::dvec3& rest, const std::vector<glm::dvec3>& met, const std::optional<glm::dvec3>& on) {
+  auto clear_of = [&](const glm::dvec3& v, std::size_t i, std::size_t j) {
+    const double len = glm::length(v);
+    if (!(len > 0.0)) return false;
+    for (std::size_t k = 0; k < met.size(); ++k)
+      if (k != i && k != j && glm::dot(v, met[k]) < -1e-9 * len) return false;
+    return true;
+  };
+  for (std::size_t i = met.size(); i-- > 0;) {
+    const glm::dvec3 v = on ? along_both(rest, *on, met[i]) : off(rest, met[i]);
+    if (clear_of(v, i, i)) return v;
+  }
+  if (!on)
+    for (std::size_t i = met.size(); i-- > 0;)
+      for (std::size_t j = i; j-- > 0;) {
+        const glm::dvec3 v = along_both(rest, met[i], met[j]);
+        if (glm::dot(v, rest) > 0.0 && clear_of(v, i, j)) return v;
+      }
+  return glm::dvec3(0.0);
+}
+
+}  // namespace
+
+// Collide and slide: each leg goes as far as the clearance and the exact check allow (the
+// least of clearance_impact and time_of_impact along it); the rest of the move then slides on
+// along what was met (slide_on, over every obstacle met in this move).
+DragSession::ClearMove DragSession::keep_clear(const glm::dvec3& from, const glm::dvec3& to,
+                                               const std::optional<glm::dvec3>& on, int legs) const {
+  const double c = options_.keep_clearance, slack = clearance_slack();
+  glm::dvec3 t = from, goal = to;
+  std::vector<glm::dvec3> met;
+  for (int leg = 0; leg <= legs; ++leg) {
+    const glm::dvec3 m = goal - t;
+    if (!(glm::length(m) > 1e-12 * scene_size_)) break;
+    const ClearanceImpact ci = clearance_impact(*exact_mover_, t, m, *exact_static_, c, slack);
+    const Impact ti = time_of_impact(*exact_mover_, t, m, 0.0, 1.0, *exact_static_, ImpactUntil::FirstPenetration);
+    if (!ci.hit && !ti.hit) return ClearMove{goal, goal != to};
+    if (ti.hit && (!ci.hit || ti.s < ci.s)) {
+      t = ti.translation;
+      met.push_back(glm::dot(ti.normal, m) > 0.0 ? -ti.normal : ti.normal);
+    } else {
+      t = t + ci.s * m;
+      met.push_back(ci.normal);
+    }
+    if (leg == legs) break;
+    goal = t + slide_on(goal - t, met, on);
+  }
+  return ClearMove{t, true};
+}
+
+// The pose C above face `face`'s plane: the plane move (the grab point under the cursor), lifted
+// along the mouse ray (along the normal where the ray grazes the plane) until the part's lowest
+// point along the normal is C above the plane.
+std::optional<glm::dvec3> DragSession::at_clearance_over(std::uint32_t face, const Ray& ray) const {
+  auto plane = face_plane(scene_, face);
+  if (!plane) return std::nullopt;
+  auto t = move_on_plane(plane->normal, ray);
+  if (!t) return std::nullopt;
+  const glm::dvec3 n = plane->normal;
+  double lowest = INFINITY;
+  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + *t));
+  const double rise = glm::dot(n, plane->point) + options_.keep_clearance - lowest;
+  const double nd = glm::dot(n, ray.direction);
+  return *t + (std::abs(nd) >= kGrazing ? (rise / nd) * ray.direction : rise * n);
+}
+
+// Whether the part at t reaches below face `face`'s plane by more than the slack (it went into
+// something under the surface: a bore).
+bool DragSession::below_plane(const glm::dvec3& t, std::uint32_t face) const {
+  auto plane = face_plane(scene_, face);
+  if (!plane) return false;
+  double lowest = INFINITY;
+  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(plane->normal, v + t));
+  return lowest < glm::dot(plane->normal, plane->point) - clearance_slack();
+}
+
+// Whether the part at t is at least C (within the slack) from every other part.
+bool DragSession::clear_at(const glm::dvec3& t) const {
+  return closest_points(*exact_mover_, t, *exact_static_).distance >= options_.keep_clearance - clearance_slack();
+}
+
+// Landing C above face `face` at t (at_clearance_over's pose): settled from just in front along
+// the mouse ray, it must be held there, C above the face's plane (within the slack), by what lies
+// in that plane under it (not by nothing: the raster may show a face's plane behind a part that
+// is not over it), and keep the clearance from everything.
+std::optional<glm::dvec3> DragSession::land_at_clearance(const glm::dvec3& t, std::uint32_t face, const Ray& ray) const {
+  auto plane = face_plane(scene_, face);
+  if (!plane) return std::nullopt;
+  const double settle = 1e-7 * scene_size_, slack = clearance_slack();
+  const glm::dvec3 above = t - settle * ray.direction;
+  const ClearMove down = keep_clear(above, t + settle * ray.direction, std::nullopt, 0);
+  if (!down.blocked) return std::nullopt;
+  double lowest = INFINITY;
+  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(plane->normal, v + down.translation));
+  if (std::abs(lowest - glm::dot(plane->normal, plane->point) - options_.keep_clearance) > slack) return std::nullopt;
+  if (!clear_at(down.translation)) return std::nullopt;
+  return down.translation;
+}
+
+// Seen down a round fit's axis (within 15 degrees, as drop_into): centred on the bore's axis by
+// the fit snap's ring centring (the grab point still near the cursor), then down the axis as far
+// as the clearance allows: a shaft guided into a bore at C stays centred. Only if that goes
+// kDeepenGainPx deeper.
+std::optional<glm::dvec3> DragSession::centred_in(const glm::dvec3& from, const Ray& ray) const {
+  auto seen_along = [&](const glm::dvec3& a, double sin2_max) {
+    const double along = glm::dot(a, ray.direction);
+    return 1.0 - along * along < sin2_max;
+  };
+  bool any = false;
+  for (const glm::dvec3& a : fit_->round_axes()) any = any || seen_along(a, 0.1);
+  if (!any) return std::nullopt;
+  const double pixel = pixel_size_at(from, ray);
+  const glm::dvec3 rect = rest_box_.max - rest_box_.min;
+  for (const FitSnap::Correction& c : fit_->ring_centrings(from, kRingReachPx * pixel)) {
+    if (!seen_along(c.axis, 0.067)) continue;
+    const glm::dvec3 centred = from + c.d;
+    if (glm::length(ray_offset(ray, grab_point(centred))) > kSlideAllowancePx * pixel) continue;
+    if (keep_clear(from, centred, std::nullopt, 0).blocked) continue;
+    const glm::dvec3 down = glm::dot(c.axis, ray.direction) > 0.0 ? c.axis : -c.axis;
+    const ClearMove in = keep_clear(centred, centred + glm::dot(glm::abs(down), rect) * down, std::nullopt, 0);
+    if (in.blocked && glm::dot(in.translation - from, ray.direction) > kDeepenGainPx * pixel) return in.translation;
+  }
+  return std::nullopt;
+}
+
+// On along the mouse ray as far as the part goes in, sliding along what guides it: kept only if
+// it met something within its own depth (else nothing supports it there), went deeper by more
+// than a pixel, and the grab point stays under the cursor (within a pixel: not along the surface
+// it is held over).
+std::optional<glm::dvec3> DragSession::deeper_along(const glm::dvec3& from, const Ray& ray) const {
+  const glm::dvec3 rect = rest_box_.max - rest_box_.min;
+  const glm::dvec3 deep = from + glm::dot(glm::abs(ray.direction), rect) * ray.direction;
+  const ClearMove straight = keep_clear(from, deep, std::nullopt, 0);
+  if (!straight.blocked || straight.translation == from) return std::nullopt;
+  const ClearMove in = keep_clear(straight.translation, deep, std::nullopt, kClearanceLegs);
+  const double pixel = pixel_size_at(from, ray);
+  if (glm::dot(in.translation - from, ray.direction) > pixel &&
+      glm::length(ray_offset(ray, grab_point(in.translation))) <= pixel)
+    return in.translation;
+  return std::nullopt;
+}
+
+DragStep DragSession::step_keep_clearance(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
+  DragStep step;
+  const glm::dvec3 t_prev = translation_;
+  const std::optional<std::uint32_t> prev_face = current_face_;
+  ItemDepth back;
+  SurfaceChoiceOptions so;
+  glm::dvec3 t1 = surface_move(ray, pixel, tm, step, back, so);
+  const auto tmv = Clock::now();
+  step.moves = step.mode == StepMode::Free ? "free" : "plane";
+  std::optional<glm::dvec3> on;
+  if (step.mode == StepMode::Surface) {
+    // Gone into something below its surface's plane (a shaft in a bore): held there until the
+    // cursor is kBreakawayPx from the grab point, as a part held in a fit; then pulled out.
+    if (prev_face && below_plane(t_prev, *prev_face) &&
+        glm::length(ray_offset(ray, grab_point(t_prev))) <= kBreakawayPx * pixel_size_at(t_prev, ray)) {
+      step.moves += " held";
+      step.surface_face = current_face_ = prev_face;
+      tm.move_ms = ms_since(tmv);
+      step.translation = t_prev;
+      return step;
+    }
+    if (auto lifted = at_clearance_over(*step.surface_face, ray)) t1 = *lifted, on = face_plane(scene_, *step.surface_face)->normal;
+  }
+  // Onto another surface's plane (the raster chose the top of what the part was pushed into, or
+  // the floor below a step): there at once if that pose keeps the clearance, as the paper's pop
+  // puts the part on the surface in front; else it stays on its own surface and stops at what is
+  // in the way. (It never climbs the side of an obstacle in mid-air.)
+  if (on && prev_face && *prev_face != *step.surface_face)
+    if (auto own = at_clearance_over(*prev_face, ray); own && glm::length(*own - t1) > clearance_slack()) {
+      if (auto landed = land_at_clearance(t1, *step.surface_face, ray)) {
+        step.moves += " landed";
+        tm.move_ms = ms_since(tmv);
+        step.translation = *landed;
+        return step;
+      }
+      t1 = *own;
+      on = face_plane(scene_, *prev_face)->normal;
+      step.surface_face = current_face_ = prev_face;
+    }
+  // Pulled out of what it went into: first back up toward the viewer until C above its surface's
+  // plane (along the bore, sliding on its walls), then on over the surface.
+  glm::dvec3 from = t_prev;
+  if (on && prev_face && below_plane(t_prev, *prev_face)) {
+    const FacePlane plane = *face_plane(scene_, *prev_face);
+    double lowest = INFINITY;
+    for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(plane.normal, v + t_prev));
+    const double rise = glm::dot(plane.normal, plane.point) + options_.keep_clearance - lowest;
+    const double nu = -glm::dot(plane.normal, ray.direction);
+    const glm::dvec3 back = nu >= kGrazing ? (rise / nu) * -ray.direction : rise * plane.normal;
+    const ClearMove out = keep_clear(t_prev, t_prev + back, std::nullopt, kClearanceLegs);
+    from = out.translation;
+    step.moves += " out";
+  }
+  const ClearMove moved = keep_clear(from, t1, on, kStopLegs);
+  glm::dvec3 t2 = moved.translation;
+  if (moved.blocked) {
+    step.moves += " stopped";
+  } else if (on) {
+    if (auto in = centred_in(t2, ray)) t2 = *in, step.moves += " fit";
+    else if (auto deeper = deeper_along(t2, ray)) t2 = *deeper, step.moves += " deepen";
+  }
+  tm.move_ms = ms_since(tmv);
+  step.translation = t2;
+  return step;
+}
+
+}  // namespace ofs
