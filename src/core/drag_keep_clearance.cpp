@@ -19,55 +19,17 @@ using namespace tuning;
 // How far below C a pair may come: the contact tolerance, plus the rounding of a distance.
 double DragSession::clearance_slack() const { return tolerance_ + 1e-9 * scene_size_; }
 
-namespace {
-
-// v without its component along unit n.
-glm::dvec3 off(const glm::dvec3& v, const glm::dvec3& n) { return v - glm::dot(v, n) * n; }
-
-// v along the line both unit normals allow (their cross product); zero when they are parallel.
-glm::dvec3 along_both(const glm::dvec3& v, const glm::dvec3& a, const glm::dvec3& b) {
-  const glm::dvec3 line = glm::cross(a, b);
-  const double len = glm::length(line);
-  if (!(len > 1e-9)) return glm::dvec3(0.0);
-  const glm::dvec3 u = line / len;
-  return glm::dot(v, u) * u;
-}
-
-// The direction the rest of a blocked move may slide in: off the newest obstacle met that
-// leaves it clear of all the others met (within 1e-9 of its length), else along a crease of
-// two of them (a polygonal bore's neighbouring facets give its axis); within the plane `on`
-// when given. Zero when every way is blocked.
-glm::dvec3 slide_on(const glm::dvec3& rest, const std::vector<glm::dvec3>& met, const std::optional<glm::dvec3>& on) {
-  auto clear_of = [&](const glm::dvec3& v, std::size_t i, std::size_t j) {
-    const double len = glm::length(v);
-    if (!(len > 0.0)) return false;
-    for (std::size_t k = 0; k < met.size(); ++k)
-      if (k != i && k != j && glm::dot(v, met[k]) < -1e-9 * len) return false;
-    return true;
-  };
-  for (std::size_t i = met.size(); i-- > 0;) {
-    const glm::dvec3 v = on ? along_both(rest, *on, met[i]) : off(rest, met[i]);
-    if (clear_of(v, i, i)) return v;
-  }
-  if (!on)
-    for (std::size_t i = met.size(); i-- > 0;)
-      for (std::size_t j = i; j-- > 0;) {
-        const glm::dvec3 v = along_both(rest, met[i], met[j]);
-        if (glm::dot(v, rest) > 0.0 && clear_of(v, i, j)) return v;
-      }
-  return glm::dvec3(0.0);
-}
-
-}  // namespace
-
 // Collide and slide: each leg goes as far as the clearance and the exact check allow (the
-// least of clearance_impact and time_of_impact along it); the rest of the move then slides on
-// along what was met (slide_on, over every obstacle met in this move).
+// least of clearance_impact and time_of_impact along it); the rest of the move then slides on,
+// projected on the constraints of every obstacle met in this move (project_on_constraints, the
+// guided slide's god-object projection: off one, along the crease of two, stopped by three),
+// and within the movement plane `on` when given (its normal both ways).
 DragSession::ClearMove DragSession::keep_clear(const glm::dvec3& from, const glm::dvec3& to,
                                                const std::optional<glm::dvec3>& on, int legs) const {
   const double c = options_.keep_clearance, slack = clearance_slack();
   glm::dvec3 t = from, goal = to;
   std::vector<glm::dvec3> met;
+  if (on) met = {*on, -*on};
   for (int leg = 0; leg <= legs; ++leg) {
     const glm::dvec3 m = goal - t;
     if (!(glm::length(m) > 1e-12 * scene_size_)) break;
@@ -82,7 +44,9 @@ DragSession::ClearMove DragSession::keep_clear(const glm::dvec3& from, const glm
       met.push_back(ci.normal);
     }
     if (leg == legs) break;
-    goal = t + slide_on(goal - t, met, on);
+    glm::dvec3 rest = goal - t;
+    if (on) rest -= glm::dot(rest, *on) * *on;
+    goal = t + project_on_constraints(rest, met);
   }
   return ClearMove{t, true};
 }
