@@ -63,6 +63,7 @@ TEST(ReplayCli, PrintsTheDocumentedJson) {
   }
   EXPECT_EQ(j["final"]["translation"], j["steps"].back()["translation"]);
   EXPECT_EQ(j["final"]["penetrating"], false);
+  EXPECT_EQ(j["final"]["rotation"], nlohmann::json({0.0, 0.0, 0.0, 1.0}));  // never turned
   EXPECT_LT(j["final"]["translation"][0].get<double>(), -0.3);  // moved left
 }
 

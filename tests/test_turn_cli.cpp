@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "geometry/camera.h"
 #include "geometry/exact_reference.h"
 #include "geometry/scene_io.h"
 #include "geometry/tolerance.h"
@@ -79,6 +80,17 @@ TEST(TurnCli, TurnsTheBoxFlushOntoTheRampAndSavesIt) {
     const glm::dvec3 w = saved.parts[box].world_vertex(saved.parts[box].mesh.triangles[s.face][c]);
     EXPECT_NEAR(glm::dot(top->normal, w - top->point), 0.0, 1e-6) << "corner " << c;
   }
+  // A replay of the turned file gives the box's rotation next to its translation: the turn.
+  const Camera cam = parse_camera("eye=0.4,0.6,1.6 target=0,0,0 up=0,1,0 fov=45");
+  const glm::dvec3 p = cam.project({800, 600}, saved.part_bounds(box).center());
+  const std::string px = std::to_string(int(p.x)) + "," + std::to_string(int(p.y));
+  const CliResult rp = run("replay '" + out.string() + "' --part box --camera 'eye=0.4,0.6,1.6 target=0,0,0 up=0,1,0 "
+                           "fov=45' --path '" + px + " " + px + "'");
+  ASSERT_EQ(rp.status, 0) << rp.err;
+  const nlohmann::json jr = nlohmann::json::parse(rp.out);
+  const double sign = j["rotation"][3].get<double>() < 0.0 ? -1.0 : 1.0;
+  for (int k = 0; k < 4; ++k)
+    EXPECT_NEAR(jr["final"]["rotation"][k].get<double>(), sign * j["rotation"][k].get<double>(), 1e-12) << k;
   fs::remove_all(s.dir);
 }
 

@@ -12,6 +12,8 @@
 
 #include "geometry/exact.h"
 #include "geometry/raycast.h"
+#include "geometry/exact_reference.h"
+#include "tests/ramp_scene.h"
 
 namespace {
 
@@ -529,4 +531,53 @@ TEST(ViewerInput, KeepClearanceHoldsADraggedPartAtC) {
   ASSERT_EQ(status, 0) << out;
   const json j = json::parse(out);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(j["final"]["translation"][k].get<double>(), m->translation[k]) << k;
+}
+
+TEST(ViewerInput, TThenAClickTurnsTheSelectionFlushOntoTheFaceClicked) {
+  // The box of the ramp scene (tests/ramp_scene.h) lies on an edge of a 20-degree ramp: click it
+  // (selects it), T, click the ramp's top: it is turned 30 degrees flush onto the ramp and rests
+  // there (saved, by the independent reference within the file's rounding); Ctrl+Z undoes it.
+  REQUIRE_X_TOOLS();
+  TempDir dir("flush-turn");
+  ofs::testing::Ramp r = ofs::testing::ramp_scene();
+  const fs::path doc = dir.path / "ramp.gltf";
+  ofs::save_scene(r.scene, doc.string());
+  const ofs::Scene orig = ofs::load_scene(doc.string());
+  const char* camera = "eye=0.4,0.6,1.6 target=0,0,0 up=0,1,0 fov=45";
+  const ofs::Camera cam = ofs::parse_camera(camera);
+  const glm::dvec2 on_box = pixel_on_part(orig, "box", cam, orig.part_bounds(orig.part_index("box")).center());
+  const glm::dvec2 on_top = pixel_on_part(orig, "ramp", cam, ofs::testing::turn_z({-0.5, 0.0, 0.2}, 20.0));
+  std::ostringstream body;
+  body << "xdotool mousemove " << on_box.x << " " << on_box.y << "; sleep 0.3; xdotool click 1\n"
+       << "wait_for \"ofs-viewer: selected 'box'\"\n"
+       << "xdotool key t; wait_for 'ofs-viewer: turn '\n"
+       << "xdotool mousemove " << on_top.x << " " << on_top.y << "; sleep 0.3; xdotool click 1\n"
+       << "wait_for \"ofs-viewer: turned 'box'\"\n"
+       << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1; cp ramp.gltf turned.gltf\n"
+       << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo turn'\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
+       << "xdotool key ctrl+q\n";
+  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot flush-turn.png --camera '" +
+                                             camera + "'", body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  keep_screenshot(dir.path / "flush-turn.png");
+  EXPECT_NE(s.out.find("flush onto face"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("of 'ramp' (30 degrees)"), std::string::npos) << s.out;
+  const ofs::Scene turned = ofs::load_scene((dir.path / "turned.gltf").string());
+  const std::size_t box = turned.part_index("box"), ramp = turned.part_index("ramp");
+  EXPECT_LE(ofs::reference_depth(turned, box, turned.parts[box].translation, ramp), 1e-15);
+  double lowest = INFINITY;
+  for (std::size_t v = 0; v < turned.parts[box].mesh.vertices.size(); ++v)
+    lowest = std::min(lowest, glm::dot(r.up, turned.parts[box].world_vertex(v)));
+  EXPECT_NEAR(lowest, 0.0, 1e-12);  // on the ramp's top
+  // Four corners (the bottom face) on the top's plane: flush.
+  int on_plane = 0;
+  for (std::size_t v = 0; v < turned.parts[box].mesh.vertices.size(); ++v)
+    on_plane += std::abs(glm::dot(r.up, turned.parts[box].world_vertex(v))) <= 1e-12;
+  EXPECT_EQ(on_plane, 4);
+  // Undone and saved: the box as it was.
+  const ofs::Scene undone = ofs::load_scene(doc.string());
+  for (std::size_t v = 0; v < orig.parts[box].mesh.vertices.size(); ++v)
+    EXPECT_LE(glm::length(undone.parts[box].world_vertex(v) - orig.parts[box].world_vertex(v)), 1e-15) << v;
 }

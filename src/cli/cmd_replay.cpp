@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include "geometry/error.h"
@@ -48,6 +49,19 @@ std::vector<glm::dvec2> interpolate(const std::vector<glm::dvec2>& path, int ste
 }
 
 nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+// The rotation of a part's transform (its columns' scale removed) as a glTF quaternion x, y, z, w:
+// [0, 0, 0, 1] for a part never turned, the turn for one turned (R, E, T, ofs turn).
+nlohmann::json rotation_of(const glm::dmat4& m) {
+  glm::dmat3 r(m);
+  for (int k = 0; k < 3; ++k) {
+    const double len = glm::length(r[k]);
+    if (len > 0.0) r[k] /= len;
+  }
+  const glm::dquat q = glm::quat_cast(r);
+  const double s = q.w < 0.0 ? -1.0 : 1.0;  // w >= 0: one of the two equal quaternions
+  return {s * q.x, s * q.y, s * q.z, s * q.w};
+}
 
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
@@ -174,7 +188,8 @@ int run_replay(const std::vector<std::string>& argv) {
     }
   }
   out["steps"] = steps_json;
-  out["final"] = {{"translation", vec(session.delta())}, {"penetrating", last_penetrating}};
+  out["final"] = {{"translation", vec(session.delta())}, {"rotation", rotation_of(scene.parts[part].transform)},
+                  {"penetrating", last_penetrating}};
   if (auto save = args.get("--save")) {
     session.commit(scene);
     save_scene(scene, *save);

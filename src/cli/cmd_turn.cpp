@@ -82,7 +82,7 @@ int run_turn(const std::vector<std::string>& argv) {
 
 OFS_COMMAND("turn",
             "turn SCENE --part NAME --face F --onto PART:FACE [--save OUT] [--json FILE] [--tolerance LENGTH] "
-            "[--deflection LENGTH]   turns a part's face flush onto another part's face (exact, checked)",
+            "[--deflection LENGTH]",
             run_turn);
 
 }  // namespace ofs::cli

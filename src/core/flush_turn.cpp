@@ -26,6 +26,39 @@ glm::dquat rotation_between(const glm::dvec3& a, const glm::dvec3& b) {
   return glm::normalize(glm::dquat(1.0 + c, v.x, v.y, v.z));
 }
 
+std::uint32_t face_to_turn(const Scene& scene, std::size_t part, std::uint32_t onto) {
+  const auto target = face_plane(scene, onto);
+  if (!target) throw Error("turn: face " + std::to_string(onto) + " is degenerate (no plane)");
+  const Part& p = scene.parts.at(part);
+  std::uint32_t best = 0;
+  double most = -2.0, nearest = INFINITY;
+  for (std::uint32_t t = 0; t < p.mesh.triangles.size(); ++t) {
+    const auto plane = face_plane(scene, p.first_face + t);
+    if (!plane) continue;
+    const double anti = -glm::dot(plane->normal, target->normal);
+    double gap = INFINITY;
+    for (int k = 0; k < 3; ++k)
+      gap = std::min(gap, std::abs(glm::dot(target->normal, p.world_vertex(p.mesh.triangles[t][k]) - target->point)));
+    if (anti > most + 1e-9 || (anti > most - 1e-9 && gap < nearest)) most = std::max(most, anti), nearest = gap, best = t;
+  }
+  return best;
+}
+
+std::optional<std::uint32_t> resting_face(const Scene& scene, std::size_t part, double tolerance) {
+  std::vector<std::size_t> others;
+  for (std::size_t k = 0; k < scene.parts.size(); ++k)
+    if (k != part) others.push_back(k);
+  if (others.empty()) return std::nullopt;
+  ExactStatic statics(scene, others);
+  statics.set_tolerance(tolerance);
+  const Part& p = scene.parts.at(part);
+  const ClosestPoints c = closest_points(ExactMover(p), p.translation, statics);
+  const Bounds b = scene.part_bounds(part);
+  const double size = b.empty ? 1.0 : glm::length(b.max - b.min);
+  if (!(c.distance <= 1e-6 * size)) return std::nullopt;
+  return c.static_face;
+}
+
 namespace {
 
 std::string face_text(const Scene& s, std::uint32_t global) {

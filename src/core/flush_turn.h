@@ -5,6 +5,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -42,6 +43,15 @@ struct FlushTurn {
 // Cost: the exact structures of the scene (O(F log F)), one closest-points query, one time of
 // impact and one classification.
 FlushTurn flush_turn(const Scene& scene, std::size_t part, std::uint32_t face, std::uint32_t onto, double tolerance);
+
+// The face of part `part` to turn onto scene face `onto`: its triangle whose normal is most nearly
+// antiparallel to onto's (of those within 1e-9, the one nearest to onto's plane). Cost O(F).
+std::uint32_t face_to_turn(const Scene& scene, std::size_t part, std::uint32_t onto);
+
+// The scene face (of another part) that part `part` rests on: the other side of its closest
+// points to the rest of the scene; nothing when the nearest part is farther than 1e-6 of the
+// part's size (it rests on nothing). Cost: the exact structures and one closest-points query.
+std::optional<std::uint32_t> resting_face(const Scene& scene, std::size_t part, double tolerance);
 
 // The shortest-arc rotation taking unit vector a to unit vector b (a half turn about an axis
 // perpendicular to a when b = -a).

@@ -9,6 +9,8 @@
 
 #include "geometry/error.h"
 #include "geometry/scene_io.h"
+#include "src/core/flush_turn.h"
+#include "src/viewer/drag.h"
 #include "src/viewer/rotation.h"
 
 namespace ofs::viewer {
@@ -190,6 +192,49 @@ void rotate_selected(App& app, int axis, int sign) {
     say(app, std::string("rotated '") + p.name + "' 90 degrees " + (sign > 0 ? "+" : "-") + "about " + names[axis]);
   } catch (const Error& ex) {
     fail(app, std::string("rotate: ") + ex.what());
+  }
+}
+
+void begin_flush_turn(App& app) {
+  if (!app.has_scene || !app.selected) return fail(app, "turn: select a part first");
+  if (app.drag) return fail(app, "turn: finish the drag first");
+  app.turn_pending = !app.turn_pending;
+  if (!app.turn_pending) return say(app, "turn cancelled");
+  say(app, "turn '" + app.scene.parts[*app.selected].name +
+               "': click the face to turn it flush onto (or one of its own faces to put on what it rests on)");
+}
+
+void flush_turn_at(App& app, glm::dvec2 wp) {
+  app.turn_pending = false;
+  if (!app.has_scene || !app.selected) return fail(app, "turn: select a part first");
+  const std::size_t part = *app.selected;
+  const Part& p = app.scene.parts[part];
+  const auto hit = pick_face(app, wp);
+  if (!hit) return fail(app, "turn: the click meets no face; not turned");
+  try {
+    const double tol = tolerance_of(app);
+    std::uint32_t face = hit->triangle, onto = 0;
+    if (hit->part == part) {
+      const auto rest = resting_face(app.scene, part, tol);
+      if (!rest) return fail(app, "turn: '" + p.name + "' rests on nothing to turn its face onto; not turned");
+      onto = *rest;
+    } else {
+      onto = app.scene.parts[hit->part].first_face + hit->triangle;
+      face = face_to_turn(app.scene, part, onto);
+    }
+    const FlushTurn t = flush_turn(app.scene, part, face, onto, tol);
+    const FaceRef target = app.scene.face(onto);
+    Edit e{part, {p.translation, p.transform}, {t.translation, t.transform}, "turn", {}};
+    app.history.push(e);
+    apply_pose(app, part, e.after);
+    char angle[32];
+    std::snprintf(angle, sizeof angle, "%.4g", t.angle_deg);
+    say(app, "turned '" + p.name + "' face " + std::to_string(face) + " flush onto face " +
+                 std::to_string(target.triangle) + " of '" + app.scene.parts[target.part].name + "' (" + angle +
+                 " degrees) rotation " + std::to_string(t.rotation.x) + "," + std::to_string(t.rotation.y) + "," +
+                 std::to_string(t.rotation.z) + "," + std::to_string(t.rotation.w));
+  } catch (const Error& ex) {
+    fail(app, ex.what());
   }
 }
 

@@ -22,6 +22,12 @@ void redo(App& app);
 // R / Shift+R (axis 1, sign +-1) and E (the view axis rounded to a world axis) on the
 // selected part; refused with a message if the turned part would penetrate.
 void rotate_selected(App& app, int axis, int sign);
+// T: the next click (not a drag) turns the selected part flush (src/core/flush_turn.h) onto the
+// face clicked, with its most nearly opposite face; a click on the selected part itself turns
+// the clicked face flush onto the face the part rests on. Refused with one line when it would
+// interpenetrate; undoable. Esc or T again cancels.
+void begin_flush_turn(App& app);
+void flush_turn_at(App& app, glm::dvec2 window_pixel);
 // F: frames the selection (or everything) in the view under the cursor (or every view).
 void frame_selection(App& app);
 void set_technique(App& app, const Technique& t);

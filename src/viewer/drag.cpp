@@ -125,18 +125,23 @@ ShowDragPose::~ShowDragPose() {
     app.scene.parts[app.drag->riders[k]].translation = saved_riders[k];
 }
 
-std::optional<std::size_t> pick_part(const App& app, glm::dvec2 wp) {
+std::optional<PickedFace> pick_face(const App& app, glm::dvec2 wp) {
   if (!app.has_scene) return std::nullopt;
   const int vi = view_at(app.layout, wp);
   if (vi < 0) return std::nullopt;
   const View& v = app.layout.views[vi];
   const Camera cam = view_camera(v, app.scene);
   const Ray ray = cam.ray(v.viewport(), view_pixel(v.rect, wp) + glm::dvec2(0.5));
-  std::optional<std::size_t> best;
+  std::optional<PickedFace> best;
   double bd = INFINITY;
   for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
-    if (auto h = raycast_part(app.scene, i, ray); h && h->distance < bd) bd = h->distance, best = i;
+    if (auto h = raycast_part(app.scene, i, ray); h && h->distance < bd) bd = h->distance, best = PickedFace{i, h->triangle};
   return best;
+}
+
+std::optional<std::size_t> pick_part(const App& app, glm::dvec2 wp) {
+  if (auto f = pick_face(app, wp)) return f->part;
+  return std::nullopt;
 }
 
 bool press(App& app, glm::dvec2 wp) {

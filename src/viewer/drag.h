@@ -11,6 +11,12 @@ namespace ofs::viewer {
 
 // The part under window pixel p in the view it lies in (nearest ray hit), or nothing.
 std::optional<std::size_t> pick_part(const App& app, glm::dvec2 window_pixel);
+// The same with the triangle (index in that part) the ray meets first.
+struct PickedFace {
+  std::size_t part;
+  std::uint32_t triangle;
+};
+std::optional<PickedFace> pick_face(const App& app, glm::dvec2 window_pixel);
 // Left press at window pixel p: selects the part under it (or clears the selection) and
 // begins a drag on it; with the axis technique a press on a handle of the selected part
 // begins a handle drag. Returns whether a drag began. Errors (framebuffer collision not

@@ -39,6 +39,8 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
     const bool alt = mods & GLFW_MOD_ALT, shift = mods & GLFW_MOD_SHIFT;
     if (button == GLFW_MOUSE_BUTTON_MIDDLE || (button == GLFW_MOUSE_BUTTON_LEFT && alt)) {
       app.camera_drag = {view_at(app.layout, app.cursor), button == GLFW_MOUSE_BUTTON_MIDDLE && shift, app.cursor};
+    } else if (button == GLFW_MOUSE_BUTTON_LEFT && app.turn_pending) {
+      flush_turn_at(app, app.cursor);
     } else if (button == GLFW_MOUSE_BUTTON_LEFT) {
       if (press(app, app.cursor)) app.timings.grabbed(t0, app.scene.parts[app.drag->part].name);
     }
@@ -169,12 +171,17 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
       app.group = !app.group;
       return say(app, std::string("ride-along ") + (app.group ? "on" : "off"));
     case GLFW_KEY_R: return rotate_selected(app, 1, shift ? -1 : 1);
+    case GLFW_KEY_T: return begin_flush_turn(app);
     case GLFW_KEY_E: {
       const int vi = view_at(app.layout, app.cursor);
       const View& v = app.layout.views[vi >= 0 ? vi : app.layout.single];
       return rotate_selected(app, nearest_axis(v.camera.target - v.camera.eye), shift ? -1 : 1);
     }
-    case GLFW_KEY_ESCAPE: app.selected.reset(); app.dirty_views = true; return;
+    case GLFW_KEY_ESCAPE:
+      if (app.turn_pending) return app.turn_pending = false, say(app, "turn cancelled");
+      app.selected.reset();
+      app.dirty_views = true;
+      return;
     default: return;
   }
 }

@@ -134,6 +134,7 @@ void main_panel(App& app) {
     if (ImGui::Button("Rotate +Y [R]")) rotate_selected(app, 1, 1);
     ImGui::SameLine();
     if (ImGui::Button("-Y [Shift+R]")) rotate_selected(app, 1, -1);
+    if (ImGui::Button(app.turn_pending ? "Flush: click a face... [T]" : "Flush onto a face [T]")) begin_flush_turn(app);
   } else {
     ImGui::TextDisabled("click a part to select it");
   }
