@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "geometry/camera.h"
+#include "geometry/mate.h"
 
 namespace ofs {
 
@@ -71,6 +72,7 @@ struct Scene {
   std::vector<Part> parts;
   std::vector<Camera> cameras;   // the first is the default view
   std::vector<std::string> notes;  // ignored extensions, degenerate triangles, renamed nodes ...
+  std::vector<Mate> mates;         // recorded by drags (geometry/mate.h), saved as node extras
   // How far the stored coordinates can be trusted, for the default contact tolerance
   // (geometry/tolerance.h). Loaders set these; built-in scenes are exact (neither set).
   bool float32_data = false;  // some part's positions were read as float32 (glTF, STL, text files)

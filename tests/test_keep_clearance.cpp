@@ -163,7 +163,9 @@ TEST(KeepClearance, RidesAtCAboveTheFloorThenAboveTheStep) {
       }
       // Where it ends on the floor it was stopped C from S's face (the mouse went on over s1).
       const V t = s.parts[T].translation + run.final_translation;
-      if (s.face(*run.steps.back().surface_face).part == floor) EXPECT_NEAR(distance(s, T, t, S), c, slack);
+      if (s.face(*run.steps.back().surface_face).part == floor) {
+        EXPECT_NEAR(distance(s, T, t, S), c, slack);
+      }
     }
   }
   EXPECT_GT(landed, 0);  // some views put it on s1

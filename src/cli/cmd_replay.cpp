@@ -63,14 +63,22 @@ nlohmann::json rotation_of(const glm::dmat4& m) {
   return {s * q.x, s * q.y, s * q.z, s * q.w};
 }
 
+nlohmann::json mate_json(const std::optional<Mate>& m) {
+  if (!m) return nullptr;
+  nlohmann::json j = {{"kind", to_string(m->kind)}, {"part", m->part}, {"other", m->other},
+                      {"axis", vec(m->axis)}, {"point", vec(m->point)}, {"clearance", m->clearance}};
+  if (m->kind == MateKind::Planar) j["faces"] = {m->part_face, m->other_face};
+  return j;
+}
+
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
-                   "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance"},
+                   "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance", "--mates"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
       "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT] [--tolerance L] "
-      "[--deflection L] [--group on|off] [--keep-clearance C]";
+      "[--deflection L] [--group on|off] [--keep-clearance C] [--mates on|off]";
   args.expect_positional(1, usage);
   if (!args.get("--part")) throw Error("--part NAME is required");
   if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
@@ -82,6 +90,10 @@ int run_replay(const std::vector<std::string>& argv) {
     options.group = *g == "on";
     if (options.group && options.collision != CollisionCheck::Exact)
       throw Error("--group on needs --collision exact (the framebuffer check sees one part)");
+  }
+  if (auto m = args.get("--mates")) {
+    if (*m != "on" && *m != "off") throw Error("--mates: '" + *m + "' is not on or off");
+    options.mates = *m == "on";
   }
   if (auto c = parse_length_option("--keep-clearance", args.get("--keep-clearance"))) {
     options.keep_clearance = *c;
@@ -189,7 +201,8 @@ int run_replay(const std::vector<std::string>& argv) {
   }
   out["steps"] = steps_json;
   out["final"] = {{"translation", vec(session.delta())}, {"rotation", rotation_of(scene.parts[part].transform)},
-                  {"penetrating", last_penetrating}};
+                  {"penetrating", last_penetrating}, {"mate", mate_json(session.mate())},
+                  {"mate_at_press", mate_json(session.mate_at_press())}, {"mate_released", session.mate_released()}};
   if (auto save = args.get("--save")) {
     session.commit(scene);
     save_scene(scene, *save);
@@ -209,7 +222,8 @@ int run_replay(const std::vector<std::string>& argv) {
 OFS_COMMAND("replay",
             "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
             "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
-            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off] [--keep-clearance LENGTH]",
+            "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off] [--keep-clearance LENGTH] "
+            "[--mates on|off]",
             run_replay);
 
 }  // namespace ofs::cli

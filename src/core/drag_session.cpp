@@ -1,6 +1,7 @@
 // One drag: the paper's sections 4-5 step by step, with the exact core deciding the pose.
 #include "src/core/drag_session.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -105,6 +106,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // Float linear depth of the two passes agrees to a few ulps on a shared surface; a tie
   // within this tolerance keeps the current surface.
   tie_tolerance_ = 1e-5 * std::max(camera_.eye_depth(grab_press_), 1e-6);
+  apply_mate_at_press();
   begin_ms_ = ms_since(t0);
 }
 
@@ -125,8 +127,13 @@ std::vector<std::size_t> DragSession::engaged_at(const glm::dvec3& t) const {
 }
 
 void DragSession::commit(Scene& scene) const {
+  const std::optional<Mate> ends_in = mate();  // read before the pose is written (the scene may be scene_)
   for (std::size_t r : riders_) scene.parts[r].translation = rider_translation(r);
   scene.parts[part_].translation = translation_;
+  const std::string name = scene.parts[part_].name;
+  auto& mates = scene.mates;
+  mates.erase(std::remove_if(mates.begin(), mates.end(), [&](const Mate& m) { return m.part == name; }), mates.end());
+  if (ends_in) mates.push_back(*ends_in);
 }
 
 glm::dvec3 DragSession::rider_translation(std::size_t r) const { return rider_at(r, translation_); }
@@ -215,6 +222,14 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   DragStep step;
   switch (options_.technique.kind) {
     case TechniqueKind::Ofs:
+      if (hold_by_mate(ray)) {
+        // Held by its mate (a pocket) until the cursor pulls it out.
+        step.translation = translation_;
+        step.mode = StepMode::Surface;
+        step.surface_face = current_face_;
+        step.moves = "mate held";
+        break;
+      }
       step = options_.keep_clearance > 0.0 ? step_keep_clearance(ray, pixel, tm) : step_ofs(ray, pixel, tm);
       break;
     case TechniqueKind::Visible: step = step_visible(ray, pixel, tm); break;
@@ -435,6 +450,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     }
   }
   if (!pinned_now) pin_memo_.reset();
+  pinned_last_ = pinned_now;
   if (!lines.empty()) {
     // The channel's line: the one the contact normals agree on, else the last slide's motion.
     std::vector<glm::dvec3> candidates;

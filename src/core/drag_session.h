@@ -50,6 +50,12 @@ struct DragOptions {
   // surface and along what it meets, and stops where it would have popped. The OFS technique
   // with the exact check only. 0: contact, the normal behaviour.
   double keep_clearance = 0.0;
+  // Mates (geometry/mate.h, src/core/drag_mates.cpp): the scene's mate of the part constrains
+  // this drag to the mate's freedom until the cursor is tuning::kBreakawayPx from the
+  // constrained pose (axial: along the fit's line; pocket: held), which releases it. false: the
+  // scene's mates are ignored (the viewer's M, `--mates off`). Either way commit() records the
+  // mate the drag ends in.
+  bool mates = true;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -109,9 +115,18 @@ class DragSession {
   double begin_ms() const { return begin_ms_; }
   double tolerance() const { return tolerance_; }
   const std::vector<StoredPair>& stored_pairs() const { return stored_; }
-  // Writes the session's pose into the scene (the release), the riders' too. A session that is
-  // never committed leaves the scene as it was (a cancelled drag).
+  // Writes the session's pose into the scene (the release), the riders' too, and the part's
+  // mate: its old mates are dropped (it moved), the one it ends in (mate()) is recorded. A
+  // session that is never committed leaves the scene as it was (a cancelled drag).
   void commit(Scene& scene) const;
+  // The mate the part is in at its pose now, from the drag's exact contact: axial when a fit's
+  // channel holds it (the line, the part it is in, the gap), pocket when it is pinned, planar
+  // when it rests face on face on its movement surface; nothing otherwise.
+  std::optional<Mate> mate() const;
+  // The scene's mate this drag began constrained by (DragOptions::mates), and whether the
+  // cursor pulled the part out of it.
+  const std::optional<Mate>& mate_at_press() const { return mate_at_press_; }
+  bool mate_released() const { return mate_released_; }
 
  private:
   Ray ray_at(glm::dvec2 pixel) const;
@@ -240,6 +255,11 @@ class DragSession {
     glm::dvec3 push;  // the unit direction it was pushed in
   };
   std::optional<PinMemo> pin_memo_;
+  bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
+  std::optional<Mate> mate_at_press_;
+  bool mate_released_ = false;
+  void apply_mate_at_press();
+  bool hold_by_mate(const Ray& ray);
 };
 
 }  // namespace ofs
