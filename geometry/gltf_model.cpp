@@ -38,6 +38,7 @@ class Converter {
   void add_primitive(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh);
   void use_double_positions(const tinygltf::Primitive& p, const std::string& who, Mesh& mesh, std::size_t base);
   void add_camera(int node, const glm::dmat4& world);
+  void read_mates(const tinygltf::Node& n, const std::string& part, const std::string& who);
   glm::dmat4 local(int node) const;
 
   const std::string& path_;
@@ -50,6 +51,57 @@ class Converter {
   std::vector<glm::dmat4> camera_world_;
   std::vector<int> camera_node_;
 };
+
+// The node's mates (extras.ofs_mates, as geometry/gltf_save.cpp writes them), checked: a
+// malformed entry fails the load with one line naming the node and the field.
+void Converter::read_mates(const tinygltf::Node& n, const std::string& part, const std::string& who) {
+  if (!n.extras.IsObject() || !n.extras.Has("ofs_mates")) return;
+  const tinygltf::Value& list = n.extras.Get("ofs_mates");
+  if (!list.IsArray()) fail(who + ": extras.ofs_mates is not an array");
+  for (std::size_t i = 0; i < list.ArrayLen(); ++i) {
+    const tinygltf::Value& e = list.Get(static_cast<int>(i));
+    const std::string w = who + ": extras.ofs_mates[" + std::to_string(i) + "]";
+    if (!e.IsObject()) fail(w + " is not an object");
+    auto text = [&](const char* key) {
+      if (!e.Has(key) || !e.Get(key).IsString()) fail(w + "." + key + " is not a string");
+      return e.Get(key).Get<std::string>();
+    };
+    auto number = [&](const tinygltf::Value& v, const std::string& what) {
+      if (!v.IsNumber()) fail(w + "." + what + " is not a number");
+      const double d = v.GetNumberAsDouble();
+      if (!std::isfinite(d)) fail(w + "." + what + " is not finite");
+      return d;
+    };
+    auto vec3 = [&](const char* key) {
+      if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() != 3) fail(w + "." + key + " is not 3 numbers");
+      const tinygltf::Value& a = e.Get(key);
+      return glm::dvec3(number(a.Get(0), key), number(a.Get(1), key), number(a.Get(2), key));
+    };
+    Mate m;
+    m.part = part;
+    const std::string kind = text("kind");
+    if (kind == "axial") m.kind = MateKind::Axial;
+    else if (kind == "planar") m.kind = MateKind::Planar;
+    else if (kind == "pocket") m.kind = MateKind::Pocket;
+    else fail(w + ".kind '" + kind + "' is not axial, planar or pocket");
+    m.other = text("other");
+    m.axis = vec3("axis");
+    m.point = vec3("point");
+    if (!e.Has("clearance")) fail(w + ".clearance is missing");
+    m.clearance = number(e.Get("clearance"), "clearance");
+    if (m.kind == MateKind::Planar) {
+      if (!e.Has("faces") || !e.Get("faces").IsArray() || e.Get("faces").ArrayLen() != 2)
+        fail(w + ".faces is not 2 face indices");
+      const double a = number(e.Get("faces").Get(0), "faces"), b = number(e.Get("faces").Get(1), "faces");
+      if (!(a >= 0 && b >= 0 && a == std::floor(a) && b == std::floor(b) && a < 4294967296.0 && b < 4294967296.0))
+        fail(w + ".faces is not 2 face indices");
+      m.part_face = static_cast<std::uint32_t>(a), m.other_face = static_cast<std::uint32_t>(b);
+    }
+    if (m.kind != MateKind::Pocket && !(std::abs(glm::length(m.axis) - 1.0) <= 1e-9))
+      fail(w + ".axis is not a unit vector");
+    scene_.mates.push_back(m);
+  }
+}
 
 // The triangle count a mesh will produce, from the accessors' counts alone (ranges are checked
 // later, when it is converted).
@@ -300,6 +352,7 @@ void Converter::run() {
     }
     if (targets) scene_.notes.push_back(label + ": morph targets ignored (base shape used)");
     if (n.skin >= 0) scene_.notes.push_back(label + ": skin ignored (mesh used as stored)");
+    read_mates(n, part.name, label);
     scene_.parts.push_back(std::move(part));
   }
   if (skipped_points_ + skipped_lines_ > 0)

@@ -168,6 +168,27 @@ void write_local(ojson& node, const glm::dmat4& m, bool animated, const std::str
 
 // The original document `c` (read from scene.source) with the moved and turned nodes edited;
 // see gltf_save.h.
+// The mates of part `name` (geometry/mate.h) as the node's extras.ofs_mates: kind, other, axis,
+// point, clearance, and for a planar mate its two faces. None: the key is removed (and extras,
+// if nothing else is in it), so that a mate released by a drag leaves the file.
+void put_mates(ojson& node, const Scene& scene, const std::string& name) {
+  ojson list = ojson::array();
+  for (std::size_t i : mates_of(scene.mates, name)) {
+    const Mate& m = scene.mates[i];
+    ojson e = {{"kind", to_string(m.kind)}, {"other", m.other}, {"axis", {m.axis.x, m.axis.y, m.axis.z}},
+               {"point", {m.point.x, m.point.y, m.point.z}}, {"clearance", m.clearance}};
+    if (m.kind == MateKind::Planar) e["faces"] = {m.part_face, m.other_face};
+    list.push_back(e);
+  }
+  if (!list.empty()) {
+    if (!node.contains("extras") || !node["extras"].is_object()) node["extras"] = ojson::object();
+    node["extras"]["ofs_mates"] = list;
+  } else if (node.contains("extras") && node["extras"].is_object() && node["extras"].contains("ofs_mates")) {
+    node["extras"].erase("ofs_mates");
+    if (node["extras"].empty()) node.erase("extras");
+  }
+}
+
 std::string edit_original(const Scene& scene, const GltfContainer& c, const std::string& out, bool out_glb) {
   const std::string& src = scene.source;
   ojson doc;
@@ -285,6 +306,8 @@ std::string edit_original(const Scene& scene, const GltfContainer& c, const std:
   for (std::size_t k = 0; k < scene.parts.size(); ++k)
     if (!reached[scene.parts[k].gltf_node])
       throw Error(src + ": node " + std::to_string(scene.parts[k].gltf_node) + " is on a cycle of the hierarchy");
+  for (std::size_t i = 0; i < nn; ++i)
+    if (part_of[i] >= 0) put_mates(nodes[i], scene, scene.parts[part_of[i]].name);
 
   // Buffers and images; see gltf_save.h for the rules.
   std::error_code ec;
@@ -349,6 +372,7 @@ std::string fresh_document(const Scene& scene, bool out_glb) {
   for (const Part& p : scene.parts) {
     ojson node;
     node["name"] = p.name;
+    put_mates(node, scene, p.name);
     if (p.transform == glm::dmat4(1.0)) {
       if (p.translation != glm::dvec3(0.0)) node["translation"] = {p.translation.x, p.translation.y, p.translation.z};
     } else {

@@ -54,6 +54,13 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     p.info = compute_mesh_info(p.mesh);
   }
   scene.make_names_unique();
+  // A mate naming a part the file does not have (renamed, removed by hand) is dropped, said so.
+  std::vector<Mate> kept;
+  for (const Mate& m : scene.mates) {
+    if (scene.find_part(m.part) && scene.find_part(m.other) && m.part != m.other) kept.push_back(m);
+    else scene.notes.push_back("mate of '" + m.part + "' with '" + m.other + "' dropped: no such pair of parts");
+  }
+  scene.mates = std::move(kept);
   for (const Part& p : scene.parts)
     if (p.info.degenerate_triangles > 0)
       scene.notes.push_back("part '" + p.name + "': " + std::to_string(p.info.degenerate_triangles) +

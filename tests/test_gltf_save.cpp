@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gltf_validator.h"
 #include "shell.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/error.h"
@@ -113,21 +114,11 @@ void expect_shifted(const Bounds& before, const Bounds& after, const glm::dvec3&
 
 using ofs::testing::capture;
 
-bool validator_installed() {
-  return std::system("command -v node >/dev/null 2>&1") == 0 &&
-         fs::exists(fs::path(OFS_SOURCE_DIR) / "tools/node_modules/gltf-validator/package.json");
-}
-
-// The Khronos validator through tools/validate-gltf.js: "" when the file has 0 errors, else why.
+// The validator (tests/gltf_validator.h), saying when it is not installed.
 std::string validator_problem(const fs::path& file) {
-  if (!validator_installed()) {
+  if (!ofs::testing::validator_installed())
     std::cout << "[ NOTE ] glTF-Validator not installed (npm install --prefix tools); " << file << " not validated\n";
-    return "";
-  }
-  const auto [out, status] =
-      capture("node '" + std::string(OFS_SOURCE_DIR) + "/tools/validate-gltf.js' '" + file.string() + "' 2>&1");
-  if (status == 0 && out.rfind("errors 0 ", 0) == 0) return "";
-  return out.empty() ? "validator exit " + std::to_string(status) : out;
+  return ofs::testing::validator_problem(file);
 }
 
 // A quarter turn of part i about the world Y axis through its bounds centre, as the viewer's

@@ -25,6 +25,7 @@
 #include <stb/stb_image.h>
 
 #include "geometry/camera.h"
+#include "gltf_validator.h"
 #include "shell.h"
 #include "geometry/scene_io.h"
 
@@ -190,17 +191,8 @@ inline json node_named(const fs::path& gltf, const std::string& name) {
   return nullptr;
 }
 
-// The Khronos validator through tools/validate-gltf.js: "" when the file has 0 errors, else why.
-inline std::string validator_problem(const fs::path& file) {
-  const auto [out, status] =
-      capture("node '" + std::string(OFS_SOURCE_DIR) + "/tools/validate-gltf.js' '" + file.string() + "' 2>&1");
-  if (status == 0 && out.rfind("errors 0 ", 0) == 0) return "";
-  return out.empty() ? "validator exit " + std::to_string(status) : out;
-}
-
-inline bool validator_installed() {
-  return have("node") && fs::exists(fs::path(OFS_SOURCE_DIR) / "tools/node_modules/gltf-validator/package.json");
-}
+using ofs::testing::validator_installed;  // tests/gltf_validator.h
+using ofs::testing::validator_problem;
 
 // With OFS_VIEWER_TEST_SHOTS=DIR set, copies a screenshot there (to look at, or for the README).
 inline void keep_screenshot(const fs::path& png) {

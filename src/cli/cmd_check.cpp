@@ -1,8 +1,9 @@
 // ofs check SCENE [--json] [--tolerance L]: the interference report (geometry/interference.h).
 // Exit status: 0 when no pair interferes, 1 when some pair does, 2 on errors.
 // JSON schema: {"scene": S, "tolerance": L, "parts": N, "interferences": [{"a", "b", "depth",
-// "point": [x,y,z], "face_a", "face_b"}], "contacts": [{"a", "b", "point", "face_a", "face_b"}]}
-// (a and b are part names).
+// "point": [x,y,z], "face_a", "face_b"}], "contacts": [{"a", "b", "point", "face_a", "face_b"}],
+// "mates": [{"kind", "part", "other", "axis", "point", "clearance"}]} (a and b are part names;
+// mates: the file's, geometry/mate.h).
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -50,6 +51,11 @@ int run_check(const std::vector<std::string>& argv) {
     for (const PairReport& r : rep.interferences) j["interferences"].push_back(pair(r, true));
     j["contacts"] = nlohmann::ordered_json::array();
     for (const PairReport& r : rep.contacts) j["contacts"].push_back(pair(r, false));
+    j["mates"] = nlohmann::ordered_json::array();
+    for (const Mate& m : scene.mates)
+      j["mates"].push_back({{"kind", to_string(m.kind)}, {"part", m.part}, {"other", m.other},
+                            {"axis", {m.axis.x, m.axis.y, m.axis.z}}, {"point", {m.point.x, m.point.y, m.point.z}},
+                            {"clearance", m.clearance}});
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << args.positional()[0] << ": " << scene.parts.size() << " parts, contact tolerance " << tol << " m\n";
@@ -58,7 +64,12 @@ int run_check(const std::vector<std::string>& argv) {
                 << text(r.point) << " (faces " << r.face_a << ", " << r.face_b << ")\n";
     for (const PairReport& r : rep.contacts)
       std::cout << "  contact: '" << name(r.a) << "' and '" << name(r.b) << "' at " << text(r.point) << "\n";
-    std::cout << rep.interferences.size() << " interfering pairs, " << rep.contacts.size() << " pairs in contact\n";
+    for (const Mate& m : scene.mates)
+      std::cout << "  mate: '" << m.part << "' " << to_string(m.kind) << " with '" << m.other << "'"
+                << (m.kind == MateKind::Pocket ? " at " + text(m.point) : (m.kind == MateKind::Axial ? ", axis " : ", normal ") + text(m.axis))
+                << ", clearance " << m.clearance << " m\n";
+    std::cout << rep.interferences.size() << " interfering pairs, " << rep.contacts.size() << " pairs in contact, "
+              << scene.mates.size() << " mates\n";
   }
   return rep.interferences.empty() ? 0 : 1;
 }
