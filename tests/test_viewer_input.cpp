@@ -14,6 +14,7 @@
 #include "geometry/raycast.h"
 #include "geometry/exact_reference.h"
 #include "tests/ramp_scene.h"
+#include "src/core/scenarios.h"
 
 namespace {
 
@@ -580,4 +581,49 @@ TEST(ViewerInput, TThenAClickTurnsTheSelectionFlushOntoTheFaceClicked) {
   const ofs::Scene undone = ofs::load_scene(doc.string());
   for (std::size_t v = 0; v < orig.parts[box].mesh.vertices.size(); ++v)
     EXPECT_LE(glm::length(undone.parts[box].world_vertex(v) - orig.parts[box].world_vertex(v)), 1e-15) << v;
+}
+
+TEST(ViewerInput, ABoltDraggedIntoItsHoleRecordsAnAxialMateThatIsSaved) {
+  // The loose bolt brought over its hole and down into it from 35 degrees off the axis: the
+  // viewer's line names the mate, the saved file holds it (node extras.ofs_mates), and undo
+  // takes it back.
+  REQUIRE_X_TOOLS();
+  TempDir dir("mates");
+  const fs::path doc = dir.path / "bolt.gltf", first = dir.path / "orig.gltf";
+  const ofs::Scene orig = export_builtin("bolt-plate-loose", first, doc);
+  ASSERT_FALSE(orig.parts.empty());
+  const ofs::Scenario* sc = nullptr;
+  for (const ofs::Scenario& s : ofs::paper_scenarios())
+    if (s.name == "bolt-35deg") sc = &s;
+  ASSERT_TRUE(sc);
+  const ofs::Camera cam = sc->camera(orig);
+  const std::vector<glm::dvec2> px = ofs::scenario_pixels(*sc, orig, cam, kVp);
+  ASSERT_EQ(px.size(), 3u);
+  std::ostringstream body;
+  body << "xdotool mousemove " << px[0].x << " " << px[0].y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n";
+  for (std::size_t k = 1; k < px.size(); ++k)
+    for (int i = 1; i <= 20; ++i) {
+      const glm::dvec2 p = glm::round(px[k - 1] + (px[k] - px[k - 1]) * (i / 20.0));
+      body << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.04\n";
+    }
+  body << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+       << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1; cp bolt.gltf mated.gltf\n"
+       << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo move'\n"
+       << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
+       << "xdotool key ctrl+q\n";
+  const std::string camera = "eye=" + vec(cam.eye) + " target=" + vec(cam.target) + " up=" + vec(cam.up) + " fov=" +
+                             std::to_string(cam.fov_deg);
+  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot mate.png --camera '" +
+                                             camera + "'", body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  keep_screenshot(dir.path / "mate.png");
+  EXPECT_NE(s.out.find("mate axial with 'plate'"), std::string::npos) << s.out;
+  const ofs::Scene mated = ofs::load_scene((dir.path / "mated.gltf").string());
+  ASSERT_EQ(mated.mates.size(), 1u);
+  EXPECT_EQ(mated.mates[0].kind, ofs::MateKind::Axial);
+  EXPECT_EQ(mated.mates[0].part, "bolt");
+  EXPECT_EQ(mated.mates[0].other, "plate");
+  EXPECT_EQ(validator_problem(dir.path / "mated.gltf"), "");
+  EXPECT_TRUE(ofs::load_scene(doc.string()).mates.empty());  // undone and saved: no mate
 }

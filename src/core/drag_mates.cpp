@@ -58,6 +58,13 @@ std::optional<Mate> DragSession::mate() const {
     return m;
   }
   if (pinned_last_) {
+    // A pocket is one part's: pinned by three or more contacts all of one other part (a bolt
+    // seated in a blind hole); a part stopped among several (a tray against a cabinet on a
+    // table) is not mated.
+    std::size_t touching = 0;
+    for (const PartContact& pc : part_contacts(*exact_mover_, translation_, *exact_static_))
+      if (pc.relation != Relation::Separate) ++touching, m.other = scene_.parts[pc.scene_part].name;
+    if (touching != 1) return std::nullopt;
     m.kind = MateKind::Pocket;
     m.point = centre;
     return m;

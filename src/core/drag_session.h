@@ -120,8 +120,9 @@ class DragSession {
   // session that is never committed leaves the scene as it was (a cancelled drag).
   void commit(Scene& scene) const;
   // The mate the part is in at its pose now, from the drag's exact contact: axial when a fit's
-  // channel holds it (the line, the part it is in, the gap), pocket when it is pinned, planar
-  // when it rests face on face on its movement surface; nothing otherwise.
+  // channel holds it (the line, the part it is in, the gap), pocket when it is pinned by one
+  // other part's contacts alone, planar when it rests face on face on its movement surface;
+  // nothing otherwise.
   std::optional<Mate> mate() const;
   // The scene's mate this drag began constrained by (DragOptions::mates), and whether the
   // cursor pulled the part out of it.

@@ -161,6 +161,7 @@ void undo(App& app) {
   if (!e) return say(app, "nothing to undo");
   apply_pose(app, e->part, e->before);
   for (const PartMove& m : e->riders) apply_pose(app, m.part, m.before);
+  if (e->mates.changed) app.scene.mates = e->mates.before;
   say(app, "undo " + e->label + " '" + app.scene.parts[e->part].name + "' translation " +
                vec_text(e->before.translation) + riders_text(*e));
 }
@@ -171,6 +172,7 @@ void redo(App& app) {
   if (!e) return say(app, "nothing to redo");
   apply_pose(app, e->part, e->after);
   for (const PartMove& m : e->riders) apply_pose(app, m.part, m.after);
+  if (e->mates.changed) app.scene.mates = e->mates.after;
   say(app, "redo " + e->label + " '" + app.scene.parts[e->part].name + "' translation " +
                vec_text(e->after.translation) + riders_text(*e));
 }
@@ -186,7 +188,7 @@ void rotate_selected(App& app, int axis, int sign) {
     if (penetrates_with(app.scene, part, m))
       return fail(app, std::string("rotate: '") + p.name + "' turned about " + names[axis] +
                            " would penetrate its neighbours; not turned");
-    Edit e{part, {p.translation, p.transform}, {p.translation, m}, "rotate", {}};
+    Edit e{part, {p.translation, p.transform}, {p.translation, m}, "rotate", {}, {}};
     app.history.push(e);
     apply_pose(app, part, e.after);
     say(app, std::string("rotated '") + p.name + "' 90 degrees " + (sign > 0 ? "+" : "-") + "about " + names[axis]);
@@ -224,7 +226,7 @@ void flush_turn_at(App& app, glm::dvec2 wp) {
     }
     const FlushTurn t = flush_turn(app.scene, part, face, onto, tol);
     const FaceRef target = app.scene.face(onto);
-    Edit e{part, {p.translation, p.transform}, {t.translation, t.transform}, "turn", {}};
+    Edit e{part, {p.translation, p.transform}, {t.translation, t.transform}, "turn", {}, {}};
     app.history.push(e);
     apply_pose(app, part, e.after);
     char angle[32];

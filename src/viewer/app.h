@@ -88,7 +88,8 @@ struct App {
   // Stop at clearance C (the panel's field, --keep-clearance): OFS drags with the exact check keep
   // this distance from every other part (DragOptions::keep_clearance); 0: contact.
   double keep_clearance = 0.0;
-  bool turn_pending = false;  // key T: the next click picks the face to turn the selection flush onto
+  bool turn_pending = false;
+  bool mates = true;  // key M: a mated part's drag keeps to its mate (DragOptions::mates)  // key T: the next click picks the face to turn the selection flush onto
   // The contact tolerance (geometry/tolerance.h): nothing = the scene's default (the panel's
   // "auto"), else the length set by --tolerance or the panel's field.
   std::optional<double> tolerance;

@@ -195,6 +195,7 @@ bool press(App& app, glm::dvec2 wp) {
   d.start = {app.scene.parts[*part].translation, app.scene.parts[*part].transform};
   d.translation = d.start.translation;
   d.options.technique = drag_technique(app);
+  d.options.mates = app.mates;
   if (d.options.technique.kind == TechniqueKind::Ofs && d.options.collision == CollisionCheck::Exact)
     d.options.keep_clearance = app.keep_clearance;
   d.path = {p};
@@ -313,8 +314,17 @@ void release(App& app) {
     fail(app, "the last pose penetrated; the part stays at its last free pose");
   }
   if (final_t == d.start.translation) return;
+  // The mate the drag ends in (read before the pose is written), replacing the part's old ones.
+  std::optional<Mate> ends_in;
+  if (d.session && d.session->part_translation() == final_t) ends_in = d.session->mate();
   const Part& p = app.scene.parts[d.part];
-  Edit e{d.part, d.start, {final_t, p.transform}, "move", {}};
+  Edit e{d.part, d.start, {final_t, p.transform}, "move", {}, {}};
+  e.mates.changed = true;
+  e.mates.before = app.scene.mates;
+  auto& mates = app.scene.mates;
+  mates.erase(std::remove_if(mates.begin(), mates.end(), [&](const Mate& m) { return m.part == p.name; }), mates.end());
+  if (ends_in) mates.push_back(*ends_in);
+  e.mates.after = mates;
   for (std::size_t k = 0; k < d.riders.size(); ++k) {
     Part& r = app.scene.parts[d.riders[k]];
     const glm::dvec3 to = d.rider_start[k] + (final_t - d.start.translation);
@@ -335,7 +345,9 @@ void release(App& app) {
                "\" path \"" + path.str() + "\" replayable " + (d.replayable ? "yes" : "no") + " translation " + t +
                (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode
                + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)")
-               + (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : ""));
+               + (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : "")
+               + (ends_in ? std::string(" mate ") + to_string(ends_in->kind) + " with '" + ends_in->other + "'" : "")
+               + (d.session && d.session->mate_released() ? " (its mate released)" : ""));
 }
 
 void cancel(App& app) {

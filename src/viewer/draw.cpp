@@ -91,6 +91,35 @@ void draw_views(App& app) {
         bg->AddCircleFilled(qa, 3.0f, IM_COL32(20, 120, 220, 255));
       }
     }
+    if (!app.drag && app.selected) {
+      // The selection's mates: an axial mate's line, a planar mate's patch, a pocket's ring.
+      const Camera c = view_camera(v, app.scene);
+      const Part& sp = app.scene.parts[*app.selected];
+      const Bounds sb = app.scene.part_bounds(*app.selected);
+      const double reach = 0.6 * glm::length(sb.max - sb.min);
+      const ImU32 colour = IM_COL32(230, 120, 20, 255);
+      auto at = [&](const glm::dvec3& w, ImVec2& out) {
+        const glm::dvec3 p = c.project(v.viewport(), w);
+        out = ImVec2(float(v.rect.x0 + p.x), float(v.rect.y0 + p.y));
+        return p.z > c.znear;
+      };
+      for (std::size_t k : mates_of(app.scene.mates, sp.name)) {
+        const Mate& m = app.scene.mates[k];
+        ImVec2 a, b;
+        if (m.kind == MateKind::Axial) {
+          if (at(m.point - reach * m.axis, a) && at(m.point + reach * m.axis, b)) bg->AddLine(a, b, colour, 2.0f);
+        } else if (m.kind == MateKind::Planar) {
+          const glm::dvec3 e = std::abs(m.axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+          const glm::dvec3 u = glm::normalize(glm::cross(m.axis, e)) * 0.5 * reach, w = glm::cross(m.axis, u);
+          const glm::dvec3 o = sb.center() - glm::dot(sb.center() - m.point, m.axis) * m.axis;
+          ImVec2 q[4];
+          bool ok = at(o + u + w, q[0]) && at(o - u + w, q[1]) && at(o - u - w, q[2]) && at(o + u - w, q[3]);
+          if (ok) bg->AddPolyline(q, 4, colour, ImDrawFlags_Closed, 2.0f);
+        } else if (at(m.point, a)) {
+          bg->AddCircle(a, 8.0f, colour, 0, 2.0f);
+        }
+      }
+    }
     const bool handles = app.technique.kind == TechniqueKind::Axis &&
                          ((app.drag && app.drag->handle != Handle::None) || (!app.drag && app.selected));
     if (handles) {

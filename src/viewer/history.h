@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "geometry/mate.h"
+
 namespace ofs::viewer {
 
 // A part's pose as the scene stores it: world = translation + transform * v.
@@ -28,6 +30,11 @@ struct Edit {
   PartPose before, after;
   std::string label;  // "move", "rotate", ...
   std::vector<PartMove> riders;  // parts that rode along (a ride-along group): undone and redone with it
+  // The scene's mates before and after (a drag records the mate it ends in): restored with it.
+  struct Mates {
+    bool changed = false;
+    std::vector<Mate> before, after;
+  } mates;
 };
 
 // A linear history with a cursor; pushing after an undo drops the redo tail. Tracks which

@@ -172,6 +172,10 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
       return say(app, std::string("ride-along ") + (app.group ? "on" : "off"));
     case GLFW_KEY_R: return rotate_selected(app, 1, shift ? -1 : 1);
     case GLFW_KEY_T: return begin_flush_turn(app);
+    case GLFW_KEY_M:
+      if (app.drag) return fail(app, "mates: toggle them before the press");
+      app.mates = !app.mates;
+      return say(app, app.mates ? "mates on" : "mates off (drags ignore them)");
     case GLFW_KEY_E: {
       const int vi = view_at(app.layout, app.cursor);
       const View& v = app.layout.views[vi >= 0 ? vi : app.layout.single];

@@ -39,7 +39,7 @@ const char* kAxes[] = {"axis:X", "axis:Y", "axis:Z", "axis:XY", "axis:YZ", "axis
 
 void main_panel(App& app) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
   ImGui::Begin("OFS", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   ImGui::TextUnformatted("Open (Ctrl+O, or drop a file):");
@@ -116,7 +116,7 @@ void main_panel(App& app) {
                         "(exact collision only)");
     // Stop at clearance C (DragOptions::keep_clearance).
     double keep = app.keep_clearance;
-    ImGui::SetNextItemWidth(110);
+    ImGui::SetNextItemWidth(80);
     if (ImGui::InputDouble("keep clearance m", &keep, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue)) {
       if (keep >= 0.0 && std::isfinite(keep)) {
         app.keep_clearance = keep;
@@ -128,9 +128,24 @@ void main_panel(App& app) {
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("OFS drags with exact collision never come closer than this to any other part: they "
                         "slide at this distance above surfaces and along what they meet (0: contact)");
+    // Mates, on the same row (the panel keeps its height).
+    ImGui::SameLine();
+    if (ImGui::Checkbox("mates [M]", &app.mates)) say(app, app.mates ? "mates on" : "mates off (drags ignore them)");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("a drag that ends in a fit records a mate (axial, planar, pocket: %zu in the scene); the "
+                        "next drag of the part keeps to it until pulled 40 px off",
+                        app.scene.mates.size());
   }
   if (app.has_scene && app.selected) {
-    ImGui::Text("selected: %s", app.scene.parts[*app.selected].name.c_str());
+    // The selection and its mate on one line (the panel keeps its height).
+    const std::string& sel = app.scene.parts[*app.selected].name;
+    const std::vector<std::size_t> own = mates_of(app.scene.mates, sel);
+    if (own.empty()) {
+      ImGui::Text("selected: %s", sel.c_str());
+    } else {
+      const Mate& m = app.scene.mates[own.back()];
+      ImGui::Text("selected: %s (%s mate with '%s')", sel.c_str(), to_string(m.kind), m.other.c_str());
+    }
     if (ImGui::Button("Rotate +Y [R]")) rotate_selected(app, 1, 1);
     ImGui::SameLine();
     if (ImGui::Button("-Y [Shift+R]")) rotate_selected(app, 1, -1);

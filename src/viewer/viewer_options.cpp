@@ -18,7 +18,7 @@ const char* viewer_usage() {
          "         --timings: record the viewer's own frame, grab and drag-frame times and write them\n"
          "         as JSON to FILE at exit (views re-rendered every frame outside drags; format:\n"
          "         benchmarks/report.py)\n"
-         "  keys: 1-5 technique, Tab four-view, F frame, G ride-along, R/Shift+R/E rotate, T flush turn,\n"
+         "  keys: 1-5 technique, Tab four-view, F frame, G ride-along, M mates, R/Shift+R/E rotate, T flush turn,\n"
          "        Ctrl+Z/Y undo/redo, Ctrl+S save, Ctrl+Shift+S save as, Ctrl+O open, F12 screenshot, Ctrl+Q quit\n";
 }
 
