@@ -8,6 +8,7 @@
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/scene.h"
+#include "tests/test_exact_meshes.h"
 #include "src/core/flush_turn.h"
 
 namespace ofs::testing {
@@ -15,14 +16,6 @@ namespace ofs::testing {
 inline glm::dvec3 turn_z(const glm::dvec3& v, double deg) {
   const double a = glm::radians(deg), c = std::cos(a), s = std::sin(a);
   return {c * v.x - s * v.y, s * v.x + c * v.y, v.z};
-}
-
-inline Part part_of(const std::string& name, Mesh m) {
-  Part p;
-  p.name = name;
-  p.mesh = std::move(m);
-  p.info = compute_mesh_info(p.mesh);
-  return p;
 }
 
 // The ramp: a slab tilted 20 degrees about z, its top through the origin (normal up the slope's
@@ -45,8 +38,8 @@ inline Ramp ramp_scene() {
   double lowest = INFINITY;
   for (const glm::dvec3& v : cube.vertices) lowest = std::min(lowest, glm::dot(r.up, v));
   for (glm::dvec3& v : cube.vertices) v -= lowest * r.up;  // the lowest edge on the top's plane
-  r.scene.parts.push_back(part_of("ramp", slab));
-  r.scene.parts.push_back(part_of("box", cube));
+  r.scene.parts.push_back(ofs::test::make_part("ramp", slab));
+  r.scene.parts.push_back(ofs::test::make_part("box", cube));
   r.scene.finalize();
   r.ramp = 0;
   r.box = 1;
@@ -86,7 +79,7 @@ inline void add_block_under_turn(Ramp& r, std::uint32_t face, std::uint32_t onto
   const glm::dvec3 at = free.pivot + 0.15 * toward;  // on the ramp, under the far half of the flat box
   Mesh block = make_box({-0.01, 0.0, -0.01}, {0.01, 0.02, 0.01});
   for (glm::dvec3& v : block.vertices) v = turn_z(v, 20.0) + at;
-  r.scene.parts.push_back(part_of("block", block));
+  r.scene.parts.push_back(ofs::test::make_part("block", block));
   r.scene.finalize();
 }
 

@@ -108,6 +108,23 @@ Camera orbit(const V& target, double elevation_deg, double azimuth_deg, double d
   return look_at(target + dist * V(std::sin(a) * std::cos(e), std::sin(e), std::cos(a) * std::cos(e)), target);
 }
 
+// The turned fit with a 1% radial clearance (g = 5e-5), each polygon tessellated as a CAD export
+// would for it (the hole's chord sag below a third of the clearance), the pin separately.
+Scene one_percent_fit(TurnedFitInfo& info) {
+  TurnedFitParams p;
+  p.clearance = 0.01;
+  p.hole_segments = std::max(48, int(std::ceil(M_PI / std::acos(1.0 - p.clearance / 3.0))));
+  p.pin_segments = p.hole_segments - 7;
+  return make_turned_fit(p, &info);
+}
+
+// Straight down the hole's axis, 0.16 m above its mouth.
+Camera down_the_axis(const TurnedFitInfo& info) {
+  Camera k = look_at(info.hole_top + 0.16 * info.axis, info.hole_top, 30.0);
+  k.up = info.rotation * V(0, 0, -1);
+  return k;
+}
+
 DragOptions keeping(double c) {
   DragOptions o;
   o.keep_clearance = c;
@@ -228,21 +245,13 @@ TEST(KeepClearance, SlidesAtCAboveATiltedFloat32Face) {
 // brought over the hole, goes in keeping C = 2e-5: its head stops C above the block's top, its
 // shaft at least C from the bore's wall (centred within g - C), and no step comes closer.
 TEST(KeepClearance, GoesIntoABoreAtCFromItsWalls) {
-  TurnedFitParams p;
-  p.clearance = 0.01;
-  p.hole_segments = std::max(48, int(std::ceil(M_PI / std::acos(1.0 - p.clearance / 3.0))));
-  p.pin_segments = p.hole_segments - 7;
   TurnedFitInfo info;
-  Scene s = make_turned_fit(p, &info);
+  Scene s = one_percent_fit(info);
   const std::size_t pin = s.part_index("pin"), block = s.part_index("block");
   const double slack = slack_of(s), c = 2e-5, gap = info.hole_radius - info.pin_radius;
   const V up = info.axis;
   const double lift = info.shaft_length + 0.006;
-  const Camera cam = [&] {
-    Camera k = look_at(info.hole_top + 0.16 * up, info.hole_top, 30.0);
-    k.up = info.rotation * V(0, 0, -1);
-    return k;
-  }();
+  const Camera cam = down_the_axis(info);
   const glm::dvec2 over = pixel_of(cam, kVp, info.hole_top + lift * up);
   const std::vector<glm::dvec2> path{pixel_of(cam, kVp, info.pin_tip + lift * up), over};
   const DragRun run = drag_with(s, "pin", cam, kVp, path, keeping(c), 20);
@@ -288,18 +297,13 @@ TEST(KeepClearance, RefusesANegativeClearanceAndOtherTechniques) {
 // In the bore, the pin is held while the cursor stays within kBreakawayPx of its grab point
 // (a few pixels' wobble does not pull it out), and pulled out beyond that, keeping C all the way.
 TEST(KeepClearance, HeldInTheBoreUntilPulledOut) {
-  TurnedFitParams p;
-  p.clearance = 0.01;
-  p.hole_segments = std::max(48, int(std::ceil(M_PI / std::acos(1.0 - p.clearance / 3.0))));
-  p.pin_segments = p.hole_segments - 7;
   TurnedFitInfo info;
-  Scene s = make_turned_fit(p, &info);
+  Scene s = one_percent_fit(info);
   const std::size_t pin = s.part_index("pin"), block = s.part_index("block");
   const double slack = slack_of(s), c = 2e-5;
   const V up = info.axis;
   const double lift = info.shaft_length + 0.006;
-  Camera cam = look_at(info.hole_top + 0.16 * up, info.hole_top, 30.0);
-  cam.up = info.rotation * V(0, 0, -1);
+  const Camera cam = down_the_axis(info);
   const glm::dvec2 over = pixel_of(cam, kVp, info.hole_top + lift * up);
   const std::vector<glm::dvec2> path{pixel_of(cam, kVp, info.pin_tip + lift * up), over, over + glm::dvec2(6, 3),
                                      over + glm::dvec2(-5, 4), over + glm::dvec2(150, 0)};

@@ -5,16 +5,25 @@
 // and resting there flat becomes a planar mate; mates off ignores the mate.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
 
 #include "drag_harness.h"
 #include "geometry/builtin_params.h"
 #include "geometry/error.h"
+#include "geometry/scene_io.h"
+#include "shell.h"
 #include "geometry/builtin_turned.h"
 #include "src/core/drag_tuning.h"
 
 using namespace ofs;
 using namespace ofs::testing;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -133,4 +142,52 @@ TEST(Mates, ABlockRestingFlatOnTheStepBecomesAPlanarMate) {
   EXPECT_EQ(m.axis, glm::dvec3(0, 1, 0));
   EXPECT_EQ(m.point.y, snap_to_grid(0.4));  // the lower step t
   EXPECT_EQ(m.clearance, 0.0);
+}
+
+// Through the CLI: the replay that brings the loose bolt into its hole prints the axial mate and
+// saves it; a replay of the saved file starts constrained by it (mate_at_press), and with
+// --mates off it does not.
+TEST(Mates, AReplaySavesTheMateAndTheNextReplayStartsInIt) {
+  const fs::path dir = fs::temp_directory_path() / ("ofs_mates_cli_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Scene s = make_builtin_scene("bolt-plate-loose");
+  const Scenario& sc = scenario("bolt-35deg");
+  const Camera cam = sc.camera(s);
+  std::string path, camera;
+  for (const glm::dvec2& p : scenario_pixels(sc, s, cam, kVp))
+    path += (path.empty() ? "" : " ") + std::to_string(int(p.x)) + "," + std::to_string(int(p.y));
+  char c[512];
+  std::snprintf(c, sizeof c, "eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g up=%.17g,%.17g,%.17g fov=%.17g", cam.eye.x,
+                cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z, cam.fov_deg);
+  camera = c;
+  const fs::path saved = dir / "mated.gltf";
+  const auto r = run_ofs("replay builtin:bolt-plate-loose --part bolt --camera '" + camera + "' --path '" + path +
+                         "' --steps 40 --save '" + saved.string() + "'", "mates_cli");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["final"]["mate"].is_object()) << j["final"].dump();
+  EXPECT_EQ(j["final"]["mate"]["kind"], "axial");
+  EXPECT_EQ(j["final"]["mate"]["other"], "plate");
+  const Scene loaded = load_scene(saved.string());
+  ASSERT_EQ(loaded.mates.size(), 1u);
+  EXPECT_EQ(loaded.mates[0].kind, MateKind::Axial);
+  // The next replay, pressing the seated bolt's head: it starts in its mate.
+  const Bounds b = loaded.part_bounds(loaded.part_index("bolt"));
+  const glm::dvec2 head = pixel_of(cam, kVp, {b.center().x, b.max.y, b.center().z});
+  const std::string press = std::to_string(int(head.x)) + "," + std::to_string(int(head.y));
+  const std::string up = std::to_string(int(head.x) + 4) + "," + std::to_string(int(head.y) - 6);
+  for (const char* mates : {"on", "off"}) {
+    const auto r2 = run_ofs("replay '" + saved.string() + "' --part bolt --camera '" + camera + "' --path '" + press + " " +
+                                up + "' --mates " + mates, "mates_cli");
+    ASSERT_EQ(r2.status, 0) << r2.err;
+    const nlohmann::json j2 = nlohmann::json::parse(r2.out);
+    if (std::string(mates) == "on") {
+      ASSERT_TRUE(j2["final"]["mate_at_press"].is_object()) << j2["final"].dump();
+      EXPECT_EQ(j2["final"]["mate_at_press"]["kind"], "axial");
+    } else {
+      EXPECT_TRUE(j2["final"]["mate_at_press"].is_null()) << j2["final"].dump();
+    }
+  }
+  fs::remove_all(dir);
 }

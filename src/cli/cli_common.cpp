@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iostream>
 
 #include "geometry/error.h"
 #include "geometry/tolerance.h"
@@ -60,6 +62,16 @@ Camera camera_for_parsed(const Scene& scene, const std::optional<Camera>& camera
   }
   fit_depth_range(cam, scene);
   return cam;
+}
+
+void write_json_result(const std::optional<std::string>& json_file, const nlohmann::json& out) {
+  const std::string text = out.dump(1) + "\n";
+  if (const auto& json = json_file) {
+    std::ofstream f(*json);
+    if (!f || !(f << text)) throw Error(*json + ": cannot write");
+  } else {
+    std::cout << text;
+  }
 }
 
 std::optional<double> parse_length_option(const std::string& flag, const std::optional<std::string>& text) {

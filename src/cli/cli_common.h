@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "geometry/camera.h"
 #include "geometry/scene.h"
 #include "geometry/scene_io.h"
@@ -43,6 +45,10 @@ void fit_depth_range(Camera& camera, const Scene& scene);
 // else default_tolerance(scene) (geometry/tolerance.h). Throws ofs::Error("--tolerance: ...")
 // naming the text when it is not such a length.
 double tolerance_for(const Scene& scene, const std::optional<std::string>& tolerance_opt);
+// A command's JSON result: indented, to `json_file` (its --json FILE) when given, else to stdout.
+// Throws ofs::Error("FILE: cannot write") when the file cannot be written.
+void write_json_result(const std::optional<std::string>& json_file, const nlohmann::json& out);
+
 // A length option (metres, finite, >= 0) parsed: nothing when absent; throws
 // ofs::Error("FLAG: ...") naming the text when it is not such a length.
 std::optional<double> parse_length_option(const std::string& flag, const std::optional<std::string>& text);

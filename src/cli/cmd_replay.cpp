@@ -207,13 +207,7 @@ int run_replay(const std::vector<std::string>& argv) {
     session.commit(scene);
     save_scene(scene, *save);
   }
-  const std::string text = out.dump(1) + "\n";
-  if (auto json = args.get("--json")) {
-    std::ofstream f(*json);
-    if (!f || !(f << text)) throw Error(*json + ": cannot write");
-  } else {
-    std::cout << text;
-  }
+  write_json_result(args.get("--json"), out);
   return 0;
 }
 

@@ -68,13 +68,7 @@ int run_turn(const std::vector<std::string>& argv) {
     scene.parts[part].translation = t.translation;
     save_scene(scene, *save);
   }
-  const std::string text = out.dump(1) + "\n";
-  if (auto json = args.get("--json")) {
-    std::ofstream f(*json);
-    if (!f || !(f << text)) throw Error(*json + ": cannot write");
-  } else {
-    std::cout << text;
-  }
+  write_json_result(args.get("--json"), out);
   return 0;
 }
 

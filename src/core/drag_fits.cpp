@@ -155,32 +155,40 @@ std::optional<glm::dvec3> DragSession::fit_into(const glm::dvec3& from, const Ra
   return along;
 }
 
-// The plain mouth of a round fit: centred by the rings, then down the bore's axis.
-std::optional<glm::dvec3> DragSession::drop_into(const glm::dvec3& from, const Ray& ray) {
-  // Seen within 15 degrees of the bore's axis (where channels are not used); from steeper
-  // angles fit_into centres the part and a channel takes it in. The part's own round axes
-  // (the bore's lie within a few degrees of them) decide before the scene is scanned: this
-  // runs on every resting step.
+// A round fit seen within 15 degrees of its bore's axis (where channels are not used; from
+// steeper angles fit_into centres the part and a channel takes it in): the ring centrings from
+// `from` whose centred pose keeps the grab point within kSlideAllowancePx of the cursor (not
+// merely on a line through it: seen down a bore, every line along it passes near the ray
+// somewhere), each with the bore's axis pointed away from the viewer. The part's own round axes
+// (the bore's lie within a few degrees of them) decide before the scene is scanned: this runs on
+// every resting step.
+std::vector<DragSession::CentredFit> DragSession::centrings_down_ray(const glm::dvec3& from, const Ray& ray) const {
   auto seen_along = [&](const glm::dvec3& a, double sin2_max) {
     const double along = glm::dot(a, ray.direction);
     return 1.0 - along * along < sin2_max;
   };
+  std::vector<CentredFit> out;
   bool any = false;
   for (const glm::dvec3& a : fit_->round_axes()) any = any || seen_along(a, 0.1);
-  if (!any) return std::nullopt;
+  if (!any) return out;
   const double pixel = pixel_size_at(from, ray);
   for (const FitSnap::Correction& c : fit_->ring_centrings(from, kRingReachPx * pixel)) {
     if (!seen_along(c.axis, 0.067)) continue;
     const glm::dvec3 centred = from + c.d;
-    // The centred part is where the cursor is (within the allowance), not merely on a line
-    // through it: seen down a bore, every line along it passes near the ray somewhere.
-    if (glm::length(ray_offset(ray, grab_point(centred))) > kSlideAllowancePx * pixel ||
-        relation_at(centred) == Relation::Penetrating)
-      continue;
-    // Down the bore's axis, not the ray: a ray a pixel off the axis drifts sideways by more
-    // than a tight clearance over the bore's depth.
-    const glm::dvec3 down = glm::dot(c.axis, ray.direction) > 0.0 ? c.axis : -c.axis;
-    const Impact imp = time_of_impact(*exact_mover_, centred, down, 0.0, 2.0 * scene_size_, *exact_static_,
+    if (glm::length(ray_offset(ray, grab_point(centred))) > kSlideAllowancePx * pixel) continue;
+    out.push_back({centred, glm::dot(c.axis, ray.direction) > 0.0 ? c.axis : -c.axis});
+  }
+  return out;
+}
+
+// The plain mouth of a round fit: centred by the rings, then down the bore's axis (not the ray:
+// a ray a pixel off the axis drifts sideways by more than a tight clearance over the bore's
+// depth), kept when that goes kDeepenGainPx deeper.
+std::optional<glm::dvec3> DragSession::drop_into(const glm::dvec3& from, const Ray& ray) {
+  const double pixel = pixel_size_at(from, ray);
+  for (const CentredFit& c : centrings_down_ray(from, ray)) {
+    if (relation_at(c.centred) == Relation::Penetrating) continue;
+    const Impact imp = time_of_impact(*exact_mover_, c.centred, c.down, 0.0, 2.0 * scene_size_, *exact_static_,
                                       ImpactUntil::FirstPenetration);
     if (!imp.hit) continue;
     if (glm::dot(imp.translation - from, ray.direction) > kDeepenGainPx * pixel) return imp.translation;

@@ -100,27 +100,15 @@ std::optional<glm::dvec3> DragSession::land_at_clearance(const glm::dvec3& t, st
   return down.translation;
 }
 
-// Seen down a round fit's axis (within 15 degrees, as drop_into): centred on the bore's axis by
-// the fit snap's ring centring (the grab point still near the cursor), then down the axis as far
-// as the clearance allows: a shaft guided into a bore at C stays centred. Only if that goes
-// kDeepenGainPx deeper.
+// Seen down a round fit's axis (centrings_down_ray, as drop_into): centred on the bore's axis by
+// the fit snap's ring centring, then down the axis as far as the clearance allows: a shaft
+// guided into a bore at C stays centred. Only if that goes kDeepenGainPx deeper.
 std::optional<glm::dvec3> DragSession::centred_in(const glm::dvec3& from, const Ray& ray) const {
-  auto seen_along = [&](const glm::dvec3& a, double sin2_max) {
-    const double along = glm::dot(a, ray.direction);
-    return 1.0 - along * along < sin2_max;
-  };
-  bool any = false;
-  for (const glm::dvec3& a : fit_->round_axes()) any = any || seen_along(a, 0.1);
-  if (!any) return std::nullopt;
   const double pixel = pixel_size_at(from, ray);
   const glm::dvec3 rect = rest_box_.max - rest_box_.min;
-  for (const FitSnap::Correction& c : fit_->ring_centrings(from, kRingReachPx * pixel)) {
-    if (!seen_along(c.axis, 0.067)) continue;
-    const glm::dvec3 centred = from + c.d;
-    if (glm::length(ray_offset(ray, grab_point(centred))) > kSlideAllowancePx * pixel) continue;
-    if (keep_clear(from, centred, std::nullopt, 0).blocked) continue;
-    const glm::dvec3 down = glm::dot(c.axis, ray.direction) > 0.0 ? c.axis : -c.axis;
-    const ClearMove in = keep_clear(centred, centred + glm::dot(glm::abs(down), rect) * down, std::nullopt, 0);
+  for (const CentredFit& c : centrings_down_ray(from, ray)) {
+    if (keep_clear(from, c.centred, std::nullopt, 0).blocked) continue;
+    const ClearMove in = keep_clear(c.centred, c.centred + glm::dot(glm::abs(c.down), rect) * c.down, std::nullopt, 0);
     if (in.blocked && glm::dot(in.translation - from, ray.direction) > kDeepenGainPx * pixel) return in.translation;
   }
   return std::nullopt;

@@ -206,6 +206,12 @@ class DragSession {
   // from `from`, then the snap down the fit's axis: only when the fit's line passes near the cursor and that gets kDeepenGainPx deeper
   // (into the bore, not skating on its rim); nothing otherwise.
   std::optional<glm::dvec3> drop_into(const glm::dvec3& from, const Ray& ray);
+  // Seen within 15 degrees of a round fit's axis: the ring centrings from `from` that keep the
+  // grab point near the cursor, each with the bore's axis pointed away from the viewer.
+  struct CentredFit {
+    glm::dvec3 centred, down;
+  };
+  std::vector<CentredFit> centrings_down_ray(const glm::dvec3& from, const Ray& ray) const;
   // The fit snap from `from`, then on along the fit's channel (entered); nothing if it does not go in.
   std::optional<glm::dvec3> fit_into(const glm::dvec3& from, const Ray& ray);
   // After a step that slid: enter a channel when one of the candidate lines (from the

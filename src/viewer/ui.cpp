@@ -39,7 +39,7 @@ const char* kAxes[] = {"axis:X", "axis:Y", "axis:Z", "axis:XY", "axis:YZ", "axis
 
 void main_panel(App& app) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(320, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
   ImGui::Begin("OFS", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   ImGui::TextUnformatted("Open (Ctrl+O, or drop a file):");
@@ -116,8 +116,8 @@ void main_panel(App& app) {
                         "(exact collision only)");
     // Stop at clearance C (DragOptions::keep_clearance).
     double keep = app.keep_clearance;
-    ImGui::SetNextItemWidth(80);
-    if (ImGui::InputDouble("keep clearance m", &keep, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue)) {
+    ImGui::SetNextItemWidth(55);
+    if (ImGui::InputDouble("clearance m", &keep, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue)) {
       if (keep >= 0.0 && std::isfinite(keep)) {
         app.keep_clearance = keep;
         say(app, keep > 0.0 ? "keep clearance " + std::to_string(keep) + " m" : std::string("keep clearance off (contact)"));
@@ -126,15 +126,22 @@ void main_panel(App& app) {
       }
     }
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("OFS drags with exact collision never come closer than this to any other part: they "
-                        "slide at this distance above surfaces and along what they meet (0: contact)");
+      ImGui::SetTooltip("keep clearance: OFS drags with exact collision never come closer than this to any other "
+                        "part; they slide at this distance above surfaces and along what they meet (0: contact)");
     // Mates, on the same row (the panel keeps its height).
     ImGui::SameLine();
     if (ImGui::Checkbox("mates [M]", &app.mates)) say(app, app.mates ? "mates on" : "mates off (drags ignore them)");
-    if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("a drag that ends in a fit records a mate (axial, planar, pocket: %zu in the scene); the "
-                        "next drag of the part keeps to it until pulled 40 px off",
-                        app.scene.mates.size());
+    if (ImGui::IsItemHovered()) {
+      // The scene's mates, listed.
+      std::string list;
+      for (std::size_t i = 0; i < app.scene.mates.size() && i < 20; ++i)
+        list += "\n  '" + app.scene.mates[i].part + "' " + to_string(app.scene.mates[i].kind) + " with '" +
+                app.scene.mates[i].other + "'";
+      if (app.scene.mates.size() > 20) list += "\n  ...";
+      ImGui::SetTooltip("a drag that ends in a fit records a mate (axial, planar, pocket); the next drag of the part "
+                        "keeps to it until pulled 40 px off. %zu in the scene:%s",
+                        app.scene.mates.size(), list.c_str());
+    }
   }
   if (app.has_scene && app.selected) {
     // The selection and its mate on one line (the panel keeps its height).
@@ -144,7 +151,8 @@ void main_panel(App& app) {
       ImGui::Text("selected: %s", sel.c_str());
     } else {
       const Mate& m = app.scene.mates[own.back()];
-      ImGui::Text("selected: %s (%s mate with '%s')", sel.c_str(), to_string(m.kind), m.other.c_str());
+      ImGui::Text("selected: %s, %s mate", sel.c_str(), to_string(m.kind));
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s mate with '%s'", to_string(m.kind), m.other.c_str());
     }
     if (ImGui::Button("Rotate +Y [R]")) rotate_selected(app, 1, 1);
     ImGui::SameLine();
