@@ -191,3 +191,51 @@ TEST(Mates, AReplaySavesTheMateAndTheNextReplayStartsInIt) {
   }
   fs::remove_all(dir);
 }
+
+// A planar mate keeps the part to its plane: P, mated resting on the lower step t, pushed right
+// into the higher step's face stops there on t's plane (without the mate it pops onto s, the
+// paper's Figure 1), until the cursor is pulled 40 px on: then the mate lets go and it pops.
+TEST(Mates, APlanarMateKeepsThePartOnItsPlaneUntilPulledOff) {
+  Scene s = make_builtin_scene("blocks");
+  const std::size_t P = s.part_index("P");
+  // P put on the lower step t (x in [-0.6, -0.2], resting at y = 0.4), then nudged left on it: the
+  // drag records the planar mate.
+  s.parts[P].translation = {-0.8, snap_to_grid(0.4) - snap_to_grid(0.8), 0.0};
+  const Camera cam = look_at({0, 3, 3}, {0, 0.6, 0});
+  Bounds b = s.part_bounds(P);
+  const glm::dvec2 top = pixel_of(cam, kVp, {b.center().x, b.max.y, b.center().z});
+  drag(s, "P", cam, kVp, {top, top + glm::dvec2(-6, 0)}, "ofs", 3, true);
+  ASSERT_EQ(s.mates.size(), 1u);
+  ASSERT_EQ(s.mates[0].kind, MateKind::Planar);
+  EXPECT_EQ(s.mates[0].other, "background");
+  const double on_t = s.parts[P].translation.y;
+  GlContext::shared_headless();
+  Renderer renderer(s);
+  b = s.part_bounds(P);
+  const glm::dvec2 press = pixel_of(cam, kVp, {b.center().x, b.max.y, b.center().z});
+  // Where the grab point would be with P's right face at the step's face x = 0, and 15 px on.
+  const glm::dvec2 at_face = pixel_of(cam, kVp, {b.center().x - b.max.x, b.max.y, b.center().z});
+  for (bool mates : {true, false}) {
+    SCOPED_TRACE(mates ? "mates on" : "mates off");
+    DragOptions o;
+    o.mates = mates;
+    DragSession d(s, renderer, P, cam, kVp, press, o);
+    EXPECT_EQ(bool(d.mate_at_press()), mates);
+    DragStep last;
+    const glm::dvec2 past = at_face + glm::dvec2(15, 0);
+    for (int k = 1; k <= 20; ++k) last = d.update(glm::round(press + (past - press) * (k / 20.0)));
+    EXPECT_NE(last.relation, Relation::Penetrating);
+    if (!mates) {
+      EXPECT_GT(d.part_translation().y, on_t) << last.moves;  // popped onto s, the paper's way
+      continue;
+    }
+    EXPECT_EQ(d.part_translation().y, on_t) << last.moves;  // stopped at the step, on t's plane
+    EXPECT_NE(last.moves.find("plane mate stopped"), std::string::npos) << last.moves;
+    EXPECT_FALSE(d.mate_released());
+    // Pulled on, far past the step: the mate lets go and the usual rules pop it onto s.
+    for (int k = 1; k <= 12; ++k) last = d.update(glm::round(past + glm::dvec2(6.0 * k, 0.0)));
+    EXPECT_TRUE(d.mate_released());
+    EXPECT_GT(d.part_translation().y, on_t) << last.moves;
+    EXPECT_NE(last.relation, Relation::Penetrating);
+  }
+}

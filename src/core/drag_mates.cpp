@@ -14,23 +14,65 @@ using namespace tuning;
 
 // At the press: the scene's mate of the part (the last recorded), if mates are on. Axial: the
 // fit's line is the channel the drag starts in (follow_channel keeps the part on it and lets it
-// go at the breakaway); pocket: held (hold_by_mate). Planar: recorded, not a constraint (the
-// part slides on its surface as it would).
+// go at the breakaway); pocket: held (hold_by_mate); planar: kept to the plane while it rests
+// on the other part (planar_mate_step).
 void DragSession::apply_mate_at_press() {
   if (!options_.mates) return;
   const std::vector<std::size_t> own = mates_of(scene_.mates, scene_.parts[part_].name);
   if (own.empty()) return;
   const Mate& m = scene_.mates[own.back()];
-  if (m.kind == MateKind::Planar) return;
+  const auto other = scene_.find_part(m.other);
+  if (!other) return;
+  if (m.kind == MateKind::Planar) {
+    // The other part's index in the static set (all parts but the mover and its riders, in order).
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < *other; ++i)
+      if (i != part_ && std::find(riders_.begin(), riders_.end(), i) == riders_.end()) ++k;
+    if (*other == part_ || std::find(riders_.begin(), riders_.end(), *other) != riders_.end()) return;
+    if (m.other_face >= scene_.parts[*other].mesh.triangles.size()) return;
+    // A mate that no longer holds (the other part moved away since) constrains nothing.
+    if (classify_part(*exact_mover_, translation_, *exact_static_, k) == Relation::Separate) return;
+    mate_other_k_ = k;
+    mate_face_ = scene_.parts[*other].first_face + m.other_face;
+  }
   mate_at_press_ = m;
   if (m.kind == MateKind::Axial) channel_ = m.axis;
+}
+
+// A planar mate at the press: the part keeps to the mate's plane, on the other part's face,
+// while it still touches that part; a move that would penetrate stops at the obstacle (no
+// pop, no change of surface). The mate is released when the cursor is kBreakawayPx from the
+// grab point (the user pulls it off) or the part no longer touches the other part (slid off
+// its edge): that step and the rest take the usual rules.
+std::optional<DragStep> DragSession::planar_mate_step(const Ray& ray) {
+  if (!mate_at_press_ || mate_released_ || mate_at_press_->kind != MateKind::Planar) return std::nullopt;
+  const glm::dvec3 n = mate_at_press_->axis;
+  const auto t1 = move_on_plane(n, ray);
+  if (!t1 || std::abs(glm::dot(n, ray.direction)) < kGrazing) return std::nullopt;  // edge-on: the usual rules
+  DragStep step;
+  step.mode = StepMode::Surface;
+  step.moves = "plane mate";
+  glm::dvec3 t2 = *t1;
+  if (move_blocked(translation_, t2)) {
+    t2 = stop_at_obstacle(translation_, t2, n);
+    step.moves += " stopped";
+  }
+  const bool touching = classify_part(*exact_mover_, t2, *exact_static_, mate_other_k_) != Relation::Separate;
+  const bool pulled = glm::length(ray_offset(ray, grab_point(t2))) > kBreakawayPx * pixel_size_at(t2, ray);
+  if (!touching || pulled) {
+    mate_released_ = true;
+    return std::nullopt;
+  }
+  step.surface_face = current_face_ = mate_face_;
+  step.translation = t2;
+  return step;
 }
 
 // A pocket mate holds the part while the cursor stays within kBreakawayPx of its grab point;
 // beyond that it is released and the usual rules take over. An axial mate is released when the
 // channel lets the part go (pulled off its line, or out of the fit).
 bool DragSession::hold_by_mate(const Ray& ray) {
-  if (!mate_at_press_ || mate_released_) return false;
+  if (!mate_at_press_ || mate_released_ || mate_at_press_->kind == MateKind::Planar) return false;
   if (mate_at_press_->kind == MateKind::Axial) {
     if (!channel_) mate_released_ = true;
     return false;

@@ -337,6 +337,11 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const glm::dvec3 t_prev = translation_;
   const std::optional<std::uint32_t> prev_face = current_face_;
   const auto tch = Clock::now();
+  if (auto mated = planar_mate_step(ray)) {  // a planar mate keeps the part to its plane (drag_mates.cpp)
+    mated->timings.move_ms = ms_since(tch);
+    tm.move_ms = mated->timings.move_ms;
+    return *mated;
+  }
   std::optional<glm::dvec3> along = follow_channel(t_prev, ray);
   // A part left hovering on its surface (a shaft's tip in a hole's chamfered mouth) may be
   // at the mouth of a fit: centred and taken in before the plane move carries it off.

@@ -52,7 +52,8 @@ struct DragOptions {
   double keep_clearance = 0.0;
   // Mates (geometry/mate.h, src/core/drag_mates.cpp): the scene's mate of the part constrains
   // this drag to the mate's freedom until the cursor is tuning::kBreakawayPx from the
-  // constrained pose (axial: along the fit's line; pocket: held), which releases it. false: the
+  // constrained pose (axial: along the fit's line; pocket: held; planar: in its plane, stopped
+  // where it would pop, while it rests on the other part), which releases it. false: the
   // scene's mates are ignored (the viewer's M, `--mates off`). Either way commit() records the
   // mate the drag ends in.
   bool mates = true;
@@ -124,8 +125,9 @@ class DragSession {
   // other part's contacts alone, planar when it rests face on face on its movement surface;
   // nothing otherwise.
   std::optional<Mate> mate() const;
-  // The scene's mate this drag began constrained by (DragOptions::mates), and whether the
-  // cursor pulled the part out of it.
+  // The scene's mate this drag began constrained by (DragOptions::mates: axial, pocket, or
+  // planar while the part still rests on the other part), and whether the cursor pulled the part
+  // out of it (or, planar, it slid off the other part).
   const std::optional<Mate>& mate_at_press() const { return mate_at_press_; }
   bool mate_released() const { return mate_released_; }
 
@@ -265,8 +267,11 @@ class DragSession {
   bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
   std::optional<Mate> mate_at_press_;
   bool mate_released_ = false;
+  std::size_t mate_other_k_ = 0;   // a planar mate's other part, in exact_static_
+  std::uint32_t mate_face_ = 0;     // and its face (global id)
   void apply_mate_at_press();
   bool hold_by_mate(const Ray& ray);
+  std::optional<DragStep> planar_mate_step(const Ray& ray);
 };
 
 }  // namespace ofs
