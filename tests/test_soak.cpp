@@ -373,6 +373,7 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
                      hex(session->part_translation()).c_str());
       const DragStep step = session->update(path[i]);
       const glm::dvec3 t = session->part_translation();
+      if (trace) std::fprintf(stderr, "soak trace:     to t %s [%s]\n", hex(t).c_str(), step.moves.c_str());
       const Relation exact = classify(mover, t, statics);
       const Relation brute = brute_force(scene, part, t, kWholePartTriangles, &allow);
       ++st.steps, ++st.brute_checks;

@@ -35,7 +35,11 @@ DragSession::ClearMove DragSession::keep_clear(const glm::dvec3& from, const glm
     if (!(glm::length(m) > 1e-12 * scene_size_)) break;
     const ClearanceImpact ci = clearance_impact(*exact_mover_, t, m, *exact_static_, c, slack);
     const Impact ti = time_of_impact(*exact_mover_, t, m, 0.0, 1.0, *exact_static_, ImpactUntil::FirstPenetration);
-    if (!ci.hit && !ti.hit) return ClearMove{goal, goal != to};
+    if (!ci.hit && !ti.hit) {
+      // (As stop_at_obstacle: the legs' end is checked, a grazing leg may round into a facet.)
+      if (relation_at(goal) == Relation::Penetrating) return ClearMove{t, true};
+      return ClearMove{goal, goal != to};
+    }
     if (ti.hit && (!ci.hit || ti.s < ci.s)) {
       t = ti.translation;
       met.push_back(glm::dot(ti.normal, m) > 0.0 ? -ti.normal : ti.normal);

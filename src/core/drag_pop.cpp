@@ -133,7 +133,9 @@ glm::dvec3 DragSession::stop_at_obstacle(const glm::dvec3& from, const glm::dvec
   glm::dvec3 t = from, goal = to;
   for (int leg = 0; leg < kStopLegs && goal != t; ++leg) {
     const Impact imp = time_of_impact(*exact_mover_, t, goal - t, 0.0, 1.0, *exact_static_, ImpactUntil::FirstPenetration);
-    if (!imp.hit) return goal;
+    // Free to the goal; but the impact tests t + (goal - t) exactly, which rounds to `goal` only
+    // up to an ulp: a leg grazing a facet can end a rounding inside it, so the goal is checked.
+    if (!imp.hit) return relation_at(goal) == Relation::Penetrating ? t : goal;
     t = imp.translation;
     const glm::dvec3 line = glm::cross(on, imp.normal);  // exactly in an axis plane's plane
     const double len = glm::length(line);
