@@ -505,7 +505,7 @@ TEST(ViewerInput, ATrayDraggedWithRideAlongCarriesItsCupsAndUndoesAsOneStep) {
 }
 
 TEST(ViewerInput, KeepClearanceHoldsADraggedPartAtC) {
-  // --keep-clearance 0.02 (the panel's "keep clearance" field): P of builtin:blocks dragged over
+  // --keep-clearance 0.02 (the panel's "clearance m" field): P of builtin:blocks dragged over
   // its step rides 0.02 above it; the viewer's line says so, and the replay CLI with the same
   // clearance reproduces the drag.
   REQUIRE_X_TOOLS();
