@@ -162,6 +162,8 @@ TEST(Viewer, BadOptionsAndNoDisplayExitTwoWithOneLine) {
   one_line("--camera 'eye=0,0,0 target=0,0,0 up=0,1,0 fov=45'", "--camera");
   one_line("--technique sideways", "--technique");
   one_line("--bogus", "--bogus");
+  one_line("--mates maybe", "--mates: 'maybe' is not on or off");
+  one_line("--keep-clearance -1", "--keep-clearance: '-1' must be a finite length >= 0");
   one_line("a.gltf b.gltf", "b.gltf");
   one_line("", "cannot open a window");
 }

@@ -102,6 +102,7 @@ int run(int argc, char** argv) {
   app.collision = app.options.collision;
   app.tolerance = app.options.tolerance;
   app.keep_clearance = app.options.keep_clearance;
+  app.mates = app.options.mates;
   app.layout.four = app.options.four_view;
 
   install_input(app);  // before ImGui's, which chain to these

@@ -10,7 +10,7 @@ const char* viewer_usage() {
   return "usage: ofs-viewer [SCENE] [--size WxH] [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"]\n"
          "                  [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] [--collision exact|framebuffer]\n"
          "                  [--screenshot FILE] [--four-view] [--deflection LENGTH] [--tolerance LENGTH]\n"
-         "                  [--keep-clearance LENGTH] [--timings FILE]\n"
+         "                  [--keep-clearance LENGTH] [--mates on|off] [--timings FILE]\n"
          "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply, .step, .stp, .iges, .igs or .brep\n"
          "         (default builtin:chair-assembly); --deflection: CAD tessellation in metres;\n"
          "         --tolerance: contact tolerance in metres (default: from the data);\n"
@@ -66,6 +66,10 @@ ViewerOptions parse_viewer_options(int argc, const char* const* argv) {
       o.tolerance = cli::parse_tolerance_option(value());
     } else if (a == "--keep-clearance") {
       o.keep_clearance = *cli::parse_length_option("--keep-clearance", value());
+    } else if (a == "--mates") {
+      const std::string v = value();
+      if (v != "on" && v != "off") throw Error("--mates: '" + v + "' is not on or off");
+      o.mates = v == "on";
     } else if (a == "--deflection") {
       o.load = cli::load_options_for(value());
     } else if (a == "--four-view") {

@@ -22,6 +22,7 @@ struct ViewerOptions {
   LoadOptions load;                      // --deflection LENGTH: CAD tessellation (every file opened)
   std::optional<double> tolerance;       // --tolerance LENGTH: the contact tolerance (else the data's)
   double keep_clearance = 0.0;           // --keep-clearance LENGTH: stop at clearance C (0: contact)
+  bool mates = true;                     // --mates on|off: drags keep to recorded mates (the M key)
   bool help = false;
 };
 
@@ -30,7 +31,7 @@ const char* viewer_usage();
 
 // Parses argv (argv[0] is the program). Options: [SCENE] --size WxH --camera "eye=.. target=..
 // up=.. fov=.." --technique T --collision exact|framebuffer --screenshot FILE --four-view
-// --deflection LENGTH --tolerance LENGTH --keep-clearance LENGTH --timings FILE --help.
+// --deflection LENGTH --tolerance LENGTH --keep-clearance LENGTH --mates on|off --timings FILE --help.
 // Throws ofs::Error with one line naming the bad argument (unknown option, missing value,
 // malformed size / camera / technique, a second SCENE). Safe on untrusted input.
 ViewerOptions parse_viewer_options(int argc, const char* const* argv);
