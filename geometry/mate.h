@@ -3,6 +3,7 @@
 // with the scene by part name so that the next drag of the part keeps to the mate's freedom.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,9 @@ struct Mate {
 
 // The mates of part `name` in `mates` (indices), in order.
 std::vector<std::size_t> mates_of(const std::vector<Mate>& mates, const std::string& name);
+
+// Part `name` moved: its mates are dropped and `ends_in` (the mate its move ended in, if any)
+// is recorded.
+void replace_mates(std::vector<Mate>& mates, const std::string& name, const std::optional<Mate>& ends_in);
 
 }  // namespace ofs

@@ -6,9 +6,19 @@
 // pair of their triangles does, or (closed parts) when one of the volume rules holds with the
 // same eps margin. eps = 0 is exact contact: touching is Contact, any crossing Penetrating.
 #pragma once
+#include <cmath>
+
+#include <glm/glm.hpp>
+
 #include "geometry/scene.h"
 
 namespace ofs {
+
+// How far along unit normal n a translation within the max-norm tolerance can move a point:
+// tolerance |n|_1 (a part settles up to that far into what it rests on, along n).
+inline double tolerance_along(double tolerance, const glm::dvec3& n) {
+  return tolerance * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
+}
 
 // The default tolerance for a scene, from what its data can be trusted to:
 // - built-in scenes and files with OFS's lossless double positions: 0 (exact data);

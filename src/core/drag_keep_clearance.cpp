@@ -64,11 +64,13 @@ std::optional<glm::dvec3> DragSession::at_clearance_over(std::uint32_t face, con
   auto t = move_on_plane(plane->normal, ray);
   if (!t) return std::nullopt;
   const glm::dvec3 n = plane->normal;
-  double lowest = INFINITY;
-  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + *t));
-  const double rise = glm::dot(n, plane->point) + options_.keep_clearance - lowest;
+  const double rise = glm::dot(n, plane->point) + options_.keep_clearance - lowest_along(n, *t);
+  return *t + rise_along_ray(n, rise, ray);
+}
+
+glm::dvec3 DragSession::rise_along_ray(const glm::dvec3& n, double rise, const Ray& ray) const {
   const double nd = glm::dot(n, ray.direction);
-  return *t + (std::abs(nd) >= kGrazing ? (rise / nd) * ray.direction : rise * n);
+  return std::abs(nd) >= kGrazing ? (rise / nd) * ray.direction : rise * n;
 }
 
 // Whether the part at t reaches below face `face`'s plane by more than the slack (it went into
@@ -76,9 +78,7 @@ std::optional<glm::dvec3> DragSession::at_clearance_over(std::uint32_t face, con
 bool DragSession::below_plane(const glm::dvec3& t, std::uint32_t face) const {
   auto plane = face_plane(scene_, face);
   if (!plane) return false;
-  double lowest = INFINITY;
-  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(plane->normal, v + t));
-  return lowest < glm::dot(plane->normal, plane->point) - clearance_slack();
+  return lowest_along(plane->normal, t) < glm::dot(plane->normal, plane->point) - clearance_slack();
 }
 
 // Whether the part at t is at least C (within the slack) from every other part.
@@ -97,8 +97,7 @@ std::optional<glm::dvec3> DragSession::land_at_clearance(const glm::dvec3& t, st
   const glm::dvec3 above = t - settle * ray.direction;
   const ClearMove down = keep_clear(above, t + settle * ray.direction, std::nullopt, 0);
   if (!down.blocked) return std::nullopt;
-  double lowest = INFINITY;
-  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(plane->normal, v + down.translation));
+  const double lowest = lowest_along(plane->normal, down.translation);
   if (std::abs(lowest - glm::dot(plane->normal, plane->point) - options_.keep_clearance) > slack) return std::nullopt;
   if (!clear_at(down.translation)) return std::nullopt;
   return down.translation;
@@ -179,12 +178,8 @@ DragStep DragSession::step_keep_clearance(const Ray& ray, glm::dvec2 pixel, Step
   glm::dvec3 from = t_prev;
   if (on && prev_face && below_plane(t_prev, *prev_face)) {
     const FacePlane plane = *face_plane(scene_, *prev_face);
-    double lowest = INFINITY;
-    for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(plane.normal, v + t_prev));
-    const double rise = glm::dot(plane.normal, plane.point) + options_.keep_clearance - lowest;
-    const double nu = -glm::dot(plane.normal, ray.direction);
-    const glm::dvec3 back = nu >= kGrazing ? (rise / nu) * -ray.direction : rise * plane.normal;
-    const ClearMove out = keep_clear(t_prev, t_prev + back, std::nullopt, kClearanceLegs);
+    const double rise = glm::dot(plane.normal, plane.point) + options_.keep_clearance - lowest_along(plane.normal, t_prev);
+    const ClearMove out = keep_clear(t_prev, t_prev + rise_along_ray(plane.normal, rise, ray), std::nullopt, kClearanceLegs);
     from = out.translation;
     step.moves += " out";
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/tolerance.h"
 #include "src/core/drag_session.h"
 #include "src/core/drag_tuning.h"
 #include "src/core/guided_slide.h"
@@ -24,11 +25,10 @@ void DragSession::apply_mate_at_press() {
   const auto other = scene_.find_part(m.other);
   if (!other) return;
   if (m.kind == MateKind::Planar) {
-    // The other part's index in the static set (all parts but the mover and its riders, in order).
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < *other; ++i)
-      if (i != part_ && std::find(riders_.begin(), riders_.end(), i) == riders_.end()) ++k;
-    if (*other == part_ || std::find(riders_.begin(), riders_.end(), *other) != riders_.end()) return;
+    // The other part's index in the static set (not the mover, nor one of its riders).
+    const auto at = std::find(static_parts_.begin(), static_parts_.end(), *other);
+    if (at == static_parts_.end()) return;
+    const std::size_t k = static_cast<std::size_t>(at - static_parts_.begin());
     if (m.other_face >= scene_.parts[*other].mesh.triangles.size()) return;
     // A mate that no longer holds (the other part moved away since) constrains nothing.
     if (classify_part(*exact_mover_, translation_, *exact_static_, k) == Relation::Separate) return;
@@ -117,9 +117,9 @@ std::optional<Mate> DragSession::mate() const {
   if (!plane) return std::nullopt;
   const glm::dvec3 n = plane->normal;
   const double size = glm::length(rest_box_.max - rest_box_.min);
-  const double slack = tolerance_ * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) + 1e-9 * size;
+  const double slack = tolerance_along(tolerance_, n) + 1e-9 * size;
   const glm::dvec3 t = translation_ - start_translation_;
-  for (std::uint32_t f = 0; f < mover_part_.mesh.triangles.size() && f < p.mesh.triangles.size(); ++f) {
+  for (std::uint32_t f = 0; f < p.mesh.triangles.size(); ++f) {
     const auto own = face_plane(scene_, p.first_face + f);
     if (!own || glm::dot(own->normal, n) > -1.0 + 1e-9) continue;
     bool flush = true;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/tolerance.h"
 #include "src/core/drag_session.h"
 #include "src/core/drag_tuning.h"
 
@@ -38,8 +39,7 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
     const double h = glm::dot(n, plane->point);
     if (std::find(tried.begin(), tried.end(), std::make_pair(n, h)) != tried.end()) continue;
     tried.emplace_back(n, h);
-    double lowest = INFINITY;
-    for (const auto& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + t));
+    const double lowest = lowest_along(n, t);
     // The pop rises onto a plane, toward the viewer: one at the part's height is the move that
     // failed (the floor it slides on: beyond an obstacle it would land the part on the far side
     // of it), one below it is behind the part (the surface choice's, not the pop's).
@@ -49,8 +49,7 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
     if (relation_at(above) == Relation::Penetrating) continue;
     Impact imp = time_of_impact(*exact_mover_, above, d, 0.0, 4.0, *exact_static_, ImpactUntil::FirstPenetration);
     if (!imp.hit) continue;
-    double rest = INFINITY;
-    for (const auto& v : rest_vertices_) rest = std::min(rest, glm::dot(n, v + imp.translation));
+    const double rest = lowest_along(n, imp.translation);
     // On the plane: within the contact tolerance (a part settles up to it into what it rests on).
     if (std::abs(rest - h) <= tolerance_ + 1e-9 * scene_size_) return Landing{imp.translation, c.face};
   }
@@ -88,7 +87,7 @@ bool DragSession::in_plane(std::uint32_t face, const FacePlane& wall) const {
   const FaceRef ref = scene_.face(face);
   const Part& part = scene_.parts[ref.part];
   const glm::dvec3 n = wall.normal;
-  const double slack = tolerance_ * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) + 1e-9 * scene_size_;
+  const double slack = tolerance_along(tolerance_, n) + 1e-9 * scene_size_;
   const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
   for (std::uint32_t v : {tr.x, tr.y, tr.z})
     if (std::abs(glm::dot(part.world_vertex(v) - wall.point, n)) > slack) return false;

@@ -74,15 +74,14 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   std::vector<bool> include(scene.parts.size(), true);
   include[part] = false;
   for (std::size_t r : riders_) include[r] = false;
-  std::vector<std::size_t> others;
   for (std::size_t i = 0; i < scene.parts.size(); ++i)
-    if (include[i]) others.push_back(i);
+    if (include[i]) static_parts_.push_back(i);
   // The moving part: the dragged one, or the group as one part (translated by the same delta).
   mover_part_ = riders_.empty() ? scene.parts[part] : group_part(scene, part, riders_);
   // The exact structures are built on a second thread while this one renders the static
   // front image (GL stays on the thread that owns the context); the scene is only read.
-  auto exact_build = std::async(std::launch::async, [this, &scene, &others] {
-    return std::make_pair(std::make_unique<ExactStatic>(scene, others), std::make_unique<ExactMover>(mover_part_));
+  auto exact_build = std::async(std::launch::async, [this, &scene] {
+    return std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
   });
   static_front_ = renderer_.front(scene, camera_, viewport_, include);
   std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
@@ -130,10 +129,7 @@ void DragSession::commit(Scene& scene) const {
   const std::optional<Mate> ends_in = mate();  // read before the pose is written (the scene may be scene_)
   for (std::size_t r : riders_) scene.parts[r].translation = rider_translation(r);
   scene.parts[part_].translation = translation_;
-  const std::string name = scene.parts[part_].name;
-  auto& mates = scene.mates;
-  mates.erase(std::remove_if(mates.begin(), mates.end(), [&](const Mate& m) { return m.part == name; }), mates.end());
-  if (ends_in) mates.push_back(*ends_in);
+  replace_mates(scene.mates, scene.parts[part_].name, ends_in);
 }
 
 glm::dvec3 DragSession::rider_translation(std::size_t r) const { return rider_at(r, translation_); }
@@ -167,6 +163,12 @@ void DragSession::check_pixel(glm::dvec2 p) const {
 Ray DragSession::ray_at(glm::dvec2 pixel) const { return camera_.ray(viewport_, pixel + glm::dvec2(0.5)); }
 
 Relation DragSession::relation_at(const glm::dvec3& t) const { return classify(*exact_mover_, t, *exact_static_); }
+
+double DragSession::lowest_along(const glm::dvec3& n, const glm::dvec3& t) const {
+  double lowest = INFINITY;
+  for (const glm::dvec3& v : rest_vertices_) lowest = std::min(lowest, glm::dot(n, v + t));
+  return lowest;
+}
 
 glm::dvec3 DragSession::free_plane_normal() const {
   glm::dvec3 f = glm::abs(camera_.forward());
@@ -524,8 +526,7 @@ DragStep DragSession::step_mouse_ray(const Ray& ray, glm::dvec2 pixel) {
     if (t1) {
       // Place the part on the plane of the surface under the cursor (no area, no avoidance):
       // along the ray until its lowest point along the normal lies on the plane.
-      double m = INFINITY;
-      for (const auto& v : rest_vertices_) m = std::min(m, glm::dot(plane->normal, v + *t1));
+      const double m = lowest_along(plane->normal, *t1);
       const double h = glm::dot(plane->normal, plane->point);
       const double nd = glm::dot(plane->normal, ray.direction);
       if (std::abs(nd) > 1e-12) *t1 += ((h - m) / nd) * ray.direction;

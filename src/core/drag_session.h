@@ -152,6 +152,11 @@ class DragSession {
   ClearMove keep_clear(const glm::dvec3& from, const glm::dvec3& to, const std::optional<glm::dvec3>& on,
                        int legs) const;
   double clearance_slack() const;
+  // The part's lowest point along unit normal n at translation t (min over its vertices of n.x).
+  double lowest_along(const glm::dvec3& n, const glm::dvec3& t) const;
+  // The move along the mouse ray (along n where the ray grazes the plane, |n.d| < kGrazing)
+  // that raises the part by `rise` along n.
+  glm::dvec3 rise_along_ray(const glm::dvec3& n, double rise, const Ray& ray) const;
   std::optional<glm::dvec3> at_clearance_over(std::uint32_t face, const Ray& ray) const;
   bool clear_at(const glm::dvec3& t) const;
   bool below_plane(const glm::dvec3& t, std::uint32_t face) const;
@@ -267,6 +272,7 @@ class DragSession {
   bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
   std::optional<Mate> mate_at_press_;
   bool mate_released_ = false;
+  std::vector<std::size_t> static_parts_;  // exact_static_'s parts (scene indices), in its order
   std::size_t mate_other_k_ = 0;   // a planar mate's other part, in exact_static_
   std::uint32_t mate_face_ = 0;     // and its face (global id)
   void apply_mate_at_press();

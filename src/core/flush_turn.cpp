@@ -7,6 +7,7 @@
 
 #include "geometry/error.h"
 #include "geometry/exact.h"
+#include "geometry/tolerance.h"
 
 namespace ofs {
 
@@ -136,7 +137,7 @@ FlushTurn flush_turn(const Scene& scene, std::size_t part, std::uint32_t face, s
   for (const glm::dvec3& v : corners(turned, face, out.translation))
     out.flatness = std::max(out.flatness, std::abs(glm::dot(n, v) - h));
   // (A max-norm tolerance lets a part settle up to tolerance |n|_1 into what it rests on.)
-  if (out.flatness > tolerance * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) + 1e-9 * size)
+  if (out.flatness > tolerance_along(tolerance, n) + 1e-9 * size)
     throw Error(what + " is not flush: a corner " + std::to_string(out.flatness) + " m off its plane; not turned");
   return out;
 }

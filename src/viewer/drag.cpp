@@ -321,10 +321,8 @@ void release(App& app) {
   Edit e{d.part, d.start, {final_t, p.transform}, "move", {}, {}};
   e.mates.changed = true;
   e.mates.before = app.scene.mates;
-  auto& mates = app.scene.mates;
-  mates.erase(std::remove_if(mates.begin(), mates.end(), [&](const Mate& m) { return m.part == p.name; }), mates.end());
-  if (ends_in) mates.push_back(*ends_in);
-  e.mates.after = mates;
+  replace_mates(app.scene.mates, p.name, ends_in);
+  e.mates.after = app.scene.mates;
   for (std::size_t k = 0; k < d.riders.size(); ++k) {
     Part& r = app.scene.parts[d.riders[k]];
     const glm::dvec3 to = d.rider_start[k] + (final_t - d.start.translation);
