@@ -369,6 +369,7 @@ struct Leaf {
   TopoDS_Shape shape;  // unlocated definition, in millimetres
   gp_Trsf placement;   // its placement in the file's world frame (millimetres)
   std::string name;    // product or label name, or empty
+  std::vector<std::string> groups;  // the assemblies above it, root first (Part::groups)
 };
 
 struct Reading {
@@ -498,7 +499,8 @@ void check_transfer(const std::string& path, XSControl_Reader& reader) {
 }
 
 void collect_xcaf(const Handle(XCAFDoc_ShapeTool)& tool, const TDF_Label& label, const gp_Trsf& parent,
-                  const std::string& instance_name, Reading& out, int depth) {
+                  const std::string& instance_name, Reading& out, int depth,
+                  const std::vector<std::string>& groups) {
   if (depth > 64) throw Error("assembly tree deeper than 64 levels");
   TDF_Label ref = label;
   gp_Trsf placement = parent;
@@ -511,7 +513,10 @@ void collect_xcaf(const Handle(XCAFDoc_ShapeTool)& tool, const TDF_Label& label,
   if (XCAFDoc_ShapeTool::IsAssembly(ref)) {
     TDF_LabelSequence comps;
     XCAFDoc_ShapeTool::GetComponents(ref, comps);
-    for (int i = 1; i <= comps.Length(); ++i) collect_xcaf(tool, comps.Value(i), placement, name_of(comps.Value(i)), out, depth + 1);
+    std::vector<std::string> below = groups;
+    below.push_back(name.empty() ? "assembly" : name);
+    for (int i = 1; i <= comps.Length(); ++i)
+      collect_xcaf(tool, comps.Value(i), placement, name_of(comps.Value(i)), out, depth + 1, below);
     return;
   }
   const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(ref);
@@ -520,6 +525,7 @@ void collect_xcaf(const Handle(XCAFDoc_ShapeTool)& tool, const TDF_Label& label,
   leaf.placement = placement * s.Location().Transformation();
   leaf.shape = s.Located(TopLoc_Location());
   leaf.name = name;
+  leaf.groups = groups;
   out.leaves.push_back(leaf);
 }
 
@@ -566,7 +572,7 @@ bool read_xcaf(const std::string& path, Format f, CafReader& reader, XSControl_R
   Handle(XCAFDoc_ShapeTool) tool = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
   TDF_LabelSequence roots;
   tool->GetFreeShapes(roots);
-  for (int i = 1; i <= roots.Length(); ++i) collect_xcaf(tool, roots.Value(i), gp_Trsf(), "", out, 0);
+  for (int i = 1; i <= roots.Length(); ++i) collect_xcaf(tool, roots.Value(i), gp_Trsf(), "", out, 0, {});
   Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
   TDF_LabelSequence cl;
   if (!colors.IsNull()) colors->GetColors(cl);
@@ -758,6 +764,7 @@ Scene load_in_process(const std::string& path, Format f, const CadOptions& opt) 
       part.name = std::string(it.kind) + "_" + std::to_string(++unnamed[it.kind]);
     else
       part.name = per_leaf[it.leaf] == 1 ? leaf.name : leaf.name + "_" + std::to_string(k);
+    part.groups = leaf.groups;
     const gp_Trsf& pl = leaf.placement;
     const bool rigid = std::abs(pl.ScaleFactor() - 1.0) < 1e-12 && !pl.IsNegative();
     part.transform = rigid ? zup * to_mat(pl, kUnit) : zup;
@@ -838,7 +845,7 @@ Scene load_guarded(const std::string& path, Format f, const CadOptions& opt) {
 
 // ---------------------------------------------------------------------------------------------
 // The child process and its wire format: u8 ok; error: string; scene: f64 deflection, notes,
-// parts (name, 16 f64 transform, vertices, triangles).
+// parts (name, groups, 16 f64 transform, vertices, triangles).
 
 struct Writer {
   std::string buf;
@@ -885,6 +892,8 @@ std::string encode(const Scene& s) {
   w.pod<std::uint64_t>(s.parts.size());
   for (const Part& p : s.parts) {
     w.str(p.name);
+    w.pod<std::uint64_t>(p.groups.size());
+    for (const std::string& g : p.groups) w.str(g);
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r) w.pod(p.transform[c][r]);
     w.pod<std::uint64_t>(p.mesh.vertices.size());
@@ -906,6 +915,8 @@ Scene decode(const std::string& path, const std::string& buf) {
   s.parts.resize(r.count(8));
   for (Part& p : s.parts) {
     p.name = r.str();
+    p.groups.resize(r.count(8));
+    for (std::string& g : p.groups) g = r.str();
     for (int c = 0; c < 4; ++c)
       for (int row = 0; row < 4; ++row) p.transform[c][row] = r.pod<double>();
     p.mesh.vertices.resize(r.count(sizeof(glm::dvec3)));

@@ -296,22 +296,33 @@ void Converter::run() {
   check_index(si, m_.scenes, "\"scene\"", "scene");
   const tinygltf::Scene& s = m_.scenes[si];
   std::vector<char> seen(m_.nodes.size(), 0);
-  std::vector<std::pair<int, glm::dmat4>> stack, mesh_nodes;
+  struct Visit {
+    int node;
+    glm::dmat4 parent;
+    std::vector<std::string> groups;  // names of the nodes above (Part::groups)
+  };
+  std::vector<Visit> stack, mesh_nodes;
   for (auto it = s.nodes.rbegin(); it != s.nodes.rend(); ++it) {
     check_index(*it, m_.nodes, "scene " + std::to_string(si), "node");
-    stack.emplace_back(*it, glm::dmat4(1.0));
+    stack.push_back({*it, glm::dmat4(1.0), {}});
   }
   while (!stack.empty()) {
-    auto [ni, parent] = stack.back();
+    Visit visit = std::move(stack.back());
     stack.pop_back();
+    const int ni = visit.node;
+    const glm::dmat4 parent = visit.parent;
     if (seen[ni]) fail("node " + std::to_string(ni) + " is reached twice (a cycle, or two parents)");
     seen[ni] = 1;
     const tinygltf::Node& n = m_.nodes[ni];
     const glm::dmat4 world = parent * local(ni);
     const std::string who = "node " + std::to_string(ni);
-    for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) {
-      check_index(*it, m_.nodes, who, "child node");
-      stack.emplace_back(*it, world);
+    if (!n.children.empty()) {
+      std::vector<std::string> below = visit.groups;
+      below.push_back(n.name.empty() ? "node " + std::to_string(ni) : n.name);
+      for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) {
+        check_index(*it, m_.nodes, who, "child node");
+        stack.push_back({*it, world, below});
+      }
     }
     if (n.camera >= 0) {
       check_index(n.camera, m_.cameras, who, "camera");
@@ -320,18 +331,21 @@ void Converter::run() {
     if (n.mesh < 0) continue;
     check_index(n.mesh, m_.meshes, who, "mesh");
     total_triangles_ += triangles_in(m_.meshes[n.mesh]);
-    mesh_nodes.emplace_back(ni, world);
+    mesh_nodes.push_back({ni, world, std::move(visit.groups)});
   }
   // Counted for the whole scene before any mesh is copied.
   if (total_triangles_ > kMaxTriangles)
     fail("more than " + std::to_string(kMaxTriangles) + " triangles in the scene (nodes instancing large meshes?)");
-  for (const auto& [ni, world] : mesh_nodes) {
+  for (const Visit& mn : mesh_nodes) {
+    const int ni = mn.node;
+    const glm::dmat4& world = mn.parent;
     const tinygltf::Node& n = m_.nodes[ni];
     const std::string who = "node " + std::to_string(ni);
     const tinygltf::Mesh& mesh = m_.meshes[n.mesh];
     Part part;
     part.name = n.name;
     part.gltf_node = ni;
+    part.groups = mn.groups;
     part.transform = world;
     bool targets = false;
     for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {

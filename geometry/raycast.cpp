@@ -6,7 +6,8 @@
 namespace ofs {
 
 std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, const Ray& ray,
-                                   const glm::dvec3& extra_translation) {
+                                   const glm::dvec3& extra_translation, const RaySpan& span) {
+  if (span.empty()) return std::nullopt;
   const Part& part = scene.parts[part_index];
   std::vector<glm::dvec3> w = part.world_vertices_at_rest();
   const glm::dvec3 shift = part.translation + extra_translation;
@@ -27,11 +28,20 @@ std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, c
     const double v = glm::dot(ray.direction, q) * inv;
     if (v < 0.0 || u + v > 1.0) continue;
     const double dist = glm::dot(e2, q) * inv;
-    if (dist <= 0.0) continue;
+    if (dist <= 0.0 || dist <= span.min || dist > span.max) continue;
     if (!best || dist < best->distance)
       best = RayHit{dist, ray.origin + dist * ray.direction, static_cast<std::uint32_t>(f)};
   }
   return best;
+}
+
+RaySpan ray_span_kept(const Ray& ray, const glm::dvec3& normal, double offset) {
+  const double start = glm::dot(normal, ray.origin) - offset;  // <= 0: the origin is kept
+  const double rate = glm::dot(normal, ray.direction);
+  if (rate == 0.0) return start <= 0.0 ? RaySpan{} : RaySpan{0.0, 0.0};
+  const double cross = -start / rate;  // where the ray meets the plane
+  if (rate > 0.0) return RaySpan{0.0, start <= 0.0 ? cross : 0.0};
+  return RaySpan{std::max(cross, 0.0), INFINITY};
 }
 
 std::optional<double> ray_plane(const Ray& ray, const glm::dvec3& normal, const glm::dvec3& point) {

@@ -2,6 +2,7 @@
 // (the grab point), and which triangle it hits. Not exact (a grab point is a user's pick, not
 // a geometric decision); robust to degenerate triangles, which it skips.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <optional>
 
@@ -16,11 +17,23 @@ struct RayHit {
   std::uint32_t triangle = 0;  // index within the part
 };
 
-// Nearest hit (distance > 0) of the ray with part `part` of `scene` at translation
-// part.translation + extra_translation; both faces of a triangle count. Nothing on a miss.
-// Cost: O(#F) (Moller-Trumbore per triangle); meant for once-per-drag picks.
+// The stretch of a ray that counts: distances in (min, max].
+struct RaySpan {
+  double min = 0.0;
+  double max = INFINITY;
+  bool empty() const { return !(max > min); }
+};
+
+// Nearest hit (distance in `span`, by default > 0) of the ray with part `part` of `scene` at
+// translation part.translation + extra_translation; both faces of a triangle count. Nothing on
+// a miss. Cost: O(#F) (Moller-Trumbore per triangle); meant for once-per-drag picks.
 std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part, const Ray& ray,
-                                   const glm::dvec3& extra_translation = glm::dvec3(0.0));
+                                   const glm::dvec3& extra_translation = glm::dvec3(0.0),
+                                   const RaySpan& span = RaySpan{});
+
+// The span of the ray inside the half-space dot(normal, x) <= offset (what a section plane
+// keeps): all of it, part of it or none (an empty span).
+RaySpan ray_span_kept(const Ray& ray, const glm::dvec3& normal, double offset);
 
 // Intersection of a ray with the plane {x : dot(normal, x - point) = 0}, as the ray
 // parameter (may be negative: behind the eye). Nothing when the ray is parallel to the plane.

@@ -43,6 +43,9 @@ struct Part {
   glm::dvec3 translation{0.0};  // the pose: world-space translation applied after `transform`
   std::uint32_t first_face = 0;  // global face ids [first_face, first_face + triangle count)
   int gltf_node = -1;     // index of the glTF node this part came from, or -1
+  // Where the part sits in the file's hierarchy: the names of the nodes above it, root first
+  // (glTF parent nodes, the STEP product tree's assemblies); empty for a top-level part.
+  std::vector<std::string> groups;
   MeshInfo info;
 
   std::size_t triangle_count() const { return mesh.triangles.size(); }

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <unordered_map>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -18,6 +20,21 @@
 namespace ofs {
 
 namespace {
+
+// Hash of a position's exact bits (welding equal positions at upload).
+struct PositionHash {
+  std::size_t operator()(const glm::dvec3& v) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (int k = 0; k < 3; ++k) {
+      std::uint64_t b = 0;
+      const double x = v[k] == 0.0 ? 0.0 : v[k];  // -0 and +0 weld
+      std::memcpy(&b, &x, sizeof b);
+      h = (h ^ b) * 1099511628211ull;
+      h ^= h >> 29;
+    }
+    return std::size_t(h);
+  }
+};
 
 GLuint link(const char* vs, const char* fs) { return link_program(vs, fs, "renderer"); }
 
@@ -68,10 +85,11 @@ struct Renderer::Impl {
     glm::dvec3 centre{0.0};  // of the rest-pose world bounds; vertices are stored relative to it
     Bounds rest_bounds;      // world bounds at rest (translation not applied)
     std::uint32_t first_face = 0;
+    std::vector<std::uint32_t> uploaded;  // mesh vertex -> uploaded (welded) vertex
   };
   std::vector<PartGpu> parts;
   GLuint item_program = 0, color_program = 0;
-  GLint item_mv = -1, item_proj = -1, item_first = -1;
+  GLint item_mv = -1, item_proj = -1, item_first = -1, item_clip = -1, color_clip = -1;
   GLint color_mv = -1, color_proj = -1, color_first = -1, color_highlight = -1, color_rgb = -1,
         color_tint = -1, color_key = -1;
   bool reversed_z = false;  // glClipControl available: near -> 1, far -> 0
@@ -93,7 +111,8 @@ struct Renderer::Impl {
   ItemDepth item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
                       const PixelRect& rect, bool back_faces, std::size_t back_part,
                       const glm::dvec3& back_translation, const std::vector<bool>* include,
-                      const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group = nullptr);
+                      const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group = nullptr,
+                      const std::optional<SectionPlane>& section = std::nullopt);
 };
 
 static void validate_viewport(const Viewport& vp) {
@@ -120,10 +139,12 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
   m.item_mv = glGetUniformLocation(m.item_program, "u_modelview");
   m.item_proj = glGetUniformLocation(m.item_program, "u_projection");
   m.item_first = glGetUniformLocation(m.item_program, "u_first_face");
+  m.item_clip = glGetUniformLocation(m.item_program, "u_clip");
   m.color_program = link(shaders::kVertex, shaders::kColorFragment);
   m.color_mv = glGetUniformLocation(m.color_program, "u_modelview");
   m.color_proj = glGetUniformLocation(m.color_program, "u_projection");
   m.color_first = glGetUniformLocation(m.color_program, "u_first_face");
+  m.color_clip = glGetUniformLocation(m.color_program, "u_clip");
   m.color_highlight = glGetUniformLocation(m.color_program, "u_highlight_face");
   m.color_rgb = glGetUniformLocation(m.color_program, "u_color");
   m.color_tint = glGetUniformLocation(m.color_program, "u_tint");
@@ -138,14 +159,28 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     std::vector<glm::dvec3> world = p.world_vertices_at_rest();
     for (const auto& v : world) g.rest_bounds.add(v);
     g.centre = g.rest_bounds.empty ? glm::dvec3(0.0) : g.rest_bounds.center();
-    verts.resize(world.size() * 3);
-    for (std::size_t k = 0; k < world.size(); ++k) {
-      glm::dvec3 d = world[k] - g.centre;
-      verts[3 * k] = float(d.x), verts[3 * k + 1] = float(d.y), verts[3 * k + 2] = float(d.z);
-    }
     for (const auto& t : p.mesh.triangles)
       if (t.x >= world.size() || t.y >= world.size() || t.z >= world.size())
         throw Error("renderer: part '" + p.name + "' has a triangle index out of range");
+    // Vertices of equal position are uploaded once (exporters split them per normal; the
+    // shaders need positions only), so the GPU shades each corner once: the draw's cost on a
+    // software rasterizer is mostly per vertex. Triangle order, hence gl_PrimitiveID, is kept.
+    g.uploaded.resize(world.size());
+    std::unordered_map<glm::dvec3, std::uint32_t, PositionHash> first;
+    first.reserve(world.size());
+    verts.clear();
+    for (std::size_t k = 0; k < world.size(); ++k) {
+      const auto [it, fresh] = first.emplace(world[k], std::uint32_t(first.size()));
+      g.uploaded[k] = it->second;
+      if (!fresh) continue;
+      const glm::dvec3 d = world[k] - g.centre;
+      verts.push_back(float(d.x)), verts.push_back(float(d.y)), verts.push_back(float(d.z));
+    }
+    std::vector<glm::uvec3> tris(p.mesh.triangles.size());
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      const glm::uvec3& o = p.mesh.triangles[t];
+      tris[t] = {g.uploaded[o.x], g.uploaded[o.y], g.uploaded[o.z]};
+    }
     g.index_count = GLsizei(p.mesh.triangles.size() * 3);
     glGenVertexArrays(1, &g.vao);
     glBindVertexArray(g.vao);
@@ -157,8 +192,7 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     glGenBuffers(1, &g.ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
     static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(p.mesh.triangles.size() * sizeof(glm::uvec3)),
-                 p.mesh.triangles.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(tris.size() * sizeof(glm::uvec3)), tris.data(), GL_STATIC_DRAW);
     glBindVertexArray(0);
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
@@ -277,6 +311,7 @@ void Renderer::Impl::begin_depth_state() {
 
 void Renderer::Impl::end_state() {
   if (reversed_z) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  glDisable(GL_CLIP_DISTANCE0);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_SCISSOR_TEST);
@@ -306,7 +341,8 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
                                     const PixelRect& rect_in, bool back_faces, std::size_t back_part,
                                     const glm::dvec3& back_translation,
                                     const std::vector<bool>* include,
-                                    const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group) {
+                                    const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group,
+                                    const std::optional<SectionPlane>& section) {
   if (scene.parts.size() != parts.size())
     throw Error("renderer: the scene has " + std::to_string(scene.parts.size()) +
                 " parts but the renderer was built for " + std::to_string(parts.size()));
@@ -340,6 +376,8 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
   glCullFace(back_faces ? GL_FRONT : GL_BACK);
   glUseProgram(item_program);
   glUniformMatrix4fv(item_proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform4fv(item_clip, 1, glm::value_ptr(eye_clip_plane(section, camera)));
+  if (section) glEnable(GL_CLIP_DISTANCE0);
   auto draw = [&](std::size_t i, const glm::dvec3& t) {
     const PartGpu& g = parts[i];
     if (g.index_count == 0) return;
@@ -363,13 +401,21 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
 }
 
 ItemDepth Renderer::front(const Scene& scene, const Camera& camera, const Viewport& vp,
-                          const std::vector<bool>& include) {
-  return front(scene, camera, vp, include, PixelRect{0, 0, vp.width, vp.height});
+                          const std::vector<bool>& include, const std::optional<SectionPlane>& section) {
+  return front(scene, camera, vp, include, PixelRect{0, 0, vp.width, vp.height}, section);
 }
 
 ItemDepth Renderer::front(const Scene& scene, const Camera& camera, const Viewport& vp,
-                          const std::vector<bool>& include, const PixelRect& rect) {
-  return impl_->item_pass(scene, camera, vp, rect, false, 0, glm::dvec3(0.0), &include);
+                          const std::vector<bool>& include, const PixelRect& rect,
+                          const std::optional<SectionPlane>& section) {
+  return impl_->item_pass(scene, camera, vp, rect, false, 0, glm::dvec3(0.0), &include, nullptr, section);
+}
+
+glm::vec4 eye_clip_plane(const std::optional<SectionPlane>& section, const Camera& camera) {
+  if (!section) return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  // Kept where offset - dot(n, x) >= 0, x = inverse(view) * eye.
+  const glm::dvec4 world(-section->normal, section->offset);
+  return glm::vec4(glm::transpose(glm::inverse(camera.view())) * world);
 }
 
 ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
@@ -409,11 +455,17 @@ PixelRect bounding_union(const PixelRect& a, const PixelRect& b) {
   return PixelRect{x0, y0, x1 - x0, y1 - y0};
 }
 
+const std::vector<std::uint32_t>& Renderer::uploaded_vertices(std::size_t part) const {
+  if (part >= impl_->parts.size())
+    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  return impl_->parts[part].uploaded;
+}
+
 Renderer::PartMesh Renderer::part_mesh(std::size_t part) const {
   if (part >= impl_->parts.size())
     throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   const Impl::PartGpu& g = impl_->parts[part];
-  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face};
+  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face, g.vbo};
 }
 
 glm::mat4 Renderer::modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const {
@@ -469,6 +521,7 @@ ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewpo
   glDisable(GL_CULL_FACE);
   glUseProgram(m.color_program);
   glUniformMatrix4fv(m.color_proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform4fv(m.color_clip, 1, glm::value_ptr(eye_clip_plane(std::nullopt, camera)));
   glUniform1ui(m.color_highlight, options.highlight_face ? *options.highlight_face + 1u : 0u);
   // Key light fixed in the world (+Y up): from above, a little to +X and +Z.
   glm::dvec3 key_eye = glm::dmat3(camera.view()) * glm::normalize(glm::dvec3(0.2, 1.0, 0.35));

@@ -40,6 +40,17 @@ struct PixelRect {
 // The smallest rectangle holding both (an empty one adds nothing).
 PixelRect bounding_union(const PixelRect& a, const PixelRect& b);
 
+// A section plane in world coordinates: the half dot(normal, x) > offset is cut away (neither
+// drawn nor in the item buffer); normal is a unit vector.
+struct SectionPlane {
+  glm::dvec3 normal{1.0, 0.0, 0.0};
+  double offset = 0.0;
+  bool keeps(const glm::dvec3& p) const { return glm::dot(normal, p) <= offset; }
+};
+// The plane as the shaders' u_clip: (a, b, c, d) with dot((a, b, c, d), eye) >= 0 on the kept
+// side, for a camera's view matrix; (0, 0, 0, 1) keeps everything.
+glm::vec4 eye_clip_plane(const std::optional<SectionPlane>& section, const Camera& camera);
+
 struct ColorOptions {
   std::optional<std::uint32_t> highlight_face;   // global face id drawn in a highlight colour
   std::optional<std::uint32_t> highlight_part;   // part drawn paler (mixed 45% toward a warm white)
@@ -83,8 +94,9 @@ class Renderer {
 
   // (a) front faces of the parts with include[i] true (parts past include.size() are left
   // out), at their current scene translations, normal depth test (LESS), back-face culling.
+  // With `section`, the half it cuts away is left out (what the user cannot see is no surface).
   ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
-                  const std::vector<bool>& include);
+                  const std::vector<bool>& include, const std::optional<SectionPlane>& section = std::nullopt);
   // (b) back faces of one part at `translation`: front-face culling, depth test GREATER,
   // depth cleared to the near plane, so each pixel keeps the farthest back face.
   ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
@@ -94,7 +106,8 @@ class Renderer {
   // Identical pixel values to the full-viewport pass inside the rectangle. An empty (or fully
   // off-screen) rectangle gives an empty buffer without touching GL. The per-drag-step call.
   ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
-                  const std::vector<bool>& include, const PixelRect& rect);
+                  const std::vector<bool>& include, const PixelRect& rect,
+                  const std::optional<SectionPlane>& section = std::nullopt);
   ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
                  const Camera& camera, const Viewport& vp, const PixelRect& rect);
   // (b) for several parts moving together (a ride-along group), parts[k] at translations[k],
@@ -117,8 +130,12 @@ class Renderer {
     int index_count = 0;     // 3 * triangle count
     glm::dvec3 centre{0.0};  // world rest-pose position that vertex (0,0,0) stands for
     std::uint32_t first_face = 0;
+    unsigned vbo = 0;        // GLuint: the positions (for another VAO over them)
   };
   PartMesh part_mesh(std::size_t part) const;
+  // Equal positions are uploaded once: entry i is the uploaded vertex (in `vbo`) that mesh
+  // vertex i became, for index buffers of one's own over the same vertices.
+  const std::vector<std::uint32_t>& uploaded_vertices(std::size_t part) const;
   // Float model-view matrix for part i at `translation` (view * translate(centre + t), formed
   // in double), and the projection this renderer uses (reversed-Z [0,1] clip depth when
   // reversed_z(), so callers must set glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE) then).

@@ -11,10 +11,12 @@ inline constexpr const char* kVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 uniform mat4 u_modelview;
 uniform mat4 u_projection;
+uniform vec4 u_clip;  // section plane in eye space: kept where dot(u_clip, eye) >= 0 (GL_CLIP_DISTANCE0 on)
 out vec3 v_eye;
 void main() {
   vec4 eye = u_modelview * vec4(a_pos, 1.0);
   v_eye = eye.xyz;
+  gl_ClipDistance[0] = dot(u_clip, eye);
   gl_Position = u_projection * eye;
 }
 )";

@@ -53,7 +53,10 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   camera_.validate();
   check_pixel(press);
   start_translation_ = translation_ = scene.parts[part].translation;
-  auto hit = raycast_part(scene, part, ray_at(press));
+  const Ray press_ray = ray_at(press);
+  auto hit = raycast_part(scene, part, press_ray, glm::dvec3(0.0),
+                          options.section ? ray_span_kept(press_ray, options.section->normal, options.section->offset)
+                                          : RaySpan{});
   if (!hit)
     throw Error("the press at pixel " + pixel_text(press) + " misses part '" + scene.parts[part].name + "'");
   grab_press_ = hit->point;
@@ -83,7 +86,9 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   auto exact_build = std::async(std::launch::async, [this, &scene] {
     return std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
   });
-  static_front_ = renderer_.front(scene, camera_, viewport_, include);
+  std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
+  for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
+  static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
   std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.

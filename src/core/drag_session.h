@@ -57,6 +57,12 @@ struct DragOptions {
   // scene's mates are ignored (the viewer's M, `--mates off`). Either way commit() records the
   // mate the drag ends in.
   bool mates = true;
+  // What the user cannot see is not a surface (the viewer's hide and section plane, replay's
+  // --hide): parts with hidden[i] true, and the half a section cuts away, are left out of the
+  // static item buffer the surface is chosen from (and the press must hit the part on the kept
+  // side), but still count for collision. The dragged part and its riders are never hidden.
+  std::vector<bool> hidden;
+  std::optional<SectionPlane> section;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the

@@ -60,7 +60,11 @@ void apply_pose(App& app, std::size_t part, const PartPose& pose) {
   const bool turned = p.transform != pose.transform;
   p.translation = pose.translation;
   p.transform = pose.transform;
-  if (turned) app.renderer = std::make_unique<Renderer>(app.scene);  // meshes changed
+  if (turned) {  // meshes changed
+    app.view_renderer.reset();
+    app.renderer = std::make_unique<Renderer>(app.scene);
+    app.view_renderer = std::make_unique<ViewRenderer>(*app.renderer, app.scene);
+  }
   app.dirty_views = true;
   app.title_dirty = true;
 }
@@ -92,10 +96,13 @@ void poll_loader(App& app) {
   }
   try {
     auto renderer = std::make_unique<Renderer>(*r->scene);
+    auto view_renderer = std::make_unique<ViewRenderer>(*renderer, *r->scene);
     close_document(app);
+    app.view_renderer.reset();
     app.renderer.reset();
     app.scene = std::move(*r->scene);
     app.renderer = std::move(renderer);
+    app.view_renderer = std::move(view_renderer);
   } catch (const Error& e) {
     fail(app, r->path + ": cannot draw it (" + e.what() + ")");
     return;
@@ -109,6 +116,13 @@ void poll_loader(App& app) {
   for (const Part& p : app.scene.parts) app.triangles += p.triangle_count();
   app.history.clear();
   app.selected.reset();
+  app.opened.clear();
+  for (const Part& p : app.scene.parts) app.opened.push_back({p.translation, p.transform});
+  app.hidden.assign(app.scene.parts.size(), false);
+  app.section = SectionAid{};
+  app.xray = false;
+  app.measure = MeasureAid{app.measure.on};
+  app.interference.reset(), app.interference_pick.reset();
   reset_cameras(app.layout, app.scene, app.options.camera, app.options.size);
   app.dirty_views = true;
   app.title_dirty = true;

@@ -13,6 +13,7 @@
 #include "geometry/scene.h"
 #include "geometry/scene_io.h"
 #include "render/renderer.h"
+#include "render/view_renderer.h"
 #include "src/core/drag_session.h"
 #include "src/viewer/handles.h"
 #include "src/viewer/history.h"
@@ -22,6 +23,33 @@
 #include "src/viewer/views.h"
 
 struct GLFWwindow;
+
+namespace ofs::viewer {
+
+// The section plane: off, or a plane across one world axis or the view direction at an offset.
+enum class SectionAxis { Off, X, Y, Z, View };
+const char* to_string(SectionAxis a);
+struct SectionAid {
+  SectionAxis axis = SectionAxis::Off;
+  SectionPlane plane;  // valid unless Off: the half dot(normal, x) > offset is cut away
+};
+
+// The measure tool: two picked points (snapped to a vertex, an edge or a face) and their
+// distance; with two parts picked (Ctrl+click), their exact minimum distance as well.
+struct MeasurePoint {
+  glm::dvec3 point{0.0};
+  std::size_t part = 0;
+  std::string snap;  // "vertex" | "edge" | "face"
+};
+struct MeasureAid {
+  bool on = false;
+  std::vector<MeasurePoint> points;  // 0, 1 or 2
+  std::optional<std::size_t> other;  // the second part for the part-to-part distance (Ctrl+click)
+  std::optional<double> part_distance;
+  glm::dvec3 on_a{0.0}, on_b{0.0};    // the closest points of that distance
+};
+
+}  // namespace ofs::viewer
 
 namespace ofs::viewer {
 
@@ -76,7 +104,9 @@ struct App {
   std::string save_path;   // where Ctrl+S writes ("" until known: builtin, mesh files)
   SourceDocument document;  // the opened glTF's bytes, which every save edits (geometry/scene_io.h)
   std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<ViewRenderer> view_renderer;  // the views' shading, edges, section, X-ray (same meshes)
   History history;
+  std::vector<PartPose> opened;  // every part's pose as opened (the part tree's "moved")
   std::size_t triangles = 0;
 
   Layout layout;
@@ -99,6 +129,22 @@ struct App {
   // button), and the pair clicked in it (highlighted, its first part selected).
   std::optional<InterferenceReport> interference;
   std::optional<std::size_t> interference_pick;
+  // CAD view aids (src/viewer/view_aids.h): per-part visibility (H hides the selection, Shift+H
+  // isolates it, Alt+H shows all; hidden parts are neither drawn nor picked nor surfaces, but
+  // still collide), the section plane (C), X-ray of the selection (X), feature edges (L), and
+  // the measure tool (D).
+  std::vector<bool> hidden;
+  SectionAid section;
+  struct {
+    bool held = false;    // C is down
+    bool was_on = false;  // the section was on at the press (a tap turns it off)
+    bool used = false;    // an axis key or the wheel came while C was down
+    SectionAxis last_axis = SectionAxis::X;
+  } section_hold;
+  bool xray = false;
+  bool edges = true;
+  MeasureAid measure;
+  std::string tree_filter;  // the part tree's search field
   std::optional<Drag> drag;
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;

@@ -13,6 +13,7 @@
 #include "src/viewer/actions.h"
 #include "src/core/ride_along.h"
 #include "src/viewer/depth_stops.h"
+#include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {
 
@@ -132,10 +133,15 @@ std::optional<PickedFace> pick_face(const App& app, glm::dvec2 wp) {
   const View& v = app.layout.views[vi];
   const Camera cam = view_camera(v, app.scene);
   const Ray ray = cam.ray(v.viewport(), view_pixel(v.rect, wp) + glm::dvec2(0.5));
+  const std::optional<SectionPlane> section = section_plane(app);
+  const RaySpan span = section ? ray_span_kept(ray, section->normal, section->offset) : RaySpan{};
   std::optional<PickedFace> best;
   double bd = INFINITY;
-  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
-    if (auto h = raycast_part(app.scene, i, ray); h && h->distance < bd) bd = h->distance, best = PickedFace{i, h->triangle};
+  for (std::size_t i = 0; i < app.scene.parts.size(); ++i) {
+    if (is_hidden(app, i)) continue;
+    if (auto h = raycast_part(app.scene, i, ray, glm::dvec3(0.0), span); h && h->distance < bd)
+      bd = h->distance, best = PickedFace{i, h->triangle, h->point};
+  }
   return best;
 }
 
@@ -157,6 +163,8 @@ bool press(App& app, glm::dvec2 wp) {
   d.options.collision = app.collision;
   d.options.tolerance = tolerance_of(app);
   d.options.clearance = true;  // the status line's readout and the line between the closest points
+  d.options.hidden = app.hidden;  // neither surfaces nor picked; still collide
+  d.options.section = section_plane(app);
   // A handle of the selected part (axis technique) comes first.
   if (app.technique.kind == TechniqueKind::Axis && app.selected) {
     const std::size_t part = *app.selected;

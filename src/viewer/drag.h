@@ -12,9 +12,12 @@ namespace ofs::viewer {
 // The part under window pixel p in the view it lies in (nearest ray hit), or nothing.
 std::optional<std::size_t> pick_part(const App& app, glm::dvec2 window_pixel);
 // The same with the triangle (index in that part) the ray meets first.
+// The nearest visible face under a window pixel: hidden parts and the half the section plane
+// cuts away are passed through (what the user cannot see cannot be picked).
 struct PickedFace {
   std::size_t part;
   std::uint32_t triangle;
+  glm::dvec3 point{0.0};  // world
 };
 std::optional<PickedFace> pick_face(const App& app, glm::dvec2 window_pixel);
 // Left press at window pixel p: selects the part under it (or clears the selection) and

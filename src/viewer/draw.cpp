@@ -9,35 +9,46 @@
 
 #include "render/image.h"
 #include "src/viewer/drag.h"
+#include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {
 
+
 namespace {
 
-void upload(View& v, const ImageRGBA& img) {
-  if (!v.texture) {
-    GLuint t = 0;
-    glGenTextures(1, &t);
-    v.texture = t;
+// The measure tool's points, the line between them with its length, and the part-to-part
+// distance's closest points.
+void draw_measure(ImDrawList* bg, const App& app, const View& v) {
+  const MeasureAid& m = app.measure;
+  if (!m.on) return;
+  const Camera c = view_camera(v, app.scene);
+  auto at = [&](const glm::dvec3& w, ImVec2& out) {
+    const glm::dvec3 p = c.project(v.viewport(), w);
+    out = ImVec2(float(v.rect.x0 + p.x), float(v.rect.y0 + p.y));
+    return p.z > c.znear;
+  };
+  const ImU32 colour = IM_COL32(200, 20, 160, 255);
+  ImVec2 a, b;
+  for (const MeasurePoint& p : m.points)
+    if (at(p.point, a)) bg->AddCircle(a, 5.0f, colour, 0, 2.0f);
+  char label[64];
+  if (m.points.size() == 2 && at(m.points[0].point, a) && at(m.points[1].point, b)) {
+    bg->AddLine(a, b, colour, 2.0f);
+    std::snprintf(label, sizeof label, "%.6g", measured_distance(m));
+    bg->AddText(ImVec2(0.5f * (a.x + b.x) + 6, 0.5f * (a.y + b.y) - 14), colour, label);
   }
-  GLint prev = 0;
-  glGetIntegerv(GL_TEXTURE_BINDING_2D, &prev);
-  glBindTexture(GL_TEXTURE_2D, v.texture);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  // Row 0 of the image is the top; ImGui's uv (0,0) is the first row uploaded, so no flip.
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
-  glBindTexture(GL_TEXTURE_2D, GLuint(prev));
+  if (m.part_distance && at(m.on_a, a) && at(m.on_b, b)) {
+    bg->AddLine(a, b, IM_COL32(20, 120, 220, 255), 2.0f);
+    std::snprintf(label, sizeof label, "%.6g", *m.part_distance);
+    bg->AddText(ImVec2(0.5f * (a.x + b.x) + 6, 0.5f * (a.y + b.y) + 2), IM_COL32(20, 120, 220, 255), label);
+  }
 }
 
 }  // namespace
 
 void draw_views(App& app) {
   ImDrawList* bg = ImGui::GetBackgroundDrawList();
-  if (!app.has_scene || !app.renderer) return;
+  if (!app.has_scene || !app.renderer || !app.view_renderer) return;
   ShowDragPose shown(app);
   const auto views = shown_views(app.layout);
   if (app.dirty_views) {
@@ -60,10 +71,13 @@ void draw_views(App& app) {
                                 : nullptr;
       if (r) co.also_highlight = {static_cast<std::uint32_t>(r->a), static_cast<std::uint32_t>(r->b)};
     }
+    ViewStyle style = view_style(app);
+    style.colors = co;
+    style.colors.hidden = app.hidden;
     for (int i : views) {
       View& v = app.layout.views[i];
       if (v.rect.empty()) continue;
-      upload(v, app.renderer->color(app.scene, view_camera(v, app.scene), v.viewport(), co));
+      v.texture = app.view_renderer->draw(i, app.scene, view_camera(v, app.scene), v.viewport(), style);
     }
     app.dirty_views = false;
     app.last_render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -72,7 +86,8 @@ void draw_views(App& app) {
     const View& v = app.layout.views[i];
     if (!v.texture || v.rect.empty()) continue;
     const ImVec2 a(float(v.rect.x0), float(v.rect.y0)), b(float(v.rect.x0 + v.rect.width), float(v.rect.y0 + v.rect.height));
-    bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(v.texture)), a, b);
+    // GL keeps row 0 at the bottom: uv (0,1) is the image's top-left.
+    bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(v.texture)), a, b, ImVec2(0, 1), ImVec2(1, 0));
     if (app.layout.four) {
       bg->AddRect(a, b, IM_COL32(90, 90, 90, 255));
       const char* label = to_string(v.kind);
@@ -120,6 +135,7 @@ void draw_views(App& app) {
         }
       }
     }
+    draw_measure(bg, app, v);
     const bool handles = app.technique.kind == TechniqueKind::Axis &&
                          ((app.drag && app.drag->handle != Handle::None) || (!app.drag && app.selected));
     if (handles) {
@@ -133,12 +149,7 @@ void draw_views(App& app) {
 }
 
 void free_view_textures(App& app) {
-  for (View& v : app.layout.views)
-    if (v.texture) {
-      GLuint t = v.texture;
-      glDeleteTextures(1, &t);
-      v.texture = 0;
-    }
+  for (View& v : app.layout.views) v.texture = 0;  // the view renderer owns them
 }
 
 void write_screenshot(int width, int height, const std::string& path) {

@@ -14,6 +14,7 @@
 #include "src/viewer/actions.h"
 #include "src/viewer/drag.h"
 #include "src/viewer/rotation.h"
+#include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {
 
@@ -41,6 +42,8 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
       app.camera_drag = {view_at(app.layout, app.cursor), button == GLFW_MOUSE_BUTTON_MIDDLE && shift, app.cursor};
     } else if (button == GLFW_MOUSE_BUTTON_LEFT && app.turn_pending) {
       flush_turn_at(app, app.cursor);
+    } else if (button == GLFW_MOUSE_BUTTON_LEFT && app.measure.on) {
+      measure_click(app, app.cursor, mods & GLFW_MOD_CONTROL);
     } else if (button == GLFW_MOUSE_BUTTON_LEFT) {
       if (press(app, app.cursor)) app.timings.grabbed(t0, app.scene.parts[app.drag->part].name);
     }
@@ -102,6 +105,10 @@ void on_scroll(GLFWwindow* w, double, double dy) {
   if (app.modal != Modal::None || dy == 0.0) return;
   if (app.drag) return depth_pop(app, dy > 0 ? 1 : -1);
   if (over_ui(app, app.cursor)) return;
+  if (app.section_hold.held) {  // the wheel with C held moves the section plane
+    app.section_hold.used = true;
+    return move_section(app, dy > 0 ? 1.0 : -1.0);
+  }
   const int vi = view_at(app.layout, app.cursor);
   if (vi < 0) return;
   zoom(app.layout.views[vi].camera, dy);
@@ -114,12 +121,37 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   if (std::getenv("OFS_VIEWER_TRACE"))
     std::printf("ofs-viewer: key %d action %d mods %d modal %d text %d\n", key, action, mods, int(app.modal),
                 int(text_input_active()));
-  const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+  const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT, alt = mods & GLFW_MOD_ALT;
   if (key == GLFW_KEY_LEFT_SHIFT || key == GLFW_KEY_RIGHT_SHIFT) {
     if (app.drag && action != GLFW_REPEAT) lift(app, action == GLFW_PRESS);
     return;
   }
+  if (key == GLFW_KEY_C && !ctrl && app.modal == Modal::None && !app.drag && !text_input_active()) {
+    // C: a tap turns the section on (or off); held, X / Y / Z / V choose its axis and the wheel moves it.
+    if (action == GLFW_PRESS) {
+      app.section_hold.held = true;
+      app.section_hold.was_on = app.section.axis != SectionAxis::Off;
+      app.section_hold.used = false;
+      if (app.section.axis == SectionAxis::Off) set_section(app, app.section_hold.last_axis);
+    } else if (action == GLFW_RELEASE && app.section_hold.held) {
+      if (app.section_hold.was_on && !app.section_hold.used) set_section(app, SectionAxis::Off);
+      app.section_hold.held = false;
+    }
+    return;
+  }
   if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+  if (app.section_hold.held && app.modal == Modal::None && !app.drag) {
+    const SectionAxis axis = key == GLFW_KEY_X   ? SectionAxis::X
+                             : key == GLFW_KEY_Y ? SectionAxis::Y
+                             : key == GLFW_KEY_Z ? SectionAxis::Z
+                             : key == GLFW_KEY_V ? SectionAxis::View
+                                                 : SectionAxis::Off;
+    if (axis != SectionAxis::Off) {
+      app.section_hold.used = true;
+      app.section_hold.last_axis = axis;
+      return set_section(app, axis);
+    }
+  }
   if (key == GLFW_KEY_F12) {
     app.screenshot = true;
     return;
@@ -172,6 +204,10 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
       return say(app, std::string("ride-along ") + (app.group ? "on" : "off"));
     case GLFW_KEY_R: return rotate_selected(app, 1, shift ? -1 : 1);
     case GLFW_KEY_T: return begin_flush_turn(app);
+    case GLFW_KEY_H: return alt ? show_all(app) : shift ? isolate_selected(app) : hide_selected(app);
+    case GLFW_KEY_X: return toggle_xray(app);
+    case GLFW_KEY_L: return toggle_edges(app);
+    case GLFW_KEY_D: return toggle_measure(app);
     case GLFW_KEY_M:
       if (app.drag) return fail(app, "mates: toggle them before the press");
       app.mates = !app.mates;

@@ -206,6 +206,7 @@ int run(int argc, char** argv) {
   app.drag.reset();
   close_document(app);
   free_view_textures(app);
+  app.view_renderer.reset();
   app.renderer.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

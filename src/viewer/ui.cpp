@@ -13,12 +13,12 @@
 
 namespace ofs::viewer {
 
-namespace {
-
 void remember_rect(App& app) {
   const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
   app.ui_rects.push_back({int(std::floor(p.x)), int(std::floor(p.y)), int(std::ceil(s.x)) + 1, int(std::ceil(s.y)) + 1});
 }
+
+namespace {
 
 // Runs the interference report on the scene as it stands (on this thread: about a drag
 // start per part) and shows it in the Interference panel.
@@ -374,6 +374,7 @@ void draw_ui(App& app) {
   main_panel(app);
   interference_panel(app);
   stats_panel(app);
+  parts_panel(app);
   status_line(app);
   loading_panel(app);
   path_modal(app, Modal::SaveAs);

@@ -1,0 +1,98 @@
+// The viewer's view drawing (render/view_renderer.h) headless, issue 12 item 3 and issue 17
+// item 7: one shaded view of a ~110k-triangle real model (the shared ToyCar glTF) at 1200x760
+// per iteration, drawn and finished (glFinish), plain, with feature edges, with edges and the
+// section plane, and in X-ray. Rows: view/<scene>/<style>, counters frame_median_ms,
+// frame_p95_ms, frame_max_ms (wall time of draw + glFinish), triangles, width, height.
+#include <benchmark/benchmark.h>
+
+#include <epoxy/gl.h>
+
+#include "bench_common.h"
+#include "render/view_renderer.h"
+
+namespace ofs::bench {
+namespace {
+
+const Viewport kViewVp{1200, 760};
+
+struct ViewCase {
+  Scene scene;
+  std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<ViewRenderer> view;
+  Camera camera;
+};
+
+ViewCase& toycar() {
+  static ViewCase c = [] {
+    GlContext::shared_headless();
+    ViewCase v;
+    v.scene = load_scene(shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf");
+    v.renderer = std::make_unique<Renderer>(v.scene);
+    v.view = std::make_unique<ViewRenderer>(*v.renderer, v.scene);
+    const Bounds b = v.scene.bounds();
+    v.camera.target = b.center();
+    v.camera.eye = b.center() + glm::dvec3(0.8, 0.6, 1.0) * (2.2 * b.radius());
+    v.camera.up = {0, 1, 0};
+    v.camera.fov_deg = 45;
+    const double d = glm::length(v.camera.eye - v.camera.target);
+    v.camera.znear = std::max(d - 2.0 * b.radius(), d * 1e-3);
+    v.camera.zfar = d + 2.0 * b.radius();
+    return v;
+  }();
+  return c;
+}
+
+void view_row(benchmark::State& st, const ViewStyle& style) {
+  ViewCase& c = toycar();
+  std::vector<double> ms;
+  c.view->draw(0, c.scene, c.camera, kViewVp, style);  // warm (shader variants compile on first use)
+  glFinish();
+  for (auto _ : st) {
+    const auto t0 = Clock::now();
+    c.view->draw(0, c.scene, c.camera, kViewVp, style);
+    glFinish();
+    ms.push_back(ms_since(t0));
+  }
+  std::size_t tris = 0;
+  for (const Part& p : c.scene.parts) tris += p.triangle_count();
+  st.counters["frame_median_ms"] = median(ms);
+  st.counters["frame_p95_ms"] = quantile(ms, 0.95);
+  st.counters["frame_max_ms"] = quantile(ms, 1.0);
+  st.counters["triangles"] = double(tris);
+  st.counters["width"] = kViewVp.width;
+  st.counters["height"] = kViewVp.height;
+  st.counters["samples"] = c.view->samples();
+}
+
+ViewStyle with(bool edges, bool section, bool xray) {
+  ViewStyle s;
+  s.edges = edges;
+  if (section) s.section = SectionPlane{{1, 0, 0}, toycar().scene.bounds().center().x};
+  if (xray) s.xray = 2;  // the glass, inside the body
+  s.outline = 0;
+  return s;
+}
+
+void BM_ViewPlain(benchmark::State& st) { view_row(st, with(false, false, false)); }
+void BM_ViewEdges(benchmark::State& st) { view_row(st, with(true, false, false)); }
+void BM_ViewEdgesSection(benchmark::State& st) { view_row(st, with(true, true, false)); }
+void BM_ViewXray(benchmark::State& st) { view_row(st, with(true, false, true)); }
+
+int iterations() { return quick() ? 3 : 40; }
+
+}  // namespace
+}  // namespace ofs::bench
+
+int main(int argc, char** argv) {
+  using namespace ofs::bench;
+  strip_quick_flag(argc, argv);
+  const int n = iterations();
+  benchmark::RegisterBenchmark("view/toycar/plain", BM_ViewPlain)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/edges", BM_ViewEdges)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/edges-section", BM_ViewEdgesSection)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/xray", BM_ViewXray)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,424 @@
+// ViewRenderer: per-slot targets (colour texture, depth, the X-ray's OIT layers, a multisampled
+// twin), the shaded, translucent, line and composite passes.
+#include "render/view_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <map>
+#include <string>
+
+#include <epoxy/gl.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "geometry/error.h"
+#include "geometry/mesh_edges.h"
+#include "render/gl_program.h"
+#include "render/shaders.h"
+#include "render/view_shaders.h"
+
+namespace ofs {
+
+namespace {
+
+constexpr float kBackground[4] = {0.92f, 0.92f, 0.93f, 1.0f};
+constexpr float kXrayAlpha = 0.22f;       // opacity of each translucent layer in X-ray
+constexpr float kLineTowardEye = 4e-4f;   // fraction of the eye distance a line is moved forward
+constexpr float kEdgeRgba[4] = {0.08f, 0.08f, 0.10f, 0.85f};
+constexpr float kOutlineRgba[4] = {1.0f, 0.55f, 0.05f, 1.0f};
+
+bool software_rasterizer() {
+  const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string s = r ? r : "";
+  return s.find("llvmpipe") != std::string::npos || s.find("softpipe") != std::string::npos ||
+         s.find("SwiftShader") != std::string::npos;
+}
+
+struct Uniforms {
+  GLint mv = -1, proj = -1, clip = -1, first = -1, highlight = -1, color = -1, tint = -1, key = -1, caps = -1,
+        alpha = -1;
+  void find(GLuint p) {
+    mv = glGetUniformLocation(p, "u_modelview");
+    proj = glGetUniformLocation(p, "u_projection");
+    clip = glGetUniformLocation(p, "u_clip");
+    first = glGetUniformLocation(p, "u_first_face");
+    highlight = glGetUniformLocation(p, "u_highlight_face");
+    color = glGetUniformLocation(p, "u_color");
+    tint = glGetUniformLocation(p, "u_tint");
+    key = glGetUniformLocation(p, "u_key");
+    caps = glGetUniformLocation(p, "u_caps");
+    alpha = glGetUniformLocation(p, "u_alpha");
+  }
+};
+
+}  // namespace
+
+struct ViewRenderer::Impl {
+  const Renderer& renderer;
+  struct PartLines {
+    GLuint vao = 0, ibo = 0;
+    GLsizei count = 0;  // indices
+    MeshEdges edges;
+    std::vector<glm::dvec3> rest;  // world vertices at rest (silhouettes)
+    bool closed = false;
+  };
+  std::vector<PartLines> parts;
+  // shade_hl: with the highlighted face (reads gl_PrimitiveID, which costs a software
+  // rasterizer its vertex reuse: only drawn when a face is highlighted).
+  GLuint shade = 0, shade_hl = 0, oit = 0, lines = 0, composite = 0;
+  Uniforms us, uh, uo;
+  GLint l_mv = -1, l_proj = -1, l_clip = -1, l_toward = -1, l_offset = -1, l_viewport = -1, l_rgba = -1;
+  GLint c_accum = -1, c_reveal = -1;
+  GLuint outline_vao = 0, outline_ibo = 0, empty_vao = 0;
+  int samples = 0;
+
+  struct Target {
+    int w = 0, h = 0;
+    GLuint fbo = 0, color = 0, depth = 0;     // single-sampled: the texture shown
+    GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
+    GLuint oit_fbo = 0, accum = 0, reveal = 0;  // X-ray layers (share `depth`)
+  };
+  std::map<int, Target> targets;
+
+  explicit Impl(const Renderer& r) : renderer(r) {}
+  void ensure(Target& t, int w, int h);
+  void release(Target& t);
+  void draw_parts(const Scene& scene, const Camera& camera, const ViewStyle& style, bool translucent,
+                  const glm::mat4& proj, const glm::vec4& clip);
+  void draw_lines(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
+                  const glm::mat4& proj, const glm::vec4& clip);
+};
+
+namespace {
+
+GLuint texture(GLenum internal, GLenum format, GLenum type, int w, int h) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), w, h, 0, format, type, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  return t;
+}
+
+GLuint renderbuffer(GLenum internal, int samples, int w, int h) {
+  GLuint r = 0;
+  glGenRenderbuffers(1, &r);
+  glBindRenderbuffer(GL_RENDERBUFFER, r);
+  if (samples > 0) glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, internal, w, h);
+  else glRenderbufferStorage(GL_RENDERBUFFER, internal, w, h);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  return r;
+}
+
+void check_complete(const char* what) {
+  const GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (st != GL_FRAMEBUFFER_COMPLETE)
+    throw Error(std::string("view renderer: ") + what + " framebuffer incomplete (status " + std::to_string(st) + ")");
+}
+
+}  // namespace
+
+void ViewRenderer::Impl::release(Target& t) {
+  const GLuint fbos[3] = {t.fbo, t.ms_fbo, t.oit_fbo};
+  glDeleteFramebuffers(3, fbos);
+  const GLuint texs[3] = {t.color, t.accum, t.reveal};
+  glDeleteTextures(3, texs);
+  const GLuint rbs[3] = {t.depth, t.ms_color, t.ms_depth};
+  glDeleteRenderbuffers(3, rbs);
+  t = Target{};
+}
+
+void ViewRenderer::Impl::ensure(Target& t, int w, int h) {
+  if (t.fbo && t.w == w && t.h == h) return;
+  release(t);
+  t.w = w, t.h = h;
+  t.color = texture(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, w, h);
+  t.depth = renderbuffer(GL_DEPTH_COMPONENT32F, 0, w, h);
+  glGenFramebuffers(1, &t.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.color, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+  check_complete("view");
+  t.accum = texture(GL_RGBA16F, GL_RGBA, GL_FLOAT, w, h);
+  t.reveal = texture(GL_R16F, GL_RED, GL_FLOAT, w, h);
+  glGenFramebuffers(1, &t.oit_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, t.oit_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.accum, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, t.reveal, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+  const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, bufs);
+  check_complete("X-ray");
+  if (samples > 0) {
+    t.ms_color = renderbuffer(GL_RGBA8, samples, w, h);
+    t.ms_depth = renderbuffer(GL_DEPTH_COMPONENT32F, samples, w, h);
+    glGenFramebuffers(1, &t.ms_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.ms_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.ms_color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.ms_depth);
+    check_complete("multisampled view");
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const ViewRendererOptions& options)
+    : impl_(std::make_unique<Impl>(renderer)) {
+  Impl& m = *impl_;
+  const std::string version = "#version 330 core\n";
+  m.shade = link_program(shaders::kVertex, (version + view_shaders::kShadeFragment).c_str(), "view renderer");
+  m.shade_hl = link_program(shaders::kVertex, (version + "#define HIGHLIGHT\n" + view_shaders::kShadeFragment).c_str(),
+                            "view renderer");
+  m.oit = link_program(shaders::kVertex, (version + "#define OIT\n" + view_shaders::kShadeFragment).c_str(),
+                       "view renderer");
+  m.lines = link_program(view_shaders::kLineVertex, view_shaders::kLineFragment, "view renderer");
+  m.composite = link_program(view_shaders::kCompositeVertex, view_shaders::kCompositeFragment, "view renderer");
+  m.us.find(m.shade);
+  m.uh.find(m.shade_hl);
+  m.uo.find(m.oit);
+  m.l_mv = glGetUniformLocation(m.lines, "u_modelview");
+  m.l_proj = glGetUniformLocation(m.lines, "u_projection");
+  m.l_clip = glGetUniformLocation(m.lines, "u_clip");
+  m.l_toward = glGetUniformLocation(m.lines, "u_toward_eye");
+  m.l_offset = glGetUniformLocation(m.lines, "u_offset_px");
+  m.l_viewport = glGetUniformLocation(m.lines, "u_viewport");
+  m.l_rgba = glGetUniformLocation(m.lines, "u_rgba");
+  m.c_accum = glGetUniformLocation(m.composite, "u_accum");
+  m.c_reveal = glGetUniformLocation(m.composite, "u_reveal");
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  m.samples = options.samples >= 0 ? std::min(options.samples, int(max_samples))
+                                   : (software_rasterizer() ? 0 : std::min(4, int(max_samples)));
+  if (m.samples == 1) m.samples = 0;
+  m.parts.resize(scene.parts.size());
+  for (std::size_t i = 0; i < scene.parts.size(); ++i) {
+    Impl::PartLines& pl = m.parts[i];
+    const Part& p = scene.parts[i];
+    pl.rest = p.world_vertices_at_rest();
+    pl.edges = mesh_edges(pl.rest, p.mesh.triangles, options.crease_deg);
+    pl.closed = p.info.closed;
+    pl.count = GLsizei(pl.edges.feature.size() * 2);
+    if (pl.count == 0) continue;
+    const Renderer::PartMesh pm = renderer.part_mesh(i);
+    glGenVertexArrays(1, &pl.vao);
+    glBindVertexArray(pl.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, pm.vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glGenBuffers(1, &pl.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, pl.ibo);
+    static_assert(sizeof(glm::uvec2) == 2 * sizeof(GLuint), "uvec2 must be tightly packed");
+    const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
+    std::vector<glm::uvec2> lines_up(pl.edges.feature.size());
+    for (std::size_t k = 0; k < lines_up.size(); ++k) lines_up[k] = {up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]};
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lines_up.size() * sizeof(glm::uvec2)), lines_up.data(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
+  }
+  glGenVertexArrays(1, &m.outline_vao);
+  glGenBuffers(1, &m.outline_ibo);
+  glGenVertexArrays(1, &m.empty_vao);
+  if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while uploading the edges");
+}
+
+ViewRenderer::~ViewRenderer() {
+  Impl& m = *impl_;
+  for (auto& [slot, t] : m.targets) m.release(t);
+  for (auto& pl : m.parts) {
+    glDeleteVertexArrays(1, &pl.vao);
+    glDeleteBuffers(1, &pl.ibo);
+  }
+  glDeleteVertexArrays(1, &m.outline_vao);
+  glDeleteVertexArrays(1, &m.empty_vao);
+  glDeleteBuffers(1, &m.outline_ibo);
+  for (GLuint p : {m.shade, m.shade_hl, m.oit, m.lines, m.composite}) glDeleteProgram(p);
+}
+
+int ViewRenderer::samples() const { return impl_->samples; }
+
+std::size_t ViewRenderer::feature_edge_count(std::size_t part) const {
+  if (part >= impl_->parts.size()) throw Error("view renderer: part index " + std::to_string(part) + " is out of range");
+  return impl_->parts[part].edges.feature.size();
+}
+
+void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, const ViewStyle& style,
+                                    bool translucent, const glm::mat4& proj, const glm::vec4& clip) {
+  const bool highlight = !translucent && style.colors.highlight_face;
+  const Uniforms& u = translucent ? uo : highlight ? uh : us;
+  glUseProgram(translucent ? oit : highlight ? shade_hl : shade);
+  glUniformMatrix4fv(u.proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform4fv(u.clip, 1, glm::value_ptr(clip));
+  const ColorOptions& co = style.colors;
+  glUniform1ui(u.highlight, co.highlight_face ? *co.highlight_face + 1u : 0u);
+  const glm::dvec3 key_eye = glm::dmat3(camera.view()) * glm::normalize(glm::dvec3(0.2, 1.0, 0.35));
+  glUniform3f(u.key, float(key_eye.x), float(key_eye.y), float(key_eye.z));
+  glUniform1f(u.alpha, kXrayAlpha);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i < co.hidden.size() && co.hidden[i]) continue;
+    const bool is_xray = style.xray && *style.xray == i;
+    if (style.xray && is_xray == translucent) continue;  // X-ray: that part opaque, the rest translucent
+    const Renderer::PartMesh pm = renderer.part_mesh(i);
+    if (pm.index_count == 0) continue;
+    const bool caps = style.section && parts[i].closed;
+    // A closed part's back faces are hidden behind its front faces, unless the section shows them.
+    if (parts[i].closed && !caps) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
+    else glDisable(GL_CULL_FACE);
+    const glm::mat4 mv = renderer.modelview(camera, i, scene.parts[i].translation);
+    glUniformMatrix4fv(u.mv, 1, GL_FALSE, glm::value_ptr(mv));
+    glUniform1ui(u.first, pm.first_face);
+    const glm::vec3 c = part_color(i);
+    glUniform3f(u.color, c.x, c.y, c.z);
+    const bool tinted = (co.highlight_part && *co.highlight_part == i) ||
+                        std::find(co.also_highlight.begin(), co.also_highlight.end(), i) != co.also_highlight.end();
+    glUniform1f(u.tint, tinted ? 0.45f : 0.0f);
+    glUniform1i(u.caps, caps ? 1 : 0);
+    glBindVertexArray(pm.vao);
+    glDrawElements(GL_TRIANGLES, pm.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  glDisable(GL_CULL_FACE);
+}
+
+void ViewRenderer::Impl::draw_lines(const Scene& scene, const Camera& camera, const Viewport& vp,
+                                    const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip) {
+  glUseProgram(lines);
+  glUniformMatrix4fv(l_proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform4fv(l_clip, 1, glm::value_ptr(clip));
+  glUniform1f(l_toward, kLineTowardEye);
+  glUniform2f(l_viewport, float(vp.width), float(vp.height));
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  const ColorOptions& co = style.colors;
+  auto hidden = [&](std::size_t i) { return i < co.hidden.size() && co.hidden[i]; };
+  if (style.edges) {
+    glUniform2f(l_offset, 0.0f, 0.0f);
+    glUniform4fv(l_rgba, 1, kEdgeRgba);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (hidden(i) || parts[i].count == 0) continue;
+      glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+      glBindVertexArray(parts[i].vao);
+      glDrawElements(GL_LINES, parts[i].count, GL_UNSIGNED_INT, nullptr);
+    }
+  }
+  if (style.outline && *style.outline < parts.size() && !hidden(*style.outline)) {
+    const std::size_t i = *style.outline;
+    const PartLines& pl = parts[i];
+    std::vector<glm::uvec2> sil =
+        silhouette_edges(pl.edges, pl.rest, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
+    if (!sil.empty()) {
+      const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
+      for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};
+      glBindVertexArray(outline_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, renderer.part_mesh(i).vbo);
+      glEnableVertexAttribArray(0);
+      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, outline_ibo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(sil.size() * sizeof(glm::uvec2)), sil.data(), GL_STREAM_DRAW);
+      glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+      glUniform4fv(l_rgba, 1, kOutlineRgba);
+      if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
+      // A 3-pixel line: the outline five times, shifted (wide lines are not in a core profile).
+      const std::array<glm::vec2, 5> shifts = {{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+      for (const glm::vec2& s : shifts) {
+        glUniform2f(l_offset, s.x, s.y);
+        glDrawElements(GL_LINES, GLsizei(sil.size() * 2), GL_UNSIGNED_INT, nullptr);
+      }
+      glEnable(GL_DEPTH_TEST);
+    }
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
+unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
+                            const ViewStyle& style) {
+  Impl& m = *impl_;
+  if (scene.parts.size() != m.parts.size())
+    throw Error("view renderer: the scene has " + std::to_string(scene.parts.size()) + " parts but it was built for " +
+                std::to_string(m.parts.size()));
+  if (vp.width < 1 || vp.height < 1) throw Error("view renderer: empty viewport");
+  Impl::Target& t = m.targets[slot];
+  m.ensure(t, vp.width, vp.height);
+  const bool reversed = m.renderer.reversed_z();
+  const glm::mat4 proj = m.renderer.projection(camera, vp);
+  const glm::vec4 clip = eye_clip_plane(style.section, camera);
+  const bool ms = m.samples > 0 && !style.xray;
+  glBindFramebuffer(GL_FRAMEBUFFER, ms ? t.ms_fbo : t.fbo);
+  glViewport(0, 0, vp.width, vp.height);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
+  if (reversed) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  if (style.section) glEnable(GL_CLIP_DISTANCE0);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glFrontFace(GL_CCW);
+  glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
+  const float far_z = reversed ? 0.0f : 1.0f;
+  glClearBufferfv(GL_COLOR, 0, kBackground);
+  glClearBufferfv(GL_DEPTH, 0, &far_z);
+  m.draw_parts(scene, camera, style, false, proj, clip);
+  if (style.xray) {
+    glBindFramebuffer(GL_FRAMEBUFFER, t.oit_fbo);
+    const float zero[4] = {0, 0, 0, 0}, one[4] = {1, 1, 1, 1};
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, one);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendFunci(0, GL_ONE, GL_ONE);
+    glBlendFunci(1, GL_ZERO, GL_ONE_MINUS_SRC_COLOR);
+    m.draw_parts(scene, camera, style, true, proj, clip);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(m.composite);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, t.accum);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, t.reveal);
+    glUniform1i(m.c_accum, 0);
+    glUniform1i(m.c_reveal, 1);
+    glBindVertexArray(m.empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glDisable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+  }
+  if (style.edges || style.outline) m.draw_lines(scene, camera, vp, style, proj, clip);
+  if (ms) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, t.ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.fbo);
+    glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  if (reversed) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  glDisable(GL_CLIP_DISTANCE0);
+  glDisable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while drawing a view");
+  return t.color;
+}
+
+ImageRGBA ViewRenderer::read(int slot) const {
+  auto it = impl_->targets.find(slot);
+  if (it == impl_->targets.end()) throw Error("view renderer: nothing drawn into slot " + std::to_string(slot));
+  const Impl::Target& t = it->second;
+  ImageRGBA img(t.w, t.h);
+  std::vector<std::uint8_t> raw(std::size_t(t.w) * t.h * 4);
+  glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, t.w, t.h, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  for (int y = 0; y < t.h; ++y)
+    std::memcpy(img.at(0, y), &raw[std::size_t(t.h - 1 - y) * t.w * 4], std::size_t(t.w) * 4);
+  return img;
+}
+
+}  // namespace ofs

@@ -1,0 +1,59 @@
+// ViewRenderer: the viewer's shaded views, drawn into GL textures that stay on the GPU (no
+// readback per frame): hidden parts left out, a section plane with the cut faces capped, one
+// part in X-ray (drawn through the rest, which is semi-transparent, order-independent),
+// feature edges and a silhouette outline of the selection. It draws the meshes a Renderer
+// uploaded, on the same context, for a scene with the same parts.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "geometry/camera.h"
+#include "geometry/scene.h"
+#include "render/image.h"
+#include "render/renderer.h"
+
+namespace ofs {
+
+struct ViewStyle {
+  ColorOptions colors;                  // highlights, tints and hidden parts (as Renderer::color)
+  std::optional<SectionPlane> section;  // cut away one half; closed parts show their cut faces
+  std::optional<std::size_t> xray;      // this part opaque through the others, which are translucent
+  bool edges = false;                   // feature edges (boundary, non-manifold, creases)
+  std::optional<std::size_t> outline;   // silhouette outline of this part (the selection)
+};
+
+struct ViewRendererOptions {
+  double crease_deg = 30.0;  // an edge whose faces' normals differ by more is a feature edge
+  // Multisampling of the opaque views: -1 picks 4 on a hardware GPU and none on a software
+  // rasterizer (llvmpipe), where it costs more than the rest of the frame; X-ray is drawn
+  // without it.
+  int samples = -1;
+};
+
+class ViewRenderer {
+ public:
+  // Finds every part's feature edges and uploads them (index buffers over the renderer's
+  // vertex buffers). Needs the renderer's context current for its whole life. O(#F log #F).
+  ViewRenderer(const Renderer& renderer, const Scene& scene, const ViewRendererOptions& options = {});
+  ~ViewRenderer();
+  ViewRenderer(const ViewRenderer&) = delete;
+  ViewRenderer& operator=(const ViewRenderer&) = delete;
+
+  // Draws the scene into target `slot`'s texture (a GL texture, RGBA8, vp-sized, row 0 at the
+  // bottom as GL stores it; created or resized on need) and returns that texture. Leaves
+  // framebuffer 0 bound. Throws ofs::Error on a GL error or a scene of other parts.
+  unsigned draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style);
+  // The last image drawn into `slot`, read back, row 0 at the top (tests; not per frame).
+  ImageRGBA read(int slot) const;
+
+  std::size_t feature_edge_count(std::size_t part) const;
+  int samples() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ofs

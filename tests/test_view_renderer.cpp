@@ -1,0 +1,257 @@
+// The viewer's view renderer (render/view_renderer.h) headless: feature and silhouette edges
+// (geometry/mesh_edges.h) counted on known meshes; and in pixels: edges drawn over faces,
+// hidden parts left out, the section plane's cut-away half gone and its cut face capped in the
+// part's colour, X-ray showing an inner part through the one in front, the outline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "geometry/camera.h"
+#include "geometry/mesh_builders.h"
+#include "geometry/mesh_edges.h"
+#include "geometry/raycast.h"
+#include "geometry/scene.h"
+#include "render/gl_context.h"
+#include "render/renderer.h"
+#include "render/view_renderer.h"
+
+using namespace ofs;
+
+namespace {
+
+const bool kNoDisplay = [] {
+  unsetenv("DISPLAY");
+  unsetenv("WAYLAND_DISPLAY");
+  return true;
+}();
+
+// A box [lo, hi] as 8 vertices and 12 outward CCW triangles.
+Mesh box(glm::dvec3 lo, glm::dvec3 hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  auto v = [](int x, int y, int z) { return unsigned(x | (y << 1) | (z << 2)); };
+  const unsigned quads[6][4] = {
+      {v(1, 0, 0), v(1, 1, 0), v(1, 1, 1), v(1, 0, 1)}, {v(0, 0, 0), v(0, 0, 1), v(0, 1, 1), v(0, 1, 0)},
+      {v(0, 1, 0), v(0, 1, 1), v(1, 1, 1), v(1, 1, 0)}, {v(0, 0, 0), v(1, 0, 0), v(1, 0, 1), v(0, 0, 1)},
+      {v(0, 0, 1), v(1, 0, 1), v(1, 1, 1), v(0, 1, 1)}, {v(0, 0, 0), v(0, 1, 0), v(1, 1, 0), v(1, 0, 0)},
+  };
+  for (const auto& q : quads) {
+    m.triangles.push_back({q[0], q[1], q[2]});
+    m.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return m;
+}
+
+// The same box with every triangle's corners its own vertices (as exporters split per normal).
+Mesh split(const Mesh& m) {
+  Mesh out;
+  for (const glm::uvec3& t : m.triangles) {
+    const unsigned b = unsigned(out.vertices.size());
+    for (int k = 0; k < 3; ++k) out.vertices.push_back(m.vertices[t[k]]);
+    out.triangles.push_back({b, b + 1, b + 2});
+  }
+  return out;
+}
+
+Part part(const std::string& name, Mesh m) {
+  Part p;
+  p.name = name;
+  p.mesh = std::move(m);
+  p.info.closed = true;
+  return p;
+}
+
+// Part 0 "front": a thin slab in front (z in [0.4, 0.5]); part 1 "inner": a box behind it.
+Scene two_boxes() {
+  Scene s;
+  s.parts.push_back(part("front", box({-0.5, -0.5, 0.4}, {0.5, 0.5, 0.5})));
+  s.parts.push_back(part("inner", box({-0.3, -0.3, -0.3}, {0.3, 0.3, 0.3})));
+  s.finalize();
+  return s;
+}
+
+Camera front_camera() {
+  Camera c;
+  c.eye = {0.6, 0.5, 3.0};
+  c.target = {0.0, 0.0, 0.0};
+  c.up = {0, 1, 0};
+  c.fov_deg = 40;
+  c.znear = 0.5;
+  c.zfar = 10;
+  return c;
+}
+
+const Viewport kVp{200, 160};
+const glm::dvec3 kBackground(0.92, 0.92, 0.93);
+
+glm::dvec3 rgb(const ImageRGBA& img, glm::dvec2 p) {
+  const std::uint8_t* q = img.at(int(p.x), int(p.y));
+  return glm::dvec3(q[0], q[1], q[2]) / 255.0;
+}
+
+glm::dvec2 pixel_of(const Camera& c, const glm::dvec3& w) { return glm::floor(glm::dvec2(c.project(kVp, w))); }
+
+// How close a colour's hue is to `want` (cosine of the angle between the RGB vectors).
+double hue_match(glm::dvec3 got, glm::dvec3 want) { return glm::dot(glm::normalize(got), glm::normalize(want)); }
+
+struct Fixture {
+  Scene scene = two_boxes();
+  Renderer* renderer = nullptr;
+  ViewRenderer* view = nullptr;
+  Fixture() {
+    GlContext::shared_headless();
+    renderer = new Renderer(scene);
+    view = new ViewRenderer(*renderer, scene, ViewRendererOptions{30.0, 0});
+  }
+  ~Fixture() {
+    delete view;
+    delete renderer;
+  }
+  ImageRGBA draw(const ViewStyle& style, const Camera& c = front_camera()) {
+    view->draw(0, scene, c, kVp, style);
+    return view->read(0);
+  }
+};
+
+}  // namespace
+
+TEST(MeshEdges, ABoxHasTwelveFeatureEdgesWeldedOrSplit) {
+  const Mesh b = box({0, 0, 0}, {1, 2, 3});
+  for (const Mesh& m : {b, split(b)}) {
+    const MeshEdges e = mesh_edges(m.vertices, m.triangles, 30.0);
+    EXPECT_EQ(e.feature.size(), 12u);  // the face diagonals are flat (0 degrees): not features
+    EXPECT_EQ(e.boundary.size(), 0u);
+    EXPECT_EQ(e.shared.size(), 18u);  // 12 box edges + 6 diagonals
+  }
+}
+
+TEST(MeshEdges, AnOpenSquareHasFourBoundaryEdgesAndCreasesFollowTheAngle) {
+  Mesh sq;
+  sq.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  sq.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const MeshEdges e = mesh_edges(sq.vertices, sq.triangles, 30.0);
+  EXPECT_EQ(e.boundary.size(), 4u);
+  EXPECT_EQ(e.feature.size(), 4u);
+  // A fold of 20 degrees along y = 0 ... x axis: a crease at 10 degrees, not at 30.
+  Mesh fold;
+  const double a = 20.0 * M_PI / 180.0;
+  fold.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -std::cos(a), std::sin(a)}, {0, -std::cos(a), std::sin(a)}};
+  fold.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}, {0, 5, 4}};
+  EXPECT_EQ(mesh_edges(fold.vertices, fold.triangles, 30.0).feature.size(), 6u);   // the boundary only
+  EXPECT_EQ(mesh_edges(fold.vertices, fold.triangles, 10.0).feature.size(), 7u);   // and the fold
+}
+
+TEST(MeshEdges, ABoxSeenFromACornerDirectionHasASilhouetteOfSixEdges) {
+  const Mesh b = box({0, 0, 0}, {1, 1, 1});
+  const MeshEdges e = mesh_edges(b.vertices, b.triangles, 30.0);
+  EXPECT_EQ(silhouette_edges(e, b.vertices, b.triangles, {5, 6, 7}).size(), 6u);
+  EXPECT_EQ(silhouette_edges(e, b.vertices, b.triangles, {0.5, 0.5, 5}).size(), 4u);  // face-on: its rim
+}
+
+TEST(ViewRenderer, EdgesAreDrawnOverTheFacesTheyBound) {
+  Fixture f;
+  const Camera c = front_camera();
+  // The front slab's top-front edge, at its middle: dark with edges, the part's shade without.
+  const glm::dvec2 p = pixel_of(c, {0.0, 0.5, 0.5});
+  ViewStyle with;
+  with.edges = true;
+  ViewStyle without;
+  const glm::dvec3 on = rgb(f.draw(with), p), off = rgb(f.draw(without), p);
+  EXPECT_LT(on.r + on.g + on.b, 0.6) << "edge pixel " << on.r << "," << on.g << "," << on.b;
+  EXPECT_GT(off.r + off.g + off.b, 0.6);
+  // Inside the slab's front face, away from every edge: the same either way.
+  const glm::dvec2 q = pixel_of(c, {0.2, 0.1, 0.5});
+  EXPECT_EQ(rgb(f.draw(with), q), rgb(f.draw(without), q));
+  EXPECT_EQ(f.view->feature_edge_count(0), 12u);
+}
+
+TEST(ViewRenderer, HiddenPartsAreNotDrawn) {
+  Fixture f;
+  const Camera c = front_camera();
+  const glm::dvec2 p = pixel_of(c, {0.2, 0.1, 0.5});  // on the slab, the inner box behind it
+  ViewStyle style;
+  EXPECT_GT(hue_match(rgb(f.draw(style), p), glm::dvec3(part_color(0))), 0.99);
+  style.colors.hidden = {true, false};
+  EXPECT_GT(hue_match(rgb(f.draw(style), p), glm::dvec3(part_color(1))), 0.99);  // the inner box shows
+  style.colors.hidden = {true, true};
+  EXPECT_LT(glm::length(rgb(f.draw(style), p) - kBackground), 0.02);
+}
+
+TEST(ViewRenderer, TheSectionCutsAwayOneHalfAndCapsTheCutInThePartsColour) {
+  Fixture f;
+  const Camera c = front_camera();
+  ViewStyle style;
+  style.colors.hidden = {true, false};  // the inner box alone
+  // Cut away x > 0: at a pixel of the removed half's front face (x = 0.2 on z = 0.3) the ray
+  // now enters the solid through the plane... no: it misses the kept half there, background.
+  style.section = SectionPlane{{1, 0, 0}, 0.0};
+  const ImageRGBA cut = f.draw(style);
+  // A ray through the plane x = 0 inside the box (seen from +x, the eye is at x = 0.6): the cut face.
+  const glm::dvec2 cap = pixel_of(c, {0.0, 0.1, 0.1});
+  const glm::dvec3 got = rgb(cut, cap);
+  EXPECT_GT(hue_match(got, glm::dvec3(part_color(1))), 0.98) << got.r << "," << got.g << "," << got.b;
+  // The cap is not lit like a face: its shade is the part colour times 0.55 or 0.8 (hatched).
+  const double k = glm::length(got) / glm::length(glm::dvec3(part_color(1)));
+  EXPECT_TRUE(std::abs(k - 0.55) < 0.04 || std::abs(k - 0.8) < 0.04) << k;
+  // The picked point through that pixel is behind the plane: a ray kept-span check agrees.
+  const Ray r = c.ray(kVp, cap + glm::dvec2(0.5));
+  const RaySpan span = ray_span_kept(r, {1, 0, 0}, 0.0);
+  const auto hit = raycast_part(f.scene, 1, r, glm::dvec3(0.0), span);
+  ASSERT_TRUE(hit);
+  EXPECT_LE(hit->point.x, 1e-12);
+  // A pixel of the removed half with nothing of the kept half behind it: background.
+  const glm::dvec2 gone = pixel_of(c, {0.29, 0.29, 0.3});
+  const auto kept_hit = raycast_part(f.scene, 1, c.ray(kVp, gone + glm::dvec2(0.5)), glm::dvec3(0.0),
+                                     ray_span_kept(c.ray(kVp, gone + glm::dvec2(0.5)), {1, 0, 0}, 0.0));
+  ASSERT_FALSE(kept_hit);
+  EXPECT_LT(glm::length(rgb(cut, gone) - kBackground), 0.02);
+  // Without the section the same pixel is the lit face.
+  ViewStyle whole;
+  whole.colors.hidden = {true, false};
+  EXPECT_GT(hue_match(rgb(f.draw(whole), gone), glm::dvec3(part_color(1))), 0.98);
+}
+
+TEST(ViewRenderer, XrayShowsTheInnerPartThroughThePartInFront) {
+  Fixture f;
+  const Camera c = front_camera();
+  const glm::dvec2 p = pixel_of(c, {0.05, 0.05, 0.5});  // the slab in front of the inner box
+  ViewStyle style;
+  const glm::dvec3 normal = rgb(f.draw(style), p);
+  EXPECT_GT(hue_match(normal, glm::dvec3(part_color(0))), 0.99);
+  style.xray = 1;
+  const glm::dvec3 xray = rgb(f.draw(style), p);
+  // Mostly the inner box's colour now, the slab a translucent veil over it.
+  EXPECT_GT(hue_match(xray, glm::dvec3(part_color(1))), hue_match(xray, glm::dvec3(part_color(0))))
+      << xray.r << "," << xray.g << "," << xray.b;
+  EXPECT_GT(hue_match(xray, glm::dvec3(part_color(1))), 0.97);
+  // Beside the inner box (slab only, translucent over the background): pale, not the slab's full colour.
+  const glm::dvec2 q = pixel_of(c, {-0.45, 0.45, 0.5});
+  EXPECT_GT(glm::length(rgb(f.draw(style), q) - rgb(f.draw(ViewStyle{}), q)), 0.2);
+}
+
+TEST(ViewRenderer, TheOutlineFollowsTheSelectionsSilhouette) {
+  Fixture f;
+  const Camera c = front_camera();
+  ViewStyle style;
+  style.outline = 0;
+  // The slab's top-left front corner region: its silhouette edge x = -0.5 on the front face.
+  const glm::dvec2 p = pixel_of(c, {-0.5, 0.0, 0.5});
+  const glm::dvec3 got = rgb(f.draw(style), p);
+  EXPECT_GT(got.r, 0.9);
+  EXPECT_LT(got.b, 0.3);
+}
+
+TEST(ViewRenderer, TheHighlightedFaceIsYellow) {
+  Fixture f;
+  const Camera c = front_camera();
+  const glm::dvec2 p = pixel_of(c, {0.2, 0.1, 0.5});  // the slab's +z face: triangles 8 and 9
+  const auto hit = raycast_part(f.scene, 0, c.ray(kVp, p + glm::dvec2(0.5)));
+  ASSERT_TRUE(hit);
+  ViewStyle style;
+  style.colors.highlight_face = f.scene.parts[0].first_face + hit->triangle;
+  const glm::dvec3 got = rgb(f.draw(style), p);
+  EXPECT_GT(hue_match(got, {1.0, 0.86, 0.1}), 0.99) << got.r << "," << got.g << "," << got.b;
+  EXPECT_GT(hue_match(rgb(f.draw(ViewStyle{}), p), glm::dvec3(part_color(0))), 0.99);
+}
