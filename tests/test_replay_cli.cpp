@@ -15,6 +15,8 @@
 #include "shell.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/camera.h"
+#include "geometry/exact_reference.h"
+#include "geometry/raycast.h"
 #include "geometry/scene_io.h"
 
 namespace fs = std::filesystem;
@@ -159,4 +161,64 @@ TEST(ReplayCli, GroupOnListsTheRidersAndMovesThemWithThePart) {
       for (const char* cup : {"cup-1", "cup-2", "cup-3"}) EXPECT_EQ(st["riders"][cup], st["translation"]) << cup;
     EXPECT_GT(j["final"]["translation"][0].get<double>(), 0.1);
   }
+}
+
+// --hide NAME,...: a hidden part is no movement surface but still collides. The bolt dragged
+// over the plate: shown, the plate is its surface; hidden, no step slides on a plate face (it
+// moves in free space) and no step interpenetrates the plate (the brute-force reference, no
+// code shared with the core). --section likewise keeps the cut-away half out of the choice.
+TEST(ReplayCli, HiddenPartsAndTheSectionAreNoSurfacesButStillCollide) {
+  const ofs::Scene scene = ofs::load_scene("builtin:bolt-plate");
+  const std::string cam = "eye=0.0673,0.0959,0.1165 target=0,0.01825,0 up=0,1,0 fov=45";
+  const ofs::Camera c = ofs::parse_camera(cam);
+  const std::size_t plate = scene.part_index("plate"), bolt = scene.part_index("bolt");
+  // The press: the first pixel down from the bolt's top centre whose ray hits the bolt first.
+  const ofs::Bounds bb = scene.part_bounds(bolt);
+  glm::dvec3 a = c.project({800, 600}, {bb.center().x, bb.max.y, bb.center().z});
+  bool found = false;
+  for (int dy = 0; dy < 200 && !found; ++dy) {
+    const ofs::Ray r = c.ray({800, 600}, glm::dvec2(int(a.x), int(a.y) + dy) + glm::dvec2(0.5));
+    const auto hb = ofs::raycast_part(scene, bolt, r), hp = ofs::raycast_part(scene, plate, r);
+    if (hb && (!hp || hb->distance < hp->distance)) a.y = int(a.y) + dy, found = true;
+  }
+  ASSERT_TRUE(found);
+  const glm::dvec3 b = c.project({800, 600}, {-0.03, 0.01, -0.03});
+  char path[96];
+  std::snprintf(path, sizeof path, "%d,%d %d,%d", int(a.x), int(a.y), int(b.x), int(b.y));
+  const std::string base = "replay builtin:bolt-plate --part bolt --path \"" + std::string(path) +
+                           "\" --steps 16 --camera \"" + cam + "\" --size 800x600";
+  auto on_plate = [&](const nlohmann::json& st) { return !st["surface"].is_null() && st["surface"]["part"] == "plate"; };
+  auto translation = [](const nlohmann::json& st) {
+    return glm::dvec3(st["translation"][0].get<double>(), st["translation"][1].get<double>(), st["translation"][2].get<double>());
+  };
+  Result shown = run(base);
+  ASSERT_EQ(shown.status, 0) << shown.err;
+  const auto js = nlohmann::json::parse(shown.out);
+  EXPECT_TRUE(std::all_of(js["steps"].begin() + 1, js["steps"].end(), on_plate)) << "the shown plate is the surface: " << path;
+  Result hidden = run(base + " --hide plate");
+  ASSERT_EQ(hidden.status, 0) << hidden.err;
+  const auto jh = nlohmann::json::parse(hidden.out);
+  EXPECT_EQ(jh["hidden"], nlohmann::json::array({"plate"}));
+  for (const auto& st : jh["steps"]) {
+    EXPECT_FALSE(on_plate(st)) << st.dump();
+    EXPECT_NE(ofs::reference_classify(scene, bolt, translation(st), {plate}), ofs::Relation::Penetrating) << st.dump();
+  }
+  // The section z < -0.02 cut away (normal -z, offset 0.02): the plate's far strip is no surface.
+  Result cut = run(base + " --section 0,0,-1,0.02");
+  ASSERT_EQ(cut.status, 0) << cut.err;
+  const auto jc = nlohmann::json::parse(cut.out);
+  EXPECT_EQ(jc["section"]["offset"].get<double>(), 0.02);
+  for (const auto& st : jc["steps"]) {
+    if (on_plate(st)) {
+      // A face of the kept part: some corner at z >= -0.02.
+      const ofs::Part& p = scene.parts[plate];
+      const glm::uvec3 t = p.mesh.triangles[st["surface"]["face"].get<std::uint32_t>() - p.first_face];
+      EXPECT_GE(std::max({p.world_vertex(t.x).z, p.world_vertex(t.y).z, p.world_vertex(t.z).z}), -0.02) << st.dump();
+    }
+    EXPECT_NE(ofs::reference_classify(scene, bolt, translation(st), {plate}), ofs::Relation::Penetrating) << st.dump();
+  }
+  expect_one_line(run(base + " --hide nut"), "--hide: unknown part 'nut'");
+  expect_one_line(run(base + " --hide bolt"), "--hide: 'bolt' is the dragged part");
+  expect_one_line(run(base + " --section 1,0,0"), "--section: '1,0,0' is not NX,NY,NZ,OFFSET");
+  expect_one_line(run(base + " --section 0,0,0,1"), "--section: the normal of '0,0,0,1' is zero");
 }

@@ -1,6 +1,7 @@
 // `ofs replay`: a scripted drag (press, moves, release) through the drag session; prints one
 // JSON object per run (see the README) and optionally writes frames and the moved scene.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -71,14 +72,57 @@ nlohmann::json mate_json(const std::optional<Mate>& m) {
   return j;
 }
 
+// --hide NAME,...: the parts named, as DragOptions::hidden. Unknown names and the dragged part are errors.
+std::vector<bool> hidden_parts_option(const Scene& scene, const std::string& list, std::size_t dragged) {
+  std::vector<bool> hidden(scene.parts.size(), false);
+  std::size_t from = 0;
+  while (from <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', from), list.size());
+    const std::string name = list.substr(from, comma - from);
+    if (name.empty()) throw Error("--hide: an empty part name in '" + list + "'");
+    std::size_t i = 0;
+    try {
+      i = scene.part_index(name);
+    } catch (const Error& e) {
+      throw Error(std::string("--hide: ") + e.what());
+    }
+    if (i == dragged) throw Error("--hide: '" + name + "' is the dragged part");
+    hidden[i] = true;
+    from = comma + 1;
+  }
+  return hidden;
+}
+
+// --section NX,NY,NZ,OFFSET: the half dot(n, x) > OFFSET cut away (n normalized; not zero).
+SectionPlane parse_section_option(const std::string& text) {
+  double v[4];
+  std::size_t from = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t comma = k < 3 ? text.find(',', from) : text.size();
+    if (comma == std::string::npos) throw Error("--section: '" + text + "' is not NX,NY,NZ,OFFSET");
+    const std::string field = text.substr(from, comma - from);
+    char* end = nullptr;
+    v[k] = std::strtod(field.c_str(), &end);
+    if (field.empty() || *end != '\0' || !std::isfinite(v[k]))
+      throw Error("--section: '" + text + "' is not NX,NY,NZ,OFFSET (four numbers)");
+    from = comma + 1;
+  }
+  const glm::dvec3 n(v[0], v[1], v[2]);
+  const double len = glm::length(n);
+  if (!(len > 0.0)) throw Error("--section: the normal of '" + text + "' is zero");
+  return SectionPlane{n / len, v[3] / len};
+}
+
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
-                   "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance", "--mates"},
+                   "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance", "--mates", "--hide",
+                   "--section"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
       "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT] [--tolerance L] "
-      "[--deflection L] [--group on|off] [--keep-clearance C] [--mates on|off]";
+      "[--deflection L] [--group on|off] [--keep-clearance C] [--mates on|off] [--hide NAME,...] "
+      "[--section NX,NY,NZ,OFFSET]";
   args.expect_positional(1, usage);
   if (!args.get("--part")) throw Error("--part NAME is required");
   if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
@@ -119,6 +163,9 @@ int run_replay(const std::vector<std::string>& argv) {
   options.report_engaged = true;
   options.clearance = true;
   const std::size_t part = scene.part_index(*args.get("--part"));
+  // What the user could not see (the viewer's hide and section plane): no surface, still collides.
+  if (auto h = args.get("--hide")) options.hidden = hidden_parts_option(scene, *h, part);
+  if (auto sec = args.get("--section")) options.section = parse_section_option(*sec);
   Camera camera = camera_for(scene, args.get("--camera"), vp);
 
   GlContext& gl = GlContext::shared_headless();
@@ -137,6 +184,11 @@ int run_replay(const std::vector<std::string>& argv) {
   out["begin_ms"] = session.begin_ms();
   out["tolerance"] = session.tolerance();
   out["keep_clearance"] = options.keep_clearance;
+  out["hidden"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < options.hidden.size(); ++i)
+    if (options.hidden[i]) out["hidden"].push_back(scene.parts[i].name);
+  out["section"] = options.section ? nlohmann::json{{"normal", vec(options.section->normal)}, {"offset", options.section->offset}}
+                                   : nlohmann::json(nullptr);
   // Pairs stored interfering (deeper than the tolerance) at the press: each may stay as deep.
   out["stored"] = nlohmann::json::array();
   for (const StoredPair& sp : session.stored_pairs())
@@ -217,7 +269,7 @@ OFS_COMMAND("replay",
             "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
             "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
             "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off] [--keep-clearance LENGTH] "
-            "[--mates on|off]",
+            "[--mates on|off] [--hide NAME,...] [--section NX,NY,NZ,OFFSET]",
             run_replay);
 
 }  // namespace ofs::cli

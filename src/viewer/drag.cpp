@@ -97,6 +97,22 @@ void find_group(App& app, Drag& d) {
 
 }  // namespace
 
+namespace {
+
+// The hidden parts and the section plane of a drag, as `ofs replay` takes them (--hide, --section).
+std::string replay_view_text(const App& app, const DragOptions& o) {
+  std::string names;
+  for (std::size_t i = 0; i < o.hidden.size() && i < app.scene.parts.size(); ++i)
+    if (o.hidden[i]) names += (names.empty() ? "" : ",") + app.scene.parts[i].name;
+  std::string out = names.empty() ? "" : " hide \"" + names + "\"";
+  if (o.section)
+    out += " section \"" + number_text(o.section->normal.x) + "," + number_text(o.section->normal.y) + "," +
+           number_text(o.section->normal.z) + "," + number_text(o.section->offset) + "\"";
+  return out;
+}
+
+}  // namespace
+
 double tolerance_of(App& app) {
   if (app.tolerance) return *app.tolerance;
   const std::string key = app.scene.source + "#" + std::to_string(app.scene.face_count());
@@ -353,7 +369,8 @@ void release(App& app) {
                + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)")
                + (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : "")
                + (ends_in ? std::string(" mate ") + to_string(ends_in->kind) + " with '" + ends_in->other + "'" : "")
-               + (d.session && d.session->mate_released() ? " (its mate released)" : ""));
+               + (d.session && d.session->mate_released() ? " (its mate released)" : "")
+               + replay_view_text(app, d.options));
 }
 
 void cancel(App& app) {
