@@ -72,6 +72,10 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // method checks one part's image).
   if (options.group && options.collision == CollisionCheck::Exact)
     riders_ = options.riders ? *options.riders : find_riders(scene, part, options.up, tolerance_);
+  // A hidden part never rides along: the user cannot see it go (it stays, and still collides).
+  riders_.erase(std::remove_if(riders_.begin(), riders_.end(),
+                               [&](std::size_t r) { return r < options.hidden.size() && options.hidden[r]; }),
+                riders_.end());
   for (std::size_t r : riders_)
     if (r >= scene.parts.size() || r == part) throw Error("rider index " + std::to_string(r) + " is not another part");
   std::vector<bool> include(scene.parts.size(), true);

@@ -145,6 +145,7 @@ struct App {
   bool edges = true;
   MeasureAid measure;
   std::string tree_filter;  // the part tree's search field
+  bool show_parts = false;  // key P: the Parts panel (tree and view aids)
   std::optional<Drag> drag;
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;

@@ -91,6 +91,9 @@ void find_group(App& app, Drag& d) {
   d.riders.clear();
   if (app.group && app.collision == CollisionCheck::Exact)
     d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app));
+  // Hidden parts stay (as the drag session keeps them: src/core/drag_session.h DragOptions::hidden).
+  d.riders.erase(std::remove_if(d.riders.begin(), d.riders.end(), [&](std::size_t r) { return is_hidden(app, r); }),
+                 d.riders.end());
   d.rider_start.clear();
   for (std::size_t r : d.riders) d.rider_start.push_back(app.scene.parts[r].translation);
 }

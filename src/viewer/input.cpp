@@ -206,6 +206,9 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
     case GLFW_KEY_T: return begin_flush_turn(app);
     case GLFW_KEY_H: return alt ? show_all(app) : shift ? isolate_selected(app) : hide_selected(app);
     case GLFW_KEY_X: return toggle_xray(app);
+    case GLFW_KEY_P:
+      app.show_parts = !app.show_parts;
+      return say(app, app.show_parts ? "parts panel shown" : "parts panel hidden");
     case GLFW_KEY_L: return toggle_edges(app);
     case GLFW_KEY_D: return toggle_measure(app);
     case GLFW_KEY_M:

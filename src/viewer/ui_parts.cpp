@@ -158,7 +158,7 @@ void keys_help() {
       "wheel while dragging  Depth-Pop; Shift  lift off\n"
       "Esc  cancel the drag / clear the selection\n"
       "1-5  technique: ofs, visible, mouse-ray, view-plane, axis\n"
-      "Tab  four views   F  frame the selection\n"
+      "Tab  four views   F  frame the selection   P  this panel\n"
       "G  ride-along   M  mates\n"
       "R / Shift+R  turn 90 deg about Y; E  about the view axis\n"
       "T  then a click: turn flush onto a face\n"
@@ -174,12 +174,12 @@ void keys_help() {
 }  // namespace
 
 void parts_panel(App& app) {
-  if (!app.has_scene) return;
+  if (!app.has_scene || !app.show_parts) return;
   const float top = app.ui_rects.empty() ? 90.0f : float(app.ui_rects.back().y0 + app.ui_rects.back().height + 4);
   ImGui::SetNextWindowPos(ImVec2(float(app.width) - 8.0f, top), ImGuiCond_Always, ImVec2(1, 0));
   ImGui::SetNextWindowSize(ImVec2(kPanelWidth, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
-  ImGui::Begin("Parts", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Begin("Parts [P]", &app.show_parts, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   aids(app);
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##filter", "search parts", &app.tree_filter);

@@ -27,7 +27,7 @@ namespace {
 
 std::string length_text(double v) {
   char t[40];
-  std::snprintf(t, sizeof t, "%.6g", v);
+  std::snprintf(t, sizeof t, "%.9g", v);
   return t;
 }
 

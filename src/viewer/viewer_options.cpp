@@ -19,6 +19,8 @@ const char* viewer_usage() {
          "         as JSON to FILE at exit (views re-rendered every frame outside drags; format:\n"
          "         benchmarks/report.py)\n"
          "  keys: 1-5 technique, Tab four-view, F frame, G ride-along, M mates, R/Shift+R/E rotate, T flush turn,\n"
+         "        P parts panel, H hide, Shift+H isolate, Alt+H show all, C section (hold: X/Y/Z/V, wheel),\n"
+         "        X X-ray, L edges, D measure (Ctrl+click: part distance),\n"
          "        Ctrl+Z/Y undo/redo, Ctrl+S save, Ctrl+Shift+S save as, Ctrl+O open, F12 screenshot, Ctrl+Q quit\n";
 }
 
