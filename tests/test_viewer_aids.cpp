@@ -320,6 +320,7 @@ TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
   const Png cut(dir.path / "cut.png");
   ASSERT_FALSE(cut.px.empty());
   keep_screenshot(dir.path / "cut.png");
+  keep_screenshot(dir.path / "cut-2.png");
   const std::size_t bolt = orig.part_index("bolt");
   const glm::dvec3 bolt_c(ofs::part_color(bolt));
   int capped = 0;

@@ -69,15 +69,15 @@ void main_panel(App& app) {
     say(app, std::string("collision ") + to_string(app.collision));
   }
   ImGui::Separator();
-  if (ImGui::Button(app.layout.four ? "1 view [Tab]" : "4 views [Tab]")) {
+  if (ImGui::Button(app.layout.four ? "1 view [Tab]" : "4 view [Tab]")) {
     app.layout.four = !app.layout.four;
     place_views(app.layout, app.width, app.height);
     app.dirty_views = true;
   }
   ImGui::SameLine();
-  if (ImGui::Button("Frame [F]")) frame_selection(app);
+  if (ImGui::Button("Frame[F]")) frame_selection(app);
   ImGui::SameLine();
-  if (ImGui::Button("Parts [P]")) app.show_parts = !app.show_parts;
+  if (ImGui::Button("Parts[P]")) app.show_parts = !app.show_parts;
   if (ImGui::Button("Undo")) undo(app);
   ImGui::SameLine();
   if (ImGui::Button("Redo")) redo(app);

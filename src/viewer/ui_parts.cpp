@@ -22,7 +22,7 @@ namespace ofs::viewer {
 
 namespace {
 
-constexpr float kPanelWidth = 320.0f;
+constexpr float kPanelWidth = 360.0f;
 
 // One group of the tree: the groups below it (in order of first appearance) and its parts.
 struct TreeNode {
@@ -59,7 +59,6 @@ void part_row(App& app, std::size_t i, int depth, std::vector<std::string>& rows
   ImGui::TableNextRow();
   ImGui::TableSetColumnIndex(0);
   const bool selected = app.selected == i;
-  ImGui::Indent(float(depth) * 10.0f);
   const std::string label = p.name + "##part" + std::to_string(i);
   const bool hidden = is_hidden(app, i);
   if (hidden) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.55f, 0.55f, 0.55f, 1));
@@ -74,7 +73,6 @@ void part_row(App& app, std::size_t i, int depth, std::vector<std::string>& rows
   }
   const ImVec2 at = ImGui::GetItemRectMin(), size = ImGui::GetItemRectSize();
   if (hidden) ImGui::PopStyleColor();
-  ImGui::Unindent(float(depth) * 10.0f);
   ImGui::TableSetColumnIndex(1);
   ImGui::Text("%zu", p.triangle_count());
   ImGui::TableSetColumnIndex(2);
@@ -97,9 +95,8 @@ void tree_rows(App& app, const TreeNode& node, int depth, std::vector<std::strin
   for (const TreeNode& c : node.children) {
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
-    ImGui::Indent(float(depth) * 10.0f);
+    // The tree node indents what is drawn inside it (the rows below it in this column).
     const bool open = ImGui::TreeNodeEx(c.name.c_str(), ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth);
-    ImGui::Unindent(float(depth) * 10.0f);
     rows.push_back("group \"" + c.name + "\" depth " + std::to_string(depth));
     if (open) {
       tree_rows(app, c, depth + 1, rows);
@@ -185,7 +182,17 @@ void parts_panel(App& app) {
   ImGui::InputTextWithHint("##filter", "search parts", &app.tree_filter);
   std::vector<std::string> rows;
   const float max_h = std::max(80.0f, float(app.height) - top - 200.0f);
-  const float want = ImGui::GetTextLineHeightWithSpacing() * float(app.scene.parts.size() + 2) + 30.0f;
+  std::size_t groups = 0;
+  {
+    std::vector<std::string> seen;
+    for (const Part& p : app.scene.parts)
+      for (std::size_t k = 0; k < p.groups.size(); ++k) {
+        std::string key;
+        for (std::size_t m = 0; m <= k; ++m) key += p.groups[m] + "/";
+        if (std::find(seen.begin(), seen.end(), key) == seen.end()) seen.push_back(key), ++groups;
+      }
+  }
+  const float want = (ImGui::GetTextLineHeightWithSpacing() + 4.0f) * float(app.scene.parts.size() + groups + 1) + 12.0f;
   const ImGuiTableFlags flags = ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV;
   if (ImGui::BeginTable("tree", 4, flags, ImVec2(0, std::min(max_h, want)))) {
     ImGui::TableSetupScrollFreeze(0, 1);
