@@ -1,7 +1,8 @@
 // The viewer's view drawing (render/view_renderer.h) headless, issue 12 item 3 and issue 17
 // item 7: one shaded view of a ~110k-triangle real model (the shared ToyCar glTF) at 1200x760
 // per iteration, drawn and finished (glFinish), plain, with feature edges, with edges and the
-// section plane, and in X-ray. Rows: view/<scene>/<style>, counters frame_median_ms,
+// section plane, and in X-ray; and with the file's own camera (the view the viewer opens with,
+// the model filling it) with edges, and with edges and the section. Rows: view/<scene>/<style>, counters frame_median_ms,
 // frame_p95_ms, frame_max_ms (wall time of draw + glFinish), triangles, width, height.
 #include <benchmark/benchmark.h>
 
@@ -19,7 +20,8 @@ struct ViewCase {
   Scene scene;
   std::unique_ptr<Renderer> renderer;
   std::unique_ptr<ViewRenderer> view;
-  Camera camera;
+  Camera camera;       // the whole model, a third of the image
+  Camera file_camera;  // the file's first camera (the viewer opens with it): the model fills the view
 };
 
 ViewCase& toycar() {
@@ -37,19 +39,24 @@ ViewCase& toycar() {
     const double d = glm::length(v.camera.eye - v.camera.target);
     v.camera.znear = std::max(d - 2.0 * b.radius(), d * 1e-3);
     v.camera.zfar = d + 2.0 * b.radius();
+    v.file_camera = v.scene.cameras.empty() ? v.camera : v.scene.cameras[0];
+    const double fd = glm::length(v.file_camera.eye - b.center());
+    v.file_camera.znear = std::max(fd - 2.0 * b.radius(), fd * 1e-3);
+    v.file_camera.zfar = fd + 2.0 * b.radius();
     return v;
   }();
   return c;
 }
 
-void view_row(benchmark::State& st, const ViewStyle& style) {
+void view_row(benchmark::State& st, const ViewStyle& style, bool file_camera = false) {
   ViewCase& c = toycar();
+  const Camera camera = file_camera ? c.file_camera : c.camera;
   std::vector<double> ms;
-  c.view->draw(0, c.scene, c.camera, kViewVp, style);  // warm (shader variants compile on first use)
+  c.view->draw(0, c.scene, camera, kViewVp, style);  // warm (shader variants compile on first use)
   glFinish();
   for (auto _ : st) {
     const auto t0 = Clock::now();
-    c.view->draw(0, c.scene, c.camera, kViewVp, style);
+    c.view->draw(0, c.scene, camera, kViewVp, style);
     glFinish();
     ms.push_back(ms_since(t0));
   }
@@ -77,6 +84,8 @@ void BM_ViewPlain(benchmark::State& st) { view_row(st, with(false, false, false)
 void BM_ViewEdges(benchmark::State& st) { view_row(st, with(true, false, false)); }
 void BM_ViewEdgesSection(benchmark::State& st) { view_row(st, with(true, true, false)); }
 void BM_ViewXray(benchmark::State& st) { view_row(st, with(true, false, true)); }
+void BM_ViewFileCamera(benchmark::State& st) { view_row(st, with(true, false, false), true); }
+void BM_ViewFileCameraSection(benchmark::State& st) { view_row(st, with(true, true, false), true); }
 
 int iterations() { return quick() ? 3 : 40; }
 
@@ -91,6 +100,9 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("view/toycar/edges", BM_ViewEdges)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/edges-section", BM_ViewEdgesSection)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/xray", BM_ViewXray)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/file-camera/edges", BM_ViewFileCamera)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/file-camera/edges-section", BM_ViewFileCameraSection)
+      ->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

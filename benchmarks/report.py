@@ -71,6 +71,7 @@ GOALS = {
     "g1m_median_ms": 16.0, "g1m_p99_ms": 50.0, "g1m_begin_ms": 500.0,
     # issue 12 item 3: the viewer (its own timings, viewer.json)
     "viewer_frame_ms": 16.0, "viewer_grab_ms": 100.0, "viewer_drag_frame_ms": 33.0,
+    "view_frame_ms": 16.0,
     "viewer_min_triangles": 100000, "viewer_width": 1200, "viewer_height": 760,
 }
 LOUNGE_ROWS = ["latency/lounge/ottoman/exact", "latency/lounge/seat-cushion/exact"]
@@ -85,7 +86,8 @@ ROWS_100K = ["latency/terrain-100k/ball/exact", "latency/terrain-100k/torus/exac
 ROWS_1M = ["latency/terrain-1m/ball/exact"]
 EXPECTED_LATENCY_ROWS = LOUNGE_ROWS + FLOAT_ROWS + ROWS_13K + ROWS_100K + ROWS_1M
 REFERENCES = [("reference/sort-1M", "ref_sort_ms"), ("reference/memcpy-1M-tris", "ref_memcpy_ms")]
-PROGRAMS = ["bench_accuracy", "bench_framebuffer", "bench_scaling", "bench_latency", "bench_task", "bench_exact"]
+PROGRAMS = ["bench_accuracy", "bench_framebuffer", "bench_scaling", "bench_latency", "bench_task", "bench_exact",
+            "bench_view"]
 
 
 def load(results, name):
@@ -400,7 +402,7 @@ def main():
 
     D = Data(a.results)
     G = Goals(D)
-    acc, spd, sca, lat, tsk, exa = (D.p[n] for n in PROGRAMS)
+    acc, spd, sca, lat, tsk, exa, _view = (D.p[n] for n in PROGRAMS)
     ctx = next((x["context"] for x in (acc, spd, sca, lat, tsk, exa) if x), {})
     quick = any(x and x["context"].get("quick") == "1" for x in (acc, spd, sca, lat, tsk, exa))
     md = []
@@ -897,6 +899,23 @@ plot 'latency.dat' u 1:2 w lp pt 7 t 'step median', 'latency.dat' u 1:3 w lp pt 
             md.append(G.missed_free(what, f"{num(vj[key])} ms but {cond_why}", f"goal ≤ {num(goal)} ms", src) + "\n")
         else:
             md.append(G.judge_value(what, vj[key], goal, "ms", src) + "\n")
+
+    # ---- the view renderer headless (issue 17 item 7) ----
+    md.append("\n## View drawing (issue 17 item 7)\n")
+    md.append("`bench_view`: one view of the shared ToyCar (108,936 triangles) at 1200×760 drawn by "
+              "`render/view_renderer.h` and finished (glFinish), headless, per iteration; the model a third of the "
+              "image, or filling it with the file's own camera (the view the viewer opens with). Goal: with edges "
+              "and the section plane on, ≤ 16 ms a frame (judged on the file's camera, where the model fills the "
+              "view; the plain and X-ray rows are shown for comparison).\n\n")
+    vrows = []
+    for r in ["view/toycar/plain", "view/toycar/edges", "view/toycar/edges-section", "view/toycar/xray",
+              "view/toycar/file-camera/edges", "view/toycar/file-camera/edges-section"]:
+        cs = [D.get("bench_view", r, c)[0] for c in ["frame_median_ms", "frame_p95_ms", "frame_max_ms", "samples"]]
+        vrows.append([r] + [num(c) if c is not None else "not measured" for c in cs])
+    md.append(table(["row", "median ms", "p95 ms", "max ms", "samples"], vrows) + "\n")
+    for what, row in [("view frame with edges and the section, file camera (median)", "view/toycar/file-camera/edges-section"),
+                      ("view frame with edges, file camera (median)", "view/toycar/file-camera/edges")]:
+        md.append(G.judge(what, "bench_view", row, "frame_median_ms", GOALS["view_frame_ms"]) + "\n")
 
     # ---- summary ----
     missed = [line for status, line in G.lines if status == "missed"]

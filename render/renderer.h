@@ -142,6 +142,12 @@ class Renderer {
   glm::mat4 modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const;
   glm::mat4 projection(const Camera& camera, const Viewport& vp) const;
 
+  // Draws the item passes once on a tiny viewport (a full front pass, a rectangle front pass and
+  // a rectangle back pass), so that the driver compiles their pipelines now rather than at a
+  // drag's first step (llvmpipe compiles a shader variant per depth/cull state on first use:
+  // tens of ms). The viewer calls it after loading. Results are discarded.
+  void warm_up(const Scene& scene);
+
   // Simple lit shading with per-part colours (part_color), on a light-grey background,
   // 4x multisampled where available, both faces drawn (open meshes stay visible).
   ImageRGBA color(const Scene& scene, const Camera& camera, const Viewport& vp,

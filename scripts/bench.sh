@@ -20,7 +20,7 @@ for a in "$@"; do
 done
 export OFS_BENCH_QUICK="$QUICK"
 JOBS="${JOBS:-2}"
-PROGRAMS=(bench_accuracy bench_framebuffer bench_scaling bench_latency bench_task)
+PROGRAMS=(bench_accuracy bench_framebuffer bench_scaling bench_latency bench_task bench_view)
 [ -f benchmarks/bench_exact.cpp ] && PROGRAMS+=(bench_exact)
 
 start=$(date +%s)

@@ -80,9 +80,10 @@ FitSnap::FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others
     if (auto n = unit_normal(rest_[tri.x], rest_[tri.y], rest_[tri.z])) {
       mover_planes_[i] = Plane{*n, glm::dot(*n, rest_[tri.x])};
       auto q = [](double v) { return static_cast<std::int64_t>(std::floor(v * 1e3)); };
-      by_normal_[cell_key(q(n->x), q(n->y), q(n->z))].push_back(static_cast<std::uint32_t>(i));
+      by_normal_.emplace_back(cell_key(q(n->x), q(n->y), q(n->z)), static_cast<std::uint32_t>(i));
     }
   }
+  std::sort(by_normal_.begin(), by_normal_.end());
   slot_.assign(scene.face_count(), -1);
   find_mover_axes();
 }
@@ -98,8 +99,11 @@ void FitSnap::find_mover_axes() {
     const glm::uvec3 tri = p.mesh.triangles[i];
     by_area.emplace_back(0.5 * glm::length(glm::cross(rest_[tri.y] - rest_[tri.x], rest_[tri.z] - rest_[tri.x])), i);
   }
-  std::sort(by_area.begin(), by_area.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-  if (by_area.size() > 48) by_area.resize(48);
+  // The 48 largest, largest first (the same ones a full sort gives: ties broken by index).
+  auto larger = [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); };
+  const std::size_t keep = std::min<std::size_t>(48, by_area.size());
+  std::partial_sort(by_area.begin(), by_area.begin() + std::ptrdiff_t(keep), by_area.end(), larger);
+  by_area.resize(keep);
   std::vector<std::pair<double, glm::dvec3>> cands;
   for (std::size_t i = 0; i < by_area.size(); ++i)
     for (std::size_t j = i + 1; j < by_area.size(); ++j) {
@@ -154,10 +158,10 @@ const FitSnap::StaticTri& FitSnap::static_tri(std::uint32_t face) const {
     for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
         for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-          auto it = by_normal_.find(cell_key(x, y, z));
-          if (it == by_normal_.end()) continue;
-          for (std::uint32_t j : it->second)
-            if (glm::dot(mover_planes_[j].n, st.n) <= -1.0 + 1e-9) partners_.push_back(j);
+          const std::int64_t key = cell_key(x, y, z);
+          auto it = std::lower_bound(by_normal_.begin(), by_normal_.end(), std::make_pair(key, std::uint32_t(0)));
+          for (; it != by_normal_.end() && it->first == key; ++it)
+            if (glm::dot(mover_planes_[it->second].n, st.n) <= -1.0 + 1e-9) partners_.push_back(it->second);
         }
     std::sort(partners_.begin() + st.first_partner, partners_.end());
     st.partner_count = static_cast<std::uint32_t>(partners_.size()) - st.first_partner;

@@ -93,7 +93,8 @@ class FitSnap {
   double tolerance_ = 0.0;
   double size_ = 1.0;  // the diagonal of the part's box
   std::vector<Plane> mover_planes_;
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> by_normal_;  // mover faces by normal cell
+  // Mover faces by normal cell: (cell key, face) sorted by key (then face), looked up by range.
+  std::vector<std::pair<std::int64_t, std::uint32_t>> by_normal_;
   std::vector<glm::dvec3> rest_;
   Bounds rest_box_;                    // the part's box at rest
   std::vector<Bounds> rest_tri_boxes_;  // its triangles' boxes at rest

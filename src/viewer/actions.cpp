@@ -63,6 +63,7 @@ void apply_pose(App& app, std::size_t part, const PartPose& pose) {
   if (turned) {  // meshes changed
     app.view_renderer.reset();
     app.renderer = std::make_unique<Renderer>(app.scene);
+    app.renderer->warm_up(app.scene);
     app.view_renderer = std::make_unique<ViewRenderer>(*app.renderer, app.scene);
   }
   app.dirty_views = true;
@@ -96,6 +97,7 @@ void poll_loader(App& app) {
   }
   try {
     auto renderer = std::make_unique<Renderer>(*r->scene);
+    renderer->warm_up(*r->scene);  // the drag's passes compiled now, not at the first grab
     auto view_renderer = std::make_unique<ViewRenderer>(*renderer, *r->scene);
     close_document(app);
     app.view_renderer.reset();

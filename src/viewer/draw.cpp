@@ -80,6 +80,7 @@ void draw_views(App& app) {
       v.texture = app.view_renderer->draw(i, app.scene, view_camera(v, app.scene), v.viewport(), style);
     }
     app.dirty_views = false;
+    if (app.timings.on) glFinish();  // the views' render finished: scene_ms is its whole cost
     app.last_render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   for (int i : views) {
