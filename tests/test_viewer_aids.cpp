@@ -284,9 +284,7 @@ TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
   const fs::path doc = dir.path / "bolt.gltf", first = dir.path / "orig.gltf";
   const ofs::Scene orig = export_builtin("bolt-plate-loose", first, doc);
   ASSERT_FALSE(orig.parts.empty());
-  const ofs::Scenario* sc = nullptr;
-  for (const ofs::Scenario& x : ofs::paper_scenarios())
-    if (x.name == "bolt-35deg") sc = &x;
+  const ofs::Scenario* sc = paper_scenario("bolt-35deg");
   ASSERT_TRUE(sc);
   const ofs::Camera cam = sc->camera(orig);
   const std::vector<glm::dvec2> px = ofs::scenario_pixels(*sc, orig, cam, kVp);
@@ -297,13 +295,8 @@ TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
        << "xdotool keydown c; sleep 0.3; xdotool key z; wait_for 'ofs-viewer: section Z at'\n"
        << "xdotool click 4; wait_count 'ofs-viewer: section Z at' 2; sleep 0.2; xdotool keyup c; sleep 0.3\n"
        << "xdotool key F12; wait_count 'ofs-viewer: screenshot' 1\n"
-       << "xdotool mousemove " << px[0].x << " " << px[0].y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n";
-  for (std::size_t k = 1; k < px.size(); ++k)
-    for (int i = 1; i <= 20; ++i) {
-      const glm::dvec2 q = glm::round(px[k - 1] + (px[k] - px[k - 1]) * (i / 20.0));
-      body << "xdotool mousemove " << q.x << " " << q.y << "; sleep 0.04\n";
-    }
-  body << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+       << press_path_lines(px, 20)
+       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
        << "sleep 0.3; xdotool key F12; wait_count 'ofs-viewer: screenshot' 2\n"
        << "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
   const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot cut.png --camera '" +

@@ -28,6 +28,7 @@
 #include "gltf_validator.h"
 #include "shell.h"
 #include "geometry/scene_io.h"
+#include "src/core/scenarios.h"
 
 namespace ofs_viewer_test {
 
@@ -119,6 +120,26 @@ inline std::string drag_lines(glm::dvec2 p, glm::dvec2 step, int n, bool screens
     s << "xdotool mousemove " << p.x + i * step.x << " " << p.y + i * step.y << "; sleep 0.04\n";
   if (screenshot) s << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n";
   s << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n";
+  return s.str();
+}
+
+// One of the paper's scenarios by name (src/core/scenarios.h), or null.
+inline const ofs::Scenario* paper_scenario(const std::string& name) {
+  for (const ofs::Scenario& s : ofs::paper_scenarios())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// Press at px[0] and move along each leg px[k-1] -> px[k] in `per_leg` rounded steps (the
+// button stays down: the caller releases).
+inline std::string press_path_lines(const std::vector<glm::dvec2>& px, int per_leg) {
+  std::ostringstream s;
+  s << "xdotool mousemove " << px[0].x << " " << px[0].y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n";
+  for (std::size_t k = 1; k < px.size(); ++k)
+    for (int i = 1; i <= per_leg; ++i) {
+      const glm::dvec2 p = glm::round(px[k - 1] + (px[k] - px[k - 1]) * (double(i) / per_leg));
+      s << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.04\n";
+    }
   return s.str();
 }
 

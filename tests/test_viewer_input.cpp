@@ -592,21 +592,14 @@ TEST(ViewerInput, ABoltDraggedIntoItsHoleRecordsAnAxialMateThatIsSaved) {
   const fs::path doc = dir.path / "bolt.gltf", first = dir.path / "orig.gltf";
   const ofs::Scene orig = export_builtin("bolt-plate-loose", first, doc);
   ASSERT_FALSE(orig.parts.empty());
-  const ofs::Scenario* sc = nullptr;
-  for (const ofs::Scenario& s : ofs::paper_scenarios())
-    if (s.name == "bolt-35deg") sc = &s;
+  const ofs::Scenario* sc = paper_scenario("bolt-35deg");
   ASSERT_TRUE(sc);
   const ofs::Camera cam = sc->camera(orig);
   const std::vector<glm::dvec2> px = ofs::scenario_pixels(*sc, orig, cam, kVp);
   ASSERT_EQ(px.size(), 3u);
   std::ostringstream body;
-  body << "xdotool mousemove " << px[0].x << " " << px[0].y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n";
-  for (std::size_t k = 1; k < px.size(); ++k)
-    for (int i = 1; i <= 20; ++i) {
-      const glm::dvec2 p = glm::round(px[k - 1] + (px[k] - px[k - 1]) * (i / 20.0));
-      body << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.04\n";
-    }
-  body << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+  body << press_path_lines(px, 20)
+       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
        << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
        << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1; cp bolt.gltf mated.gltf\n"
        << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo move'\n"
