@@ -2,7 +2,8 @@
 // item 7: one shaded view of a ~110k-triangle real model (the shared ToyCar glTF) at 1200x760
 // per iteration, drawn and finished (glFinish), plain, with feature edges, with edges and the
 // section plane, and in X-ray; and with the file's own camera (the view the viewer opens with,
-// the model filling it) with edges, and with edges and the section. Rows: view/<scene>/<style>, counters frame_median_ms,
+// the model filling it) with edges, and with edges and the section; and a drag frame (the glass
+// moving over the cached image of the rest). Rows: view/<scene>/<style>, counters frame_median_ms,
 // frame_p95_ms, frame_max_ms (wall time of draw + glFinish), triangles, width, height.
 #include <benchmark/benchmark.h>
 
@@ -84,6 +85,32 @@ void BM_ViewPlain(benchmark::State& st) { view_row(st, with(false, false, false)
 void BM_ViewEdges(benchmark::State& st) { view_row(st, with(true, false, false)); }
 void BM_ViewEdgesSection(benchmark::State& st) { view_row(st, with(true, true, false)); }
 void BM_ViewXray(benchmark::State& st) { view_row(st, with(true, false, true)); }
+// A drag frame: the glass (2,494 triangles) moving, the rest from the cached static image
+// (ViewStyle::moving, static_key), with edges, the file's camera; the glass moves each frame.
+void BM_ViewDragFrame(benchmark::State& st) {
+  ViewCase& c = toycar();
+  ViewStyle style = with(true, false, false);
+  style.outline = 2;
+  style.moving = {2};
+  style.static_key = 1;
+  const glm::dvec3 home = c.scene.parts[2].translation;
+  std::vector<double> ms;
+  c.view->draw(0, c.scene, c.file_camera, kViewVp, style);  // the static image, once
+  glFinish();
+  int k = 0;
+  for (auto _ : st) {
+    c.scene.parts[2].translation = home + glm::dvec3(1e-4 * (++k % 20), 0.0, 0.0);
+    const auto t0 = Clock::now();
+    c.view->draw(0, c.scene, c.file_camera, kViewVp, style);
+    glFinish();
+    ms.push_back(ms_since(t0));
+  }
+  c.scene.parts[2].translation = home;
+  st.counters["frame_median_ms"] = median(ms);
+  st.counters["frame_p95_ms"] = quantile(ms, 0.95);
+  st.counters["frame_max_ms"] = quantile(ms, 1.0);
+  st.counters["samples"] = c.view->samples();
+}
 void BM_ViewFileCamera(benchmark::State& st) { view_row(st, with(true, false, false), true); }
 void BM_ViewFileCameraSection(benchmark::State& st) { view_row(st, with(true, true, false), true); }
 
@@ -100,6 +127,7 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("view/toycar/edges", BM_ViewEdges)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/edges-section", BM_ViewEdgesSection)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/xray", BM_ViewXray)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/file-camera/drag-glass", BM_ViewDragFrame)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/file-camera/edges", BM_ViewFileCamera)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/file-camera/edges-section", BM_ViewFileCameraSection)
       ->Iterations(n)->Unit(benchmark::kMillisecond);

@@ -906,10 +906,12 @@ plot 'latency.dat' u 1:2 w lp pt 7 t 'step median', 'latency.dat' u 1:3 w lp pt 
               "`render/view_renderer.h` and finished (glFinish), headless, per iteration; the model a third of the "
               "image, or filling it with the file's own camera (the view the viewer opens with). Goal: with edges "
               "and the section plane on, ≤ 16 ms a frame (judged on the file's camera, where the model fills the "
-              "view; the plain and X-ray rows are shown for comparison).\n\n")
+              "view; the plain and X-ray rows are shown for comparison). `drag-glass` is a drag frame: the glass "
+              "(2,494 triangles) moving over the cached image of the rest (`ViewStyle::moving`).\n\n")
     vrows = []
     for r in ["view/toycar/plain", "view/toycar/edges", "view/toycar/edges-section", "view/toycar/xray",
-              "view/toycar/file-camera/edges", "view/toycar/file-camera/edges-section"]:
+              "view/toycar/file-camera/edges", "view/toycar/file-camera/edges-section",
+              "view/toycar/file-camera/drag-glass"]:
         cs = [D.get("bench_view", r, c)[0] for c in ["frame_median_ms", "frame_p95_ms", "frame_max_ms", "samples"]]
         vrows.append([r] + [num(c) if c is not None else "not measured" for c in cs])
     md.append(table(["row", "median ms", "p95 ms", "max ms", "samples"], vrows) + "\n")

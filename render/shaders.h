@@ -13,6 +13,7 @@ uniform mat4 u_modelview;
 uniform mat4 u_projection;
 uniform vec4 u_clip;  // section plane in eye space: kept where dot(u_clip, eye) >= 0 (GL_CLIP_DISTANCE0 on)
 out vec3 v_eye;
+invariant gl_Position;  // the same depth in every program built on it (a face drawn again over itself)
 void main() {
   vec4 eye = u_modelview * vec4(a_pos, 1.0);
   v_eye = eye.xyz;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstring>
 #include <map>
 #include <string>
@@ -79,15 +80,63 @@ struct ViewRenderer::Impl {
     GLuint oit_fbo = 0, accum = 0, reveal = 0;  // X-ray layers (share `depth`)
   };
   std::map<int, Target> targets;
+  // A drag's static image per slot (ViewStyle::static_key): colour and depth, as many samples
+  // as the target it is copied into.
+  struct Cache {
+    int w = 0, h = 0, samples = 0;
+    GLuint fbo = 0, color = 0, depth = 0;  // renderbuffers
+    std::uint64_t key = 0;                 // 0: nothing cached
+  };
+  std::map<int, Cache> caches;
+
+  // Which parts a pass draws: all, those that stay (not moving) or the moving ones.
+  enum class Subset { All, Static, Moving };
+  static bool in_subset(std::size_t i, Subset which, const std::vector<char>& moving) {
+    const bool m = i < moving.size() && moving[i];
+    return which == Subset::All || (which == Subset::Moving) == m;
+  }
 
   explicit Impl(const Renderer& r) : renderer(r) {}
   void ensure(Target& t, int w, int h);
   void release(Target& t);
+  void ensure_cache(Cache& c, int w, int h, int samples);
+  void release_cache(Cache& c);
   void draw_parts(const Scene& scene, const Camera& camera, const ViewStyle& style, bool translucent,
-                  const glm::mat4& proj, const glm::vec4& clip);
-  void draw_lines(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
-                  const glm::mat4& proj, const glm::vec4& clip);
+                  const glm::mat4& proj, const glm::vec4& clip, Subset which, const std::vector<char>& moving);
+  void draw_highlight(const Scene& scene, const Camera& camera, const ViewStyle& style, const glm::mat4& proj,
+                      const glm::vec4& clip, bool reversed);
+  void draw_edges(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
+                  const glm::mat4& proj, const glm::vec4& clip, Subset which, const std::vector<char>& moving);
+  void draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
+                    const glm::mat4& proj, const glm::vec4& clip);
+  void begin_lines(const Viewport& vp, const glm::mat4& proj, const glm::vec4& clip);
+  void end_lines();
 };
+
+namespace {
+
+// The state a cached static image depends on besides its key.
+std::uint64_t static_state_hash(const Camera& c, const Viewport& vp, const ViewStyle& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, std::size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  mix(&c.eye, sizeof c.eye), mix(&c.target, sizeof c.target), mix(&c.up, sizeof c.up);
+  mix(&c.fov_deg, sizeof c.fov_deg), mix(&c.znear, sizeof c.znear), mix(&c.zfar, sizeof c.zfar);
+  mix(&vp.width, sizeof vp.width), mix(&vp.height, sizeof vp.height);
+  const char e = s.edges ? 1 : 0;
+  mix(&e, 1);
+  if (s.section) mix(&s.section->normal, sizeof s.section->normal), mix(&s.section->offset, sizeof s.section->offset);
+  for (bool hid : s.colors.hidden) {
+    const char x = hid ? 1 : 0;
+    mix(&x, 1);
+  }
+  for (std::size_t m : s.moving) mix(&m, sizeof m);
+  return h;
+}
+
+}  // namespace
 
 namespace {
 
@@ -165,6 +214,26 @@ void ViewRenderer::Impl::ensure(Target& t, int w, int h) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void ViewRenderer::Impl::release_cache(Cache& c) {
+  glDeleteFramebuffers(1, &c.fbo);
+  const GLuint rbs[2] = {c.color, c.depth};
+  glDeleteRenderbuffers(2, rbs);
+  c = Cache{};
+}
+
+void ViewRenderer::Impl::ensure_cache(Cache& c, int w, int h, int n) {
+  if (c.fbo && c.w == w && c.h == h && c.samples == n) return;
+  release_cache(c);
+  c.w = w, c.h = h, c.samples = n;
+  c.color = renderbuffer(GL_RGBA8, n, w, h);
+  c.depth = renderbuffer(GL_DEPTH_COMPONENT32F, n, w, h);
+  glGenFramebuffers(1, &c.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, c.fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, c.color);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, c.depth);
+  check_complete("static image");
+}
+
 ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const ViewRendererOptions& options)
     : impl_(std::make_unique<Impl>(renderer)) {
   Impl& m = *impl_;
@@ -226,6 +295,7 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
 ViewRenderer::~ViewRenderer() {
   Impl& m = *impl_;
   for (auto& [slot, t] : m.targets) m.release(t);
+  for (auto& [slot, c] : m.caches) m.release_cache(c);
   for (auto& pl : m.parts) {
     glDeleteVertexArrays(1, &pl.vao);
     glDeleteBuffers(1, &pl.ibo);
@@ -244,23 +314,22 @@ std::size_t ViewRenderer::feature_edge_count(std::size_t part) const {
 }
 
 void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, const ViewStyle& style,
-                                    bool translucent, const glm::mat4& proj, const glm::vec4& clip) {
-  const bool highlight = !translucent && style.colors.highlight_face;
-  const Uniforms& u = translucent ? uo : highlight ? uh : us;
-  glUseProgram(translucent ? oit : highlight ? shade_hl : shade);
+                                    bool translucent, const glm::mat4& proj, const glm::vec4& clip, Subset which,
+                                    const std::vector<char>& moving) {
+  const Uniforms& u = translucent ? uo : us;
+  glUseProgram(translucent ? oit : shade);
   glUniformMatrix4fv(u.proj, 1, GL_FALSE, glm::value_ptr(proj));
   glUniform4fv(u.clip, 1, glm::value_ptr(clip));
   const ColorOptions& co = style.colors;
-  glUniform1ui(u.highlight, co.highlight_face ? *co.highlight_face + 1u : 0u);
   const glm::dvec3 key_eye = glm::dmat3(camera.view()) * glm::normalize(glm::dvec3(0.2, 1.0, 0.35));
   glUniform3f(u.key, float(key_eye.x), float(key_eye.y), float(key_eye.z));
   glUniform1f(u.alpha, kXrayAlpha);
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (i < co.hidden.size() && co.hidden[i]) continue;
+  auto draw_one = [&](std::size_t i) {
+    if (i < co.hidden.size() && co.hidden[i]) return;
     const bool is_xray = style.xray && *style.xray == i;
-    if (style.xray && is_xray == translucent) continue;  // X-ray: that part opaque, the rest translucent
+    if (style.xray && is_xray == translucent) return;  // X-ray: that part opaque, the rest translucent
     const Renderer::PartMesh pm = renderer.part_mesh(i);
-    if (pm.index_count == 0) continue;
+    if (pm.index_count == 0) return;
     const bool caps = style.section && parts[i].closed;
     // A closed part's back faces are hidden behind its front faces, unless the section shows them.
     if (parts[i].closed && !caps) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
@@ -276,12 +345,47 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
     glUniform1i(u.caps, caps ? 1 : 0);
     glBindVertexArray(pm.vao);
     glDrawElements(GL_TRIANGLES, pm.index_count, GL_UNSIGNED_INT, nullptr);
-  }
+  };
+  // The parts that stay first, then the moving ones (the order a cached image implies).
+  for (Subset pass : {Subset::Static, Subset::Moving})
+    if (which == Subset::All || which == pass)
+      for (std::size_t i = 0; i < parts.size(); ++i)
+        if (in_subset(i, pass, moving)) draw_one(i);
   glDisable(GL_CULL_FACE);
 }
 
-void ViewRenderer::Impl::draw_lines(const Scene& scene, const Camera& camera, const Viewport& vp,
-                                    const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip) {
+// The highlighted face (a drag's movement surface) drawn again over itself, its one triangle
+// with the depth test EQUAL (the vertex stage is invariant): the rest is drawn without reading
+// gl_PrimitiveID, which costs a software rasterizer its vertex reuse.
+void ViewRenderer::Impl::draw_highlight(const Scene& scene, const Camera& camera, const ViewStyle& style,
+                                        const glm::mat4& proj, const glm::vec4& clip, bool reversed) {
+  const ColorOptions& co = style.colors;
+  if (!co.highlight_face || *co.highlight_face >= scene.face_count()) return;
+  const FaceRef f = scene.face(*co.highlight_face);
+  if ((f.part < co.hidden.size() && co.hidden[f.part]) || (style.xray && *style.xray != f.part)) return;
+  const Renderer::PartMesh pm = renderer.part_mesh(f.part);
+  glUseProgram(shade_hl);
+  glUniformMatrix4fv(uh.proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform4fv(uh.clip, 1, glm::value_ptr(clip));
+  const glm::dvec3 key_eye = glm::dmat3(camera.view()) * glm::normalize(glm::dvec3(0.2, 1.0, 0.35));
+  glUniform3f(uh.key, float(key_eye.x), float(key_eye.y), float(key_eye.z));
+  glUniformMatrix4fv(uh.mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, f.part, scene.parts[f.part].translation)));
+  glUniform1ui(uh.first, *co.highlight_face);  // gl_PrimitiveID is 0 for the one triangle drawn
+  glUniform1ui(uh.highlight, *co.highlight_face + 1u);
+  const glm::vec3 c = part_color(f.part);
+  glUniform3f(uh.color, c.x, c.y, c.z);
+  glUniform1f(uh.tint, 0.0f);
+  glUniform1i(uh.caps, 0);
+  glDepthFunc(GL_EQUAL);
+  glDepthMask(GL_FALSE);
+  glBindVertexArray(pm.vao);
+  glDrawElements(GL_TRIANGLES, 3, GL_UNSIGNED_INT,
+                 reinterpret_cast<const void*>(std::uintptr_t(f.triangle) * 3u * sizeof(GLuint)));
+  glDepthMask(GL_TRUE);
+  glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
+}
+
+void ViewRenderer::Impl::begin_lines(const Viewport& vp, const glm::mat4& proj, const glm::vec4& clip) {
   glUseProgram(lines);
   glUniformMatrix4fv(l_proj, 1, GL_FALSE, glm::value_ptr(proj));
   glUniform4fv(l_clip, 1, glm::value_ptr(clip));
@@ -290,46 +394,62 @@ void ViewRenderer::Impl::draw_lines(const Scene& scene, const Camera& camera, co
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
-  const ColorOptions& co = style.colors;
-  auto hidden = [&](std::size_t i) { return i < co.hidden.size() && co.hidden[i]; };
-  if (style.edges) {
-    glUniform2f(l_offset, 0.0f, 0.0f);
-    glUniform4fv(l_rgba, 1, kEdgeRgba);
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      if (hidden(i) || parts[i].count == 0) continue;
-      glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
-      glBindVertexArray(parts[i].vao);
-      glDrawElements(GL_LINES, parts[i].count, GL_UNSIGNED_INT, nullptr);
-    }
-  }
-  if (style.outline && *style.outline < parts.size() && !hidden(*style.outline)) {
-    const std::size_t i = *style.outline;
-    const PartLines& pl = parts[i];
-    std::vector<glm::uvec2> sil =
-        silhouette_edges(pl.edges, pl.rest, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
-    if (!sil.empty()) {
-      const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
-      for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};
-      glBindVertexArray(outline_vao);
-      glBindBuffer(GL_ARRAY_BUFFER, renderer.part_mesh(i).vbo);
-      glEnableVertexAttribArray(0);
-      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, outline_ibo);
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(sil.size() * sizeof(glm::uvec2)), sil.data(), GL_STREAM_DRAW);
-      glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
-      glUniform4fv(l_rgba, 1, kOutlineRgba);
-      if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
-      // A 3-pixel line: the outline five times, shifted (wide lines are not in a core profile).
-      const std::array<glm::vec2, 5> shifts = {{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
-      for (const glm::vec2& s : shifts) {
-        glUniform2f(l_offset, s.x, s.y);
-        glDrawElements(GL_LINES, GLsizei(sil.size() * 2), GL_UNSIGNED_INT, nullptr);
-      }
-      glEnable(GL_DEPTH_TEST);
-    }
-  }
+}
+
+void ViewRenderer::Impl::end_lines() {
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
+}
+
+void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, const Viewport& vp,
+                                    const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip,
+                                    Subset which, const std::vector<char>& moving) {
+  if (!style.edges) return;
+  begin_lines(vp, proj, clip);
+  const ColorOptions& co = style.colors;
+  glUniform2f(l_offset, 0.0f, 0.0f);
+  glUniform4fv(l_rgba, 1, kEdgeRgba);
+  for (Subset pass : {Subset::Static, Subset::Moving})
+    if (which == Subset::All || which == pass)
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        if (!in_subset(i, pass, moving) || (i < co.hidden.size() && co.hidden[i]) || parts[i].count == 0) continue;
+        glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+        glBindVertexArray(parts[i].vao);
+        glDrawElements(GL_LINES, parts[i].count, GL_UNSIGNED_INT, nullptr);
+      }
+  end_lines();
+}
+
+void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp,
+                                      const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip) {
+  const ColorOptions& co = style.colors;
+  if (!style.outline || *style.outline >= parts.size()) return;
+  const std::size_t i = *style.outline;
+  if (i < co.hidden.size() && co.hidden[i]) return;
+  const PartLines& pl = parts[i];
+  std::vector<glm::uvec2> sil =
+      silhouette_edges(pl.edges, pl.rest, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
+  if (sil.empty()) return;
+  const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
+  for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};
+  begin_lines(vp, proj, clip);
+  glBindVertexArray(outline_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, renderer.part_mesh(i).vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, outline_ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(sil.size() * sizeof(glm::uvec2)), sil.data(), GL_STREAM_DRAW);
+  glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+  glUniform4fv(l_rgba, 1, kOutlineRgba);
+  if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
+  // A 3-pixel line: the outline five times, shifted (wide lines are not in a core profile).
+  const std::array<glm::vec2, 5> shifts = {{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+  for (const glm::vec2& sh : shifts) {
+    glUniform2f(l_offset, sh.x, sh.y);
+    glDrawElements(GL_LINES, GLsizei(sil.size() * 2), GL_UNSIGNED_INT, nullptr);
+  }
+  glEnable(GL_DEPTH_TEST);
+  end_lines();
 }
 
 unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
@@ -345,20 +465,60 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   const glm::mat4 proj = m.renderer.projection(camera, vp);
   const glm::vec4 clip = eye_clip_plane(style.section, camera);
   const bool ms = m.samples > 0 && !style.xray;
-  glBindFramebuffer(GL_FRAMEBUFFER, ms ? t.ms_fbo : t.fbo);
-  glViewport(0, 0, vp.width, vp.height);
-  glDisable(GL_SCISSOR_TEST);
-  glDisable(GL_BLEND);
-  if (reversed) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
-  if (style.section) glEnable(GL_CLIP_DISTANCE0);
-  glEnable(GL_DEPTH_TEST);
-  glDepthMask(GL_TRUE);
-  glFrontFace(GL_CCW);
-  glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
-  const float far_z = reversed ? 0.0f : 1.0f;
-  glClearBufferfv(GL_COLOR, 0, kBackground);
-  glClearBufferfv(GL_DEPTH, 0, &far_z);
-  m.draw_parts(scene, camera, style, false, proj, clip);
+  const GLuint target_fbo = ms ? t.ms_fbo : t.fbo;
+  std::vector<char> moving(m.parts.size(), 0);
+  for (std::size_t i : style.moving)
+    if (i < moving.size()) moving[i] = 1;
+  const bool split = !style.moving.empty() && !style.xray;  // statics, then the highlight, then the moving parts
+  using Subset = Impl::Subset;
+  auto begin_pass = [&](GLuint fbo) {
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, vp.width, vp.height);
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_BLEND);
+    if (reversed) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+    if (style.section) glEnable(GL_CLIP_DISTANCE0);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glFrontFace(GL_CCW);
+    glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
+  };
+  auto clear = [&] {
+    const float far_z = reversed ? 0.0f : 1.0f;
+    glClearBufferfv(GL_COLOR, 0, kBackground);
+    glClearBufferfv(GL_DEPTH, 0, &far_z);
+  };
+  auto draw_statics = [&] {
+    m.draw_parts(scene, camera, style, false, proj, clip, Subset::Static, moving);
+    m.draw_edges(scene, camera, vp, style, proj, clip, Subset::Static, moving);
+  };
+  if (split && style.static_key != 0) {
+    // The parts that stay, drawn once per key into the cache, copied in each frame.
+    Impl::Cache& c = m.caches[slot];
+    m.ensure_cache(c, vp.width, vp.height, ms ? m.samples : 0);
+    const std::uint64_t key = style.static_key ^ static_state_hash(camera, vp, style);
+    if (c.key != key || key == 0) {
+      begin_pass(c.fbo);
+      clear();
+      draw_statics();
+      c.key = key;
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, c.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
+    glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                      GL_NEAREST);
+    begin_pass(target_fbo);
+  } else {
+    begin_pass(target_fbo);
+    clear();
+    if (split) draw_statics();
+    else m.draw_parts(scene, camera, style, false, proj, clip, Subset::All, moving);
+  }
+  if (split) {
+    m.draw_highlight(scene, camera, style, proj, clip, reversed);
+    m.draw_parts(scene, camera, style, false, proj, clip, Subset::Moving, moving);
+    m.draw_edges(scene, camera, vp, style, proj, clip, Subset::Moving, moving);
+  }
   if (style.xray) {
     glBindFramebuffer(GL_FRAMEBUFFER, t.oit_fbo);
     const float zero[4] = {0, 0, 0, 0}, one[4] = {1, 1, 1, 1};
@@ -368,7 +528,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glEnable(GL_BLEND);
     glBlendFunci(0, GL_ONE, GL_ONE);
     glBlendFunci(1, GL_ZERO, GL_ONE_MINUS_SRC_COLOR);
-    m.draw_parts(scene, camera, style, true, proj, clip);
+    m.draw_parts(scene, camera, style, true, proj, clip, Subset::All, moving);
     glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDisable(GL_DEPTH_TEST);
@@ -388,7 +548,11 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
   }
-  if (style.edges || style.outline) m.draw_lines(scene, camera, vp, style, proj, clip);
+  if (!split) {  // the same order as a split frame: parts, their edges, then the highlighted face
+    m.draw_edges(scene, camera, vp, style, proj, clip, Subset::All, moving);
+    m.draw_highlight(scene, camera, style, proj, clip, reversed);
+  }
+  m.draw_outline(scene, camera, vp, style, proj, clip);
   if (ms) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, t.ms_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.fbo);

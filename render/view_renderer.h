@@ -22,6 +22,13 @@ struct ViewStyle {
   std::optional<std::size_t> xray;      // this part opaque through the others, which are translucent
   bool edges = false;                   // feature edges (boundary, non-manifold, creases)
   std::optional<std::size_t> outline;   // silhouette outline of this part (the selection)
+  // A drag's moving parts (the part and its riders), drawn after the rest. With a non-zero
+  // static_key (the viewer: one per press) the rest is drawn once into a cached image (colour
+  // and depth) and reused while the key, the camera, the viewport, the hidden parts, the
+  // section and the edges stay the same: a drag frame draws only the moving parts (and the
+  // highlighted face). The image is the same as drawing everything. Not with X-ray.
+  std::vector<std::size_t> moving;
+  std::uint64_t static_key = 0;
 };
 
 struct ViewRendererOptions {

@@ -255,3 +255,38 @@ TEST(ViewRenderer, TheHighlightedFaceIsYellow) {
   EXPECT_GT(hue_match(got, {1.0, 0.86, 0.1}), 0.99) << got.r << "," << got.g << "," << got.b;
   EXPECT_GT(hue_match(rgb(f.draw(ViewStyle{}), p), glm::dvec3(part_color(0))), 0.99);
 }
+
+// A drag frame (ViewStyle::moving with a static_key): the parts that stay come from the cached
+// image, the moving part is drawn over it: the same pixels as drawing everything, at every
+// pose of the moving part (edges, outline, tint and the highlighted face on).
+TEST(ViewRenderer, ADragsCachedStaticImageDrawsTheSameAsEverything) {
+  Fixture f;
+  const Camera c = front_camera();
+  const glm::dvec2 p = pixel_of(c, {0.2, 0.1, 0.5});
+  const auto hit = raycast_part(f.scene, 0, c.ray(kVp, p + glm::dvec2(0.5)));
+  ASSERT_TRUE(hit);
+  ViewStyle all;
+  all.edges = true;
+  all.outline = 1;
+  all.colors.highlight_part = 1;
+  all.colors.highlight_face = f.scene.parts[0].first_face + hit->triangle;
+  ViewStyle cached = all;
+  cached.moving = {1};
+  cached.static_key = 42;
+  int differing_poses = 0;
+  ImageRGBA first;
+  for (const glm::dvec3& t : {glm::dvec3(0.0), glm::dvec3(0.8, 0.05, 0.0), glm::dvec3(-0.2, 0.0, 0.3), glm::dvec3(0.0, 0.4, 0.6)}) {
+    f.scene.parts[1].translation = t;
+    const ImageRGBA a = f.draw(all), b = f.draw(cached);
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    std::size_t diff = 0;
+    for (std::size_t k = 0; k < a.pixels.size(); ++k) diff += a.pixels[k] != b.pixels[k];
+    EXPECT_EQ(diff, 0u) << "pose " << t.x << "," << t.y << "," << t.z;
+    if (first.pixels.empty()) first = a;
+    else differing_poses += first.pixels != a.pixels;
+  }
+  EXPECT_EQ(differing_poses, 3) << "the moving part must show where it is";
+  // The highlighted face is drawn in every frame, from the cache too.
+  f.scene.parts[1].translation = glm::dvec3(0.0);
+  EXPECT_GT(hue_match(rgb(f.draw(cached), p), {1.0, 0.86, 0.1}), 0.99);
+}

@@ -3,6 +3,7 @@
 // in progress, the undo history, the loader and the messages shown.
 #pragma once
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -81,6 +82,7 @@ struct Drag {
   std::vector<std::size_t> riders;
   std::vector<glm::dvec3> rider_start;  // their translations at the press
   std::string mode;                  // "grab" | "surface" | "free" (Shift-lift too) | "popped" | "depth-pop" | "handle"
+  std::uint64_t serial = 0;          // one per press: the key of the views' cached static image
 };
 
 // Camera moves with the mouse.
@@ -147,6 +149,7 @@ struct App {
   std::string tree_filter;  // the part tree's search field
   bool show_parts = false;  // key P: the Parts panel (tree and view aids)
   std::optional<Drag> drag;
+  std::uint64_t drag_serial = 0;  // presses so far (Drag::serial)
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;
   glm::dvec2 cursor{0.0};  // window pixels

@@ -175,6 +175,7 @@ bool press(App& app, glm::dvec2 wp) {
   if (vi < 0) return false;
   const View& v = app.layout.views[vi];
   Drag d;
+  d.serial = ++app.drag_serial;
   d.view = vi;
   d.camera = view_camera(v, app.scene);
   d.vp = v.viewport();

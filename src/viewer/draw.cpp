@@ -74,6 +74,12 @@ void draw_views(App& app) {
     ViewStyle style = view_style(app);
     style.colors = co;
     style.colors.hidden = app.hidden;
+    if (app.drag) {
+      // The parts that stay are drawn once per press and reused (render/view_renderer.h).
+      style.moving = app.drag->riders;
+      style.moving.push_back(app.drag->part);
+      style.static_key = app.drag->serial;
+    }
     for (int i : views) {
       View& v = app.layout.views[i];
       if (v.rect.empty()) continue;

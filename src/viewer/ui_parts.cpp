@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <string>
 
 #include <imgui.h>
@@ -182,16 +183,12 @@ void parts_panel(App& app) {
   ImGui::InputTextWithHint("##filter", "search parts", &app.tree_filter);
   std::vector<std::string> rows;
   const float max_h = std::max(80.0f, float(app.height) - top - 200.0f);
-  std::size_t groups = 0;
-  {
-    std::vector<std::string> seen;
-    for (const Part& p : app.scene.parts)
-      for (std::size_t k = 0; k < p.groups.size(); ++k) {
-        std::string key;
-        for (std::size_t m = 0; m <= k; ++m) key += p.groups[m] + "/";
-        if (std::find(seen.begin(), seen.end(), key) == seen.end()) seen.push_back(key), ++groups;
-      }
+  std::set<std::string> group_paths;  // every group row of the tree, by its path
+  for (const Part& p : app.scene.parts) {
+    std::string key;
+    for (const std::string& g : p.groups) group_paths.insert(key += g + '\n');
   }
+  const std::size_t groups = group_paths.size();
   const float want = (ImGui::GetTextLineHeightWithSpacing() + 4.0f) * float(app.scene.parts.size() + groups + 1) + 12.0f;
   const ImGuiTableFlags flags = ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV;
   if (ImGui::BeginTable("tree", 4, flags, ImVec2(0, std::min(max_h, want)))) {
