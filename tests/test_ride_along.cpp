@@ -9,6 +9,7 @@
 
 #include "geometry/builtin_params.h"
 #include "geometry/exact_reference.h"
+#include "geometry/tolerance.h"
 #include "src/core/ride_along.h"
 #include "tests/drag_harness.h"
 
@@ -157,4 +158,19 @@ TEST(RideAlong, APlateCarriesTheBoltSeatedInIt) {
   s.parts[bolt].translation = {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ};
   ASSERT_EQ(relation_of(s, "bolt", s.parts[bolt].translation), Relation::Contact);
   EXPECT_EQ(names(s, find_riders(s, s.part_index("plate"), {0, 1, 0}, 0.0)), (std::vector<std::string>{"bolt"}));
+}
+
+// Each blocks the other across the axis, but the smaller is the one held: the seated bolt
+// dragged leaves the plate where it is (and a seated pin of the float-authored assembly its block).
+TEST(RideAlong, ADraggedBoltLeavesThePlateItIsSeatedIn) {
+  Scene s = make_builtin_scene("bolt-plate");
+  using namespace builtin;
+  const std::size_t bolt = s.part_index("bolt");
+  s.parts[bolt].translation = {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ};
+  ASSERT_EQ(relation_of(s, "bolt", s.parts[bolt].translation), Relation::Contact);
+  EXPECT_TRUE(find_riders(s, bolt, {0, 1, 0}, 0.0).empty());
+  const Scene a = make_builtin_scene("turned-assembly");
+  const double tol = default_tolerance(a);
+  EXPECT_EQ(names(a, find_riders(a, a.part_index("pin-1"), {0, 1, 0}, tol)), std::vector<std::string>{});
+  EXPECT_EQ(names(a, find_riders(a, a.part_index("block-1"), {0, 1, 0}, tol)), (std::vector<std::string>{"pin-1"}));
 }

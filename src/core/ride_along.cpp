@@ -51,6 +51,9 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       st.set_tolerance(tolerance);
       return st;
     }();
+    Bounds group_box;
+    for (std::size_t g : group) group_box.add(box[g]);
+    const double group_size = 2.0 * group_box.radius();  // its box's diagonal
     std::vector<std::size_t> found;
     for (std::size_t p = 0; p < scene.parts.size(); ++p) {
       if (in[p] || scene.parts[p].mesh.triangles.empty()) continue;
@@ -61,10 +64,17 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       if (!near) continue;
       const ExactMover m(scene.parts[p]);
       const glm::dvec3 t = scene.parts[p].translation;
-      const bool rests = blocked(m, t, -up, reach, statics);
-      const bool held = !rests && classify(m, t, statics) != Relation::Separate && blocked(m, t, u, reach, statics) &&
-                        blocked(m, t, -u, reach, statics) && blocked(m, t, v, reach, statics) &&
-                        blocked(m, t, -v, reach, statics);
+      // It rests on the group when moving it down would penetrate the group; it is in a fit
+      // with it when it is blocked in all four directions across `up` as well. In a fit each
+      // blocks the other (a bolt and its plate, a turned pin and its block, blocked even
+      // downward by the pin's tilt): the smaller one is the one held, so a plate carries its
+      // bolt but a dragged bolt leaves its plate. What merely rests rides whatever its size.
+      const bool down = blocked(m, t, -up, reach, statics);
+      const bool touching = down || classify(m, t, statics) != Relation::Separate;
+      const bool fitted = touching && blocked(m, t, u, reach, statics) && blocked(m, t, -u, reach, statics) &&
+                          blocked(m, t, v, reach, statics) && blocked(m, t, -v, reach, statics);
+      const bool rests = down && !fitted;
+      const bool held = fitted && 2.0 * box[p].radius() < group_size;
       if (rests || held) found.push_back(p);
     }
     done = round_end;

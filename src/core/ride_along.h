@@ -14,9 +14,12 @@ namespace ofs {
 // The riders of scene.parts[part], in the order found (parts resting on the part first, then on
 // those). A part P rides when it touches the group so far and either rests on it (moved by any
 // amount against `up` it would penetrate the group: exact time of impact from its pose, blocked
-// within `reach`) or is held in a fit of it (blocked within `reach` in all four directions
-// across `up`). Only the group counts: a part also standing on the floor still rides its tray;
-// a part the group rests on (the floor, the tray under a dragged cup) does not ride.
+// within `reach`, and not in a fit with it) or is held in a fit of it: blocked within `reach`
+// in all four directions across `up` too, and smaller than the group (its box's diagonal
+// shorter), since in a fit each part blocks the other (a plate carries its bolt; a dragged
+// bolt leaves its plate; a pin turned 20 degrees leaves its block, which its tilt also blocks
+// downward). Only the group counts: a part also standing on the floor still rides its tray; a
+// part the group rests on (the floor, the tray under a dragged cup) does not ride.
 // reach = tolerance + 1e-9 x the part's size when 0. Throws ofs::Error for a part out of range.
 // Cost: box tests, then per candidate one exact structure and up to six exact queries.
 std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up,
