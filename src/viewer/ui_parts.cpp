@@ -207,6 +207,8 @@ void parts_panel(App& app) {
     }
     ImGui::EndTable();
   }
+  ImGui::TextDisabled(app.interference ? "state: moved since opened; contact / interfering as last checked"
+                                       : "state: moved since opened (Check interference adds contact / interfering)");
   keys_help();
   remember_rect(app);
   ImGui::End();
