@@ -299,15 +299,15 @@ void Converter::run() {
   struct Visit {
     int node;
     glm::dmat4 parent;
-    std::vector<std::string> groups;  // names of the nodes above (Part::groups)
   };
   std::vector<Visit> stack, mesh_nodes;
+  std::vector<int> parent_node(m_.nodes.size(), -1);  // for Part::groups
   for (auto it = s.nodes.rbegin(); it != s.nodes.rend(); ++it) {
     check_index(*it, m_.nodes, "scene " + std::to_string(si), "node");
-    stack.push_back({*it, glm::dmat4(1.0), {}});
+    stack.push_back({*it, glm::dmat4(1.0)});
   }
   while (!stack.empty()) {
-    Visit visit = std::move(stack.back());
+    const Visit visit = stack.back();
     stack.pop_back();
     const int ni = visit.node;
     const glm::dmat4 parent = visit.parent;
@@ -316,13 +316,10 @@ void Converter::run() {
     const tinygltf::Node& n = m_.nodes[ni];
     const glm::dmat4 world = parent * local(ni);
     const std::string who = "node " + std::to_string(ni);
-    if (!n.children.empty()) {
-      std::vector<std::string> below = visit.groups;
-      below.push_back(n.name.empty() ? "node " + std::to_string(ni) : n.name);
-      for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) {
-        check_index(*it, m_.nodes, who, "child node");
-        stack.push_back({*it, world, below});
-      }
+    for (auto it = n.children.rbegin(); it != n.children.rend(); ++it) {
+      check_index(*it, m_.nodes, who, "child node");
+      if (parent_node[*it] < 0) parent_node[*it] = ni;
+      stack.push_back({*it, world});
     }
     if (n.camera >= 0) {
       check_index(n.camera, m_.cameras, who, "camera");
@@ -331,7 +328,7 @@ void Converter::run() {
     if (n.mesh < 0) continue;
     check_index(n.mesh, m_.meshes, who, "mesh");
     total_triangles_ += triangles_in(m_.meshes[n.mesh]);
-    mesh_nodes.push_back({ni, world, std::move(visit.groups)});
+    mesh_nodes.push_back({ni, world});
   }
   // Counted for the whole scene before any mesh is copied.
   if (total_triangles_ > kMaxTriangles)
@@ -345,7 +342,12 @@ void Converter::run() {
     Part part;
     part.name = n.name;
     part.gltf_node = ni;
-    part.groups = mn.groups;
+    // The names of the nodes above, root first: the nearest kMaxGroups of a deeper chain
+    // (a 50,000-deep hierarchy is not copied per node).
+    constexpr int kMaxGroups = 64;
+    for (int a = parent_node[ni]; a >= 0 && int(part.groups.size()) < kMaxGroups; a = parent_node[a])
+      part.groups.push_back(m_.nodes[a].name.empty() ? "node " + std::to_string(a) : m_.nodes[a].name);
+    std::reverse(part.groups.begin(), part.groups.end());
     part.transform = world;
     bool targets = false;
     for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {

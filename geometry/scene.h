@@ -44,7 +44,8 @@ struct Part {
   std::uint32_t first_face = 0;  // global face ids [first_face, first_face + triangle count)
   int gltf_node = -1;     // index of the glTF node this part came from, or -1
   // Where the part sits in the file's hierarchy: the names of the nodes above it, root first
-  // (glTF parent nodes, the STEP product tree's assemblies); empty for a top-level part.
+  // (glTF parent nodes, the nearest 64 of a deeper chain; the STEP product tree's assemblies);
+  // empty for a top-level part.
   std::vector<std::string> groups;
   MeshInfo info;
 
