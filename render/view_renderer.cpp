@@ -169,6 +169,17 @@ void check_complete(const char* what) {
     throw Error(std::string("view renderer: ") + what + " framebuffer incomplete (status " + std::to_string(st) + ")");
 }
 
+// A framebuffer of an RGBA8 and a float depth renderbuffer with `samples` samples (0: one).
+void renderbuffer_target(int samples, int w, int h, GLuint& fbo, GLuint& color, GLuint& depth, const char* what) {
+  color = renderbuffer(GL_RGBA8, samples, w, h);
+  depth = renderbuffer(GL_DEPTH_COMPONENT32F, samples, w, h);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  check_complete(what);
+}
+
 }  // namespace
 
 void ViewRenderer::Impl::release(Target& t) {
@@ -202,15 +213,7 @@ void ViewRenderer::Impl::ensure(Target& t, int w, int h) {
   const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   glDrawBuffers(2, bufs);
   check_complete("X-ray");
-  if (samples > 0) {
-    t.ms_color = renderbuffer(GL_RGBA8, samples, w, h);
-    t.ms_depth = renderbuffer(GL_DEPTH_COMPONENT32F, samples, w, h);
-    glGenFramebuffers(1, &t.ms_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, t.ms_fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.ms_color);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.ms_depth);
-    check_complete("multisampled view");
-  }
+  if (samples > 0) renderbuffer_target(samples, w, h, t.ms_fbo, t.ms_color, t.ms_depth, "multisampled view");
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -225,13 +228,7 @@ void ViewRenderer::Impl::ensure_cache(Cache& c, int w, int h, int n) {
   if (c.fbo && c.w == w && c.h == h && c.samples == n) return;
   release_cache(c);
   c.w = w, c.h = h, c.samples = n;
-  c.color = renderbuffer(GL_RGBA8, n, w, h);
-  c.depth = renderbuffer(GL_DEPTH_COMPONENT32F, n, w, h);
-  glGenFramebuffers(1, &c.fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, c.fbo);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, c.color);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, c.depth);
-  check_complete("static image");
+  renderbuffer_target(n, w, h, c.fbo, c.color, c.depth, "static image");
 }
 
 ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const ViewRendererOptions& options)

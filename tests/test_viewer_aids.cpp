@@ -281,14 +281,12 @@ TEST(ViewerAids, XrayDrawsTheSelectedInnerPinOverTheBlockInFront) {
 TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
   REQUIRE_X_TOOLS();
   TempDir dir("section");
-  const fs::path doc = dir.path / "bolt.gltf", first = dir.path / "orig.gltf";
-  const ofs::Scene orig = export_builtin("bolt-plate-loose", first, doc);
-  ASSERT_FALSE(orig.parts.empty());
-  const ofs::Scenario* sc = paper_scenario("bolt-35deg");
-  ASSERT_TRUE(sc);
-  const ofs::Camera cam = sc->camera(orig);
-  const std::vector<glm::dvec2> px = ofs::scenario_pixels(*sc, orig, cam, kVp);
-  ASSERT_EQ(px.size(), 3u);
+  const BoltScenario b = bolt_35deg(dir.path, kVp);
+  ASSERT_EQ(b.px.size(), 3u);
+  const fs::path& doc = b.doc;
+  const ofs::Scene& orig = b.orig;
+  const ofs::Camera& cam = b.cam;
+  const std::vector<glm::dvec2>& px = b.px;
   std::ostringstream body;
   // C held, Z: the plane z = centre; one wheel notch up moves it to +1% of the scene's size.
   body << "xdotool mousemove 600 300; sleep 0.2\n"

@@ -130,6 +130,26 @@ inline const ofs::Scenario* paper_scenario(const std::string& name) {
   return nullptr;
 }
 
+// builtin:bolt-plate-loose exported to `dir` (orig.gltf, and bolt.gltf the session edits) and the
+// paper's bolt-35deg scenario on it: its camera and its three pixels (press over the bolt's head,
+// over the hole, down to the seated head), for a viewport of size vp.
+struct BoltScenario {
+  fs::path doc;
+  ofs::Scene orig;
+  ofs::Camera cam;
+  std::vector<glm::dvec2> px;
+};
+inline BoltScenario bolt_35deg(const fs::path& dir, const ofs::Viewport& vp) {
+  BoltScenario b;
+  b.doc = dir / "bolt.gltf";
+  b.orig = export_builtin("bolt-plate-loose", dir / "orig.gltf", b.doc);
+  const ofs::Scenario* sc = paper_scenario("bolt-35deg");
+  if (b.orig.parts.empty() || !sc) return b;
+  b.cam = sc->camera(b.orig);
+  b.px = ofs::scenario_pixels(*sc, b.orig, b.cam, vp);
+  return b;
+}
+
 // Press at px[0] and move along each leg px[k-1] -> px[k] in `per_leg` rounded steps (the
 // button stays down: the caller releases).
 inline std::string press_path_lines(const std::vector<glm::dvec2>& px, int per_leg) {

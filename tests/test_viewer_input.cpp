@@ -589,14 +589,11 @@ TEST(ViewerInput, ABoltDraggedIntoItsHoleRecordsAnAxialMateThatIsSaved) {
   // takes it back.
   REQUIRE_X_TOOLS();
   TempDir dir("mates");
-  const fs::path doc = dir.path / "bolt.gltf", first = dir.path / "orig.gltf";
-  const ofs::Scene orig = export_builtin("bolt-plate-loose", first, doc);
-  ASSERT_FALSE(orig.parts.empty());
-  const ofs::Scenario* sc = paper_scenario("bolt-35deg");
-  ASSERT_TRUE(sc);
-  const ofs::Camera cam = sc->camera(orig);
-  const std::vector<glm::dvec2> px = ofs::scenario_pixels(*sc, orig, cam, kVp);
-  ASSERT_EQ(px.size(), 3u);
+  const BoltScenario b = bolt_35deg(dir.path, kVp);
+  ASSERT_EQ(b.px.size(), 3u);
+  const fs::path& doc = b.doc;
+  const ofs::Camera& cam = b.cam;
+  const std::vector<glm::dvec2>& px = b.px;
   std::ostringstream body;
   body << press_path_lines(px, 20)
        << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
