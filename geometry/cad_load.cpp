@@ -593,7 +593,7 @@ void read_plain(const std::string& path, Format f, Reading& out) {
   for (int i = 1; i <= reader.NbShapes(); ++i) {
     const TopoDS_Shape s = reader.Shape(i);
     if (s.IsNull()) continue;
-    out.leaves.push_back({s.Located(TopLoc_Location()), s.Location().Transformation(), ""});
+    out.leaves.push_back({s.Located(TopLoc_Location()), s.Location().Transformation(), "", {}});
   }
   out.notes.push_back(std::string(format_name(f)) + ": no assembly tree or names (read without XCAF)");
 }
@@ -605,7 +605,7 @@ Reading read_file_occt(const std::string& path, Format f) {
     BRep_Builder builder;
     if (!BRepTools::Read(shape, path.c_str(), builder) || shape.IsNull())
       throw Error(path + ": BREP file cannot be read");
-    out.leaves.push_back({shape.Located(TopLoc_Location()), shape.Location().Transformation(), ""});
+    out.leaves.push_back({shape.Located(TopLoc_Location()), shape.Location().Transformation(), "", {}});
     return out;
   }
   bool ok = false;

@@ -1,33 +1,23 @@
-// Feature and silhouette edges: weld by position, sort the edges, classify each by its faces.
+// Feature and silhouette edges: the welded edges sorted, each classified by its faces.
 #include "geometry/mesh_edges.h"
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <tuple>
+
+#include "geometry/mesh_topology.h"
 
 namespace ofs {
 
-namespace {
-
-// canon[i]: the first vertex with vertex i's position.
-std::vector<std::uint32_t> weld(const std::vector<glm::dvec3>& vertices) {
-  std::map<std::tuple<double, double, double>, std::uint32_t> first;
-  std::vector<std::uint32_t> canon(vertices.size());
-  for (std::uint32_t i = 0; i < vertices.size(); ++i) {
-    const auto key = std::make_tuple(vertices[i].x, vertices[i].y, vertices[i].z);
-    canon[i] = first.emplace(key, i).first->second;
-  }
-  return canon;
-}
-
-}  // namespace
-
 MeshEdges mesh_edges(const std::vector<glm::dvec3>& vertices, const std::vector<glm::uvec3>& triangles,
                      double crease_deg) {
+  return mesh_edges(vertices, triangles, weld_positions(vertices), crease_deg);
+}
+
+MeshEdges mesh_edges(const std::vector<glm::dvec3>& vertices, const std::vector<glm::uvec3>& triangles,
+                     const std::vector<std::uint32_t>& canon, double crease_deg) {
   MeshEdges out;
   out.normals.resize(triangles.size(), glm::dvec3(0.0));
-  const std::vector<std::uint32_t> canon = weld(vertices);
   struct HalfEdge {
     std::uint32_t lo, hi;  // welded vertex ids, lo < hi
     std::uint32_t tri;
@@ -38,7 +28,9 @@ MeshEdges mesh_edges(const std::vector<glm::dvec3>& vertices, const std::vector<
   half.reserve(triangles.size() * 3);
   for (std::uint32_t t = 0; t < triangles.size(); ++t) {
     const glm::uvec3 tri = triangles[t];
-    if (tri.x >= vertices.size() || tri.y >= vertices.size() || tri.z >= vertices.size()) continue;
+    if (tri.x >= vertices.size() || tri.y >= vertices.size() || tri.z >= vertices.size() || tri.x >= canon.size() ||
+        tri.y >= canon.size() || tri.z >= canon.size())
+      continue;
     const glm::dvec3 n = glm::cross(vertices[tri.y] - vertices[tri.x], vertices[tri.z] - vertices[tri.x]);
     const double len = glm::length(n);
     if (len > 0.0 && std::isfinite(len)) out.normals[t] = n / len;

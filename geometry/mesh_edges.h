@@ -25,7 +25,11 @@ struct MeshEdges {
 
 // The edges of (vertices, triangles): a two-face edge is a crease when its faces' normals are
 // more than crease_deg apart; an edge beside a degenerate triangle counts by its other faces.
-// O(#F log #F).
+// `welded`: a weld of the vertices (geometry/mesh_topology.h weld_positions, or any ids that
+// are equal exactly for equal positions, as the renderer's upload); without it they are welded
+// here. O(#F log #F).
+MeshEdges mesh_edges(const std::vector<glm::dvec3>& vertices, const std::vector<glm::uvec3>& triangles,
+                     const std::vector<std::uint32_t>& welded, double crease_deg);
 MeshEdges mesh_edges(const std::vector<glm::dvec3>& vertices, const std::vector<glm::uvec3>& triangles,
                      double crease_deg);
 

@@ -16,8 +16,9 @@ namespace {
 
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 
-// Welded vertex id per input vertex: vertices at exactly equal positions share one id.
-std::vector<std::uint32_t> weld(const std::vector<glm::dvec3>& v) {
+}  // namespace
+
+std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& v) {
   std::vector<std::uint32_t> order(v.size());
   std::iota(order.begin(), order.end(), 0u);
   auto key = [&](std::uint32_t i) { return std::make_tuple(v[i].x, v[i].y, v[i].z); };
@@ -30,6 +31,8 @@ std::vector<std::uint32_t> weld(const std::vector<glm::dvec3>& v) {
   }
   return id;
 }
+
+namespace {
 
 struct DirectedEdge {
   std::uint32_t a, b;
@@ -58,7 +61,7 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
   pts.reserve(mesh.vertices.size());
   for (const auto& p : mesh.vertices) pts.emplace_back(p.x, p.y, p.z);
 
-  const std::vector<std::uint32_t> id = weld(mesh.vertices);
+  const std::vector<std::uint32_t> id = weld_positions(mesh.vertices);
   std::vector<std::array<std::uint32_t, 3>> tris;  // welded, non-degenerate
   std::vector<std::uint32_t> face_of;              // input triangle per entry of tris
   tris.reserve(nf);

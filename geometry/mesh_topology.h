@@ -1,5 +1,8 @@
 // Mesh topology facts used by `ofs info`, the loaders and the exact core.
 #pragma once
+#include <cstdint>
+#include <vector>
+
 #include "geometry/scene.h"
 
 namespace ofs {
@@ -17,5 +20,9 @@ namespace ofs {
 // Cost: O(#F log #F). Safe on any input whose indices are in range.
 // Example: MeshInfo info = compute_mesh_info(part.mesh);
 MeshInfo compute_mesh_info(const Mesh& mesh);
+
+// Welded vertex ids: vertices at exactly equal positions (-0 and +0 alike) share one id; the
+// ids are 0, 1, ... up to the number of distinct positions, in order of position. O(#V log #V).
+std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& vertices);
 
 }  // namespace ofs

@@ -35,9 +35,10 @@ std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, c
   return best;
 }
 
-RaySpan ray_span_kept(const Ray& ray, const glm::dvec3& normal, double offset) {
-  const double start = glm::dot(normal, ray.origin) - offset;  // <= 0: the origin is kept
-  const double rate = glm::dot(normal, ray.direction);
+RaySpan ray_span_kept(const Ray& ray, const std::optional<SectionPlane>& section) {
+  if (!section) return RaySpan{};
+  const double start = glm::dot(section->normal, ray.origin) - section->offset;  // <= 0: the origin is kept
+  const double rate = glm::dot(section->normal, ray.direction);
   if (rate == 0.0) return start <= 0.0 ? RaySpan{} : RaySpan{0.0, 0.0};
   const double cross = -start / rate;  // where the ray meets the plane
   if (rate > 0.0) return RaySpan{0.0, start <= 0.0 ? cross : 0.0};

@@ -31,9 +31,16 @@ std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part, const R
                                    const glm::dvec3& extra_translation = glm::dvec3(0.0),
                                    const RaySpan& span = RaySpan{});
 
-// The span of the ray inside the half-space dot(normal, x) <= offset (what a section plane
-// keeps): all of it, part of it or none (an empty span).
-RaySpan ray_span_kept(const Ray& ray, const glm::dvec3& normal, double offset);
+// A section plane in world coordinates: the half dot(normal, x) > offset is cut away (neither
+// drawn nor in the item buffer, nor picked); normal is a unit vector.
+struct SectionPlane {
+  glm::dvec3 normal{1.0, 0.0, 0.0};
+  double offset = 0.0;
+};
+
+// The span of the ray inside the half the section keeps (all of it without a section): all of
+// it, part of it or none (an empty span).
+RaySpan ray_span_kept(const Ray& ray, const std::optional<SectionPlane>& section);
 
 // Intersection of a ray with the plane {x : dot(normal, x - point) = 0}, as the ray
 // parameter (may be negative: behind the eye). Nothing when the ray is parallel to the plane.

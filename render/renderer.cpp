@@ -5,36 +5,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <string>
-#include <unordered_map>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "geometry/error.h"
+#include "geometry/mesh_topology.h"
 #include "render/gl_program.h"
 #include "render/shaders.h"
 
 namespace ofs {
 
 namespace {
-
-// Hash of a position's exact bits (welding equal positions at upload).
-struct PositionHash {
-  std::size_t operator()(const glm::dvec3& v) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (int k = 0; k < 3; ++k) {
-      std::uint64_t b = 0;
-      const double x = v[k] == 0.0 ? 0.0 : v[k];  // -0 and +0 weld
-      std::memcpy(&b, &x, sizeof b);
-      h = (h ^ b) * 1099511628211ull;
-      h ^= h >> 29;
-    }
-    return std::size_t(h);
-  }
-};
 
 GLuint link(const char* vs, const char* fs) { return link_program(vs, fs, "renderer"); }
 
@@ -165,16 +149,13 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     // Vertices of equal position are uploaded once (exporters split them per normal; the
     // shaders need positions only), so the GPU shades each corner once: the draw's cost on a
     // software rasterizer is mostly per vertex. Triangle order, hence gl_PrimitiveID, is kept.
-    g.uploaded.resize(world.size());
-    std::unordered_map<glm::dvec3, std::uint32_t, PositionHash> first;
-    first.reserve(world.size());
-    verts.clear();
+    g.uploaded = weld_positions(world);
+    const std::uint32_t distinct = world.empty() ? 0 : *std::max_element(g.uploaded.begin(), g.uploaded.end()) + 1;
+    verts.assign(std::size_t(distinct) * 3, 0.0f);
     for (std::size_t k = 0; k < world.size(); ++k) {
-      const auto [it, fresh] = first.emplace(world[k], std::uint32_t(first.size()));
-      g.uploaded[k] = it->second;
-      if (!fresh) continue;
       const glm::dvec3 d = world[k] - g.centre;
-      verts.push_back(float(d.x)), verts.push_back(float(d.y)), verts.push_back(float(d.z));
+      float* out = &verts[std::size_t(g.uploaded[k]) * 3];
+      out[0] = float(d.x), out[1] = float(d.y), out[2] = float(d.z);
     }
     std::vector<glm::uvec3> tris(p.mesh.triangles.size());
     for (std::size_t t = 0; t < tris.size(); ++t) {

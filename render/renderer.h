@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry/camera.h"
+#include "geometry/raycast.h"
 #include "geometry/scene.h"
 #include "render/image.h"
 
@@ -40,14 +41,7 @@ struct PixelRect {
 // The smallest rectangle holding both (an empty one adds nothing).
 PixelRect bounding_union(const PixelRect& a, const PixelRect& b);
 
-// A section plane in world coordinates: the half dot(normal, x) > offset is cut away (neither
-// drawn nor in the item buffer); normal is a unit vector.
-struct SectionPlane {
-  glm::dvec3 normal{1.0, 0.0, 0.0};
-  double offset = 0.0;
-  bool keeps(const glm::dvec3& p) const { return glm::dot(normal, p) <= offset; }
-};
-// The plane as the shaders' u_clip: (a, b, c, d) with dot((a, b, c, d), eye) >= 0 on the kept
+// The section plane (geometry/raycast.h: SectionPlane) as the shaders' u_clip: (a, b, c, d) with dot((a, b, c, d), eye) >= 0 on the kept
 // side, for a camera's view matrix; (0, 0, 0, 1) keeps everything.
 glm::vec4 eye_clip_plane(const std::optional<SectionPlane>& section, const Camera& camera);
 

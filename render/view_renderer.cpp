@@ -60,7 +60,6 @@ struct ViewRenderer::Impl {
     GLuint vao = 0, ibo = 0;
     GLsizei count = 0;  // indices
     MeshEdges edges;
-    std::vector<glm::dvec3> rest;  // world vertices at rest (silhouettes)
     bool closed = false;
   };
   std::vector<PartLines> parts;
@@ -71,6 +70,9 @@ struct ViewRenderer::Impl {
   GLint l_mv = -1, l_proj = -1, l_clip = -1, l_toward = -1, l_offset = -1, l_viewport = -1, l_rgba = -1;
   GLint c_accum = -1, c_reveal = -1;
   GLuint outline_vao = 0, outline_ibo = 0, empty_vao = 0;
+  // The outlined part's world vertices at rest, for its silhouette (one part: the selection).
+  std::size_t outline_part = static_cast<std::size_t>(-1);
+  std::vector<glm::dvec3> outline_rest;
   int samples = 0;
 
   struct Target {
@@ -263,8 +265,8 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
   for (std::size_t i = 0; i < scene.parts.size(); ++i) {
     Impl::PartLines& pl = m.parts[i];
     const Part& p = scene.parts[i];
-    pl.rest = p.world_vertices_at_rest();
-    pl.edges = mesh_edges(pl.rest, p.mesh.triangles, options.crease_deg);
+    // Welded as the renderer uploaded the part (its vertex ids are a weld by position).
+    pl.edges = mesh_edges(p.world_vertices_at_rest(), p.mesh.triangles, renderer.uploaded_vertices(i), options.crease_deg);
     pl.closed = p.info.closed;
     pl.count = GLsizei(pl.edges.feature.size() * 2);
     if (pl.count == 0) continue;
@@ -423,9 +425,9 @@ void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, 
   if (!style.outline || *style.outline >= parts.size()) return;
   const std::size_t i = *style.outline;
   if (i < co.hidden.size() && co.hidden[i]) return;
-  const PartLines& pl = parts[i];
-  std::vector<glm::uvec2> sil =
-      silhouette_edges(pl.edges, pl.rest, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
+  if (outline_part != i) outline_rest = scene.parts[i].world_vertices_at_rest(), outline_part = i;
+  std::vector<glm::uvec2> sil = silhouette_edges(parts[i].edges, outline_rest, scene.parts[i].mesh.triangles,
+                                                 camera.eye - scene.parts[i].translation);
   if (sil.empty()) return;
   const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
   for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};

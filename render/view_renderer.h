@@ -2,7 +2,8 @@
 // readback per frame): hidden parts left out, a section plane with the cut faces capped, one
 // part in X-ray (drawn through the rest, which is semi-transparent, order-independent),
 // feature edges and a silhouette outline of the selection. It draws the meshes a Renderer
-// uploaded, on the same context, for a scene with the same parts.
+// uploaded, on the same context, for a scene with the same parts (the same meshes and
+// transforms: only translations may differ, as for the Renderer).
 #pragma once
 #include <cstdint>
 #include <memory>

@@ -22,18 +22,14 @@
 #include "geometry/error.h"
 #include "geometry/scene.h"
 #include "render/gl_context.h"
+#include "tests/no_display.h"
 #include "render/renderer.h"
 
 using namespace ofs;
 
 namespace {
 
-// Runs before any test (and before any GL): the headless context must work without a display.
-const bool kNoDisplay = [] {
-  unsetenv("DISPLAY");
-  unsetenv("WAYLAND_DISPLAY");
-  return true;
-}();
+using ofs::headless::kNoDisplay;
 
 // A unit cube [0,1]^3 in its own frame: 8 vertices, 12 CCW triangles (outward normals).
 // Faces in this order, two triangles each (q0,q1,q2), (q0,q2,q3) of the quad q listed CCW

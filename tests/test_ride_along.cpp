@@ -151,11 +151,17 @@ TEST(RideAlong, ABaseCarriesItsPostAndTheSeatOnThePost) {
   EXPECT_EQ(run.after.parts[post].translation - s.parts[post].translation, moved);
 }
 
-TEST(RideAlong, APlateCarriesTheBoltSeatedInIt) {
+// builtin:bolt-plate with the bolt seated in its hole (head on the plate, on the axis).
+Scene seated_bolt_plate() {
   Scene s = make_builtin_scene("bolt-plate");
   using namespace builtin;
+  s.parts[s.part_index("bolt")].translation = {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ};
+  return s;
+}
+
+TEST(RideAlong, APlateCarriesTheBoltSeatedInIt) {
+  const Scene s = seated_bolt_plate();
   const std::size_t bolt = s.part_index("bolt");
-  s.parts[bolt].translation = {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ};
   ASSERT_EQ(relation_of(s, "bolt", s.parts[bolt].translation), Relation::Contact);
   EXPECT_EQ(names(s, find_riders(s, s.part_index("plate"), {0, 1, 0}, 0.0)), (std::vector<std::string>{"bolt"}));
 }
@@ -163,10 +169,8 @@ TEST(RideAlong, APlateCarriesTheBoltSeatedInIt) {
 // Each blocks the other across the axis, but the smaller is the one held: the seated bolt
 // dragged leaves the plate where it is (and a seated pin of the float-authored assembly its block).
 TEST(RideAlong, ADraggedBoltLeavesThePlateItIsSeatedIn) {
-  Scene s = make_builtin_scene("bolt-plate");
-  using namespace builtin;
+  const Scene s = seated_bolt_plate();
   const std::size_t bolt = s.part_index("bolt");
-  s.parts[bolt].translation = {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ};
   ASSERT_EQ(relation_of(s, "bolt", s.parts[bolt].translation), Relation::Contact);
   EXPECT_TRUE(find_riders(s, bolt, {0, 1, 0}, 0.0).empty());
   const Scene a = make_builtin_scene("turned-assembly");

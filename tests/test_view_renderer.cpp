@@ -13,6 +13,7 @@
 #include "geometry/raycast.h"
 #include "geometry/scene.h"
 #include "render/gl_context.h"
+#include "tests/no_display.h"
 #include "render/renderer.h"
 #include "render/view_renderer.h"
 
@@ -20,11 +21,7 @@ using namespace ofs;
 
 namespace {
 
-const bool kNoDisplay = [] {
-  unsetenv("DISPLAY");
-  unsetenv("WAYLAND_DISPLAY");
-  return true;
-}();
+using ofs::headless::kNoDisplay;
 
 // A box [lo, hi] as 8 vertices and 12 outward CCW triangles.
 Mesh box(glm::dvec3 lo, glm::dvec3 hi) {
@@ -197,14 +194,14 @@ TEST(ViewRenderer, TheSectionCutsAwayOneHalfAndCapsTheCutInThePartsColour) {
   EXPECT_TRUE(std::abs(k - 0.55) < 0.04 || std::abs(k - 0.8) < 0.04) << k;
   // The picked point through that pixel is behind the plane: a ray kept-span check agrees.
   const Ray r = c.ray(kVp, cap + glm::dvec2(0.5));
-  const RaySpan span = ray_span_kept(r, {1, 0, 0}, 0.0);
+  const RaySpan span = ray_span_kept(r, SectionPlane{{1, 0, 0}, 0.0});
   const auto hit = raycast_part(f.scene, 1, r, glm::dvec3(0.0), span);
   ASSERT_TRUE(hit);
   EXPECT_LE(hit->point.x, 1e-12);
   // A pixel of the removed half with nothing of the kept half behind it: background.
   const glm::dvec2 gone = pixel_of(c, {0.29, 0.29, 0.3});
   const auto kept_hit = raycast_part(f.scene, 1, c.ray(kVp, gone + glm::dvec2(0.5)), glm::dvec3(0.0),
-                                     ray_span_kept(c.ray(kVp, gone + glm::dvec2(0.5)), {1, 0, 0}, 0.0));
+                                     ray_span_kept(c.ray(kVp, gone + glm::dvec2(0.5)), SectionPlane{{1, 0, 0}, 0.0}));
   ASSERT_FALSE(kept_hit);
   EXPECT_LT(glm::length(rgb(cut, gone) - kBackground), 0.02);
   // Without the section the same pixel is the lit face.

@@ -21,17 +21,6 @@ using namespace ofs_viewer_test;
 
 const ofs::Viewport kVp{960, 640};
 
-std::string vec(const glm::dvec3& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v.x << "," << v.y << "," << v.z;
-  return s.str();
-}
-
-std::string camera_text(const ofs::Camera& c) {
-  return "eye=" + vec(c.eye) + " target=" + vec(c.target) + " up=" + vec(c.up) + " fov=" + std::to_string(c.fov_deg);
-}
-
 // The parts a pixel's ray meets, nearest first (index, distance).
 std::vector<std::pair<std::size_t, double>> hits(const ofs::Scene& scene, const ofs::Camera& cam, glm::dvec2 p) {
   const ofs::Ray ray = cam.ray(kVp, p + glm::dvec2(0.5));

@@ -46,6 +46,19 @@ inline std::string read_text(const fs::path& p) {
   return s.str();
 }
 
+// A vector with every digit, as the viewer and `ofs replay` print and read them.
+inline std::string vec(const glm::dvec3& v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v.x << "," << v.y << "," << v.z;
+  return s.str();
+}
+
+// A camera as --camera takes it.
+inline std::string camera_text(const ofs::Camera& c) {
+  return "eye=" + vec(c.eye) + " target=" + vec(c.target) + " up=" + vec(c.up) + " fov=" + std::to_string(c.fov_deg);
+}
+
 using ofs::testing::capture;
 using ofs::testing::exit_status;
 

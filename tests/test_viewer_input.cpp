@@ -23,13 +23,6 @@ using namespace ofs_viewer_test;
 const char* kCamera = "eye=1.2,1.75,2.45 target=0,0.375,0.38 up=0,1,0 fov=45";
 const ofs::Viewport kVp{960, 640};
 
-std::string vec(const glm::dvec3& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v.x << "," << v.y << "," << v.z;
-  return s.str();
-}
-
 // A pixel of part `name` near the projection of world point `near` whose ray meets that part
 // first (searched outwards from there), so a press there grabs it.
 glm::dvec2 pixel_on_part(const ofs::Scene& scene, const std::string& name, const ofs::Camera& cam,
@@ -602,8 +595,7 @@ TEST(ViewerInput, ABoltDraggedIntoItsHoleRecordsAnAxialMateThatIsSaved) {
        << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo move'\n"
        << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
        << "xdotool key ctrl+q\n";
-  const std::string camera = "eye=" + vec(cam.eye) + " target=" + vec(cam.target) + " up=" + vec(cam.up) + " fov=" +
-                             std::to_string(cam.fov_deg);
+  const std::string camera = camera_text(cam);
   const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot mate.png --camera '" +
                                              camera + "'", body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;

@@ -54,9 +54,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   check_pixel(press);
   start_translation_ = translation_ = scene.parts[part].translation;
   const Ray press_ray = ray_at(press);
-  auto hit = raycast_part(scene, part, press_ray, glm::dvec3(0.0),
-                          options.section ? ray_span_kept(press_ray, options.section->normal, options.section->offset)
-                                          : RaySpan{});
+  auto hit = raycast_part(scene, part, press_ray, glm::dvec3(0.0), ray_span_kept(press_ray, options.section));
   if (!hit)
     throw Error("the press at pixel " + pixel_text(press) + " misses part '" + scene.parts[part].name + "'");
   grab_press_ = hit->point;
@@ -71,11 +69,8 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // The ride-along group (src/core/ride_along.h): with the exact check only (the framebuffer
   // method checks one part's image).
   if (options.group && options.collision == CollisionCheck::Exact)
-    riders_ = options.riders ? *options.riders : find_riders(scene, part, options.up, tolerance_);
-  // A hidden part never rides along: the user cannot see it go (it stays, and still collides).
-  riders_.erase(std::remove_if(riders_.begin(), riders_.end(),
-                               [&](std::size_t r) { return r < options.hidden.size() && options.hidden[r]; }),
-                riders_.end());
+    // A hidden part never rides along: the user cannot see it go (it stays, and still collides).
+    riders_ = options.riders ? *options.riders : find_riders(scene, part, options.up, tolerance_, options.hidden);
   for (std::size_t r : riders_)
     if (r >= scene.parts.size() || r == part) throw Error("rider index " + std::to_string(r) + " is not another part");
   std::vector<bool> include(scene.parts.size(), true);

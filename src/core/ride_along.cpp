@@ -34,7 +34,7 @@ std::pair<glm::dvec3, glm::dvec3> across(const glm::dvec3& up) {
 }  // namespace
 
 std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up_in,
-                                     double tolerance) {
+                                     double tolerance, const std::vector<bool>& hidden) {
   if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
   const glm::dvec3 up = glm::normalize(up_in);
   const auto [u, v] = across(up);
@@ -84,6 +84,8 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       riders.push_back(p);
     }
   }
+  riders.erase(std::remove_if(riders.begin(), riders.end(), [&](std::size_t r) { return r < hidden.size() && hidden[r]; }),
+               riders.end());
   return riders;
 }
 

@@ -22,8 +22,10 @@ namespace ofs {
 // part the group rests on (the floor, the tray under a dragged cup) does not ride.
 // reach = tolerance + 1e-9 x the part's size when 0. Throws ofs::Error for a part out of range.
 // Cost: box tests, then per candidate one exact structure and up to six exact queries.
+// Parts with hidden[k] true (the viewer's hidden parts) are left out of the result: they
+// never ride.
 std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up,
-                                     double tolerance);
+                                     double tolerance, const std::vector<bool>& hidden = {});
 
 // The group as one part: the meshes of `part` and `riders`, each at its world rest pose moved by
 // its translation less the part's, so that the group's translation is the part's. (Exact when

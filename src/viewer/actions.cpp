@@ -123,7 +123,9 @@ void poll_loader(App& app) {
   app.hidden.assign(app.scene.parts.size(), false);
   app.section = SectionAid{};
   app.xray = false;
-  app.measure = MeasureAid{app.measure.on};
+  const bool measuring = app.measure.on;  // the tool stays on, its points go
+  app.measure = MeasureAid{};
+  app.measure.on = measuring;
   app.interference.reset(), app.interference_pick.reset();
   reset_cameras(app.layout, app.scene, app.options.camera, app.options.size);
   app.dirty_views = true;

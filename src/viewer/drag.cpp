@@ -51,7 +51,6 @@ void ensure_exact(App& app, Drag& d) {
   allow_stored_interference(*d.exact_mover, d.start.translation, *d.exact_static, tol);
 }
 
-double scene_extent(const Scene& s) { return std::max(2.0 * s.bounds().radius(), 1e-6); }
 
 // The technique of a session begun now: the panel's, with `axis` replaced by its axis choice.
 Technique drag_technique(const App& app) {
@@ -90,17 +89,10 @@ bool rebase(App& app, Drag& d, const Technique& t) {
 void find_group(App& app, Drag& d) {
   d.riders.clear();
   if (app.group && app.collision == CollisionCheck::Exact)
-    d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app));
-  // Hidden parts stay (as the drag session keeps them: src/core/drag_session.h DragOptions::hidden).
-  d.riders.erase(std::remove_if(d.riders.begin(), d.riders.end(), [&](std::size_t r) { return is_hidden(app, r); }),
-                 d.riders.end());
+    d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app), app.hidden);
   d.rider_start.clear();
   for (std::size_t r : d.riders) d.rider_start.push_back(app.scene.parts[r].translation);
 }
-
-}  // namespace
-
-namespace {
 
 // The hidden parts and the section plane of a drag, as `ofs replay` takes them (--hide, --section).
 std::string replay_view_text(const App& app, const DragOptions& o) {
@@ -115,6 +107,8 @@ std::string replay_view_text(const App& app, const DragOptions& o) {
 }
 
 }  // namespace
+
+double scene_extent(const Scene& s) { return std::max(2.0 * s.bounds().radius(), 1e-6); }
 
 double tolerance_of(App& app) {
   if (app.tolerance) return *app.tolerance;
@@ -152,8 +146,7 @@ std::optional<PickedFace> pick_face(const App& app, glm::dvec2 wp) {
   const View& v = app.layout.views[vi];
   const Camera cam = view_camera(v, app.scene);
   const Ray ray = cam.ray(v.viewport(), view_pixel(v.rect, wp) + glm::dvec2(0.5));
-  const std::optional<SectionPlane> section = section_plane(app);
-  const RaySpan span = section ? ray_span_kept(ray, section->normal, section->offset) : RaySpan{};
+  const RaySpan span = ray_span_kept(ray, section_plane(app));
   std::optional<PickedFace> best;
   double bd = INFINITY;
   for (std::size_t i = 0; i < app.scene.parts.size(); ++i) {

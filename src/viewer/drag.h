@@ -40,6 +40,8 @@ void cancel(App& app);
 // The contact tolerance drags use: the panel's / --tolerance value, else the scene's default
 // (geometry/tolerance.h, computed once per opened scene).
 double tolerance_of(App& app);
+// The scene's size: the diagonal of its bounds (at least 1e-6), for steps relative to it.
+double scene_extent(const Scene& scene);
 // The scene as shown this frame: the dragged part (and its riders) at the drag pose (restored
 // by the guard).
 struct ShowDragPose {

@@ -13,7 +13,6 @@
 
 namespace ofs::viewer {
 
-
 namespace {
 
 // The measure tool's points, the line between them with its length, and the part-to-part
@@ -53,33 +52,7 @@ void draw_views(App& app) {
   const auto views = shown_views(app.layout);
   if (app.dirty_views) {
     const auto t0 = std::chrono::steady_clock::now();
-    ColorOptions co;
-    if (app.drag) {
-      co.highlight_part = app.drag->part;
-      for (std::size_t r : app.drag->riders) co.also_highlight.push_back(static_cast<std::uint32_t>(r));
-      if (app.drag->last) co.highlight_face = app.drag->last->surface_face;
-    } else if (app.selected) {
-      co.highlight_part = *app.selected;
-    }
-    if (!app.drag && app.interference && app.interference_pick) {
-      // The pair clicked in the interference panel: both parts.
-      const InterferenceReport& rep = *app.interference;
-      const std::size_t k = *app.interference_pick;
-      const PairReport* r = k < rep.interferences.size() ? &rep.interferences[k]
-                            : k - rep.interferences.size() < rep.contacts.size()
-                                ? &rep.contacts[k - rep.interferences.size()]
-                                : nullptr;
-      if (r) co.also_highlight = {static_cast<std::uint32_t>(r->a), static_cast<std::uint32_t>(r->b)};
-    }
-    ViewStyle style = view_style(app);
-    style.colors = co;
-    style.colors.hidden = app.hidden;
-    if (app.drag) {
-      // The parts that stay are drawn once per press and reused (render/view_renderer.h).
-      style.moving = app.drag->riders;
-      style.moving.push_back(app.drag->part);
-      style.static_key = app.drag->serial;
-    }
+    const ViewStyle style = view_style(app);
     for (int i : views) {
       View& v = app.layout.views[i];
       if (v.rect.empty()) continue;

@@ -38,8 +38,6 @@ void say_hidden(App& app) {
                " parts hidden (hidden parts still collide)");
 }
 
-double scene_size(const App& app) { return std::max(2.0 * app.scene.bounds().radius(), 1e-9); }
-
 }  // namespace
 
 bool is_hidden(const App& app, std::size_t part) { return part < app.hidden.size() && app.hidden[part]; }
@@ -106,7 +104,7 @@ void cycle_section(App& app) {
 void move_section(App& app, double notches) {
   if (app.section.axis == SectionAxis::Off || notches == 0.0) return;
   if (app.drag) return fail(app, "section: finish the drag first");
-  app.section.plane.offset += notches * 0.01 * scene_size(app);
+  app.section.plane.offset += notches * 0.01 * scene_extent(app.scene);
   app.dirty_views = true;
   say(app, std::string("section ") + to_string(app.section.axis) + " at " + length_text(app.section.plane.offset));
 }
@@ -129,7 +127,9 @@ void toggle_edges(App& app) {
 }
 
 void toggle_measure(App& app) {
-  app.measure = MeasureAid{!app.measure.on};
+  const bool on = !app.measure.on;
+  app.measure = MeasureAid{};
+  app.measure.on = on;
   app.dirty_views = true;
   say(app, app.measure.on ? "measure: click two points (Ctrl+click a second part for the distance between parts)"
                           : "measure off");
@@ -219,7 +219,29 @@ void measure_click(App& app, glm::dvec2 wp, bool ctrl) {
 
 ViewStyle view_style(const App& app) {
   ViewStyle s;
-  s.colors.hidden = app.hidden;
+  ColorOptions& co = s.colors;
+  co.hidden = app.hidden;
+  if (app.drag) {
+    // The dragged part and its riders tinted, the movement surface's face highlighted; the parts
+    // that stay drawn once per press and reused (render/view_renderer.h).
+    co.highlight_part = app.drag->part;
+    for (std::size_t r : app.drag->riders) co.also_highlight.push_back(static_cast<std::uint32_t>(r));
+    if (app.drag->last) co.highlight_face = app.drag->last->surface_face;
+    s.moving = app.drag->riders;
+    s.moving.push_back(app.drag->part);
+    s.static_key = app.drag->serial;
+  } else if (app.selected) {
+    co.highlight_part = *app.selected;
+  }
+  if (!app.drag && app.interference && app.interference_pick) {
+    // The pair clicked in the interference panel: both parts.
+    const InterferenceReport& rep = *app.interference;
+    const std::size_t k = *app.interference_pick;
+    const PairReport* r = k < rep.interferences.size() ? &rep.interferences[k]
+                          : k - rep.interferences.size() < rep.contacts.size() ? &rep.contacts[k - rep.interferences.size()]
+                                                                               : nullptr;
+    if (r) co.also_highlight = {static_cast<std::uint32_t>(r->a), static_cast<std::uint32_t>(r->b)};
+  }
   s.section = section_plane(app);
   s.edges = app.edges;
   const std::optional<std::size_t> focus = app.drag ? std::optional<std::size_t>(app.drag->part) : app.selected;

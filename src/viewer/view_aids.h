@@ -37,7 +37,9 @@ void toggle_measure(App& app);
 void measure_click(App& app, glm::dvec2 window_pixel, bool ctrl);
 double measured_distance(const MeasureAid& m);  // between the two points (0 with fewer)
 
-// How the views are drawn now: hidden parts, section, X-ray, edges, the selection's outline.
+// How the views are drawn now: tints and the highlighted face (the drag's part and riders, or
+// the selection; the pair picked in the interference panel), hidden parts, section, X-ray,
+// edges, the selection's outline, and a drag's moving parts with its cache key.
 ViewStyle view_style(const App& app);
 
 // The part tree's state column: "interfering" / "contact" from the last interference check,
