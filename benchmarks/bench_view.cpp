@@ -77,7 +77,7 @@ ViewStyle with(bool edges, bool section, bool xray) {
   s.edges = edges;
   if (section) s.section = SectionPlane{{1, 0, 0}, toycar().scene.bounds().center().x};
   if (xray) s.xray = 2;  // the glass, inside the body
-  s.outline = 0;
+  s.outline = {0};
   return s;
 }
 
@@ -90,7 +90,7 @@ void BM_ViewXray(benchmark::State& st) { view_row(st, with(true, false, true)); 
 void BM_ViewDragFrame(benchmark::State& st) {
   ViewCase& c = toycar();
   ViewStyle style = with(true, false, false);
-  style.outline = 2;
+  style.outline = {2};
   style.moving = {2};
   style.static_key = 1;
   const glm::dvec3 home = c.scene.parts[2].translation;

@@ -70,9 +70,8 @@ struct ViewRenderer::Impl {
   GLint l_mv = -1, l_proj = -1, l_clip = -1, l_toward = -1, l_offset = -1, l_viewport = -1, l_rgba = -1;
   GLint c_accum = -1, c_reveal = -1;
   GLuint outline_vao = 0, outline_ibo = 0, empty_vao = 0;
-  // The outlined part's world vertices at rest, for its silhouette (one part: the selection).
-  std::size_t outline_part = static_cast<std::size_t>(-1);
-  std::vector<glm::dvec3> outline_rest;
+  // The outlined parts' world vertices at rest, for their silhouettes (kept while outlined).
+  std::map<std::size_t, std::vector<glm::dvec3>> outline_rest;
   int samples = 0;
 
   struct Target {
@@ -422,33 +421,37 @@ void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, co
 void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp,
                                       const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip) {
   const ColorOptions& co = style.colors;
-  if (!style.outline || *style.outline >= parts.size()) return;
-  const std::size_t i = *style.outline;
-  if (i < co.hidden.size() && co.hidden[i]) return;
-  if (outline_part != i) outline_rest = scene.parts[i].world_vertices_at_rest(), outline_part = i;
-  std::vector<glm::uvec2> sil = silhouette_edges(parts[i].edges, outline_rest, scene.parts[i].mesh.triangles,
-                                                 camera.eye - scene.parts[i].translation);
-  if (sil.empty()) return;
-  const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
-  for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};
-  begin_lines(vp, proj, clip);
-  glBindVertexArray(outline_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, renderer.part_mesh(i).vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, outline_ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(sil.size() * sizeof(glm::uvec2)), sil.data(), GL_STREAM_DRAW);
-  glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
-  glUniform4fv(l_rgba, 1, kOutlineRgba);
-  if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
-  // A 3-pixel line: the outline five times, shifted (wide lines are not in a core profile).
-  const std::array<glm::vec2, 5> shifts = {{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
-  for (const glm::vec2& sh : shifts) {
-    glUniform2f(l_offset, sh.x, sh.y);
-    glDrawElements(GL_LINES, GLsizei(sil.size() * 2), GL_UNSIGNED_INT, nullptr);
+  for (auto it = outline_rest.begin(); it != outline_rest.end();)  // parts no longer outlined
+    it = std::find(style.outline.begin(), style.outline.end(), it->first) == style.outline.end() ? outline_rest.erase(it)
+                                                                                              : std::next(it);
+  for (const std::size_t i : style.outline) {
+    if (i >= parts.size() || (i < co.hidden.size() && co.hidden[i])) continue;
+    auto rest = outline_rest.find(i);
+    if (rest == outline_rest.end()) rest = outline_rest.emplace(i, scene.parts[i].world_vertices_at_rest()).first;
+    std::vector<glm::uvec2> sil =
+        silhouette_edges(parts[i].edges, rest->second, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
+    if (sil.empty()) continue;
+    const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
+    for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};
+    begin_lines(vp, proj, clip);
+    glBindVertexArray(outline_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, renderer.part_mesh(i).vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, outline_ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(sil.size() * sizeof(glm::uvec2)), sil.data(), GL_STREAM_DRAW);
+    glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+    glUniform4fv(l_rgba, 1, kOutlineRgba);
+    if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
+    // A 3-pixel line: the outline five times, shifted (wide lines are not in a core profile).
+    const std::array<glm::vec2, 5> shifts = {{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+    for (const glm::vec2& sh : shifts) {
+      glUniform2f(l_offset, sh.x, sh.y);
+      glDrawElements(GL_LINES, GLsizei(sil.size() * 2), GL_UNSIGNED_INT, nullptr);
+    }
+    glEnable(GL_DEPTH_TEST);
+    end_lines();
   }
-  glEnable(GL_DEPTH_TEST);
-  end_lines();
 }
 
 unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,

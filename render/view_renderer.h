@@ -1,7 +1,7 @@
 // ViewRenderer: the viewer's shaded views, drawn into GL textures that stay on the GPU (no
 // readback per frame): hidden parts left out, a section plane with the cut faces capped, one
 // part in X-ray (drawn through the rest, which is semi-transparent, order-independent),
-// feature edges and a silhouette outline of the selection. It draws the meshes a Renderer
+// feature edges and silhouette outlines (the selection, a drag's riders). It draws the meshes a Renderer
 // uploaded, on the same context, for a scene with the same parts (the same meshes and
 // transforms: only translations may differ, as for the Renderer).
 #pragma once
@@ -22,7 +22,7 @@ struct ViewStyle {
   std::optional<SectionPlane> section;  // cut away one half; closed parts show their cut faces
   std::optional<std::size_t> xray;      // this part opaque through the others, which are translucent
   bool edges = false;                   // feature edges (boundary, non-manifold, creases)
-  std::optional<std::size_t> outline;   // silhouette outline of this part (the selection)
+  std::vector<std::size_t> outline;     // silhouette outlines of these parts (the selection; a drag's riders)
   // A drag's moving parts (the part and its riders), drawn after the rest. With a non-zero
   // static_key (the viewer: one per press) the rest is drawn once into a cached image (colour
   // and depth) and reused while the key, the camera, the viewport, the hidden parts, the

@@ -232,12 +232,29 @@ TEST(ViewRenderer, TheOutlineFollowsTheSelectionsSilhouette) {
   Fixture f;
   const Camera c = front_camera();
   ViewStyle style;
-  style.outline = 0;
+  style.outline = {0};
   // The slab's top-left front corner region: its silhouette edge x = -0.5 on the front face.
   const glm::dvec2 p = pixel_of(c, {-0.5, 0.0, 0.5});
   const glm::dvec3 got = rgb(f.draw(style), p);
   EXPECT_GT(got.r, 0.9);
   EXPECT_LT(got.b, 0.3);
+}
+
+TEST(ViewRenderer, EveryOutlinedPartGetsItsSilhouette) {
+  Fixture f;
+  const Camera c = front_camera();
+  f.scene.parts[1].translation = {0.9, 0.0, 0.0};  // the inner box moved out beside the slab
+  // The box's front-right edge (x = 1.2, between its face to the eye and its face turned away).
+  const glm::dvec2 p = pixel_of(c, {1.2, 0.0, 0.3});
+  ViewStyle one;
+  one.outline = {0};
+  ViewStyle both = one;
+  both.outline = {0, 1};  // a drag's part and its rider
+  const glm::dvec3 a = rgb(f.draw(one), p), b = rgb(f.draw(both), p);
+  EXPECT_FALSE(a.r > 0.9 && a.b < 0.3) << a.r << "," << a.g << "," << a.b;
+  EXPECT_GT(b.r, 0.9);
+  EXPECT_LT(b.b, 0.3);
+  EXPECT_GT(rgb(f.draw(both), pixel_of(c, {-0.5, 0.0, 0.5})).r, 0.9);  // the slab's still there
 }
 
 TEST(ViewRenderer, TheHighlightedFaceIsYellow) {
@@ -264,7 +281,7 @@ TEST(ViewRenderer, ADragsCachedStaticImageDrawsTheSameAsEverything) {
   ASSERT_TRUE(hit);
   ViewStyle all;
   all.edges = true;
-  all.outline = 1;
+  all.outline = {1};
   all.colors.highlight_part = 1;
   all.colors.highlight_face = f.scene.parts[0].first_face + hit->triangle;
   ViewStyle cached = all;

@@ -246,7 +246,8 @@ ViewStyle view_style(const App& app) {
   s.edges = app.edges;
   const std::optional<std::size_t> focus = app.drag ? std::optional<std::size_t>(app.drag->part) : app.selected;
   if (app.xray && focus) s.xray = focus;
-  s.outline = focus;
+  if (focus) s.outline = {*focus};
+  if (app.drag) s.outline.insert(s.outline.end(), app.drag->riders.begin(), app.drag->riders.end());  // the riders too
   return s;
 }
 
