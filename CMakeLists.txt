@@ -39,7 +39,9 @@ pkg_check_modules(FCL IMPORTED_TARGET fcl)
 file(GLOB OFS_GEOMETRY_SRC CONFIGURE_DEPENDS geometry/*.cpp)
 add_library(ofs_geometry STATIC ${OFS_GEOMETRY_SRC})
 target_include_directories(ofs_geometry PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ofs_geometry PUBLIC glm::glm PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+# The exact structures are built on the machine's cores (geometry/parallel.h: std::thread).
+find_package(Threads REQUIRED)
+target_link_libraries(ofs_geometry PUBLIC glm::glm Threads::Threads PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 # OpenCASCADE (STEP, IGES, BREP import) is used only by geometry/cad_load.cpp. Its headers are
 # SYSTEM (they trip -Wdeprecated in C++17); the TK* libraries come with their dependencies.
 find_package(OpenCASCADE REQUIRED CONFIG)

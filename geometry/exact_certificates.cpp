@@ -5,53 +5,64 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/parallel.h"
+
 namespace ofs::exact {
 
-void build_slabs(TriSet& set, const std::vector<std::uint32_t>* part_of, const std::vector<glm::dvec3>* offsets) {
+void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std::vector<glm::dvec3>* offsets) {
   auto offset = [&](std::uint32_t t) { return part_of ? (*offsets)[(*part_of)[t]] : glm::dvec3(0.0); };
-  const std::vector<Bvh::Node>& nodes = set.bvh.nodes;
+  const BigVector<Bvh::Node>& nodes = set.bvh.nodes;
   set.slabs.assign(nodes.size(), NodeSlab());
   // Per node, the sum of its triangles' cross products (its slab's n is their direction).
-  std::vector<glm::dvec3> area_of(nodes.size(), glm::dvec3(0.0));
+  BigVector<glm::dvec3> area_of(nodes.size(), glm::dvec3(0.0));
   // Rounding margins, generous: 1e-13 of the magnitudes involved (a double's error is ~1e-16).
   auto box_scale = [](const Box& b) { return std::max(max_abs(b.lo), max_abs(b.hi)) + 1e-300; };
-  for (std::size_t ni = nodes.size(); ni-- > 0;) {
+  // The leaves (most of the work) in parallel chunks, then the inner nodes from the back
+  // (children after parents), each from its two children.
+  auto leaf = [&](std::size_t ni) {
     const Bvh::Node& nd = nodes[ni];
     NodeSlab& sl = set.slabs[ni];
     sl.dev = NodeSlab::kNotFlat;
-    if (nd.count) {
-      glm::dvec3 area(0.0);
-      bool ok = true;
-      for (std::uint32_t x = nd.first; x < nd.first + nd.count && ok; ++x) {
-        const std::uint32_t t = set.bvh.prim[x];
-        const glm::dvec3 e1 = set.a(t, 1) - set.a(t, 0), e2 = set.a(t, 2) - set.a(t, 0);
-        const glm::dvec3 c = glm::cross(e1, e2);
-        ok = std::isfinite(glm::length(c)) && glm::length(c) > 0.0;
-        area += c;
-      }
-      const double al = glm::length(area);
-      if (!ok || !(al > 0.0) || !std::isfinite(al)) continue;
-      const glm::dvec3 n = area / al;
-      double dev = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL, sc = 1e-300;
-      for (std::uint32_t x = nd.first; x < nd.first + nd.count; ++x) {
-        const std::uint32_t t = set.bvh.prim[x];
-        const glm::dvec3 e1 = set.a(t, 1) - set.a(t, 0), e2 = set.a(t, 2) - set.a(t, 0);
-        const glm::dvec3 c = glm::cross(e1, e2);
-        const double len = glm::length(c);
-        // The computed unit normal is within ~1e-15 |e1| |e2| / |c| of the exact one.
-        dev = std::max(dev, glm::length(c / len - n) + 1e-14 * glm::length(e1) * glm::length(e2) / len);
-        const glm::dvec3 off = offset(t);
-        for (int k = 0; k < 3; ++k) {
-          const glm::dvec3 v = set.a(t, k) + off;
-          lo = std::min(lo, glm::dot(n, v)), hi = std::max(hi, glm::dot(n, v));
-          sc = std::max(sc, max_abs(set.a(t, k)) + max_abs(off));
-        }
-      }
-      if (!(dev < NodeSlab::kNotFlat)) continue;
-      sl.n = n, area_of[ni] = area, sl.dev = dev + 1e-15;
-      sl.lo = lo - 1e-13 * sc, sl.hi = hi + 1e-13 * sc;
-      continue;
+    glm::dvec3 area(0.0);
+    bool ok = true;
+    for (std::uint32_t x = nd.first; x < nd.first + nd.count && ok; ++x) {
+      const std::uint32_t t = set.bvh.prim[x];
+      const glm::dvec3 e1 = set.a(t, 1) - set.a(t, 0), e2 = set.a(t, 2) - set.a(t, 0);
+      const glm::dvec3 c = glm::cross(e1, e2);
+      ok = std::isfinite(glm::length(c)) && glm::length(c) > 0.0;
+      area += c;
     }
+    const double al = glm::length(area);
+    if (!ok || !(al > 0.0) || !std::isfinite(al)) return;
+    const glm::dvec3 n = area / al;
+    double dev = 0.0, lo = HUGE_VAL, hi = -HUGE_VAL, sc = 1e-300;
+    for (std::uint32_t x = nd.first; x < nd.first + nd.count; ++x) {
+      const std::uint32_t t = set.bvh.prim[x];
+      const glm::dvec3 e1 = set.a(t, 1) - set.a(t, 0), e2 = set.a(t, 2) - set.a(t, 0);
+      const glm::dvec3 c = glm::cross(e1, e2);
+      const double len = glm::length(c);
+      // The computed unit normal is within ~1e-15 |e1| |e2| / |c| of the exact one.
+      dev = std::max(dev, glm::length(c / len - n) + 1e-14 * glm::length(e1) * glm::length(e2) / len);
+      const glm::dvec3 off = offset(t);
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 v = set.a(t, k) + off;
+        lo = std::min(lo, glm::dot(n, v)), hi = std::max(hi, glm::dot(n, v));
+        sc = std::max(sc, max_abs(set.a(t, k)) + max_abs(off));
+      }
+    }
+    if (!(dev < NodeSlab::kNotFlat)) return;
+    sl.n = n, area_of[ni] = area, sl.dev = dev + 1e-15;
+    sl.lo = lo - 1e-13 * sc, sl.hi = hi + 1e-13 * sc;
+  };
+  parallel_for(nodes.size(), 1u << 14, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t ni = b; ni < e; ++ni)
+      if (nodes[ni].count) leaf(ni);
+  });
+  for (std::size_t ni = nodes.size(); ni-- > 0;) {
+    const Bvh::Node& nd = nodes[ni];
+    if (nd.count) continue;
+    NodeSlab& sl = set.slabs[ni];
+    sl.dev = NodeSlab::kNotFlat;
     const NodeSlab& a = set.slabs[nd.first];
     const NodeSlab& b = set.slabs[nd.first + 1];
     if (!(a.dev < NodeSlab::kNotFlat) || !(b.dev < NodeSlab::kNotFlat)) continue;

@@ -20,6 +20,7 @@
 
 #include "geometry/exact.h"
 #include "geometry/exact_stats.h"
+#include "geometry/huge_pages.h"
 
 namespace ofs {
 namespace exact {
@@ -110,9 +111,9 @@ struct Bvh {
     std::uint32_t first = 0;  // leaf: first index into prim; inner: left child (right = first+1)
     std::uint32_t count = 0;  // leaf: number of primitives; inner: 0
   };
-  std::vector<Node> nodes;
-  std::vector<std::uint32_t> prim;  // triangle indices
-  void build(const std::vector<Box>& boxes);
+  BigVector<Node> nodes;
+  BigVector<std::uint32_t> prim;  // triangle indices
+  void build(const BigVector<Box>& boxes);
   bool empty() const { return nodes.empty(); }
 };
 
@@ -144,17 +145,17 @@ struct NodeSlab {
 };
 
 struct TriSet {
-  std::vector<glm::dvec3> verts;
-  std::vector<glm::uvec3> tris;  // non-degenerate only
-  std::vector<Box> boxes;        // per triangle, exact box of the rest vertices
-  std::vector<TriFilter> flt;    // per triangle
+  BigVector<glm::dvec3> verts;
+  BigVector<glm::uvec3> tris;  // non-degenerate only
+  BigVector<Box> boxes;        // per triangle, exact box of the rest vertices
+  BigVector<TriFilter> flt;    // per triangle
   Bvh bvh;
-  std::vector<NodeSlab> slabs;  // per node of bvh (build_slabs)
+  BigVector<NodeSlab> slabs;  // per node of bvh (build_slabs)
   glm::dvec3 a(std::uint32_t t, int k) const { return verts[tris[t][k]]; }
 };
 // Fills set.slabs for set.bvh (built). part_of/offsets (a static set): triangle t's translation is
 // offsets[part_of[t]]; null (a mover): zero. Cost: O(triangles + nodes). (exact_certificates.cpp)
-void build_slabs(TriSet& set, const std::vector<std::uint32_t>* part_of, const std::vector<glm::dvec3>* offsets);
+void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std::vector<glm::dvec3>* offsets);
 
 // A shell of a part: a connected component of its welded mesh (MeshInfo::shell), stored as a
 // contiguous range of its set's triangles; each part's closed shells come first, then the open
@@ -188,20 +189,20 @@ struct ExactStatic::Impl {
     bool ignored = false;      // not part of the query at all (ExactStatic::ignore_part)
   };
   exact::TriSet set;                  // rest vertices of all parts (transform applied)
-  std::vector<std::uint32_t> face_id;  // global face id per triangle of set
-  std::vector<std::uint32_t> part_of;  // index into parts per triangle
+  BigVector<std::uint32_t> face_id;  // global face id per triangle of set
+  BigVector<std::uint32_t> part_of;  // index into parts per triangle
   std::vector<PartRec> parts;
   std::vector<exact::ShellRec> shells;  // every part's shells, in part order
-  std::vector<std::uint32_t> shell_of;  // index into shells per triangle of set
+  BigVector<std::uint32_t> shell_of;  // index into shells per triangle of set
   // Per global face id of each part (at face_base + id - first_face): the set triangle, or
   // kNoTri for a degenerate face.
-  std::vector<std::uint32_t> tri_of_face;
+  BigVector<std::uint32_t> tri_of_face;
   static constexpr std::uint32_t kNoTri = 0xffffffffu;
   // Sorted, unique set triangles of the listed global face ids (ids not in this set ignored).
   std::vector<std::uint32_t> tris_of_faces(const std::vector<std::uint32_t>& face_ids) const;
   // Per node of set.bvh: the one part (index into parts) all its triangles belong to, or
   // kMixed. Lets a traversal drop whole subtrees of a part it is done with.
-  std::vector<std::uint32_t> node_part;
+  BigVector<std::uint32_t> node_part;
   static constexpr std::uint32_t kMixed = 0xffffffffu;
   exact::Box bounds;                  // world box of everything (padded)
   double scale = 1.0;                 // max |coordinate| seen, for filter padding
@@ -240,7 +241,7 @@ struct ExactMover::Impl {
   std::vector<std::uint32_t> tri_index;  // triangle index within the part per set triangle
   bool closed = false;
   std::vector<exact::ShellRec> shells;  // its shells, the closed ones first
-  std::vector<std::uint32_t> shell_of;  // index into shells per triangle of set
+  BigVector<std::uint32_t> shell_of;  // index into shells per triangle of set
   std::uint32_t closed_tris = 0;        // triangles [0, closed_tris): its closed shells
   exact::Box box;  // rest box
   double scale = 1.0;

@@ -10,6 +10,7 @@
 #include "geometry/error.h"
 #include "geometry/exact_kernel.h"
 #include "geometry/mesh_topology.h"
+#include "geometry/parallel.h"
 
 namespace ofs {
 
@@ -61,41 +62,56 @@ std::uint64_t spread3(std::uint64_t v) {  // 21 bits -> every third bit
 }
 
 struct BuildCtx {
-  const std::vector<Box>& boxes;
-  const std::vector<std::uint64_t>& code;  // sorted, parallel to out.prim
-  Bvh& out;
+  const BigVector<Box>& boxes;
+  const BigVector<std::uint64_t>& code;  // sorted, parallel to prim
+  const BigVector<std::uint32_t>& prim;
+  BigVector<Bvh::Node>& nodes;           // the built nodes, children after parents
 };
 
+// Where a range of sorted codes splits: the first index whose code has the highest bit that
+// differs within the range set (the index median where all codes are equal).
+std::uint32_t split_at(const BigVector<std::uint64_t>& code, std::uint32_t first, std::uint32_t count) {
+  const std::uint64_t a = code[first], b = code[first + count - 1];
+  if (a == b) return first + count / 2;
+  const int bit = 63 - __builtin_clzll(a ^ b);
+  const std::uint64_t mask = ~0ULL << bit;
+  const std::uint64_t target = (a & mask) | (1ULL << bit);
+  return static_cast<std::uint32_t>(std::lower_bound(code.begin() + first, code.begin() + first + count, target) -
+                                    code.begin());
+}
+
 void build_rec(BuildCtx& c, std::uint32_t node, std::uint32_t first, std::uint32_t count) {
-  Bvh::Node& nd = c.out.nodes[node];
+  Bvh::Node& nd = c.nodes[node];
   if (count <= 4) {
     Box box;
-    for (std::uint32_t i = first; i < first + count; ++i) box.add(c.boxes[c.out.prim[i]]);
+    for (std::uint32_t i = first; i < first + count; ++i) box.add(c.boxes[c.prim[i]]);
     nd.box = box;
     nd.first = first;
     nd.count = count;
     return;
   }
-  const std::uint64_t a = c.code[first], b = c.code[first + count - 1];
-  std::uint32_t split = first + count / 2;
-  if (a != b) {
-    // First index whose code has the highest differing bit set.
-    const int bit = 63 - __builtin_clzll(a ^ b);
-    const std::uint64_t mask = ~0ULL << bit;
-    const std::uint64_t target = (a & mask) | (1ULL << bit);
-    split = static_cast<std::uint32_t>(
-        std::lower_bound(c.code.begin() + first, c.code.begin() + first + count, target) - c.code.begin());
-  }
-  const std::uint32_t left = static_cast<std::uint32_t>(c.out.nodes.size());
-  c.out.nodes.emplace_back();
-  c.out.nodes.emplace_back();
-  c.out.nodes[node].first = left;
-  c.out.nodes[node].count = 0;
+  const std::uint32_t split = split_at(c.code, first, count);
+  const std::uint32_t left = static_cast<std::uint32_t>(c.nodes.size());
+  c.nodes.emplace_back();
+  c.nodes.emplace_back();
+  c.nodes[node].first = left;
+  c.nodes[node].count = 0;
   build_rec(c, left, first, split - first);
   build_rec(c, left + 1, split, first + count - split);
-  Box box = c.out.nodes[left].box;
-  box.add(c.out.nodes[left + 1].box);
-  c.out.nodes[node].box = box;
+  Box box = c.nodes[left].box;
+  box.add(c.nodes[left + 1].box);
+  c.nodes[node].box = box;
+}
+
+// The tree over prim[first, first + count), its root at 0.
+BigVector<Bvh::Node> build_tree(const BigVector<Box>& boxes, const BigVector<std::uint64_t>& code,
+                                const BigVector<std::uint32_t>& prim, std::uint32_t first, std::uint32_t count) {
+  BigVector<Bvh::Node> nodes;
+  nodes.reserve(count + 2);
+  nodes.emplace_back();
+  BuildCtx c{boxes, code, prim, nodes};
+  build_rec(c, 0, first, count);
+  return nodes;
 }
 
 // Rest vertices of a part and its non-degenerate triangles appended to set, grouped by shell
@@ -104,18 +120,19 @@ void build_rec(BuildCtx& c, std::uint32_t node, std::uint32_t first, std::uint32
 // calls degenerate (one open group; the exact test here may keep one). Each non-empty group
 // is appended to shells (first_tri in set's numbering) and every triangle's shell index to
 // shell_of; closed_tris counts the triangles of the closed shells. tri_index (optional) gets
-// the part's triangle index per appended triangle.
+// the part's triangle index per appended triangle. The vertices, the degeneracy tests and the
+// filters are computed in parallel chunks (geometry/parallel.h); the result does not depend on
+// their number. Callers reserve the vectors (reserve_set): growing them here would copy.
 // Throws ofs::Error on an index out of range.
 void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_index,
-                 std::vector<ShellRec>& shells, std::vector<std::uint32_t>& shell_of,
+                 std::vector<ShellRec>& shells, BigVector<std::uint32_t>& shell_of,
                  std::uint32_t& closed_tris) {
-  const std::vector<glm::dvec3> v = part.world_vertices_at_rest();
-  const std::size_t nf = part.mesh.triangles.size();
+  const std::size_t nv = part.mesh.vertices.size(), nf = part.mesh.triangles.size();
   for (std::size_t i = 0; i < nf; ++i) {
     const glm::uvec3& tr = part.mesh.triangles[i];
-    if (tr.x >= v.size() || tr.y >= v.size() || tr.z >= v.size())
+    if (tr.x >= nv || tr.y >= nv || tr.z >= nv)
       throw Error("part '" + part.name + "': triangle " + std::to_string(i) +
-                  " indexes a vertex out of range (" + std::to_string(v.size()) + " vertices)");
+                  " indexes a vertex out of range (" + std::to_string(nv) + " vertices)");
   }
   MeshInfo computed;
   const bool own = part.info.degenerate.size() == nf && part.info.shell.size() == nf;
@@ -142,20 +159,25 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
   for (std::size_t i = 0; i < nf; ++i) order[start[group_of(i)]++] = static_cast<std::uint32_t>(i);
 
   const std::uint32_t base = static_cast<std::uint32_t>(set.verts.size());
-  set.verts.insert(set.verts.end(), v.begin(), v.end());
-  // Grown geometrically: an exact reserve per part would copy everything once per part.
-  auto grow = [n = nf](auto& vec) {
-    if (vec.capacity() < vec.size() + n) vec.reserve(std::max(vec.size() + n, 2 * vec.capacity()));
-  };
-  grow(set.tris);
-  grow(set.flt);
-  grow(shell_of);
-  if (tri_index) grow(*tri_index);
+  set.verts.resize(base + nv);
+  glm::dvec3* v = set.verts.data() + base;
+  parallel_for(nv, 1u << 15, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) v[i] = glm::dvec3(part.transform * glm::dvec4(part.mesh.vertices[i], 1.0));
+  });
+  std::vector<char> keep(nf);
+  parallel_for(nf, 1u << 14, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t j = b; j < e; ++j) {
+      const glm::uvec3& tr = part.mesh.triangles[order[j]];
+      keep[j] = !degenerate(v[tr.x], v[tr.y], v[tr.z]);
+    }
+  });
   closed_tris = 0;
+  const std::size_t first = set.tris.size();
   std::uint32_t cur = 0xffffffffu;
-  for (const std::uint32_t i : order) {
+  for (std::size_t j = 0; j < nf; ++j) {
+    if (!keep[j]) continue;
+    const std::uint32_t i = order[j];
     const glm::uvec3& tr = part.mesh.triangles[i];
-    if (degenerate(v[tr.x], v[tr.y], v[tr.z])) continue;
     const std::uint32_t g = group_of(i);
     if (g != cur) {
       cur = g;
@@ -168,9 +190,55 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
     if (shells.back().closed) ++closed_tris;
     shell_of.push_back(static_cast<std::uint32_t>(shells.size() - 1));
     set.tris.push_back(glm::uvec3(tr.x + base, tr.y + base, tr.z + base));
-    set.flt.push_back(make_tri_filter(v[tr.x], v[tr.y], v[tr.z]));
     if (tri_index) tri_index->push_back(i);
   }
+  set.flt.resize(set.tris.size());
+  parallel_for(set.tris.size() - first, 1u << 14, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t t = first + b; t < first + e; ++t) {
+      const glm::uvec3& tr = set.tris[t];
+      set.flt[t] = make_tri_filter(set.verts[tr.x], set.verts[tr.y], set.verts[tr.z]);
+    }
+  });
+}
+
+// Room for `tris` more triangles and `verts` more vertices in set and its per-triangle lists.
+void reserve_set(TriSet& set, BigVector<std::uint32_t>& shell_of, std::vector<std::uint32_t>* tri_index,
+                 std::size_t tris, std::size_t verts) {
+  set.verts.reserve(set.verts.size() + verts);
+  set.tris.reserve(set.tris.size() + tris);
+  set.flt.reserve(set.flt.size() + tris);
+  shell_of.reserve(shell_of.size() + tris);
+  if (tri_index) tri_index->reserve(tri_index->size() + tris);
+}
+
+// Every triangle's box (its rest vertices' exact box, moved by its shell's offset and padded by
+// pad: pad 0 and offset 0 leave it exact) into set.boxes, and every shell's rest box and box
+// (the union of its triangles'). Shells are contiguous ranges of triangles: a chunk of
+// triangles adds to the shells it covers through its own list, merged in chunk order.
+void triangle_boxes(TriSet& set, std::vector<ShellRec>& shells, const BigVector<std::uint32_t>& shell_of,
+                    const std::vector<glm::dvec3>& shell_offset, double pad) {
+  const std::size_t n = set.tris.size();
+  set.boxes.resize(n);
+  struct Partial {
+    std::uint32_t shell;
+    Box rest, box;
+  };
+  std::vector<std::vector<Partial>> partial(parallel_chunks(n, 1u << 15));
+  parallel_for(n, 1u << 15, [&](std::size_t c, std::size_t b, std::size_t e) {
+    std::vector<Partial>& out = partial[c];
+    for (std::size_t i = b; i < e; ++i) {
+      const std::uint32_t t = static_cast<std::uint32_t>(i), k = shell_of[i];
+      Box r;
+      for (int j = 0; j < 3; ++j) r.add(set.a(t, j));
+      const Box w = shifted(r, shell_offset[k], pad);
+      set.boxes[i] = w;
+      if (out.empty() || out.back().shell != k) out.push_back({k, Box(), Box()});
+      out.back().rest.add(r);
+      out.back().box.add(w);
+    }
+  });
+  for (const std::vector<Partial>& list : partial)
+    for (const Partial& p : list) shells[p.shell].rest.add(p.rest), shells[p.shell].box.add(p.box);
 }
 
 bool part_closed(const Part& part) {
@@ -180,7 +248,7 @@ bool part_closed(const Part& part) {
 
 }  // namespace
 
-void Bvh::build(const std::vector<Box>& boxes) {
+void Bvh::build(const BigVector<Box>& boxes) {
   nodes.clear();
   const std::size_t n = boxes.size();
   prim.resize(n);
@@ -192,17 +260,19 @@ void Bvh::build(const std::vector<Box>& boxes) {
   glm::dvec3 scale(0.0);
   for (int k = 0; k < 3; ++k)
     if (ext[k] > 0 && std::isfinite(ext[k])) scale[k] = 2097151.0 / ext[k];
-  std::vector<std::uint64_t> code(n), code2(n);
-  std::vector<std::uint32_t> prim2(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::dvec3 c = (boxes[i].lo + boxes[i].hi) * 0.5;
-    std::uint64_t q[3];
-    for (int k = 0; k < 3; ++k) {
-      const double v = (c[k] - cb.lo[k]) * scale[k];
-      q[k] = v >= 0 && v <= 2097151.0 ? static_cast<std::uint64_t>(v) : 0;  // NaN -> 0
+  BigVector<std::uint64_t> code(n), code2(n);
+  BigVector<std::uint32_t> prim2(n);
+  parallel_for(n, 1u << 15, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const glm::dvec3 c = (boxes[i].lo + boxes[i].hi) * 0.5;
+      std::uint64_t q[3];
+      for (int k = 0; k < 3; ++k) {
+        const double v = (c[k] - cb.lo[k]) * scale[k];
+        q[k] = v >= 0 && v <= 2097151.0 ? static_cast<std::uint64_t>(v) : 0;  // NaN -> 0
+      }
+      code[i] = spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
     }
-    code[i] = spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
-  }
+  });
   // LSD radix sort by 8-bit digits (passes where every digit is equal are skipped).
   for (int shift = 0; shift < 64; shift += 8) {
     std::size_t count[257] = {0};
@@ -217,10 +287,33 @@ void Bvh::build(const std::vector<Box>& boxes) {
     code.swap(code2);
     prim.swap(prim2);
   }
-  BuildCtx c{boxes, code, *this};
-  nodes.reserve(2 * n / 2 + 2);
-  nodes.emplace_back();
-  build_rec(c, 0, 0, static_cast<std::uint32_t>(n));
+  const std::uint32_t count = static_cast<std::uint32_t>(n);
+  if (count <= 4 || parallel_chunks(n, 1u << 16) == 1) {
+    nodes = build_tree(boxes, code, prim, 0, count);
+    return;
+  }
+  // The two halves on two threads, each into its own array (its root at 0), spliced after the
+  // root as the one-thread build lays them out: [root, left root, right root, the left
+  // subtree's other nodes, the right one's].
+  const std::uint32_t split = split_at(code, 0, count);
+  BigVector<Node> left, right;
+  parallel_pair([&] { left = build_tree(boxes, code, prim, 0, split); },
+                [&] { right = build_tree(boxes, code, prim, split, count - split); });
+  const std::uint32_t nl = static_cast<std::uint32_t>(left.size());
+  nodes.resize(1 + left.size() + right.size());
+  auto place = [&](const BigVector<Node>& sub, std::uint32_t root_at, std::uint32_t rest_at) {
+    for (std::size_t k = 0; k < sub.size(); ++k) {
+      Node nd = sub[k];
+      if (!nd.count) nd.first = nd.first - 1 + rest_at;  // inner: its child pair, moved
+      nodes[k == 0 ? root_at : rest_at + k - 1] = nd;
+    }
+  };
+  place(left, 1, 3);
+  place(right, 2, 2 + nl);
+  nodes[0].first = 1;
+  nodes[0].count = 0;
+  nodes[0].box = nodes[1].box;
+  nodes[0].box.add(nodes[2].box);
 }
 
 }  // namespace exact
@@ -228,10 +321,19 @@ void Bvh::build(const std::vector<Box>& boxes) {
 ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
+  std::size_t total_tris = 0, total_verts = 0;
   for (std::size_t pi : parts) {
     if (pi >= scene.parts.size())
       throw Error("exact scene: part index " + std::to_string(pi) + " is out of range (scene has " +
                   std::to_string(scene.parts.size()) + " parts)");
+    total_tris += scene.parts[pi].mesh.triangles.size();
+    total_verts += scene.parts[pi].mesh.vertices.size();
+  }
+  exact::reserve_set(s.set, s.shell_of, nullptr, total_tris, total_verts);
+  s.face_id.reserve(total_tris);
+  s.part_of.reserve(total_tris);
+  s.tri_of_face.reserve(total_tris);
+  for (std::size_t pi : parts) {
     const Part& part = scene.parts[pi];
     Impl::PartRec rec;
     rec.scene_part = pi;
@@ -259,18 +361,14 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
   for (const auto& p : s.parts) scale = std::max(scale, scale + exact::max_abs(p.offset));
   s.scale = scale;
   const double pad = exact::pad_for(scale);
-  s.set.boxes.resize(s.set.tris.size());
-  for (std::size_t i = 0; i < s.set.tris.size(); ++i) {
-    exact::Box b;
-    for (int k = 0; k < 3; ++k) b.add(s.set.a(static_cast<std::uint32_t>(i), k));
-    s.parts[s.part_of[i]].rest.add(b);
-    s.shells[s.shell_of[i]].rest.add(b);
-    const glm::dvec3& off = s.parts[s.part_of[i]].offset;
-    b = exact::shifted(b, off, pad);
-    s.set.boxes[i] = b;
-    s.parts[s.part_of[i]].box.add(b);
-    s.shells[s.shell_of[i]].box.add(b);
-    s.bounds.add(b);
+  std::vector<glm::dvec3> shell_offset(s.shells.size());
+  for (const Impl::PartRec& p : s.parts)
+    std::fill_n(shell_offset.begin() + p.first_shell, p.shell_count, p.offset);
+  exact::triangle_boxes(s.set, s.shells, s.shell_of, shell_offset, pad);
+  for (Impl::PartRec& p : s.parts) {
+    for (std::uint32_t k = p.first_shell; k < p.first_shell + p.shell_count; ++k)
+      p.rest.add(s.shells[k].rest), p.box.add(s.shells[k].box);
+    s.bounds.add(p.box);
   }
   s.set.bvh.build(s.set.boxes);
   {
@@ -279,7 +377,7 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     exact::build_slabs(s.set, &s.part_of, &offsets);
   }
   // Node parts, children after parents in the node array: fill from the back.
-  const std::vector<exact::Bvh::Node>& nodes = s.set.bvh.nodes;
+  const auto& nodes = s.set.bvh.nodes;
   s.node_part.assign(nodes.size(), Impl::kMixed);
   for (std::size_t n = nodes.size(); n-- > 0;) {
     const exact::Bvh::Node& nd = nodes[n];
@@ -357,19 +455,14 @@ ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   static std::atomic<std::uint64_t> next_id{1};
   m.id = next_id++;
+  exact::reserve_set(m.set, m.shell_of, &m.tri_index, part.mesh.triangles.size(), part.mesh.vertices.size());
   exact::append_part(part, m.set, &m.tri_index, m.shells, m.shell_of, m.closed_tris);
   m.closed = exact::part_closed(part);
   double scale = 0.0;
   for (const auto& v : m.set.verts) scale = std::max(scale, exact::max_abs(v));
   m.scale = scale;
-  m.set.boxes.resize(m.set.tris.size());
-  for (std::size_t i = 0; i < m.set.tris.size(); ++i) {
-    exact::Box b;
-    for (int k = 0; k < 3; ++k) b.add(m.set.a(static_cast<std::uint32_t>(i), k));
-    m.set.boxes[i] = b;
-    m.box.add(b);
-    m.shells[m.shell_of[i]].rest.add(b);
-  }
+  exact::triangle_boxes(m.set, m.shells, m.shell_of, std::vector<glm::dvec3>(m.shells.size(), glm::dvec3(0.0)), 0.0);
+  for (const exact::ShellRec& sh : m.shells) m.box.add(sh.rest);
   m.set.bvh.build(m.set.boxes);
   exact::build_slabs(m.set, nullptr, nullptr);
 }
