@@ -23,6 +23,7 @@
 #include <random>
 
 #include "bench_common.h"
+#include "geometry/builtin_curved.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/exact.h"
 #include "geometry/mesh_topology.h"
@@ -190,6 +191,18 @@ void BM_BuildStatic(benchmark::State& state) {
     benchmark::DoNotOptimize(st.triangle_count());
   }
   state.SetLabel(std::to_string(12 * n * n) + " triangles");
+}
+
+// The same build for curved float32 data: the bumpy terrain of the latency rows (one closed
+// part, no axis-aligned face; grid 705: 1,002,510 triangles).
+void BM_BuildStaticTerrain(benchmark::State& state) {
+  const Scene s = make_terrain_scene(static_cast<int>(state.range(0)));
+  const std::size_t terrain = s.part_index("terrain");
+  for (auto _ : state) {
+    ExactStatic st(s, {terrain});
+    benchmark::DoNotOptimize(st.triangle_count());
+  }
+  state.SetLabel(std::to_string(s.parts[terrain].triangle_count()) + " triangles");
 }
 
 #if OFS_HAVE_FCL
@@ -399,6 +412,10 @@ int main(int argc, char** argv) {
   if (!q) build->Arg(289);
   micro(build);
   build->Unit(benchmark::kMillisecond);
+  auto* build_terrain = benchmark::RegisterBenchmark("BM_BuildStaticTerrain", BM_BuildStaticTerrain)->Arg(64);
+  if (!q) build_terrain->Arg(705);
+  micro(build_terrain);
+  build_terrain->Unit(benchmark::kMillisecond);
 #if OFS_HAVE_FCL
   micro(benchmark::RegisterBenchmark("BM_FclCollide", BM_FclCollide)->Arg(0)->Arg(1)->Arg(2));
   micro(benchmark::RegisterBenchmark("BM_FclLoungeCollide", BM_FclLoungeCollide)->Arg(0)->Arg(1)->Arg(2));

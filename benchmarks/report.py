@@ -819,6 +819,8 @@ plot 'latency.dat' u 1:2 w lp pt 7 t 'step median', 'latency.dat' u 1:3 w lp pt 
                       "median_ms", GOALS["exact_query_ms"]) + "\n")
     md.append(G.judge("structure build at 1M triangles", "bench_exact", "BM_BuildStatic/289", "real_time_ms",
                       GOALS["build_1M_ms"]) + "\n")
+    md.append(G.judge("structure build at 1M triangles, curved float32 terrain", "bench_exact",
+                      "BM_BuildStaticTerrain/705", "real_time_ms", GOALS["build_1M_ms"]) + "\n")
 
     md.append("\n**Curated poses** (hand-made, illustrations only: no goal is judged on them).\n\n")
     rows = []

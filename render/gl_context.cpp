@@ -15,6 +15,9 @@
 #include "render/gl_context.h"
 
 #include <cstdlib>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cstring>
 #include <string>
 #include <vector>
@@ -161,7 +164,19 @@ EGLContext create_context(EGLDisplay d, int major, int minor) {
 
 }  // namespace
 
+void keep_freed_heap_memory() {
+#if defined(__GLIBC__)
+  static const bool done = [] {
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    return true;
+  }();
+  (void)done;
+#endif
+}
+
 std::unique_ptr<GlContext> GlContext::create_headless() {
+  keep_freed_heap_memory();
   std::unique_ptr<GlContext> ctx(new GlContext());
   ctx->impl_ = std::make_unique<Impl>();
   Impl& m = *ctx->impl_;

@@ -7,6 +7,16 @@
 
 namespace ofs {
 
+// Keeps freed heap memory in the process instead of giving it back to the kernel (glibc: the
+// trim threshold raised to 256 MiB, the mmap threshold to 32 MiB). Mesa's software rasterizer
+// (llvmpipe) allocates each frame's bins from the heap; given back after every frame, they
+// were faulted in again by the next, and on a virtual machine the first touch of a 4 KiB page
+// costs several microseconds: a full-view frame of a 109k-triangle model spent half its time
+// in page faults (82 ms, 36 ms with the memory kept). Process-wide, once; called when a GL
+// context is made (GlContext::create_headless, the viewer's window). Elsewhere than glibc it
+// does nothing.
+void keep_freed_heap_memory();
+
 class GlContext {
  public:
   // Creates and makes current a headless GL 4.5 core context (falls back to 3.3 core).

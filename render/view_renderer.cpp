@@ -27,6 +27,12 @@ constexpr float kXrayAlpha = 0.22f;       // opacity of each translucent layer i
 constexpr float kLineTowardEye = 4e-4f;   // fraction of the eye distance a line is moved forward
 constexpr float kEdgeRgba[4] = {0.08f, 0.08f, 0.10f, 0.85f};
 constexpr float kOutlineRgba[4] = {1.0f, 0.55f, 0.05f, 1.0f};
+constexpr float kOutlineHalfPx = 1.5f;    // the outline is 3 pixels wide
+
+// One corner of an outline quad (kOutlineVertex): its end of the edge, the other end, its side.
+struct OutlineCorner {
+  float pos[3], other[3], side;
+};
 
 bool software_rasterizer() {
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -65,11 +71,12 @@ struct ViewRenderer::Impl {
   std::vector<PartLines> parts;
   // shade_hl: with the highlighted face (reads gl_PrimitiveID, which costs a software
   // rasterizer its vertex reuse: only drawn when a face is highlighted).
-  GLuint shade = 0, shade_hl = 0, oit = 0, lines = 0, composite = 0;
+  GLuint shade = 0, shade_hl = 0, oit = 0, lines = 0, outline = 0, composite = 0;
   Uniforms us, uh, uo;
-  GLint l_mv = -1, l_proj = -1, l_clip = -1, l_toward = -1, l_offset = -1, l_viewport = -1, l_rgba = -1;
+  GLint l_mv = -1, l_proj = -1, l_clip = -1, l_toward = -1, l_rgba = -1;
+  GLint o_mv = -1, o_proj = -1, o_clip = -1, o_toward = -1, o_viewport = -1, o_half = -1, o_rgba = -1;
   GLint c_accum = -1, c_reveal = -1;
-  GLuint outline_vao = 0, outline_ibo = 0, empty_vao = 0;
+  GLuint outline_vao = 0, outline_vbo = 0, empty_vao = 0;
   // The outlined parts' world vertices at rest, for their silhouettes (kept while outlined).
   std::map<std::size_t, std::vector<glm::dvec3>> outline_rest;
   int samples = 0;
@@ -106,12 +113,10 @@ struct ViewRenderer::Impl {
                   const glm::mat4& proj, const glm::vec4& clip, Subset which, const std::vector<char>& moving);
   void draw_highlight(const Scene& scene, const Camera& camera, const ViewStyle& style, const glm::mat4& proj,
                       const glm::vec4& clip, bool reversed);
-  void draw_edges(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
-                  const glm::mat4& proj, const glm::vec4& clip, Subset which, const std::vector<char>& moving);
+  void draw_edges(const Scene& scene, const Camera& camera, const ViewStyle& style, const glm::mat4& proj,
+                  const glm::vec4& clip);
   void draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
                     const glm::mat4& proj, const glm::vec4& clip);
-  void begin_lines(const Viewport& vp, const glm::mat4& proj, const glm::vec4& clip);
-  void end_lines();
 };
 
 namespace {
@@ -126,8 +131,6 @@ std::uint64_t static_state_hash(const Camera& c, const Viewport& vp, const ViewS
   mix(&c.eye, sizeof c.eye), mix(&c.target, sizeof c.target), mix(&c.up, sizeof c.up);
   mix(&c.fov_deg, sizeof c.fov_deg), mix(&c.znear, sizeof c.znear), mix(&c.zfar, sizeof c.zfar);
   mix(&vp.width, sizeof vp.width), mix(&vp.height, sizeof vp.height);
-  const char e = s.edges ? 1 : 0;
-  mix(&e, 1);
   if (s.section) mix(&s.section->normal, sizeof s.section->normal), mix(&s.section->offset, sizeof s.section->offset);
   for (bool hid : s.colors.hidden) {
     const char x = hid ? 1 : 0;
@@ -250,9 +253,15 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
   m.l_proj = glGetUniformLocation(m.lines, "u_projection");
   m.l_clip = glGetUniformLocation(m.lines, "u_clip");
   m.l_toward = glGetUniformLocation(m.lines, "u_toward_eye");
-  m.l_offset = glGetUniformLocation(m.lines, "u_offset_px");
-  m.l_viewport = glGetUniformLocation(m.lines, "u_viewport");
   m.l_rgba = glGetUniformLocation(m.lines, "u_rgba");
+  m.outline = link_program(view_shaders::kOutlineVertex, view_shaders::kLineFragment, "view renderer");
+  m.o_mv = glGetUniformLocation(m.outline, "u_modelview");
+  m.o_proj = glGetUniformLocation(m.outline, "u_projection");
+  m.o_clip = glGetUniformLocation(m.outline, "u_clip");
+  m.o_toward = glGetUniformLocation(m.outline, "u_toward_eye");
+  m.o_viewport = glGetUniformLocation(m.outline, "u_viewport");
+  m.o_half = glGetUniformLocation(m.outline, "u_half_px");
+  m.o_rgba = glGetUniformLocation(m.outline, "u_rgba");
   m.c_accum = glGetUniformLocation(m.composite, "u_accum");
   m.c_reveal = glGetUniformLocation(m.composite, "u_reveal");
   GLint max_samples = 0;
@@ -285,7 +294,14 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
     glBindVertexArray(0);
   }
   glGenVertexArrays(1, &m.outline_vao);
-  glGenBuffers(1, &m.outline_ibo);
+  glGenBuffers(1, &m.outline_vbo);
+  glBindVertexArray(m.outline_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, m.outline_vbo);
+  for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(0));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(3 * sizeof(float)));
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(6 * sizeof(float)));
+  glBindVertexArray(0);
   glGenVertexArrays(1, &m.empty_vao);
   if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while uploading the edges");
 }
@@ -300,8 +316,8 @@ ViewRenderer::~ViewRenderer() {
   }
   glDeleteVertexArrays(1, &m.outline_vao);
   glDeleteVertexArrays(1, &m.empty_vao);
-  glDeleteBuffers(1, &m.outline_ibo);
-  for (GLuint p : {m.shade, m.shade_hl, m.oit, m.lines, m.composite}) glDeleteProgram(p);
+  glDeleteBuffers(1, &m.outline_vbo);
+  for (GLuint p : {m.shade, m.shade_hl, m.oit, m.lines, m.outline, m.composite}) glDeleteProgram(p);
 }
 
 int ViewRenderer::samples() const { return impl_->samples; }
@@ -383,39 +399,27 @@ void ViewRenderer::Impl::draw_highlight(const Scene& scene, const Camera& camera
   glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
 }
 
-void ViewRenderer::Impl::begin_lines(const Viewport& vp, const glm::mat4& proj, const glm::vec4& clip) {
+// Every shown part's feature edges (one colour: their order does not change the image).
+void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, const ViewStyle& style,
+                                    const glm::mat4& proj, const glm::vec4& clip) {
+  if (!style.edges) return;
   glUseProgram(lines);
   glUniformMatrix4fv(l_proj, 1, GL_FALSE, glm::value_ptr(proj));
   glUniform4fv(l_clip, 1, glm::value_ptr(clip));
   glUniform1f(l_toward, kLineTowardEye);
-  glUniform2f(l_viewport, float(vp.width), float(vp.height));
+  glUniform4fv(l_rgba, 1, kEdgeRgba);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
-}
-
-void ViewRenderer::Impl::end_lines() {
+  const ColorOptions& co = style.colors;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if ((i < co.hidden.size() && co.hidden[i]) || parts[i].count == 0) continue;
+    glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+    glBindVertexArray(parts[i].vao);
+    glDrawElements(GL_LINES, parts[i].count, GL_UNSIGNED_INT, nullptr);
+  }
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-}
-
-void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, const Viewport& vp,
-                                    const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip,
-                                    Subset which, const std::vector<char>& moving) {
-  if (!style.edges) return;
-  begin_lines(vp, proj, clip);
-  const ColorOptions& co = style.colors;
-  glUniform2f(l_offset, 0.0f, 0.0f);
-  glUniform4fv(l_rgba, 1, kEdgeRgba);
-  for (Subset pass : {Subset::Static, Subset::Moving})
-    if (which == Subset::All || which == pass)
-      for (std::size_t i = 0; i < parts.size(); ++i) {
-        if (!in_subset(i, pass, moving) || (i < co.hidden.size() && co.hidden[i]) || parts[i].count == 0) continue;
-        glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
-        glBindVertexArray(parts[i].vao);
-        glDrawElements(GL_LINES, parts[i].count, GL_UNSIGNED_INT, nullptr);
-      }
-  end_lines();
 }
 
 void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp,
@@ -428,29 +432,38 @@ void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, 
     if (i >= parts.size() || (i < co.hidden.size() && co.hidden[i])) continue;
     auto rest = outline_rest.find(i);
     if (rest == outline_rest.end()) rest = outline_rest.emplace(i, scene.parts[i].world_vertices_at_rest()).first;
-    std::vector<glm::uvec2> sil =
+    const std::vector<glm::uvec2> sil =
         silhouette_edges(parts[i].edges, rest->second, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
     if (sil.empty()) continue;
-    const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
-    for (glm::uvec2& e : sil) e = {up[e.x], up[e.y]};
-    begin_lines(vp, proj, clip);
-    glBindVertexArray(outline_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, renderer.part_mesh(i).vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, outline_ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(sil.size() * sizeof(glm::uvec2)), sil.data(), GL_STREAM_DRAW);
-    glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
-    glUniform4fv(l_rgba, 1, kOutlineRgba);
-    if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
-    // A 3-pixel line: the outline five times, shifted (wide lines are not in a core profile).
-    const std::array<glm::vec2, 5> shifts = {{{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
-    for (const glm::vec2& sh : shifts) {
-      glUniform2f(l_offset, sh.x, sh.y);
-      glDrawElements(GL_LINES, GLsizei(sil.size() * 2), GL_UNSIGNED_INT, nullptr);
+    // Two triangles per edge, their corners in the part's uploaded coordinates (rest minus the
+    // renderer's centre, as floats: the same numbers as its vertex buffer).
+    const glm::dvec3 centre = renderer.part_mesh(i).centre;
+    auto at = [&](std::uint32_t v) { return glm::vec3(rest->second[v] - centre); };
+    std::vector<OutlineCorner> quads;
+    quads.reserve(sil.size() * 6);
+    for (const glm::uvec2& e : sil) {
+      const glm::vec3 a = at(e.x), b = at(e.y);
+      const OutlineCorner c0{{a.x, a.y, a.z}, {b.x, b.y, b.z}, 1.0f}, c1{{a.x, a.y, a.z}, {b.x, b.y, b.z}, -1.0f};
+      const OutlineCorner c2{{b.x, b.y, b.z}, {a.x, a.y, a.z}, -1.0f}, c3{{b.x, b.y, b.z}, {a.x, a.y, a.z}, 1.0f};
+      for (const OutlineCorner& c : {c0, c1, c2, c2, c1, c3}) quads.push_back(c);  // c2 shares c0's side
     }
+    glUseProgram(outline);
+    glUniformMatrix4fv(o_proj, 1, GL_FALSE, glm::value_ptr(proj));
+    glUniform4fv(o_clip, 1, glm::value_ptr(clip));
+    glUniform1f(o_toward, kLineTowardEye);
+    glUniform2f(o_viewport, float(vp.width), float(vp.height));
+    glUniform1f(o_half, kOutlineHalfPx);
+    glUniform4fv(o_rgba, 1, kOutlineRgba);
+    glUniformMatrix4fv(o_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
+    if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
+    glBindVertexArray(outline_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, outline_vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(OutlineCorner)), quads.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(quads.size()));
     glEnable(GL_DEPTH_TEST);
-    end_lines();
+    glDepthMask(GL_TRUE);
   }
 }
 
@@ -471,7 +484,10 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   std::vector<char> moving(m.parts.size(), 0);
   for (std::size_t i : style.moving)
     if (i < moving.size()) moving[i] = 1;
-  const bool split = !style.moving.empty() && !style.xray;  // statics, then the highlight, then the moving parts
+  // The parts that stay, then the moving ones; the edges over all of them, then the highlighted
+  // face: the same order with or without the cached image of the parts that stay (touching
+  // parts, the common case, must not depend on it).
+  const bool split = !style.moving.empty() && !style.xray;
   using Subset = Impl::Subset;
   auto begin_pass = [&](GLuint fbo) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -490,10 +506,6 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glClearBufferfv(GL_COLOR, 0, kBackground);
     glClearBufferfv(GL_DEPTH, 0, &far_z);
   };
-  auto draw_statics = [&] {
-    m.draw_parts(scene, camera, style, false, proj, clip, Subset::Static, moving);
-    m.draw_edges(scene, camera, vp, style, proj, clip, Subset::Static, moving);
-  };
   if (split && style.static_key != 0) {
     // The parts that stay, drawn once per key into the cache, copied in each frame.
     Impl::Cache& c = m.caches[slot];
@@ -502,7 +514,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     if (c.key != key || key == 0) {
       begin_pass(c.fbo);
       clear();
-      draw_statics();
+      m.draw_parts(scene, camera, style, false, proj, clip, Subset::Static, moving);
       c.key = key;
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, c.fbo);
@@ -510,16 +522,11 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
                       GL_NEAREST);
     begin_pass(target_fbo);
+    m.draw_parts(scene, camera, style, false, proj, clip, Subset::Moving, moving);
   } else {
     begin_pass(target_fbo);
     clear();
-    if (split) draw_statics();
-    else m.draw_parts(scene, camera, style, false, proj, clip, Subset::All, moving);
-  }
-  if (split) {
-    m.draw_highlight(scene, camera, style, proj, clip, reversed);
-    m.draw_parts(scene, camera, style, false, proj, clip, Subset::Moving, moving);
-    m.draw_edges(scene, camera, vp, style, proj, clip, Subset::Moving, moving);
+    m.draw_parts(scene, camera, style, false, proj, clip, Subset::All, moving);
   }
   if (style.xray) {
     glBindFramebuffer(GL_FRAMEBUFFER, t.oit_fbo);
@@ -550,10 +557,8 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
   }
-  if (!split) {  // the same order as a split frame: parts, their edges, then the highlighted face
-    m.draw_edges(scene, camera, vp, style, proj, clip, Subset::All, moving);
-    m.draw_highlight(scene, camera, style, proj, clip, reversed);
-  }
+  m.draw_edges(scene, camera, style, proj, clip);
+  m.draw_highlight(scene, camera, style, proj, clip, reversed);
   m.draw_outline(scene, camera, vp, style, proj, clip);
   if (ms) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, t.ms_fbo);

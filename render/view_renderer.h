@@ -25,9 +25,10 @@ struct ViewStyle {
   std::vector<std::size_t> outline;     // silhouette outlines of these parts (the selection; a drag's riders)
   // A drag's moving parts (the part and its riders), drawn after the rest. With a non-zero
   // static_key (the viewer: one per press) the rest is drawn once into a cached image (colour
-  // and depth) and reused while the key, the camera, the viewport, the hidden parts, the
-  // section and the edges stay the same: a drag frame draws only the moving parts (and the
-  // highlighted face). The image is the same as drawing everything. Not with X-ray.
+  // and depth) and reused while the key, the camera, the viewport, the hidden parts and the
+  // section stay the same: a drag frame draws only the moving parts, then the edges, the
+  // highlighted face and the outlines as every frame does. The image is the same as drawing
+  // everything, touching parts included. Not with X-ray.
   std::vector<std::size_t> moving;
   std::uint64_t static_key = 0;
 };

@@ -1,6 +1,6 @@
 // GLSL sources of the viewer's view programs (private to render/view_renderer.cpp): the shaded
 // parts (opaque, or a translucent layer of the order-independent X-ray), the lines (feature
-// edges, silhouette outline) and the X-ray composite. The vertex stage of the parts is the
+// edges), the outline's screen-space quads and the X-ray composite. The vertex stage of the parts is the
 // renderer's (render/shaders.h: section plane as gl_ClipDistance[0]).
 #pragma once
 
@@ -54,23 +54,51 @@ void main() {
 
 // Lines over the shaded parts: each vertex moved toward the eye by a small fraction of its
 // distance (the image position is unchanged under perspective), so that a line on a face wins
-// the depth test against that face; u_offset_px shifts the line in the image (an outline is
-// drawn a few times, shifted, as wide lines are not in a core profile).
+// the depth test against that face.
 inline constexpr const char* kLineVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 uniform mat4 u_modelview;
 uniform mat4 u_projection;
 uniform vec4 u_clip;
 uniform float u_toward_eye;
-uniform vec2 u_offset_px;
-uniform vec2 u_viewport;
 void main() {
   vec4 eye = u_modelview * vec4(a_pos, 1.0);
   gl_ClipDistance[0] = dot(u_clip, eye);
   eye.xyz *= 1.0 - u_toward_eye;
-  vec4 clip = u_projection * eye;
-  clip.xy += 2.0 * u_offset_px / u_viewport * clip.w;
-  gl_Position = clip;
+  gl_Position = u_projection * eye;
+}
+)";
+
+// A silhouette outline as one draw of screen-space quads (a core profile has no wide lines): each
+// edge is two triangles whose corners carry the edge's two ends (a_pos this corner's end,
+// a_other the other's) and a side (+1 or -1); each corner is moved, in the image, u_half_px
+// across the edge to its side and u_half_px beyond its end (square caps), after the lines'
+// shift toward the eye. An end behind the eye is not moved.
+inline constexpr const char* kOutlineVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_other;
+layout(location = 2) in float a_side;
+uniform mat4 u_modelview;
+uniform mat4 u_projection;
+uniform vec4 u_clip;
+uniform float u_toward_eye;
+uniform vec2 u_viewport;
+uniform float u_half_px;
+void main() {
+  vec4 e0 = u_modelview * vec4(a_pos, 1.0);
+  vec4 e1 = u_modelview * vec4(a_other, 1.0);
+  gl_ClipDistance[0] = dot(u_clip, e0);
+  e0.xyz *= 1.0 - u_toward_eye;
+  e1.xyz *= 1.0 - u_toward_eye;
+  vec4 c0 = u_projection * e0, c1 = u_projection * e1;
+  if (c0.w > 0.0 && c1.w > 0.0) {
+    vec2 d = (c1.xy / c1.w - c0.xy / c0.w) * 0.5 * u_viewport;  // pixels, this end to the other
+    float len = length(d);
+    vec2 along = len > 0.0 ? d / len : vec2(1.0, 0.0);
+    vec2 across = vec2(-along.y, along.x) * a_side;
+    c0.xy += (across - along) * u_half_px * 2.0 / u_viewport * c0.w;
+  }
+  gl_Position = c0;
 }
 )";
 

@@ -31,6 +31,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include "render/gl_context.h"
 #include "geometry/error.h"
 #include "src/viewer/actions.h"
 #include "src/viewer/app.h"
@@ -90,6 +91,7 @@ int run(int argc, char** argv) {
     return 2;
   }
   glfwMakeContextCurrent(app.window);
+  ofs::keep_freed_heap_memory();  // llvmpipe's per-frame bins stay mapped (render/gl_context.h)
   g_running = true;
   glfwSwapInterval(1);
   std::cout << "ofs-viewer: rendering with " << reinterpret_cast<const char*>(glGetString(GL_RENDERER)) << ", OpenGL "
