@@ -162,7 +162,7 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
   set.verts.resize(base + nv);
   glm::dvec3* v = set.verts.data() + base;
   parallel_for(nv, 1u << 15, [&](std::size_t, std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) v[i] = glm::dvec3(part.transform * glm::dvec4(part.mesh.vertices[i], 1.0));
+    for (std::size_t i = b; i < e; ++i) v[i] = part.rest_vertex(i);
   });
   std::vector<char> keep(nf);
   parallel_for(nf, 1u << 14, [&](std::size_t, std::size_t b, std::size_t e) {
@@ -212,25 +212,26 @@ void reserve_set(TriSet& set, BigVector<std::uint32_t>& shell_of, std::vector<st
 }
 
 // Every triangle's box (its rest vertices' exact box, moved by its shell's offset and padded by
-// pad: pad 0 and offset 0 leave it exact) into set.boxes, and every shell's rest box and box
-// (the union of its triangles'). Shells are contiguous ranges of triangles: a chunk of
-// triangles adds to the shells it covers through its own list, merged in chunk order.
+// pad; with no offsets and pad 0 it is the exact rest box) into set.boxes, and every shell's
+// rest box and box (the union of its triangles'). Shells are contiguous ranges of triangles: a
+// chunk of triangles adds to the shells it covers through its own list, merged in chunk order.
 void triangle_boxes(TriSet& set, std::vector<ShellRec>& shells, const BigVector<std::uint32_t>& shell_of,
-                    const std::vector<glm::dvec3>& shell_offset, double pad) {
+                    const std::vector<glm::dvec3>* shell_offset, double pad) {
   const std::size_t n = set.tris.size();
   set.boxes.resize(n);
   struct Partial {
     std::uint32_t shell;
     Box rest, box;
   };
-  std::vector<std::vector<Partial>> partial(parallel_chunks(n, 1u << 15));
-  parallel_for(n, 1u << 15, [&](std::size_t c, std::size_t b, std::size_t e) {
+  constexpr std::size_t kChunk = 1u << 15;
+  std::vector<std::vector<Partial>> partial(parallel_chunks(n, kChunk));
+  parallel_for(n, kChunk, [&](std::size_t c, std::size_t b, std::size_t e) {
     std::vector<Partial>& out = partial[c];
     for (std::size_t i = b; i < e; ++i) {
       const std::uint32_t t = static_cast<std::uint32_t>(i), k = shell_of[i];
       Box r;
       for (int j = 0; j < 3; ++j) r.add(set.a(t, j));
-      const Box w = shifted(r, shell_offset[k], pad);
+      const Box w = shell_offset ? shifted(r, (*shell_offset)[k], pad) : r;
       set.boxes[i] = w;
       if (out.empty() || out.back().shell != k) out.push_back({k, Box(), Box()});
       out.back().rest.add(r);
@@ -364,7 +365,7 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
   std::vector<glm::dvec3> shell_offset(s.shells.size());
   for (const Impl::PartRec& p : s.parts)
     std::fill_n(shell_offset.begin() + p.first_shell, p.shell_count, p.offset);
-  exact::triangle_boxes(s.set, s.shells, s.shell_of, shell_offset, pad);
+  exact::triangle_boxes(s.set, s.shells, s.shell_of, &shell_offset, pad);
   for (Impl::PartRec& p : s.parts) {
     for (std::uint32_t k = p.first_shell; k < p.first_shell + p.shell_count; ++k)
       p.rest.add(s.shells[k].rest), p.box.add(s.shells[k].box);
@@ -461,7 +462,7 @@ ExactMover::ExactMover(const Part& part) : impl_(std::make_unique<Impl>()) {
   double scale = 0.0;
   for (const auto& v : m.set.verts) scale = std::max(scale, exact::max_abs(v));
   m.scale = scale;
-  exact::triangle_boxes(m.set, m.shells, m.shell_of, std::vector<glm::dvec3>(m.shells.size(), glm::dvec3(0.0)), 0.0);
+  exact::triangle_boxes(m.set, m.shells, m.shell_of, nullptr, 0.0);
   for (const exact::ShellRec& sh : m.shells) m.box.add(sh.rest);
   m.set.bvh.build(m.set.boxes);
   exact::build_slabs(m.set, nullptr, nullptr);

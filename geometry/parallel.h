@@ -53,7 +53,7 @@ void parallel_for(std::size_t n, std::size_t min_chunk, F&& fn) {
 // Runs a() on a second thread and b() on this one, then rethrows a's or b's exception.
 template <class A, class B>
 void parallel_pair(A&& a, B&& b) {
-  if (parallel_chunks(2, 1) == 1) {
+  if (parallel_cores() <= 1) {
     a();
     b();
     return;

@@ -8,14 +8,13 @@
 
 namespace ofs {
 
-glm::dvec3 Part::world_vertex(std::size_t i) const {
-  return glm::dvec3(transform * glm::dvec4(mesh.vertices[i], 1.0)) + translation;
-}
+glm::dvec3 Part::rest_vertex(std::size_t i) const { return glm::dvec3(transform * glm::dvec4(mesh.vertices[i], 1.0)); }
+
+glm::dvec3 Part::world_vertex(std::size_t i) const { return rest_vertex(i) + translation; }
 
 std::vector<glm::dvec3> Part::world_vertices_at_rest() const {
-  std::vector<glm::dvec3> out;
-  out.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) out.emplace_back(transform * glm::dvec4(v, 1.0));
+  std::vector<glm::dvec3> out(mesh.vertices.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = rest_vertex(i);
   return out;
 }
 

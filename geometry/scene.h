@@ -52,6 +52,8 @@ struct Part {
   std::size_t triangle_count() const { return mesh.triangles.size(); }
   // World position of local vertex i at the current pose: translation + transform * v.
   glm::dvec3 world_vertex(std::size_t i) const;
+  // World position of local vertex i at the rest pose: transform * v (translation not applied).
+  glm::dvec3 rest_vertex(std::size_t i) const;
   // All vertices in world space at the rest pose (transform applied, translation not).
   std::vector<glm::dvec3> world_vertices_at_rest() const;
 };

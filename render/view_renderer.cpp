@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <utility>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -41,20 +42,31 @@ bool software_rasterizer() {
          s.find("SwiftShader") != std::string::npos;
 }
 
+// The uniforms of every view program, looked up by name (-1 where a program has none: setting
+// it is then a no-op).
 struct Uniforms {
   GLint mv = -1, proj = -1, clip = -1, first = -1, highlight = -1, color = -1, tint = -1, key = -1, caps = -1,
-        alpha = -1;
+        alpha = -1, toward = -1, rgba = -1, viewport = -1, half = -1;
   void find(GLuint p) {
-    mv = glGetUniformLocation(p, "u_modelview");
-    proj = glGetUniformLocation(p, "u_projection");
-    clip = glGetUniformLocation(p, "u_clip");
-    first = glGetUniformLocation(p, "u_first_face");
-    highlight = glGetUniformLocation(p, "u_highlight_face");
-    color = glGetUniformLocation(p, "u_color");
-    tint = glGetUniformLocation(p, "u_tint");
-    key = glGetUniformLocation(p, "u_key");
-    caps = glGetUniformLocation(p, "u_caps");
-    alpha = glGetUniformLocation(p, "u_alpha");
+    const std::pair<GLint*, const char*> names[] = {
+        {&mv, "u_modelview"},     {&proj, "u_projection"},  {&clip, "u_clip"},
+        {&first, "u_first_face"}, {&highlight, "u_highlight_face"},
+        {&color, "u_color"},      {&tint, "u_tint"},        {&key, "u_key"},
+        {&caps, "u_caps"},        {&alpha, "u_alpha"},      {&toward, "u_toward_eye"},
+        {&rgba, "u_rgba"},        {&viewport, "u_viewport"}, {&half, "u_half_px"}};
+    for (const auto& [loc, name] : names) *loc = glGetUniformLocation(p, name);
+  }
+  // A line program (the feature edges, the outline's quads): uses p and sets what is the same
+  // for every part of a frame.
+  void begin_lines(GLuint p, const glm::mat4& projection, const glm::vec4& clip_plane, const float* line_rgba,
+                   const Viewport& vp) const {
+    glUseProgram(p);
+    glUniformMatrix4fv(proj, 1, GL_FALSE, glm::value_ptr(projection));
+    glUniform4fv(clip, 1, glm::value_ptr(clip_plane));
+    glUniform1f(toward, kLineTowardEye);
+    glUniform4fv(rgba, 1, line_rgba);
+    glUniform2f(viewport, float(vp.width), float(vp.height));
+    glUniform1f(half, kOutlineHalfPx);
   }
 };
 
@@ -73,8 +85,7 @@ struct ViewRenderer::Impl {
   // rasterizer its vertex reuse: only drawn when a face is highlighted).
   GLuint shade = 0, shade_hl = 0, oit = 0, lines = 0, outline = 0, composite = 0;
   Uniforms us, uh, uo;
-  GLint l_mv = -1, l_proj = -1, l_clip = -1, l_toward = -1, l_rgba = -1;
-  GLint o_mv = -1, o_proj = -1, o_clip = -1, o_toward = -1, o_viewport = -1, o_half = -1, o_rgba = -1;
+  Uniforms ul, uq;  // the edges' and the outline's
   GLint c_accum = -1, c_reveal = -1;
   GLuint outline_vao = 0, outline_vbo = 0, empty_vao = 0;
   // The outlined parts' world vertices at rest, for their silhouettes (kept while outlined).
@@ -113,8 +124,8 @@ struct ViewRenderer::Impl {
                   const glm::mat4& proj, const glm::vec4& clip, Subset which, const std::vector<char>& moving);
   void draw_highlight(const Scene& scene, const Camera& camera, const ViewStyle& style, const glm::mat4& proj,
                       const glm::vec4& clip, bool reversed);
-  void draw_edges(const Scene& scene, const Camera& camera, const ViewStyle& style, const glm::mat4& proj,
-                  const glm::vec4& clip);
+  void draw_edges(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
+                  const glm::mat4& proj, const glm::vec4& clip);
   void draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
                     const glm::mat4& proj, const glm::vec4& clip);
 };
@@ -249,19 +260,9 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
   m.us.find(m.shade);
   m.uh.find(m.shade_hl);
   m.uo.find(m.oit);
-  m.l_mv = glGetUniformLocation(m.lines, "u_modelview");
-  m.l_proj = glGetUniformLocation(m.lines, "u_projection");
-  m.l_clip = glGetUniformLocation(m.lines, "u_clip");
-  m.l_toward = glGetUniformLocation(m.lines, "u_toward_eye");
-  m.l_rgba = glGetUniformLocation(m.lines, "u_rgba");
   m.outline = link_program(view_shaders::kOutlineVertex, view_shaders::kLineFragment, "view renderer");
-  m.o_mv = glGetUniformLocation(m.outline, "u_modelview");
-  m.o_proj = glGetUniformLocation(m.outline, "u_projection");
-  m.o_clip = glGetUniformLocation(m.outline, "u_clip");
-  m.o_toward = glGetUniformLocation(m.outline, "u_toward_eye");
-  m.o_viewport = glGetUniformLocation(m.outline, "u_viewport");
-  m.o_half = glGetUniformLocation(m.outline, "u_half_px");
-  m.o_rgba = glGetUniformLocation(m.outline, "u_rgba");
+  m.ul.find(m.lines);
+  m.uq.find(m.outline);
   m.c_accum = glGetUniformLocation(m.composite, "u_accum");
   m.c_reveal = glGetUniformLocation(m.composite, "u_reveal");
   GLint max_samples = 0;
@@ -400,21 +401,17 @@ void ViewRenderer::Impl::draw_highlight(const Scene& scene, const Camera& camera
 }
 
 // Every shown part's feature edges (one colour: their order does not change the image).
-void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, const ViewStyle& style,
-                                    const glm::mat4& proj, const glm::vec4& clip) {
+void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, const Viewport& vp,
+                                    const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip) {
   if (!style.edges) return;
-  glUseProgram(lines);
-  glUniformMatrix4fv(l_proj, 1, GL_FALSE, glm::value_ptr(proj));
-  glUniform4fv(l_clip, 1, glm::value_ptr(clip));
-  glUniform1f(l_toward, kLineTowardEye);
-  glUniform4fv(l_rgba, 1, kEdgeRgba);
+  ul.begin_lines(lines, proj, clip, kEdgeRgba, vp);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
   const ColorOptions& co = style.colors;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     if ((i < co.hidden.size() && co.hidden[i]) || parts[i].count == 0) continue;
-    glUniformMatrix4fv(l_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+    glUniformMatrix4fv(ul.mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
     glBindVertexArray(parts[i].vao);
     glDrawElements(GL_LINES, parts[i].count, GL_UNSIGNED_INT, nullptr);
   }
@@ -447,14 +444,8 @@ void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, 
       const OutlineCorner c2{{b.x, b.y, b.z}, {a.x, a.y, a.z}, -1.0f}, c3{{b.x, b.y, b.z}, {a.x, a.y, a.z}, 1.0f};
       for (const OutlineCorner& c : {c0, c1, c2, c2, c1, c3}) quads.push_back(c);  // c2 shares c0's side
     }
-    glUseProgram(outline);
-    glUniformMatrix4fv(o_proj, 1, GL_FALSE, glm::value_ptr(proj));
-    glUniform4fv(o_clip, 1, glm::value_ptr(clip));
-    glUniform1f(o_toward, kLineTowardEye);
-    glUniform2f(o_viewport, float(vp.width), float(vp.height));
-    glUniform1f(o_half, kOutlineHalfPx);
-    glUniform4fv(o_rgba, 1, kOutlineRgba);
-    glUniformMatrix4fv(o_mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
+    uq.begin_lines(outline, proj, clip, kOutlineRgba, vp);
+    glUniformMatrix4fv(uq.mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
     glDepthMask(GL_FALSE);
     glDisable(GL_CULL_FACE);
     if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
@@ -487,7 +478,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   // The parts that stay, then the moving ones; the edges over all of them, then the highlighted
   // face: the same order with or without the cached image of the parts that stay (touching
   // parts, the common case, must not depend on it).
-  const bool split = !style.moving.empty() && !style.xray;
+  const bool cached = !style.moving.empty() && !style.xray && style.static_key != 0;
   using Subset = Impl::Subset;
   auto begin_pass = [&](GLuint fbo) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -506,7 +497,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glClearBufferfv(GL_COLOR, 0, kBackground);
     glClearBufferfv(GL_DEPTH, 0, &far_z);
   };
-  if (split && style.static_key != 0) {
+  if (cached) {
     // The parts that stay, drawn once per key into the cache, copied in each frame.
     Impl::Cache& c = m.caches[slot];
     m.ensure_cache(c, vp.width, vp.height, ms ? m.samples : 0);
@@ -557,7 +548,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
   }
-  m.draw_edges(scene, camera, style, proj, clip);
+  m.draw_edges(scene, camera, vp, style, proj, clip);
   m.draw_highlight(scene, camera, style, proj, clip, reversed);
   m.draw_outline(scene, camera, vp, style, proj, clip);
   if (ms) {
