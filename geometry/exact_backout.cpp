@@ -38,7 +38,7 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
   const ToiCtx c{mover.impl(), scene.impl()};
   Impact imp;
   imp.hit = true;
-  imp.relation = classify_impl(c.m, t, c.s);
+  imp.relation = classify_memo(c.m, t, c.s);
   imp.translation = t;
   if (imp.relation != Relation::Penetrating) return imp;
   const double pad0 = pad_for(std::max(c.m.scale + max_abs(t), c.s.scale));
@@ -100,7 +100,7 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
   // Fall back to the far end of the segment, beyond the scene's box.
   imp.s = far;
   imp.translation = t + far * dir;
-  imp.relation = classify_impl(c.m, imp.translation, c.s);
+  imp.relation = classify_memo(c.m, imp.translation, c.s);
   if (imp.relation == Relation::Penetrating) return std::nullopt;
   imp.kind = FeatureKind::None;
   return imp;

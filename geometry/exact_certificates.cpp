@@ -98,20 +98,18 @@ ToiCertificates::ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const gl
 
 bool ToiCertificates::nodes_clear(std::uint32_t i, std::uint32_t j, double s1) const {
   if (!cull_) return false;
-  const NodeSlab& sa = c_.m.set.slabs[i];
   const NodeSlab& sb = c_.s.set.slabs[j];
-  if (!(sa.dev < NodeSlab::kNotFlat) || !(sb.dev < NodeSlab::kNotFlat)) return false;
-  const glm::dvec3 w = sb.n + sa.n;
-  if (!(glm::length(w) < NodeSlab::kNotFlat)) return false;
   const std::uint32_t p = c_.s.node_part[j];
   const double r = p != ExactStatic::Impl::kMixed ? c_.s.parts[p].allowance : min_r_;
-  if (!(r > 0.0)) return false;
-  // The mover node's least n . x: n . x = w . x - sa.n . x >= min over its box of w . x - sa.hi.
   const double nd = glm::dot(sb.n, d_);
-  const double mmin = box_support_min(w, c_.m.set.bvh.nodes[i].box) - sa.hi + glm::dot(sb.n, t0_) +
-                      std::min(lo_s_ * nd, s1 * nd);
-  const double err = err_at(s1);
-  return mmin + r * (1.0 - 1e-9) - err >= sb.hi;
+  return flat_nodes_clear(c_.m.set.slabs[i], c_.m.set.bvh.nodes[i].box, sb,
+                          glm::dot(sb.n, t0_) + std::min(lo_s_ * nd, s1 * nd), r, err_at(s1));
+}
+
+bool ToiCertificates::nodes_apart(std::uint32_t i, std::uint32_t j, double s1) const {
+  if (!on()) return false;
+  return exact::nodes_apart(c_.m.set.slabs[i], c_.m.set.bvh.nodes[i].box, c_.s.set.slabs[j], c_.s.set.bvh.nodes[j].box,
+                            t0_, d_, lo_s_, s1, err_at(s1));
 }
 
 bool ToiCertificates::leaves_apart(std::uint32_t i, std::uint32_t j, double s1) const {

@@ -44,6 +44,47 @@ inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm:
   return outside(fb.n, fb.en, b[0] + q, a, t) && outside(fa.n, fa.en, a[0] + t, b, q);
 }
 
+// Mover node (slab sa, rest box ma) translated by t + s d for s in [s0, s1] (classify: d = 0)
+// and static node (slab sb, world box sb_box) with no common point at any of those poses: the
+// mover node's box lies strictly beyond the static node's slab (above its top or below its
+// bottom, by more than `err` of rounding margin), or the static node's box strictly beyond the
+// mover node's slab. No pair of the two touches, so none matters to any rule (not even
+// Contact). A slab that is not flat skips its side's test.
+inline bool nodes_apart(const NodeSlab& sa, const Box& ma, const NodeSlab& sb, const Box& sb_box, const glm::dvec3& t,
+                        const glm::dvec3& d, double s0, double s1, double err) {
+  if (sb.dev < NodeSlab::kNotFlat) {
+    const double nt = glm::dot(sb.n, t), nd = glm::dot(sb.n, d);
+    const double lo = nt + std::min(s0 * nd, s1 * nd), hi = nt + std::max(s0 * nd, s1 * nd);
+    if (box_support_min(sb.n, ma) + lo - err > sb.hi || box_support_max(sb.n, ma) + hi + err < sb.lo) return true;
+  }
+  if (sa.dev < NodeSlab::kNotFlat) {
+    const double nt = glm::dot(sa.n, t), nd = glm::dot(sa.n, d);
+    const double lo = nt + std::min(s0 * nd, s1 * nd), hi = nt + std::max(s0 * nd, s1 * nd);
+    if (box_support_min(sa.n, sb_box) - hi - err > sa.hi || box_support_max(sa.n, sb_box) - lo + err < sa.lo)
+      return true;
+  }
+  return false;
+}
+
+// The flat-node cull at one pose (classify, and time of impact's swept form): mover node i
+// (slab sa, rest box `box`) translated by t against static node j (slab sb, world
+// coordinates), with the static part's allowance r > 0. True when their unit normals are
+// within 0.1 of opposite and every point of the mover node lies on the outer side of the
+// static slab, short of its top by at most r (1 - 1e-9), with `err` of rounding margin:
+// moved by y = r sign(n) (max-norm r) the mover node is weakly separated from the static node
+// by the plane n . x = hi, so no pair of the two crosses deeper than r, none reaches deeper
+// than r behind the other, and none is coplanar with the same orientation: none is
+// penetration evidence. `shift_lo` is the least of n . (translation) over the poses covered.
+inline bool flat_nodes_clear(const NodeSlab& sa, const Box& box, const NodeSlab& sb, double shift_lo, double r,
+                             double err) {
+  if (!(sa.dev < NodeSlab::kNotFlat) || !(sb.dev < NodeSlab::kNotFlat) || !(r > 0.0)) return false;
+  const glm::dvec3 w = sb.n + sa.n;
+  if (!(glm::length(w) < NodeSlab::kNotFlat)) return false;
+  // The mover node's least n . x: n . x = w . x - sa.n . x >= min over its box of w . x - sa.hi.
+  const double mmin = box_support_min(w, box) - sa.hi + shift_lo;
+  return mmin + r * (1.0 - 1e-9) - err >= sb.hi;
+}
+
 // Time of impact's certificates for one query (t0 + s d, s in [lo_s, hi_s]); s1 is the end of
 // the interval still open (the best bound so far). All false when the static set's
 // certificates are off.
@@ -60,6 +101,8 @@ class ToiCertificates {
   // static node by the plane n . x = hi: no pair of the two crosses deeper than r, and none is
   // coplanar with the same orientation (their normals point apart): none is a candidate.
   bool nodes_clear(std::uint32_t mover_node, std::uint32_t static_node, double s1) const;
+  // Any two nodes with no common point over [lo_s, s1] (nodes_apart above): no pair touches.
+  bool nodes_apart(std::uint32_t mover_node, std::uint32_t static_node, double s1) const;
   // Leaf nodes: a flat leaf's slab with the other leaf's vertices strictly outside it over
   // [lo_s, s1] (either side's slab): no pair of the two touches.
   bool leaves_apart(std::uint32_t mover_leaf, std::uint32_t static_leaf, double s1) const;

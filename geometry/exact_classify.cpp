@@ -106,9 +106,23 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   };
   // Node pairs: none for a part that is done; else the mover node must reach the plane, and
   // the static node (padded world box) must not be strictly short of the mover's extreme.
+  const double cull_err = 1e-13 * (m.scale + max_abs(t) + s.scale);
   auto skip = [&](std::uint32_t i, std::uint32_t j) {
+    if (s.certificates &&
+        nodes_apart(m.set.slabs[i], m.set.bvh.nodes[i].box, s.set.slabs[j], s.set.bvh.nodes[j].box, t,
+                    glm::dvec3(0.0), 0.0, 0.0, cull_err))
+      return true;
     const std::uint32_t p = s.node_part[j];
-    if (p == ExactStatic::Impl::kMixed || !sep[p]) return false;
+    if (p == ExactStatic::Impl::kMixed) return false;
+    if (!sep[p]) {
+      // Once the part (one shell each) has touched, a flat mover node facing a flat static
+      // node from outside, within the part's allowance, holds no penetration evidence (the
+      // node form of the pair certificate below; exact_certificates.h).
+      if (!s.certificates || !touched[p] || m.shells.size() > 1 || s.parts[p].shell_count > 1) return false;
+      const NodeSlab& sb = s.set.slabs[j];
+      return flat_nodes_clear(m.set.slabs[i], m.set.bvh.nodes[i].box, sb, glm::dot(sb.n, t), s.parts[p].allowance,
+                              cull_err);
+    }
     if (done[p] || all_sep_done || !mover_reaches(m.set.bvh.nodes[i].box, p)) return true;
     const int k = sep_axis[p];
     const Box& sb = s.set.bvh.nodes[j].box;
@@ -229,18 +243,24 @@ bool candidates_penetrate(const ExactMover::Impl& m, const glm::dvec3& t, const 
 }  // namespace
 }  // namespace exact
 
-Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
-  const ExactStatic::Impl& s = scene.impl();
-  const std::uint64_t id = mover.impl().id;
+namespace exact {
+
+Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s) {
   for (const ExactStatic::Impl::Memo& e : s.memo)
-    if (e.mover == id && e.generation == s.generation && e.t == t) {
+    if (e.mover == m.id && e.generation == s.generation && e.t == t) {
       if (e.witness.set) s.witness = e.witness;
       return e.relation;
     }
-  const Relation r = exact::classify_impl(mover.impl(), t, s);
-  s.memo[s.memo_next++ % 8] = {id, s.generation, t, r,
-                               s.witness.is(id, s.generation, t) ? s.witness : ExactStatic::Impl::Witness{}};
+  const Relation r = classify_impl(m, t, s);
+  s.memo[s.memo_next++ % 8] = {m.id, s.generation, t, r,
+                               s.witness.is(m.id, s.generation, t) ? s.witness : ExactStatic::Impl::Witness{}};
   return r;
+}
+
+}  // namespace exact
+
+Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
+  return exact::classify_memo(mover.impl(), t, scene.impl());
 }
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,

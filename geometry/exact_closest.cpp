@@ -316,7 +316,7 @@ ClosestPoints closest_impl(const ExactMover& mover, const glm::dvec3& t, const E
       for (int k = 0; k < 3; ++k) a[k] = m.set.a(mt, k);
       if (out.distance < 1e-6 * (1.0 + m.scale + s.scale) && pair_state(a, t, b, q).touch) out.distance = 0;
     }
-  } else if ((known ? *known : classify_impl(m, t, s)) != Relation::Separate) {
+  } else if ((known ? *known : classify_memo(m, t, s)) != Relation::Separate) {
     out.distance = 0;
   }
   return out;

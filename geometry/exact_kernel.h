@@ -546,6 +546,9 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
 // only: when set, the query sees that static part alone (as if the others were ignored).
 Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
                        std::size_t only = static_cast<std::size_t>(-1));
+// classify_impl of the whole set through the static set's memo of its last answers (the drag
+// asks the same pose again within a step: a slide's leg end, then a time of impact from it).
+Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s);
 // Calls leaf(mover_tri) for every mover triangle whose box, mapped to world by mover_box,
 // overlaps box b; leaf returns true to stop.
 template <class MB, class F>

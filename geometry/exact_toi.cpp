@@ -204,6 +204,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     const Bvh::Node& nb = B.nodes[it.j];
     if (apart_node(it.j)) continue;
     if (cert.nodes_clear(it.i, it.j, std::min(hi_s, best_sup))) continue;
+    if (cert.nodes_apart(it.i, it.j, std::min(hi_s, best_sup))) continue;
     if (na.count && nb.count) {
       unsigned mmask = 0, umask = 0;
       if (cert.on()) {

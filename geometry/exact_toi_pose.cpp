@@ -75,7 +75,7 @@ glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, con
     hi[i] = iv.second;
     nearest_double_q(x, r[i]);
   }
-  rel = classify_impl(m, r, s);
+  rel = classify_memo(m, r, s);
   if (rel == Relation::Contact) return r;
   for (int mask = 0; mask < 8; ++mask) {
     glm::dvec3 c;
@@ -85,7 +85,7 @@ glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, con
       if (c[i] != r[i]) differs = true;
     }
     if (!differs) continue;
-    if (classify_impl(m, c, s) == Relation::Contact) {
+    if (classify_memo(m, c, s) == Relation::Contact) {
       rel = Relation::Contact;
       return c;
     }
@@ -101,14 +101,14 @@ glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, con
     const double step = std::ldexp(unit, k);
     if (step > max_back) break;
     const glm::dvec3 c = r + (step / away_len) * away;
-    const Relation cr = classify_impl(m, c, s);
+    const Relation cr = classify_memo(m, c, s);
     if (cr != Relation::Penetrating) {
       rel = cr;
       return c;
     }
   }
   if (fallback) {
-    rel = classify_impl(m, *fallback, s);
+    rel = classify_memo(m, *fallback, s);
     return *fallback;
   }
   return r;  // could not leave penetration (the start pose itself penetrates)

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "drag_harness.h"
+#include "geometry/builtin_scenes.h"
 #include "geometry/builtin_turned.h"
 #include "geometry/exact_reference.h"
 #include "geometry/sanitizer.h"
@@ -102,3 +103,48 @@ std::vector<Case> turned_cases() {
   return v;
 }
 INSTANTIATE_TEST_SUITE_P(Fits, TurnedFitDrag, ::testing::ValuesIn(turned_cases()), name_of);
+
+// A part slid across a float-authored tilted face seen at a grazing angle (builtin:turned-
+// assembly's default camera: pin 2 from its block across block 3, the latency benchmark's drag)
+// stays where the plane move puts it, under the cursor: a deepening slide held by the movement
+// surface alone would skate it along that face, away from the viewer (it used to, ~14 px a
+// step, with the grab point up to the slide allowance off the cursor).
+TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
+  Scene s = make_builtin_scene("turned-assembly");
+  TurnedFitInfo info;
+  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
+  const glm::dmat3 R = info.rotation;
+  const Camera cam = s.cameras.front();
+  const glm::dvec2 press = pixel_of(cam, kVp, R * glm::dvec3(0.125, 0.056, 0.0));  // pin 2's head top
+  const glm::dvec2 goal = pixel_of(cam, kVp, R * glm::dvec3(0.2, 0.056, 0.0));     // over block 3's hole
+  const int between = kAddressSanitizer ? 10 : 40;
+  const DragRun run = drag(s, "pin-2", cam, kVp, {press, goal}, "ofs", between);
+  const std::size_t pin = s.part_index("pin-2");
+  // The parts it can reach on this path (the reference's cost grows with their size).
+  std::vector<std::size_t> others;
+  for (const char* n : {"floor", "block-2", "block-3", "pin-3"}) others.push_back(s.part_index(n));
+  const double eps = default_tolerance(s);
+  const glm::dvec3 up = R * glm::dvec3(0, 1, 0);  // the blocks' tops face this way
+  int on_top = 0, snapped = 0, deepened = 0;
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    const DragStep& st = run.steps[i];
+    ASSERT_NE(reference_classify(s, pin, s.parts[pin].translation + st.translation, others, eps),
+              Relation::Penetrating)
+        << "step " << i;
+    const auto plane = st.surface_face ? face_plane(s, *st.surface_face) : std::nullopt;
+    if (st.mode != StepMode::Surface || !plane || glm::dot(plane->normal, up) < 0.99) continue;
+    // On a block's top: no deepening along it (one may drop the pin off the top's far edge into
+    // the gap between the blocks: that slide ends held by more than the top); after the paper's plane move and snap,
+    // the grab point on the cursor (the cursor's pixel centre, within rounding). (A plane move
+    // that crosses a neighbouring facet by its float32 rounding is an approach slide instead.)
+    ++on_top;
+    deepened += st.moves.find("deepen") != std::string::npos;
+    if (st.moves != "plane snap") continue;
+    ++snapped;
+    const glm::dvec2 at = pixel_of(cam, kVp, run.grab + st.translation);
+    EXPECT_LE(glm::length(at - (st.pixel + glm::dvec2(0.5))), 1.0) << "step " << i;
+  }
+  EXPECT_GE(snapped, on_top / 2);
+  EXPECT_LE(deepened, 1 + on_top / 20) << "deepening slides on the tops (each a skate of ~14 px)";
+  EXPECT_GE(on_top, int(run.steps.size()) / 2) << "most steps slide on the blocks' tops";
+}

@@ -119,6 +119,40 @@ TEST(PairCertificates, ExactGridDataAtZeroToleranceAgreesWithoutThem) {
   compare(u, glm::dvec3(0, -1, 0), 0.02, kPoses, 17u);
 }
 
+TEST(PairCertificates, TurnedAssemblyPinAmongItsNeighboursAgreesWithoutThem) {
+  // Several parts (blocks, pins, the floor): the node culls of parts touched and not.
+  TurnedFitInfo info;
+  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
+  Queries u = setup(make_builtin_scene("turned-assembly"), "pin-2");
+  compare(u, info.rotation * glm::dvec3(0, -1, 0), 0.03, kPoses, 19u);
+}
+
+// A pin resting on a tilted float32 face: a classify of that pose visits far fewer triangle
+// pairs with the certificates (the node pairs that cannot touch, by a flat node's slab, and
+// the flat node pairs facing each other within the allowance once the part is touched) than
+// without, and gives the same answer.
+TEST(PairCertificates, NodeCullsDropMostPairsOfAPinRestingOnATiltedFace) {
+  TurnedFitInfo info;
+  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
+  Queries u = setup(make_builtin_scene("turned-assembly"), "pin-2");
+  const glm::dvec3 down = info.rotation * glm::dvec3(0, -1, 0);
+  const glm::dvec3 rest = u.scene.parts[u.part].translation;
+  // Lifted off, then down onto block 2's top (it stands on it as built).
+  const Impact land = time_of_impact(*u.mover, rest - 0.002 * down, down, 0.0, 0.01, *u.without,
+                                     ImpactUntil::FirstPenetration);
+  ASSERT_TRUE(land.hit);
+  u = setup(make_builtin_scene("turned-assembly"), "pin-2");  // fresh memos
+  ExactStats a = exact_stats();
+  const Relation with = classify(*u.mover, land.translation, *u.with);
+  const std::uint64_t pairs_with = (exact_stats() - a).pairs;
+  a = exact_stats();
+  const Relation without = classify(*u.mover, land.translation, *u.without);
+  const std::uint64_t pairs_without = (exact_stats() - a).pairs;
+  EXPECT_EQ(with, Relation::Contact);
+  EXPECT_EQ(without, Relation::Contact);
+  EXPECT_LT(pairs_with, pairs_without / 2) << pairs_with << " of " << pairs_without;
+}
+
 TEST(FacesNear, ReturnsEveryFaceWhoseBoxMeetsTheQuery) {
   const Scene s = make_builtin_scene("turned-assembly");
   std::vector<std::size_t> all;

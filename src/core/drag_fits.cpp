@@ -24,7 +24,8 @@ double DragSession::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
 // nearer the cursor. Deepen: on along the ray from a pose the snap left blocked, accepted
 // when it gets kDeepenGainPx deeper and ends blocked again (not in free space): came to rest
 // in a pocket (converged), ran in a channel (two or more independent contacts: a shaft in its
-// hole), or went three times that deep. The bolt drops in; a part on a floor does not skate.
+// hole), or went three times that deep along something other than the surface it moves on. The
+// bolt drops in; a part on a floor (or on a face seen at a grazing angle) does not skate.
 std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                                     SlideKind kind, bool* pinned,
                                                     const std::vector<glm::dvec3>& supports,
@@ -54,8 +55,14 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
     const double w1 = glm::length(ray_offset(ray, grab_point(r.translation)));
     accept = r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
   } else {
+    // supports: the movement surface's normal. A slide held by that surface alone goes along
+    // it, away from the viewer: a skate (a face seen at a grazing angle gains depth fast), not
+    // a deepening; the plane move already put the part where the cursor shows it.
+    bool skate = !supports.empty() && !r.normals.empty();
+    for (const auto& n : r.normals) skate = skate && glm::dot(n, supports.front()) > 0.96;
     const double min_gain = kDeepenGainPx * pixel;
-    accept = !r.reached_goal && gain > min_gain && (r.converged || r.constraints >= 2 || gain > 3.0 * min_gain);
+    accept = !r.reached_goal && gain > min_gain &&
+             (r.converged || r.constraints >= 2 || (gain > 3.0 * min_gain && !skate));
   }
   if (!accept) return std::nullopt;
   if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());

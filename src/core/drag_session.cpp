@@ -387,8 +387,12 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     }
     return r;
   };
+  // The movement surface's normal: a deepening that slides only on it is a skate.
+  std::vector<glm::dvec3> surface_normal;
+  if (step.surface_face)
+    if (auto plane = face_plane(scene_, *step.surface_face)) surface_normal.push_back(plane->normal);
   auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr) {
-    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned);
+    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned, surface_normal);
   };
   // After a move that rests on something: a snap blocked short of a fit (a shaft over its
   // hole, off-axis by a pixel) slides on; resting on the plain (unchamfered) mouth of a round
