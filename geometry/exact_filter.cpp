@@ -318,5 +318,46 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   return true;
 }
 
+int eroded_cross_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
+                      const TriFilter& fb, const glm::dvec3& q, double r) {
+  if (!fa.ok || !fb.ok || !in_range(t) || !in_range(q) || !(r >= 0.0) || !(r <= kBig)) return 2;
+  const V D = t - q;
+  const V da[3] = {V(0.0), a[1] - a[0], a[2] - a[0]};
+  const V db[3] = {V(0.0), b[1] - b[0], b[2] - b[0]};
+  V x0, ex0;
+  diff_plus(a[0], b[0], D, x0, ex0);
+  // One axis c (componentwise error ec against the exact axis): 0 when a gap is certainly not
+  // deeper than the erosion r |c|_1 (of the exact axis), 1 when both certainly are, 2 unsure.
+  auto axis = [&](const V& c, const V& ec) {
+    double g1, e1, g2, e2;
+    axis_gap_values(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
+    const double w = r * (std::abs(c.x) + std::abs(c.y) + std::abs(c.z));
+    const double ew = (r * (ec.x + ec.y + ec.z) + 4.01 * kU * w) * kInflate + kEta;
+    if (!std::isfinite(g1 + g2 + e1 + e2 + w + ew)) return 2;
+    if (g1 + e1 <= w - ew || g2 + e2 <= w - ew) return 0;
+    return g1 - e1 > w + ew && g2 - e2 > w + ew ? 1 : 2;
+  };
+  bool unsure = false;
+  for (const TriFilter* f : {&fa, &fb}) {
+    const int k = axis(f->n, V(f->en));
+    if (k == 0) return 0;
+    unsure = unsure || k == 2;
+  }
+  const V ea[3] = {da[1], a[2] - a[1], -da[2]};
+  const V eb[3] = {db[1], b[2] - b[1], -db[2]};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      bool z;
+      V ec;
+      const V c = cross_ebv(ea[i], eb[j], ec, z);
+      if (z) continue;  // exactly parallel edges: no axis
+      // (An axis whose exact value is zero has gaps of zero: never 0 or 1 above.)
+      const int k = axis(c, ec);
+      if (k == 0) return 0;
+      unsure = unsure || k == 2;
+    }
+  return unsure ? 2 : 1;
+}
+
 }  // namespace exact
 }  // namespace ofs

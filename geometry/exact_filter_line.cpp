@@ -15,8 +15,10 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
                     const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
                     double& lo_sup, double cut_above, double cut_at_or_above, LineMode mode,
-                    bool closed_both, Frac* exact_lo) {
+                    bool closed_both, Frac* exact_lo, double erosion) {
   touch = false;
+  if (erosion > 0.0) exact_lo = nullptr;  // (its exact fractions carry no erosion term)
+  if (!(erosion >= 0.0 && erosion <= kBig)) return false;
   if (exact_lo) exact_lo->nn = 0;
   const bool pen_mode = mode == LineMode::Penetration;
   if (!fa.ok || !fb.ok || !in_range(t0) || !in_range(q) || !in_range(d)) return false;
@@ -88,6 +90,16 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
       g1 = p1, e1 = q1, g2 = p2, e2 = q2;
     } else {
       axis_gap_values(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
+    }
+    // Penetration mode with an erosion radius: the open set's gaps less r |c|_1 (the exact
+    // axis's; c = sign e_k for an exact axis).
+    if (pen_mode && open_axis && erosion > 0.0) {
+      const double l1 = exact_axis >= 0 ? 1.0 : std::abs(c.x) + std::abs(c.y) + std::abs(c.z);
+      const double w = erosion * l1;
+      const double ew = exact_axis >= 0 ? 0.0 : erosion * (ec.x + ec.y + ec.z) + 4.01 * kU * w;
+      g1 -= w, g2 -= w;
+      e1 = (e1 + ew + 2.01 * kU * std::abs(g1)) * kInflate + kEta;
+      e2 = (e2 + ew + 2.01 * kU * std::abs(g2)) * kInflate + kEta;
     }
     // k = c.d
     const double kv = glm::dot(c, d);

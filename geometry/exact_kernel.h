@@ -320,6 +320,13 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
                      bool need_behind, PairState& st, int skip_coplanar = -1);
 
+// For a pair whose interiors cross (non-parallel planes, as pair_state_fast certified), whether
+// they cross deeper than r > 0 (every one of pair_state's axes has both gaps > r |n|_1): 1 yes,
+// 0 no, 2 undecided, by the double filter alone (exact_filter.cpp). Resting contacts of float32
+// data cross by their rounding, well within the tolerance: most are decided here.
+int eroded_cross_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
+                      const TriFilter& fb, const glm::dvec3& q, double r);
+
 // The pair's state at erosion radius r: the double filter first (it decides r = 0; a pair it
 // finds not penetrating at r = 0 is not penetrating at any r >= 0), then pair_state with r for
 // undecided pairs and for penetration evidence that r may remove.
@@ -329,7 +336,15 @@ inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const
   PairState st;
   if (!pair_state_fast(a, fa, t, b, fb, q, need_behind, st, skip_coplanar))
     return pair_state(a, t, b, q, skip_coplanar, r);
-  if (r > 0 && (st.cross || st.coplanar_overlap || st.mover_behind || st.static_behind))
+  if (r > 0 && st.cross) {
+    // Crossing at r = 0 (every gap positive): the state at r is the touch and whether every gap
+    // exceeds the erosion.
+    const int deeper = eroded_cross_fast(a, fa, t, b, fb, q, r);
+    if (deeper == 2) return pair_state(a, t, b, q, skip_coplanar, r);
+    st.cross = deeper == 1;
+    return st;
+  }
+  if (r > 0 && (st.coplanar_overlap || st.mover_behind || st.static_behind))
     return pair_state(a, t, b, q, skip_coplanar, r);
   return st;
 }
@@ -365,6 +380,7 @@ enum class LineMode { Touch, Penetration };
 // pair_line): `touch` then reports pen (certain) and [lo_inf, lo_sup] encloses pen_s. Pairs
 // that can only touch (coplanar opposite faces, grazing contacts, open parts' parallel faces)
 // are decided here as not penetrating.
+// erosion > 0 (Penetration mode): pair_line's pen and pen_s at that erosion radius (no exact_lo).
 // exact_lo (optional): when the result is a candidate and its lower end is certainly set by
 // one axis-aligned face normal, that end exactly (((a_k + t0_k) - (b_k + q_k)) / |d_k| up to
 // sign); else nn = 0. Lets the caller compare exact ties without exact arithmetic.
@@ -373,7 +389,7 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
                     const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
                     double& lo_sup, double cut_above = HUGE_VAL,
                     double cut_at_or_above = HUGE_VAL, LineMode mode = LineMode::Touch,
-                    bool closed_both = false, Frac* exact_lo = nullptr);
+                    bool closed_both = false, Frac* exact_lo = nullptr, double erosion = 0.0);
 
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {

@@ -129,24 +129,30 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     // The filter decides the pair's touch lo (FirstTouch) or its penetration start (a pair
     // that can only touch is no candidate); "touch" below is the candidate flag of the mode.
     const LineMode mode = until == ImpactUntil::FirstTouch ? LineMode::Touch : LineMode::Penetration;
-    // The pair's allowance (erosion radius) for penetration; the filter decides r = 0 only.
+    // The pair's allowance (erosion radius) for penetration.
     const double r = mode == LineMode::Penetration ? c.r(ut) : 0.0;
     Frac frac;
     if (r > 0) {
-      // Not penetrating at r = 0 (decided by the filter or a start certificate): nor deeper
-      // than r. Otherwise: where the crossing deeper than r starts.
-      // (The r = 0 entry is a lower bound of the eroded one: the filter's cut above best_sup
-      // holds for both.)
-      if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch,
-                         li, ls, best_sup, HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
-          !touch)
-        return;
-      if (pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut), r)) return;
-      const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false,
-                                    kLineAll, r);
-      if (!pl.pen) return;
-      v = pl.pen_s.iv;
+      // Where the crossing deeper than r starts: the filter with the erosion first (float32
+      // resting contacts cross by ulps, well within r); else not penetrating at r = 0 (the
+      // filter, or a start certificate) means not deeper than r either; else exactly.
+      // (The filter's cut above best_sup holds for the eroded start too: it is no earlier.)
       frac = Frac();
+      if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls,
+                         best_sup, HUGE_VAL, mode, c.closed_both(ut), nullptr, r)) {
+        if (!touch) return;
+        v = IA(li, ls);
+      } else {
+        if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls,
+                           best_sup, HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
+            !touch)
+          return;
+        if (pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut), r)) return;
+        const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false,
+                                      kLineAll, r);
+        if (!pl.pen) return;
+        v = pl.pen_s.iv;
+      }
     } else if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut),
                               touch, li, ls, best_sup, cut_ties, mode, c.closed_both(ut), &frac)) {
       if (!touch) return;

@@ -402,8 +402,12 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
   };
   if (!penetrating && step.mode == StepMode::Surface) {
+    ExactStats D0 = exact_stats();
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped, step.moves += " snap";
+    ExactStats D1 = exact_stats();
     settle(t2);
+    ExactStats D2 = exact_stats();
+    if (getenv("OFS_DBG")) fprintf(stderr, "  snap c%llu t%llu p%llu s%llu | settle c%llu t%llu p%llu s%llu\n", (unsigned long long)(D1-D0).classify, (unsigned long long)(D1-D0).toi, (unsigned long long)(D1-D0).pairs, (unsigned long long)(D1-D0).slow_pairs, (unsigned long long)(D2-D1).classify, (unsigned long long)(D2-D1).toi, (unsigned long long)(D2-D1).pairs, (unsigned long long)(D2-D1).slow_pairs);
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
