@@ -144,7 +144,10 @@ TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
     const glm::dvec2 at = pixel_of(cam, kVp, run.grab + st.translation);
     EXPECT_LE(glm::length(at - (st.pixel + glm::dvec2(0.5))), 1.0) << "step " << i;
   }
-  EXPECT_GE(snapped, on_top / 2);
+  // The tops' facets miss each other's planes by their float32 rounding (a few tolerances):
+  // a plane move across them is lifted off and set down (DragSession::lift_off_facets), not
+  // blocked into the guidance or a pop (it was, in 30 of 120 steps: ~20 ms each).
+  EXPECT_GE(snapped, on_top * 9 / 10);
   EXPECT_LE(deepened, 1 + on_top / 20) << "deepening slides on the tops (each a skate of ~14 px)";
   EXPECT_GE(on_top, int(run.steps.size()) / 2) << "most steps slide on the blocks' tops";
 }

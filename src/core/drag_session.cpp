@@ -219,6 +219,22 @@ bool DragSession::move_blocked(const glm::dvec3& from, const glm::dvec3& to) con
   return false;
 }
 
+std::optional<glm::dvec3> DragSession::lift_off_facets(const glm::dvec3& from, const glm::dvec3& t,
+                                                       const glm::dvec3& n) const {
+  if (!(tolerance_ > 0.0)) return std::nullopt;
+  const double lift = kLiftTolerances * tolerance_;
+  const glm::dvec3 up = t + lift * n;
+  if (move_blocked(from, up)) return std::nullopt;
+  // Set down along -n: on a facet parallel to the surface (its contact normal within
+  // kOrthogonal of n), within the lift. A rim or a wall met instead (a shaft's edge at a hole's
+  // mouth) is no facet of the surface: the guidance decides.
+  const Impact imp = time_of_impact(*exact_mover_, up, -n, 0.0, 2.0 * lift, *exact_static_,
+                                    ImpactUntil::FirstPenetration);
+  if (!imp.hit || glm::length(glm::cross(imp.normal, n)) > kOrthogonal || glm::dot(imp.normal, n) <= 0.0)
+    return std::nullopt;
+  return imp.translation;
+}
+
 DragStep DragSession::update(glm::dvec2 pixel) {
   const auto t0 = Clock::now();
   check_pixel(pixel);
@@ -373,6 +389,21 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // the slide and the pop stay exact either way). The exact check also looks at poses on the
   // way of a long move: a quick mouse jump does not carry the part through the table.
   bool penetrating = !stuck_ && move_blocked(t_prev, t2);
+  // On a float32 surface the plane move may cross a neighbouring facet by its rounding: lifted
+  // off and set down on the facet under it, it goes on as an unblocked move. A fit at its
+  // position (a shaft at its hole's plain mouth) comes first, as in the blocked move's guidance
+  // below (whose first rule, the pin memo, does not apply to a part that was not pinned here).
+  std::optional<glm::dvec3> fitted;
+  bool fit_tried = false;
+  if (penetrating && step.mode == StepMode::Surface && step.surface_face && tolerance_ > 0.0 &&
+      !(pin_memo_ && pin_memo_->pose == t_prev))
+    if (auto plane = face_plane(scene_, *step.surface_face)) {
+      fitted = fit_into(t_prev, ray);
+      fit_tried = true;
+      const glm::dvec3 n = glm::dot(plane->normal, ray.direction) < 0.0 ? plane->normal : -plane->normal;
+      if (!fitted)
+        if (auto down = lift_off_facets(t_prev, t2, n)) t2 = *down, penetrating = false;
+    }
   tm.check_ms += ms_since(tc);
   // Every accepted slide leaves its contact normals and its motion, from which a channel may
   // be recognised after the step.
@@ -428,7 +459,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       t2 = t_prev;
       step.moves += " pinned";
       pinned_now = true;
-    } else if (auto fitted = fit_into(t_prev, ray)) {
+    } else if (fit_tried ? fitted.has_value() : (fitted = fit_into(t_prev, ray)).has_value()) {
       t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
       step.moves += " fit channel";
     } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {

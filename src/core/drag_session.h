@@ -177,6 +177,12 @@ class DragSession {
   // tuning::kSubstepWidth of the part's width along it is also checked at poses on the way (a
   // quick mouse jump does not carry the part through a table).
   bool move_blocked(const glm::dvec3& from, const glm::dvec3& to) const;
+  // A plane move t from `from` that crosses a neighbouring facet of its float32 surface (the
+  // facets of one CAD face deviate from each other's planes): t lifted off along the plane's
+  // normal n (toward the part) by kLiftTolerances contact tolerances, reached unblocked, and
+  // set down along -n onto a facet parallel to the surface within that lift. Nothing when any
+  // of that fails, or with a zero tolerance (exact data).
+  std::optional<glm::dvec3> lift_off_facets(const glm::dvec3& from, const glm::dvec3& t, const glm::dvec3& n) const;
   std::optional<glm::dvec3> pop_along(const glm::dvec3& t, const Ray& ray) const;
   struct Landing {
     glm::dvec3 translation;

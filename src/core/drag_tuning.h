@@ -39,6 +39,11 @@ inline constexpr int kLandingCandidates = 64;
 // lets a quick mouse jump carry a chair through a table.
 inline constexpr double kSubstepWidth = 0.25;
 inline constexpr int kMoveSubsteps = 16;
+// How far (in contact tolerances) a plane move that crosses a neighbouring facet of its surface
+// is lifted off before its snap sets it down. The facets of one float32 CAD face miss each
+// other's planes by their vertices' rounding times a sliver's aspect (a block's top fanned
+// around its hole: ~5 tolerances); 64 is 15 um in a 0.6 m scene, and the snap takes it back.
+inline constexpr double kLiftTolerances = 64.0;
 // Exact legs of a part stopped at an obstacle sliding on along it (within its surface).
 inline constexpr int kStopLegs = 4;
 // Legs of a keep-clearance part going on along the mouse ray (into a bore, along its facets).
