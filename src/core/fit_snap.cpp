@@ -295,6 +295,22 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     const StaticTri* tri;
     bool close;  // within reach of the part's box
   };
+  constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
+  // An axis needs three static faces within reach running roughly along it (below): when no
+  // seed has them, the wider scan is not made (a ball over a terrain: no walls around it).
+  {
+    bool any = false;
+    const std::vector<std::uint32_t> close = faces_near(t, reach);
+    for (const glm::dvec3& seed : mover_axes_) {
+      int rough = 0;
+      for (std::uint32_t face : close) {
+        const StaticTri& st = static_tri(face);
+        rough += st.ok && near(st.box, mover_box, reach) && std::abs(glm::dot(st.n, seed)) <= kSeed;
+      }
+      any = any || rough >= 3;
+    }
+    if (!any) return out;
+  }
   const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
   const std::vector<std::uint32_t> faces = faces_near(t, grow);
   for (std::uint32_t face : faces) static_tri(face);  // cached first: tris_ stops growing
@@ -303,7 +319,6 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     const StaticTri& st = static_tri(face);
     if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back({&st, near(st.box, mover_box, reach)});
   }
-  constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
   for (const glm::dvec3& seed : mover_axes_) {
     // Refine the axis on the static faces near the part running roughly along its axis: the
     // direction their normals are most orthogonal to (the smallest eigenvector of
