@@ -92,6 +92,7 @@ struct Renderer::Impl {
   void begin_depth_state();
   void end_state();
   ItemDepth read_item_depth(const PixelRect& r, const Viewport& vp);
+  void warm_up(const Scene& scene);
   ItemDepth item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
                       const PixelRect& rect, bool back_faces, std::size_t back_part,
                       const glm::dvec3& back_translation, const std::vector<bool>* include,
@@ -177,6 +178,25 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     glBindVertexArray(0);
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
+  m.warm_up(scene);
+}
+
+// A software rasterizer (llvmpipe) compiles a draw's shaders for its state on first use, some
+// 30 ms: the item passes (front, and back faces in a sub-rectangle) are drawn once here, with
+// the smallest part into a 2x2 image, so that the scene's load pays it and not the first press.
+void Renderer::Impl::warm_up(const Scene& scene) {
+  std::size_t smallest = parts.size();
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (parts[i].index_count > 0 && (smallest == parts.size() || parts[i].index_count < parts[smallest].index_count))
+      smallest = i;
+  if (smallest == parts.size()) return;
+  const Viewport vp{2, 2};
+  const Bounds& b = parts[smallest].rest_bounds;
+  const Camera cam = auto_camera(b.center() + scene.parts[smallest].translation, std::max(b.radius(), 1e-6), vp);
+  std::vector<bool> only(parts.size(), false);
+  only[smallest] = true;
+  item_pass(scene, cam, vp, PixelRect{0, 0, 2, 2}, false, 0, glm::dvec3(0.0), &only);
+  item_pass(scene, cam, vp, PixelRect{0, 0, 1, 1}, true, smallest, scene.parts[smallest].translation, nullptr);
 }
 
 Renderer::~Renderer() {

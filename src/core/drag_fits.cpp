@@ -1,9 +1,6 @@
 // DragSession's tight-fit guidance: guided slides (approach, pull, deepen) with their
 // acceptance rules, and channels (entering one, following the cursor along it).
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include "geometry/exact_stats.h"
 
 #include "src/core/channel.h"
 #include "src/core/drag_session.h"
@@ -36,9 +33,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   const double pixel = pixel_size_at(from, ray);
   SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
   cap.leave_contacts = kind == SlideKind::Approach;
-  ExactStats D0 = exact_stats();
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
-  if (getenv("OFS_DBG")) fprintf(stderr, "    slide kind %d: c%llu t%llu normals %zu conv %d capped %d len %.2fpx\n", int(kind), (unsigned long long)(exact_stats()-D0).classify, (unsigned long long)(exact_stats()-D0).toi, r.normals.size(), r.converged, r.capped, glm::length(r.translation-from)/pixel);
   const double gain = glm::dot(r.translation - from, ray.direction);
   if (pinned) *pinned = r.converged && r.constraints >= 3;
   // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).

@@ -81,14 +81,21 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // The moving part: the dragged one, or the group as one part (translated by the same delta).
   mover_part_ = riders_.empty() ? scene.parts[part] : group_part(scene, part, riders_);
   // The exact structures are built on a second thread while this one renders the static
-  // front image (GL stays on the thread that owns the context); the scene is only read.
-  auto exact_build = std::async(std::launch::async, [this, &scene] {
+  // front image (GL stays on the thread that owns the context); the scene is only read. From
+  // kSerialBuildTriangles static triangles on, both fill the cores for a long time and running
+  // them at once is slower than one after the other (measured, 2 cores, medians of 4: 1M
+  // triangles 535 ms at once, 372 in turn; 100k: 61 ms at once, 105 in turn): the build first.
+  std::size_t static_tris = 0;
+  for (std::size_t i : static_parts_) static_tris += scene.parts[i].triangle_count();
+  const bool serial = static_tris >= kSerialBuildTriangles;
+  auto exact_build = std::async(serial ? std::launch::deferred : std::launch::async, [this, &scene] {
     return std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
   });
+  if (serial) std::tie(exact_static_, exact_mover_) = exact_build.get();
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
   static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
-  std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
+  if (!serial) std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
   exact_static_->set_tolerance(tolerance_);
@@ -433,12 +440,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
   };
   if (!penetrating && step.mode == StepMode::Surface) {
-    ExactStats D0 = exact_stats();
     if (auto snapped = snap_along(t2, ray)) t2 = *snapped, step.moves += " snap";
-    ExactStats D1 = exact_stats();
     settle(t2);
-    ExactStats D2 = exact_stats();
-    if (getenv("OFS_DBG")) fprintf(stderr, "  snap c%llu t%llu p%llu s%llu | settle c%llu t%llu p%llu s%llu\n", (unsigned long long)(D1-D0).classify, (unsigned long long)(D1-D0).toi, (unsigned long long)(D1-D0).pairs, (unsigned long long)(D1-D0).slow_pairs, (unsigned long long)(D2-D1).classify, (unsigned long long)(D2-D1).toi, (unsigned long long)(D2-D1).pairs, (unsigned long long)(D2-D1).slow_pairs);
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.
