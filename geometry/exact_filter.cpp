@@ -255,6 +255,8 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
           cx = true;
         }
       }
+      // Both edges exact (grid data): the gap signs can be had exactly below.
+      const bool ex_edges = qexact && (fa.eexact >> i & 1) && (fb.eexact >> j & 1);
       if (cx) {
         if (c == V(0.0)) continue;  // exactly parallel edges: no axis
         ec = V(0.0);
@@ -262,12 +264,37 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
         c = cross_ebv(ea[i], eb[j], ec, z);
         if (z) continue;  // exactly parallel edges: no axis
         if (sgn(c.x, ec.x) == 2 && sgn(c.y, ec.y) == 2 && sgn(c.z, ec.z) == 2) {
-          undecided = true;  // possibly zero axis
-          continue;
+          // Possibly a zero axis: exact edges tell (each component an exact 2x2 sign).
+          if (!ex_edges) {
+            undecided = true;
+            continue;
+          }
+          if (exact_2x2_sign(ea[i].y, eb[j].z, ea[i].z, eb[j].y) == 0 &&
+              exact_2x2_sign(ea[i].z, eb[j].x, ea[i].x, eb[j].z) == 0 &&
+              exact_2x2_sign(ea[i].x, eb[j].y, ea[i].y, eb[j].x) == 0)
+            continue;  // exactly parallel edges: no axis
         }
       }
       int s1, s2;
       axis_gaps(c, ec, da, db, x0, ex0, s1, s2);
+      if (!cx && ex_edges && (s1 == 2 || s2 == 2)) {
+        // Exact edges, an undecided gap (a contact exactly on this axis): its exact signs, as
+        // below, for the exact axis ea x eb (the rounded c's direction, within its bound ec).
+        const int ks[2] = {i, (i + 2) % 3}, ls[2] = {j, (j + 2) % 3};
+        int mx = -2, mn = 2;
+        for (int k : ks)
+          for (int l : ls) {
+            V x, ex;
+            diff_plus(a[k], b[l], D, x, ex);
+            double v, bnd;
+            dot_vbv(c, ec, x, ex, v, bnd);
+            int sg = sgn(v, bnd);
+            if (sg == 2) sg = exact_cross_dot_sign(ea[i], eb[j], a[k], b[l], t, q);
+            mx = std::max(mx, sg);
+            mn = std::min(mn, sg);
+          }
+        if (mx != 2 && mn != 2) s1 = mx, s2 = -mn;  // (a 2 left: undecided, as before)
+      }
       if (cx && (s1 == 2 || s2 == 2)) {
         // Exact: g1 = max over (k, l) of sign c.(a_k - b_l + t - q), g2 = -min of the same.
         // c is orthogonal to both edges, so an edge's two ends give the same value: the start

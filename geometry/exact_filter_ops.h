@@ -249,6 +249,38 @@ inline int exact_dot_sign(const V& c, const V& p, const V& r, const V& t, const 
   }
   return exact_sum_sign(x, n);
 }
+// Exact sign of (ea x eb) . ((p - r) + (t - q)) for exact double vectors: the cross product's
+// components as expansions (two products each), each sum's as well, then their products. 2
+// when it cannot be done exactly here: more than 64 terms, or a term outside [1e-80, 1e60] in
+// magnitude (a product could then underflow or overflow).
+inline int exact_cross_dot_sign(const V& ea, const V& eb, const V& p, const V& r, const V& t, const V& q) {
+  auto in_range = [](const double* h, int n) {
+    for (int k = 0; k < n; ++k)
+      if (!(std::abs(h[k]) >= 1e-80 && std::abs(h[k]) <= 1e60)) return false;
+    return true;
+  };
+  double x[64];
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    double pr[4], c[4];
+    two_prod(ea[j], eb[k], pr[0], pr[1]);
+    two_prod(-ea[k], eb[j], pr[2], pr[3]);
+    const int cl = exact_sum(pr, 4, c);
+    if (cl == 0) continue;
+    const double v[4] = {p[i], -r[i], t[i], -q[i]};
+    double h[4];
+    const int hl = exact_sum(v, 4, h);
+    if (hl == 0) continue;
+    if (!in_range(c, cl) || !in_range(h, hl) || n + 2 * cl * hl > 64) return 2;
+    for (int a = 0; a < cl; ++a)
+      for (int b = 0; b < hl; ++b) {
+        two_prod(c[a], h[b], x[n], x[n + 1]);
+        n += 2;
+      }
+  }
+  return exact_sum_sign(x, n);
+}
 // Exact sign of a * b - c * d.
 inline int exact_2x2_sign(double a, double b, double c, double d) {
   double x[4];

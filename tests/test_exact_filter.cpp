@@ -1,15 +1,18 @@
-// The double filter with an erosion radius (the contact tolerance's per-pair definition: a
-// pair penetrates only when no translation of max-norm r separates it) agrees with the exact
-// path wherever it decides: eroded_cross_fast with pair_state(..., r).cross, and
-// pair_line_fast(..., erosion r) in penetration mode with pair_line(..., r).pen, its enclosure
-// holding the exact start pen_s. The pairs are float32 triangles in general orientations,
-// crossing each other by depths around r (resting contacts of CAD data cross by their
-// rounding): many cases on each side of r, and near it, where the filter must leave the
-// decision to the exact path.
+// The double filter of the exact core agrees with the exact path wherever it decides:
+// - with an erosion radius (the contact tolerance's per-pair definition: a pair penetrates only
+//   when no translation of max-norm r separates it): eroded_cross_fast with
+//   pair_state(..., r).cross, and pair_line_fast(..., erosion r) in penetration mode with
+//   pair_line(..., r).pen, its enclosure holding the exact start pen_s. The pairs are float32
+//   triangles in general orientations crossing each other by depths around r (resting contacts
+//   of CAD data cross by their rounding).
+// - on exact (grid) data in exact contact: pair_state_fast's exact gap signs for edge-edge axes
+//   of exactly represented edges (exact_cross_dot_sign) give pair_state's state; the sign
+//   itself agrees with CGAL's exact arithmetic, zeros included.
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "geometry/exact_filter_ops.h"
 #include "geometry/exact_kernel.h"  // white box: the filter and the exact pair tests (CGAL headers)
 #include "geometry/sanitizer.h"
 
@@ -153,4 +156,72 @@ TEST(ErodedFilter, CornerPokingExactlyRIsNotDeeperThanR) {
   const PairLine ex = pair_line(a, zero, up, -1.0, 1.0, b, zero, false, true, kLinePen, r);
   ASSERT_TRUE(ex.pen);
   EXPECT_EQ(ex.pen_s.exact, Q(0));
+}
+
+// The exact sign of (ea x eb) . (p - r + t - q) on grid values (exact zeros common) and on
+// general doubles, against CGAL's exact rationals.
+TEST(ExactFilter, CrossDotSignAgreesWithExactArithmetic) {
+  std::mt19937 rng(31);
+  std::uniform_int_distribution<int> grid(-2, 2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int zeros = 0, decided = 0;
+  for (int i = 0; i < 20000; ++i) {
+    auto gv = [&] { return glm::dvec3(grid(rng), grid(rng), grid(rng)) * (1.0 / 64.0); };
+    auto fv = [&] { return glm::dvec3(u(rng), u(rng), u(rng)); };
+    const bool on_grid = i % 2 == 0;
+    const glm::dvec3 ea = on_grid ? gv() : fv(), eb = on_grid ? gv() : fv();
+    const glm::dvec3 p = on_grid ? gv() : fv(), r = on_grid ? gv() : fv();
+    const glm::dvec3 t = on_grid ? gv() : 1e-3 * fv(), q = on_grid ? gv() : 1e-3 * fv();
+    const int s = fops::exact_cross_dot_sign(ea, eb, p, r, t, q);
+    if (s == 2) continue;
+    ++decided;
+    Q c[3] = {Q(ea.y) * Q(eb.z) - Q(ea.z) * Q(eb.y), Q(ea.z) * Q(eb.x) - Q(ea.x) * Q(eb.z),
+              Q(ea.x) * Q(eb.y) - Q(ea.y) * Q(eb.x)};
+    Q dot(0);
+    for (int k = 0; k < 3; ++k) dot += c[k] * (Q(p[k]) - Q(r[k]) + Q(t[k]) - Q(q[k]));
+    const int exact = CGAL::sign(dot);
+    ASSERT_EQ(s, exact) << "case " << i;
+    zeros += exact == 0;
+  }
+  EXPECT_GT(decided, 19000);
+  EXPECT_GT(zeros, 500) << "grid values give exact zeros";
+}
+
+// Grid-snapped triangles in exact contact (edges meeting edges on a shared line, corners on
+// faces, a prism's facets against a hole's): wherever the filter decides, it gives the exact
+// state; with the exact edge gaps it decides most of them.
+TEST(ExactFilter, GridContactsAgreeWithTheExactState) {
+  std::mt19937 rng(37);
+  std::uniform_int_distribution<int> grid(-4, 4);
+  auto gv = [&] { return glm::dvec3(grid(rng), grid(rng), grid(rng)) * (1.0 / 128.0); };
+  int decided = 0, touching = 0, n = 0;
+  for (int i = 0; i < kPairs; ++i) {
+    glm::dvec3 a[3] = {gv(), gv(), gv()}, b[3] = {gv(), gv(), gv()};
+    // Share a vertex or an edge line half of the time (exact contacts).
+    if (i % 2 == 0) b[0] = a[0];
+    if (i % 4 == 0) b[1] = a[0] + 2.0 * (a[1] - a[0]);
+    const glm::dvec3 t = gv(), q = t + (i % 3 == 0 ? glm::dvec3(0.0) : gv() * 0.25);
+    if (glm::length(glm::cross(a[1] - a[0], a[2] - a[0])) == 0.0 ||
+        glm::length(glm::cross(b[1] - b[0], b[2] - b[0])) == 0.0)
+      continue;
+    ++n;
+    const TriFilter fa = make_tri_filter(a[0], a[1], a[2]), fb = make_tri_filter(b[0], b[1], b[2]);
+    for (int skip : {-1, 1}) {
+      PairState st;
+      if (!pair_state_fast(a, fa, t, b, fb, q, true, st, skip)) continue;
+      ++decided;
+      const PairState ex = pair_state(a, t, b, q, skip);
+      ASSERT_EQ(st.touch, ex.touch) << "pair " << i << " skip " << skip;
+      touching += st.touch;
+      ASSERT_EQ(st.cross, ex.cross) << "pair " << i;
+      ASSERT_EQ(st.coplanar_overlap, ex.coplanar_overlap) << "pair " << i;
+      ASSERT_EQ(st.mover_behind, ex.mover_behind) << "pair " << i;
+      ASSERT_EQ(st.static_behind, ex.static_behind) << "pair " << i;
+      ASSERT_EQ(st.mover_behind_in_face, ex.mover_behind_in_face) << "pair " << i;
+      ASSERT_EQ(st.static_behind_in_face, ex.static_behind_in_face) << "pair " << i;
+    }
+  }
+  std::printf("grid pairs %d, decided %d of %d, touching %d\n", n, decided, 2 * n, touching);
+  EXPECT_GT(decided, n);  // more than half of the 2n queries
+  EXPECT_GT(touching, decided / 10);
 }
