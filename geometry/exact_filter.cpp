@@ -28,7 +28,7 @@ int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3
     if (on[k] == 0) fk[nf++] = k;
   if (nf == 0) return 2;
   const V D = op - ow;
-  bool all_inside = true;
+  bool all_inside = true, any_undecided = false;
   for (int i = 0; i < 3; ++i) {
     const V e = w[(i + 1) % 3] - w[i];
     V m, em;
@@ -52,9 +52,13 @@ int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3
       dot_vbv(m, em, x, ex, v, b);
       int sg = sgn(v, b);
       if (sg == 2 && mx_ok) sg = exact_dot_sign(mx, p[fk[f]], w[i], op, ow);
+      // An exact edge and an exact normal (grid data): the orientation by expansions.
+      if (sg == 2 && qexact && fw.nx_ok && (fw.eexact >> i & 1))
+        sg = exact_cross_dot_sign(fw.nx, e, p[fk[f]], w[i], op, ow);
       if (sg == 2) {
         all_out = false;
         all_inside = false;
+        any_undecided = true;
         continue;
       }
       if (sg > 0) all_out = false;
@@ -62,7 +66,34 @@ int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3
     }
     if (all_out) return 0;
   }
-  return all_inside ? 1 : 2;
+  if (all_inside) return 1;
+  if (nf < 2 || any_undecided) return 2;
+  // A segment f0 f1 in W's plane that no edge line of W separates: it meets the open triangle
+  // iff its own line splits W's vertices strictly (some on each open side; all on one closed
+  // side would leave the open interior strictly on that side). Orientation of w_j against the
+  // line: n . ((f1 - f0) x (w_j - f0)) = (n x u) . (w_j - f0), u = f1 - f0.
+  const glm::dvec3& f0 = p[fk[0]];
+  const V u = p[fk[1]] - f0;
+  bool u_exact = true;
+  for (int k = 0; k < 3; ++k)
+    if (two_sum_err(p[fk[1]][k], -f0[k], u[k]) != 0.0) u_exact = false;
+  V m, em;
+  bool z;
+  m = cross_ebv(fw.n, u, em, z);
+  em += fw.en * V(std::abs(u.y) + std::abs(u.z), std::abs(u.x) + std::abs(u.z), std::abs(u.x) + std::abs(u.y)) * (1.0 + 4 * kU);
+  bool pos = false, neg = false;
+  for (int j = 0; j < 3; ++j) {
+    V x, ex;
+    diff_plus(w[j], f0, -D, x, ex);
+    double v, b;
+    dot_vbv(m, em, x, ex, v, b);
+    int sg = sgn(v, b);
+    if (sg == 2 && qexact && fw.nx_ok && u_exact) sg = exact_cross_dot_sign(fw.nx, u, w[j], f0, ow, op);
+    if (sg == 2) return 2;
+    pos = pos || sg > 0;
+    neg = neg || sg < 0;
+  }
+  return pos && neg ? 1 : 0;
 }
 
 }  // namespace
@@ -171,6 +202,14 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
   }
   const int g1t = sneg(smin3(sv[0], sv[1], sv[2])), g2t = smax3(sv[0], sv[1], sv[2]);
   if (g1t == -1 || g2t == -1) return true;
+  // Only penetration evidence wanted (skip_coplanar >= 0: the parts are known to touch), and
+  // each triangle weakly on the outer side of the other's plane, touching it, not in it (a
+  // convex shaft's facets against its zero-clearance hole's): no crossing (that needs a strict
+  // straddle), no inner-side touch, no coplanar overlap (neither lies in the other's plane).
+  // Nothing to report; whether they touch is not decided (the caller knows its parts touch).
+  if (skip_coplanar >= 0 && smin3(su[0], su[1], su[2]) == 0 && smax3(su[0], su[1], su[2]) == 1 &&
+      smin3(sv[0], sv[1], sv[2]) == 0 && smax3(sv[0], sv[1], sv[2]) == 1)
+    return true;
 
   // Parallel planes?
   bool parallel;

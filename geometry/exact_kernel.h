@@ -302,7 +302,9 @@ struct PairState {
 // skip_coplanar >= 0: the caller already knows that this pair's parts touch and wants only
 // Penetrating evidence; a coplanar pair then reports nothing (touch = false) unless
 // skip_coplanar == 1 (both parts closed) and the faces have the same orientation (which can
-// overlap with positive area). -1: the full state.
+// overlap with positive area); pair_state_fast also reports nothing (touch = false) for a pair
+// each of whose triangles lies weakly outside the other's plane (touching it, not in it),
+// which can touch but holds no evidence. -1: the full state.
 // r >= 0: the erosion radius (the pair's allowance): `cross` then means the interiors cross
 // deeper than r (x in the interior of P shrunk by the cube [-r, r]^3: every facet gap
 // > r * |n|_1); coplanar_overlap means an in-plane overlap deeper than r (the same on the

@@ -6,8 +6,9 @@
 //   triangles in general orientations crossing each other by depths around r (resting contacts
 //   of CAD data cross by their rounding).
 // - on exact (grid) data in exact contact: pair_state_fast's exact gap signs for edge-edge axes
-//   of exactly represented edges (exact_cross_dot_sign) give pair_state's state; the sign
-//   itself agrees with CGAL's exact arithmetic, zeros included.
+//   of exactly represented edges (exact_cross_dot_sign) give pair_state's state (with
+//   skip_coplanar, its evidence); the sign itself agrees with CGAL's exact arithmetic, zeros
+//   included.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -211,7 +212,9 @@ TEST(ExactFilter, GridContactsAgreeWithTheExactState) {
       if (!pair_state_fast(a, fa, t, b, fb, q, true, st, skip)) continue;
       ++decided;
       const PairState ex = pair_state(a, t, b, q, skip);
-      ASSERT_EQ(st.touch, ex.touch) << "pair " << i << " skip " << skip;
+      // (With skip >= 0 the filter may leave out the touch of a pair without evidence.)
+      if (skip < 0) ASSERT_EQ(st.touch, ex.touch) << "pair " << i;
+      else ASSERT_TRUE(!st.touch || ex.touch) << "pair " << i;
       touching += st.touch;
       ASSERT_EQ(st.cross, ex.cross) << "pair " << i;
       ASSERT_EQ(st.coplanar_overlap, ex.coplanar_overlap) << "pair " << i;
