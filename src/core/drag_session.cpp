@@ -81,21 +81,17 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // The moving part: the dragged one, or the group as one part (translated by the same delta).
   mover_part_ = riders_.empty() ? scene.parts[part] : group_part(scene, part, riders_);
   // The exact structures are built on a second thread while this one renders the static
-  // front image (GL stays on the thread that owns the context); the scene is only read. From
-  // kSerialBuildTriangles static triangles on, both fill the cores for a long time and running
-  // them at once is slower than one after the other (measured, 2 cores, medians of 4: 1M
-  // triangles 535 ms at once, 372 in turn; 100k: 61 ms at once, 105 in turn): the build first.
-  std::size_t static_tris = 0;
-  for (std::size_t i : static_parts_) static_tris += scene.parts[i].triangle_count();
-  const bool serial = static_tris >= kSerialBuildTriangles;
-  auto exact_build = std::async(serial ? std::launch::deferred : std::launch::async, [this, &scene] {
+  // front image (GL stays on the thread that owns the context); the scene is only read.
+  // (Building first and rendering after was tried: at 1M static triangles it is faster in a
+  // fresh process, 372 vs 535 ms, and slower after other large drags, 690 vs 565 ms, where the
+  // build waits on page faults and the kernel's huge-page compaction, which the render overlaps.)
+  auto exact_build = std::async(std::launch::async, [this, &scene] {
     return std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
   });
-  if (serial) std::tie(exact_static_, exact_mover_) = exact_build.get();
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
   static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
-  if (!serial) std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
+  std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
   exact_static_->set_tolerance(tolerance_);

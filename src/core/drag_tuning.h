@@ -1,7 +1,6 @@
 // Tuning constants of the drag (pixels at the grab point's depth unless said otherwise),
 // shared by the step (drag_session.cpp) and the tight-fit guidance (drag_fits.cpp).
 #pragma once
-#include <cstddef>
 
 namespace ofs::tuning {
 
@@ -45,9 +44,6 @@ inline constexpr int kMoveSubsteps = 16;
 // other's planes by their vertices' rounding times a sliver's aspect (a block's top fanned
 // around its hole: ~5 tolerances); 64 is 15 um in a 0.6 m scene, and the snap takes it back.
 inline constexpr double kLiftTolerances = 64.0;
-// Static triangles from which a drag start builds its exact structures before rendering the
-// static front image instead of beside it (DragSession's constructor says why).
-inline constexpr std::size_t kSerialBuildTriangles = 400000;
 // Exact legs of a part stopped at an obstacle sliding on along it (within its surface).
 inline constexpr int kStopLegs = 4;
 // Legs of a keep-clearance part going on along the mouse ray (into a bore, along its facets).
