@@ -1,7 +1,8 @@
 // Cheap certificates that let the exact queries skip triangle pairs which cannot matter (doubles
 // with generous error margins: they change speed, never an answer; DESIGN.md "Pair
-// certificates", tests/test_exact_certificates.cpp): flat-node slabs, triangle planes with the
-// other side's vertices beyond them or within the allowance of them, and classify's clear pairs.
+// certificates", tests/test_exact_certificates.cpp): flat-node slabs (node pairs with no common
+// point, flat nodes facing each other within the allowance), triangle planes with the other
+// side's vertices beyond them or within the allowance of them, and classify's clear pairs.
 // Internal to geometry/exact_*.cpp.
 #pragma once
 #include <cstdint>

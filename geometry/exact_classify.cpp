@@ -104,8 +104,10 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const int k = sep_axis[p];
     return sep_side[p] > 0 ? b.lo[k] == m.box.lo[k] : b.hi[k] == m.box.hi[k];
   };
-  // Node pairs: none for a part that is done; else the mover node must reach the plane, and
-  // the static node (padded world box) must not be strictly short of the mover's extreme.
+  // Node pairs: none with no common point (a flat node's slab with the other node's box
+  // strictly beyond it: no pair touches); for a separated part, none once it is done, else the
+  // mover node must reach the plane and the static node (padded world box) must not be
+  // strictly short of the mover's extreme.
   const double cull_err = 1e-13 * (m.scale + max_abs(t) + s.scale);
   auto skip = [&](std::uint32_t i, std::uint32_t j) {
     if (s.certificates &&
