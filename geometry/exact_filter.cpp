@@ -316,9 +316,11 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
       }
       int s1, s2;
       axis_gaps(c, ec, da, db, x0, ex0, s1, s2);
-      if (!cx && ex_edges && (s1 == 2 || s2 == 2)) {
-        // Exact edges, an undecided gap (a contact exactly on this axis): its exact signs, as
-        // below, for the exact axis ea x eb (the rounded c's direction, within its bound ec).
+      if ((cx || ex_edges) && (s1 == 2 || s2 == 2)) {
+        // Exact: g1 = max over (k, l) of sign c.(a_k - b_l + t - q), g2 = -min of the same.
+        // c is orthogonal to both edges, so an edge's two ends give the same value: the start
+        // of each edge and the vertex off it suffice. c is exact (cx), else the rounded
+        // ea x eb within ec, whose undecided signs the exact product gives (exact edges).
         const int ks[2] = {i, (i + 2) % 3}, ls[2] = {j, (j + 2) % 3};
         int mx = -2, mn = 2;
         for (int k : ks)
@@ -328,29 +330,12 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
             double v, bnd;
             dot_vbv(c, ec, x, ex, v, bnd);
             int sg = sgn(v, bnd);
-            if (sg == 2) sg = exact_cross_dot_sign(ea[i], eb[j], a[k], b[l], t, q);
+            if (sg == 2)
+              sg = cx ? exact_dot_sign(c, a[k], b[l], t, q) : exact_cross_dot_sign(ea[i], eb[j], a[k], b[l], t, q);
             mx = std::max(mx, sg);
             mn = std::min(mn, sg);
           }
-        if (mx != 2 && mn != 2) s1 = mx, s2 = -mn;  // (a 2 left: undecided, as before)
-      }
-      if (cx && (s1 == 2 || s2 == 2)) {
-        // Exact: g1 = max over (k, l) of sign c.(a_k - b_l + t - q), g2 = -min of the same.
-        // c is orthogonal to both edges, so an edge's two ends give the same value: the start
-        // of each edge and the vertex off it suffice.
-        const int ks[2] = {i, (i + 2) % 3}, ls[2] = {j, (j + 2) % 3};
-        int mx = -2, mn = 2;
-        for (int k : ks)
-          for (int l : ls) {
-            V x, ex;
-            diff_plus(a[k], b[l], D, x, ex);
-            int sg = dot_sign(c, 0.0, x, ex);
-            if (sg == 2) sg = exact_dot_sign(c, a[k], b[l], t, q);
-            mx = std::max(mx, sg);
-            mn = std::min(mn, sg);
-          }
-        s1 = mx;
-        s2 = -mn;
+        if (mx != 2) s1 = mx, s2 = -mn;  // (a 2 left: undecided, as before)
       }
       if (s1 == -1 || s2 == -1) {
         st = PairState();

@@ -38,16 +38,18 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   if (pinned) *pinned = r.converged && r.constraints >= 3;
   // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
   if (glm::length(r.translation - from) < 0.25 * pixel) return std::nullopt;
+  // Every contact the slide met lies along one of the supports (within ~15 deg: the facets of
+  // a chamfer, of a float32 face).
+  bool on_support = !r.normals.empty();
+  for (const auto& n : r.normals) {
+    bool along = false;
+    for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;
+    on_support = on_support && along;
+  }
   bool accept = false;
   if (kind == SlideKind::Approach) {
     // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
     // shaft's walls); a part pushed into a single wall pops, as in the paper.
-    bool on_support = !r.normals.empty();
-    for (const auto& n : r.normals) {
-      bool along = false;
-      for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;  // within ~15 deg (facets of a chamfer)
-      on_support = on_support && along;
-    }
     accept = r.constraints >= 2 || on_support;  // a fit, or still sliding on its support
   } else if (kind == SlideKind::Pull) {
     // A chamfer into its hole: a pixel or more nearer the cursor, losing at most half that in depth.
@@ -58,11 +60,9 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
     // supports: the movement surface's normal. A slide held by that surface alone goes along
     // it, away from the viewer: a skate (a face seen at a grazing angle gains depth fast), not
     // a deepening; the plane move already put the part where the cursor shows it.
-    bool skate = !supports.empty() && !r.normals.empty();
-    for (const auto& n : r.normals) skate = skate && glm::dot(n, supports.front()) > 0.96;
     const double min_gain = kDeepenGainPx * pixel;
     accept = !r.reached_goal && gain > min_gain &&
-             (r.converged || r.constraints >= 2 || (gain > 3.0 * min_gain && !skate));
+             (r.converged || r.constraints >= 2 || (gain > 3.0 * min_gain && !on_support));
   }
   if (!accept) return std::nullopt;
   if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());

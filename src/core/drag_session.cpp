@@ -392,21 +392,26 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // the slide and the pop stay exact either way). The exact check also looks at poses on the
   // way of a long move: a quick mouse jump does not carry the part through the table.
   bool penetrating = !stuck_ && move_blocked(t_prev, t2);
+  // The movement surface's exact plane (none in free space).
+  const std::optional<FacePlane> surface_plane =
+      step.surface_face ? face_plane(scene_, *step.surface_face) : std::nullopt;
+  // The fit at the last pose (a shaft at its hole's mouth), looked for once a step at most.
+  std::optional<glm::dvec3> fitted;
+  bool fit_tried = false;
+  auto fit_here = [&]() -> const std::optional<glm::dvec3>& {
+    if (!fit_tried) fitted = fit_into(t_prev, ray), fit_tried = true;
+    return fitted;
+  };
   // On a float32 surface the plane move may cross a neighbouring facet by its rounding: lifted
   // off and set down on the facet under it, it goes on as an unblocked move. A fit at its
   // position (a shaft at its hole's plain mouth) comes first, as in the blocked move's guidance
   // below (whose first rule, the pin memo, does not apply to a part that was not pinned here).
-  std::optional<glm::dvec3> fitted;
-  bool fit_tried = false;
-  if (penetrating && step.mode == StepMode::Surface && step.surface_face && tolerance_ > 0.0 &&
-      !(pin_memo_ && pin_memo_->pose == t_prev))
-    if (auto plane = face_plane(scene_, *step.surface_face)) {
-      fitted = fit_into(t_prev, ray);
-      fit_tried = true;
-      const glm::dvec3 n = glm::dot(plane->normal, ray.direction) < 0.0 ? plane->normal : -plane->normal;
-      if (!fitted)
-        if (auto down = lift_off_facets(t_prev, t2, n)) t2 = *down, penetrating = false;
-    }
+  if (penetrating && step.mode == StepMode::Surface && surface_plane && tolerance_ > 0.0 &&
+      !(pin_memo_ && pin_memo_->pose == t_prev) && !fit_here()) {
+    const glm::dvec3& sn = surface_plane->normal;
+    if (auto down = lift_off_facets(t_prev, t2, glm::dot(sn, ray.direction) < 0.0 ? sn : -sn))
+      t2 = *down, penetrating = false;
+  }
   tm.check_ms += ms_since(tc);
   // Every accepted slide leaves its contact normals and its motion, from which a channel may
   // be recognised after the step.
@@ -423,8 +428,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   };
   // The movement surface's normal: a deepening that slides only on it is a skate.
   std::vector<glm::dvec3> surface_normal;
-  if (step.surface_face)
-    if (auto plane = face_plane(scene_, *step.surface_face)) surface_normal.push_back(plane->normal);
+  if (surface_plane) surface_normal.push_back(surface_plane->normal);
   auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr) {
     return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned, surface_normal);
   };
@@ -445,9 +449,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     // The approach may slide along the surface the part was on, or the one the raster chose
     // for this step (a chamfer leading into a hole), but a wall in the way means a pop.
     std::vector<glm::dvec3> supports;
-    for (auto f : {prev_face, step.surface_face})
-      if (f)
-        if (auto plane = face_plane(scene_, *f)) supports.push_back(plane->normal);
+    if (prev_face)
+      if (auto plane = face_plane(scene_, *prev_face)) supports.push_back(plane->normal);
+    if (surface_plane) supports.push_back(surface_plane->normal);
     const bool held = glm::length(ray_offset(ray, grab_point(t_prev))) <= kBreakawayPx * pixel_size_at(t_prev, ray);
     const glm::dvec3 push = t2 - t_prev;
     // Pinned last step at this very pose and pushed the same way again (within 15 degrees):
@@ -458,7 +462,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       t2 = t_prev;
       step.moves += " pinned";
       pinned_now = true;
-    } else if (fit_tried ? fitted.has_value() : (fitted = fit_into(t_prev, ray)).has_value()) {
+    } else if (fit_here()) {
       t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
       step.moves += " fit channel";
     } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
