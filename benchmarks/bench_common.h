@@ -290,9 +290,10 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
     for (int k = 1; k <= between + 1; ++k) {
       const glm::dvec2 p = glm::round(path[i - 1] + (path[i] - path[i - 1]) * (double(k) / (between + 1)));
       r.steps.push_back(s->update(p));
-      // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves): which steps cost.
+      // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves, the translation since
+      // the press, in full): which steps cost, and whether a change kept every step's pose.
       if (env_int("OFS_BENCH_TRACE", 0))
-        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  classify %llu toi %llu pairs %llu slow %llu  [%s]\n",
+        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  classify %llu toi %llu pairs %llu slow %llu  [%s]  t %.17g %.17g %.17g\n",
                      r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.back_render_ms,
                      r.steps.back().timings.surface_ms, r.steps.back().timings.move_ms,
                      r.steps.back().timings.check_ms, r.steps.back().timings.clearance_ms,
@@ -300,7 +301,8 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
                      r.steps.back().clearance ? r.steps.back().clearance->distance : -1.0,
                      (unsigned long long)r.steps.back().queries.classify,
                      (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
-                     (unsigned long long)r.steps.back().queries.slow_pairs, r.steps.back().moves.c_str());
+                     (unsigned long long)r.steps.back().queries.slow_pairs, r.steps.back().moves.c_str(),
+                     r.steps.back().translation.x, r.steps.back().translation.y, r.steps.back().translation.z);
     }
   r.final_translation = s->part_translation();
   if (env_int("OFS_BENCH_TRACE", 0)) {

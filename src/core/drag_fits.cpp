@@ -29,10 +29,20 @@ double DragSession::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
 std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                                     SlideKind kind, bool* pinned,
                                                     const std::vector<glm::dvec3>& supports,
-                                                    std::vector<glm::dvec3>* met) const {
+                                                    std::vector<glm::dvec3>* met,
+                                                    const std::vector<glm::dvec3>& known_contacts) const {
   const double pixel = pixel_size_at(from, ray);
+  if (pinned) *pinned = false;
+  // Slides that could not be accepted are not run. No leg takes the part further from the goal
+  // (each projects what remains onto the contacts' cone, which shortens it), so a slide ends
+  // within 2 |goal - from| of `from`: a goal nearer than an eighth of a pixel (a push that
+  // rounds to nothing) gives less than the quarter pixel a slide needs. A pull needs the grab
+  // point a pixel or more off the ray.
+  if (2.0 * glm::length(goal - from) < 0.25 * pixel) return std::nullopt;
+  if (kind == SlideKind::Pull && glm::length(ray_offset(ray, grab_point(from))) < pixel) return std::nullopt;
   SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
   cap.leave_contacts = kind == SlideKind::Approach;
+  cap.known_contacts = known_contacts;
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
   if (pinned) *pinned = r.converged && r.constraints >= 3;
@@ -67,6 +77,36 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   if (!accept) return std::nullopt;
   if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());
   return r.translation;
+}
+
+// The region: the part's box at t swept along the ray's projection onto the plane as far as a
+// slide capped at the allowance can go (its grab point leaves the ray sideways at |d.n| of the
+// speed: at most (allowance + its offset now) / |d.n|), padded by two tolerances. The slide keeps
+// the contact's normal as a constraint (a deepening does not leave contacts behind), so it never
+// goes below the plane, and the surface's float32 facets tilt what it slides along by ulps.
+bool DragSession::skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface,
+                             const glm::dvec3& up) const {
+  const glm::dvec3 n = glm::dot(up, surface.normal) >= 0.0 ? surface.normal : -surface.normal;
+  const double dn = glm::dot(ray.direction, n);
+  if (std::abs(dn) < kGrazing) return false;  // seen edge-on: the skate's reach is unbounded
+  const glm::dvec3 along = ray.direction - dn * n;
+  const double len = glm::length(along);
+  if (!(len > 0.0)) return false;
+  const double pixel = pixel_size_at(t, ray);
+  const double reach =
+      (kSlideAllowancePx * pixel + glm::length(ray_offset(ray, grab_point(t)))) / std::abs(dn);
+  const glm::dvec3 end = t + (reach / len) * along;
+  const double pad = 2.0 * tolerance_ + 1e-9 * scene_size_;
+  const glm::dvec3 lo = glm::min(t, end) + rest_box_.min - pad, hi = glm::max(t, end) + rest_box_.max + pad;
+  const double band = kLiftTolerances * tolerance_ + 1e-9 * scene_size_;
+  for (std::uint32_t face : exact_static_->faces_near(lo, hi)) {
+    const FaceRef ref = scene_.face(face);
+    const Part& part = scene_.parts[ref.part];
+    const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
+    for (std::uint32_t v : {tr.x, tr.y, tr.z})
+      if (glm::dot(part.world_vertex(v) - surface.point, n) > band) return false;
+  }
+  return true;
 }
 
 // Channel entry. The candidate lines come from the contact normals the slides met (a hole's

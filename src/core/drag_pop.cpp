@@ -21,14 +21,17 @@ std::optional<glm::dvec3> DragSession::pop_along(const glm::dvec3& t, const Ray&
 // The pop onto a surface: for each candidate in turn that faces the viewer, place the part
 // along the mouse ray (toward the viewer: the grab point stays under the cursor) where it rests
 // on that surface's plane, settled exactly by a short time of impact; the first that ends in
-// contact on that plane wins. rise_only (the pop): only planes above the part's lowest point. Candidates whose plane was already tried are skipped (a
-// tessellated table top gives the same pose for each of its triangles); at most `tries` planes.
+// contact on that plane wins. rise_only (the pop): only planes above the part's lowest point.
+// A candidate whose placement lies within the contact tolerance of one already tried is skipped
+// (a tessellated table top gives the same pose for each of its triangles, a float32 one poses a
+// rounding apart, and the settle from there meets the same contact); at most `tries` placements.
 std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dvec3& t,
                                                                   const std::vector<SurfaceCandidate>& cands,
                                                                   const Ray& ray, int tries, bool rise_only) const {
   const glm::dvec3 d = ray.direction;
   const double settle = 1e-7 * scene_size_;
-  std::vector<std::pair<glm::dvec3, double>> tried;
+  const double same_pose = tolerance_ + 1e-9 * scene_size_;
+  std::vector<glm::dvec3> tried;  // placements
   for (const SurfaceCandidate& c : cands) {
     if (int(tried.size()) >= tries) break;
     auto plane = face_plane(scene_, c.face);
@@ -37,14 +40,15 @@ std::optional<DragSession::Landing> DragSession::land_on_surfaces(const glm::dve
     const double nd = glm::dot(n, d);
     if (nd >= -1e-9) continue;  // faces away from the viewer, or seen edge-on
     const double h = glm::dot(n, plane->point);
-    if (std::find(tried.begin(), tried.end(), std::make_pair(n, h)) != tried.end()) continue;
-    tried.emplace_back(n, h);
     const double lowest = lowest_along(n, t);
     // The pop rises onto a plane, toward the viewer: one at the part's height is the move that
     // failed (the floor it slides on: beyond an obstacle it would land the part on the far side
     // of it), one below it is behind the part (the surface choice's, not the pop's).
     if (rise_only && h - lowest <= std::max(tolerance_, 1e-9 * scene_size_)) continue;
     const glm::dvec3 placed = t + ((h - lowest) / nd) * d;
+    if (std::any_of(tried.begin(), tried.end(), [&](const glm::dvec3& p) { return glm::length(placed - p) <= same_pose; }))
+      continue;
+    tried.push_back(placed);
     const glm::dvec3 above = placed - settle * d;
     if (relation_at(above) == Relation::Penetrating) continue;
     Impact imp = time_of_impact(*exact_mover_, above, d, 0.0, 4.0, *exact_static_, ImpactUntil::FirstPenetration);

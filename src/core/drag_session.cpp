@@ -198,11 +198,11 @@ std::optional<glm::dvec3> DragSession::move_on_plane(const glm::dvec3& normal, c
   return translation_ + step;
 }
 
-std::optional<glm::dvec3> DragSession::snap_along(const glm::dvec3& t, const Ray& ray) const {
+std::optional<Impact> DragSession::snap_along(const glm::dvec3& t, const Ray& ray) const {
   Impact imp = time_of_impact(*exact_mover_, t, ray.direction, 0.0, 2.0 * scene_size_, *exact_static_,
                               ImpactUntil::FirstPenetration);
   if (!imp.hit) return std::nullopt;
-  return imp.translation;
+  return imp;
 }
 
 bool DragSession::move_blocked(const glm::dvec3& from, const glm::dvec3& to) const {
@@ -418,8 +418,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   std::vector<glm::dvec3> met, lines;
   bool pinned_now = false;
   auto slide = [&](const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind, bool* pinned = nullptr,
-                   const std::vector<glm::dvec3>& supports = {}) {
-    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met);
+                   const std::vector<glm::dvec3>& supports = {}, const std::vector<glm::dvec3>& known = {}) {
+    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met, known);
     if (r) {
       lines.push_back(*r - from);
       step.moves += kind == SlideKind::Approach ? " approach" : kind == SlideKind::Pull ? " pull" : " deepen";
@@ -429,19 +429,29 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // The movement surface's normal: a deepening that slides only on it is a skate.
   std::vector<glm::dvec3> surface_normal;
   if (surface_plane) surface_normal.push_back(surface_plane->normal);
-  auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr) {
-    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned, surface_normal);
+  // known: contacts met on the way to `from` along the ray (the snap's), not met again.
+  auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr, const std::vector<glm::dvec3>& known = {}) {
+    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned, surface_normal, known);
   };
   // After a move that rests on something: a snap blocked short of a fit (a shaft over its
   // hole, off-axis by a pixel) slides on; resting on the plain (unchamfered) mouth of a round
   // fit, which nothing guides it into, it is centred on the bore's axis and goes down it.
-  auto settle = [&](glm::dvec3& t) {
-    if (auto slid = deepen(t)) t = *slid;
+  // A part resting on its surface with nothing but that surface's facets within the slide's
+  // reach (skate_only) could only skate: no deepening is tried.
+  auto settle = [&](glm::dvec3& t, const std::vector<glm::dvec3>& known = {}, bool on_surface = false) {
+    if (auto slid = on_surface && skate_only(t, ray, *surface_plane, known.front()) ? std::nullopt
+                                                                                   : deepen(t, nullptr, known))
+      t = *slid;
     else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
   };
   if (!penetrating && step.mode == StepMode::Surface) {
-    if (auto snapped = snap_along(t2, ray)) t2 = *snapped, step.moves += " snap";
-    settle(t2);
+    std::vector<glm::dvec3> snap_contact;
+    bool rests = false;  // on the movement surface: the snap met it
+    if (auto snapped = snap_along(t2, ray)) {
+      t2 = snapped->translation, snap_contact.push_back(snapped->normal), step.moves += " snap";
+      rests = surface_plane && glm::length(glm::cross(snapped->normal, surface_plane->normal)) <= kOrthogonal;
+    }
+    settle(t2, snap_contact, rests);
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.

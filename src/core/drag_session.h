@@ -172,7 +172,8 @@ class DragSession {
   DragStep step_visible(const Ray& ray, glm::dvec2 pixel, StepTimings& tm);
   DragStep step_mouse_ray(const Ray& ray, glm::dvec2 pixel);
   DragStep step_constrained(const Ray& ray);
-  std::optional<glm::dvec3> snap_along(const glm::dvec3& t, const Ray& ray) const;
+  // The snap: on along the ray from t until the part would penetrate (its contact then holds it).
+  std::optional<Impact> snap_along(const glm::dvec3& t, const Ray& ray) const;
   // Step 5's check of a move: whether `to` penetrates; with the exact check, a move longer than
   // tuning::kSubstepWidth of the part's width along it is also checked at poses on the way (a
   // quick mouse jump does not carry the part through a table).
@@ -213,11 +214,18 @@ class DragSession {
   glm::dvec3 stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const;
   PopOutcome pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
                          SurfaceChoiceOptions so, const Ray& ray, std::optional<std::uint32_t> was_on) const;
+  // Whether a deepening from t, where the part rests on its movement surface (plane `surface`;
+  // `up`: the contact's normal, toward the part), can only skate: held by that contact it slides
+  // in the plane, above it, and every static face it could meet within the slide allowance of
+  // the ray lies below kLiftTolerances contact tolerances above the plane (the surface's own
+  // facets, what lies under it: no wall, rim or part standing on it to deepen against).
+  bool skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface, const glm::dvec3& up) const;
   enum class SlideKind { Approach, Pull, Deepen };
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                          SlideKind kind, bool* pinned = nullptr,
                                          const std::vector<glm::dvec3>& supports = {},
-                                         std::vector<glm::dvec3>* met = nullptr) const;
+                                         std::vector<glm::dvec3>* met = nullptr,
+                                         const std::vector<glm::dvec3>& known_contacts = {}) const;
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);

@@ -126,7 +126,8 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   max_legs = std::abs(max_legs);
   SlideResult r;
   r.translation = from;
-  std::vector<glm::dvec3> normals;
+  std::vector<glm::dvec3> normals = cap.known_contacts;
+  r.normals = cap.known_contacts;
   const double scale = std::max(glm::length(goal - from), 1e-300);
   // Once per slide, a pinned pose is snapped onto the exact point the contacts define.
   int leg = 0;

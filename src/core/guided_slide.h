@@ -20,6 +20,9 @@ struct SlideCap {
   // stay active): for a part sliding over a finely tessellated curved surface, which meets a new
   // facet every leg. Off: every contact met stays a constraint (the slides into fits).
   bool leave_contacts = false;
+  // Contact normals known to hold at `from` (a snap's, met moving toward the goal): the first
+  // leg starts projected on them instead of meeting them again with a time of impact at s = 0.
+  std::vector<glm::dvec3> known_contacts{};
 };
 
 struct SlideResult {
