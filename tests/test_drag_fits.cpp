@@ -10,6 +10,7 @@
 #include "geometry/exact_reference.h"
 #include "src/core/channel.h"
 #include "src/core/fit_snap.h"
+#include "src/core/guided_slide.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -112,6 +113,31 @@ TEST(FitSnap, NothingToCentreOnAFlatFloor) {
   FitSnap fit(s, s.part_index("P"), rest);
   // P resting on its block: flush with it, but no walls around an axis to centre between.
   for (const auto& c : fit.corrections(s.parts[s.part_index("P")].translation, 0.01)) EXPECT_LT(c.prism, 3);
+}
+
+// A slide that starts on a contact it knows (the snap's, met moving the same way) does not meet
+// it again with a time of impact at s = 0: it ends where the slide that meets it does, at one
+// time of impact less, and reports the contact among those it met.
+TEST(GuidedSlide, AKnownStartingContactIsNotMetAgain) {
+  Bolt b("bolt-plate");
+  const glm::dvec3 from(0.0);  // the bolt resting on the plate's top, beside the hole
+  ASSERT_EQ(classify(*b.mover, from, *b.plate), Relation::Contact);
+  const glm::dvec3 goal = from + glm::dvec3(-0.003, -0.01, 0.0);  // into the top, toward the hole
+  SlideCap cap{Ray{{0.0, 1.0, 0.0}, {0.0, -1.0, 0.0}}, glm::dvec3(0.0), HUGE_VAL};
+  const ExactStats q0 = exact_stats();
+  const SlideResult met = guided_slide(*b.mover, *b.plate, from, goal, cap);
+  const ExactStats q1 = exact_stats();
+  cap.known_contacts = {glm::dvec3(0.0, 1.0, 0.0)};
+  const SlideResult known = guided_slide(*b.mover, *b.plate, from, goal, cap);
+  const ExactStats q2 = exact_stats();
+  EXPECT_EQ(met.translation, glm::dvec3(-0.003, 0.0, 0.0));  // along the top, as far as the goal allows
+  EXPECT_EQ(known.translation, met.translation);
+  EXPECT_EQ((q2 - q1).toi + 1, (q1 - q0).toi);
+  ASSERT_FALSE(met.normals.empty());
+  EXPECT_EQ(met.normals.front(), glm::dvec3(0.0, 1.0, 0.0));
+  ASSERT_FALSE(known.normals.empty());
+  EXPECT_EQ(known.normals.front(), glm::dvec3(0.0, 1.0, 0.0));
+  EXPECT_EQ(known.constraints, met.constraints);
 }
 
 TEST(DragFits, SeatedFromSixtyDegreesThroughAChannelAndLiftedBackAlongIt) {

@@ -151,3 +151,30 @@ TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
   EXPECT_LE(deepened, 1 + on_top / 20) << "deepening slides on the tops (each a skate of ~14 px)";
   EXPECT_GE(on_top, int(run.steps.size()) / 2) << "most steps slide on the blocks' tops";
 }
+
+// On the same path, a step that rests the pin on a block's top with nothing but that top's
+// facets within the slide's reach is the paper's move and snap: the snap's time of impact and
+// no deepening slide (it could only skate along the top: DragSession::skate_only). It used to
+// try one in every such step, two more times of impact each.
+TEST(TurnedAssemblyDrag, OnABareTopAStepIsTheMoveAndTheSnap) {
+  Scene s = make_builtin_scene("turned-assembly");
+  TurnedFitInfo info;
+  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
+  const glm::dmat3 R = info.rotation;
+  const Camera cam = s.cameras.front();
+  const glm::dvec2 press = pixel_of(cam, kVp, R * glm::dvec3(0.125, 0.056, 0.0));
+  const glm::dvec2 goal = pixel_of(cam, kVp, R * glm::dvec3(0.2, 0.056, 0.0));
+  const DragRun run = drag(s, "pin-2", cam, kVp, {press, goal}, "ofs", kAddressSanitizer ? 10 : 40);
+  int snapped = 0, snap_only = 0;
+  for (const DragStep& st : run.steps) {
+    if (st.moves != "plane snap") continue;
+    ++snapped;
+    snap_only += st.queries.toi == 1;
+  }
+  EXPECT_GE(snapped, int(run.steps.size()) / 2);
+  // On the old code none. On this path most top steps have something within the slide's reach
+  // (pin 3 standing in block 3, a top's edge with the next block's side, a hole: the deepening
+  // is tried there), or cross a facet (lifted off and set down: one time of impact more); about
+  // a fifth are on the bare middle of a top.
+  EXPECT_GE(snap_only, snapped / 5);
+}

@@ -79,22 +79,55 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   return r.translation;
 }
 
+namespace {
+
+// Whether triangle abc meets the box [lo, hi] (closed), by the separating axis test of
+// Akenine-Moeller (2001): the box's axes, the triangle's normal and the nine edge cross
+// products. In doubles: a steering question (which faces a slide could reach), padded by the
+// caller.
+bool triangle_meets_box(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& lo,
+                        const glm::dvec3& hi) {
+  const glm::dvec3 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  const glm::dvec3 v[3] = {a - centre, b - centre, c - centre};
+  auto separated = [&](const glm::dvec3& axis) {
+    const double p0 = glm::dot(v[0], axis), p1 = glm::dot(v[1], axis), p2 = glm::dot(v[2], axis);
+    const double r = half.x * std::abs(axis.x) + half.y * std::abs(axis.y) + half.z * std::abs(axis.z);
+    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
+  };
+  for (int i = 0; i < 3; ++i) {
+    glm::dvec3 e(0.0);
+    e[i] = 1.0;
+    if (separated(e)) return false;
+  }
+  const glm::dvec3 edges[3] = {v[1] - v[0], v[2] - v[1], v[0] - v[2]};
+  if (separated(glm::cross(edges[0], edges[1]))) return false;
+  for (const glm::dvec3& ed : edges)
+    for (int i = 0; i < 3; ++i) {
+      glm::dvec3 e(0.0);
+      e[i] = 1.0;
+      if (separated(glm::cross(ed, e))) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
 // The region: the part's box at t swept along the ray's projection onto the plane as far as a
 // slide capped at the allowance can go (its grab point leaves the ray sideways at |d.n| of the
-// speed: at most (allowance + its offset now) / |d.n|), padded by two tolerances. The slide keeps
-// the contact's normal as a constraint (a deepening does not leave contacts behind), so it never
-// goes below the plane, and the surface's float32 facets tilt what it slides along by ulps.
+// speed: at most (allowance + its offset now) / |d.n|), padded by two tolerances. A deepening
+// keeps the contacts it starts from as constraints, so the part does not go below the plane
+// (what lies under it, a hole, the ground beyond an edge, is out of its reach); what it meets
+// in it, the surface's float32 facets and their edges, make it a skate (guided_slide's rule).
 bool DragSession::skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface,
                              const glm::dvec3& up) const {
   const glm::dvec3 n = glm::dot(up, surface.normal) >= 0.0 ? surface.normal : -surface.normal;
   const double dn = glm::dot(ray.direction, n);
-  if (std::abs(dn) < kGrazing) return false;  // seen edge-on: the skate's reach is unbounded
+  if (!(dn <= -kGrazing)) return false;  // seen edge-on (the skate's reach is unbounded), or from under it
   const glm::dvec3 along = ray.direction - dn * n;
   const double len = glm::length(along);
   if (!(len > 0.0)) return false;
   const double pixel = pixel_size_at(t, ray);
-  const double reach =
-      (kSlideAllowancePx * pixel + glm::length(ray_offset(ray, grab_point(t)))) / std::abs(dn);
+  const double reach = (kSlideAllowancePx * pixel + glm::length(ray_offset(ray, grab_point(t)))) / -dn;
   const glm::dvec3 end = t + (reach / len) * along;
   const double pad = 2.0 * tolerance_ + 1e-9 * scene_size_;
   const glm::dvec3 lo = glm::min(t, end) + rest_box_.min - pad, hi = glm::max(t, end) + rest_box_.max + pad;
@@ -103,8 +136,10 @@ bool DragSession::skate_only(const glm::dvec3& t, const Ray& ray, const FacePlan
     const FaceRef ref = scene_.face(face);
     const Part& part = scene_.parts[ref.part];
     const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
-    for (std::uint32_t v : {tr.x, tr.y, tr.z})
-      if (glm::dot(part.world_vertex(v) - surface.point, n) > band) return false;
+    const glm::dvec3 p[3] = {part.world_vertex(tr.x), part.world_vertex(tr.y), part.world_vertex(tr.z)};
+    const double high = std::max({glm::dot(p[0] - surface.point, n), glm::dot(p[1] - surface.point, n),
+                                  glm::dot(p[2] - surface.point, n)});
+    if (high > band && triangle_meets_box(p[0], p[1], p[2], lo, hi)) return false;
   }
   return true;
 }

@@ -446,7 +446,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   };
   if (!penetrating && step.mode == StepMode::Surface) {
     std::vector<glm::dvec3> snap_contact;
-    bool rests = false;  // on the movement surface: the snap met it
+    bool rests = false;  // the snap's contact is along the surface's normal: on what it moves on
     if (auto snapped = snap_along(t2, ray)) {
       t2 = snapped->translation, snap_contact.push_back(snapped->normal), step.moves += " snap";
       rests = surface_plane && glm::length(glm::cross(snapped->normal, surface_plane->normal)) <= kOrthogonal;

@@ -214,11 +214,11 @@ class DragSession {
   glm::dvec3 stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const;
   PopOutcome pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
                          SurfaceChoiceOptions so, const Ray& ray, std::optional<std::uint32_t> was_on) const;
-  // Whether a deepening from t, where the part rests on its movement surface (plane `surface`;
-  // `up`: the contact's normal, toward the part), can only skate: held by that contact it slides
-  // in the plane, above it, and every static face it could meet within the slide allowance of
-  // the ray lies below kLiftTolerances contact tolerances above the plane (the surface's own
-  // facets, what lies under it: no wall, rim or part standing on it to deepen against).
+  // Whether a deepening from t, where the snap rested the part on its movement surface (plane
+  // `surface`; `up`: the snap's contact normal, along the plane's, toward the part), could only
+  // skate along it: held by that contact it slides in the plane or above it, and no static face
+  // it could meet within the slide allowance of the ray rises more than kLiftTolerances contact
+  // tolerances above the plane (no wall, step or part standing on it to deepen against).
   bool skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface, const glm::dvec3& up) const;
   enum class SlideKind { Approach, Pull, Deepen };
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
