@@ -32,7 +32,7 @@ inline constexpr double kOrthogonal = 1e-3;
 inline constexpr double kSupportDeg = 45.0;
 // How many of the pop's candidate faces (best first, supporting ones before the others) are
 // placed and settled exactly at most, and how many the raster proposes to choose them from.
-inline constexpr int kLandingTries = 8;
+inline constexpr int kLandingTries = 8;  // placements further apart than the contact tolerance
 inline constexpr int kLandingCandidates = 64;
 // A move longer than this fraction of the part's box width along it is checked at poses that
 // far apart on the way too (at most kMoveSubsteps poses): the discrete check at the end alone
