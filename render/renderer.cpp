@@ -72,8 +72,9 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> uploaded;  // mesh vertex -> uploaded (welded) vertex
   };
   std::vector<PartGpu> parts;
-  GLuint item_program = 0, color_program = 0;
+  GLuint item_program = 0, color_program = 0, coverage_program = 0;
   GLint item_mv = -1, item_proj = -1, item_first = -1, item_clip = -1, color_clip = -1;
+  GLint coverage_mv = -1, coverage_proj = -1, coverage_clip = -1;
   GLint color_mv = -1, color_proj = -1, color_first = -1, color_highlight = -1, color_rgb = -1,
         color_tint = -1, color_key = -1;
   bool reversed_z = false;  // glClipControl available: near -> 1, far -> 0
@@ -97,7 +98,8 @@ struct Renderer::Impl {
                       const PixelRect& rect, bool back_faces, std::size_t back_part,
                       const glm::dvec3& back_translation, const std::vector<bool>* include,
                       const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group = nullptr,
-                      const std::optional<SectionPlane>& section = std::nullopt);
+                      const std::optional<SectionPlane>& section = std::nullopt,
+                      BackItems items = BackItems::Faces);
 };
 
 static void validate_viewport(const Viewport& vp) {
@@ -125,6 +127,10 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
   m.item_proj = glGetUniformLocation(m.item_program, "u_projection");
   m.item_first = glGetUniformLocation(m.item_program, "u_first_face");
   m.item_clip = glGetUniformLocation(m.item_program, "u_clip");
+  m.coverage_program = link(shaders::kVertex, shaders::kCoverageFragment);
+  m.coverage_mv = glGetUniformLocation(m.coverage_program, "u_modelview");
+  m.coverage_proj = glGetUniformLocation(m.coverage_program, "u_projection");
+  m.coverage_clip = glGetUniformLocation(m.coverage_program, "u_clip");
   m.color_program = link(shaders::kVertex, shaders::kColorFragment);
   m.color_mv = glGetUniformLocation(m.color_program, "u_modelview");
   m.color_proj = glGetUniformLocation(m.color_program, "u_projection");
@@ -197,6 +203,8 @@ void Renderer::Impl::warm_up(const Scene& scene) {
   only[smallest] = true;
   item_pass(scene, cam, vp, PixelRect{0, 0, 2, 2}, false, 0, glm::dvec3(0.0), &only);
   item_pass(scene, cam, vp, PixelRect{0, 0, 1, 1}, true, smallest, scene.parts[smallest].translation, nullptr);
+  item_pass(scene, cam, vp, PixelRect{0, 0, 1, 1}, true, smallest, scene.parts[smallest].translation, nullptr, nullptr,
+            std::nullopt, BackItems::Coverage);
 }
 
 Renderer::~Renderer() {
@@ -207,6 +215,7 @@ Renderer::~Renderer() {
     glDeleteBuffers(1, &g.ibo);
   }
   glDeleteProgram(m.item_program);
+  glDeleteProgram(m.coverage_program);
   glDeleteProgram(m.color_program);
   glDeleteFramebuffers(1, &m.item_fbo);
   glDeleteTextures(1, &m.item_tex);
@@ -343,7 +352,7 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
                                     const glm::dvec3& back_translation,
                                     const std::vector<bool>* include,
                                     const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group,
-                                    const std::optional<SectionPlane>& section) {
+                                    const std::optional<SectionPlane>& section, BackItems items) {
   if (scene.parts.size() != parts.size())
     throw Error("renderer: the scene has " + std::to_string(scene.parts.size()) +
                 " parts but the renderer was built for " + std::to_string(parts.size()));
@@ -375,16 +384,18 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
   glDepthFunc(back_faces ? farther_func(reversed_z) : closer_func(reversed_z));
   glEnable(GL_CULL_FACE);
   glCullFace(back_faces ? GL_FRONT : GL_BACK);
-  glUseProgram(item_program);
-  glUniformMatrix4fv(item_proj, 1, GL_FALSE, glm::value_ptr(proj));
-  glUniform4fv(item_clip, 1, glm::value_ptr(eye_clip_plane(section, camera)));
+  const bool coverage = back_faces && items == BackItems::Coverage;
+  const GLint u_mv = coverage ? coverage_mv : item_mv;
+  glUseProgram(coverage ? coverage_program : item_program);
+  glUniformMatrix4fv(coverage ? coverage_proj : item_proj, 1, GL_FALSE, glm::value_ptr(proj));
+  glUniform4fv(coverage ? coverage_clip : item_clip, 1, glm::value_ptr(eye_clip_plane(section, camera)));
   if (section) glEnable(GL_CLIP_DISTANCE0);
   auto draw = [&](std::size_t i, const glm::dvec3& t) {
     const PartGpu& g = parts[i];
     if (g.index_count == 0) return;
     glm::mat4 mv = modelview(camera, i, t);
-    glUniformMatrix4fv(item_mv, 1, GL_FALSE, glm::value_ptr(mv));
-    glUniform1ui(item_first, g.first_face);
+    glUniformMatrix4fv(u_mv, 1, GL_FALSE, glm::value_ptr(mv));
+    if (!coverage) glUniform1ui(item_first, g.first_face);
     glBindVertexArray(g.vao);
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
   };
@@ -425,16 +436,16 @@ ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3&
 }
 
 ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
-                         const Camera& camera, const Viewport& vp, const PixelRect& rect) {
+                         const Camera& camera, const Viewport& vp, const PixelRect& rect, BackItems items) {
   if (part >= impl_->parts.size())
     throw Error("renderer: part index " + std::to_string(part) + " is out of range (scene has " +
                 std::to_string(impl_->parts.size()) + " parts)");
-  return impl_->item_pass(scene, camera, vp, rect, true, part, translation, nullptr);
+  return impl_->item_pass(scene, camera, vp, rect, true, part, translation, nullptr, nullptr, std::nullopt, items);
 }
 
 ItemDepth Renderer::back(const Scene& scene, const std::vector<std::size_t>& parts,
                          const std::vector<glm::dvec3>& translations, const Camera& camera, const Viewport& vp,
-                         const PixelRect& rect) {
+                         const PixelRect& rect, BackItems items) {
   if (parts.size() != translations.size())
     throw Error("renderer: " + std::to_string(parts.size()) + " parts but " + std::to_string(translations.size()) +
                 " translations");
@@ -445,7 +456,7 @@ ItemDepth Renderer::back(const Scene& scene, const std::vector<std::size_t>& par
                   std::to_string(impl_->parts.size()) + " parts)");
     group.emplace_back(parts[k], translations[k]);
   }
-  return impl_->item_pass(scene, camera, vp, rect, true, 0, glm::dvec3(0.0), nullptr, &group);
+  return impl_->item_pass(scene, camera, vp, rect, true, 0, glm::dvec3(0.0), nullptr, &group, std::nullopt, items);
 }
 
 PixelRect bounding_union(const PixelRect& a, const PixelRect& b) {

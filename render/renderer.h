@@ -71,6 +71,9 @@ struct RendererOptions {
   bool allow_reversed_z = true;
 };
 
+// What a back-face image's items hold: the face ids, or only the part's coverage.
+enum class BackItems { Faces, Coverage };
+
 class Renderer {
  public:
   // Uploads every part's mesh (world vertices at rest; translations are applied per draw).
@@ -102,14 +105,18 @@ class Renderer {
   ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
                   const std::vector<bool>& include, const PixelRect& rect,
                   const std::optional<SectionPlane>& section = std::nullopt);
+  // items: the face ids (BackItems::Faces), or only which pixels the part covers (Coverage:
+  // item 1 there, 0 elsewhere; the depths are the same), what the drag's surface choice reads
+  // and a software rasterizer draws faster.
   ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
-                 const Camera& camera, const Viewport& vp, const PixelRect& rect);
+                 const Camera& camera, const Viewport& vp, const PixelRect& rect,
+                 BackItems items = BackItems::Faces);
   // (b) for several parts moving together (a ride-along group), parts[k] at translations[k],
   // in one pass: each pixel keeps the farthest back face of any of them. Throws ofs::Error for
   // a part out of range or sizes that differ.
   ItemDepth back(const Scene& scene, const std::vector<std::size_t>& parts,
                  const std::vector<glm::dvec3>& translations, const Camera& camera, const Viewport& vp,
-                 const PixelRect& rect);
+                 const PixelRect& rect, BackItems items = BackItems::Faces);
   // Conservative screen rectangle of part `part` at `translation`: the projected corners of
   // its rest bounds (cached at upload) shifted by `translation`, rounded outward, grown by
   // `margin` pixels and clipped to the viewport. If any corner is not in front of the near

@@ -36,6 +36,19 @@ void main() {
 }
 )";
 
+// The back-face image's coverage only (Renderer::back with BackItems::Coverage): item 1 where the
+// part covers the pixel, the same depth. Without gl_PrimitiveID a software rasterizer keeps its
+// vertex reuse (llvmpipe: a quarter of a 10k-triangle part's pass).
+inline constexpr const char* kCoverageFragment = R"(#version 330 core
+in vec3 v_eye;
+layout(location = 0) out uint o_item;
+layout(location = 1) out float o_depth;
+void main() {
+  o_item = 1u;
+  o_depth = -v_eye.z;
+}
+)";
+
 // Flat shading from the screen-space derivatives of the eye position (the face normal):
 // ambient, a headlight, and a key light fixed in the world (from above, slightly right and
 // front; u_key is its direction in eye space) so that tops, fronts and sides differ.

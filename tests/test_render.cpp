@@ -252,6 +252,35 @@ TEST_P(DepthMapping, BackPassKeepsFarthestBackFace) {
   }
 }
 
+// The drag's back pass reads only coverage: item 1 exactly where the face-id pass has a face,
+// the same depths, for one part and for a group.
+TEST(Render, CoverageBackPassHasTheFacePassDepthsAndCoverage) {
+  Scene s = cube_scene();
+  Camera cam = test_camera();
+  Renderer& r = shared_renderer(s);
+  const glm::dvec3 t = s.parts[1].translation + glm::dvec3(-0.1, 0.05, 0.0);
+  const PixelRect rect = r.screen_rect(1, t, cam, kVp);
+  const ItemDepth faces = r.back(s, 1, t, cam, kVp, rect);
+  const ItemDepth cover = r.back(s, 1, t, cam, kVp, rect, BackItems::Coverage);
+  ASSERT_EQ(cover.width, faces.width);
+  ASSERT_EQ(cover.height, faces.height);
+  std::size_t covered = 0;
+  for (int y = 0; y < faces.height; ++y)
+    for (int x = 0; x < faces.width; ++x) {
+      EXPECT_EQ(cover.item_at(x, y), faces.item_at(x, y) ? 1u : 0u) << x << "," << y;
+      EXPECT_EQ(cover.depth_at(x, y), faces.depth_at(x, y)) << x << "," << y;
+      covered += faces.item_at(x, y) != 0;
+    }
+  EXPECT_GT(covered, 100u);
+  const ItemDepth group_faces = r.back(s, {0, 1}, {s.parts[0].translation, t}, cam, kVp, PixelRect{0, 0, kVp.width, kVp.height});
+  const ItemDepth group_cover =
+      r.back(s, {0, 1}, {s.parts[0].translation, t}, cam, kVp, PixelRect{0, 0, kVp.width, kVp.height}, BackItems::Coverage);
+  for (std::size_t i = 0; i < group_faces.item.size(); ++i) {
+    ASSERT_EQ(group_cover.item[i], group_faces.item[i] ? 1u : 0u) << i;
+    ASSERT_EQ(group_cover.depth[i], group_faces.depth[i]) << i;
+  }
+}
+
 TEST(Render, RectanglePassesMatchFullPasses) {
   Scene s = cube_scene();
   Camera cam = test_camera();
