@@ -161,19 +161,38 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       if (e[i] != 0.0) dirs.push_back(e);
     }
     for (const auto& n : normals) dirs.push_back(project_on_constraints(rem, {n}));
-    double best_progress = 1e-9 * scale;
-    std::optional<glm::dvec3> best;
-    for (const glm::dvec3& u : dirs) {
+    // Tried in order of the progress each could make at most (its whole capped leg: every
+    // direction has u . rem >= 0), a direction that cannot reach the best so far is not tried:
+    // the same one wins as trying them all in order (the first with the most progress).
+    struct Dir {
+      glm::dvec3 u;
+      double s_max, bound;
+      std::size_t order;
+    };
+    std::vector<Dir> ways;
+    const glm::dvec3 w0 = ray_offset(cap.ray, r.translation + cap.grab_minus_translation);
+    const glm::dvec3 at = glm::abs(r.translation);
+    const double slack = 1e-12 * (std::max({at.x, at.y, at.z}) + scale);
+    for (std::size_t k = 0; k < dirs.size(); ++k) {
+      const glm::dvec3& u = dirs[k];
       if (glm::length(u) <= 1e-12 * scale) continue;
-      glm::dvec3 w0 = ray_offset(cap.ray, r.translation + cap.grab_minus_translation);
-      glm::dvec3 wu = u - glm::dot(u, cap.ray.direction) * cap.ray.direction;
+      const glm::dvec3 wu = u - glm::dot(u, cap.ray.direction) * cap.ray.direction;
       const double s_max = cap_limit(w0, wu, cap.max_distance, 1.0);
       if (s_max <= 1e-12) continue;
-      Impact imp = time_of_impact(mover, r.translation, u, 0.0, s_max, scene, ImpactUntil::FirstPenetration);
-      glm::dvec3 to = imp.hit ? imp.translation : r.translation + s_max * u;
+      ways.push_back({u, s_max, s_max * glm::dot(u, rem) / rem_len + slack, k});
+    }
+    std::stable_sort(ways.begin(), ways.end(), [](const Dir& a, const Dir& b) { return a.bound > b.bound; });
+    double best_progress = 1e-9 * scale;
+    std::size_t best_order = dirs.size();
+    std::optional<glm::dvec3> best;
+    for (const Dir& w : ways) {
+      if (w.bound < best_progress) break;  // sorted: none further can reach it either
+      Impact imp = time_of_impact(mover, r.translation, w.u, 0.0, w.s_max, scene, ImpactUntil::FirstPenetration);
+      glm::dvec3 to = imp.hit ? imp.translation : r.translation + w.s_max * w.u;
       if (!imp.hit && classify(mover, to, scene) == Relation::Penetrating) continue;
       const double progress = glm::dot(to - r.translation, rem) / rem_len;
-      if (progress > best_progress) best_progress = progress, best = to;
+      if (progress > best_progress || (best && progress == best_progress && w.order < best_order))
+        best_progress = progress, best = to, best_order = w.order;
     }
     if (!best) return false;
     r.translation = *best;
