@@ -114,7 +114,8 @@ bool triangle_meets_box(const glm::dvec3& a, const glm::dvec3& b, const glm::dve
 
 // The region: the part's box at t swept along the ray's projection onto the plane as far as a
 // slide capped at the allowance can go (its grab point leaves the ray sideways at |d.n| of the
-// speed: at most (allowance + its offset now) / |d.n|), padded by two tolerances. A deepening
+// speed, and the cap is the allowance or its offset now w0 if more: at most (cap + w0) / |d.n|),
+// padded by two tolerances. A deepening
 // keeps the contacts it starts from as constraints, so the part does not go below the plane
 // (what lies under it, a hole, the ground beyond an edge, is out of its reach); what it meets
 // in it, the surface's float32 facets and their edges, make it a skate (guided_slide's rule).
@@ -127,7 +128,8 @@ bool DragSession::skate_only(const glm::dvec3& t, const Ray& ray, const FacePlan
   const double len = glm::length(along);
   if (!(len > 0.0)) return false;
   const double pixel = pixel_size_at(t, ray);
-  const double reach = (kSlideAllowancePx * pixel + glm::length(ray_offset(ray, grab_point(t)))) / -dn;
+  const double w0 = glm::length(ray_offset(ray, grab_point(t)));
+  const double reach = (std::max(kSlideAllowancePx * pixel, w0) + w0) / -dn;
   const glm::dvec3 end = t + (reach / len) * along;
   const double pad = 2.0 * tolerance_ + 1e-9 * scene_size_;
   const glm::dvec3 lo = glm::min(t, end) + rest_box_.min - pad, hi = glm::max(t, end) + rest_box_.max + pad;

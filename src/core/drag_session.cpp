@@ -436,8 +436,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // After a move that rests on something: a snap blocked short of a fit (a shaft over its
   // hole, off-axis by a pixel) slides on; resting on the plain (unchamfered) mouth of a round
   // fit, which nothing guides it into, it is centred on the bore's axis and goes down it.
-  // A part resting on its surface with nothing but that surface's facets within the slide's
-  // reach (skate_only) could only skate: no deepening is tried.
+  // A part the snap rested on its surface, with nothing rising above that surface within the
+  // slide's reach (skate_only), could only skate: no deepening is tried.
   auto settle = [&](glm::dvec3& t, const std::vector<glm::dvec3>& known = {}, bool on_surface = false) {
     if (auto slid = on_surface && skate_only(t, ray, *surface_plane, known.front()) ? std::nullopt
                                                                                    : deepen(t, nullptr, known))
