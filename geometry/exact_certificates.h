@@ -53,16 +53,24 @@ inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm:
 // Contact). A slab that is not flat skips its side's test.
 inline bool nodes_apart(const NodeSlab& sa, const Box& ma, const NodeSlab& sb, const Box& sb_box, const glm::dvec3& t,
                         const glm::dvec3& d, double s0, double s1, double err) {
+  // Box b shifted along the slab's normal by every amount in [lo, hi]: strictly above its top
+  // or below its bottom.
+  auto beyond = [err](const NodeSlab& slab, const Box& b, double lo, double hi) {
+    return box_support_min(slab.n, b) + lo - err > slab.hi || box_support_max(slab.n, b) + hi + err < slab.lo;
+  };
+  // The range of n . (t + s d) over [s0, s1].
+  auto shift = [&](const glm::dvec3& n, double& lo, double& hi) {
+    const double nt = glm::dot(n, t), nd = glm::dot(n, d);
+    lo = nt + std::min(s0 * nd, s1 * nd), hi = nt + std::max(s0 * nd, s1 * nd);
+  };
+  double lo, hi;
   if (sb.dev < NodeSlab::kNotFlat) {
-    const double nt = glm::dot(sb.n, t), nd = glm::dot(sb.n, d);
-    const double lo = nt + std::min(s0 * nd, s1 * nd), hi = nt + std::max(s0 * nd, s1 * nd);
-    if (box_support_min(sb.n, ma) + lo - err > sb.hi || box_support_max(sb.n, ma) + hi + err < sb.lo) return true;
+    shift(sb.n, lo, hi);
+    if (beyond(sb, ma, lo, hi)) return true;  // the mover node moves
   }
   if (sa.dev < NodeSlab::kNotFlat) {
-    const double nt = glm::dot(sa.n, t), nd = glm::dot(sa.n, d);
-    const double lo = nt + std::min(s0 * nd, s1 * nd), hi = nt + std::max(s0 * nd, s1 * nd);
-    if (box_support_min(sa.n, sb_box) - hi - err > sa.hi || box_support_max(sa.n, sb_box) - lo + err < sa.lo)
-      return true;
+    shift(sa.n, lo, hi);
+    if (beyond(sa, sb_box, -hi, -lo)) return true;  // relative to the mover node, the static one moves back
   }
   return false;
 }

@@ -18,6 +18,21 @@ using namespace fops;
 
 namespace {
 
+// n x e for W's filter normal n (fw) and a double vector e, with a componentwise bound em on its
+// error against the exact normal's direction times e: exact for an axis-aligned plane (a signed
+// permutation of e), else the rounded product's error plus n's own.
+V normal_cross(const TriFilter& fw, const V& e, V& em) {
+  if (fw.axis >= 0) {
+    const V m = glm::cross(fw.n, e);
+    em = kU * vabs(m);
+    return m;
+  }
+  bool z;
+  const V m = cross_ebv(fw.n, e, em, z);
+  em += fw.en * V(std::abs(e.y) + std::abs(e.z), std::abs(e.x) + std::abs(e.z), std::abs(e.x) + std::abs(e.y)) * (1.0 + 4 * kU);
+  return m;
+}
+
 // Does the feature {p_k + op : on[k] == 0} (1 or 2 points on W's plane) meet the OPEN triangle
 // W + ow? 1 yes, 0 no, 2 undecided. Orientation of a point f against W's edge i:
 // n . (e_i x (f - w_i)) = (n x e_i) . (f - w_i), > 0 strictly inside that edge's line.
@@ -31,15 +46,8 @@ int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3
   bool all_inside = true, any_undecided = false;
   for (int i = 0; i < 3; ++i) {
     const V e = w[(i + 1) % 3] - w[i];
-    V m, em;
-    if (fw.axis >= 0) {
-      m = glm::cross(fw.n, e);  // exact signed permutation of e
-      em = kU * vabs(m);
-    } else {
-      bool z;
-      m = cross_ebv(fw.n, e, em, z);
-      em += fw.en * V(std::abs(e.y) + std::abs(e.z), std::abs(e.x) + std::abs(e.z), std::abs(e.x) + std::abs(e.y)) * (1.0 + 4 * kU);
-    }
+    V em;
+    const V m = normal_cross(fw, e, em);
     // Exact edge normal when the edge is axis-parallel (and exact) and n is exact.
     const bool mx_ok = qexact && fw.nx_ok && fw.epar[i] >= 0 && (fw.eexact >> i & 1);
     V mx(0.0);
@@ -74,13 +82,9 @@ int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3
   // line: n . ((f1 - f0) x (w_j - f0)) = (n x u) . (w_j - f0), u = f1 - f0.
   const glm::dvec3& f0 = p[fk[0]];
   const V u = p[fk[1]] - f0;
-  bool u_exact = true;
-  for (int k = 0; k < 3; ++k)
-    if (two_sum_err(p[fk[1]][k], -f0[k], u[k]) != 0.0) u_exact = false;
-  V m, em;
-  bool z;
-  m = cross_ebv(fw.n, u, em, z);
-  em += fw.en * V(std::abs(u.y) + std::abs(u.z), std::abs(u.x) + std::abs(u.z), std::abs(u.x) + std::abs(u.y)) * (1.0 + 4 * kU);
+  const bool u_exact = exact_difference(p[fk[1]], f0, u);
+  V em;
+  const V m = normal_cross(fw, u, em);
   bool pos = false, neg = false;
   for (int j = 0; j < 3; ++j) {
     V x, ex;
@@ -130,10 +134,7 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
   for (int i = 0; i < 3; ++i) {
     const V& p = v[i];
     const V& r = v[(i + 1) % 3];
-    bool exact = true;
-    for (int k = 0; k < 3; ++k)
-      if (two_sum_err(r[k], -p[k], e[i][k]) != 0.0) exact = false;
-    if (exact) f.eexact |= static_cast<std::uint8_t>(1u << i);
+    if (exact_difference(r, p, e[i])) f.eexact |= static_cast<std::uint8_t>(1u << i);
     int zeros = 0, nz = -1;
     for (int k = 0; k < 3; ++k) {
       if (e[i][k] == 0.0) ++zeros;
@@ -283,7 +284,9 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
       V c;
       // An axis-parallel edge times an exact edge: an exact positive multiple of e_i x e_j.
       bool cx = false;
-      if (qexact && (fa.eexact >> i & 1) && (fb.eexact >> j & 1)) {
+      // Both edges exact (grid data): the gap signs can be had exactly below.
+      const bool ex_edges = qexact && (fa.eexact >> i & 1) && (fb.eexact >> j & 1);
+      if (ex_edges) {
         if (fa.epar[i] >= 0) {
           const int k = fa.epar[i];
           c = (ea[i][k] > 0 ? 1.0 : -1.0) * glm::cross(unit(k), eb[j]);
@@ -294,8 +297,6 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
           cx = true;
         }
       }
-      // Both edges exact (grid data): the gap signs can be had exactly below.
-      const bool ex_edges = qexact && (fa.eexact >> i & 1) && (fb.eexact >> j & 1);
       if (cx) {
         if (c == V(0.0)) continue;  // exactly parallel edges: no axis
         ec = V(0.0);

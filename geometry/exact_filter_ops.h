@@ -62,6 +62,12 @@ inline double two_sum_err(double a, double b, double s) {
   const double bb = s - a;
   return (a - (s - bb)) + (b - bb);
 }
+// Whether e, the rounded difference r - p of double vectors, is exact (every component).
+inline bool exact_difference(const glm::dvec3& r, const glm::dvec3& p, const glm::dvec3& e) {
+  for (int k = 0; k < 3; ++k)
+    if (two_sum_err(r[k], -p[k], e[k]) != 0.0) return false;
+  return true;
+}
 // Tri-state max / min over signs in {-1, 0, 1} plus 2 = undecided.
 inline int smax3(int a, int b, int c) {
   if (a == 1 || b == 1 || c == 1) return 1;

@@ -104,21 +104,43 @@ std::vector<Case> turned_cases() {
 }
 INSTANTIATE_TEST_SUITE_P(Fits, TurnedFitDrag, ::testing::ValuesIn(turned_cases()), name_of);
 
+namespace {
+
+// builtin:turned-assembly's default camera, pin 2 dragged from its head's top, beside its block,
+// across block 3 to over block 3's hole (the latency benchmark's drag): the scene, the turn and
+// the run.
+struct Pin2Drag {
+  Scene s = make_builtin_scene("turned-assembly");
+  glm::dmat3 R{1.0};
+  Camera cam;
+  DragRun run;
+};
+
+Pin2Drag drag_pin2_across_block3() {
+  Pin2Drag d;
+  TurnedFitInfo info;
+  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
+  d.R = info.rotation;
+  d.cam = d.s.cameras.front();
+  const glm::dvec2 press = pixel_of(d.cam, kVp, d.R * glm::dvec3(0.125, 0.056, 0.0));  // pin 2's head top
+  const glm::dvec2 goal = pixel_of(d.cam, kVp, d.R * glm::dvec3(0.2, 0.056, 0.0));     // over block 3's hole
+  d.run = drag(d.s, "pin-2", d.cam, kVp, {press, goal}, "ofs", kAddressSanitizer ? 10 : 40);
+  return d;
+}
+
+}  // namespace
+
 // A part slid across a float-authored tilted face seen at a grazing angle (builtin:turned-
 // assembly's default camera: pin 2 from its block across block 3, the latency benchmark's drag)
 // stays where the plane move puts it, under the cursor: a deepening slide held by the movement
 // surface alone would skate it along that face, away from the viewer (it used to, ~14 px a
 // step, with the grab point up to the slide allowance off the cursor).
 TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
-  Scene s = make_builtin_scene("turned-assembly");
-  TurnedFitInfo info;
-  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
-  const glm::dmat3 R = info.rotation;
-  const Camera cam = s.cameras.front();
-  const glm::dvec2 press = pixel_of(cam, kVp, R * glm::dvec3(0.125, 0.056, 0.0));  // pin 2's head top
-  const glm::dvec2 goal = pixel_of(cam, kVp, R * glm::dvec3(0.2, 0.056, 0.0));     // over block 3's hole
-  const int between = kAddressSanitizer ? 10 : 40;
-  const DragRun run = drag(s, "pin-2", cam, kVp, {press, goal}, "ofs", between);
+  const Pin2Drag d = drag_pin2_across_block3();
+  const Scene& s = d.s;
+  const glm::dmat3& R = d.R;
+  const Camera& cam = d.cam;
+  const DragRun& run = d.run;
   const std::size_t pin = s.part_index("pin-2");
   // The parts it can reach on this path (the reference's cost grows with their size).
   std::vector<std::size_t> others;
@@ -157,14 +179,7 @@ TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
 // no deepening slide (it could only skate along the top: DragSession::skate_only). It used to
 // try one in every such step, two more times of impact each.
 TEST(TurnedAssemblyDrag, OnABareTopAStepIsTheMoveAndTheSnap) {
-  Scene s = make_builtin_scene("turned-assembly");
-  TurnedFitInfo info;
-  make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
-  const glm::dmat3 R = info.rotation;
-  const Camera cam = s.cameras.front();
-  const glm::dvec2 press = pixel_of(cam, kVp, R * glm::dvec3(0.125, 0.056, 0.0));
-  const glm::dvec2 goal = pixel_of(cam, kVp, R * glm::dvec3(0.2, 0.056, 0.0));
-  const DragRun run = drag(s, "pin-2", cam, kVp, {press, goal}, "ofs", kAddressSanitizer ? 10 : 40);
+  const DragRun run = drag_pin2_across_block3().run;
   int snapped = 0, snap_only = 0;
   for (const DragStep& st : run.steps) {
     if (st.moves != "plane snap") continue;

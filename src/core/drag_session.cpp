@@ -436,22 +436,22 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // After a move that rests on something: a snap blocked short of a fit (a shaft over its
   // hole, off-axis by a pixel) slides on; resting on the plain (unchamfered) mouth of a round
   // fit, which nothing guides it into, it is centred on the bore's axis and goes down it.
-  // A part the snap rested on its surface, with nothing rising above that surface within the
-  // slide's reach (skate_only), could only skate: no deepening is tried.
-  auto settle = [&](glm::dvec3& t, const std::vector<glm::dvec3>& known = {}, bool on_surface = false) {
-    if (auto slid = on_surface && skate_only(t, ray, *surface_plane, known.front()) ? std::nullopt
-                                                                                   : deepen(t, nullptr, known))
-      t = *slid;
+  // snap: the snap that brought the part to t, if one did; the deepening starts from its contact.
+  // A part the snap rested on its surface (its contact along the surface's normal), with nothing
+  // rising above that surface within the slide's reach (skate_only), could only skate: no
+  // deepening is tried.
+  auto settle = [&](glm::dvec3& t, const std::optional<Impact>& snap = std::nullopt) {
+    const bool rests = snap && surface_plane && glm::length(glm::cross(snap->normal, surface_plane->normal)) <= kOrthogonal;
+    std::optional<glm::dvec3> slid;
+    if (!(rests && skate_only(t, ray, *surface_plane, snap->normal)))
+      slid = deepen(t, nullptr, snap ? std::vector<glm::dvec3>{snap->normal} : std::vector<glm::dvec3>{});
+    if (slid) t = *slid;
     else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
   };
   if (!penetrating && step.mode == StepMode::Surface) {
-    std::vector<glm::dvec3> snap_contact;
-    bool rests = false;  // the snap's contact is along the surface's normal: on what it moves on
-    if (auto snapped = snap_along(t2, ray)) {
-      t2 = snapped->translation, snap_contact.push_back(snapped->normal), step.moves += " snap";
-      rests = surface_plane && glm::length(glm::cross(snapped->normal, surface_plane->normal)) <= kOrthogonal;
-    }
-    settle(t2, snap_contact, rests);
+    const std::optional<Impact> snapped = snap_along(t2, ray);
+    if (snapped) t2 = snapped->translation, step.moves += " snap";
+    settle(t2, snapped);
   }
   if (penetrating) {
     // Guided first (the chamfer), else the paper's pop in front of what was hit.

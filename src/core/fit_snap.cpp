@@ -289,47 +289,42 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
   const Part& mp = scene_.parts[part_];
   Bounds mover_box = rest_box_;
   mover_box.min += t, mover_box.max += t;
-  // Static triangles: near the part's box (to find the axis), or within the box grown by the
-  // part's size (a bore's far wall, when the part sits off its axis at the mouth).
-  struct Near {
-    const StaticTri* tri;
-    bool close;  // within reach of the part's box
-  };
   constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
-  // An axis needs three static faces within reach running roughly along it (below): when no
-  // seed has them, the wider scan is not made (a ball over a terrain: no walls around it).
-  {
-    bool any = false;
-    const std::vector<std::uint32_t> close = faces_near(t, reach);
-    for (const glm::dvec3& seed : mover_axes_) {
-      int rough = 0;
-      for (std::uint32_t face : close) {
-        const StaticTri& st = static_tri(face);
-        rough += st.ok && near(st.box, mover_box, reach) && std::abs(glm::dot(st.n, seed)) <= kSeed;
-      }
-      any = any || rough >= 3;
-    }
-    if (!any) return out;
+  // Per seed axis, the static faces within reach of the part's box running roughly along it:
+  // their count and sum area n n^T, whose smallest eigenvector refines the axis (below). An axis
+  // needs three such faces: when no seed has them, the wider scan is not made (a ball over a
+  // terrain: no walls around it).
+  struct SeedFit {
+    glm::dmat3 m{0.0};
+    int rough = 0;
+  };
+  std::vector<SeedFit> fits(mover_axes_.size());
+  bool any = false;
+  for (std::uint32_t face : faces_near(t, reach)) {
+    const StaticTri& st = static_tri(face);
+    if (!st.ok || !near(st.box, mover_box, reach)) continue;
+    for (std::size_t k = 0; k < mover_axes_.size(); ++k)
+      if (std::abs(glm::dot(st.n, mover_axes_[k])) <= kSeed)
+        fits[k].m += st.area * glm::outerProduct(st.n, st.n), any = any || ++fits[k].rough >= 3;
   }
+  if (!any) return out;
+  // Static triangles within the box grown by the part's size (a bore's far wall, when the part
+  // sits off its axis at the mouth).
   const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
   const std::vector<std::uint32_t> faces = faces_near(t, grow);
   for (std::uint32_t face : faces) static_tri(face);  // cached first: tris_ stops growing
-  std::vector<Near> tris_near;
+  std::vector<const StaticTri*> tris_near;
   for (std::uint32_t face : faces) {
     const StaticTri& st = static_tri(face);
-    if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back({&st, near(st.box, mover_box, reach)});
+    if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back(&st);
   }
-  for (const glm::dvec3& seed : mover_axes_) {
+  for (std::size_t k = 0; k < mover_axes_.size(); ++k) {
     // Refine the axis on the static faces near the part running roughly along its axis: the
     // direction their normals are most orthogonal to (the smallest eigenvector of
     // sum area n n^T, by inverse iteration from the part's axis).
-    glm::dmat3 m(0.0);
-    int rough = 0;
-    for (const Near& nr : tris_near) {
-      const StaticTri& nt = *nr.tri;
-      if (nr.close && std::abs(glm::dot(nt.n, seed)) <= kSeed) m += nt.area * glm::outerProduct(nt.n, nt.n), ++rough;
-    }
-    if (rough < 3) continue;
+    const glm::dvec3& seed = mover_axes_[k];
+    const glm::dmat3& m = fits[k].m;
+    if (fits[k].rough < 3) continue;
     const double tr = m[0][0] + m[1][1] + m[2][2];
     if (!(tr > 0.0)) continue;
     const glm::dmat3 shifted_inv = glm::inverse(m + glm::dmat3(1e-9 * tr));
@@ -370,8 +365,8 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     glm::dvec3 cs(0.0), nsum(0.0);
     double area_s = 0.0;
     int walls = 0;
-    for (const Near& nr : tris_near) {
-      const StaticTri& nt = *nr.tri;
+    for (const StaticTri* tri : tris_near) {
+      const StaticTri& nt = *tri;
       if (std::abs(glm::dot(nt.n, a)) > kRing) continue;
       if (glm::length(flat(nt.centroid - cm)) > radius + 2.0 * reach) continue;
       double tlo = HUGE_VAL, thi = -HUGE_VAL;
