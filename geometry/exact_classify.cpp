@@ -158,8 +158,10 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     }
     // Once this part (one shell each) or this pair of shells has touched, a pair matters only
     // for penetration evidence: one cheaply certified clear at the part's allowance is skipped
-    // (a face resting on a face in a general orientation: many pairs in contact).
-    if (s.certificates && touched[pi] &&
+    // (a face resting on a face in a general orientation: many pairs in contact). At allowance
+    // 0 the certificate asks each triangle to lie strictly outside the other's plane, which
+    // the filter's first face axis below finds as cheaply (a separation): not asked then.
+    if (s.certificates && touched[pi] && part.allowance > 0.0 &&
         ((m.shells.size() <= 1 && part.shell_count <= 1) ||
          (!touched_shells.empty() && touched_shells.back() == std::make_pair(m.shell_of[mt], s.shell_of[ut]))) &&
         pair_clear_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, part.allowance))
@@ -168,8 +170,11 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     const bool both_closed = m.closed && part.closed && part.volume_rules;
     // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.
     const int skip = touched[pi] ? (both_closed ? 1 : 0) : -1;
+    // With one shell each, a touched part's pair may report its inner side as samples without
+    // its own touch decided (no shell pair's touch is recorded then: rule (5) does not ask).
+    const bool samples_ok = touched[pi] && m.shells.size() <= 1 && part.shell_count <= 1;
     const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
-                                       both_closed, skip, part.allowance);
+                                       both_closed, skip, part.allowance, samples_ok);
     if (!st.touch) return false;
     if (!any_touch) wit_mt = mt, wit_ut = ut;
     any_touch = true;

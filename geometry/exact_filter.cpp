@@ -166,7 +166,7 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
 
 bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                     bool need_behind, PairState& st, int skip_coplanar) {
+                     bool need_behind, PairState& st, int skip_coplanar, bool samples_ok) {
   st = PairState();
   if (!fa.ok || !fb.ok || !in_range(t) || !in_range(q)) return false;
   const bool qexact = tiny_ok(t) && tiny_ok(q);  // exact sign routines allowed
@@ -230,6 +230,45 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
                  exact_2x2_sign(m.x, n.y, m.y, n.x) == 0;
     } else {
       return false;  // possibly parallel: exact path
+    }
+  }
+
+  // The inner-side touches (a touching pair that does not cross): the mover triangle weakly
+  // behind the static plane (g1u == 0), the static one behind the mover's (g2t == 0), and
+  // whether the feature on the plane meets the other's open face (exact feature tests). False
+  // when a test is undecided. (Without need_behind the flags are left false: the caller does
+  // not use them.)
+  auto inner_side = [&] {
+    if (!need_behind) return true;
+    if (g1u == 0) {
+      st.mover_behind = true;
+      const int r = feature_in_open(b, fb, q, a, su, t, qexact);
+      if (r == 2) return false;
+      st.mover_behind_in_face = r == 1;
+    }
+    if (g2t == 0) {
+      st.static_behind = true;
+      const int r = feature_in_open(a, fa, t, b, sv, q, qexact);
+      if (r == 2) return false;
+      st.static_behind_in_face = r == 1;
+    }
+    return true;
+  };
+  // Only penetration evidence wanted, the planes not parallel, and a face gap exactly zero: the
+  // pair can neither cross (every gap would be positive) nor overlap in a plane, so what it can
+  // hold is an inner-side touch, which the feature tests decide on their own (a feature that
+  // meets the other's open face is a common point). The edge axes would only tell whether the
+  // pair touches: with no inner side that reports nothing; with one, samples_ok lets the pair
+  // be reported touching without asking (its triangles then serve only as rule (4)'s samples,
+  // which a triangle of a pair that does not touch serves soundly too).
+  if (!parallel && skip_coplanar >= 0 && g1u != 2 && g2u != 2 && g1t != 2 && g2t != 2 &&
+      (g1u == 0 || g2u == 0 || g1t == 0 || g2t == 0)) {
+    if (!need_behind || (g1u != 0 && g2t != 0)) return true;  // nothing to report
+    if (samples_ok) {
+      st.touch = true;
+      if (inner_side()) return true;
+      st = PairState();
+      return false;
     }
   }
 
@@ -352,22 +391,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
     return true;
   }
   // Touching without crossing. Inner-side touches need the exact feature tests.
-  // (Without need_behind the behind flags are left false: the caller does not use them.)
-  if ((g1u == 0 || g2t == 0) && need_behind) {
-    if (g1u == 0) {
-      st.mover_behind = true;
-      const int r = feature_in_open(b, fb, q, a, su, t, qexact);
-      if (r == 2) return false;
-      st.mover_behind_in_face = r == 1;
-    }
-    if (g2t == 0) {
-      st.static_behind = true;
-      const int r = feature_in_open(a, fa, t, b, sv, q, qexact);
-      if (r == 2) return false;
-      st.static_behind_in_face = r == 1;
-    }
-  }
-  return true;
+  return inner_side();
 }
 
 int eroded_cross_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],

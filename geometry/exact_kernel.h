@@ -119,18 +119,22 @@ struct Bvh {
 
 // Triangles with their vertices (rest pose, doubles) and an offset per triangle group.
 // Per-triangle data for the floating-point filter (exact_filter.cpp), computed once at build.
+// (The doubles first, then the bytes: 64 bytes, not 72; at 1M triangles the array's first
+// touch is a measurable part of the drag start.)
 struct TriFilter {
   glm::dvec3 n{0.0};      // axis >= 0: the exact unit normal direction; else the rounded normal
+  // An exact positive multiple of the normal in doubles when nx_ok (a triangle with an
+  // axis-parallel edge and an exactly represented other edge: a vertical wall facet of a lathe
+  // or an extrusion).
+  glm::dvec3 nx{0.0};
   double en = 0.0;        // bound on each component's error of n (0 when axis >= 0)
   std::int8_t axis = -1;  // coordinate shared exactly by the three vertices (plane axis-aligned)
   bool ok = false;        // coordinates in the filter's safe range (else: never decided)
-  // An exact positive multiple of the normal in doubles (a triangle with an axis-parallel edge
-  // and an exactly represented other edge: a vertical wall facet of a lathe or an extrusion).
   bool nx_ok = false;
-  glm::dvec3 nx{0.0};
   std::int8_t epar[3] = {-1, -1, -1};  // edge i (v[i+1] - v[i]) parallel to this axis, or -1
   std::uint8_t eexact = 0;             // bit i: edge i's rounded difference is exact
 };
+static_assert(sizeof(TriFilter) == 64, "TriFilter: keep the doubles first (no padding holes)");
 TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
 // A tree node's flatness, for the allowance cull of time of impact (exact_toi.cpp): the exact
@@ -317,10 +321,16 @@ PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec
 // arithmetic; call in round-to-nearest mode). Returns false when undecided (the caller then runs
 // pair_state). need_behind: the caller uses the inner-side flags (both parts closed); without
 // it, those flags are left false.
-// skip_coplanar: as for pair_state.
+// skip_coplanar: as for pair_state; pair_state_fast then also reports nothing for a pair whose
+// planes are not parallel, one of whose face gaps is exactly zero (it cannot cross) and that
+// has no inner side (neither triangle behind the other's plane).
+// samples_ok (with skip_coplanar >= 0; the caller has one shell each): such a pair with an
+// inner side may be reported touching without its touch being decided; its behind flags then
+// serve only as rule (4)'s samples (a triangle of a pair that does not touch is a sound sample
+// too) and its in-face flags are exact.
 bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
                      const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                     bool need_behind, PairState& st, int skip_coplanar = -1);
+                     bool need_behind, PairState& st, int skip_coplanar = -1, bool samples_ok = false);
 
 // For a pair whose interiors cross (non-parallel planes, as pair_state_fast certified), whether
 // they cross deeper than r > 0 (every one of pair_state's axes has both gaps > r |n|_1): 1 yes,
@@ -334,9 +344,9 @@ int eroded_cross_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dve
 // undecided pairs and for penetration evidence that r may remove.
 inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
                                const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                               bool need_behind, int skip_coplanar, double r) {
+                               bool need_behind, int skip_coplanar, double r, bool samples_ok = false) {
   PairState st;
-  if (!pair_state_fast(a, fa, t, b, fb, q, need_behind, st, skip_coplanar))
+  if (!pair_state_fast(a, fa, t, b, fb, q, need_behind, st, skip_coplanar, samples_ok))
     return pair_state(a, t, b, q, skip_coplanar, r);
   if (r > 0 && st.cross) {
     // Crossing at r = 0 (every gap positive): the state at r is the touch and whether every gap

@@ -293,24 +293,25 @@ void Bvh::build(const BigVector<Box>& boxes) {
     nodes = build_tree(boxes, code, prim, 0, count);
     return;
   }
-  // The two halves on two threads, each into its own array (its root at 0), spliced after the
-  // root as the one-thread build lays them out: [root, left root, right root, the left
-  // subtree's other nodes, the right one's].
+  // The two halves on two threads, laid out as the one-thread build lays them: [root, left
+  // root, right root, the left subtree's other nodes, the right one's]. The left half is built
+  // in place (its root at 1, its nodes appended after the first three); the right one into its
+  // own array (its root at 0), moved after the left's. (Both into their own arrays and spliced
+  // cost 20 ms more at 1M triangles: a second copy of half the tree to touch and move.)
   const std::uint32_t split = split_at(code, 0, count);
-  BigVector<Node> left, right;
-  parallel_pair([&] { left = build_tree(boxes, code, prim, 0, split); },
+  nodes.reserve(count + 2);
+  nodes.resize(3);
+  BuildCtx in_place{boxes, code, prim, nodes};
+  BigVector<Node> right;
+  parallel_pair([&] { build_rec(in_place, 1, 0, split); },
                 [&] { right = build_tree(boxes, code, prim, split, count - split); });
-  const std::uint32_t nl = static_cast<std::uint32_t>(left.size());
-  nodes.resize(1 + left.size() + right.size());
-  auto place = [&](const BigVector<Node>& sub, std::uint32_t root_at, std::uint32_t rest_at) {
-    for (std::size_t k = 0; k < sub.size(); ++k) {
-      Node nd = sub[k];
-      if (!nd.count) nd.first = nd.first - 1 + rest_at;  // inner: its child pair, moved
-      nodes[k == 0 ? root_at : rest_at + k - 1] = nd;
-    }
-  };
-  place(left, 1, 3);
-  place(right, 2, 2 + nl);
+  const std::uint32_t rest_at = static_cast<std::uint32_t>(nodes.size());
+  nodes.resize(rest_at + right.size() - 1);
+  for (std::size_t k = 0; k < right.size(); ++k) {
+    Node nd = right[k];
+    if (!nd.count) nd.first = nd.first - 1 + rest_at;  // inner: its child pair, moved
+    nodes[k == 0 ? 2 : rest_at + k - 1] = nd;
+  }
   nodes[0].first = 1;
   nodes[0].count = 0;
   nodes[0].box = nodes[1].box;

@@ -228,3 +228,79 @@ TEST(ExactFilter, GridContactsAgreeWithTheExactState) {
   EXPECT_GT(decided, n);  // more than half of the 2n queries
   EXPECT_GT(touching, decided / 10);
 }
+
+// samples_ok (a touched part, one shell each): a pair that cannot cross (a face gap exactly
+// zero, planes not parallel) may be reported touching without its touch decided. Its evidence
+// stays exact (crossing, coplanar overlap, inner-side touches of the open faces: the exact
+// state's); its behind flags include every one of the exact state's (rule (4)'s samples: more
+// is sound, fewer would not be), and a pair so reported holds no evidence. The zero-clearance
+// facets of a grid prism in its hole (pairs of neighbouring facets meeting on a shared edge
+// line, one behind the other's plane) are such pairs: the filter decides them without its
+// nine edge axes.
+TEST(ExactFilter, SamplesOkKeepsTheExactEvidence) {
+  std::mt19937 rng(41);
+  std::uniform_int_distribution<int> grid(-4, 4);
+  auto gv = [&] { return glm::dvec3(grid(rng), grid(rng), grid(rng)) * (1.0 / 128.0); };
+  int decided = 0, unasked = 0;
+  for (int i = 0; i < kPairs; ++i) {
+    glm::dvec3 a[3] = {gv(), gv(), gv()}, b[3] = {gv(), gv(), gv()};
+    if (i % 2 == 0) b[0] = a[0];
+    if (i % 4 == 0) b[1] = a[0] + 2.0 * (a[1] - a[0]);
+    if (i % 8 == 1) b[1] = a[1], b[0] = a[0] + 3.0 * (a[1] - a[0]);  // edges on a shared line
+    const glm::dvec3 t = gv(), q = t + (i % 3 == 0 ? glm::dvec3(0.0) : gv() * 0.25);
+    if (glm::length(glm::cross(a[1] - a[0], a[2] - a[0])) == 0.0 ||
+        glm::length(glm::cross(b[1] - b[0], b[2] - b[0])) == 0.0)
+      continue;
+    const TriFilter fa = make_tri_filter(a[0], a[1], a[2]), fb = make_tri_filter(b[0], b[1], b[2]);
+    for (int skip : {0, 1}) {
+      PairState st;
+      if (!pair_state_fast(a, fa, t, b, fb, q, true, st, skip, true)) continue;
+      ++decided;
+      const PairState ex = pair_state(a, t, b, q, skip);
+      ASSERT_EQ(st.cross, ex.cross) << "pair " << i;
+      ASSERT_EQ(st.coplanar_overlap && st.same_orientation, ex.coplanar_overlap && ex.same_orientation)
+          << "pair " << i;
+      ASSERT_EQ(st.mover_behind_in_face, ex.mover_behind_in_face) << "pair " << i;
+      ASSERT_EQ(st.static_behind_in_face, ex.static_behind_in_face) << "pair " << i;
+      ASSERT_TRUE(st.mover_behind || !ex.mover_behind) << "pair " << i;
+      ASSERT_TRUE(st.static_behind || !ex.static_behind) << "pair " << i;
+      if (st.touch && !ex.touch) {
+        ++unasked;
+        ASSERT_FALSE(st.cross || st.coplanar_overlap || st.mover_behind_in_face || st.static_behind_in_face)
+            << "pair " << i;
+      }
+    }
+  }
+  std::printf("decided %d, reported touching unasked %d\n", decided, unasked);
+  EXPECT_GT(decided, 0);
+}
+
+// The prism-in-hole case itself: a square shaft's facet against the neighbouring facet of its
+// zero-clearance hole (they meet on the shared corner line; the hole's facet lies behind the
+// shaft facet's plane). With samples_ok the filter answers with the exact evidence (none) and
+// the static triangle as a sample; without it, it decides the touch through the edge axes.
+TEST(ExactFilter, NeighbourFacetsOfAZeroClearanceHoleAreSamples) {
+  // Shaft facet in the plane x = 1 (outward +x), the hole's facet in z = 1 (its outward normal
+  // -z, into the hole), meeting on the line x = 1, z = 1; both span y in [0, 1].
+  const glm::dvec3 a[3] = {{1, 0, -1}, {1, 1, 1}, {1, 0, 1}};     // normal +x
+  const glm::dvec3 b[3] = {{-1, 0, 1}, {1, 1, 1}, {1, 0, 1}};      // normal -z
+  const TriFilter fa = make_tri_filter(a[0], a[1], a[2]), fb = make_tri_filter(b[0], b[1], b[2]);
+  ASSERT_GT(fa.n.x, 0.0);
+  ASSERT_LT(fb.n.z, 0.0);
+  const glm::dvec3 t(0.0), q(0.0);
+  const PairState ex = pair_state(a, t, b, q, 1);
+  ASSERT_TRUE(ex.touch);
+  ASSERT_FALSE(ex.cross);
+  PairState with, without;
+  ASSERT_TRUE(pair_state_fast(a, fa, t, b, fb, q, true, with, 1, true));
+  ASSERT_TRUE(pair_state_fast(a, fa, t, b, fb, q, true, without, 1, false));
+  for (const PairState* st : {&with, &without}) {
+    EXPECT_TRUE(st->touch);
+    EXPECT_FALSE(st->cross);
+    EXPECT_EQ(st->static_behind, ex.static_behind);
+    EXPECT_EQ(st->mover_behind, ex.mover_behind);
+    EXPECT_FALSE(st->static_behind_in_face);
+    EXPECT_FALSE(st->mover_behind_in_face);
+  }
+  EXPECT_TRUE(with.static_behind);
+}
