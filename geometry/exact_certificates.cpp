@@ -170,17 +170,24 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     u = f.n / len;
     e = 8.0 * f.en / len + 1e-12;  // the exact unit normal is within e of u
   };
-  for (std::uint32_t x = na.first; x < na.first + na.count; ++x) {
+  for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
     for (int k = 0; k < 3; ++k) mv[nm] = c_.m.set.a(A.prim[x], k), sm = std::max(sm, max_abs(mv[nm++]));
-    unit_of(c_.m.set.flt[A.prim[x]], mn_unit[x - na.first], mn_err[x - na.first]);
-  }
   for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
     const std::uint32_t ut = B.prim[y];
     const glm::dvec3& off = c_.q(ut);
     for (int k = 0; k < 3; ++k) uv[nu] = c_.s.set.a(ut, k) + off, su = std::max(su, max_abs(uv[nu++]) + max_abs(off));
-    unit_of(c_.s.set.flt[ut], un_unit[y - nb.first], un_err[y - nb.first]);
     r_leaf = std::min(r_leaf, pen ? c_.r(ut) : 0.0);
   }
+  // The unit normals, only where an allowance is asked for (penetration with r > 0).
+  bool units = false;
+  auto need_units = [&] {
+    if (units) return;
+    units = true;
+    for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
+      unit_of(c_.m.set.flt[A.prim[x]], mn_unit[x - na.first], mn_err[x - na.first]);
+    for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y)
+      unit_of(c_.s.set.flt[B.prim[y]], un_unit[y - nb.first], un_err[y - nb.first]);
+  };
   const double scale = sm + su + max_abs(t0_) + ds;
   // Values n . (p - origin) + sign_s * s (n . d) for s in [lo_s, s1]; allow: r |n|_1, or 0.
   auto plane_apart = [&](const glm::dvec3& n, double en, const glm::dvec3& origin, const glm::dvec3* pts, int np,
@@ -196,9 +203,12 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     return mn + sw_lo > err - allow || mx + sw_hi < allow - err;
   };
   // Can a triangle of the other leaf face the same way as this one (exact normals equal)?
-  auto same_way = [](const glm::dvec3& u, double e, const glm::dvec3* us, const double* es, int n) {
-    for (int k = 0; k < n; ++k)
-      if (glm::length(u - us[k]) <= e + es[k]) return true;
+  auto same_way = [&](const glm::dvec3* u, const double* e, const glm::dvec3* us, const double* es, int n) {
+    need_units();
+    for (int k = 0; k < n; ++k) {
+      const glm::dvec3 w = *u - us[k];
+      if (glm::dot(w, w) <= (*e + es[k]) * (*e + es[k])) return true;
+    }
     return false;
   };
   auto allowance = [](double r, const glm::dvec3& n) {
@@ -209,7 +219,10 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     const TriFilter& f = c_.s.set.flt[ut];
     if (!f.ok) continue;
     const int ky = static_cast<int>(y - nb.first);
-    const double r = pen && !same_way(un_unit[ky], un_err[ky], mn_unit, mn_err, static_cast<int>(na.count)) ? c_.r(ut) : 0.0;
+    const double r = pen && c_.r(ut) > 0.0 &&
+                             !same_way(&un_unit[ky], &un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
+                         ? c_.r(ut)
+                         : 0.0;
     // Mover vertices at t0 + s d against the static plane through its world vertex.
     if (plane_apart(f.n, f.en, uv[3 * ky] - t0_, mv, nm, 1.0, allowance(r, f.n))) umask |= 1u << ky;
   }
@@ -218,7 +231,10 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     if (!f.ok) continue;
     const int kx = static_cast<int>(x - na.first);
     const double r =
-        r_leaf < HUGE_VAL && !same_way(mn_unit[kx], mn_err[kx], un_unit, un_err, static_cast<int>(nb.count)) ? r_leaf : 0.0;
+        r_leaf < HUGE_VAL && r_leaf > 0.0 &&
+                !same_way(&mn_unit[kx], &mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
+            ? r_leaf
+            : 0.0;
     if (plane_apart(f.n, f.en, mv[3 * kx] + t0_, uv, nu, -1.0, allowance(r, f.n))) mmask |= 1u << kx;
   }
 }

@@ -29,8 +29,6 @@ inline double box_support_max(const glm::dvec3& w, const Box& b) { return -box_s
 inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
                           const TriFilter& fb, const glm::dvec3& q, double r) {
   if (!fa.ok || !fb.ok) return false;
-  const double la = glm::length(fa.n), lb = glm::length(fb.n);
-  if (glm::length(fa.n / la - fb.n / lb) <= 8.0 * (fa.en / la + fb.en / lb) + 1e-12) return false;  // may face the same way
   double scale = max_abs(t) + max_abs(q);
   for (int k = 0; k < 3; ++k) scale += std::max(max_abs(a[k]), max_abs(b[k]));
   auto outside = [&](const glm::dvec3& n, double en, const glm::dvec3& origin, const glm::dvec3* p,
@@ -41,8 +39,11 @@ inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm:
       if (!(glm::dot(n, p[k] + shift - origin) > err - allow)) return false;
     return true;
   };
-  // The mover triangle (at t) against the static plane (at q), and the static against the mover's.
-  return outside(fb.n, fb.en, b[0] + q, a, t) && outside(fa.n, fa.en, a[0] + t, b, q);
+  // The mover triangle (at t) against the static plane (at q), and the static against the mover's
+  // (first: they fail first on the pairs that are not clear); then the normals.
+  if (!outside(fb.n, fb.en, b[0] + q, a, t) || !outside(fa.n, fa.en, a[0] + t, b, q)) return false;
+  const double la = glm::length(fa.n), lb = glm::length(fb.n);
+  return glm::length(fa.n / la - fb.n / lb) > 8.0 * (fa.en / la + fb.en / lb) + 1e-12;  // else may face the same way
 }
 
 // Mover node (slab sa, rest box ma) translated by t + s d for s in [s0, s1] (classify: d = 0)
