@@ -158,6 +158,27 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
         f.nx_ok = true;
       }
     }
+    // Else the rounded cross product of two exact edges, where no product or difference of
+    // products rounded (coordinates of few significant bits: grid data, a 45-degree chamfer's
+    // facets, which no edge of lies along an axis): the normal itself.
+    if (!f.nx_ok && (f.eexact & 1u) && (f.eexact >> 2 & 1u)) {
+      const V u = e[0], w = a - c;  // c - a = -(a - c), exact when e[2] is
+      V n;
+      bool exact = true;
+      for (int k = 0; k < 3 && exact; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        double p1, r1, p2, r2;
+        two_prod(u[i], -w[j], p1, r1);
+        two_prod(u[j], -w[i], p2, r2);
+        n[k] = p1 - p2;
+        exact = r1 == 0.0 && r2 == 0.0 && two_sum_err(p1, -p2, n[k]) == 0.0 &&
+                (n[k] == 0.0 || std::abs(n[k]) >= kSmall);
+      }
+      if (exact && n != V(0.0)) {
+        f.nx = n;
+        f.nx_ok = true;
+      }
+    }
   }
   for (const V& p : v)
     if (!tiny_ok(p)) f.nx_ok = false, f.eexact = 0;
