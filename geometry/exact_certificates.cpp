@@ -13,8 +13,10 @@ void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std
   auto offset = [&](std::uint32_t t) { return part_of ? (*offsets)[(*part_of)[t]] : glm::dvec3(0.0); };
   const BigVector<Bvh::Node>& nodes = set.bvh.nodes;
   set.slabs.assign(nodes.size(), NodeSlab());
-  // Per node, the sum of its triangles' cross products (its slab's n is their direction).
-  BigVector<glm::dvec3> area_of(nodes.size(), glm::dvec3(0.0));
+  // Per flat node, the length of the sum of its triangles' cross products (its slab's n is
+  // their direction; a parent's n is that of its children's n times these: any unit n is sound,
+  // the slab's bounds are computed against it).
+  BigVector<double> area_of(nodes.size(), 0.0);
   // Rounding margins, generous: 1e-13 of the magnitudes involved (a double's error is ~1e-16).
   auto box_scale = [](const Box& b) { return std::max(max_abs(b.lo), max_abs(b.hi)) + 1e-300; };
   // The leaves (most of the work) in parallel chunks, then the inner nodes from the back
@@ -51,7 +53,7 @@ void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std
       }
     }
     if (!(dev < NodeSlab::kNotFlat)) return;
-    sl.n = n, area_of[ni] = area, sl.dev = dev + 1e-15;
+    sl.n = n, area_of[ni] = al, sl.dev = dev + 1e-15;
     sl.lo = lo - 1e-13 * sc, sl.hi = hi + 1e-13 * sc;
   };
   parallel_for(nodes.size(), 1u << 14, [&](std::size_t, std::size_t b, std::size_t e) {
@@ -66,7 +68,7 @@ void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std
     const NodeSlab& a = set.slabs[nd.first];
     const NodeSlab& b = set.slabs[nd.first + 1];
     if (!(a.dev < NodeSlab::kNotFlat) || !(b.dev < NodeSlab::kNotFlat)) continue;
-    const glm::dvec3 area = area_of[nd.first] + area_of[nd.first + 1];
+    const glm::dvec3 area = a.n * area_of[nd.first] + b.n * area_of[nd.first + 1];
     const double al = glm::length(area);
     if (!(al > 0.0) || !std::isfinite(al)) continue;
     const glm::dvec3 n = area / al;
@@ -81,7 +83,7 @@ void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std
       sc = std::max(sc, box_scale(cb));
     }
     if (!(dev < NodeSlab::kNotFlat)) continue;
-    sl.n = n, area_of[ni] = area, sl.dev = dev + 1e-15;
+    sl.n = n, area_of[ni] = al, sl.dev = dev + 1e-15;
     sl.lo = lo - 1e-13 * sc, sl.hi = hi + 1e-13 * sc;
   }
 }
