@@ -522,23 +522,6 @@ PixelRect Renderer::screen_rect(std::size_t part, const glm::dvec3& translation,
   return clip(PixelRect{ix0, iy0, ix1 - ix0, iy1 - iy0}, vp);
 }
 
-void Renderer::warm_up(const Scene& scene) {
-  if (scene.parts.empty()) return;
-  const Bounds b = scene.bounds();
-  if (b.empty) return;
-  Camera cam;
-  cam.target = b.center();
-  cam.eye = b.center() + glm::dvec3(0.0, 0.0, 3.0 * std::max(b.radius(), 1e-6));
-  cam.up = {0.0, 1.0, 0.0};
-  cam.znear = 0.5 * glm::length(cam.eye - cam.target) * 0.1;
-  cam.zfar = 10.0 * glm::length(cam.eye - cam.target);
-  const Viewport vp{16, 16};
-  const std::vector<bool> all(scene.parts.size(), true);
-  front(scene, cam, vp, all);
-  front(scene, cam, vp, all, PixelRect{4, 4, 8, 8});
-  back(scene, 0, scene.parts[0].translation, cam, vp, PixelRect{4, 4, 8, 8});
-}
-
 ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewport& vp,
                           const ColorOptions& options) {
   Impl& m = *impl_;

@@ -76,8 +76,10 @@ enum class BackItems { Faces, Coverage };
 
 class Renderer {
  public:
-  // Uploads every part's mesh (world vertices at rest; translations are applied per draw).
-  // Needs a current GL context (e.g. GlContext::shared_headless()) for its whole life; the
+  // Uploads every part's mesh (world vertices at rest; translations are applied per draw) and
+  // draws each item pass once (the driver's shader variants and, for the whole scene's front
+  // pass framed into 256x256, its memory for that many triangles: a drag's first pass does not
+  // pay them; ~0.2 us a triangle on llvmpipe). Needs a current GL context (e.g. GlContext::shared_headless()) for its whole life; the
   // renderer must be destroyed while that context is still current. The scene passed to
   // every pass must have the same parts and meshes as this one (only translations may
   // differ); throws ofs::Error if the part count differs.
@@ -142,12 +144,6 @@ class Renderer {
   // reversed_z(), so callers must set glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE) then).
   glm::mat4 modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const;
   glm::mat4 projection(const Camera& camera, const Viewport& vp) const;
-
-  // Draws the item passes once on a tiny viewport (a full front pass, a rectangle front pass and
-  // a rectangle back pass), so that the driver compiles their pipelines now rather than at a
-  // drag's first step (llvmpipe compiles a shader variant per depth/cull state on first use:
-  // tens of ms). The viewer calls it after loading. Results are discarded.
-  void warm_up(const Scene& scene);
 
   // Simple lit shading with per-part colours (part_color), on a light-grey background,
   // 4x multisampled where available, both faces drawn (open meshes stay visible).

@@ -62,8 +62,7 @@ void apply_pose(App& app, std::size_t part, const PartPose& pose) {
   p.transform = pose.transform;
   if (turned) {  // meshes changed
     app.view_renderer.reset();
-    app.renderer = std::make_unique<Renderer>(app.scene);
-    app.renderer->warm_up(app.scene);
+    app.renderer = std::make_unique<Renderer>(app.scene);  // (its load draws every pass once)
     app.view_renderer = std::make_unique<ViewRenderer>(*app.renderer, app.scene);
   }
   app.dirty_views = true;
@@ -96,8 +95,7 @@ void poll_loader(App& app) {
     return;
   }
   try {
-    auto renderer = std::make_unique<Renderer>(*r->scene);
-    renderer->warm_up(*r->scene);  // the drag's passes compiled now, not at the first grab
+    auto renderer = std::make_unique<Renderer>(*r->scene);  // the drag's passes drawn once now, not at the first grab
     auto view_renderer = std::make_unique<ViewRenderer>(*renderer, *r->scene);
     close_document(app);
     app.view_renderer.reset();
