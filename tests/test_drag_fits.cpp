@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "drag_harness.h"
+#include "geometry/builtin_curved.h"
 #include "geometry/builtin_params.h"
+#include "geometry/tolerance.h"
 #include "geometry/exact_reference.h"
 #include "src/core/channel.h"
 #include "src/core/fit_snap.h"
@@ -202,4 +204,48 @@ TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
   EXPECT_TRUE(r.steps[first_out].moves.find("stopped") != std::string::npos ||
               r.steps[first_out].moves.find("landed") != std::string::npos)
       << r.steps[first_out].moves;
+}
+
+// An escape (the directions tried when the contacts' cone blocks every remaining motion) is not
+// tried when less than cap.min_escape remains to the goal: a ball pushed into the bumps of a
+// terrain from its rest pose. Each slide then either ends where it ends without the rule, or
+// stops nearer its goal than min_escape, with no more times of impact; and some slides are
+// spared escapes.
+TEST(GuidedSlide, NoEscapeWhenLessThanMinEscapeRemains) {
+  const Scene s = make_terrain_scene(64, "ball", 4500);
+  const std::size_t ball = s.part_index("mover");
+  const ExactMover mover(s.parts[ball]);
+  ExactStatic ground(s, {s.part_index("terrain")});
+  ground.set_tolerance(default_tolerance(s));  // as the drag has it (float32 data)
+  const double size = 2.0 * s.part_bounds(ball).radius();
+  // Dropped onto the ground from where it was made.
+  const Impact drop = time_of_impact(mover, s.parts[ball].translation, {0.0, -1.0, 0.0}, 0.0, 4.0 * size, ground,
+                                     ImpactUntil::FirstPenetration);
+  ASSERT_TRUE(drop.hit);
+  const glm::dvec3 from = drop.translation;
+  ASSERT_EQ(classify(mover, from, ground), Relation::Contact);
+  const double m = 1e-2 * size;
+  int spared = 0, slides = 0;
+  for (int i = 0; i < 48; ++i) {
+    const double a = 2.0 * M_PI * i / 48.0;
+    // Along the ground, a little into it (the ball's plane move over a bump), by less than m.
+    const glm::dvec3 goal = from + glm::dvec3(0.02 * size * std::cos(a), -0.3 * m * (1 + i % 3), 0.02 * size * std::sin(a));
+    SlideCap cap{Ray{from + glm::dvec3(0.0, 1.0, 0.0), {0.0, -1.0, 0.0}}, glm::dvec3(0.0), HUGE_VAL};
+    cap.leave_contacts = true;
+    const ExactStats q0 = exact_stats();
+    const SlideResult all = guided_slide(mover, ground, from, goal, cap);
+    const ExactStats q1 = exact_stats();
+    cap.min_escape = m;
+    const SlideResult near = guided_slide(mover, ground, from, goal, cap);
+    const ExactStats q2 = exact_stats();
+    ++slides;
+    EXPECT_LE((q2 - q1).toi, (q1 - q0).toi) << "slide " << i;
+    if (near.translation != all.translation) {
+      EXPECT_LT(glm::length(goal - near.translation), m) << "slide " << i;
+      EXPECT_TRUE(near.converged) << "slide " << i;
+    }
+    spared += (q2 - q1).toi < (q1 - q0).toi;
+  }
+  std::printf("%d of %d slides spared escapes\n", spared, slides);
+  EXPECT_GT(spared, 0);
 }

@@ -43,6 +43,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
   cap.leave_contacts = kind == SlideKind::Approach;
   cap.known_contacts = known_contacts;
+  cap.min_escape = 0.125 * pixel;
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   const double gain = glm::dot(r.translation - from, ray.direction);
   if (pinned) *pinned = r.converged && r.constraints >= 3;

@@ -151,9 +151,10 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   int escapes = 0;
   auto try_escape = [&]() {
     if (escapes >= 4) return false;
-    ++escapes;
     const glm::dvec3 rem = goal - r.translation;
     const double rem_len = glm::length(rem);
+    if (rem_len < cap.min_escape) return false;  // (no direction makes more progress than this)
+    ++escapes;
     std::vector<glm::dvec3> dirs;
     for (int i = 0; i < 3; ++i) {
       glm::dvec3 e(0.0);

@@ -23,6 +23,10 @@ struct SlideCap {
   // Contact normals known to hold at `from` (a snap's, met moving toward the goal): the first
   // leg starts projected on them instead of meeting them again with a time of impact at s = 0.
   std::vector<glm::dvec3> known_contacts{};
+  // An escape (the directions tried when the contacts' cone blocks every remaining motion) is
+  // not tried once the goal is this close: it could gain no more than that (the drag: an eighth
+  // of a pixel, which no one sees). 0: always tried.
+  double min_escape = 0.0;
 };
 
 struct SlideResult {
