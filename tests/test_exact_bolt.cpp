@@ -1,11 +1,13 @@
 // The zero-clearance bolt of builtin:bolt-plate: Contact at >= 1000 positions along the hole's
 // axis (including the seated pose and the plate's top and bottom levels), Penetrating for any
-// lateral offset of 1e-9 r while the shaft is in the hole; toi seats it exactly.
+// lateral offset of 1e-9 r while the shaft is in the hole; toi seats it exactly; the tip flush on
+// the hole's chamfer is decided by the double filter alone (exact normals of grid facets).
 #include <gtest/gtest.h>
 
 #include "geometry/builtin_params.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/exact.h"
+#include "geometry/exact_stats.h"
 
 using namespace ofs;
 using namespace ofs::builtin;
@@ -66,4 +68,21 @@ TEST(ExactBolt, DropOntoTheAxisSeatsExactly) {
   ASSERT_TRUE(imp.hit);
   EXPECT_EQ(imp.translation, b.on_axis(-kShaftLength));
   EXPECT_EQ(imp.relation, Relation::Contact);
+}
+
+// The bolt's tip on the hole's chamfer (dy = -2 kChamfer: the 45-degree cones flush, their
+// facets coplanar in pairs, none of them with an axis-parallel edge): grid coordinates give
+// every facet an exact normal in doubles, so the filter decides every pair and the answer
+// (Contact) needs no exact arithmetic (it took 944 such pairs and 8 ms before); a lateral
+// offset of 1e-9 r is Penetrating.
+TEST(ExactBolt, ChamferOnChamferIsDecidedInDoubles) {
+  Bolt b;
+  const glm::dvec3 t = b.on_axis(-2 * kChamfer);
+  const ExactStats q0 = exact_stats();
+  EXPECT_EQ(classify(b.mv, t, b.st, Candidates{}), Relation::Contact);
+  const ExactStats d = exact_stats() - q0;
+  EXPECT_GT(d.pairs, 0u);
+  EXPECT_EQ(d.slow_pairs, 0u);
+  const double e = 1e-9 * kBoltRadius;
+  EXPECT_EQ(classify(b.mv, t + glm::dvec3(e, 0.0, 0.0), b.st, Candidates{}), Relation::Penetrating);
 }
