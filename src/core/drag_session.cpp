@@ -147,9 +147,12 @@ glm::dvec3 DragSession::rider_at(std::size_t r, const glm::dvec3& t) const {
 }
 
 // The back-face image at pose t (step 2), in the moving part's (or group's) screen rectangle.
+// (Coverage and depths only: the surface choice reads no face id of the part, and without
+// gl_PrimitiveID a software rasterizer keeps its vertex reuse.)
 ItemDepth DragSession::back_image(const glm::dvec3& t) const {
   if (riders_.empty())
-    return renderer_.back(scene_, part_, t, camera_, viewport_, renderer_.screen_rect(part_, t, camera_, viewport_, 1));
+    return renderer_.back(scene_, part_, t, camera_, viewport_, renderer_.screen_rect(part_, t, camera_, viewport_, 1),
+                          BackItems::Coverage);
   std::vector<std::size_t> parts{part_};
   std::vector<glm::dvec3> at{t};
   PixelRect rect = renderer_.screen_rect(part_, t, camera_, viewport_, 1);
@@ -158,7 +161,7 @@ ItemDepth DragSession::back_image(const glm::dvec3& t) const {
     at.push_back(rider_at(r, t));
     rect = bounding_union(rect, renderer_.screen_rect(r, at.back(), camera_, viewport_, 1));
   }
-  return renderer_.back(scene_, parts, at, camera_, viewport_, rect);
+  return renderer_.back(scene_, parts, at, camera_, viewport_, rect, BackItems::Coverage);
 }
 
 void DragSession::check_pixel(glm::dvec2 p) const {
