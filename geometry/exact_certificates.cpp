@@ -205,11 +205,12 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     return mn + sw_lo > err - allow || mx + sw_hi < allow - err;
   };
   // Can a triangle of the other leaf face the same way as this one (exact normals equal)?
-  auto same_way = [&](const glm::dvec3* u, const double* e, const glm::dvec3* us, const double* es, int n) {
+  // (u and e refer to the unit arrays, filled here on first use.)
+  auto same_way = [&](const glm::dvec3& u, const double& e, const glm::dvec3* us, const double* es, int n) {
     need_units();
     for (int k = 0; k < n; ++k) {
-      const glm::dvec3 w = *u - us[k];
-      if (glm::dot(w, w) <= (*e + es[k]) * (*e + es[k])) return true;
+      const glm::dvec3 w = u - us[k];
+      if (glm::dot(w, w) <= (e + es[k]) * (e + es[k])) return true;
     }
     return false;
   };
@@ -222,7 +223,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     if (!f.ok) continue;
     const int ky = static_cast<int>(y - nb.first);
     const double r = pen && c_.r(ut) > 0.0 &&
-                             !same_way(&un_unit[ky], &un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
+                             !same_way(un_unit[ky], un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
                          ? c_.r(ut)
                          : 0.0;
     // Mover vertices at t0 + s d against the static plane through its world vertex.
@@ -234,7 +235,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     const int kx = static_cast<int>(x - na.first);
     const double r =
         r_leaf < HUGE_VAL && r_leaf > 0.0 &&
-                !same_way(&mn_unit[kx], &mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
+                !same_way(mn_unit[kx], mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
             ? r_leaf
             : 0.0;
     if (plane_apart(f.n, f.en, mv[3 * kx] + t0_, uv, nu, -1.0, allowance(r, f.n))) mmask |= 1u << kx;

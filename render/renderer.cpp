@@ -188,33 +188,28 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
 }
 
 // A software rasterizer (llvmpipe) compiles a draw's shaders for its state on first use, some
-// 30 ms: the item passes (front, and back faces in a sub-rectangle) are drawn once here, with
-// the smallest part into a 2x2 image, so that the scene's load pays it and not the first press.
-// Its first draw of many triangles also pays for the memory it bins them in (the vertex and
-// setup data of every triangle in view, kept for later draws): the whole scene's front pass is
-// drawn once more, framed into 256x256 (1M triangles: 210 ms here, and the press's front pass
-// then takes 125 ms instead of 225). A GPU driver's first use of a large buffer is primed so too.
+// 30 ms, and its first draw of many triangles pays for the memory it bins them in (the vertex
+// and setup data of every triangle in view, kept for later draws). So that the scene's load pays
+// both and not the first press, the passes a drag draws are drawn once here: the whole scene's
+// front pass, framed into 256x256 (1M triangles: 210 ms here, and the press's front pass then
+// takes 125 ms instead of 225), and the back-face coverage pass in a sub-rectangle, with the
+// smallest part into a 2x2 image. A GPU driver's first use of a large buffer is primed so too.
 void Renderer::Impl::warm_up(const Scene& scene) {
   std::size_t smallest = parts.size();
   for (std::size_t i = 0; i < parts.size(); ++i)
     if (parts[i].index_count > 0 && (smallest == parts.size() || parts[i].index_count < parts[smallest].index_count))
       smallest = i;
   if (smallest == parts.size()) return;
-  const Viewport vp{2, 2};
-  const Bounds& b = parts[smallest].rest_bounds;
-  const Camera cam = auto_camera(b.center() + scene.parts[smallest].translation, std::max(b.radius(), 1e-6), vp);
-  std::vector<bool> only(parts.size(), false);
-  only[smallest] = true;
-  item_pass(scene, cam, vp, PixelRect{0, 0, 2, 2}, false, 0, glm::dvec3(0.0), &only);
-  item_pass(scene, cam, vp, PixelRect{0, 0, 1, 1}, true, smallest, scene.parts[smallest].translation, nullptr);
-  item_pass(scene, cam, vp, PixelRect{0, 0, 1, 1}, true, smallest, scene.parts[smallest].translation, nullptr, nullptr,
-            std::nullopt, BackItems::Coverage);
   const Bounds all = scene.bounds();
-  if (all.empty) return;
   const Viewport whole{256, 256};
   const Camera framed = auto_camera(all.center(), std::max(all.radius(), 1e-6), whole);
   const std::vector<bool> every(parts.size(), true);
   item_pass(scene, framed, whole, PixelRect{0, 0, whole.width, whole.height}, false, 0, glm::dvec3(0.0), &every);
+  const Viewport vp{2, 2};
+  const Bounds& b = parts[smallest].rest_bounds;
+  const Camera cam = auto_camera(b.center() + scene.parts[smallest].translation, std::max(b.radius(), 1e-6), vp);
+  item_pass(scene, cam, vp, PixelRect{0, 0, 1, 1}, true, smallest, scene.parts[smallest].translation, nullptr, nullptr,
+            std::nullopt, BackItems::Coverage);
 }
 
 Renderer::~Renderer() {

@@ -77,10 +77,11 @@ enum class BackItems { Faces, Coverage };
 class Renderer {
  public:
   // Uploads every part's mesh (world vertices at rest; translations are applied per draw) and
-  // draws each item pass once (the driver's shader variants and, for the whole scene's front
-  // pass framed into 256x256, its memory for that many triangles: a drag's first pass does not
-  // pay them; ~0.2 us a triangle on llvmpipe). Needs a current GL context (e.g. GlContext::shared_headless()) for its whole life; the
-  // renderer must be destroyed while that context is still current. The scene passed to
+  // draws once the passes a drag draws (the whole scene's front pass, framed into 256x256, and
+  // the back-face coverage pass), so that a drag's first pass pays neither the driver's shader
+  // variants nor its memory for that many triangles (~0.2 us a triangle on llvmpipe). Needs a
+  // current GL context (e.g. GlContext::shared_headless()) for its whole life; the renderer
+  // must be destroyed while that context is still current. The scene passed to
   // every pass must have the same parts and meshes as this one (only translations may
   // differ); throws ofs::Error if the part count differs.
   explicit Renderer(const Scene& scene);
