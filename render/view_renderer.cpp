@@ -15,6 +15,7 @@
 
 #include "geometry/error.h"
 #include "geometry/mesh_edges.h"
+#include "geometry/mesh_order.h"
 #include "render/gl_program.h"
 #include "render/shaders.h"
 #include "render/view_shaders.h"
@@ -77,6 +78,10 @@ struct ViewRenderer::Impl {
   struct PartLines {
     GLuint vao = 0, ibo = 0;
     GLsizei count = 0;  // indices
+    // The part's triangles in spatial order (geometry/mesh_order.h), over the renderer's vertex
+    // buffer: what the shaded passes draw (the highlighted face is drawn from the renderer's
+    // own buffer, in file order, where its index is).
+    GLuint tri_vao = 0, tri_ibo = 0;
     MeshEdges edges;
     bool closed = false;
   };
@@ -178,6 +183,22 @@ GLuint renderbuffer(GLenum internal, int samples, int w, int h) {
   return r;
 }
 
+// A vertex array of the renderer's positions `vbo` (attribute 0) and a new index buffer `ibo`
+// holding `bytes` of `indices`; leaves no vertex array bound.
+GLuint vertex_array(GLuint vbo, GLuint& ibo, const void* indices, std::size_t bytes) {
+  GLuint vao = 0;
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glGenBuffers(1, &ibo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(bytes), indices, GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  return vao;
+}
+
 void check_complete(const char* what) {
   const GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (st != GL_FRAMEBUFFER_COMPLETE)
@@ -274,25 +295,31 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
   for (std::size_t i = 0; i < scene.parts.size(); ++i) {
     Impl::PartLines& pl = m.parts[i];
     const Part& p = scene.parts[i];
+    const std::vector<glm::dvec3> world = p.world_vertices_at_rest();
+    const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
     // Welded as the renderer uploaded the part (its vertex ids are a weld by position).
-    pl.edges = mesh_edges(p.world_vertices_at_rest(), p.mesh.triangles, renderer.uploaded_vertices(i), options.crease_deg);
+    pl.edges = mesh_edges(world, p.mesh.triangles, up, options.crease_deg);
     pl.closed = p.info.closed;
+    const Renderer::PartMesh pm = renderer.part_mesh(i);
+    if (pm.index_count == 0) continue;
+    static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
+    std::vector<glm::uvec3> tris_up;
+    tris_up.reserve(p.mesh.triangles.size());
+    for (const std::uint32_t t : triangle_spatial_order(world, p.mesh.triangles)) {
+      const glm::uvec3& f = p.mesh.triangles[t];
+      tris_up.push_back({up[f.x], up[f.y], up[f.z]});
+    }
+    pl.tri_vao = vertex_array(pm.vbo, pl.tri_ibo, tris_up.data(), tris_up.size() * sizeof(glm::uvec3));
     pl.count = GLsizei(pl.edges.feature.size() * 2);
     if (pl.count == 0) continue;
-    const Renderer::PartMesh pm = renderer.part_mesh(i);
-    glGenVertexArrays(1, &pl.vao);
-    glBindVertexArray(pl.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, pm.vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-    glGenBuffers(1, &pl.ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, pl.ibo);
+    std::vector<glm::dvec3> mids(pl.edges.feature.size());
+    for (std::size_t k = 0; k < mids.size(); ++k)
+      mids[k] = 0.5 * (world[pl.edges.feature[k].x] + world[pl.edges.feature[k].y]);
     static_assert(sizeof(glm::uvec2) == 2 * sizeof(GLuint), "uvec2 must be tightly packed");
-    const std::vector<std::uint32_t>& up = renderer.uploaded_vertices(i);
-    std::vector<glm::uvec2> lines_up(pl.edges.feature.size());
-    for (std::size_t k = 0; k < lines_up.size(); ++k) lines_up[k] = {up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]};
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(lines_up.size() * sizeof(glm::uvec2)), lines_up.data(), GL_STATIC_DRAW);
-    glBindVertexArray(0);
+    std::vector<glm::uvec2> lines_up;
+    lines_up.reserve(mids.size());
+    for (const std::uint32_t k : spatial_order(mids)) lines_up.push_back({up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]});
+    pl.vao = vertex_array(pm.vbo, pl.ibo, lines_up.data(), lines_up.size() * sizeof(glm::uvec2));
   }
   glGenVertexArrays(1, &m.outline_vao);
   glGenBuffers(1, &m.outline_vbo);
@@ -312,8 +339,9 @@ ViewRenderer::~ViewRenderer() {
   for (auto& [slot, t] : m.targets) m.release(t);
   for (auto& [slot, c] : m.caches) m.release_cache(c);
   for (auto& pl : m.parts) {
-    glDeleteVertexArrays(1, &pl.vao);
-    glDeleteBuffers(1, &pl.ibo);
+    const GLuint vaos[2] = {pl.vao, pl.tri_vao}, bufs[2] = {pl.ibo, pl.tri_ibo};
+    glDeleteVertexArrays(2, vaos);
+    glDeleteBuffers(2, bufs);
   }
   glDeleteVertexArrays(1, &m.outline_vao);
   glDeleteVertexArrays(1, &m.empty_vao);
@@ -358,7 +386,7 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
                         std::find(co.also_highlight.begin(), co.also_highlight.end(), i) != co.also_highlight.end();
     glUniform1f(u.tint, tinted ? 0.45f : 0.0f);
     glUniform1i(u.caps, caps ? 1 : 0);
-    glBindVertexArray(pm.vao);
+    glBindVertexArray(parts[i].tri_vao);
     glDrawElements(GL_TRIANGLES, pm.index_count, GL_UNSIGNED_INT, nullptr);
   };
   // The parts that stay first, then the moving ones (the order a cached image implies).

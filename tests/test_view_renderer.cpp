@@ -4,12 +4,17 @@
 // part's colour, X-ray showing an inner part through the one in front, the outline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <random>
 
 #include "geometry/camera.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_edges.h"
+#include "geometry/mesh_order.h"
 #include "geometry/raycast.h"
 #include "geometry/scene.h"
 #include "render/gl_context.h"
@@ -145,6 +150,80 @@ TEST(MeshEdges, ABoxSeenFromACornerDirectionHasASilhouetteOfSixEdges) {
   const MeshEdges e = mesh_edges(b.vertices, b.triangles, 30.0);
   EXPECT_EQ(silhouette_edges(e, b.vertices, b.triangles, {5, 6, 7}).size(), 6u);
   EXPECT_EQ(silhouette_edges(e, b.vertices, b.triangles, {0.5, 0.5, 5}).size(), 4u);  // face-on: its rim
+}
+
+// The drawing order (geometry/mesh_order.h): a permutation; on a shuffled grid of points each
+// step of the order is short (a Z-order curve) where the file order jumps; equal points keep
+// their order; non-finite points and triangles with an index out of range come last.
+TEST(MeshOrder, TheSpatialOrderIsAPermutationWithShortSteps) {
+  std::vector<glm::dvec3> pts;
+  for (int x = 0; x < 32; ++x)
+    for (int y = 0; y < 32; ++y)
+      for (int z = 0; z < 32; ++z) pts.push_back({0.1 * x - 1.0, 0.1 * y + 5.0, -0.1 * z});
+  std::mt19937 rng(7);
+  std::shuffle(pts.begin(), pts.end(), rng);
+  const std::vector<std::uint32_t> order = spatial_order(pts);
+  ASSERT_EQ(order.size(), pts.size());
+  std::vector<std::uint32_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::uint32_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);
+  auto mean_step = [&](auto at) {
+    double sum = 0.0;
+    for (std::size_t k = 1; k < pts.size(); ++k) sum += glm::length(at(k) - at(k - 1));
+    return sum / double(pts.size() - 1);
+  };
+  const double file = mean_step([&](std::size_t k) { return pts[k]; });
+  const double spatial = mean_step([&](std::size_t k) { return pts[order[k]]; });
+  EXPECT_GT(file, 1.0);      // about a third of the grid's 3.1 side
+  EXPECT_LT(spatial, 0.25);  // a Z-order curve's mean step on a 0.1 grid
+  // The first eight points of the order are one 2x2x2 cell of the grid.
+  glm::dvec3 lo(1e9), hi(-1e9);
+  for (int k = 0; k < 8; ++k) lo = glm::min(lo, pts[order[k]]), hi = glm::max(hi, pts[order[k]]);
+  EXPECT_LT(glm::length(hi - lo), 0.1 * std::sqrt(3.0) + 1e-9);
+}
+
+TEST(MeshOrder, EqualPointsKeepTheirOrderAndNonFiniteOnesComeLast) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<glm::dvec3> pts = {{1, 1, 1}, {nan, 0, 0}, {0, 0, 0}, {1, 1, 1}, {0, 0, 0}, {1, 1, 1}};
+  EXPECT_EQ(spatial_order(pts), (std::vector<std::uint32_t>{2, 4, 0, 3, 5, 1}));
+  EXPECT_TRUE(spatial_order({}).empty());
+  EXPECT_EQ(spatial_order({{3, 3, 3}}), std::vector<std::uint32_t>{0});
+  const std::vector<glm::dvec3> v = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {9, 9, 9}, {10, 9, 9}, {9, 10, 9}};
+  const std::vector<glm::uvec3> t = {{3, 4, 5}, {0, 1, 7}, {0, 1, 2}};
+  EXPECT_EQ(triangle_spatial_order(v, t), (std::vector<std::uint32_t>{2, 0, 1}));
+}
+
+// The shaded passes draw each part's triangles in spatial order, the highlighted face from the
+// renderer's buffer in file order: on a sphere of shuffled triangles, the face under a pixel is
+// the yellow one.
+TEST(ViewRenderer, OnAShuffledMeshTheFaceUnderThePixelIsHighlighted) {
+  Mesh sphere = make_lathe([] {
+    std::vector<glm::dvec2> prof;
+    for (int k = 0; k <= 24; ++k) prof.push_back({0.45 * std::sin(M_PI * k / 24), -0.45 * std::cos(M_PI * k / 24)});
+    return prof;
+  }(), unit_circle(48));
+  std::mt19937 rng(3);
+  std::shuffle(sphere.triangles.begin(), sphere.triangles.end(), rng);
+  Scene s;
+  s.parts.push_back(part("ball", sphere));
+  s.finalize();
+  GlContext::shared_headless();
+  Renderer r(s);
+  ViewRenderer view(r, s, ViewRendererOptions{30.0, 0});
+  const Camera c = front_camera();
+  int checked = 0;
+  for (const glm::dvec3& w : {glm::dvec3(0.1, 0.1, 0.42), glm::dvec3(-0.2, 0.25, 0.3), glm::dvec3(0.3, -0.1, 0.3)}) {
+    const glm::dvec2 p = pixel_of(c, w);
+    const auto hit = raycast_part(s, 0, c.ray(kVp, p + glm::dvec2(0.5)));
+    ASSERT_TRUE(hit);
+    ViewStyle style;
+    style.colors.highlight_face = s.parts[0].first_face + hit->triangle;
+    view.draw(0, s, c, kVp, style);
+    const glm::dvec3 got = rgb(view.read(0), p);
+    EXPECT_GT(hue_match(got, {1.0, 0.86, 0.1}), 0.99) << got.r << "," << got.g << "," << got.b;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
 }
 
 TEST(ViewRenderer, EdgesAreDrawnOverTheFacesTheyBound) {
