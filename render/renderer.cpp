@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "geometry/error.h"
+#include "geometry/mesh_order.h"
 #include "geometry/mesh_topology.h"
 #include "render/gl_program.h"
 #include "render/shaders.h"
@@ -65,6 +66,7 @@ glm::vec3 part_color(std::size_t part_index) { return kPalette[part_index % kPal
 struct Renderer::Impl {
   struct PartGpu {
     GLuint vao = 0, vbo = 0, ibo = 0;
+    GLuint spatial_vao = 0, spatial_ibo = 0;  // the triangles in spatial order (PartMesh::spatial_vao)
     GLsizei index_count = 0;
     glm::dvec3 centre{0.0};  // of the rest-pose world bounds; vertices are stored relative to it
     Bounds rest_bounds;      // world bounds at rest (translation not applied)
@@ -181,6 +183,18 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
     static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(tris.size() * sizeof(glm::uvec3)), tris.data(), GL_STATIC_DRAW);
+    // The same triangles in spatial order, for the passes that read no face id.
+    std::vector<glm::uvec3> spatial(tris.size());
+    const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
+    for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
+    glGenVertexArrays(1, &g.spatial_vao);
+    glBindVertexArray(g.spatial_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glGenBuffers(1, &g.spatial_ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.spatial_ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(spatial.size() * sizeof(glm::uvec3)), spatial.data(), GL_STATIC_DRAW);
     glBindVertexArray(0);
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
@@ -215,9 +229,9 @@ void Renderer::Impl::warm_up(const Scene& scene) {
 Renderer::~Renderer() {
   Impl& m = *impl_;
   for (auto& g : m.parts) {
-    glDeleteVertexArrays(1, &g.vao);
-    glDeleteBuffers(1, &g.vbo);
-    glDeleteBuffers(1, &g.ibo);
+    const GLuint vaos[2] = {g.vao, g.spatial_vao}, bufs[3] = {g.vbo, g.ibo, g.spatial_ibo};
+    glDeleteVertexArrays(2, vaos);
+    glDeleteBuffers(3, bufs);
   }
   glDeleteProgram(m.item_program);
   glDeleteProgram(m.coverage_program);
@@ -401,7 +415,9 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
     glm::mat4 mv = modelview(camera, i, t);
     glUniformMatrix4fv(u_mv, 1, GL_FALSE, glm::value_ptr(mv));
     if (!coverage) glUniform1ui(item_first, g.first_face);
-    glBindVertexArray(g.vao);
+    // Coverage reads no face id: the spatial order (the farthest depth and the coverage do not
+    // depend on the order).
+    glBindVertexArray(coverage ? g.spatial_vao : g.vao);
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
   };
   if (back_faces && back_group) {
@@ -482,7 +498,7 @@ Renderer::PartMesh Renderer::part_mesh(std::size_t part) const {
   if (part >= impl_->parts.size())
     throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   const Impl::PartGpu& g = impl_->parts[part];
-  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face, g.vbo};
+  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face, g.vbo, g.spatial_vao};
 }
 
 glm::mat4 Renderer::modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const {

@@ -135,6 +135,10 @@ class Renderer {
     glm::dvec3 centre{0.0};  // world rest-pose position that vertex (0,0,0) stands for
     std::uint32_t first_face = 0;
     unsigned vbo = 0;        // GLuint: the positions (for another VAO over them)
+    // GLuint: the same triangles in spatial order (geometry/mesh_order.h), each with its corners
+    // in the file's order, for draws that read no face id (gl_PrimitiveID is not the file's
+    // triangle index there): a software rasterizer bins and rasterizes them faster.
+    unsigned spatial_vao = 0;
   };
   PartMesh part_mesh(std::size_t part) const;
   // Equal positions are uploaded once: entry i is the uploaded vertex (in `vbo`) that mesh

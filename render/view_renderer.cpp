@@ -78,10 +78,6 @@ struct ViewRenderer::Impl {
   struct PartLines {
     GLuint vao = 0, ibo = 0;
     GLsizei count = 0;  // indices
-    // The part's triangles in spatial order (geometry/mesh_order.h), over the renderer's vertex
-    // buffer: what the shaded passes draw (the highlighted face is drawn from the renderer's
-    // own buffer, in file order, where its index is).
-    GLuint tri_vao = 0, tri_ibo = 0;
     MeshEdges edges;
     bool closed = false;
   };
@@ -301,15 +297,6 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
     pl.edges = mesh_edges(world, p.mesh.triangles, up, options.crease_deg);
     pl.closed = p.info.closed;
     const Renderer::PartMesh pm = renderer.part_mesh(i);
-    if (pm.index_count == 0) continue;
-    static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
-    std::vector<glm::uvec3> tris_up;
-    tris_up.reserve(p.mesh.triangles.size());
-    for (const std::uint32_t t : triangle_spatial_order(world, p.mesh.triangles)) {
-      const glm::uvec3& f = p.mesh.triangles[t];
-      tris_up.push_back({up[f.x], up[f.y], up[f.z]});
-    }
-    pl.tri_vao = vertex_array(pm.vbo, pl.tri_ibo, tris_up.data(), tris_up.size() * sizeof(glm::uvec3));
     pl.count = GLsizei(pl.edges.feature.size() * 2);
     if (pl.count == 0) continue;
     std::vector<glm::dvec3> mids(pl.edges.feature.size());
@@ -339,9 +326,8 @@ ViewRenderer::~ViewRenderer() {
   for (auto& [slot, t] : m.targets) m.release(t);
   for (auto& [slot, c] : m.caches) m.release_cache(c);
   for (auto& pl : m.parts) {
-    const GLuint vaos[2] = {pl.vao, pl.tri_vao}, bufs[2] = {pl.ibo, pl.tri_ibo};
-    glDeleteVertexArrays(2, vaos);
-    glDeleteBuffers(2, bufs);
+    glDeleteVertexArrays(1, &pl.vao);
+    glDeleteBuffers(1, &pl.ibo);
   }
   glDeleteVertexArrays(1, &m.outline_vao);
   glDeleteVertexArrays(1, &m.empty_vao);
@@ -386,7 +372,9 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
                         std::find(co.also_highlight.begin(), co.also_highlight.end(), i) != co.also_highlight.end();
     glUniform1f(u.tint, tinted ? 0.45f : 0.0f);
     glUniform1i(u.caps, caps ? 1 : 0);
-    glBindVertexArray(parts[i].tri_vao);
+    // In spatial order (Renderer::PartMesh::spatial_vao); the highlighted face is drawn from
+    // the file-order buffer, where its index is.
+    glBindVertexArray(pm.spatial_vao);
     glDrawElements(GL_TRIANGLES, pm.index_count, GL_UNSIGNED_INT, nullptr);
   };
   // The parts that stay first, then the moving ones (the order a cached image implies).
@@ -593,6 +581,18 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while drawing a view");
   return t.color;
+}
+
+void ViewRenderer::present(int slot, int x0, int y0, int window_height) const {
+  auto it = impl_->targets.find(slot);
+  if (it == impl_->targets.end()) throw Error("view renderer: nothing drawn into slot " + std::to_string(slot));
+  const Impl::Target& t = it->second;
+  const int gl_y = window_height - (y0 + t.h);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glDisable(GL_SCISSOR_TEST);
+  glBlitFramebuffer(0, 0, t.w, t.h, x0, gl_y, x0 + t.w, gl_y + t.h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 ImageRGBA ViewRenderer::read(int slot) const {

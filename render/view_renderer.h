@@ -54,6 +54,11 @@ class ViewRenderer {
   // bottom as GL stores it; created or resized on need) and returns that texture. Leaves
   // framebuffer 0 bound. Throws ofs::Error on a GL error or a scene of other parts.
   unsigned draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style);
+  // Copies the last image drawn into `slot` into framebuffer 0 (a window) with its top-left
+  // corner at window pixel (x0, y0), rows counted from the top of a window `window_height`
+  // pixels tall: a blit, no shading (a textured quad costs a software rasterizer some 4 ms at
+  // 1200x760). Leaves framebuffer 0 bound. Throws ofs::Error for a slot never drawn into.
+  void present(int slot, int x0, int y0, int window_height) const;
   // The last image drawn into `slot`, read back, row 0 at the top (tests; not per frame).
   ImageRGBA read(int slot) const;
 

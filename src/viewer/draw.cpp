@@ -67,7 +67,6 @@ void draw_views(App& app) {
     if (!v.texture || v.rect.empty()) continue;
     const ImVec2 a(float(v.rect.x0), float(v.rect.y0)), b(float(v.rect.x0 + v.rect.width), float(v.rect.y0 + v.rect.height));
     // GL keeps row 0 at the bottom: uv (0,1) is the image's top-left.
-    bg->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(v.texture)), a, b, ImVec2(0, 1), ImVec2(1, 0));
     if (app.layout.four) {
       bg->AddRect(a, b, IM_COL32(90, 90, 90, 255));
       const char* label = to_string(v.kind);
@@ -125,6 +124,14 @@ void draw_views(App& app) {
       draw_handles(bg, hf, c, v.viewport(), glm::dvec2(v.rect.x0, v.rect.y0),
                    app.drag ? app.drag->handle : Handle::None, app.hovered_handle);
     }
+  }
+}
+
+void present_views(const App& app) {
+  if (!app.has_scene || !app.view_renderer) return;
+  for (int i : shown_views(app.layout)) {
+    const View& v = app.layout.views[i];
+    if (v.texture && !v.rect.empty()) app.view_renderer->present(i, v.rect.x0, v.rect.y0, app.height);
   }
 }
 

@@ -1,5 +1,5 @@
-// Drawing the views: each shown view's colour image (Renderer::color with the selection and
-// the drag's movement surface highlighted) as a texture in ImGui's background, the four-view
+// Drawing the views: each shown view's image (render/view_renderer.h, with the selection and
+// the drag's movement surface highlighted), copied into the window under ImGui, the four-view
 // borders and labels, and the axis handles; and window screenshots.
 #pragma once
 #include <string>
@@ -8,9 +8,13 @@
 
 namespace ofs::viewer {
 
-// Re-renders the views if app.dirty_views, then adds them (and handles) to the background
-// draw list. Call between ImGui::NewFrame and ImGui::Render, with the window's context current.
+// Re-renders the views if app.dirty_views, then adds their borders, labels and handles to the
+// background draw list (present_views copies the images). Call between ImGui::NewFrame and
+// ImGui::Render, with the window's context current.
 void draw_views(App& app);
+// Copies each shown view's last render into the window (framebuffer 0 bound, before ImGui
+// draws over it).
+void present_views(const App& app);
 // Frees the views' textures (before the context goes).
 void free_view_textures(App& app);
 // Reads the window's back buffer (after ImGui's draw data is rendered) and writes a PNG.

@@ -159,6 +159,7 @@ int run(int argc, char** argv) {
     glViewport(0, 0, app.width, app.height);
     glClearColor(0.85f, 0.85f, 0.86f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+    present_views(app);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (app.timings.on) glFinish();
     const double draw_ms =
