@@ -38,6 +38,12 @@ pkg_check_modules(FCL IMPORTED_TARGET fcl)
 # ---- geometry/: what things are (CGAL lives only in its .cpp files) ----
 file(GLOB OFS_GEOMETRY_SRC CONFIGURE_DEPENDS geometry/*.cpp)
 add_library(ofs_geometry STATIC ${OFS_GEOMETRY_SRC})
+# The exact core's inner loops (the certified filters, time of impact, classify, certificates)
+# at -O3: 2-3% off every drag step, the same answers (IEEE semantics kept: no fast-math, no
+# FMA contraction, on any target; -frounding-math stays).
+set_source_files_properties(geometry/exact_filter.cpp geometry/exact_filter_line.cpp geometry/exact_pair_line.cpp
+                            geometry/exact_toi.cpp geometry/exact_classify.cpp geometry/exact_certificates.cpp
+                            geometry/exact_pairs.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
 target_include_directories(ofs_geometry PUBLIC ${CMAKE_SOURCE_DIR})
 # The exact structures are built on the machine's cores (geometry/parallel.h: std::thread).
 find_package(Threads REQUIRED)
