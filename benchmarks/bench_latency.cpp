@@ -36,6 +36,7 @@ void latency(benchmark::State& st, const std::string& part, glm::dvec3 press_wor
     return;
   }
   Renderer renderer(scene);
+  prepare_exact_memory(scene);  // as the viewer's load does (src/viewer/scene_loader.cpp)
   const Camera cam = scene.cameras.empty() ? auto_camera(scene.bounds().center(), scene.bounds().radius(), kVp)
                                            : scene.cameras.front();
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 8 : 120);
@@ -67,6 +68,7 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
   GlContext::shared_headless();
   const Scene scene = make();
   Renderer renderer(scene);
+  prepare_exact_memory(scene);  // as the viewer's load does (src/viewer/scene_loader.cpp)
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 8 : 120);
   const int per_drag = std::max(1, steps / static_cast<int>(plans.size()));
   std::vector<DragStep> all;

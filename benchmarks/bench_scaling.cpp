@@ -146,6 +146,7 @@ void make_path(Case& c, const glm::dvec3& goal, double press_dx = 0.0) {
 void run_case(benchmark::State& st, Case& c) {
   GlContext::shared_headless();
   Renderer renderer(c.scene);
+  prepare_exact_memory(c.scene);  // as the viewer's load does (src/viewer/scene_loader.cpp)
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 4 : 40);
   DragResult r;
   for (auto _ : st) r = run_drag(c.scene, renderer, c.part, c.cam, kVp, c.path, "ofs", CollisionCheck::Exact, steps - 1);

@@ -77,6 +77,13 @@ class ExactStatic {
   std::unique_ptr<Impl> impl_;
 };
 
+// Builds and drops the structures a drag of `scene` builds at its press (an ExactStatic of
+// every part, an ExactMover of the largest), so that their memory is touched once, at load,
+// and reused by the presses (geometry/huge_pages.h BlockCache): the first press then pays no
+// page faults (a 1M-triangle static set: ~400 -> ~210 ms here). Cost: one build; keeps up to
+// that memory (about 240 bytes a triangle) in the process.
+void prepare_exact_memory(const Scene& scene);
+
 // The moving side: one part's triangles at its rest pose (transform applied, translation not);
 // queries place it at a translation t.
 class ExactMover {

@@ -473,6 +473,20 @@ ExactMover::~ExactMover() = default;
 ExactMover::ExactMover(ExactMover&&) noexcept = default;
 std::size_t ExactMover::triangle_count() const { return impl_->set.tris.size(); }
 
+void prepare_exact_memory(const Scene& scene) {
+  if (scene.parts.empty()) return;
+  std::vector<std::size_t> all(scene.parts.size());
+  std::size_t largest = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    all[i] = i;
+    if (scene.parts[i].mesh.triangles.size() > scene.parts[largest].mesh.triangles.size()) largest = i;
+  }
+  {
+    const ExactStatic everything(scene, all);  // dropped here: its blocks stay cached
+  }
+  const ExactMover mover(scene.parts[largest]);
+}
+
 std::optional<FacePlane> face_plane(const Scene& scene, std::uint32_t face_id) {
   const FaceRef ref = scene.face(face_id);
   const Part& part = scene.parts[ref.part];

@@ -172,3 +172,44 @@ TEST(HugePageAllocator, LargeAndSmallBlocksHoldTheirValues) {
   EXPECT_EQ(big.back(), 3.0);
   EXPECT_EQ(small[9], 2.5);
 }
+
+// Freed big blocks are kept and handed to the next request they hold (at most twice its size);
+// a request they do not fit gets a new block. Under AddressSanitizer nothing is kept.
+TEST(BlockCache, AFreedBlockIsReusedByTheNextRequestItHolds) {
+  if (kAddressSanitizer) GTEST_SKIP() << "the cache keeps nothing under AddressSanitizer";
+  BlockCache& c = BlockCache::instance();
+  const std::size_t mib = std::size_t(1) << 20;
+  void* a = c.take(64 * mib);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a) % (2 * mib), 0u);
+  static_cast<char*>(a)[64 * mib - 1] = 7;  // the whole block is usable
+  const std::size_t before = c.cached_bytes();
+  c.give(a);
+  EXPECT_EQ(c.cached_bytes(), before + 64 * mib);
+  void* smaller = c.take(40 * mib);  // held by the 64 MiB block, within twice its size
+  EXPECT_EQ(smaller, a);
+  EXPECT_EQ(c.cached_bytes(), before);
+  c.give(smaller);
+  void* tiny = c.take(8 * mib);  // the 64 MiB block is more than twice that: a new block
+  EXPECT_NE(tiny, a);
+  c.give(tiny);
+  void* again = c.take(64 * mib);
+  EXPECT_EQ(again, a);
+  c.give(again);
+}
+
+// prepare_exact_memory builds and drops a drag's structures: their blocks stay cached, and the
+// structures built from them afterwards are the same as built from fresh memory.
+TEST(BlockCache, PreparedMemoryIsReusedAndBuildsTheSameStructures) {
+  Scene s = make_terrain_scene(180, "ball", 4500);  // ~65k static triangles: blocks of 4 MiB and more
+  std::vector<std::size_t> statics;
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    if (s.parts[i].name != "mover") statics.push_back(i);
+  const ExactStatic fresh(s, statics);
+  prepare_exact_memory(s);
+  if (!kAddressSanitizer) EXPECT_GT(BlockCache::instance().cached_bytes(), std::size_t(4) << 20);
+  const ExactStatic reused(s, statics);
+  expect_same_set(fresh.impl().set, reused.impl().set);
+  const ExactMover mover(s.parts[s.part_index("mover")]);
+  for (const glm::dvec3& t : {glm::dvec3(0.0), glm::dvec3(0.0, -0.01, 0.0), glm::dvec3(0.3, -0.05, 0.0)})
+    EXPECT_EQ(classify(mover, t, fresh), classify(mover, t, reused));
+}

@@ -4,6 +4,7 @@
 #include <new>
 
 #include "geometry/error.h"
+#include "geometry/exact.h"
 #include "geometry/scene_io.h"
 
 namespace ofs::viewer {
@@ -18,6 +19,13 @@ LoadResult load(std::string path, LoadOptions options) {
     if (r.scene->parts.empty()) {
       r.scene.reset();
       r.error = path + ": the scene has no parts";
+    } else {
+      // The exact structures' memory touched here, off the main thread, not at the first press
+      // (geometry/exact.h). A scene the exact core refuses is reported by the press that needs it.
+      try {
+        prepare_exact_memory(*r.scene);
+      } catch (const Error&) {
+      }
     }
   } catch (const Error& e) {
     r.error = e.what();
