@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 // One drag: the paper's sections 4-5 step by step, with the exact core deciding the pose.
 #include "src/core/drag_session.h"
 
@@ -82,24 +80,18 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     if (include[i]) static_parts_.push_back(i);
   // The moving part: the dragged one, or the group as one part (translated by the same delta).
   mover_part_ = riders_.empty() ? scene.parts[part] : group_part(scene, part, riders_);
-  if (getenv("DBG")) fprintf(stderr, "  begin %s %.1f\n", "mover", ms_since(t0));
   // The exact structures are built on a second thread while this one renders the static
   // front image (GL stays on the thread that owns the context); the scene is only read.
   // (Building first and rendering after was tried: at 1M static triangles it is faster in a
   // fresh process, 372 vs 535 ms, and slower after other large drags, 690 vs 565 ms, where the
   // build waits on page faults and the kernel's huge-page compaction, which the render overlaps.)
-  auto exact_build = std::async(std::launch::async, [this, &scene, t0] {
-    auto r = std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
-    if (getenv("DBG")) fprintf(stderr, "  begin build-thread done %.1f\n", ms_since(t0));
-    return r;
+  auto exact_build = std::async(std::launch::async, [this, &scene] {
     return std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
   });
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
   static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
-  if (getenv("DBG")) fprintf(stderr, "  begin %s %.1f\n", "front", ms_since(t0));
   std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
-  if (getenv("DBG")) fprintf(stderr, "  begin %s %.1f\n", "build", ms_since(t0));
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
   exact_static_->set_tolerance(tolerance_);
@@ -108,13 +100,11 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     stored_k_.push_back(c.part);
   }
   fit_ = std::make_unique<FitSnap>(scene, part, *exact_static_, tolerance_);
-  if (getenv("DBG")) fprintf(stderr, "  begin %s %.1f\n", "fit", ms_since(t0));
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = mover_part_.world_vertices_at_rest();
   for (const glm::dvec3& v : rest_vertices_) rest_box_.add(v);
   last_relation_ = relation_at(start_translation_);
-  if (getenv("DBG")) fprintf(stderr, "  begin %s %.1f\n", "relation", ms_since(t0));
   // The framebuffer check cannot tell a stored fit from a new collision: with it, a part
   // pressed while interfering moves without the check until it is clear.
   stuck_ = options.collision == CollisionCheck::Framebuffer && !stored_.empty();
