@@ -234,6 +234,20 @@ struct ExactStatic::Impl {
     Witness witness;
   };
   mutable Memo memo[8];
+  // time_of_impact's memo (exact_toi.cpp), the same keys plus the line: a query along the same
+  // line from the same start (t0, d, s_min, mode) has the same first impact while that impact
+  // lies in its range, and none while its range ends within one that found none (the drag's
+  // slides and fits ask the same line again with another reach). Only queries without
+  // candidates.
+  struct ToiMemo {
+    std::uint64_t mover = 0, generation = 0;
+    glm::dvec3 t0{0.0}, d{0.0};
+    double s_min = 0.0, s_max = 0.0;  // the range it was asked over
+    int until = -1;                   // ImpactUntil; -1: empty slot
+    Impact impact;
+  };
+  mutable ToiMemo toi_memo[8];
+  mutable unsigned toi_memo_next = 0;
   bool certificates = true;  // ExactStatic::set_pair_certificates
   mutable unsigned memo_next = 0;
   std::uint64_t generation = 1;

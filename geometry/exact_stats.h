@@ -8,11 +8,12 @@ namespace ofs {
 struct ExactStats {
   std::uint64_t classify = 0;    // classify evaluations: calls (memo hits excepted) and the
                                  // verifications inside time of impact, pop and back-out
-  std::uint64_t toi = 0;         // time_of_impact calls (inside pop and back-out too)
+  std::uint64_t toi = 0;         // time_of_impact evaluations (inside pop and back-out too; memo hits excepted)
   std::uint64_t pairs = 0;       // triangle pairs whose boxes met, evaluated by a query
   std::uint64_t slow_pairs = 0;  // of those, decided in intervals or exactly (the filter could not)
+  std::uint64_t toi_memo = 0;    // time_of_impact calls answered by its memo
   ExactStats operator-(const ExactStats& o) const {
-    return {classify - o.classify, toi - o.toi, pairs - o.pairs, slow_pairs - o.slow_pairs};
+    return {classify - o.classify, toi - o.toi, pairs - o.pairs, slow_pairs - o.slow_pairs, toi_memo - o.toi_memo};
   }
 };
 

@@ -390,7 +390,24 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
 
 Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
                       double s_min, double s_max, const ExactStatic& scene, ImpactUntil until) {
-  return toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
+  // The memo (ExactStatic::Impl::ToiMemo): the first impact along a line from a start does not
+  // depend on how far the query reaches past it. (Arguments toi_impl refuses never match.)
+  const ExactStatic::Impl& s = scene.impl();
+  const std::uint64_t id = mover.impl().id;
+  for (const ExactStatic::Impl::ToiMemo& e : s.toi_memo) {
+    if (e.until != int(until) || e.mover != id || e.generation != s.generation || e.t0 != t0 || e.d != d ||
+        e.s_min != s_min || !(s_max >= s_min))
+      continue;
+    // A hit within the range it was found in lies within any range that contains that one;
+    // no hit in a range: none in any range it contains.
+    if (e.impact.hit ? s_max >= e.s_max : s_max <= e.s_max) {
+      ++exact_stats().toi_memo;
+      return e.impact;
+    }
+  }
+  const Impact imp = toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
+  s.toi_memo[s.toi_memo_next++ % 8] = {id, s.generation, t0, d, s_min, s_max, int(until), imp};
+  return imp;
 }
 
 Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,

@@ -134,7 +134,8 @@ TEST(GuidedSlide, AKnownStartingContactIsNotMetAgain) {
   const ExactStats q2 = exact_stats();
   EXPECT_EQ(met.translation, glm::dvec3(-0.003, 0.0, 0.0));  // along the top, as far as the goal allows
   EXPECT_EQ(known.translation, met.translation);
-  EXPECT_EQ((q2 - q1).toi + 1, (q1 - q0).toi);
+  // (Times of impact asked: evaluated, or answered by the memo of the same line's queries.)
+  EXPECT_EQ((q2 - q1).toi + (q2 - q1).toi_memo + 1, (q1 - q0).toi + (q1 - q0).toi_memo);
   ASSERT_FALSE(met.normals.empty());
   EXPECT_EQ(met.normals.front(), glm::dvec3(0.0, 1.0, 0.0));
   ASSERT_FALSE(known.normals.empty());
@@ -239,12 +240,14 @@ TEST(GuidedSlide, NoEscapeWhenLessThanMinEscapeRemains) {
     const SlideResult near = guided_slide(mover, ground, from, goal, cap);
     const ExactStats q2 = exact_stats();
     ++slides;
-    EXPECT_LE((q2 - q1).toi, (q1 - q0).toi) << "slide " << i;
+    // Times of impact asked (evaluated, or answered by the memo of the same line's queries).
+    const auto asked_all = (q1 - q0).toi + (q1 - q0).toi_memo, asked_near = (q2 - q1).toi + (q2 - q1).toi_memo;
+    EXPECT_LE(asked_near, asked_all) << "slide " << i;
     if (near.translation != all.translation) {
       EXPECT_LT(glm::length(goal - near.translation), m) << "slide " << i;
       EXPECT_TRUE(near.converged) << "slide " << i;
     }
-    spared += (q2 - q1).toi < (q1 - q0).toi;
+    spared += asked_near < asked_all;
   }
   std::printf("%d of %d slides spared escapes\n", spared, slides);
   EXPECT_GT(spared, 0);

@@ -184,7 +184,7 @@ TEST(TurnedAssemblyDrag, OnABareTopAStepIsTheMoveAndTheSnap) {
   for (const DragStep& st : run.steps) {
     if (st.moves != "plane snap") continue;
     ++snapped;
-    snap_only += st.queries.toi == 1;
+    snap_only += st.queries.toi + st.queries.toi_memo == 1;  // one time of impact asked
   }
   EXPECT_GE(snapped, int(run.steps.size()) / 2);
   // On the old code none. On this path most top steps have something within the slide's reach

@@ -7,6 +7,7 @@
 
 #include "geometry/error.h"
 #include "geometry/exact.h"
+#include "geometry/exact_stats.h"
 #include "test_exact_meshes.h"
 
 using namespace ofs;
@@ -349,4 +350,44 @@ TEST(ExactToi, FirstPenetrationFromRestingContacts) {
     EXPECT_EQ(from.translation, glm::dvec3(0, 0, 0));
     EXPECT_EQ(from.relation, Relation::Contact);
   }
+}
+
+// time_of_impact's memo (ExactStatic::Impl::ToiMemo): a query along a line already asked is
+// answered from it only where the answer cannot differ (a hit, for a range containing the one
+// it was found in; none, for a range within one that found none), and a change of allowance
+// forgets it. Every answer equals a fresh structure's, field by field.
+TEST(ExactToi, TheMemoAnswersAsAFreshQueryDoes) {
+  const Mesh cube = box_mesh({0, 0.25, 0}, {1, 1.25, 1});
+  World w = world({kFloor}, cube);
+  auto fresh = [&](double s_max, ImpactUntil until, double allowance) {
+    World f = world({kFloor}, cube);
+    if (allowance > 0) f.st->set_allowance(0, allowance);
+    return time_of_impact(*f.mv, {0, 0, 0}, {0, -1, 0}, 0.0, s_max, *f.st, until);
+  };
+  auto same = [](const Impact& a, const Impact& b) {
+    return a.hit == b.hit && a.s == b.s && a.translation == b.translation && a.kind == b.kind &&
+           a.static_face == b.static_face && a.mover_face == b.mover_face && a.point == b.point &&
+           a.normal == b.normal && a.relation == b.relation;
+  };
+  struct Ask {
+    double s_max;
+    ImpactUntil until;
+    bool memo;  // answered by the memo
+  };
+  const ImpactUntil touch = ImpactUntil::FirstTouch, pen = ImpactUntil::FirstPenetration;
+  const Ask asks[] = {{0.2, touch, false}, {10.0, touch, false}, {10.0, touch, true}, {20.0, touch, true},
+                      {0.1, touch, true},  {5.0, touch, false},  {0.2, pen, false},  {10.0, pen, false}};
+  for (const Ask& a : asks) {
+    const auto before = exact_stats().toi_memo;
+    const Impact got = time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 0.0, a.s_max, *w.st, a.until);
+    EXPECT_EQ(exact_stats().toi_memo - before, a.memo ? 1u : 0u) << a.s_max;
+    EXPECT_TRUE(same(got, fresh(a.s_max, a.until, 0.0))) << a.s_max;
+  }
+  // An allowance changes the answer of FirstPenetration: asked again, it is computed afresh.
+  w.st->set_allowance(0, 0.05);
+  const auto before = exact_stats().toi_memo;
+  const Impact got = time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 0.0, 10.0, *w.st, pen);
+  EXPECT_EQ(exact_stats().toi_memo, before);
+  EXPECT_TRUE(same(got, fresh(10.0, pen, 0.05)));
+  EXPECT_NE(got.s, fresh(10.0, pen, 0.0).s);  // the allowance lets it go 0.05 deeper
 }
