@@ -20,7 +20,9 @@
 // use the same allowances, so a part resting on a float32 face tilted off every axis is in
 // Contact, slides on it, and stays within r of it.
 #pragma once
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -75,6 +77,27 @@ class ExactStatic {
 
  private:
   std::unique_ptr<Impl> impl_;
+};
+
+// A scope for queries run beside another thread's on the same static sets (a drag's pop worked
+// out ahead, src/core/drag_pop.cpp). While one lives on a thread, that thread's queries neither
+// read nor write the sets' memos (classify's, time of impact's, and classify's contact witness),
+// so they may run beside one other thread's queries on the same set (which otherwise must not
+// run concurrently); and once *abandon (if given) is true, its queries stop by throwing
+// ExactAbandoned (looked at every 32 triangle pairs). The answers are otherwise the same; only
+// the memos' savings are lost.
+struct ExactAbandoned : std::exception {
+  const char* what() const noexcept override { return "exact query abandoned"; }
+};
+class ExactSideQueries {
+ public:
+  explicit ExactSideQueries(const std::atomic<bool>* abandon = nullptr);
+  ~ExactSideQueries();
+  ExactSideQueries(const ExactSideQueries&) = delete;
+  ExactSideQueries& operator=(const ExactSideQueries&) = delete;
+
+ private:
+  const std::atomic<bool>* outer_;
 };
 
 // Builds and drops the structures a drag of `scene` builds at its press (an ExactStatic of

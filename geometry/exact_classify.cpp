@@ -136,6 +136,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   auto mover_box = [&](const Box& b) { return shifted(b, t, pad); };
   traverse_pairs(m.set, s.set, mover_box, [&](std::uint32_t mt, std::uint32_t ut) {
     ++exact_stats().pairs;
+    pair_checkpoint();
     const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
     const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
     const std::uint32_t pi = s.part_of[ut];
@@ -214,7 +215,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   // (5) containment, per closed shell, both ways (see the header; exact_inside.cpp).
   if (m.closed_tris > 0 && shell_containment(m, t, s, sep, touched, touched_shells, mworld, pad))
     return Relation::Penetrating;
-  if (any_touch && only == static_cast<std::size_t>(-1))
+  if (any_touch && only == static_cast<std::size_t>(-1) && memo_on())
     s.witness = ExactStatic::Impl::Witness{m.id, s.generation, t, wit_mt, wit_ut, true};
   return any_touch ? Relation::Contact : Relation::Separate;
 }
@@ -252,7 +253,17 @@ bool candidates_penetrate(const ExactMover::Impl& m, const glm::dvec3& t, const 
 
 namespace exact {
 
+namespace {
+thread_local int side_depth = 0;  // ExactSideQueries scopes alive on this thread
+}  // namespace
+
+thread_local const std::atomic<bool>* side_abandon = nullptr;
+thread_local unsigned side_tick = 0;
+
+bool memo_on() { return side_depth == 0; }
+
 Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s) {
+  if (!memo_on()) return classify_impl(m, t, s);
   for (const ExactStatic::Impl::Memo& e : s.memo)
     if (e.mover == m.id && e.generation == s.generation && e.t == t) {
       if (e.witness.set) s.witness = e.witness;
@@ -265,6 +276,15 @@ Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
 }
 
 }  // namespace exact
+
+ExactSideQueries::ExactSideQueries(const std::atomic<bool>* abandon) : outer_(exact::side_abandon) {
+  ++exact::side_depth;
+  if (abandon) exact::side_abandon = abandon;
+}
+ExactSideQueries::~ExactSideQueries() {
+  --exact::side_depth;
+  exact::side_abandon = outer_;
+}
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
   return exact::classify_memo(mover.impl(), t, scene.impl());

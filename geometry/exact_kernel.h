@@ -588,6 +588,15 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
 // only: when set, the query sees that static part alone (as if the others were ignored).
 Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
                        std::size_t only = static_cast<std::size_t>(-1));
+// Whether this thread's queries use the static sets' memos and witness (no ExactSideQueries
+// alive on it), and the side scope's abandon flag, looked at per triangle pair (every 32nd):
+// throws ExactAbandoned once it is set. (exact_classify.cpp)
+bool memo_on();
+extern thread_local const std::atomic<bool>* side_abandon;
+extern thread_local unsigned side_tick;
+inline void pair_checkpoint() {
+  if (side_abandon && (++side_tick & 31u) == 0 && side_abandon->load(std::memory_order_relaxed)) throw ExactAbandoned();
+}
 // classify_impl of the whole set through the static set's memo of its last answers (the drag
 // asks the same pose again within a step: a slide's leg end, then a time of impact from it).
 Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s);

@@ -12,6 +12,10 @@ struct ExactStats {
   std::uint64_t pairs = 0;       // triangle pairs whose boxes met, evaluated by a query
   std::uint64_t slow_pairs = 0;  // of those, decided in intervals or exactly (the filter could not)
   std::uint64_t toi_memo = 0;    // time_of_impact calls answered by its memo
+  ExactStats& operator+=(const ExactStats& o) {
+    classify += o.classify, toi += o.toi, pairs += o.pairs, slow_pairs += o.slow_pairs, toi_memo += o.toi_memo;
+    return *this;
+  }
   ExactStats operator-(const ExactStats& o) const {
     return {classify - o.classify, toi - o.toi, pairs - o.pairs, slow_pairs - o.slow_pairs, toi_memo - o.toi_memo};
   }

@@ -115,6 +115,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
                         pad, e0, e1))
       return;
     ++exact_stats().pairs;
+    pair_checkpoint();
     glm::dvec3 a[3], b[3];
     c.tri(mt, ut, a, b);
     IA v;
@@ -392,6 +393,7 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
                       double s_min, double s_max, const ExactStatic& scene, ImpactUntil until) {
   // The memo (ExactStatic::Impl::ToiMemo): the first impact along a line from a start does not
   // depend on how far the query reaches past it. (Arguments toi_impl refuses never match.)
+  if (!exact::memo_on()) return toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
   const ExactStatic::Impl& s = scene.impl();
   const std::uint64_t id = mover.impl().id;
   for (const ExactStatic::Impl::ToiMemo& e : s.toi_memo) {

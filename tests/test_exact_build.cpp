@@ -206,7 +206,9 @@ TEST(BlockCache, PreparedMemoryIsReusedAndBuildsTheSameStructures) {
     if (s.parts[i].name != "mover") statics.push_back(i);
   const ExactStatic fresh(s, statics);
   prepare_exact_memory(s);
-  if (!kAddressSanitizer) EXPECT_GT(BlockCache::instance().cached_bytes(), std::size_t(4) << 20);
+  if (!kAddressSanitizer) {
+    EXPECT_GT(BlockCache::instance().cached_bytes(), std::size_t(4) << 20);
+  }
   const ExactStatic reused(s, statics);
   expect_same_set(fresh.impl().set, reused.impl().set);
   const ExactMover mover(s.parts[s.part_index("mover")]);

@@ -3,11 +3,15 @@
 // snap classifies Contact, and bad arguments throw.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "geometry/error.h"
 #include "geometry/exact.h"
 #include "geometry/exact_stats.h"
+#include "geometry/mesh_builders.h"
 #include "test_exact_meshes.h"
 
 using namespace ofs;
@@ -390,4 +394,55 @@ TEST(ExactToi, TheMemoAnswersAsAFreshQueryDoes) {
   EXPECT_EQ(exact_stats().toi_memo, before);
   EXPECT_TRUE(same(got, fresh(10.0, pen, 0.05)));
   EXPECT_NE(got.s, fresh(10.0, pen, 0.0).s);  // the allowance lets it go 0.05 deeper
+}
+
+// Queries beside another thread's (ExactSideQueries): inside the scope a query neither reads nor
+// writes the memos (asked twice, it is evaluated twice), gives the same answers, and stops with
+// ExactAbandoned once its flag is set; two threads querying one set at once, one of them in
+// the scope, get the answers one thread gets.
+TEST(ExactSideQueries, NoMemosTheSameAnswersAndAbandonment) {
+  World w = world({kFloor, box_mesh({1.2, 0.0, -0.5}, {1.6, 2.0, 0.5})}, box_mesh({0, 0.25, 0}, {1, 1.25, 1}));
+  const glm::dvec3 t(0.05, -0.25, 0.0);
+  const Relation r = classify(*w.mv, t, *w.st);
+  const Impact side_hit = time_of_impact(*w.mv, t, {1, 0, 0}, 0.0, 1.0, *w.st);
+  {
+    const ExactSideQueries side;
+    const auto before = exact_stats().classify;
+    EXPECT_EQ(classify(*w.mv, t, *w.st), r);
+    EXPECT_EQ(classify(*w.mv, t, *w.st), r);
+    EXPECT_EQ(exact_stats().classify - before, 2u);  // no memo: both evaluated
+    const auto memo_before = exact_stats().toi_memo;
+    EXPECT_EQ(time_of_impact(*w.mv, t, {1, 0, 0}, 0.0, 1.0, *w.st).s, side_hit.s);
+    EXPECT_EQ(exact_stats().toi_memo, memo_before);
+  }
+  const auto before = exact_stats().classify;
+  classify(*w.mv, t, *w.st);
+  EXPECT_EQ(exact_stats().classify, before);  // outside the scope the memo answers again
+  // Abandoned: a query of more than 32 triangle pairs throws once the flag is set.
+  World big = world({make_lathe({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, unit_circle(256))},
+                    make_lathe({{0, 1}, {0.5, 1}, {0.5, 2}, {0, 2}}, unit_circle(256)));
+  const auto pairs_before = exact_stats().pairs;
+  const Impact drop = time_of_impact(*big.mv, {0.01, 0.5, 0.0}, {0, -1, 0}, 0.0, 10.0, *big.st);
+  ASSERT_TRUE(drop.hit);
+  ASSERT_GT(exact_stats().pairs - pairs_before, 64u);
+  std::atomic<bool> abandon{true};
+  {
+    const ExactSideQueries side(&abandon);
+    EXPECT_THROW(time_of_impact(*big.mv, {0.01, 0.5, 0.0}, {0, -1, 0}, 0.0, 10.0, *big.st), ExactAbandoned);
+    abandon = false;
+    EXPECT_EQ(time_of_impact(*big.mv, {0.01, 0.5, 0.0}, {0, -1, 0}, 0.0, 10.0, *big.st).s, drop.s);
+  }
+  // Two threads at once on one set.
+  std::vector<Relation> main_answers, side_answers, want;
+  for (int k = 0; k < 40; ++k) want.push_back(classify(*w.mv, glm::dvec3(0.05 * k - 1.0, -0.25 - 0.01 * (k % 3), 0.0), *w.st));
+  std::thread other([&] {
+    const ExactSideQueries side;
+    for (int k = 0; k < 40; ++k)
+      side_answers.push_back(classify(*w.mv, glm::dvec3(0.05 * k - 1.0, -0.25 - 0.01 * (k % 3), 0.0), *w.st));
+  });
+  for (int k = 0; k < 40; ++k)
+    main_answers.push_back(classify(*w.mv, glm::dvec3(0.05 * k - 1.0, -0.25 - 0.01 * (k % 3), 0.0), *w.st));
+  other.join();
+  EXPECT_EQ(main_answers, want);
+  EXPECT_EQ(side_answers, want);
 }

@@ -7,6 +7,7 @@
 #include "geometry/tolerance.h"
 #include "src/core/drag_session.h"
 #include "src/core/drag_tuning.h"
+#include "src/core/side_thread.h"
 
 namespace ofs {
 
@@ -175,6 +176,33 @@ DragSession::PopOutcome DragSession::pop_or_stop(const glm::dvec3& t_prev, const
   }
   if (auto popped = pop_along(t2, ray)) return PopOutcome{PopOutcome::Popped, *popped, std::nullopt};
   return PopOutcome{PopOutcome::Kept, t_prev, std::nullopt};
+}
+
+DragSession::PopAhead::PopAhead(const DragSession& s, const glm::dvec3& t_prev, const glm::dvec3& t2,
+                                const ItemDepth& back, const SurfaceChoiceOptions& so, const Ray& ray,
+                                std::optional<std::uint32_t> was_on) {
+  if (!s.side_) s.side_ = std::make_unique<SideThread>();
+  result_ = s.side_->run([this, &s, t_prev, t2, &back, so, ray, was_on] {
+    const ExactSideQueries side(&dropped_);  // the other thread keeps the memos
+    const ExactStats q0 = exact_stats();
+    try {
+      PopOutcome out = s.pop_or_stop(t_prev, t2, back, so, ray, was_on);
+      return std::make_pair(out, exact_stats() - q0);
+    } catch (const ExactAbandoned&) {  // dropped: the answer is not wanted
+      return std::make_pair(PopOutcome{PopOutcome::Kept, t_prev, std::nullopt}, ExactStats{});
+    }
+  });
+}
+
+DragSession::PopAhead::~PopAhead() {
+  dropped_ = true;
+  if (result_.valid()) result_.wait();  // it reads this object, `back` and the session
+}
+
+DragSession::PopOutcome DragSession::PopAhead::take() {
+  auto [out, work] = result_.get();
+  exact_stats() += work;
+  return out;
 }
 
 }  // namespace ofs

@@ -471,6 +471,10 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     // the same contacts hold it; the slides are not redone.
     const bool same_push = pin_memo_ && pin_memo_->pose == t_prev && push != glm::dvec3(0.0) &&
                            glm::dot(glm::normalize(push), pin_memo_->push) > std::cos(glm::radians(15.0));
+    // The last rule, the pop, worked out meanwhile on the second core: no rule before it changes
+    // its inputs (each that applies ends the chain), and it is abandoned when one applies.
+    std::optional<PopAhead> pop_ahead;
+    if (!(same_push && held)) pop_ahead.emplace(*this, t_prev, t2, back, so, ray, prev_face ? prev_face : step.surface_face);
     if (same_push && held) {
       t2 = t_prev;
       step.moves += " pinned";
@@ -493,7 +497,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       if (push != glm::dvec3(0.0)) pin_memo_ = PinMemo{t_prev, glm::normalize(push)};
     } else {
       // The paper's pop, onto a supporting surface, else stopped at the obstacle (drag_pop.cpp).
-      const PopOutcome out = pop_or_stop(t_prev, t2, back, so, ray, prev_face ? prev_face : step.surface_face);
+      const PopOutcome out = pop_ahead->take();
       t2 = out.translation;
       switch (out.kind) {
         case PopOutcome::Landed:

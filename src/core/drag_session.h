@@ -3,7 +3,9 @@
 // exact structures and records the grab point; update(pixel) moves the part for one mouse
 // event and reports the step; the scene itself changes only on commit().
 #pragma once
+#include <atomic>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +21,7 @@
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
 #include "src/core/surface_choice.h"
+#include "src/core/side_thread.h"
 #include "src/core/technique.h"
 
 namespace ofs {
@@ -214,6 +217,26 @@ class DragSession {
   glm::dvec3 stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const;
   PopOutcome pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
                          SurfaceChoiceOptions so, const Ray& ray, std::optional<std::uint32_t> was_on) const;
+  // pop_or_stop worked out ahead on a second thread while the tight-fit rules before it are
+  // tried (src/core/drag_pop.cpp): the same arguments, read when it starts; take() gives what
+  // pop_or_stop gives (waits, rethrows its error, adds its exact work to this thread's
+  // counters); dropped untaken, its queries are abandoned (ExactSideQueries: within 32 triangle
+  // pairs) and it is waited for, its work and any error discarded. Its queries run without the
+  // static set's memos, the session's state is only read meanwhile, and `back` must outlive it.
+  class PopAhead {
+   public:
+    PopAhead(const DragSession& s, const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
+             const SurfaceChoiceOptions& so, const Ray& ray, std::optional<std::uint32_t> was_on);
+    ~PopAhead();
+    PopAhead(const PopAhead&) = delete;
+    PopAhead& operator=(const PopAhead&) = delete;
+    PopOutcome take();
+
+   private:
+    std::atomic<bool> dropped_{false};
+    std::future<std::pair<PopOutcome, ExactStats>> result_;
+  };
+  mutable std::unique_ptr<SideThread> side_;  // PopAhead's thread, made at the first blocked step
   // Whether a deepening from t, where the snap rested the part on its movement surface (plane
   // `surface`; `up`: the snap's contact normal, along the plane's, toward the part), could only
   // skate along it: held by that contact it slides in the plane or above it, and no static face
