@@ -88,9 +88,22 @@ struct ViewRenderer::Impl {
   Uniforms us, uh, uo;
   Uniforms ul, uq;  // the edges' and the outline's
   GLint c_accum = -1, c_reveal = -1;
-  GLuint outline_vao = 0, outline_vbo = 0, empty_vao = 0;
-  // The outlined parts' world vertices at rest, for their silhouettes (kept while outlined).
-  std::map<std::size_t, std::vector<glm::dvec3>> outline_rest;
+  GLuint empty_vao = 0;
+  // An outlined part (kept while outlined): its world vertices at rest, for its silhouette, and
+  // the silhouette's quads uploaded for the eye they were found from (in the part's rest frame:
+  // the eye minus its translation): a frame from the same eye draws them without a rebuild.
+  struct Outlined {
+    std::vector<glm::dvec3> rest;
+    GLuint vao = 0, vbo = 0;
+    GLsizei corners = 0;
+    glm::dvec3 eye{0.0};
+    bool built = false;
+  };
+  std::map<std::size_t, Outlined> outlined;
+  void release(Outlined& o) {
+    glDeleteVertexArrays(1, &o.vao);
+    glDeleteBuffers(1, &o.vbo);
+  }
   int samples = 0;
 
   struct Target {
@@ -308,15 +321,6 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
     for (const std::uint32_t k : spatial_order(mids)) lines_up.push_back({up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]});
     pl.vao = vertex_array(pm.vbo, pl.ibo, lines_up.data(), lines_up.size() * sizeof(glm::uvec2));
   }
-  glGenVertexArrays(1, &m.outline_vao);
-  glGenBuffers(1, &m.outline_vbo);
-  glBindVertexArray(m.outline_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, m.outline_vbo);
-  for (GLuint a = 0; a < 3; ++a) glEnableVertexAttribArray(a);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(0));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(3 * sizeof(float)));
-  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(6 * sizeof(float)));
-  glBindVertexArray(0);
   glGenVertexArrays(1, &m.empty_vao);
   if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while uploading the edges");
 }
@@ -329,9 +333,8 @@ ViewRenderer::~ViewRenderer() {
     glDeleteVertexArrays(1, &pl.vao);
     glDeleteBuffers(1, &pl.ibo);
   }
-  glDeleteVertexArrays(1, &m.outline_vao);
+  for (auto& [part, o] : m.outlined) m.release(o);
   glDeleteVertexArrays(1, &m.empty_vao);
-  glDeleteBuffers(1, &m.outline_vbo);
   for (GLuint p : {m.shade, m.shade_hl, m.oit, m.lines, m.outline, m.composite}) glDeleteProgram(p);
 }
 
@@ -438,37 +441,59 @@ void ViewRenderer::Impl::draw_edges(const Scene& scene, const Camera& camera, co
 void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp,
                                       const ViewStyle& style, const glm::mat4& proj, const glm::vec4& clip) {
   const ColorOptions& co = style.colors;
-  for (auto it = outline_rest.begin(); it != outline_rest.end();)  // parts no longer outlined
-    it = std::find(style.outline.begin(), style.outline.end(), it->first) == style.outline.end() ? outline_rest.erase(it)
-                                                                                              : std::next(it);
+  for (auto it = outlined.begin(); it != outlined.end();) {  // parts no longer outlined
+    if (std::find(style.outline.begin(), style.outline.end(), it->first) != style.outline.end()) {
+      ++it;
+      continue;
+    }
+    release(it->second);
+    it = outlined.erase(it);
+  }
   for (const std::size_t i : style.outline) {
     if (i >= parts.size() || (i < co.hidden.size() && co.hidden[i])) continue;
-    auto rest = outline_rest.find(i);
-    if (rest == outline_rest.end()) rest = outline_rest.emplace(i, scene.parts[i].world_vertices_at_rest()).first;
-    const std::vector<glm::uvec2> sil =
-        silhouette_edges(parts[i].edges, rest->second, scene.parts[i].mesh.triangles, camera.eye - scene.parts[i].translation);
-    if (sil.empty()) continue;
-    // Two triangles per edge, their corners in the part's uploaded coordinates (rest minus the
-    // renderer's centre, as floats: the same numbers as its vertex buffer).
-    const glm::dvec3 centre = renderer.part_mesh(i).centre;
-    auto at = [&](std::uint32_t v) { return glm::vec3(rest->second[v] - centre); };
-    std::vector<OutlineCorner> quads;
-    quads.reserve(sil.size() * 6);
-    for (const glm::uvec2& e : sil) {
-      const glm::vec3 a = at(e.x), b = at(e.y);
-      const OutlineCorner c0{{a.x, a.y, a.z}, {b.x, b.y, b.z}, 1.0f}, c1{{a.x, a.y, a.z}, {b.x, b.y, b.z}, -1.0f};
-      const OutlineCorner c2{{b.x, b.y, b.z}, {a.x, a.y, a.z}, -1.0f}, c3{{b.x, b.y, b.z}, {a.x, a.y, a.z}, 1.0f};
-      for (const OutlineCorner& c : {c0, c1, c2, c2, c1, c3}) quads.push_back(c);  // c2 shares c0's side
+    Outlined& o = outlined[i];
+    if (o.rest.empty()) o.rest = scene.parts[i].world_vertices_at_rest();
+    const glm::dvec3 eye = camera.eye - scene.parts[i].translation;
+    if (!o.built || o.eye != eye) {
+      const std::vector<glm::uvec2> sil = silhouette_edges(parts[i].edges, o.rest, scene.parts[i].mesh.triangles, eye);
+      // Two triangles per edge, their corners in the part's uploaded coordinates (rest minus the
+      // renderer's centre, as floats: the same numbers as its vertex buffer).
+      const glm::dvec3 centre = renderer.part_mesh(i).centre;
+      auto at = [&](std::uint32_t v) { return glm::vec3(o.rest[v] - centre); };
+      std::vector<OutlineCorner> quads;
+      quads.reserve(sil.size() * 6);
+      for (const glm::uvec2& e : sil) {
+        const glm::vec3 a = at(e.x), b = at(e.y);
+        const OutlineCorner c0{{a.x, a.y, a.z}, {b.x, b.y, b.z}, 1.0f}, c1{{a.x, a.y, a.z}, {b.x, b.y, b.z}, -1.0f};
+        const OutlineCorner c2{{b.x, b.y, b.z}, {a.x, a.y, a.z}, -1.0f}, c3{{b.x, b.y, b.z}, {a.x, a.y, a.z}, 1.0f};
+        for (const OutlineCorner& c : {c0, c1, c2, c2, c1, c3}) quads.push_back(c);  // c2 shares c0's side
+      }
+      if (!o.vao) {
+        glGenVertexArrays(1, &o.vao);
+        glGenBuffers(1, &o.vbo);
+        glBindVertexArray(o.vao);
+        glBindBuffer(GL_ARRAY_BUFFER, o.vbo);
+        for (GLuint k = 0; k < 3; ++k) glEnableVertexAttribArray(k);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner), reinterpret_cast<const void*>(0));
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner),
+                              reinterpret_cast<const void*>(3 * sizeof(float)));
+        glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(OutlineCorner),
+                              reinterpret_cast<const void*>(6 * sizeof(float)));
+      }
+      glBindBuffer(GL_ARRAY_BUFFER, o.vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(OutlineCorner)), quads.data(), GL_DYNAMIC_DRAW);
+      o.corners = GLsizei(quads.size());
+      o.eye = eye;
+      o.built = true;
     }
+    if (o.corners == 0) continue;
     uq.begin_lines(outline, proj, clip, kOutlineRgba, vp);
     glUniformMatrix4fv(uq.mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, i, scene.parts[i].translation)));
     glDepthMask(GL_FALSE);
     glDisable(GL_CULL_FACE);
     if (style.xray && *style.xray == i) glDisable(GL_DEPTH_TEST);  // seen through the others
-    glBindVertexArray(outline_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, outline_vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(OutlineCorner)), quads.data(), GL_STREAM_DRAW);
-    glDrawArrays(GL_TRIANGLES, 0, GLsizei(quads.size()));
+    glBindVertexArray(o.vao);
+    glDrawArrays(GL_TRIANGLES, 0, o.corners);
     glEnable(GL_DEPTH_TEST);
     glDepthMask(GL_TRUE);
   }

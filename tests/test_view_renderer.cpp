@@ -319,6 +319,25 @@ TEST(ViewRenderer, TheOutlineFollowsTheSelectionsSilhouette) {
   EXPECT_LT(got.b, 0.3);
 }
 
+// The outline's quads are kept for the eye they were found from: the same view drawn again is
+// the same image, another eye gets its own silhouette (the image a fresh renderer draws), and
+// going back gives the first image again.
+TEST(ViewRenderer, TheOutlineIsRebuiltOnlyWhenTheEyeMoves) {
+  Fixture f;
+  ViewStyle style;
+  style.outline = {0, 1};
+  const Camera a = front_camera();
+  Camera b = a;
+  b.eye = {-1.2, 0.9, 2.6};
+  const ImageRGBA first = f.draw(style, a);
+  EXPECT_EQ(f.draw(style, a).pixels, first.pixels);
+  const ImageRGBA moved = f.draw(style, b);
+  EXPECT_NE(moved.pixels, first.pixels);
+  Fixture fresh;
+  EXPECT_EQ(fresh.draw(style, b).pixels, moved.pixels);
+  EXPECT_EQ(f.draw(style, a).pixels, first.pixels);
+}
+
 TEST(ViewRenderer, EveryOutlinedPartGetsItsSilhouette) {
   Fixture f;
   const Camera c = front_camera();
