@@ -53,6 +53,27 @@ struct UnionFind {
 
 }  // namespace
 
+MeshInfo concatenated_mesh_info(const std::vector<const MeshInfo*>& parts) {
+  MeshInfo out;
+  out.closed = out.manifold = true;
+  bool any_shell = false;
+  for (const MeshInfo* p : parts) {
+    const std::uint32_t base = static_cast<std::uint32_t>(out.shell_closed.size());
+    out.degenerate_triangles += p->degenerate_triangles;
+    out.degenerate.insert(out.degenerate.end(), p->degenerate.begin(), p->degenerate.end());
+    for (std::uint32_t s : p->shell) out.shell.push_back(s == MeshInfo::kNoShell ? s : base + s);
+    out.shell_closed.insert(out.shell_closed.end(), p->shell_closed.begin(), p->shell_closed.end());
+    // A part with no shell (empty, or all degenerate) is neither closed nor manifold there, and
+    // changes nothing here (compute_mesh_info ignores such triangles).
+    if (p->shell_closed.empty()) continue;
+    any_shell = true;
+    out.closed = out.closed && p->closed;
+    out.manifold = out.manifold && p->manifold;
+  }
+  if (!any_shell) out.closed = out.manifold = false;
+  return out;
+}
+
 MeshInfo compute_mesh_info(const Mesh& mesh) {
   MeshInfo info;
   const std::size_t nf = mesh.triangles.size();

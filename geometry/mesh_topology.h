@@ -21,6 +21,15 @@ namespace ofs {
 // Example: MeshInfo info = compute_mesh_info(part.mesh);
 MeshInfo compute_mesh_info(const Mesh& mesh);
 
+// The MeshInfo of meshes appended one after the other (each part's triangles after the previous
+// ones', as a ride-along group's mesh is made), each welded on its own: the parts' infos
+// concatenated, their shells renumbered after the previous parts' (in first-triangle order, as
+// compute_mesh_info numbers them), closed and manifold when every part is. It equals
+// compute_mesh_info of the appended mesh when no two parts share a position; where they do,
+// each part keeps its own shells (a bolt resting on its plate's vertices stays a closed solid)
+// where that would weld them into one. O(#F).
+MeshInfo concatenated_mesh_info(const std::vector<const MeshInfo*>& parts);
+
 // Welded vertex ids: vertices at exactly equal positions (-0 and +0 alike) share one id; the
 // ids are 0, 1, ... up to the number of distinct positions, in order of position. O(#V log #V).
 std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& vertices);

@@ -6,6 +6,8 @@
 // reference, and ray parity from points whose fixed rays all pass through vertices.
 #include <gtest/gtest.h>
 
+#include "geometry/mesh_topology.h"
+
 #include <random>
 
 #include "drag_harness.h"
@@ -100,6 +102,43 @@ TEST(MeshShells, ComponentsAndTheirClosedness) {
   const MeshInfo d = compute_mesh_info(deg);
   EXPECT_EQ(d.shell.back(), MeshInfo::kNoShell);
   EXPECT_TRUE(d.closed);
+}
+
+// The info of meshes appended one after the other, each welded on its own: the same as the
+// appended mesh's own where the parts share no position (every field), and where they do (two
+// cubes face to face, sharing a face's four corners), each keeps its own closed shell where
+// welding the appended mesh makes one open, non-manifold shell of them.
+bool same_info(const MeshInfo& a, const MeshInfo& b) {
+  return a.closed == b.closed && a.manifold == b.manifold && a.degenerate_triangles == b.degenerate_triangles &&
+         a.degenerate == b.degenerate && a.shell == b.shell && a.shell_closed == b.shell_closed;
+}
+
+TEST(MeshShells, ConcatenatedInfoIsEachPartsOwn) {
+  Mesh deg = kCube;
+  deg.vertices.push_back({5, 5, 5});
+  deg.triangles.push_back({0, 0, 8});
+  const std::vector<Mesh> parts = {kSlab, sheet(-4, 4, -3), deg, kCube};
+  std::vector<MeshInfo> each;
+  for (const Mesh& m : parts) each.push_back(compute_mesh_info(m));
+  std::vector<const MeshInfo*> ptrs;
+  for (const MeshInfo& m : each) ptrs.push_back(&m);
+  // kCube and deg share positions: compare the disjoint ones first.
+  EXPECT_TRUE(same_info(concatenated_mesh_info({ptrs[0], ptrs[1], ptrs[2]}), compute_mesh_info(merge({kSlab, sheet(-4, 4, -3), deg}))));
+  EXPECT_TRUE(same_info(concatenated_mesh_info({ptrs[0], ptrs[3]}), compute_mesh_info(merge({kSlab, kCube}))));
+  const MeshInfo all_closed = concatenated_mesh_info({ptrs[0], ptrs[3]});
+  EXPECT_TRUE(all_closed.closed && all_closed.manifold);
+  EXPECT_FALSE(concatenated_mesh_info({ptrs[0], ptrs[1]}).closed);  // the sheet is open
+  EXPECT_FALSE(concatenated_mesh_info({}).closed);
+  // Face to face: welded as one mesh, the shared face's edges have four triangles.
+  const Mesh a = box_mesh({0, 0, 0}, {1, 1, 1}), b = box_mesh({1, 0, 0}, {2, 1, 1});
+  const MeshInfo ia = compute_mesh_info(a), ib = compute_mesh_info(b);
+  const MeshInfo welded = compute_mesh_info(merge({a, b}));
+  EXPECT_FALSE(welded.closed);
+  ASSERT_EQ(welded.shell_closed.size(), 1u);
+  const MeshInfo own = concatenated_mesh_info({&ia, &ib});
+  EXPECT_TRUE(own.closed);
+  ASSERT_EQ(own.shell_closed.size(), 2u);
+  for (std::size_t f = 0; f < own.shell.size(); ++f) EXPECT_EQ(own.shell[f], f < a.triangles.size() ? 0u : 1u);
 }
 
 TEST(ExactShells, BoxLoweredOverASlabSwallowsTheFloatingCube) {

@@ -104,7 +104,20 @@ Part group_part(const Scene& scene, std::size_t part, const std::vector<std::siz
   };
   add(base);
   for (std::size_t r : riders) add(scene.parts.at(r));
-  g.info = compute_mesh_info(g.mesh);
+  // Each part's topology as loaded, each welded on its own (a rider's shells stay its own
+  // solids; the 88k-triangle ToyCar body's info took 65 ms a press to compute again).
+  std::vector<MeshInfo> computed;  // for a part whose info was never computed
+  computed.reserve(riders.size() + 1);
+  std::vector<const MeshInfo*> infos;
+  auto info_of = [&](const Part& p) {
+    if (p.info.degenerate.size() == p.mesh.triangles.size() && p.info.shell.size() == p.mesh.triangles.size())
+      return infos.push_back(&p.info);
+    computed.push_back(compute_mesh_info(p.mesh));
+    infos.push_back(&computed.back());
+  };
+  info_of(base);
+  for (std::size_t r : riders) info_of(scene.parts.at(r));
+  g.info = concatenated_mesh_info(infos);
   return g;
 }
 
