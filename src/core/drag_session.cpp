@@ -472,9 +472,17 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     const bool same_push = pin_memo_ && pin_memo_->pose == t_prev && push != glm::dvec3(0.0) &&
                            glm::dot(glm::normalize(push), pin_memo_->push) > std::cos(glm::radians(15.0));
     // The last rule, the pop, worked out meanwhile on the second core: no rule before it changes
-    // its inputs (each that applies ends the chain), and it is abandoned when one applies.
+    // its inputs (each that applies ends the chain), and it is abandoned when one applies. Where
+    // the last blocked step was guided by the fit or the approach (a part sliding over a curved
+    // surface), it is started only once the approach fails: most such steps end there, and the
+    // pop's start and abandonment cost them a few percent.
     std::optional<PopAhead> pop_ahead;
-    if (!(same_push && held)) pop_ahead.emplace(*this, t_prev, t2, back, so, ray, prev_face ? prev_face : step.surface_face);
+    auto start_pop = [&] {
+      if (!pop_ahead) pop_ahead.emplace(*this, t_prev, t2, back, so, ray, prev_face ? prev_face : step.surface_face);
+    };
+    const bool guided_last = guided_last_;
+    guided_last_ = false;
+    if (!(same_push && held) && !guided_last) start_pop();
     if (same_push && held) {
       t2 = t_prev;
       step.moves += " pinned";
@@ -482,10 +490,12 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     } else if (fit_here()) {
       t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
       step.moves += " fit channel";
+      guided_last_ = true;
     } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
       t2 = *slid;
       settle(t2);
-    } else if (auto pulled = slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull)) {
+      guided_last_ = true;
+    } else if (auto pulled = (start_pop(), slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull))) {
       t2 = *pulled;  // toward the cursor, guided by a fit (a steep view of a chamfer)
       settle(t2);
     } else if (auto deeper = deepen(t_prev, &pinned_deeper)) {

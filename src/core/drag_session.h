@@ -313,6 +313,7 @@ class DragSession {
   };
   std::optional<PinMemo> pin_memo_;
   bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
+  bool guided_last_ = false;  // the last blocked step was guided by the fit or the approach (PopAhead's start)
   std::optional<Mate> mate_at_press_;
   bool mate_released_ = false;
   std::vector<std::size_t> static_parts_;  // exact_static_'s parts (scene indices), in its order
