@@ -1,6 +1,7 @@
 // Worker-thread scene loading.
 #include "src/viewer/scene_loader.h"
 
+#include <exception>
 #include <new>
 
 #include "geometry/error.h"
@@ -21,10 +22,11 @@ LoadResult load(std::string path, LoadOptions options) {
       r.error = path + ": the scene has no parts";
     } else {
       // The exact structures' memory touched here, off the main thread, not at the first press
-      // (geometry/exact.h). A scene the exact core refuses is reported by the press that needs it.
+      // (geometry/exact.h). An optimization only: a scene the exact core refuses, or too large to
+      // build them for, is still loaded, and the press that needs them reports it.
       try {
         prepare_exact_memory(*r.scene);
-      } catch (const Error&) {
+      } catch (const std::exception&) {
       }
     }
   } catch (const Error& e) {
