@@ -253,15 +253,6 @@ bool candidates_penetrate(const ExactMover::Impl& m, const glm::dvec3& t, const 
 
 namespace exact {
 
-namespace {
-thread_local int side_depth = 0;  // ExactSideQueries scopes alive on this thread
-}  // namespace
-
-thread_local const std::atomic<bool>* side_abandon = nullptr;
-thread_local unsigned side_tick = 0;
-
-bool memo_on() { return side_depth == 0; }
-
 Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s) {
   if (!memo_on()) return classify_impl(m, t, s);
   for (const ExactStatic::Impl::Memo& e : s.memo)
@@ -276,15 +267,6 @@ Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
 }
 
 }  // namespace exact
-
-ExactSideQueries::ExactSideQueries(const std::atomic<bool>* abandon) : outer_(exact::side_abandon) {
-  ++exact::side_depth;
-  if (abandon) exact::side_abandon = abandon;
-}
-ExactSideQueries::~ExactSideQueries() {
-  --exact::side_depth;
-  exact::side_abandon = outer_;
-}
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
   return exact::classify_memo(mover.impl(), t, scene.impl());

@@ -243,8 +243,8 @@ struct ExactStatic::Impl {
     std::uint64_t mover = 0, generation = 0;
     glm::dvec3 t0{0.0}, d{0.0};
     double s_min = 0.0, s_max = 0.0;  // the range it was asked over
-    int until = -1;                   // ImpactUntil; -1: empty slot
-    Impact impact;
+    ImpactUntil until = ImpactUntil::FirstTouch;
+    Impact impact;  // (mover ids start at 1: mover 0 is an empty slot)
   };
   mutable ToiMemo toi_memo[8];
   mutable unsigned toi_memo_next = 0;
@@ -590,7 +590,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
                        std::size_t only = static_cast<std::size_t>(-1));
 // Whether this thread's queries use the static sets' memos and witness (no ExactSideQueries
 // alive on it), and the side scope's abandon flag, looked at per triangle pair (every 32nd):
-// throws ExactAbandoned once it is set. (exact_classify.cpp)
+// throws ExactAbandoned once it is set. (exact_stats.cpp)
 bool memo_on();
 extern thread_local const std::atomic<bool>* side_abandon;
 extern thread_local unsigned side_tick;

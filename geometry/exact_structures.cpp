@@ -9,6 +9,7 @@
 
 #include "geometry/error.h"
 #include "geometry/exact_kernel.h"
+#include "geometry/mesh_order.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/parallel.h"
 
@@ -48,19 +49,9 @@ bool degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
   return is_zero(cross(pb - pa, pc - pa));
 }
 
-// BVH build: centroids sorted along a 63-bit Morton (Z-order) curve by an LSD radix sort, then
+// BVH build: centroids sorted along a 63-bit Morton (Z-order) curve (morton_code) by an LSD radix sort, then
 // split top-down at the highest Morton bit that differs within a range (a linear BVH; the
 // index median where all codes are equal), boxes unioned bottom-up. O(F) after the sort.
-std::uint64_t spread3(std::uint64_t v) {  // 21 bits -> every third bit
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-
 struct BuildCtx {
   const BigVector<Box>& boxes;
   const BigVector<std::uint64_t>& code;  // sorted, parallel to prim
@@ -135,9 +126,7 @@ void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_
                   " indexes a vertex out of range (" + std::to_string(nv) + " vertices)");
   }
   MeshInfo computed;
-  const bool own = part.info.degenerate.size() == nf && part.info.shell.size() == nf;
-  if (!own) computed = compute_mesh_info(part.mesh);
-  const MeshInfo& info = own ? part.info : computed;
+  const MeshInfo& info = mesh_info_of(part, computed);
   // Group of each shell: closed shells 0..nc-1, open ones after, degenerate ones last (ns).
   const std::size_t ns = info.shell_closed.size();
   std::vector<std::uint32_t> group(ns + 1);
@@ -243,8 +232,8 @@ void triangle_boxes(TriSet& set, std::vector<ShellRec>& shells, const BigVector<
 }
 
 bool part_closed(const Part& part) {
-  if (part.info.degenerate.size() == part.mesh.triangles.size()) return part.info.closed;
-  return compute_mesh_info(part.mesh).closed;
+  MeshInfo computed;
+  return mesh_info_of(part, computed).closed;
 }
 
 }  // namespace
@@ -257,22 +246,11 @@ void Bvh::build(const BigVector<Box>& boxes) {
   if (boxes.empty()) return;
   Box cb;
   for (const Box& b : boxes) cb.add((b.lo + b.hi) * 0.5);
-  const glm::dvec3 ext = cb.hi - cb.lo;
-  glm::dvec3 scale(0.0);
-  for (int k = 0; k < 3; ++k)
-    if (ext[k] > 0 && std::isfinite(ext[k])) scale[k] = 2097151.0 / ext[k];
+  const glm::dvec3 scale = morton_scale(cb.hi - cb.lo);
   BigVector<std::uint64_t> code(n), code2(n);
   BigVector<std::uint32_t> prim2(n);
   parallel_for(n, 1u << 15, [&](std::size_t, std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      const glm::dvec3 c = (boxes[i].lo + boxes[i].hi) * 0.5;
-      std::uint64_t q[3];
-      for (int k = 0; k < 3; ++k) {
-        const double v = (c[k] - cb.lo[k]) * scale[k];
-        q[k] = v >= 0 && v <= 2097151.0 ? static_cast<std::uint64_t>(v) : 0;  // NaN -> 0
-      }
-      code[i] = spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
-    }
+    for (std::size_t i = b; i < e; ++i) code[i] = morton_code((boxes[i].lo + boxes[i].hi) * 0.5, cb.lo, scale);
   });
   // LSD radix sort by 8-bit digits (passes where every digit is equal are skipped).
   for (int shift = 0; shift < 64; shift += 8) {

@@ -397,7 +397,7 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   const ExactStatic::Impl& s = scene.impl();
   const std::uint64_t id = mover.impl().id;
   for (const ExactStatic::Impl::ToiMemo& e : s.toi_memo) {
-    if (e.until != int(until) || e.mover != id || e.generation != s.generation || e.t0 != t0 || e.d != d ||
+    if (e.mover != id || e.until != until || e.generation != s.generation || e.t0 != t0 || e.d != d ||
         e.s_min != s_min || !(s_max >= s_min))
       continue;
     // A hit within the range it was found in lies within any range that contains that one;
@@ -408,7 +408,7 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
     }
   }
   const Impact imp = toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
-  s.toi_memo[s.toi_memo_next++ % 8] = {id, s.generation, t0, d, s_min, s_max, int(until), imp};
+  s.toi_memo[s.toi_memo_next++ % 8] = {id, s.generation, t0, d, s_min, s_max, until, imp};
   return imp;
 }
 

@@ -10,34 +10,43 @@ namespace ofs {
 
 namespace {
 
-// The 10 low bits of v spread to every third bit.
-std::uint32_t spread3(std::uint32_t v) {
-  v &= 0x3ffu;
-  v = (v | (v << 16)) & 0x030000ffu;
-  v = (v | (v << 8)) & 0x0300f00fu;
-  v = (v | (v << 4)) & 0x030c30c3u;
-  v = (v | (v << 2)) & 0x09249249u;
+std::uint64_t spread3(std::uint64_t v) {  // 21 bits -> every third bit
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
   return v;
 }
 
 }  // namespace
+
+std::uint64_t morton_code(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& scale) {
+  std::uint64_t q[3];
+  for (int k = 0; k < 3; ++k) {
+    const double v = (p[k] - lo[k]) * scale[k];
+    q[k] = v >= 0 && v <= 2097151.0 ? static_cast<std::uint64_t>(v) : 0;  // NaN -> 0
+  }
+  return spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
+}
+
+glm::dvec3 morton_scale(const glm::dvec3& extent) {
+  glm::dvec3 scale(0.0);
+  for (int k = 0; k < 3; ++k)
+    if (extent[k] > 0 && std::isfinite(extent[k])) scale[k] = 2097151.0 / extent[k];
+  return scale;
+}
 
 std::vector<std::uint32_t> spatial_order(const std::vector<glm::dvec3>& points) {
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   auto finite = [](const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
   for (const glm::dvec3& p : points)
     if (finite(p)) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  const glm::dvec3 extent = hi - lo;
-  std::vector<std::uint64_t> code(points.size(), ~std::uint64_t(0));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!finite(points[i])) continue;
-    std::uint32_t q[3];
-    for (int a = 0; a < 3; ++a) {
-      const double t = extent[a] > 0.0 ? (points[i][a] - lo[a]) / extent[a] : 0.0;
-      q[a] = std::uint32_t(std::clamp(t, 0.0, 1.0) * 1023.0);
-    }
-    code[i] = spread3(q[0]) | (spread3(q[1]) << 1) | (spread3(q[2]) << 2);
-  }
+  const glm::dvec3 scale = morton_scale(hi - lo);
+  std::vector<std::uint64_t> code(points.size(), ~std::uint64_t(0));  // non-finite: last
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (finite(points[i])) code[i] = morton_code(points[i], lo, scale);
   std::vector<std::uint32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });

@@ -13,8 +13,16 @@
 
 namespace ofs {
 
+// The 63-bit Z-order (Morton) code of p: each axis quantized to 21 bits as (p - lo) * scale, a
+// value outside [0, 2097151] (or NaN) counting as 0, x in the highest of each three bits. The
+// exact core's BVH build sorts by it too (geometry/exact_structures.cpp).
+std::uint64_t morton_code(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& scale);
+// morton_code's scale for a box of this extent: 2097151 / extent per axis, 0 for an axis of no
+// (or no finite) extent.
+glm::dvec3 morton_scale(const glm::dvec3& extent);
+
 // The indices 0..n-1 of `points` sorted by the Z-order of their positions in the points' own
-// bounding box (10 bits an axis); equal codes keep their order (the result is deterministic).
+// bounding box (morton_code); equal codes keep their order (the result is deterministic).
 // O(n log n). Non-finite points sort last, in their order.
 std::vector<std::uint32_t> spatial_order(const std::vector<glm::dvec3>& points);
 

@@ -53,6 +53,13 @@ struct UnionFind {
 
 }  // namespace
 
+const MeshInfo& mesh_info_of(const Part& part, MeshInfo& scratch) {
+  const std::size_t nf = part.mesh.triangles.size();
+  if (part.info.degenerate.size() == nf && part.info.shell.size() == nf) return part.info;
+  scratch = compute_mesh_info(part.mesh);
+  return scratch;
+}
+
 MeshInfo concatenated_mesh_info(const std::vector<const MeshInfo*>& parts) {
   MeshInfo out;
   out.closed = out.manifold = true;

@@ -21,6 +21,11 @@ namespace ofs {
 // Example: MeshInfo info = compute_mesh_info(part.mesh);
 MeshInfo compute_mesh_info(const Mesh& mesh);
 
+// A part's MeshInfo: its own (part.info) when it was computed for its mesh (its per-triangle
+// fields sized to the triangles, as the loaders and builders leave it), else compute_mesh_info
+// of its mesh, into `scratch`. The returned reference is to one of the two.
+const MeshInfo& mesh_info_of(const Part& part, MeshInfo& scratch);
+
 // The MeshInfo of meshes appended one after the other (each part's triangles after the previous
 // ones', as a ride-along group's mesh is made), each welded on its own: the parts' infos
 // concatenated, their shells renumbered after the previous parts' (in first-triangle order, as

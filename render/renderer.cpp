@@ -14,6 +14,7 @@
 #include "geometry/error.h"
 #include "geometry/mesh_order.h"
 #include "geometry/mesh_topology.h"
+#include "render/gl_buffers.h"
 #include "render/gl_program.h"
 #include "render/shaders.h"
 
@@ -172,30 +173,16 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
       tris[t] = {g.uploaded[o.x], g.uploaded[o.y], g.uploaded[o.z]};
     }
     g.index_count = GLsizei(p.mesh.triangles.size() * 3);
-    glGenVertexArrays(1, &g.vao);
-    glBindVertexArray(g.vao);
     glGenBuffers(1, &g.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(verts.size() * sizeof(float)), verts.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-    glGenBuffers(1, &g.ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
     static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(tris.size() * sizeof(glm::uvec3)), tris.data(), GL_STATIC_DRAW);
+    g.vao = indexed_vertex_array(g.vbo, g.ibo, tris.data(), tris.size() * sizeof(glm::uvec3));
     // The same triangles in spatial order, for the passes that read no face id.
     std::vector<glm::uvec3> spatial(tris.size());
     const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
     for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
-    glGenVertexArrays(1, &g.spatial_vao);
-    glBindVertexArray(g.spatial_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-    glGenBuffers(1, &g.spatial_ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.spatial_ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(spatial.size() * sizeof(glm::uvec3)), spatial.data(), GL_STATIC_DRAW);
-    glBindVertexArray(0);
+    g.spatial_vao = indexed_vertex_array(g.vbo, g.spatial_ibo, spatial.data(), spatial.size() * sizeof(glm::uvec3));
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
   m.warm_up(scene);

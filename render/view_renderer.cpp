@@ -16,6 +16,7 @@
 #include "geometry/error.h"
 #include "geometry/mesh_edges.h"
 #include "geometry/mesh_order.h"
+#include "render/gl_buffers.h"
 #include "render/gl_program.h"
 #include "render/shaders.h"
 #include "render/view_shaders.h"
@@ -96,8 +97,7 @@ struct ViewRenderer::Impl {
     std::vector<glm::dvec3> rest;
     GLuint vao = 0, vbo = 0;
     GLsizei corners = 0;
-    glm::dvec3 eye{0.0};
-    bool built = false;
+    glm::dvec3 eye{0.0};  // the eye of the quads uploaded (once vao exists)
   };
   std::map<std::size_t, Outlined> outlined;
   void release(Outlined& o) {
@@ -190,22 +190,6 @@ GLuint renderbuffer(GLenum internal, int samples, int w, int h) {
   else glRenderbufferStorage(GL_RENDERBUFFER, internal, w, h);
   glBindRenderbuffer(GL_RENDERBUFFER, 0);
   return r;
-}
-
-// A vertex array of the renderer's positions `vbo` (attribute 0) and a new index buffer `ibo`
-// holding `bytes` of `indices`; leaves no vertex array bound.
-GLuint vertex_array(GLuint vbo, GLuint& ibo, const void* indices, std::size_t bytes) {
-  GLuint vao = 0;
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  glGenBuffers(1, &ibo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(bytes), indices, GL_STATIC_DRAW);
-  glBindVertexArray(0);
-  return vao;
 }
 
 void check_complete(const char* what) {
@@ -319,7 +303,7 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
     std::vector<glm::uvec2> lines_up;
     lines_up.reserve(mids.size());
     for (const std::uint32_t k : spatial_order(mids)) lines_up.push_back({up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]});
-    pl.vao = vertex_array(pm.vbo, pl.ibo, lines_up.data(), lines_up.size() * sizeof(glm::uvec2));
+    pl.vao = indexed_vertex_array(pm.vbo, pl.ibo, lines_up.data(), lines_up.size() * sizeof(glm::uvec2));
   }
   glGenVertexArrays(1, &m.empty_vao);
   if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while uploading the edges");
@@ -454,7 +438,7 @@ void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, 
     Outlined& o = outlined[i];
     if (o.rest.empty()) o.rest = scene.parts[i].world_vertices_at_rest();
     const glm::dvec3 eye = camera.eye - scene.parts[i].translation;
-    if (!o.built || o.eye != eye) {
+    if (!o.vao || o.eye != eye) {
       const std::vector<glm::uvec2> sil = silhouette_edges(parts[i].edges, o.rest, scene.parts[i].mesh.triangles, eye);
       // Two triangles per edge, their corners in the part's uploaded coordinates (rest minus the
       // renderer's centre, as floats: the same numbers as its vertex buffer).
@@ -484,7 +468,6 @@ void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, 
       glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(OutlineCorner)), quads.data(), GL_DYNAMIC_DRAW);
       o.corners = GLsizei(quads.size());
       o.eye = eye;
-      o.built = true;
     }
     if (o.corners == 0) continue;
     uq.begin_lines(outline, proj, clip, kOutlineRgba, vp);

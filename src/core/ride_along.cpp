@@ -106,17 +106,9 @@ Part group_part(const Scene& scene, std::size_t part, const std::vector<std::siz
   for (std::size_t r : riders) add(scene.parts.at(r));
   // Each part's topology as loaded, each welded on its own (a rider's shells stay its own
   // solids; the 88k-triangle ToyCar body's info took 65 ms a press to compute again).
-  std::vector<MeshInfo> computed;  // for a part whose info was never computed
-  computed.reserve(riders.size() + 1);
-  std::vector<const MeshInfo*> infos;
-  auto info_of = [&](const Part& p) {
-    if (p.info.degenerate.size() == p.mesh.triangles.size() && p.info.shell.size() == p.mesh.triangles.size())
-      return infos.push_back(&p.info);
-    computed.push_back(compute_mesh_info(p.mesh));
-    infos.push_back(&computed.back());
-  };
-  info_of(base);
-  for (std::size_t r : riders) info_of(scene.parts.at(r));
+  std::vector<MeshInfo> scratch(riders.size() + 1);  // for a part whose info was never computed
+  std::vector<const MeshInfo*> infos{&mesh_info_of(base, scratch[0])};
+  for (std::size_t k = 0; k < riders.size(); ++k) infos.push_back(&mesh_info_of(scene.parts.at(riders[k]), scratch[k + 1]));
   g.info = concatenated_mesh_info(infos);
   return g;
 }

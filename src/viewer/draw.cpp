@@ -66,7 +66,6 @@ void draw_views(App& app) {
     const View& v = app.layout.views[i];
     if (!v.texture || v.rect.empty()) continue;
     const ImVec2 a(float(v.rect.x0), float(v.rect.y0)), b(float(v.rect.x0 + v.rect.width), float(v.rect.y0 + v.rect.height));
-    // GL keeps row 0 at the bottom: uv (0,1) is the image's top-left.
     if (app.layout.four) {
       bg->AddRect(a, b, IM_COL32(90, 90, 90, 255));
       const char* label = to_string(v.kind);

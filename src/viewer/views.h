@@ -19,7 +19,7 @@ struct View {
   ViewKind kind = ViewKind::Perspective;
   Camera camera;   // eye / target / up / fov; the depth range is fitted per use (view_camera)
   PixelRect rect;  // in window pixels
-  unsigned texture = 0;  // GL texture holding the last colour render (owned by the draw code)
+  unsigned texture = 0;  // the view renderer's texture of its last render (0: none yet; present_views copies it)
   Viewport viewport() const { return {rect.width, rect.height}; }
 };
 
