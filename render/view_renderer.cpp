@@ -111,6 +111,7 @@ struct ViewRenderer::Impl {
     GLuint fbo = 0, color = 0, depth = 0;     // single-sampled: the texture shown
     GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
     GLuint oit_fbo = 0, accum = 0, reveal = 0;  // X-ray layers (share `depth`)
+    int drag_ready_w = 0, drag_ready_h = 0;     // prepare_drag_frames' viewport
   };
   std::map<int, Target> targets;
   // A drag's static image per slot (ViewStyle::static_key): colour and depth, as many samples
@@ -121,6 +122,7 @@ struct ViewRenderer::Impl {
     std::uint64_t key = 0;                 // 0: nothing cached
   };
   std::map<int, Cache> caches;
+  std::size_t static_images = 0;  // static_images_drawn
 
   // Which parts a pass draws: all, those that stay (not moving) or the moving ones.
   enum class Subset { All, Static, Moving };
@@ -323,6 +325,8 @@ ViewRenderer::~ViewRenderer() {
 }
 
 int ViewRenderer::samples() const { return impl_->samples; }
+
+std::size_t ViewRenderer::static_images_drawn() const { return impl_->static_images; }
 
 std::size_t ViewRenderer::feature_edge_count(std::size_t part) const {
   if (part >= impl_->parts.size()) throw Error("view renderer: part index " + std::to_string(part) + " is out of range");
@@ -531,6 +535,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
       clear();
       m.draw_parts(scene, camera, style, false, proj, clip, Subset::Static, moving);
       c.key = key;
+      ++m.static_images;
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, c.fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
@@ -589,6 +594,30 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while drawing a view");
   return t.color;
+}
+
+void ViewRenderer::prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
+                                       ViewStyle style) {
+  Impl::Target& t = impl_->targets[slot];
+  if (t.drag_ready_w == vp.width && t.drag_ready_h == vp.height) return;
+  std::optional<std::size_t> largest;
+  for (std::size_t i = 0; i < scene.parts.size() && i < impl_->parts.size(); ++i) {
+    if (i < style.colors.hidden.size() && style.colors.hidden[i]) continue;
+    if (!largest || scene.parts[i].triangle_count() > scene.parts[*largest].triangle_count()) largest = i;
+  }
+  if (!largest || scene.parts[*largest].triangle_count() == 0) return;
+  const Renderer::PartMesh pm = impl_->renderer.part_mesh(*largest);
+  style.moving = {*largest};
+  style.outline = {*largest};
+  style.xray.reset();
+  style.static_key = ~std::uint64_t(0);
+  style.colors.highlight_part = static_cast<std::uint32_t>(*largest);
+  style.colors.highlight_face = pm.first_face;
+  const std::size_t counted = impl_->static_images;
+  draw(slot, scene, camera, vp, style);
+  impl_->caches[slot].key = 0;  // not a press's image,
+  impl_->static_images = counted;  // nor counted as one
+  t.drag_ready_w = vp.width, t.drag_ready_h = vp.height;
 }
 
 void ViewRenderer::present(int slot, int x0, int y0, int window_height) const {

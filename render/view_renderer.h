@@ -54,6 +54,13 @@ class ViewRenderer {
   // bottom as GL stores it; created or resized on need) and returns that texture. Leaves
   // framebuffer 0 bound. Throws ofs::Error on a GL error or a scene of other parts.
   unsigned draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style);
+  // Readies `slot` for drag frames at this viewport: the first drag frame (ViewStyle::moving,
+  // static_key) of a slot allocates the static image and fills memory a software rasterizer
+  // keeps for later frames (some 60 ms of a ~110k-triangle grab on llvmpipe). This draws one
+  // such frame with `style`'s look (the scene's largest visible part moving, outlined, one of
+  // its faces highlighted); the slot's next draw replaces its image. Does nothing if the slot
+  // was readied at this viewport. Throws as draw.
+  void prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, ViewStyle style);
   // Copies the last image drawn into `slot` into framebuffer 0 (a window) with its top-left
   // corner at window pixel (x0, y0), rows counted from the top of a window `window_height`
   // pixels tall: a blit, no shading (a textured quad costs a software rasterizer some 4 ms at
@@ -63,6 +70,9 @@ class ViewRenderer {
   ImageRGBA read(int slot) const;
 
   std::size_t feature_edge_count(std::size_t part) const;
+  // How many times a drag's static image (ViewStyle::static_key) has been drawn, in all slots:
+  // once per press and slot while the camera, the viewport, the hidden parts and the section stay.
+  std::size_t static_images_drawn() const;
   int samples() const;
 
  private:

@@ -402,3 +402,43 @@ TEST(ViewRenderer, ADragsCachedStaticImageDrawsTheSameAsEverything) {
   f.scene.parts[1].translation = glm::dvec3(0.0);
   EXPECT_GT(hue_match(rgb(f.draw(cached), p), {1.0, 0.86, 0.1}), 0.99);
 }
+
+// A drag's static image is drawn once per press while the camera stays (static_images_drawn),
+// again for a new press or a changed camera; readying a slot for drag frames
+// (prepare_drag_frames) draws one such frame, counts none, and leaves every later image as
+// drawn without it.
+TEST(ViewRenderer, TheStaticImageIsDrawnOncePerPressAndPreparingCountsNone) {
+  Fixture f;
+  const Camera c = front_camera();
+  ViewStyle plain;
+  plain.edges = true;
+  const ImageRGBA before = f.draw(plain);
+  ViewStyle drag = plain;
+  drag.moving = {1};
+  drag.outline = {1};
+  drag.static_key = 7;
+  f.scene.parts[1].translation = {0.1, 0.0, 0.0};
+  const ImageRGBA drag_before = f.draw(drag);
+  EXPECT_EQ(f.view->static_images_drawn(), 1u);
+  for (double x : {0.2, 0.3, 0.4}) {
+    f.scene.parts[1].translation = {x, 0.0, 0.0};
+    f.draw(drag);
+  }
+  EXPECT_EQ(f.view->static_images_drawn(), 1u) << "the camera stayed: the image is reused";
+  Camera other = c;
+  other.zfar *= 1.25;  // as the viewer's fitted depth range would change
+  f.draw(drag, other);
+  EXPECT_EQ(f.view->static_images_drawn(), 2u);
+  drag.static_key = 8;  // the next press
+  f.draw(drag, other);
+  EXPECT_EQ(f.view->static_images_drawn(), 3u);
+
+  Fixture g;  // a fresh renderer, readied first
+  g.view->prepare_drag_frames(0, g.scene, c, kVp, plain);
+  g.view->prepare_drag_frames(0, g.scene, c, kVp, plain);  // readied: nothing drawn
+  EXPECT_EQ(g.view->static_images_drawn(), 0u);
+  EXPECT_EQ(g.draw(plain).pixels, before.pixels);
+  g.scene.parts[1].translation = {0.1, 0.0, 0.0};
+  EXPECT_EQ(g.draw(drag).pixels, drag_before.pixels);
+  EXPECT_EQ(g.view->static_images_drawn(), 1u);
+}

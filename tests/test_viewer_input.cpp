@@ -430,6 +430,9 @@ TEST(ViewerInput, TimingsRecordFramesTheGrabAndTheDragFrames) {
   EXPECT_GE(j.value("frames", 0), 5);  // idle frames before the press, and the drag's
   EXPECT_GE(j.value("drag_frames", 0), 1);
   EXPECT_GE(j.value("drag_moves", 0), j.value("drag_frames", 0));
+  // The parts that stay are drawn once for the press (one view), not at every drag frame: the
+  // view's depth range is held through the drag (src/viewer/views.h hold_depth_range).
+  EXPECT_EQ(j.value("static_images", -1), 1) << j.dump();
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "src/core/ride_along.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 
 #include "geometry/error.h"
@@ -46,11 +47,8 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
   for (std::size_t done = 0; done < group.size();) {
     // One round: every part touching the group found so far, against that group.
     const std::size_t round_end = group.size();
-    const ExactStatic statics = [&] {
-      ExactStatic st(scene, group);
-      st.set_tolerance(tolerance);
-      return st;
-    }();
+    // The group's structure, built on the round's first candidate near it (none: no build).
+    std::optional<ExactStatic> statics;
     Bounds group_box;
     for (std::size_t g : group) group_box.add(box[g]);
     const double group_size = 2.0 * group_box.radius();  // its box's diagonal
@@ -62,6 +60,10 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       for (std::size_t g = done; g < round_end && !near; ++g) near = boxes_meet(box[p], box[group[g]], 2.0 * reach);
       // (A part tried in an earlier round is tried again only near the parts that joined since.)
       if (!near) continue;
+      if (!statics) {
+        statics.emplace(scene, group);
+        statics->set_tolerance(tolerance);
+      }
       const ExactMover m(scene.parts[p]);
       const glm::dvec3 t = scene.parts[p].translation;
       // It rests on the group when moving it down would penetrate the group; it is in a fit
@@ -69,10 +71,11 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       // blocks the other (a bolt and its plate, a turned pin and its block, blocked even
       // downward by the pin's tilt): the smaller one is the one held, so a plate carries its
       // bolt but a dragged bolt leaves its plate. What merely rests rides whatever its size.
-      const bool down = blocked(m, t, -up, reach, statics);
-      const bool touching = down || classify(m, t, statics) != Relation::Separate;
-      const bool fitted = touching && blocked(m, t, u, reach, statics) && blocked(m, t, -u, reach, statics) &&
-                          blocked(m, t, v, reach, statics) && blocked(m, t, -v, reach, statics);
+      const ExactStatic& g = *statics;
+      const bool down = blocked(m, t, -up, reach, g);
+      const bool touching = down || classify(m, t, g) != Relation::Separate;
+      const bool fitted = touching && blocked(m, t, u, reach, g) && blocked(m, t, -u, reach, g) &&
+                          blocked(m, t, v, reach, g) && blocked(m, t, -v, reach, g);
       const bool rests = down && !fitted;
       const bool held = fitted && 2.0 * box[p].radius() < group_size;
       if (rests || held) found.push_back(p);

@@ -64,6 +64,7 @@ void apply_pose(App& app, std::size_t part, const PartPose& pose) {
     app.view_renderer.reset();
     app.renderer = std::make_unique<Renderer>(app.scene);  // (its load draws every pass once)
     app.view_renderer = std::make_unique<ViewRenderer>(*app.renderer, app.scene);
+    app.drag_warm = false;
   }
   app.dirty_views = true;
   app.title_dirty = true;
@@ -103,6 +104,7 @@ void poll_loader(App& app) {
     app.scene = std::move(*r->scene);
     app.renderer = std::move(renderer);
     app.view_renderer = std::move(view_renderer);
+    app.drag_warm = false;
   } catch (const Error& e) {
     fail(app, r->path + ": cannot draw it (" + e.what() + ")");
     return;

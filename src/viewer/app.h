@@ -4,6 +4,7 @@
 #pragma once
 #include <chrono>
 #include <cstdint>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,6 +84,7 @@ struct Drag {
   std::vector<glm::dvec3> rider_start;  // their translations at the press
   std::string mode;                  // "grab" | "surface" | "free" (Shift-lift too) | "popped" | "depth-pop" | "handle"
   std::uint64_t serial = 0;          // one per press: the key of the views' cached static image
+  std::array<std::optional<DepthRange>, 4> view_depth;  // each view's depth range held through the drag (hold_depth_range)
 };
 
 // Camera moves with the mouse.
@@ -150,6 +152,7 @@ struct App {
   bool show_parts = false;  // key P: the Parts panel (tree and view aids)
   std::optional<Drag> drag;
   std::uint64_t drag_serial = 0;  // presses so far (Drag::serial)
+  bool drag_warm = false;         // warm_up_drag done for this renderer (src/viewer/drag.h)
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;
   glm::dvec2 cursor{0.0};  // window pixels

@@ -85,6 +85,43 @@ bool rebase(App& app, Drag& d, const Technique& t) {
   }
 }
 
+// The options of every press: the panel's check and tolerance, the hidden parts, the section.
+DragOptions press_options(App& app) {
+  DragOptions o;
+  o.collision = app.collision;
+  o.tolerance = tolerance_of(app);
+  o.clearance = true;  // the status line's readout and the line between the closest points
+  o.hidden = app.hidden;  // neither surfaces nor picked; still collide
+  o.section = section_plane(app);
+  return o;
+}
+
+// A press on a part (not a handle): with the panel's technique, mates and kept clearance.
+DragOptions grab_options(App& app) {
+  DragOptions o = press_options(app);
+  o.technique = drag_technique(app);
+  o.mates = app.mates;
+  if (o.technique.kind == TechniqueKind::Ofs && o.collision == CollisionCheck::Exact) o.keep_clearance = app.keep_clearance;
+  return o;
+}
+
+// A view pixel of `cam` whose ray hits `part`, if one of up to 64 of its triangles (spread over
+// it) has its centroid in view on it.
+std::optional<glm::dvec2> pixel_on_part(const Scene& scene, std::size_t part, const Camera& cam, const Viewport& vp) {
+  const Part& p = scene.parts[part];
+  const std::vector<glm::dvec3> world = p.world_vertices_at_rest();
+  const std::size_t n = p.mesh.triangles.size();
+  for (std::size_t k = 0; k < std::min<std::size_t>(n, 64); ++k) {
+    const glm::uvec3& t = p.mesh.triangles[k * n / std::min<std::size_t>(n, 64)];
+    const glm::dvec3 c = (world[t.x] + world[t.y] + world[t.z]) / 3.0 + p.translation;
+    const glm::dvec3 q = cam.project(vp, c);
+    if (!(q.z > cam.znear) || !(q.x >= 0.0 && q.x < vp.width && q.y >= 0.0 && q.y < vp.height)) continue;
+    const glm::dvec2 px = glm::floor(glm::dvec2(q));
+    if (raycast_part(scene, part, cam.ray(vp, px + glm::dvec2(0.5)))) return px;
+  }
+  return std::nullopt;
+}
+
 // The ride-along group of a press (App::group; the exact check only).
 void find_group(App& app, Drag& d) {
   d.riders.clear();
@@ -173,11 +210,7 @@ bool press(App& app, glm::dvec2 wp) {
   d.camera = view_camera(v, app.scene);
   d.vp = v.viewport();
   const glm::dvec2 p = view_pixel(v.rect, wp);
-  d.options.collision = app.collision;
-  d.options.tolerance = tolerance_of(app);
-  d.options.clearance = true;  // the status line's readout and the line between the closest points
-  d.options.hidden = app.hidden;  // neither surfaces nor picked; still collide
-  d.options.section = section_plane(app);
+  d.options = press_options(app);
   // A handle of the selected part (axis technique) comes first.
   if (app.technique.kind == TechniqueKind::Axis && app.selected) {
     const std::size_t part = *app.selected;
@@ -215,10 +248,7 @@ bool press(App& app, glm::dvec2 wp) {
   d.part = *part;
   d.start = {app.scene.parts[*part].translation, app.scene.parts[*part].transform};
   d.translation = d.start.translation;
-  d.options.technique = drag_technique(app);
-  d.options.mates = app.mates;
-  if (d.options.technique.kind == TechniqueKind::Ofs && d.options.collision == CollisionCheck::Exact)
-    d.options.keep_clearance = app.keep_clearance;
+  d.options = grab_options(app);
   d.path = {p};
   try {
     find_group(app, d);
@@ -232,6 +262,37 @@ bool press(App& app, glm::dvec2 wp) {
   d.mode = "grab";
   app.drag = std::move(d);
   return true;
+}
+
+void warm_up_drag(App& app) {
+  app.drag_warm = true;
+  if (!app.has_scene || !app.renderer || !app.view_renderer || app.drag) return;
+  std::optional<std::size_t> largest;
+  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
+    if (!is_hidden(app, i) && (!largest || app.scene.parts[i].triangle_count() > app.scene.parts[*largest].triangle_count()))
+      largest = i;
+  const std::vector<int> views = shown_views(app.layout);
+  if (!largest || views.empty() || app.layout.views[views[0]].rect.empty()) return;
+  try {
+    const View& v = app.layout.views[views[0]];
+    const Camera cam = view_camera(v, app.scene);
+    std::unique_ptr<DragSession> session;  // alive while the drag frame is drawn, as in a drag
+    if (const auto px = pixel_on_part(app.scene, *largest, cam, v.viewport())) {
+      Drag d;  // as press: the group, then the session
+      d.part = *largest;
+      d.options = grab_options(app);
+      find_group(app, d);
+      if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
+      session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, cam, v.viewport(), *px, d.options);
+    }
+    const ViewStyle style = view_style(app);
+    for (int i : views) {
+      const View& w = app.layout.views[i];
+      if (!w.rect.empty()) app.view_renderer->prepare_drag_frames(i, app.scene, view_camera(w, app.scene), w.viewport(), style);
+    }
+  } catch (const std::exception&) {
+    // An optimization only: the first grab reports whatever this met.
+  }
 }
 
 void move(App& app, glm::dvec2 wp) {

@@ -53,11 +53,18 @@ void draw_views(App& app) {
   if (app.dirty_views) {
     const auto t0 = std::chrono::steady_clock::now();
     const ViewStyle style = view_style(app);
+    if (!app.drag_warm) warm_up_drag(app);  // once per renderer: the first grab then draws as fast as the next
+    const std::size_t static_images = app.view_renderer->static_images_drawn();
     for (int i : views) {
       View& v = app.layout.views[i];
       if (v.rect.empty()) continue;
-      v.texture = app.view_renderer->draw(i, app.scene, view_camera(v, app.scene), v.viewport(), style);
+      // During a drag each view's depth range is held (hold_depth_range): the parts that stay
+      // are drawn once per press.
+      Camera cam = view_camera(v, app.scene);
+      if (app.drag && i >= 0 && i < int(app.drag->view_depth.size())) cam = hold_depth_range(app.drag->view_depth[i], cam);
+      v.texture = app.view_renderer->draw(i, app.scene, cam, v.viewport(), style);
     }
+    app.timings.static_images += app.view_renderer->static_images_drawn() - static_images;
     app.dirty_views = false;
     if (app.timings.on) glFinish();  // the views' render finished: scene_ms is its whole cost
     app.last_render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

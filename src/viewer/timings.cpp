@@ -138,6 +138,7 @@ void write_timings(const App& app, const std::string& path) {
     << "  \"drag_frame_ms_p95\": " << number(quantile(t.drag_frame_ms, 0.95)) << ",\n"
     << "  \"drag_frame_ms_max\": " << number(largest(t.drag_frame_ms)) << ",\n"
     << "  \"drag_frame_moves_max\": " << moves_max << ",\n"
+    << "  \"static_images\": " << t.static_images << ",\n"
     << "  \"drag_moves\": " << t.drag_step_ms.size() << ",\n"
     << "  \"drag_step_ms_median\": " << number(quantile(t.drag_step_ms, 0.5)) << ",\n"
     << "  \"drag_step_ms_p95\": " << number(quantile(t.drag_step_ms, 0.95)) << ",\n"

@@ -27,6 +27,7 @@ struct ViewerTimings {
 
   std::vector<double> frame_ms, scene_ms, swap_ms;  // every frame that rendered the scene (scene_ms: that render)
   std::size_t frames_reused = 0;                    // frames that showed the views' last image
+  std::size_t static_images = 0;                    // drag frames that drew the parts that stay (once per press and view when the camera stays)
   std::vector<double> grab_ms, grab_session_ms;     // every drag begun
   std::vector<double> drag_frame_ms;                // every later drag frame that stepped the part
   std::vector<double> drag_step_ms;                 // every cursor event that stepped a drag

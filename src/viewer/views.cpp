@@ -86,6 +86,17 @@ Camera view_camera(const View& view, const Scene& scene) {
   return c;
 }
 
+Camera hold_depth_range(std::optional<DepthRange>& held, Camera fitted) {
+  if (!held || held->znear > fitted.znear || held->zfar < fitted.zfar) {
+    DepthRange r{0.5 * fitted.znear, 1.5 * fitted.zfar};
+    if (held) r.znear = std::min(r.znear, held->znear), r.zfar = std::max(r.zfar, held->zfar);
+    held = r;
+  }
+  fitted.znear = held->znear;
+  fitted.zfar = held->zfar;
+  return fitted;
+}
+
 void orbit(Camera& c, double dx, double dy) {
   const glm::dvec3 f = glm::normalize(c.target - c.eye);
   const glm::dvec3 right = glm::normalize(glm::cross(f, c.up));

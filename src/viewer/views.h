@@ -44,6 +44,16 @@ int view_at(const Layout& layout, glm::dvec2 p);
 // The camera a view renders and drags with: its camera with the depth range fitted to the
 // scene at its current pose (cli::fit_depth_range, as `ofs replay` does).
 Camera view_camera(const View& view, const Scene& scene);
+// A depth range held through a drag: the views' fitted range changes as the dragged part moves
+// the scene's bounds, and with it every depth, so a drag frame could not reuse the image of the
+// parts that stay (render/view_renderer.h, ViewStyle::static_key). The held range is the first
+// fitted one widened (near halved, far by half again); it is used while it holds the fitted
+// range and widened again (the union, widened) when the part leaves it. Returns `fitted` with
+// the held range.
+struct DepthRange {
+  double znear = 0.0, zfar = 0.0;
+};
+Camera hold_depth_range(std::optional<DepthRange>& held, Camera fitted);
 
 // Camera moves. dx, dy in pixels. Orbit: turntable about the world Y axis and the camera's
 // right axis, around the target (eye and up rotate together, so up never becomes parallel to
