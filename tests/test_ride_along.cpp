@@ -9,6 +9,8 @@
 
 #include "geometry/builtin_params.h"
 #include "geometry/exact_reference.h"
+#include "geometry/mesh_builders.h"
+#include "geometry/scene_io.h"
 #include "geometry/tolerance.h"
 #include "src/core/ride_along.h"
 #include "tests/drag_harness.h"
@@ -177,4 +179,34 @@ TEST(RideAlong, ADraggedBoltLeavesThePlateItIsSeatedIn) {
   const double tol = default_tolerance(a);
   EXPECT_EQ(names(a, find_riders(a, a.part_index("pin-1"), {0, 1, 0}, tol)), std::vector<std::string>{});
   EXPECT_EQ(names(a, find_riders(a, a.part_index("block-1"), {0, 1, 0}, tol)), (std::vector<std::string>{"pin-1"}));
+}
+
+// A part already interfering with the dragged one is blocked every way: smaller, it is held and
+// rides; larger, it stays. A closed box stored wholly inside a closed housing (containment: no
+// surfaces touch) rides with the housing, and the housing stays when the inner box is dragged.
+// The real ToyCar (float32 glTF): its glass is stored interfering with the body, which carries
+// it; the fabric the car stands on does not ride, and the dragged glass carries nothing.
+TEST(RideAlong, APartStoredInterferingRidesWhenSmaller) {
+  Scene s;
+  for (const auto& [name, h] : {std::pair<const char*, double>{"housing", 1.0}, {"inner", 0.2}}) {
+    Part p;
+    p.name = name;
+    p.mesh = make_box({-h, -h, -h}, {h, h, h});
+    s.parts.push_back(std::move(p));
+  }
+  s.finalize();
+  ASSERT_EQ(relation_of(s, "inner", s.parts[1].translation), Relation::Penetrating);
+  EXPECT_EQ(names(s, find_riders(s, 0, {0, 1, 0}, 0.0)), (std::vector<std::string>{"inner"}));
+  EXPECT_TRUE(find_riders(s, 1, {0, 1, 0}, 0.0).empty());
+
+  const Scene car = load_scene(std::string(OFS_SHARED_DIR) + "/data/gltf/ToyCar/glTF/ToyCar.gltf");
+  const std::size_t body = car.part_index("ToyCar"), glass = car.part_index("Glass");
+  const double tol = default_tolerance(car);
+  {
+    ExactStatic st(car, {body});
+    st.set_tolerance(tol);
+    ASSERT_EQ(classify(ExactMover(car.parts[glass]), car.parts[glass].translation, st), Relation::Penetrating);
+  }
+  EXPECT_EQ(names(car, find_riders(car, body, {0, 1, 0}, tol)), (std::vector<std::string>{"Glass"}));
+  EXPECT_TRUE(find_riders(car, glass, {0, 1, 0}, tol).empty());
 }

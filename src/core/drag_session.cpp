@@ -85,12 +85,33 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // (Building first and rendering after was tried: at 1M static triangles it is faster in a
   // fresh process, 372 vs 535 ms, and slower after other large drags, 690 vs 565 ms, where the
   // build waits on page faults and the kernel's huge-page compaction, which the render overlaps.)
-  auto exact_build = std::async(std::launch::async, [this, &scene] {
-    return std::make_pair(std::make_unique<ExactStatic>(scene, static_parts_), std::make_unique<ExactMover>(mover_part_));
+  // The static set first: the fit snap's set-up (O(mover triangles)) needs its object only,
+  // and runs here while the mover's structure is built there.
+  std::promise<const ExactStatic*> static_built;
+  std::future<const ExactStatic*> static_ready = static_built.get_future();
+  auto exact_build = std::async(std::launch::async, [this, &scene, &static_built] {
+    std::unique_ptr<ExactStatic> st;
+    try {
+      st = std::make_unique<ExactStatic>(scene, static_parts_);
+    } catch (...) {
+      static_built.set_exception(std::current_exception());
+      throw;
+    }
+    static_built.set_value(st.get());
+    return std::make_pair(std::move(st), std::make_unique<ExactMover>(mover_part_));
   });
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
-  static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
+  try {
+    static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
+    fit_ = std::make_unique<FitSnap>(scene, part, *static_ready.get(), tolerance_);
+  } catch (...) {
+    try {
+      exact_build.wait();  // the build reads this session's members: it must end first
+    } catch (...) {
+    }
+    throw;
+  }
   std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
@@ -99,7 +120,6 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     stored_.push_back({c.scene_part, c.depth, !exact_static_->volume_rules(c.part)});
     stored_k_.push_back(c.part);
   }
-  fit_ = std::make_unique<FitSnap>(scene, part, *exact_static_, tolerance_);
   checker_ = make_collision_checker(options.collision, *exact_mover_, *exact_static_, renderer_, scene, part,
                                     camera_.forward(), options.framebuffer_resolution);
   rest_vertices_ = mover_part_.world_vertices_at_rest();

@@ -71,11 +71,15 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       // blocks the other (a bolt and its plate, a turned pin and its block, blocked even
       // downward by the pin's tilt): the smaller one is the one held, so a plate carries its
       // bolt but a dragged bolt leaves its plate. What merely rests rides whatever its size.
+      // A part already interfering with the group (stored so: a press fit, a pin contained in
+      // a closed housing) is blocked every way: any move starts penetrating.
       const ExactStatic& g = *statics;
-      const bool down = blocked(m, t, -up, reach, g);
-      const bool touching = down || classify(m, t, g) != Relation::Separate;
-      const bool fitted = touching && blocked(m, t, u, reach, g) && blocked(m, t, -u, reach, g) &&
-                          blocked(m, t, v, reach, g) && blocked(m, t, -v, reach, g);
+      const Relation rel = classify(m, t, g);
+      const bool into = rel == Relation::Penetrating;
+      const bool down = into || blocked(m, t, -up, reach, g);
+      const bool touching = down || rel != Relation::Separate;
+      const bool fitted = into || (touching && blocked(m, t, u, reach, g) && blocked(m, t, -u, reach, g) &&
+                                   blocked(m, t, v, reach, g) && blocked(m, t, -v, reach, g));
       const bool rests = down && !fitted;
       const bool held = fitted && 2.0 * box[p].radius() < group_size;
       if (rests || held) found.push_back(p);

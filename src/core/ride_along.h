@@ -19,9 +19,13 @@ namespace ofs {
 // shorter), since in a fit each part blocks the other (a plate carries its bolt; a dragged
 // bolt leaves its plate; a pin turned 20 degrees leaves its block, which its tilt also blocks
 // downward). Only the group counts: a part also standing on the floor still rides its tray; a
-// part the group rests on (the floor, the tray under a dragged cup) does not ride.
+// part the group rests on (the floor, the tray under a dragged cup) does not ride. A part that
+// already penetrates the group (stored interfering: a press fit, a pin inside a closed housing)
+// is blocked in every direction, so it rides when smaller (held), whatever a time of impact from
+// its penetrating pose would say.
 // reach = tolerance + 1e-9 x the part's size when 0. Throws ofs::Error for a part out of range.
-// Cost: box tests, then per candidate one exact structure and up to six exact queries.
+// Cost: box tests, then per candidate one exact structure and up to six exact queries (one
+// when it penetrates).
 // Parts with hidden[k] true (the viewer's hidden parts) are left out of the result: they
 // never ride.
 std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up,
