@@ -26,7 +26,8 @@ struct RaySpan {
 
 // Nearest hit (distance in `span`, by default > 0) of the ray with part `part` of `scene` at
 // translation part.translation + extra_translation; both faces of a triangle count. Nothing on
-// a miss. Cost: O(#F) (Moller-Trumbore per triangle); meant for once-per-drag picks.
+// a miss. Cost: O(#F) (Moller-Trumbore per triangle, the ray taken into the mesh's frame);
+// meant for once-per-drag picks.
 std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part, const Ray& ray,
                                    const glm::dvec3& extra_translation = glm::dvec3(0.0),
                                    const RaySpan& span = RaySpan{});
