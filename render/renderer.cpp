@@ -73,8 +73,10 @@ struct Renderer::Impl {
     Bounds rest_bounds;      // world bounds at rest (translation not applied)
     std::uint32_t first_face = 0;
     std::vector<std::uint32_t> uploaded;  // mesh vertex -> uploaded (welded) vertex
+    std::vector<DrawChunk> chunks;        // of the spatial order (PartMesh::chunks)
   };
   std::vector<PartGpu> parts;
+  ChunkDraws chunk_draws;  // scratch of the coverage pass
   GLuint item_program = 0, color_program = 0, coverage_program = 0;
   GLint item_mv = -1, item_proj = -1, item_first = -1, item_clip = -1, color_clip = -1;
   GLint coverage_mv = -1, coverage_proj = -1, coverage_clip = -1;
@@ -183,6 +185,10 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
     for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
     g.spatial_vao = indexed_vertex_array(g.vbo, g.spatial_ibo, spatial.data(), spatial.size() * sizeof(glm::uvec3));
+    std::vector<glm::vec3> uploaded_positions(distinct);
+    for (std::size_t k = 0; k < uploaded_positions.size(); ++k)
+      uploaded_positions[k] = {verts[3 * k], verts[3 * k + 1], verts[3 * k + 2]};
+    g.chunks = make_draw_chunks(uploaded_positions, spatial);
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
   m.warm_up(scene);
@@ -403,8 +409,16 @@ ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, co
     glUniformMatrix4fv(u_mv, 1, GL_FALSE, glm::value_ptr(mv));
     if (!coverage) glUniform1ui(item_first, g.first_face);
     // Coverage reads no face id: the spatial order (the farthest depth and the coverage do not
-    // depend on the order).
-    glBindVertexArray(coverage ? g.spatial_vao : g.vao);
+    // depend on the order), without the runs of it that are culled front faces only, off-screen
+    // or cut away (render/draw_chunks.h: the same pixels).
+    if (coverage) {
+      glBindVertexArray(g.spatial_vao);
+      visible_chunks(g.chunks, glm::dmat4(mv), glm::dmat4(proj), glm::dvec4(eye_clip_plane(section, camera)),
+                     FaceCull::Front, chunk_draws);
+      draw_chunks(chunk_draws);
+      return;
+    }
+    glBindVertexArray(g.vao);
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
   };
   if (back_faces && back_group) {
@@ -485,7 +499,7 @@ Renderer::PartMesh Renderer::part_mesh(std::size_t part) const {
   if (part >= impl_->parts.size())
     throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   const Impl::PartGpu& g = impl_->parts[part];
-  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face, g.vbo, g.spatial_vao};
+  return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face, g.vbo, g.spatial_vao, &g.chunks};
 }
 
 glm::mat4 Renderer::modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const {

@@ -11,6 +11,7 @@
 #include "geometry/camera.h"
 #include "geometry/raycast.h"
 #include "geometry/scene.h"
+#include "render/draw_chunks.h"
 #include "render/image.h"
 
 namespace ofs {
@@ -139,6 +140,9 @@ class Renderer {
     // in the file's order, for draws that read no face id (gl_PrimitiveID is not the file's
     // triangle index there): a software rasterizer bins and rasterizes them faster.
     unsigned spatial_vao = 0;
+    // The spatial order in runs, with their boxes and normal cones (render/draw_chunks.h), in
+    // the uploaded coordinates: for draws of spatial_vao that skip runs no pixel comes from.
+    const std::vector<DrawChunk>* chunks = nullptr;
   };
   PartMesh part_mesh(std::size_t part) const;
   // Equal positions are uploaded once: entry i is the uploaded vertex (in `vbo`) that mesh

@@ -123,6 +123,7 @@ struct ViewRenderer::Impl {
   };
   std::map<int, Cache> caches;
   std::size_t static_images = 0;  // static_images_drawn
+  ChunkDraws chunk_draws;         // scratch of draw_parts
 
   // Which parts a pass draws: all, those that stay (not moving) or the moving ones.
   enum class Subset { All, Static, Moving };
@@ -352,7 +353,8 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
     if (pm.index_count == 0) return;
     const bool caps = style.section && parts[i].closed;
     // A closed part's back faces are hidden behind its front faces, unless the section shows them.
-    if (parts[i].closed && !caps) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
+    const bool cull_back = parts[i].closed && !caps;
+    if (cull_back) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
     else glDisable(GL_CULL_FACE);
     const glm::mat4 mv = renderer.modelview(camera, i, scene.parts[i].translation);
     glUniformMatrix4fv(u.mv, 1, GL_FALSE, glm::value_ptr(mv));
@@ -363,10 +365,13 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
                         std::find(co.also_highlight.begin(), co.also_highlight.end(), i) != co.also_highlight.end();
     glUniform1f(u.tint, tinted ? 0.45f : 0.0f);
     glUniform1i(u.caps, caps ? 1 : 0);
-    // In spatial order (Renderer::PartMesh::spatial_vao); the highlighted face is drawn from
-    // the file-order buffer, where its index is.
+    // In spatial order (Renderer::PartMesh::spatial_vao), without the runs of it that are
+    // off-screen, cut away or culled back faces only (render/draw_chunks.h: the same pixels);
+    // the highlighted face is drawn from the file-order buffer, where its index is.
     glBindVertexArray(pm.spatial_vao);
-    glDrawElements(GL_TRIANGLES, pm.index_count, GL_UNSIGNED_INT, nullptr);
+    visible_chunks(*pm.chunks, glm::dmat4(mv), glm::dmat4(proj), glm::dvec4(clip),
+                   cull_back ? FaceCull::Back : FaceCull::None, chunk_draws);
+    draw_chunks(chunk_draws);
   };
   // The parts that stay first, then the moving ones (the order a cached image implies).
   for (Subset pass : {Subset::Static, Subset::Moving})

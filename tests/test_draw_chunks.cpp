@@ -1,0 +1,147 @@
+// Draw chunks (render/draw_chunks.h): every triangle in exactly one run, inside its run's box
+// and normal cone; and a run is skipped only when each of its triangles is certainly dropped by
+// GL (outside one side of the frustum, wholly cut away by the section, or facing the culled
+// side), checked triangle by triangle with plain math over many seeded cameras, while runs do
+// get skipped (a camera looking away, a section through the middle, a sphere's front half).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "geometry/mesh_builders.h"
+#include "geometry/mesh_order.h"
+#include "render/draw_chunks.h"
+
+using namespace ofs;
+
+namespace {
+
+struct Drawn {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::uvec3> triangles;  // spatial order
+};
+
+// A sphere of radius 1 about the origin (a lathe of a half circle, 25,344 triangles), in spatial order.
+Drawn sphere() {
+  std::vector<glm::dvec2> profile;
+  for (int k = 0; k <= 100; ++k) {
+    const double a = -M_PI / 2 + M_PI * k / 100;
+    profile.push_back({k == 0 || k == 100 ? 0.0 : std::cos(a), std::sin(a)});
+  }
+  const Mesh m = make_lathe(profile, unit_circle(128));
+  Drawn d;
+  for (const glm::dvec3& v : m.vertices) d.positions.push_back(glm::vec3(v));
+  for (std::uint32_t t : triangle_spatial_order(m.vertices, m.triangles)) d.triangles.push_back(m.triangles[t]);
+  return d;
+}
+
+glm::dvec3 at(const Drawn& d, std::uint32_t v) { return glm::dvec3(d.positions[v]); }
+
+TEST(DrawChunks, EveryTriangleIsInOneRunInsideItsBoxAndNormalCone) {
+  const Drawn d = sphere();
+  const std::vector<DrawChunk> chunks = make_draw_chunks(d.positions, d.triangles, 64);
+  ASSERT_EQ(chunks.size(), (d.triangles.size() + 63) / 64);
+  std::uint32_t next = 0;
+  int with_cone = 0;
+  for (const DrawChunk& c : chunks) {
+    EXPECT_EQ(c.first, next);
+    next += c.count;
+    if (c.half_angle >= 0.0) ++with_cone;
+    for (std::uint32_t t = c.first; t < c.first + c.count; ++t) {
+      const glm::uvec3& tri = d.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 p = at(d, tri[k]);
+        EXPECT_TRUE(p.x >= c.lo.x && p.y >= c.lo.y && p.z >= c.lo.z && p.x <= c.hi.x && p.y <= c.hi.y && p.z <= c.hi.z);
+      }
+      const glm::dvec3 n = glm::cross(at(d, tri.y) - at(d, tri.x), at(d, tri.z) - at(d, tri.x));
+      if (c.half_angle >= 0.0 && glm::length(n) > 0.0)
+        EXPECT_LE(std::acos(std::clamp(glm::dot(glm::normalize(n), c.axis), -1.0, 1.0)), c.half_angle + 1e-9);
+    }
+  }
+  EXPECT_EQ(next, d.triangles.size());
+  EXPECT_GT(with_cone, int(chunks.size()) * 3 / 4) << "runs of a smooth sphere have narrow cones";
+}
+
+// Whether GL certainly draws nothing of the triangle (a..c in model space): all corners outside
+// one side of the frustum, all cut away, or (FaceCull::Front) facing the eye.
+bool dropped(const glm::dvec3 p[3], const glm::dmat4& mv, const glm::dmat4& proj, const glm::dvec4& clip, FaceCull cull,
+             const glm::dvec3& eye) {
+  bool side[5] = {true, true, true, true, true};
+  bool cut = clip != glm::dvec4(0, 0, 0, 1);
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec4 e = mv * glm::dvec4(p[k], 1.0), h = proj * e;
+    side[0] = side[0] && h.x > h.w;
+    side[1] = side[1] && h.x < -h.w;
+    side[2] = side[2] && h.y > h.w;
+    side[3] = side[3] && h.y < -h.w;
+    side[4] = side[4] && h.w < 0.0;
+    cut = cut && glm::dot(clip, e) < 0.0;
+  }
+  for (bool s : side)
+    if (s) return true;
+  if (cut) return true;
+  const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
+  if (cull == FaceCull::Front) return glm::dot(n, eye - p[0]) > 0.0;
+  if (cull == FaceCull::Back) return glm::dot(n, eye - p[0]) < 0.0;
+  return false;
+}
+
+TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
+  const Drawn d = sphere();
+  const std::vector<DrawChunk> chunks = make_draw_chunks(d.positions, d.triangles, 64);
+  std::mt19937 rng(2005);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const glm::dmat4 proj = glm::perspective(glm::radians(45.0), 1.5, 0.1, 100.0);
+  std::size_t skipped_total = 0, kept_total = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const glm::dvec3 eye = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) * (1.3 + 4.0 * (u(rng) + 1.0));
+    const glm::dvec3 target = glm::dvec3(u(rng), u(rng), u(rng)) * (trial % 3 == 0 ? 3.0 : 0.5);
+    const glm::dmat4 mv = glm::lookAt(eye, target, glm::dvec3(0, 1, 0));
+    glm::dvec4 clip(0, 0, 0, 1);
+    if (trial % 2 == 1) {  // a section plane through the sphere, as eye_clip_plane makes it
+      const glm::dvec3 n = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+      clip = glm::transpose(glm::inverse(mv)) * glm::dvec4(-n, 0.3 * u(rng));
+    }
+    const FaceCull cull = trial % 3 == 0 ? FaceCull::None : trial % 3 == 1 ? FaceCull::Front : FaceCull::Back;
+    ChunkDraws draws;
+    visible_chunks(chunks, mv, proj, clip, cull, draws);
+    std::vector<bool> drawn(d.triangles.size(), false);
+    for (std::size_t r = 0; r < draws.counts.size(); ++r) {
+      ASSERT_EQ(draws.counts[r] % 3, 0);
+      const std::size_t first = std::size_t(draws.offsets[r]) / (3 * sizeof(std::uint32_t));
+      for (std::size_t t = first; t < first + std::size_t(draws.counts[r] / 3); ++t) drawn[t] = true;
+    }
+    std::size_t n_drawn = 0;
+    for (std::size_t t = 0; t < d.triangles.size(); ++t) {
+      n_drawn += drawn[t];
+      if (drawn[t]) continue;
+      const glm::dvec3 p[3] = {at(d, d.triangles[t].x), at(d, d.triangles[t].y), at(d, d.triangles[t].z)};
+      ASSERT_TRUE(dropped(p, mv, proj, clip, cull, eye)) << "trial " << trial << " triangle " << t;
+    }
+    EXPECT_EQ(n_drawn, draws.triangles);
+    skipped_total += d.triangles.size() - n_drawn;
+    kept_total += n_drawn;
+  }
+  EXPECT_GT(skipped_total, kept_total / 4) << "culling must skip runs";
+
+  // The three reasons, each on its own.
+  ChunkDraws draws;
+  const glm::dmat4 away = glm::lookAt(glm::dvec3(0, 0, 5), glm::dvec3(0, 0, 10), glm::dvec3(0, 1, 0));
+  visible_chunks(chunks, away, proj, glm::dvec4(0, 0, 0, 1), FaceCull::None, draws);
+  EXPECT_EQ(draws.triangles, 0u) << "behind the eye";
+  const glm::dmat4 look = glm::lookAt(glm::dvec3(0, 0, 5), glm::dvec3(0, 0, 0), glm::dvec3(0, 1, 0));
+  visible_chunks(chunks, look, proj, glm::dvec4(0, 0, 0, 1), FaceCull::None, draws);
+  EXPECT_EQ(draws.triangles, d.triangles.size()) << "in full view, nothing culled";
+  visible_chunks(chunks, look, proj, glm::dvec4(0, 0, 0, 1), FaceCull::Front, draws);
+  // The cap within ~65 degrees of the view axis, less the runs whose cones reach past it.
+  EXPECT_LT(draws.triangles, d.triangles.size() * 9 / 10) << "the front half of the sphere, facing the eye";
+  EXPECT_GT(draws.triangles, d.triangles.size() / 3);
+  const glm::dvec4 half = glm::transpose(glm::inverse(look)) * glm::dvec4(-1.0, 0.0, 0.0, 0.0);  // x > 0 cut away
+  visible_chunks(chunks, look, proj, half, FaceCull::None, draws);
+  EXPECT_LT(draws.triangles, d.triangles.size() * 3 / 4) << "the cut-away half";
+  EXPECT_GT(draws.triangles, d.triangles.size() / 3);
+}
+
+}  // namespace
