@@ -92,6 +92,11 @@ foreach(t ${OFS_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The viewer's view cameras, tested without a window.
+if(TARGET test_viewer_views)
+  target_sources(test_viewer_views PRIVATE src/viewer/views.cpp src/cli/cli_common.cpp)
+endif()
+
 # ---- benchmarks: one program per benchmarks/bench_*.cpp ----
 file(GLOB OFS_BENCHES CONFIGURE_DEPENDS benchmarks/bench_*.cpp)
 foreach(b ${OFS_BENCHES})
@@ -118,10 +123,6 @@ if(OFS_VIEWER_SRC)
   # cli_common.cpp: the same camera rules (camera_for, fit_depth_range) as `ofs replay`.
   add_executable(ofs-viewer ${OFS_VIEWER_SRC} src/cli/cli_common.cpp)
   target_link_libraries(ofs-viewer PRIVATE ofs_core glfw PkgConfig::IMGUI PkgConfig::STB)
-  # The views' cameras, tested without a window.
-  if(TARGET test_viewer_views)
-    target_sources(test_viewer_views PRIVATE src/viewer/views.cpp src/cli/cli_common.cpp)
-  endif()
   # The viewer tests start ofs-viewer and compare with ofs replay: both must be current.
   foreach(t test_viewer test_viewer_input test_viewer_aids)
     if(TARGET ${t})

@@ -7,22 +7,17 @@
 
 namespace ofs {
 
-std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, const Ray& ray,
-                                   const glm::dvec3& extra_translation, const RaySpan& span) {
-  if (span.empty()) return std::nullopt;
-  const Part& part = scene.parts[part_index];
-  // The ray taken into the mesh's own frame (the part's transform is affine, so a point at
-  // distance t along the world ray is the point at parameter t along the mapped one): the
-  // vertices are read as stored, not transformed and copied.
-  const glm::dmat4 inv = glm::inverse(part.transform);
-  const glm::dvec3 o(inv * glm::dvec4(ray.origin - part.translation - extra_translation, 1.0));
-  const glm::dvec3 dir(inv * glm::dvec4(ray.direction, 0.0));
+namespace {
+
+// Moller-Trumbore of the ray (o, dir: any length, the hit's parameter is its distance along
+// the world ray) against each triangle of vertices `w` (a part's, in the ray's frame).
+std::optional<RayHit> nearest_hit(const std::vector<glm::dvec3>& w, const std::vector<glm::uvec3>& triangles,
+                                  const glm::dvec3& o, const glm::dvec3& dir, const Ray& ray, const RaySpan& span) {
   const double dir_len2 = glm::dot(dir, dir);
   if (!std::isfinite(o.x + o.y + o.z) || !(dir_len2 > 0.0) || !std::isfinite(dir_len2)) return std::nullopt;
-  const std::vector<glm::dvec3>& w = part.mesh.vertices;
   std::optional<RayHit> best;
-  for (std::size_t f = 0; f < part.mesh.triangles.size(); ++f) {
-    const glm::uvec3& tri = part.mesh.triangles[f];
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const glm::uvec3& tri = triangles[f];
     const glm::dvec3 a = w[tri.x], b = w[tri.y], c = w[tri.z];
     const glm::dvec3 e1 = b - a, e2 = c - a;
     const glm::dvec3 p = glm::cross(dir, e2);
@@ -42,6 +37,31 @@ std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, c
       best = RayHit{dist, ray.origin + dist * ray.direction, static_cast<std::uint32_t>(f)};
   }
   return best;
+}
+
+}  // namespace
+
+std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, const Ray& ray,
+                                   const glm::dvec3& extra_translation, const RaySpan& span) {
+  if (span.empty()) return std::nullopt;
+  const Part& part = scene.parts[part_index];
+  const glm::dvec3 shift = part.translation + extra_translation;
+  // A world vertex is A v + b (Part::rest_vertex: the transform's top three rows) + shift. Where
+  // A is well conditioned the ray is taken into the mesh's own frame, A^-1 (x - b - shift) (the
+  // hit's parameter along it is its distance along the world ray), and the vertices are read as
+  // stored; else (a flattened or degenerate transform) the vertices are transformed.
+  const glm::dmat3 a(part.transform);
+  const glm::dvec3 b(part.transform[3]);
+  const double det = glm::determinant(a);
+  const double scale = glm::length(a[0]) * glm::length(a[1]) * glm::length(a[2]);
+  if (std::isfinite(det) && std::abs(det) > 1e-9 * scale) {
+    const glm::dmat3 inv = glm::inverse(a);
+    return nearest_hit(part.mesh.vertices, part.mesh.triangles, inv * (ray.origin - b - shift), inv * ray.direction, ray,
+                       span);
+  }
+  std::vector<glm::dvec3> w = part.world_vertices_at_rest();
+  for (glm::dvec3& v : w) v += shift;
+  return nearest_hit(w, part.mesh.triangles, ray.origin, ray.direction, ray, span);
 }
 
 RaySpan ray_span_kept(const Ray& ray, const std::optional<SectionPlane>& section) {

@@ -33,11 +33,12 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
     for (std::size_t t = a; t < a + c.count; ++t) {
       const glm::uvec3& tri = triangles[t];
       if (tri.x >= positions.size() || tri.y >= positions.size() || tri.z >= positions.size()) {
-        bad = true;  // (the renderer rejects such meshes; kept drawable here)
+        bad = true;  // (the renderer rejects such meshes; never culled here)
         continue;
       }
       const glm::dvec3 p[3] = {glm::dvec3(positions[tri.x]), glm::dvec3(positions[tri.y]), glm::dvec3(positions[tri.z])};
       for (const glm::dvec3& q : p) {
+        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) bad = true;
         c.lo = any ? glm::min(c.lo, q) : q;
         c.hi = any ? glm::max(c.hi, q) : q;
         any = true;
@@ -46,8 +47,8 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
       const double len = glm::length(n);
       if (len > 0.0 && std::isfinite(len)) normals.push_back(n / len), sum += n / len;
     }
-    if (!any || bad) {
-      c.lo = glm::dvec3(-HUGE_VAL), c.hi = glm::dvec3(HUGE_VAL);  // never culled
+    if (!any || bad) {  // an index out of range or a non-finite corner: never culled
+      c.lo = glm::dvec3(-HUGE_VAL), c.hi = glm::dvec3(HUGE_VAL);
     } else if (glm::length(sum) > 1e-9 * double(normals.size())) {
       c.axis = glm::normalize(sum);
       double widest = 0.0;
@@ -65,7 +66,7 @@ namespace {
 // the section, or facing wholly the side GL culls.
 bool culled(const DrawChunk& c, const glm::dmat4& mv, const glm::dmat4& mvp, const glm::dvec4& eye_clip,
             const glm::dvec3& eye, FaceCull cull) {
-  if (!std::isfinite(c.lo.x) || !std::isfinite(c.hi.x)) return false;
+  if (!std::isfinite(c.lo.x) || !std::isfinite(c.hi.x)) return false;  // (make_draw_chunks' mark)
   bool right = true, left = true, top = true, bottom = true, behind = true, cut = eye_clip != glm::dvec4(0, 0, 0, 1);
   for (int k = 0; k < 8; ++k) {
     const glm::dvec4 p(k & 1 ? c.hi.x : c.lo.x, k & 2 ? c.hi.y : c.lo.y, k & 4 ? c.hi.z : c.lo.z, 1.0);
@@ -103,6 +104,10 @@ void visible_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4& mode
   out.triangles = 0;
   const glm::dmat4 mvp = projection * modelview;
   const glm::dvec3 eye(glm::inverse(modelview) * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+  // The facing test looks from the eye point through a perspective projection (w = -z_eye) and a
+  // modelview that keeps orientation; for anything else it is not made.
+  const bool perspective = projection[3][3] == 0.0 && projection[2][3] != 0.0;
+  if (!perspective || !(glm::determinant(glm::dmat3(modelview)) > 0.0)) cull = FaceCull::None;
   std::uint32_t run_first = 0, run_end = 0;
   bool open = false;
   auto close = [&] {

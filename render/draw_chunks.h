@@ -41,7 +41,9 @@ struct ChunkDraws {
 
 // modelview: the part's positions to eye space; projection: eye to clip space (either depth
 // convention); eye_clip: the section's plane in eye space (kept where dot(eye_clip, eye) >= 0,
-// as gl_ClipDistance[0]; (0,0,0,1) keeps everything). Replaces `out`. O(chunks).
+// as gl_ClipDistance[0]; (0,0,0,1) keeps everything). The facing test is made for a perspective
+// projection and a modelview that keeps orientation only (else `cull` counts as None). Replaces
+// `out`. O(chunks).
 void visible_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4& modelview, const glm::dmat4& projection,
                     const glm::dvec4& eye_clip, FaceCull cull, ChunkDraws& out);
 

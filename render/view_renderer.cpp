@@ -619,9 +619,16 @@ void ViewRenderer::prepare_drag_frames(int slot, const Scene& scene, const Camer
   style.colors.highlight_part = static_cast<std::uint32_t>(*largest);
   style.colors.highlight_face = pm.first_face;
   const std::size_t counted = impl_->static_images;
+  struct Restore {  // (also when draw throws)
+    Impl& m;
+    int slot;
+    std::size_t counted;
+    ~Restore() {
+      m.caches[slot].key = 0;     // not a press's image,
+      m.static_images = counted;  // nor counted as one
+    }
+  } restore{*impl_, slot, counted};
   draw(slot, scene, camera, vp, style);
-  impl_->caches[slot].key = 0;  // not a press's image,
-  impl_->static_images = counted;  // nor counted as one
   t.drag_ready_w = vp.width, t.drag_ready_h = vp.height;
 }
 

@@ -96,7 +96,9 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
   const glm::dmat4 proj = glm::perspective(glm::radians(45.0), 1.5, 0.1, 100.0);
   std::size_t skipped_total = 0, kept_total = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    const glm::dvec3 eye = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) * (1.3 + 4.0 * (u(rng) + 1.0));
+    // (Every tenth eye inside the sphere, within the runs' bounding spheres.)
+    const double dist = trial % 10 == 9 ? 0.5 : 1.3 + 4.0 * (u(rng) + 1.0);
+    const glm::dvec3 eye = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng))) * dist;
     const glm::dvec3 target = glm::dvec3(u(rng), u(rng), u(rng)) * (trial % 3 == 0 ? 3.0 : 0.5);
     const glm::dmat4 mv = glm::lookAt(eye, target, glm::dvec3(0, 1, 0));
     glm::dvec4 clip(0, 0, 0, 1);
@@ -138,6 +140,9 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
   // The cap within ~65 degrees of the view axis, less the runs whose cones reach past it.
   EXPECT_LT(draws.triangles, d.triangles.size() * 9 / 10) << "the front half of the sphere, facing the eye";
   EXPECT_GT(draws.triangles, d.triangles.size() / 3);
+  // An orthographic projection (no eye point): no facing test, nothing culled in full view.
+  visible_chunks(chunks, look, glm::ortho(-3.0, 3.0, -2.0, 2.0, 0.1, 100.0), glm::dvec4(0, 0, 0, 1), FaceCull::Front, draws);
+  EXPECT_EQ(draws.triangles, d.triangles.size());
   const glm::dvec4 half = glm::transpose(glm::inverse(look)) * glm::dvec4(-1.0, 0.0, 0.0, 0.0);  // x > 0 cut away
   visible_chunks(chunks, look, proj, half, FaceCull::None, draws);
   EXPECT_LT(draws.triangles, d.triangles.size() * 3 / 4) << "the cut-away half";

@@ -38,7 +38,7 @@ View perspective() {
 
 // A drag's first frame holds the fitted range widened; while the part moves within it the
 // range stays exactly the same (the cached static image stays valid); when the part leaves it,
-// the range grows to hold the new fit (never shrinks), and then stays again.
+// the side it left grows to hold the new fit (the other side stays), and then stays again.
 TEST(ViewerViews, ADragHoldsTheDepthRangeWhileThePartStaysInsideIt) {
   const View v = perspective();
   std::optional<DepthRange> held;
@@ -68,11 +68,22 @@ TEST(ViewerViews, ADragHoldsTheDepthRangeWhileThePartStaysInsideIt) {
   const Camera c1 = hold_depth_range(held, fit_far);
   EXPECT_LE(c1.znear, fit_far.znear);
   EXPECT_GE(c1.zfar, fit_far.zfar);
-  EXPECT_LE(c1.znear, c0.znear);  // never narrower than before
+  EXPECT_LE(c1.znear, c0.znear);
   // Back where it began: the grown range holds, unchanged.
   const Camera c2 = hold_depth_range(held, fit0);
   EXPECT_EQ(c2.znear, c1.znear);
   EXPECT_EQ(c2.zfar, c1.zfar);
+  // Only the side left behind grows: a fit beyond the far plane keeps the near one.
+  std::optional<DepthRange> h = DepthRange{1.0, 30.0};
+  Camera f = fit0;
+  f.znear = 2.0, f.zfar = 40.0;
+  const Camera g = hold_depth_range(h, f);
+  EXPECT_EQ(g.znear, 1.0);
+  EXPECT_EQ(g.zfar, 60.0);
+  f.znear = 0.8, f.zfar = 50.0;
+  const Camera k = hold_depth_range(h, f);
+  EXPECT_EQ(k.znear, 0.4);
+  EXPECT_EQ(k.zfar, 60.0);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <future>
-#include <tuple>
 
 #include "geometry/error.h"
 #include "geometry/raycast.h"
@@ -85,20 +84,20 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // (Building first and rendering after was tried: at 1M static triangles it is faster in a
   // fresh process, 372 vs 535 ms, and slower after other large drags, 690 vs 565 ms, where the
   // build waits on page faults and the kernel's huge-page compaction, which the render overlaps.)
-  // The static set first: the fit snap's set-up (O(mover triangles)) needs its object only,
-  // and runs here while the mover's structure is built there.
+  // The static set first, into its member (which outlives everything here): the fit snap's
+  // set-up (O(mover triangles)) needs its object only, and runs here while the mover's
+  // structure is built there.
   std::promise<const ExactStatic*> static_built;
   std::future<const ExactStatic*> static_ready = static_built.get_future();
   auto exact_build = std::async(std::launch::async, [this, &scene, &static_built] {
-    std::unique_ptr<ExactStatic> st;
     try {
-      st = std::make_unique<ExactStatic>(scene, static_parts_);
+      exact_static_ = std::make_unique<ExactStatic>(scene, static_parts_);
     } catch (...) {
       static_built.set_exception(std::current_exception());
       throw;
     }
-    static_built.set_value(st.get());
-    return std::make_pair(std::move(st), std::make_unique<ExactMover>(mover_part_));
+    static_built.set_value(exact_static_.get());
+    return std::make_unique<ExactMover>(mover_part_);
   });
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
@@ -107,12 +106,12 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
     fit_ = std::make_unique<FitSnap>(scene, part, *static_ready.get(), tolerance_);
   } catch (...) {
     try {
-      exact_build.wait();  // the build reads this session's members: it must end first
+      exact_build.wait();  // the build writes and reads this session's members: it must end first
     } catch (...) {
     }
     throw;
   }
-  std::tie(exact_static_, exact_mover_) = exact_build.get();  // rethrows the build's error, if any
+  exact_mover_ = exact_build.get();  // rethrows the build's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
   exact_static_->set_tolerance(tolerance_);

@@ -105,9 +105,10 @@ DragOptions grab_options(App& app) {
   return o;
 }
 
-// A view pixel of `cam` whose ray hits `part`, if one of up to 64 of its triangles (spread over
-// it) has its centroid in view on it.
-std::optional<glm::dvec2> pixel_on_part(const Scene& scene, std::size_t part, const Camera& cam, const Viewport& vp) {
+// A view pixel of `cam` whose ray hits `part` in the half the section keeps, if one of up to 64
+// of its triangles (spread over it) has its centroid in view on it.
+std::optional<glm::dvec2> pixel_on_part(const Scene& scene, std::size_t part, const Camera& cam, const Viewport& vp,
+                                        const std::optional<SectionPlane>& section) {
   const Part& p = scene.parts[part];
   const std::vector<glm::dvec3> world = p.world_vertices_at_rest();
   const std::size_t n = p.mesh.triangles.size();
@@ -117,7 +118,8 @@ std::optional<glm::dvec2> pixel_on_part(const Scene& scene, std::size_t part, co
     const glm::dvec3 q = cam.project(vp, c);
     if (!(q.z > cam.znear) || !(q.x >= 0.0 && q.x < vp.width && q.y >= 0.0 && q.y < vp.height)) continue;
     const glm::dvec2 px = glm::floor(glm::dvec2(q));
-    if (raycast_part(scene, part, cam.ray(vp, px + glm::dvec2(0.5)))) return px;
+    const Ray ray = cam.ray(vp, px + glm::dvec2(0.5));
+    if (raycast_part(scene, part, ray, glm::dvec3(0.0), ray_span_kept(ray, section))) return px;
   }
   return std::nullopt;
 }
@@ -273,11 +275,11 @@ void warm_up_drag(App& app) {
       largest = i;
   const std::vector<int> views = shown_views(app.layout);
   if (!largest || views.empty() || app.layout.views[views[0]].rect.empty()) return;
+  const View& v = app.layout.views[views[0]];
+  std::unique_ptr<DragSession> session;  // alive while the drag frames are drawn, as in a drag
   try {
-    const View& v = app.layout.views[views[0]];
     const Camera cam = view_camera(v, app.scene);
-    std::unique_ptr<DragSession> session;  // alive while the drag frame is drawn, as in a drag
-    if (const auto px = pixel_on_part(app.scene, *largest, cam, v.viewport())) {
+    if (const auto px = pixel_on_part(app.scene, *largest, cam, v.viewport(), section_plane(app))) {
       Drag d;  // as press: the group, then the session
       d.part = *largest;
       d.options = grab_options(app);
@@ -285,13 +287,17 @@ void warm_up_drag(App& app) {
       if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
       session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, cam, v.viewport(), *px, d.options);
     }
+  } catch (const std::exception&) {
+    // An optimization only: the first grab reports whatever this met.
+  }
+  try {
     const ViewStyle style = view_style(app);
     for (int i : views) {
       const View& w = app.layout.views[i];
       if (!w.rect.empty()) app.view_renderer->prepare_drag_frames(i, app.scene, view_camera(w, app.scene), w.viewport(), style);
     }
   } catch (const std::exception&) {
-    // An optimization only: the first grab reports whatever this met.
+    // (likewise: the first drag frame reports a GL error)
   }
 }
 

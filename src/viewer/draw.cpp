@@ -51,9 +51,9 @@ void draw_views(App& app) {
   ShowDragPose shown(app);
   const auto views = shown_views(app.layout);
   if (app.dirty_views) {
+    if (!app.drag_warm) warm_up_drag(app);  // once per renderer (not timed): the first grab then draws as fast as the next
     const auto t0 = std::chrono::steady_clock::now();
     const ViewStyle style = view_style(app);
-    if (!app.drag_warm) warm_up_drag(app);  // once per renderer: the first grab then draws as fast as the next
     const std::size_t static_images = app.view_renderer->static_images_drawn();
     for (int i : views) {
       View& v = app.layout.views[i];

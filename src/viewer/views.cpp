@@ -87,11 +87,9 @@ Camera view_camera(const View& view, const Scene& scene) {
 }
 
 Camera hold_depth_range(std::optional<DepthRange>& held, Camera fitted) {
-  if (!held || held->znear > fitted.znear || held->zfar < fitted.zfar) {
-    DepthRange r{0.5 * fitted.znear, 1.5 * fitted.zfar};
-    if (held) r.znear = std::min(r.znear, held->znear), r.zfar = std::max(r.zfar, held->zfar);
-    held = r;
-  }
+  if (!held) held = DepthRange{0.5 * fitted.znear, 1.5 * fitted.zfar};
+  if (held->znear > fitted.znear) held->znear = 0.5 * fitted.znear;  // only the side the part left
+  if (held->zfar < fitted.zfar) held->zfar = 1.5 * fitted.zfar;
   fitted.znear = held->znear;
   fitted.zfar = held->zfar;
   return fitted;

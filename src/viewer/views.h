@@ -48,8 +48,8 @@ Camera view_camera(const View& view, const Scene& scene);
 // the scene's bounds, and with it every depth, so a drag frame could not reuse the image of the
 // parts that stay (render/view_renderer.h, ViewStyle::static_key). The held range is the first
 // fitted one widened (near halved, far by half again); it is used while it holds the fitted
-// range and widened again (the union, widened) when the part leaves it. Returns `fitted` with
-// the held range.
+// range; the side the part leaves is widened again (the other stays). Returns `fitted` with the
+// held range.
 struct DepthRange {
   double znear = 0.0, zfar = 0.0;
 };
