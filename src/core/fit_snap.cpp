@@ -1,11 +1,11 @@
 // Fit snap: voting over flush face pairs for the sideways correction into a fit.
 #include "src/core/fit_snap.h"
 
-#include "src/core/drag_tuning.h"
-
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/error.h"
+#include "src/core/drag_tuning.h"
 #include "src/core/guided_slide.h"
 
 namespace ofs {
@@ -71,16 +71,16 @@ FitSnap::FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others
   rest_ = p.world_vertices_at_rest();
   for (const glm::dvec3& v : rest_) rest_box_.add(v);
   size_ = std::max(glm::length(rest_box_.max - rest_box_.min), 1e-300);
+  if (p.mesh.triangles.size() >= (std::size_t(1) << kFaceBits))
+    throw Error("fit snap: part '" + p.name + "' has more than 2^28 triangles");
   mover_planes_.resize(p.mesh.triangles.size(), Plane{glm::dvec3(0.0), 0.0});
-  rest_tri_boxes_.resize(p.mesh.triangles.size());
   for (std::size_t i = 0; i < p.mesh.triangles.size(); ++i) {
     const glm::uvec3 tri = p.mesh.triangles[i];
-    for (int k = 0; k < 3; ++k) rest_tri_boxes_[i].add(rest_[tri[k]]);
     if (i < p.info.degenerate.size() && p.info.degenerate[i]) continue;
     if (auto n = unit_normal(rest_[tri.x], rest_[tri.y], rest_[tri.z])) {
       mover_planes_[i] = Plane{*n, glm::dot(*n, rest_[tri.x])};
       auto q = [](double v) { return static_cast<std::int64_t>(std::floor(v * 1e3)); };
-      by_normal_.emplace_back(cell_key(q(n->x), q(n->y), q(n->z)), static_cast<std::uint32_t>(i));
+      by_normal_.push_back(std::uint64_t(cell_key(q(n->x), q(n->y), q(n->z))) << kFaceBits | std::uint64_t(i));
     }
   }
   std::sort(by_normal_.begin(), by_normal_.end());
@@ -158,10 +158,12 @@ const FitSnap::StaticTri& FitSnap::static_tri(std::uint32_t face) const {
     for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
         for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-          const std::int64_t key = cell_key(x, y, z);
-          auto it = std::lower_bound(by_normal_.begin(), by_normal_.end(), std::make_pair(key, std::uint32_t(0)));
-          for (; it != by_normal_.end() && it->first == key; ++it)
-            if (glm::dot(mover_planes_[it->second].n, st.n) <= -1.0 + 1e-9) partners_.push_back(it->second);
+          const std::uint64_t key = std::uint64_t(cell_key(x, y, z));
+          auto it = std::lower_bound(by_normal_.begin(), by_normal_.end(), key << kFaceBits);
+          for (; it != by_normal_.end() && (*it >> kFaceBits) == key; ++it) {
+            const std::uint32_t face = std::uint32_t(*it & ((std::uint64_t(1) << kFaceBits) - 1));
+            if (glm::dot(mover_planes_[face].n, st.n) <= -1.0 + 1e-9) partners_.push_back(face);
+          }
         }
     std::sort(partners_.begin() + st.first_partner, partners_.end());
     st.partner_count = static_cast<std::uint32_t>(partners_.size()) - st.first_partner;
@@ -193,8 +195,10 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
       // n . x = -(mpl.h + mpl.n . t); coplanar with the static face when n . d = need.
       const double need = st.h + (mpl.h + glm::dot(mpl.n, t));
       if (std::abs(need) > reach) continue;
-      Bounds tb = rest_tri_boxes_[j];
-      tb.min += t, tb.max += t;
+      // (Its box at t: translation is monotonic in rounding, so the same as its rest box + t.)
+      const glm::uvec3& tri = scene_.parts[part_].mesh.triangles[j];
+      Bounds tb;
+      for (int k = 0; k < 3; ++k) tb.add(rest_[tri[k]] + t);
       if (near(st.box, tb, reach)) raw.push_back({st.n, need});
     }
   }

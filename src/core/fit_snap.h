@@ -93,11 +93,12 @@ class FitSnap {
   double tolerance_ = 0.0;
   double size_ = 1.0;  // the diagonal of the part's box
   std::vector<Plane> mover_planes_;
-  // Mover faces by normal cell: (cell key, face) sorted by key (then face), looked up by range.
-  std::vector<std::pair<std::int64_t, std::uint32_t>> by_normal_;
+  // Mover faces by normal cell: cell key << kFaceBits | face, sorted (by key, then face),
+  // looked up by range (a key is below 2^36, a face below 2^28).
+  static constexpr int kFaceBits = 28;
+  std::vector<std::uint64_t> by_normal_;
   std::vector<glm::dvec3> rest_;
-  Bounds rest_box_;                    // the part's box at rest
-  std::vector<Bounds> rest_tri_boxes_;  // its triangles' boxes at rest
+  Bounds rest_box_;  // the part's box at rest
   std::vector<glm::dvec3> mover_axes_;  // the part's round axes (find_mover_axes), best first
   mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
   mutable std::vector<StaticTri> tris_;
