@@ -176,6 +176,7 @@ struct App {
   double message_time = 0.0;
 
   // Stats.
+  // last_begin_ms: the last press to its drag ready (the pick, the riders and the session).
   double last_step_ms = 0.0, last_begin_ms = 0.0, last_render_ms = 0.0;
   bool dirty_views = true;  // re-render the views' colour images this frame
   bool screenshot = false;  // write one this frame (F12)

@@ -2,6 +2,7 @@
 #include "src/viewer/drag.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -203,6 +204,7 @@ std::optional<std::size_t> pick_part(const App& app, glm::dvec2 wp) {
 
 bool press(App& app, glm::dvec2 wp) {
   if (!app.has_scene || !app.renderer || app.drag) return false;
+  const auto t0 = std::chrono::steady_clock::now();
   const int vi = view_at(app.layout, wp);
   if (vi < 0) return false;
   const View& v = app.layout.views[vi];
@@ -260,7 +262,8 @@ bool press(App& app, glm::dvec2 wp) {
     fail(app, e.what());
     return false;
   }
-  app.last_begin_ms = d.session->begin_ms();
+  // The panel's grab: the press to the drag ready (the pick, the riders and the session).
+  app.last_begin_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   d.mode = "grab";
   app.drag = std::move(d);
   return true;
