@@ -8,6 +8,7 @@
 #include <string>
 
 #include "geometry/builtin_params.h"
+#include "geometry/error.h"
 #include "geometry/exact_reference.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/scene_io.h"
@@ -209,4 +210,28 @@ TEST(RideAlong, APartStoredInterferingRidesWhenSmaller) {
   }
   EXPECT_EQ(names(car, find_riders(car, body, {0, 1, 0}, tol)), (std::vector<std::string>{"Glass"}));
   EXPECT_TRUE(find_riders(car, glass, {0, 1, 0}, tol).empty());
+}
+
+// The caller's structure of the pressed part alone (the viewer keeps one per part) gives the
+// same riders as the one the search builds, for every part of the tray, the chair and the bolt
+// scenes and the ToyCar, used twice (its tolerance set again); another part's is refused.
+TEST(RideAlong, ThePartsOwnStructureGivenGivesTheSameRiders) {
+  std::vector<Scene> scenes{make_builtin_scene("tray-cups"), make_builtin_scene("chair-assembly"), seated_bolt_plate(),
+                            load_scene(std::string(OFS_SHARED_DIR) + "/data/gltf/ToyCar/glTF/ToyCar.gltf")};
+  int with_riders = 0;
+  for (const Scene& s : scenes) {
+    const double tol = default_tolerance(s);
+    for (std::size_t p = 0; p < s.parts.size(); ++p) {
+      const std::vector<std::size_t> built = find_riders(s, p, {0, 1, 0}, tol);
+      ExactStatic alone(s, {p});
+      for (int k = 0; k < 2; ++k)
+        EXPECT_EQ(find_riders(s, p, {0, 1, 0}, tol, {}, &alone), built) << s.parts[p].name << " use " << k;
+      with_riders += !built.empty();
+    }
+    if (s.parts.size() > 1) {
+      ExactStatic other(s, {1});
+      EXPECT_THROW(find_riders(s, 0, {0, 1, 0}, tol, {}, &other), Error);
+    }
+  }
+  EXPECT_GE(with_riders, 4);  // the tray, the chair's base and post, the plate, the car's body
 }

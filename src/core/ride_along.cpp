@@ -35,8 +35,10 @@ std::pair<glm::dvec3, glm::dvec3> across(const glm::dvec3& up) {
 }  // namespace
 
 std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up_in,
-                                     double tolerance, const std::vector<bool>& hidden) {
+                                     double tolerance, const std::vector<bool>& hidden, ExactStatic* alone) {
   if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
+  if (alone && (alone->part_count() != 1 || alone->scene_part(0) != part))
+    throw Error("ride-along: the structure given is not part " + std::to_string(part) + "'s alone");
   const glm::dvec3 up = glm::normalize(up_in);
   const auto [u, v] = across(up);
   std::vector<Bounds> box(scene.parts.size());  // each part's world box, once
@@ -47,8 +49,10 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
   for (std::size_t done = 0; done < group.size();) {
     // One round: every part touching the group found so far, against that group.
     const std::size_t round_end = group.size();
-    // The group's structure, built on the round's first candidate near it (none: no build).
-    std::optional<ExactStatic> statics;
+    // The group's structure, built on the round's first candidate near it (none: no build); the
+    // caller's for the part alone in the first round.
+    std::optional<ExactStatic> built;
+    ExactStatic* statics = nullptr;
     Bounds group_box;
     for (std::size_t g : group) group_box.add(box[g]);
     const double group_size = 2.0 * group_box.radius();  // its box's diagonal
@@ -61,7 +65,7 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       // (A part tried in an earlier round is tried again only near the parts that joined since.)
       if (!near) continue;
       if (!statics) {
-        statics.emplace(scene, group);
+        statics = group.size() == 1 && alone ? alone : &built.emplace(scene, group);
         statics->set_tolerance(tolerance);
       }
       const ExactMover m(scene.parts[p]);

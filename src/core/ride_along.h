@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include "geometry/exact.h"
 #include "geometry/scene.h"
 
 namespace ofs {
@@ -27,9 +28,12 @@ namespace ofs {
 // Cost: box tests, then per candidate one exact structure and up to six exact queries (one
 // when it penetrates).
 // Parts with hidden[k] true (the viewer's hidden parts) are left out of the result: they
-// never ride.
+// never ride. `alone`: the exact structure of the part by itself at its pose
+// (ExactStatic(scene, {part}), as the first round builds it), if the caller keeps one (the
+// viewer, from its load); its tolerance is set here. The answer is the same with or without.
 std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up,
-                                     double tolerance, const std::vector<bool>& hidden = {});
+                                     double tolerance, const std::vector<bool>& hidden = {},
+                                     ExactStatic* alone = nullptr);
 
 // The group as one part: the meshes of `part` and `riders`, each at its world rest pose moved by
 // its translation less the part's, so that the group's translation is the part's. (Exact when

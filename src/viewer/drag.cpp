@@ -125,11 +125,18 @@ std::optional<glm::dvec2> pixel_on_part(const Scene& scene, std::size_t part, co
   return std::nullopt;
 }
 
-// The ride-along group of a press (App::group; the exact check only).
+// The ride-along group of a press (App::group; the exact check only), with the pressed part's
+// own structure if it is kept at its present pose.
 void find_group(App& app, Drag& d) {
   d.riders.clear();
-  if (app.group && app.collision == CollisionCheck::Exact)
-    d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app), app.hidden);
+  if (app.group && app.collision == CollisionCheck::Exact) {
+    const Part& p = app.scene.parts[d.part];
+    ExactStatic* alone = d.part < app.part_alone.size() && app.part_alone[d.part] &&
+                                 app.part_alone_pose[d.part] == PartPose{p.translation, p.transform}
+                             ? app.part_alone[d.part].get()
+                             : nullptr;
+    d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app), app.hidden, alone);
+  }
   d.rider_start.clear();
   for (std::size_t r : d.riders) d.rider_start.push_back(app.scene.parts[r].translation);
 }
@@ -269,9 +276,38 @@ bool press(App& app, glm::dvec2 wp) {
   return true;
 }
 
+void keep_part_structures(App& app, std::size_t budget) {
+  if (!app.has_scene || app.drag) return;
+  const std::size_t n = app.scene.parts.size();
+  if (app.triangles > 2000000) {
+    app.part_alone.clear(), app.part_alone_pose.clear(), app.part_alone_tried.clear();
+    return;
+  }
+  app.part_alone.resize(n);
+  app.part_alone_pose.resize(n);
+  app.part_alone_tried.resize(n, 0);
+  std::size_t made = 0;
+  for (std::size_t i = 0; i < n && (budget == 0 || made < budget); ++i) {
+    const Part& p = app.scene.parts[i];
+    const PartPose now{p.translation, p.transform};
+    if (app.part_alone_tried[i] && app.part_alone_pose[i] == now) continue;
+    app.part_alone[i].reset();
+    app.part_alone_pose[i] = now;
+    app.part_alone_tried[i] = 1;
+    if (p.mesh.triangles.empty()) continue;
+    try {
+      app.part_alone[i] = std::make_unique<ExactStatic>(app.scene, std::vector<std::size_t>{i});
+      ++made;
+    } catch (const std::exception&) {
+      // An optimization only: the press builds it (and reports what fails).
+    }
+  }
+}
+
 void warm_up_drag(App& app) {
   app.drag_warm = true;
   if (!app.has_scene || !app.renderer || !app.view_renderer || app.drag) return;
+  keep_part_structures(app);
   std::optional<std::size_t> largest;
   for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
     if (!is_hidden(app, i) && (!largest || app.scene.parts[i].triangle_count() > app.scene.parts[*largest].triangle_count()))

@@ -52,6 +52,7 @@ void draw_views(App& app) {
   const auto views = shown_views(app.layout);
   if (app.dirty_views) {
     if (!app.drag_warm) warm_up_drag(app);  // once per renderer (not timed): the first grab then draws as fast as the next
+    else if (!app.drag) keep_part_structures(app, 1);  // a part a drag moved: its own structure again
     const auto t0 = std::chrono::steady_clock::now();
     const ViewStyle style = view_style(app);
     const std::size_t static_images = app.view_renderer->static_images_drawn();
