@@ -113,7 +113,7 @@ void visible_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4& mode
   auto close = [&] {
     if (!open) return;
     out.counts.push_back(int((run_end - run_first) * 3));
-    out.offsets.push_back(std::intptr_t(run_first) * 3 * std::intptr_t(sizeof(std::uint32_t)));
+    out.offsets.push_back(reinterpret_cast<const void*>(std::uintptr_t(run_first) * 3 * sizeof(std::uint32_t)));
     out.triangles += run_end - run_first;
     open = false;
   };
@@ -135,9 +135,7 @@ void visible_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4& mode
 void draw_chunks(const ChunkDraws& draws) {
   if (draws.counts.empty()) return;
   static_assert(sizeof(GLsizei) == sizeof(int), "GLsizei must be an int");
-  std::vector<const void*> offsets(draws.offsets.size());
-  for (std::size_t k = 0; k < offsets.size(); ++k) offsets[k] = reinterpret_cast<const void*>(draws.offsets[k]);
-  glMultiDrawElements(GL_TRIANGLES, draws.counts.data(), GL_UNSIGNED_INT, offsets.data(), GLsizei(offsets.size()));
+  glMultiDrawElements(GL_TRIANGLES, draws.counts.data(), GL_UNSIGNED_INT, draws.offsets.data(), GLsizei(draws.offsets.size()));
 }
 
 }  // namespace ofs

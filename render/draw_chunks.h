@@ -32,10 +32,10 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
 enum class FaceCull { None, Back, Front };
 
 // The chunks to draw, consecutive ones merged: counts (indices) and byte offsets into an index
-// buffer of 3 x 32-bit indices per triangle, for glMultiDrawElements.
+// buffer of 3 x 32-bit indices per triangle, as glMultiDrawElements takes them.
 struct ChunkDraws {
   std::vector<int> counts;
-  std::vector<std::intptr_t> offsets;
+  std::vector<const void*> offsets;
   std::size_t triangles = 0;  // drawn
 };
 

@@ -602,21 +602,16 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
 }
 
 void ViewRenderer::prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
-                                       ViewStyle style) {
+                                       ViewStyle style, std::size_t moving) {
   Impl::Target& t = impl_->targets[slot];
   if (t.drag_ready_w == vp.width && t.drag_ready_h == vp.height) return;
-  std::optional<std::size_t> largest;
-  for (std::size_t i = 0; i < scene.parts.size() && i < impl_->parts.size(); ++i) {
-    if (i < style.colors.hidden.size() && style.colors.hidden[i]) continue;
-    if (!largest || scene.parts[i].triangle_count() > scene.parts[*largest].triangle_count()) largest = i;
-  }
-  if (!largest || scene.parts[*largest].triangle_count() == 0) return;
-  const Renderer::PartMesh pm = impl_->renderer.part_mesh(*largest);
-  style.moving = {*largest};
-  style.outline = {*largest};
+  const Renderer::PartMesh pm = impl_->renderer.part_mesh(moving);
+  if (pm.index_count == 0) return;
+  style.moving = {moving};
+  style.outline = {moving};
   style.xray.reset();
   style.static_key = ~std::uint64_t(0);
-  style.colors.highlight_part = static_cast<std::uint32_t>(*largest);
+  style.colors.highlight_part = static_cast<std::uint32_t>(moving);
   style.colors.highlight_face = pm.first_face;
   const std::size_t counted = impl_->static_images;
   struct Restore {  // (also when draw throws)

@@ -57,10 +57,11 @@ class ViewRenderer {
   // Readies `slot` for drag frames at this viewport: the first drag frame (ViewStyle::moving,
   // static_key) of a slot allocates the static image and fills memory a software rasterizer
   // keeps for later frames (some 60 ms of a ~110k-triangle grab on llvmpipe). This draws one
-  // such frame with `style`'s look (the scene's largest visible part moving, outlined, one of
-  // its faces highlighted); the slot's next draw replaces its image. Does nothing if the slot
-  // was readied at this viewport. Throws as draw.
-  void prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, ViewStyle style);
+  // such frame with `style`'s look (part `moving` moving, outlined, one of its faces
+  // highlighted); the slot's next draw replaces its image. Does nothing if the slot was readied
+  // at this viewport or the part has no triangles. Throws as draw (and for a part out of range).
+  void prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, ViewStyle style,
+                           std::size_t moving);
   // Copies the last image drawn into `slot` into framebuffer 0 (a window) with its top-left
   // corner at window pixel (x0, y0), rows counted from the top of a window `window_height`
   // pixels tall: a blit, no shading (a textured quad costs a software rasterizer some 4 ms at

@@ -56,8 +56,9 @@ TEST(DrawChunks, EveryTriangleIsInOneRunInsideItsBoxAndNormalCone) {
         EXPECT_TRUE(p.x >= c.lo.x && p.y >= c.lo.y && p.z >= c.lo.z && p.x <= c.hi.x && p.y <= c.hi.y && p.z <= c.hi.z);
       }
       const glm::dvec3 n = glm::cross(at(d, tri.y) - at(d, tri.x), at(d, tri.z) - at(d, tri.x));
-      if (c.half_angle >= 0.0 && glm::length(n) > 0.0)
+      if (c.half_angle >= 0.0 && glm::length(n) > 0.0) {
         EXPECT_LE(std::acos(std::clamp(glm::dot(glm::normalize(n), c.axis), -1.0, 1.0)), c.half_angle + 1e-9);
+      }
     }
   }
   EXPECT_EQ(next, d.triangles.size());
@@ -112,7 +113,7 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
     std::vector<bool> drawn(d.triangles.size(), false);
     for (std::size_t r = 0; r < draws.counts.size(); ++r) {
       ASSERT_EQ(draws.counts[r] % 3, 0);
-      const std::size_t first = std::size_t(draws.offsets[r]) / (3 * sizeof(std::uint32_t));
+      const std::size_t first = std::size_t(reinterpret_cast<std::uintptr_t>(draws.offsets[r])) / (3 * sizeof(std::uint32_t));
       for (std::size_t t = first; t < first + std::size_t(draws.counts[r] / 3); ++t) drawn[t] = true;
     }
     std::size_t n_drawn = 0;

@@ -434,12 +434,12 @@ TEST(ViewRenderer, TheStaticImageIsDrawnOncePerPressAndPreparingCountsNone) {
   EXPECT_EQ(f.view->static_images_drawn(), 3u);
 
   Fixture g;  // a fresh renderer, readied first
-  g.view->prepare_drag_frames(0, g.scene, c, kVp, plain);
+  g.view->prepare_drag_frames(0, g.scene, c, kVp, plain, 0);
   const ImageRGBA prepared = g.view->read(0);  // a drag frame: the largest part tinted, outlined
   EXPECT_NE(prepared.pixels, before.pixels);
   EXPECT_EQ(g.view->static_images_drawn(), 0u);
   EXPECT_EQ(g.draw(plain).pixels, before.pixels);
-  g.view->prepare_drag_frames(0, g.scene, c, kVp, plain);  // readied at this size: nothing drawn
+  g.view->prepare_drag_frames(0, g.scene, c, kVp, plain, 0);  // readied at this size: nothing drawn
   EXPECT_EQ(g.view->read(0).pixels, before.pixels);
   g.scene.parts[1].translation = {0.1, 0.0, 0.0};
   EXPECT_EQ(g.draw(drag).pixels, drag_before.pixels);

@@ -101,17 +101,11 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   });
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];
-  try {
-    static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
-    fit_ = std::make_unique<FitSnap>(scene, part, *static_ready.get(), tolerance_);
-  } catch (...) {
-    try {
-      exact_build.wait();  // the build writes and reads this session's members: it must end first
-    } catch (...) {
-    }
-    throw;
-  }
-  exact_mover_ = exact_build.get();  // rethrows the build's error, if any
+  // (On a throw here the build's future, destroyed first, waits for it: it writes and reads
+  // this session's members and the promise.)
+  static_front_ = renderer_.front(scene, camera_, viewport_, seen, options.section);
+  fit_ = std::make_unique<FitSnap>(scene, part, *static_ready.get(), tolerance_);  // rethrows the static's error
+  exact_mover_ = exact_build.get();  // rethrows the mover's error, if any
   // The contact tolerance, and the pairs stored interfering deeper than it: each may stay as
   // deep as it was (pulled apart along its fit, pushed back to exactly this pose), no deeper.
   exact_static_->set_tolerance(tolerance_);

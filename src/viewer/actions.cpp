@@ -105,7 +105,7 @@ void poll_loader(App& app) {
     app.renderer = std::move(renderer);
     app.view_renderer = std::move(view_renderer);
     app.drag_warm = false;
-    app.part_alone.clear(), app.part_alone_pose.clear(), app.part_alone_tried.clear();  // another scene's parts
+    app.part_alone.clear();  // another scene's parts
   } catch (const Error& e) {
     fail(app, r->path + ": cannot draw it (" + e.what() + ")");
     return;

@@ -153,12 +153,16 @@ struct App {
   std::optional<Drag> drag;
   std::uint64_t drag_serial = 0;  // presses so far (Drag::serial)
   bool drag_warm = false;         // warm_up_drag done for this renderer (src/viewer/drag.h)
-  // Each part's exact structure by itself at the pose kept beside it (the ride-along search's
-  // first round, src/core/ride_along.h): made by warm_up_drag, remade at an idle frame for a
-  // part that moved (keep_part_structures); empty past kKeptTriangles in all.
-  std::vector<std::unique_ptr<ExactStatic>> part_alone;
-  std::vector<PartPose> part_alone_pose;  // the pose it was made at (or tried, part_alone_tried)
-  std::vector<char> part_alone_tried;
+  // Each part's exact structure by itself (the ride-along search's first round,
+  // src/core/ride_along.h), with the pose it was made (or tried: an empty or refused part) at:
+  // made by warm_up_drag, again at an idle frame for a part that moved (keep_part_structures);
+  // none for scenes over kKeptPartTriangles.
+  struct PartAlone {
+    std::optional<PartPose> at;
+    std::unique_ptr<ExactStatic> structure;
+  };
+  static constexpr std::size_t kKeptPartTriangles = 2000000;
+  std::vector<PartAlone> part_alone;
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;
   glm::dvec2 cursor{0.0};  // window pixels

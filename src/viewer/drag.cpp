@@ -131,10 +131,9 @@ void find_group(App& app, Drag& d) {
   d.riders.clear();
   if (app.group && app.collision == CollisionCheck::Exact) {
     const Part& p = app.scene.parts[d.part];
-    ExactStatic* alone = d.part < app.part_alone.size() && app.part_alone[d.part] &&
-                                 app.part_alone_pose[d.part] == PartPose{p.translation, p.transform}
-                             ? app.part_alone[d.part].get()
-                             : nullptr;
+    ExactStatic* alone = nullptr;
+    if (d.part < app.part_alone.size() && app.part_alone[d.part].at == PartPose{p.translation, p.transform})
+      alone = app.part_alone[d.part].structure.get();
     d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app), app.hidden, alone);
   }
   d.rider_start.clear();
@@ -278,25 +277,22 @@ bool press(App& app, glm::dvec2 wp) {
 
 void keep_part_structures(App& app, std::size_t budget) {
   if (!app.has_scene || app.drag) return;
-  const std::size_t n = app.scene.parts.size();
-  if (app.triangles > 2000000) {
-    app.part_alone.clear(), app.part_alone_pose.clear(), app.part_alone_tried.clear();
+  if (app.triangles > App::kKeptPartTriangles) {
+    app.part_alone.clear();
     return;
   }
-  app.part_alone.resize(n);
-  app.part_alone_pose.resize(n);
-  app.part_alone_tried.resize(n, 0);
+  app.part_alone.resize(app.scene.parts.size());
   std::size_t made = 0;
-  for (std::size_t i = 0; i < n && (budget == 0 || made < budget); ++i) {
+  for (std::size_t i = 0; i < app.part_alone.size() && (budget == 0 || made < budget); ++i) {
     const Part& p = app.scene.parts[i];
+    App::PartAlone& kept = app.part_alone[i];
     const PartPose now{p.translation, p.transform};
-    if (app.part_alone_tried[i] && app.part_alone_pose[i] == now) continue;
-    app.part_alone[i].reset();
-    app.part_alone_pose[i] = now;
-    app.part_alone_tried[i] = 1;
+    if (kept.at == now) continue;
+    kept.structure.reset();
+    kept.at = now;
     if (p.mesh.triangles.empty()) continue;
     try {
-      app.part_alone[i] = std::make_unique<ExactStatic>(app.scene, std::vector<std::size_t>{i});
+      kept.structure = std::make_unique<ExactStatic>(app.scene, std::vector<std::size_t>{i});
       ++made;
     } catch (const std::exception&) {
       // An optimization only: the press builds it (and reports what fails).
@@ -333,7 +329,8 @@ void warm_up_drag(App& app) {
     const ViewStyle style = view_style(app);
     for (int i : views) {
       const View& w = app.layout.views[i];
-      if (!w.rect.empty()) app.view_renderer->prepare_drag_frames(i, app.scene, view_camera(w, app.scene), w.viewport(), style);
+      if (!w.rect.empty())
+        app.view_renderer->prepare_drag_frames(i, app.scene, view_camera(w, app.scene), w.viewport(), style, *largest);
     }
   } catch (const std::exception&) {
     // (likewise: the first drag frame reports a GL error)

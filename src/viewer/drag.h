@@ -27,15 +27,16 @@ std::optional<PickedFace> pick_face(const App& app, glm::dvec2 window_pixel);
 bool press(App& app, glm::dvec2 window_pixel);
 // Readies the first grab after a load or a turn (App::drag_warm): a software rasterizer's
 // first drag session and first drag frame at the view's size pay for memory and program
-// variants they then keep (on llvmpipe some 50 and 30 ms of a ~110k-triangle grab). This
-// makes every part's own structure (keep_part_structures), begins a drag session on the largest visible part at a pixel of the first shown view that
-// hits it, ends it, and draws one drag frame into each shown view (ViewRenderer::
-// prepare_drag_frames); the scene is unchanged and nothing is selected. Does nothing during a
-// drag or without a scene; a failure is ignored (only the first grab is slower).
+// variants they then keep (on llvmpipe some 50 and 30 ms of a ~110k-triangle grab). This makes
+// every part's own structure (keep_part_structures), begins a drag session on the largest
+// visible part at a pixel of the first shown view that hits it, and draws one drag frame into
+// each shown view while it lives (ViewRenderer::prepare_drag_frames), then ends it; the scene
+// is unchanged and nothing is selected. Does nothing during a drag or without a scene; a
+// failure is ignored (only the first grab is slower).
 void warm_up_drag(App& app);
 // Keeps App::part_alone current (not during a drag): each part's structure by itself, made for
 // the parts without one at their present pose, at most `budget` of them (all when 0; none for
-// scenes over 2,000,000 triangles). A press's ride-along search then skips building the pressed
+// scenes over App::kKeptPartTriangles). A press's ride-along search then skips building the pressed
 // part's own (the ToyCar body: 15 ms).
 void keep_part_structures(App& app, std::size_t budget = 0);
 // A cursor move during a drag (clamped to the drag's view).
