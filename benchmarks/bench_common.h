@@ -261,7 +261,12 @@ struct DragResult {
   std::string error;
   double begin_ms = 0;
   std::vector<DragStep> steps;
-  glm::dvec3 final_translation{0.0};  // the part's world translation at release
+  // Where the path's last step was cut by the work budget (DragStep::cut), the updates at the
+  // last pixel until one is not (as the viewer runs them while the mouse rests; at most 200),
+  // after the path and not in `steps`, and the slowest of them.
+  int catch_up_steps = 0;
+  double catch_up_max_ms = 0.0;
+  glm::dvec3 final_translation{0.0};  // the part's world translation at release (after catching up)
 };
 
 // Press at path[0], `between` interpolated events plus one at each further point, release.
@@ -293,7 +298,7 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
       // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves, the translation since
       // the press, in full): which steps cost, and whether a change kept every step's pose.
       if (env_int("OFS_BENCH_TRACE", 0))
-        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  classify %llu toi %llu pairs %llu slow %llu  [%s]  t %.17g %.17g %.17g\n",
+        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  classify %llu toi %llu pairs %llu slow %llu nodes %llu  [%s]  t %.17g %.17g %.17g\n",
                      r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.back_render_ms,
                      r.steps.back().timings.surface_ms, r.steps.back().timings.move_ms,
                      r.steps.back().timings.check_ms, r.steps.back().timings.clearance_ms,
@@ -301,8 +306,15 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
                      r.steps.back().clearance ? r.steps.back().clearance->distance : -1.0,
                      (unsigned long long)r.steps.back().queries.classify,
                      (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
-                     (unsigned long long)r.steps.back().queries.slow_pairs, r.steps.back().moves.c_str(),
+                     (unsigned long long)r.steps.back().queries.slow_pairs, (unsigned long long)r.steps.back().queries.nodes, r.steps.back().moves.c_str(),
                      r.steps.back().translation.x, r.steps.back().translation.y, r.steps.back().translation.z);
+    }
+  if (!r.steps.empty() && r.steps.back().cut)
+    while (r.catch_up_steps < 200) {
+      const DragStep more = s->update(path.back());
+      ++r.catch_up_steps;
+      r.catch_up_max_ms = std::max(r.catch_up_max_ms, more.timings.total_ms);
+      if (!more.cut) break;
     }
   r.final_translation = s->part_translation();
   if (env_int("OFS_BENCH_TRACE", 0)) {
@@ -367,6 +379,10 @@ inline void step_counters(benchmark::State& st, const std::vector<DragStep>& ste
   if (!clear.empty() && *std::max_element(clear.begin(), clear.end()) > 0.0)
     st.counters[prefix + "clearance_ms"] = median(clear);  // the readout's own time (DragOptions::clearance)
   st.counters[prefix + "moved_steps"] = double(moved_total.size());
+  // Steps whose guidance the work budget cut (DragOptions::step_work_budget): the part was left
+  // short of where the guidance goes, to go on at the next update.
+  st.counters[prefix + "cut_steps"] =
+      double(std::count_if(steps.begin(), steps.end(), [](const DragStep& s) { return s.cut; }));
   if (!moved_total.empty()) {
     st.counters[prefix + "moved_median_ms"] = median(moved_total);
     st.counters[prefix + "moved_p95_ms"] = quantile(moved_total, 0.95);

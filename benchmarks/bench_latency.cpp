@@ -53,6 +53,8 @@ void latency(benchmark::State& st, const std::string& part, glm::dvec3 press_wor
   int pen = 0;
   for (const DragStep& s : r.steps) pen += s.relation == Relation::Penetrating;
   st.counters["penetrating_steps"] = pen;
+  st.counters["catch_up_steps"] = r.catch_up_steps;  // after a cut last step (DragResult::catch_up_steps)
+  st.counters["catch_up_max_ms"] = r.catch_up_max_ms;
 }
 
 // Drags `part` of a generated scene along `path` (world points, the first pressed), `steps`
@@ -73,8 +75,8 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
   const int per_drag = std::max(1, steps / static_cast<int>(plans.size()));
   std::vector<DragStep> all;
   std::vector<std::size_t> starts;  // where each further drag's steps begin in `all`
-  double begin = 0.0;
-  int pen = 0;
+  double begin = 0.0, catch_up_max = 0.0;
+  int pen = 0, catch_up = 0;
   for (auto _ : st)
     for (const DragPlan& plan : plans) {
       const Camera cam = plan.camera ? *plan.camera : scene.cameras.front();
@@ -88,6 +90,8 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
         return;
       }
       begin = std::max(begin, r.begin_ms);
+      catch_up += r.catch_up_steps;
+      catch_up_max = std::max(catch_up_max, r.catch_up_max_ms);
       if (!all.empty()) starts.push_back(all.size());
       for (const DragStep& s : r.steps) pen += s.relation == Relation::Penetrating;
       all.insert(all.end(), r.steps.begin(), r.steps.end());
@@ -98,6 +102,8 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
   st.counters["triangles"] = double(tris);
   step_counters(st, all, "", starts);
   st.counters["penetrating_steps"] = pen;
+  st.counters["catch_up_steps"] = catch_up;  // after a cut last step (DragResult::catch_up_steps)
+  st.counters["catch_up_max_ms"] = catch_up_max;
 }
 
 // The mover's top (where a user presses it) in the scene as generated.

@@ -550,9 +550,15 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
   std::vector<std::pair<std::uint32_t, std::uint32_t>> stack;
   stack.reserve(128);
   stack.emplace_back(0u, 0u);
+  std::uint64_t visited = 0;  // (ExactStats::nodes, added once)
+  struct Count {
+    std::uint64_t& n;
+    ~Count() { exact_stats().nodes += n; }
+  } count{visited};
   while (!stack.empty()) {
     const auto [i, j] = stack.back();
     stack.pop_back();
+    ++visited;
     const Bvh::Node& a = mover.nodes[i];
     const Bvh::Node& b = stat.nodes[j];
     if (skip(i, j) || !overlap(mover_box(a.box), b.box)) continue;

@@ -203,10 +203,16 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   };
   if (sweep_interval(A.nodes[0].box, t0, d, lo_s, hi_s, B.nodes[0].box, pad, e0, e1))
     heap.push({e0, 0, 0});
+  std::uint64_t visited = 0;  // (ExactStats::nodes, added once)
+  struct Count {
+    std::uint64_t& n;
+    ~Count() { exact_stats().nodes += n; }
+  } count{visited};
   while (!heap.empty()) {
     const Item it = heap.top();
     heap.pop();
     if (it.key > best_sup) break;
+    ++visited;
     const Bvh::Node& na = A.nodes[it.i];
     const Bvh::Node& nb = B.nodes[it.j];
     if (apart_node(it.j)) continue;

@@ -68,12 +68,14 @@ TEST_P(TurnedFitDrag, SeatsOnTheAxisWithinTheClearanceNeverPenetrating) {
   std::vector<glm::dvec2> path{press, over};
   if (c.tilt != 0.0) path.push_back({over.x, pixel_of(cam, kVp, info.hole_top + kHeadH * info.axis).y});
   const DragRun run = drag(s, "pin", cam, kVp, path, "ofs", 20);
-  // Every step: no penetration deeper than the tolerance, by the independent reference.
+  // Every step (the catch-up's after a step the work budget cut too): no penetration deeper
+  // than the tolerance, by the independent reference.
   const std::size_t pin = s.part_index("pin"), block = s.part_index("block");
-  for (std::size_t i = 0; i < run.steps.size(); ++i) {
-    const glm::dvec3 t = s.parts[pin].translation + run.steps[i].translation;
+  const std::vector<DragStep> steps = all_steps(run);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const glm::dvec3 t = s.parts[pin].translation + steps[i].translation;
     ASSERT_NE(reference_classify(s, pin, t, {block}, eps), Relation::Penetrating) << "step " << i;
-    ASSERT_NE(run.steps[i].relation, Relation::Penetrating) << "step " << i;
+    ASSERT_NE(steps[i].relation, Relation::Penetrating) << "step " << i;
   }
   // Seated: the head on the block's top (within the tolerance) and the tip on the axis within
   // the radial clearance.
@@ -83,7 +85,7 @@ TEST_P(TurnedFitDrag, SeatsOnTheAxisWithinTheClearanceNeverPenetrating) {
   EXPECT_NEAR(along, -info.shaft_length, 4 * eps + 1e-9) << "head not on the block";
   EXPECT_LE(off_axis, info.hole_radius - info.pin_radius * std::cos(M_PI / p.pin_segments) + 4 * eps)
       << "off the axis";
-  EXPECT_EQ(run.steps.back().relation, Relation::Contact);
+  EXPECT_EQ(steps.back().relation, Relation::Contact);
 }
 
 // Every third case under ASan (make test-asan): ~5x slower.

@@ -13,11 +13,13 @@
 #include <nlohmann/json.hpp>
 
 #include "shell.h"
+#include "geometry/builtin_curved.h"
 #include "geometry/builtin_scenes.h"
 #include "geometry/camera.h"
 #include "geometry/exact_reference.h"
 #include "geometry/raycast.h"
 #include "geometry/scene_io.h"
+#include "src/core/scenarios.h"
 
 namespace fs = std::filesystem;
 
@@ -120,6 +122,52 @@ TEST(ReplayCli, BadInputIsOneClearLine) {
                   "--keep-clearance: '1cm' is not a length");
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance 0.01 --technique view-plane " + kCam),
                   "--keep-clearance needs --technique ofs and --collision exact");
+  for (const char* bad : {"0", "-5", "lots", "12k", "1e5"})
+    expect_one_line(run(base + "--part P --path \"475,200 300,200\" --step-budget " + bad + " " + kCam),
+                    std::string("--step-budget: '") + bad + "' is not a whole number of work units (1 or more) or off");
+}
+
+// --step-budget: the JSON states the budget and each step whether it was cut; a budget of one
+// work unit cuts the slides of a ball over the bumpy terrain, the release waits for the part to
+// catch up (catch_up_steps), and the final pose is never penetrating, as with the budget off.
+TEST(ReplayCli, StepBudgetCutsAndTheReleaseCatchesUp) {
+  // The ball over the terrain (geometry/builtin_curved.h), saved as a glTF file, pressed on its
+  // top and led 0.6 m along +x.
+  const fs::path file = fs::temp_directory_path() / ("ofs_replay_terrain_" + std::to_string(::getpid()) + ".gltf");
+  ofs::Scene scene = ofs::make_terrain_scene(24, "ball", 1200);
+  ofs::save_scene(scene, file.string());
+  const ofs::Camera cam = scene.cameras.front();
+  const ofs::Viewport vp{800, 600};
+  const ofs::Bounds bb = scene.part_bounds(scene.part_index("mover"));
+  const glm::dvec3 top(0.5 * (bb.min.x + bb.max.x), bb.max.y, 0.5 * (bb.min.z + bb.max.z));
+  const glm::dvec2 p0 = glm::round(ofs::pixel_of(cam, vp, top));
+  const glm::dvec2 p1 = glm::round(ofs::pixel_of(cam, vp, top + glm::dvec3(0.6, 0.0, 0.0)));
+  char camera[512], path[96];
+  std::snprintf(camera, sizeof camera, "--camera \"eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g up=%.17g,%.17g,%.17g fov=%.17g\"",
+                cam.eye.x, cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z,
+                cam.fov_deg);
+  std::snprintf(path, sizeof path, "--path \"%g,%g %g,%g\"", p0.x, p0.y, p1.x, p1.y);
+  const std::string base = "replay '" + file.string() + "' --part mover " + path + " --steps 12 --size 800x600 " + camera + " ";
+  Result off = run(base + "--step-budget off");
+  ASSERT_EQ(off.status, 0) << off.err;
+  Result tight = run(base + "--step-budget 1");
+  ASSERT_EQ(tight.status, 0) << tight.err;
+  const auto a = nlohmann::json::parse(off.out), b = nlohmann::json::parse(tight.out);
+  EXPECT_EQ(a["step_work_budget"], 0);
+  EXPECT_EQ(b["step_work_budget"], 1);
+  int cuts_off = 0, cuts = 0;
+  for (const auto& s : a["steps"]) cuts_off += s["cut"].get<bool>();
+  for (const auto& s : b["steps"]) cuts += s["cut"].get<bool>();
+  EXPECT_EQ(cuts_off, 0);
+  EXPECT_EQ(a["catch_up_steps"], 0);
+  EXPECT_GE(cuts, 1);
+  if (b["steps"].back()["cut"] == true) {
+    EXPECT_GE(b["catch_up_steps"].get<int>(), 1);
+  }
+  EXPECT_EQ(b["final"]["penetrating"], false);
+  EXPECT_EQ(a["final"]["penetrating"], false);
+  EXPECT_GT(b["steps"][0]["queries"]["nodes"].get<long>(), 0);
+  fs::remove(file);
 }
 
 // --keep-clearance C: the JSON says C, and every step's clearance is C or more (exactly C while

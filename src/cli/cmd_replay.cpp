@@ -20,6 +20,18 @@
 namespace ofs::cli {
 namespace {
 
+// --step-budget: a whole number of exact work units (DragOptions::step_work_budget), or off.
+std::uint64_t parse_step_budget(const std::string& text) {
+  if (text == "off") return 0;
+  try {
+    std::size_t used = 0;
+    const unsigned long long n = std::stoull(text, &used);
+    if (used == text.size() && n >= 1 && text[0] != '-' && text[0] != '+') return n;
+  } catch (const std::exception&) {
+  }
+  throw Error("--step-budget: '" + text + "' is not a whole number of work units (1 or more) or off");
+}
+
 std::vector<glm::dvec2> parse_path(const std::string& text) {
   std::vector<glm::dvec2> out;
   std::istringstream in(text);
@@ -116,13 +128,13 @@ SectionPlane parse_section_option(const std::string& text) {
 int run_replay(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
                    "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance", "--mates", "--hide",
-                   "--section"},
+                   "--section", "--step-budget"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
       "[--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] [--save OUT] [--tolerance L] "
       "[--deflection L] [--group on|off] [--keep-clearance C] [--mates on|off] [--hide NAME,...] "
-      "[--section NX,NY,NZ,OFFSET]";
+      "[--section NX,NY,NZ,OFFSET] [--step-budget N|off]";
   args.expect_positional(1, usage);
   if (!args.get("--part")) throw Error("--part NAME is required");
   if (!args.get("--path")) throw Error("--path \"X,Y X,Y ...\" is required");
@@ -144,6 +156,7 @@ int run_replay(const std::vector<std::string>& argv) {
     if (*c > 0.0 && (options.technique.kind != TechniqueKind::Ofs || options.collision != CollisionCheck::Exact))
       throw Error("--keep-clearance needs --technique ofs and --collision exact");
   }
+  if (auto b = args.get("--step-budget")) options.step_work_budget = parse_step_budget(*b);
   Viewport vp = parse_size(args.get("--size").value_or("800x600"));
   int steps = 0;
   if (auto s = args.get("--steps")) {
@@ -184,6 +197,7 @@ int run_replay(const std::vector<std::string>& argv) {
   out["begin_ms"] = session.begin_ms();
   out["tolerance"] = session.tolerance();
   out["keep_clearance"] = options.keep_clearance;
+  out["step_work_budget"] = options.step_work_budget;  // 0: none
   out["hidden"] = nlohmann::json::array();
   for (std::size_t i = 0; i < options.hidden.size(); ++i)
     if (options.hidden[i]) out["hidden"].push_back(scene.parts[i].name);
@@ -199,9 +213,10 @@ int run_replay(const std::vector<std::string>& argv) {
   auto frames = args.get("--frames");
   if (frames) std::filesystem::create_directories(*frames);
   nlohmann::json steps_json = nlohmann::json::array();
-  bool last_penetrating = false;
+  bool last_penetrating = false, last_cut = false;
   for (std::size_t i = 1; i < path.size(); ++i) {
     DragStep st = session.update(path[i]);
+    last_cut = st.cut;
     nlohmann::json s;
     s["pixel"] = {st.pixel.x, st.pixel.y};
     s["translation"] = vec(st.translation);
@@ -214,6 +229,7 @@ int run_replay(const std::vector<std::string>& argv) {
     }
     s["contact"] = st.relation == Relation::Contact;
     s["penetrating"] = st.relation == Relation::Penetrating;
+    s["cut"] = st.cut;  // the work budget stopped its guidance short (the next step goes on)
     last_penetrating = st.relation == Relation::Penetrating;
     if (!session.riders().empty()) {
       s["riders"] = nlohmann::json::object();  // each rider's translation since the press (the part's)
@@ -239,7 +255,7 @@ int run_replay(const std::vector<std::string>& argv) {
                     {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms},
                     {"clearance_ms", st.timings.clearance_ms}};
     s["queries"] = {{"classify", st.queries.classify}, {"toi", st.queries.toi}, {"pairs", st.queries.pairs},
-                    {"slow_pairs", st.queries.slow_pairs}};
+                    {"slow_pairs", st.queries.slow_pairs}, {"nodes", st.queries.nodes}};
     steps_json.push_back(s);
     if (frames) {
       Scene shown = scene;
@@ -252,6 +268,15 @@ int run_replay(const std::vector<std::string>& argv) {
     }
   }
   out["steps"] = steps_json;
+  // The release comes after the part has caught up: a last step the work budget cut goes on at
+  // the last pixel, as the viewer does while the mouse rests (at most 200 steps).
+  int catch_up = 0;
+  for (; last_cut && catch_up < 200; ++catch_up) {
+    const DragStep st = session.update(path.back());
+    last_cut = st.cut;
+    last_penetrating = st.relation == Relation::Penetrating;
+  }
+  out["catch_up_steps"] = catch_up;
   out["final"] = {{"translation", vec(session.delta())}, {"rotation", rotation_of(scene.parts[part].transform)},
                   {"penetrating", last_penetrating}, {"mate", mate_json(session.mate())},
                   {"mate_at_press", mate_json(session.mate_at_press())}, {"mate_released", session.mate_released()}};
@@ -269,7 +294,7 @@ OFS_COMMAND("replay",
             "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] "
             "[--collision exact|framebuffer] [--camera ...] [--size WxH] [--steps N] [--json FILE] [--frames DIR] "
             "[--save OUT] [--tolerance LENGTH] [--deflection LENGTH] [--group on|off] [--keep-clearance LENGTH] "
-            "[--mates on|off] [--hide NAME,...] [--section NX,NY,NZ,OFFSET]",
+            "[--mates on|off] [--hide NAME,...] [--section NX,NY,NZ,OFFSET] [--step-budget N|off]",
             run_replay);
 
 }  // namespace ofs::cli

@@ -30,9 +30,10 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
                                                     SlideKind kind, bool* pinned,
                                                     const std::vector<glm::dvec3>& supports,
                                                     std::vector<glm::dvec3>* met,
-                                                    const std::vector<glm::dvec3>& known_contacts) const {
+                                                    const std::vector<glm::dvec3>& known_contacts, bool* cut) const {
   const double pixel = pixel_size_at(from, ray);
   if (pinned) *pinned = false;
+  if (cut) *cut = false;
   // Slides that could not be accepted are not run. No leg takes the part further from the goal
   // (each projects what remains onto the contacts' cone, which shortens it), so a slide ends
   // within 2 |goal - from| of `from`: a goal nearer than an eighth of a pixel (a push that
@@ -40,43 +41,72 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   // point a pixel or more off the ray.
   if (2.0 * glm::length(goal - from) < 0.25 * pixel) return std::nullopt;
   if (kind == SlideKind::Pull && glm::length(ray_offset(ray, grab_point(from))) < pixel) return std::nullopt;
-  SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
-  cap.leave_contacts = kind == SlideKind::Approach;
-  cap.known_contacts = known_contacts;
-  cap.min_escape = 0.125 * pixel;
-  SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
-  const double gain = glm::dot(r.translation - from, ray.direction);
-  if (pinned) *pinned = r.converged && r.constraints >= 3;
-  // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
-  if (glm::length(r.translation - from) < 0.25 * pixel) return std::nullopt;
-  // Every contact the slide met lies along one of the supports (within ~15 deg: the facets of
-  // a chamfer, of a float32 face).
-  bool on_support = !r.normals.empty();
-  for (const auto& n : r.normals) {
-    bool along = false;
-    for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;
-    on_support = on_support && along;
-  }
-  bool accept = false;
-  if (kind == SlideKind::Approach) {
-    // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
-    // shaft's walls); a part pushed into a single wall pops, as in the paper.
-    accept = r.constraints >= 2 || on_support;  // a fit, or still sliding on its support
-  } else if (kind == SlideKind::Pull) {
-    // A chamfer into its hole: a pixel or more nearer the cursor, losing at most half that in depth.
-    const double w0 = glm::length(ray_offset(ray, grab_point(from)));
-    const double w1 = glm::length(ray_offset(ray, grab_point(r.translation)));
-    accept = r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
-  } else {
+  // Whether the slide (done, or the part of it run so far: the step's work budget stops it
+  // only where this holds) is a move the drag takes.
+  auto accepts = [&](const SlideResult& r) {
+    // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
+    if (glm::length(r.translation - from) < 0.25 * pixel) return false;
+    // Every contact the slide met lies along one of the supports (within ~15 deg: the facets of
+    // a chamfer, of a float32 face).
+    bool on_support = !r.normals.empty();
+    for (const auto& n : r.normals) {
+      bool along = false;
+      for (const auto& sn : supports) along = along || glm::dot(n, sn) > 0.96;
+      on_support = on_support && along;
+    }
+    const double gain = glm::dot(r.translation - from, ray.direction);
+    if (kind == SlideKind::Approach) {
+      // Approach guides only fits (two or more independent contacts: a chamfer's facets, a
+      // shaft's walls); a part pushed into a single wall pops, as in the paper.
+      return r.constraints >= 2 || on_support;  // a fit, or still sliding on its support
+    }
+    if (kind == SlideKind::Pull) {
+      // A chamfer into its hole: a pixel or more nearer the cursor, losing at most half that in depth.
+      const double w0 = glm::length(ray_offset(ray, grab_point(from)));
+      const double w1 = glm::length(ray_offset(ray, grab_point(r.translation)));
+      return r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
+    }
     // supports: the movement surface's normal. A slide held by that surface alone goes along
     // it, away from the viewer: a skate (a face seen at a grazing angle gains depth fast), not
     // a deepening; the plane move already put the part where the cursor shows it.
     const double min_gain = kDeepenGainPx * pixel;
-    accept = !r.reached_goal && gain > min_gain &&
-             (r.converged || r.constraints >= 2 || (gain > 3.0 * min_gain && !on_support));
-  }
-  if (!accept) return std::nullopt;
+    return !r.reached_goal && gain > min_gain &&
+           (r.converged || r.constraints >= 2 || (gain > 3.0 * min_gain && !on_support));
+  };
+  SlideCap cap = slide_cap(ray, kind, pixel, known_contacts);
+  cap.may_stop = accepts;
+  SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
+  if (pinned) *pinned = r.converged && r.constraints >= 3;
+  if (!accepts(r)) return std::nullopt;
+  if (cut) *cut = r.cut;
   if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());
+  return r.translation;
+}
+
+SlideCap DragSession::slide_cap(const Ray& ray, SlideKind kind, double pixel,
+                                const std::vector<glm::dvec3>& known_contacts) const {
+  SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
+  cap.leave_contacts = kind == SlideKind::Approach;
+  cap.known_contacts = known_contacts;
+  cap.min_escape = 0.125 * pixel;
+  cap.work_until = step_work_until_;
+  return cap;
+}
+
+std::optional<glm::dvec3> DragSession::continue_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
+                                                      SlideKind kind, const std::vector<glm::dvec3>& known_contacts,
+                                                      std::vector<glm::dvec3>* met, bool* cut) const {
+  const double pixel = pixel_size_at(from, ray);
+  *cut = false;
+  auto goes_on = [&](const SlideResult& r) {
+    return glm::length(r.translation - from) >= 0.25 * pixel && !(kind == SlideKind::Deepen && r.reached_goal);
+  };
+  SlideCap cap = slide_cap(ray, kind, pixel, known_contacts);
+  cap.may_stop = goes_on;
+  const SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
+  if (!goes_on(r)) return std::nullopt;
+  *cut = r.cut;
+  met->insert(met->end(), r.normals.begin(), r.normals.end());
   return r.translation;
 }
 

@@ -259,6 +259,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   check_pixel(pixel);
   const Ray ray = ray_at(pixel);
   const ExactStats q0 = exact_stats();
+  step_work_until_ = options_.step_work_budget ? q0.work() + options_.step_work_budget : 0;
   StepTimings tm;
   DragStep step;
   switch (options_.technique.kind) {
@@ -378,15 +379,20 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const glm::dvec3 t_prev = translation_;
   const std::optional<std::uint32_t> prev_face = current_face_;
   const auto tch = Clock::now();
-  if (auto mated = planar_mate_step(ray)) {  // a planar mate keeps the part to its plane (drag_mates.cpp)
+  // The last step's slide, cut by the work budget where it left the part, at the same pixel
+  // (the mouse rests): this step goes on with it (no raster, no new plane move).
+  std::optional<CutSlide> resume;
+  if (cut_slide_ && cut_slide_->pixel == pixel && cut_slide_->at == t_prev) resume = std::move(cut_slide_);
+  cut_slide_.reset();
+  if (auto mated = resume ? std::nullopt : planar_mate_step(ray)) {  // a planar mate keeps the part to its plane (drag_mates.cpp)
     mated->timings.move_ms = ms_since(tch);
     tm.move_ms = mated->timings.move_ms;
     return *mated;
   }
-  std::optional<glm::dvec3> along = follow_channel(t_prev, ray);
+  std::optional<glm::dvec3> along = resume ? std::nullopt : follow_channel(t_prev, ray);
   // A part left hovering on its surface (a shaft's tip in a hole's chamfered mouth) may be
   // at the mouth of a fit: centred and taken in before the plane move carries it off.
-  const bool hovering = last_relation_ == Relation::Separate && current_face_;
+  const bool hovering = !resume && last_relation_ == Relation::Separate && current_face_;
   if (!along && hovering && (along = fit_into(t_prev, ray))) step.moves = "fit ";
   if (along) {
     step.mode = StepMode::Surface;
@@ -400,14 +406,20 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const double guide_ms = ms_since(tch);
   ItemDepth back;
   SurfaceChoiceOptions so;
-  glm::dvec3 t2 = surface_move(ray, pixel, tm, step, back, so);
+  glm::dvec3 t2 = t_prev;
+  if (resume) {
+    step.mode = current_face_ ? StepMode::Surface : StepMode::Free;
+    step.surface_face = current_face_;
+  } else {
+    t2 = surface_move(ray, pixel, tm, step, back, so);
+  }
   const auto tmv = Clock::now();
-  step.moves = step.mode == StepMode::Free ? "free" : "plane";
+  step.moves = resume ? "resume" : step.mode == StepMode::Free ? "free" : "plane";
   const auto tc = Clock::now();
   // Step 5's check (exact, or the framebuffer method under --collision framebuffer; the snap,
   // the slide and the pop stay exact either way). The exact check also looks at poses on the
   // way of a long move: a quick mouse jump does not carry the part through the table.
-  bool penetrating = !stuck_ && move_blocked(t_prev, t2);
+  bool penetrating = !resume && !stuck_ && move_blocked(t_prev, t2);
   // The movement surface's exact plane (none in free space).
   const std::optional<FacePlane> surface_plane =
       step.surface_face ? face_plane(scene_, *step.surface_face) : std::nullopt;
@@ -433,12 +445,29 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // be recognised after the step.
   std::vector<glm::dvec3> met, lines;
   bool pinned_now = false;
+  // The work budget (DragOptions::step_work_budget) spent: a slide it stopped, or a refinement
+  // not run for it, ends the step's guidance (DragStep::cut).
+  auto cut_here = [&] {
+    if (!step.cut) step.moves += " cut", step.cut = true;
+  };
+  // A slide the budget cut is kept (cut_slide_) for the next step at this pixel to go on with.
   auto slide = [&](const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind, bool* pinned = nullptr,
-                   const std::vector<glm::dvec3>& supports = {}, const std::vector<glm::dvec3>& known = {}) {
-    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met, known);
+                   const std::vector<glm::dvec3>& supports = {}, const std::vector<glm::dvec3>& known = {},
+                   bool goes_on = false) {
+    bool cut = false;
+    const std::size_t met_before = met.size();
+    auto r = goes_on ? continue_slide(from, goal, ray, kind, known, &met, &cut)
+                     : guided_slide(from, goal, ray, kind, pinned, supports, &met, known, &cut);
     if (r) {
       lines.push_back(*r - from);
       step.moves += kind == SlideKind::Approach ? " approach" : kind == SlideKind::Pull ? " pull" : " deepen";
+      if (cut) {
+        cut_here();
+        // Deepen and pull keep every contact they met; the approach only those it slides along.
+        std::vector<glm::dvec3> held;
+        if (kind != SlideKind::Approach) held.assign(met.begin() + std::ptrdiff_t(met_before), met.end());
+        cut_slide_ = CutSlide{kind, *r, goal, pixel, held};
+      }
     }
     return r;
   };
@@ -457,6 +486,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // rising above that surface within the slide's reach (skate_only), could only skate: no
   // deepening is tried.
   auto settle = [&](glm::dvec3& t, const std::optional<Impact>& snap = std::nullopt) {
+    if (!step.cut && over_budget()) cut_here();
+    if (step.cut) return;
     const bool rests = snap && surface_plane && glm::length(glm::cross(snap->normal, surface_plane->normal)) <= kOrthogonal;
     std::optional<glm::dvec3> slid;
     if (!(rests && skate_only(t, ray, *surface_plane, snap->normal)))
@@ -464,7 +495,14 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (slid) t = *slid;
     else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
   };
-  if (!penetrating && step.mode == StepMode::Surface) {
+  if (resume) {
+    // The cut slide goes on; an approach or a pull that ends here settles as it would have.
+    // Where it gets nowhere it had ended: the step keeps the pose.
+    if (auto r = slide(t_prev, resume->goal, resume->kind, nullptr, {}, resume->held, true)) {
+      t2 = *r;
+      if (resume->kind != SlideKind::Deepen) settle(t2);
+    }
+  } else if (!penetrating && step.mode == StepMode::Surface) {
     const std::optional<Impact> snapped = snap_along(t2, ray);
     if (snapped) t2 = snapped->translation, step.moves += " snap";
     settle(t2, snapped);
@@ -544,7 +582,8 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   }
   if (!pinned_now) pin_memo_.reset();
   pinned_last_ = pinned_now;
-  if (!lines.empty()) {
+  if (!lines.empty() && !step.cut && over_budget()) cut_here();
+  if (!lines.empty() && !step.cut) {
     // The channel's line: the one the contact normals agree on, else the last slide's motion.
     std::vector<glm::dvec3> candidates;
     if (auto u = channel_axis(met)) candidates.push_back(*u);

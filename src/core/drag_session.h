@@ -18,6 +18,7 @@
 #include "render/renderer.h"
 #include "src/core/clearance.h"
 #include "src/core/collision_check.h"
+#include "src/core/drag_tuning.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
 #include "src/core/surface_choice.h"
@@ -66,6 +67,16 @@ struct DragOptions {
   // side), but still count for collision. The dragged part and its riders are never hidden.
   std::vector<bool> hidden;
   std::optional<SectionPlane> section;
+  // The step's work budget (issue 12: a user must never feel a step), in exact work units
+  // (ExactStats::work: triangle pairs and BVH node pairs, counted on the step's thread:
+  // deterministic, unlike a clock). Once a step has spent it, its guided slides stop at the end
+  // of the next leg where the slide so far is one the drag accepts, and the refinements that
+  // follow (the deepening after a snap or a slide, the fit snap, the channel's recognition) are
+  // not run (DragStep::cut). The part is then short of where the guidance would take it, at a
+  // valid pose; the next update, at the same pixel or another, goes on from there. A slide
+  // always runs one leg, and a blocked move's rules that fail are not cut: each step still
+  // ends in one of them (no step freezes). 0: no budget.
+  std::uint64_t step_work_budget = tuning::kStepWorkBudget;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -101,6 +112,10 @@ struct DragStep {
   std::vector<std::size_t> engaged;
   // With DragOptions::clearance: the moved part's (or group's) clearance at this pose.
   std::optional<Clearance> clearance;
+  // The step's guidance stopped at the work budget (DragOptions::step_work_budget): the part
+  // is short of where the guidance would take it. Call update again (the same pixel, if the
+  // mouse has not moved) to go on; moves then ends in "cut" too.
+  bool cut = false;
 };
 
 class DragSession {
@@ -248,7 +263,16 @@ class DragSession {
                                          SlideKind kind, bool* pinned = nullptr,
                                          const std::vector<glm::dvec3>& supports = {},
                                          std::vector<glm::dvec3>* met = nullptr,
-                                         const std::vector<glm::dvec3>& known_contacts = {}) const;
+                                         const std::vector<glm::dvec3>& known_contacts = {},
+                                         bool* cut = nullptr) const;
+  // The slide cap of the drag's slides (allowance, budget) at `pixel` (world size of a pixel).
+  SlideCap slide_cap(const Ray& ray, SlideKind kind, double pixel, const std::vector<glm::dvec3>& known_contacts) const;
+  // The rest of a slide the work budget cut (CutSlide), from `from` (where it stopped): taken
+  // when it moves the part a quarter pixel or more (a deepening not into free space: the cut
+  // part of it was accepted already); cut again by the budget as guided_slide is.
+  std::optional<glm::dvec3> continue_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
+                                           SlideKind kind, const std::vector<glm::dvec3>& known_contacts,
+                                           std::vector<glm::dvec3>* met, bool* cut) const;
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
@@ -314,6 +338,20 @@ class DragSession {
   std::optional<PinMemo> pin_memo_;
   bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
   bool guided_last_ = false;  // the last blocked step was guided by the fit or the approach (PopAhead's start)
+  // A slide the work budget cut (DragStep::cut): where it left the part (`at`), toward what,
+  // at which pixel, with the contacts it holds there (deepen, pull). The next step at the same
+  // pixel from `at` goes on with it (continue_slide).
+  struct CutSlide {
+    SlideKind kind;
+    glm::dvec3 at, goal;
+    glm::dvec2 pixel;
+    std::vector<glm::dvec3> held;
+  };
+  std::optional<CutSlide> cut_slide_;
+  // The step's work budget: this thread's exact work count (ExactStats::work) at which its
+  // guidance stops (0: none), and whether it has been reached.
+  std::uint64_t step_work_until_ = 0;
+  bool over_budget() const { return step_work_until_ != 0 && exact_stats().work() >= step_work_until_; }
   std::optional<Mate> mate_at_press_;
   bool mate_released_ = false;
   std::vector<std::size_t> static_parts_;  // exact_static_'s parts (scene indices), in its order

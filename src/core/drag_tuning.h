@@ -1,6 +1,7 @@
 // Tuning constants of the drag (pixels at the grab point's depth unless said otherwise),
 // shared by the step (drag_session.cpp) and the tight-fit guidance (drag_fits.cpp).
 #pragma once
+#include <cstdint>
 
 namespace ofs::tuning {
 
@@ -48,5 +49,15 @@ inline constexpr double kLiftTolerances = 64.0;
 inline constexpr int kStopLegs = 4;
 // Legs of a keep-clearance part going on along the mouse ray (into a bore, along its facets).
 inline constexpr int kClearanceLegs = 12;
+// The drag step's work budget in exact work units (DragOptions::step_work_budget; a triangle
+// pair or a BVH node pair, ExactStats::work): a step's guidance stops at the end of a leg once
+// it has spent this many. A unit costs ~0.1 us on the 2-core CI machine, so this keeps a step's
+// guidance to about 15-20 ms plus one leg: the 100k-triangle ball over a bumpy terrain (legs of
+// ~30k units; with the raster's 8 ms for such a mover) stays within the 33 ms a user does not
+// feel, where it took up to 108 ms. The paper's scenes, the 13k and 100k terrains, the channel,
+// the turned assembly and linkrods.step never meet it; the 1M terrain, the 100k-triangle mover,
+// two steps of the 100k turned assembly and the last steps of a few separately tessellated
+// seatings (one took 467 ms) do.
+inline constexpr std::uint64_t kStepWorkBudget = 150000;
 
 }  // namespace ofs::tuning

@@ -2,6 +2,7 @@
 #include "src/core/guided_slide.h"
 
 #include "src/core/drag_tuning.h"
+#include "geometry/exact_stats.h"
 
 #include <algorithm>
 #include <cmath>
@@ -204,7 +205,16 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   // Stagnation: legs that together went nowhere (a part pushed into a float32 wall, cycling
   // between facet contacts a rounding apart) stop the slide as converged.
   glm::dvec3 mark = r.translation;
-  for (; leg < max_legs; ++leg) {
+  int legs_run = 0;  // (leg restarts at a snap)
+  for (; leg < max_legs; ++leg, ++legs_run) {
+    if (cap.work_until != 0 && legs_run > 0 && exact_stats().work() >= cap.work_until) {
+      SlideResult so_far = r;
+      so_far.constraints = independent_count(normals);
+      if (!cap.may_stop || cap.may_stop(so_far)) {
+        r.cut = true;
+        break;
+      }
+    }
     if (leg > 0 && leg % 8 == 0) {
       if (glm::length(r.translation - mark) <= 1e-4 * cap.max_distance) {
         r.converged = true;
@@ -276,7 +286,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   }
   // Out of legs near a pinned pose (many tiny legs across the facets of a polygonal chamfer):
   // snap it and go on from there once.
-  if (may_resnap && leg >= max_legs && !r.converged && !r.capped && !r.reached_goal && try_snap()) {
+  if (may_resnap && leg >= max_legs && !r.converged && !r.capped && !r.reached_goal && !r.cut && try_snap()) {
     SlideResult rest = guided_slide(mover, scene, r.translation, goal, cap, -max_legs);  // once: no more re-snaps
     rest.normals.insert(rest.normals.begin(), r.normals.begin(), r.normals.end());
     return rest;

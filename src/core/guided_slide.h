@@ -2,6 +2,8 @@
 // a part from a valid pose toward a goal pose, sliding along the contacts that block it with
 // exact time-of-impact legs, as a chamfer guides a real bolt into its hole.
 #pragma once
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -9,6 +11,8 @@
 #include "geometry/exact.h"
 
 namespace ofs {
+
+struct SlideResult;
 
 // Keeps the grab point within `max_distance` of the mouse ray during the slide, so that the
 // part never leaves the cursor by more than a few pixels.
@@ -27,6 +31,13 @@ struct SlideCap {
   // not tried once the goal is this close: it could gain no more than that (the drag: an eighth
   // of a pixel, which no one sees). 0: always tried.
   double min_escape = 0.0;
+  // A work budget (the drag step's, DragOptions::step_work_budget): once this thread's exact
+  // work count (exact_stats().work()) has reached work_until, the slide stops at the end of its
+  // next leg where may_stop accepts the slide so far (SlideResult::cut set; every leg end is a
+  // valid pose, so stopping there keeps every guarantee). At least one leg is run. 0: no
+  // budget. Deterministic: the count depends on the queries alone, not on the clock.
+  std::uint64_t work_until = 0;
+  std::function<bool(const SlideResult&)> may_stop{};
 };
 
 struct SlideResult {
@@ -34,6 +45,7 @@ struct SlideResult {
   bool converged = false;       // stopped because the contacts block all remaining motion
   bool capped = false;          // stopped at the lateral cap
   bool reached_goal = false;
+  bool cut = false;             // stopped at the work budget (SlideCap::work_until)
   int constraints = 0;          // independent contact normals active at the end
   std::vector<glm::dvec3> normals;  // the contact normals met, in order
 };

@@ -337,6 +337,26 @@ void warm_up_drag(App& app) {
   }
 }
 
+namespace {
+
+// One session step at view pixel p (the path's end when the mouse rests: a step the work
+// budget cut goes on).
+void step_at(App& app, Drag& d, glm::dvec2 p) {
+  DragStep st = d.session->update(p);
+  d.translation = d.session->part_translation();
+  d.relation = st.relation;
+  d.mode = d.lifting ? "free" : to_string(st.mode);
+  if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
+  app.last_step_ms = st.timings.total_ms;
+  if (std::getenv("OFS_VIEWER_TRACE"))
+    std::printf("ofs-viewer: step %g,%g %s face %d %.17g,%.17g,%.17g%s\n", p.x, p.y, to_string(st.mode),
+                st.surface_face ? int(*st.surface_face) : -1, st.translation.x, st.translation.y, st.translation.z,
+                st.cut ? " cut" : "");
+  d.last = st;
+}
+
+}  // namespace
+
 void move(App& app, glm::dvec2 wp) {
   if (!app.drag) return;
   Drag& d = *app.drag;
@@ -350,22 +370,26 @@ void move(App& app, glm::dvec2 wp) {
       d.relation = classify(*d.exact_mover, d.translation, *d.exact_static);
       if (*d.relation != Relation::Penetrating) d.last_valid = d.translation;
     } else {
-      DragStep st = d.session->update(p);
-      d.translation = d.session->part_translation();
-      d.relation = st.relation;
-      d.mode = d.lifting ? "free" : to_string(st.mode);
-      if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
-      app.last_step_ms = st.timings.total_ms;
-      if (std::getenv("OFS_VIEWER_TRACE"))
-        std::printf("ofs-viewer: step %g,%g %s face %d %.17g,%.17g,%.17g\n", p.x, p.y, to_string(st.mode),
-                    st.surface_face ? int(*st.surface_face) : -1, st.translation.x, st.translation.y, st.translation.z);
-      d.last = st;
+      step_at(app, d, p);
     }
     d.path.push_back(p);
     app.dirty_views = true;
   } catch (const Error& e) {
     fail(app, e.what());
   }
+}
+
+bool go_on(App& app) {
+  if (!app.drag || app.drag->handle != Handle::None || !app.drag->session || !app.drag->last || !app.drag->last->cut)
+    return false;
+  try {
+    step_at(app, *app.drag, app.drag->path.back());
+    app.dirty_views = true;
+  } catch (const Error& e) {
+    fail(app, e.what());
+    app.drag->last.reset();
+  }
+  return true;
 }
 
 void depth_pop(App& app, int steps) {

@@ -41,6 +41,10 @@ void warm_up_drag(App& app);
 void keep_part_structures(App& app, std::size_t budget = 0);
 // A cursor move during a drag (clamped to the drag's view).
 void move(App& app, glm::dvec2 window_pixel);
+// Where the last step's guidance stopped at the step's work budget (DragStep::cut: the part is
+// short of where it goes), one more step at the same pixel; the main loop calls it each frame,
+// so the part catches up while the mouse rests. Whether it stepped.
+bool go_on(App& app);
 // Wheel during a drag: step through the contact poses along the mouse ray (+1 farther,
 // -1 nearer).
 void depth_pop(App& app, int steps);

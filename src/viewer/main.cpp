@@ -35,6 +35,7 @@
 #include "geometry/error.h"
 #include "src/viewer/actions.h"
 #include "src/viewer/app.h"
+#include "src/viewer/drag.h"
 #include "src/viewer/draw.h"
 #include "src/viewer/input.h"
 #include "src/viewer/ui.h"
@@ -127,7 +128,9 @@ int run(int argc, char** argv) {
     if (keys_pending || app.loader.busy() || app.drag || app.modal != Modal::None || !announced) glfwPollEvents();
     else glfwWaitEventsTimeout(0.1);
     keys_pending = drain_input(app);
+    const bool moved = app.pending_move.has_value();
     flush_move(app);
+    if (!moved) go_on(app);  // the mouse rests: a step the work budget cut goes on
     if (glfwWindowShouldClose(app.window)) {
       glfwSetWindowShouldClose(app.window, GLFW_FALSE);
       request_quit(app);

@@ -1,0 +1,116 @@
+// The drag step's work budget (DragOptions::step_work_budget, issue 12: a user must never feel
+// a step): a step whose guidance has spent the budget stops short at a valid pose (never
+// penetrating, by the independent reference, geometry/exact_reference.h), does less work than
+// the same step without a budget, and the updates after it at the same pixel catch up with the
+// cursor; the cut is deterministic; the default budget changes nothing on a light scene.
+#include <gtest/gtest.h>
+
+#include "drag_harness.h"
+#include "geometry/builtin_curved.h"
+#include "geometry/exact_reference.h"
+#include "geometry/sanitizer.h"
+#include "geometry/tolerance.h"
+#include "src/core/drag_tuning.h"
+
+using namespace ofs;
+using namespace ofs::testing;
+
+namespace {
+
+struct BallDrag {
+  Scene scene = make_terrain_scene(24, "ball", 1200);
+  Camera cam = scene.cameras.front();
+  Viewport vp{800, 600};
+  std::size_t ball = scene.part_index("mover");
+  std::vector<glm::dvec2> pixels;  // the press, then one event per pixel step along 1.2 m of +x
+  BallDrag() {
+    const Bounds b = scene.part_bounds(ball);
+    const glm::dvec3 top(0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z));
+    const glm::dvec2 p0 = pixel_of(cam, vp, top), p1 = pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0));
+    const int n = kAddressSanitizer ? 8 : 24;
+    for (int k = 0; k <= n; ++k) pixels.push_back(glm::round(p0 + (p1 - p0) * (double(k) / n)));
+  }
+};
+
+struct Steps {
+  std::vector<DragStep> steps;
+  std::vector<DragStep> after;  // the updates at the last pixel until one is not cut
+  glm::dvec3 grab{0.0};          // the grab point at the press
+  glm::dvec3 start{0.0};
+};
+
+Steps run(BallDrag& d, std::uint64_t budget, int catch_up = 0) {
+  GlContext::shared_headless();
+  Renderer renderer(d.scene);
+  DragOptions o;
+  o.technique = parse_technique("ofs");
+  o.step_work_budget = budget;
+  DragSession s(d.scene, renderer, d.ball, d.cam, d.vp, d.pixels[0], o);
+  Steps r;
+  r.grab = s.grab_point_at_press();
+  r.start = s.part_translation();
+  for (std::size_t i = 1; i < d.pixels.size(); ++i) r.steps.push_back(s.update(d.pixels[i]));
+  for (int k = 0; k < catch_up && (r.after.empty() ? r.steps.back().cut : r.after.back().cut); ++k)
+    r.after.push_back(s.update(d.pixels.back()));
+  return r;
+}
+
+}  // namespace
+
+TEST(StepBudget, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
+  BallDrag d;
+  const double eps = default_tolerance(d.scene);
+  const std::size_t terrain = d.scene.part_index("terrain");
+  const Steps free_run = run(d, 0);
+  const Steps cut_run = run(d, 2000, 200);
+  int cuts = 0;
+  std::optional<std::size_t> first_cut;
+  for (std::size_t i = 0; i < cut_run.steps.size(); ++i) {
+    const DragStep& st = cut_run.steps[i];
+    const glm::dvec3 t = cut_run.start + st.translation;
+    ASSERT_NE(reference_classify(d.scene, d.ball, t, {terrain}, eps), Relation::Penetrating) << "step " << i;
+    if (!st.cut) continue;
+    ++cuts;
+    if (!first_cut) first_cut = i;
+    EXPECT_NE(st.moves.find(" cut"), std::string::npos) << st.moves;
+  }
+  ASSERT_GE(cuts, 3) << "a budget of 2000 work units cuts a slide over the bumps";
+  for (const DragStep& st : free_run.steps) EXPECT_FALSE(st.cut) << "no budget, no cut";
+  // Up to the first cut the runs are the same; that step did less work than without a budget.
+  for (std::size_t i = 0; i < *first_cut; ++i)
+    ASSERT_EQ(cut_run.steps[i].translation, free_run.steps[i].translation) << "step " << i;
+  EXPECT_LT(cut_run.steps[*first_cut].queries.work(), free_run.steps[*first_cut].queries.work());
+  // Every pose of the catch-up is valid too, and it ends: a step at the last pixel that is not cut.
+  ASSERT_LT(cut_run.after.size(), 200u);
+  if (cut_run.steps.back().cut) ASSERT_FALSE(cut_run.after.empty());
+  for (const DragStep& st : cut_run.after)
+    ASSERT_NE(reference_classify(d.scene, d.ball, cut_run.start + st.translation, {terrain}, eps), Relation::Penetrating);
+  if (!cut_run.after.empty()) EXPECT_FALSE(cut_run.after.back().cut);
+  // Then the ball is under the cursor, across the terrain as the drag without a budget.
+  const DragStep& last = cut_run.after.empty() ? cut_run.steps.back() : cut_run.after.back();
+  const glm::dvec2 grab_px = pixel_of(d.cam, d.vp, cut_run.grab + last.translation);
+  EXPECT_LE(glm::length(grab_px - d.pixels.back()), tuning::kSlideAllowancePx + 1.0);
+  EXPECT_GT(last.translation.x, 0.8);
+  EXPECT_GT(free_run.steps.back().translation.x, 0.8);
+}
+
+TEST(StepBudget, TheCutIsDeterministic) {
+  BallDrag d;
+  const Steps a = run(d, 2000), b = run(d, 2000);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].translation, b.steps[i].translation) << "step " << i;
+    EXPECT_EQ(a.steps[i].cut, b.steps[i].cut) << "step " << i;
+    EXPECT_EQ(a.steps[i].queries.work(), b.steps[i].queries.work()) << "step " << i;
+  }
+}
+
+TEST(StepBudget, TheDefaultBudgetChangesNothingOnALightScene) {
+  BallDrag d;
+  const Steps none = run(d, 0), dflt = run(d, tuning::kStepWorkBudget);
+  ASSERT_EQ(none.steps.size(), dflt.steps.size());
+  for (std::size_t i = 0; i < none.steps.size(); ++i) {
+    EXPECT_FALSE(dflt.steps[i].cut) << "step " << i;
+    EXPECT_EQ(none.steps[i].translation, dflt.steps[i].translation) << "step " << i;
+  }
+}
