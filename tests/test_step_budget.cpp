@@ -82,10 +82,14 @@ TEST(StepBudget, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
   EXPECT_LT(cut_run.steps[*first_cut].queries.work(), free_run.steps[*first_cut].queries.work());
   // Every pose of the catch-up is valid too, and it ends: a step at the last pixel that is not cut.
   ASSERT_LT(cut_run.after.size(), 200u);
-  if (cut_run.steps.back().cut) ASSERT_FALSE(cut_run.after.empty());
+  if (cut_run.steps.back().cut) {
+    ASSERT_FALSE(cut_run.after.empty());
+  }
   for (const DragStep& st : cut_run.after)
     ASSERT_NE(reference_classify(d.scene, d.ball, cut_run.start + st.translation, {terrain}, eps), Relation::Penetrating);
-  if (!cut_run.after.empty()) EXPECT_FALSE(cut_run.after.back().cut);
+  if (!cut_run.after.empty()) {
+    EXPECT_FALSE(cut_run.after.back().cut);
+  }
   // Then the ball is under the cursor, across the terrain as the drag without a budget.
   const DragStep& last = cut_run.after.empty() ? cut_run.steps.back() : cut_run.after.back();
   const glm::dvec2 grab_px = pixel_of(d.cam, d.vp, cut_run.grab + last.translation);
