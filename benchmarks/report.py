@@ -118,6 +118,18 @@ def finite(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
+def budget_note(e):
+    """The work budget's part in a latency row (DragStep::cut): steps it cut, and the catch-up
+    after the last one (its steps are not in the row's figures; their slowest is named)."""
+    cut = e.get("cut_steps")
+    if not finite(cut) or cut == 0:
+        return ""
+    note = f"; {num(cut)} steps cut by the work budget"
+    up = e.get("catch_up_steps")
+    if finite(up) and up > 0:
+        note += f", {num(up)} catch-up steps after the last (slowest {num(e.get('catch_up_max_ms'))} ms)"
+    return note
+
 def num(v, digits=3):
     if v is None:
         return "n/a"
@@ -614,7 +626,7 @@ plot 'accuracy.dat' u 1:2 w lp pt 7 lc rgb '#cc4444' t 'framebuffer FP rate', \\
                      both(e, "step_p99_ms", "moved_p99_ms"), both(e, "step_max_ms", "moved_max_ms"),
                      num(e.get("begin_ms")), num(e.get("back_render_ms")), num(e.get("surface_ms")),
                      num(e.get("move_ms")), num(e.get("check_ms")), num(e.get("triangles")),
-                     f"{num(e.get('penetrating_steps'))} penetrating steps"])
+                     f"{num(e.get('penetrating_steps'))} penetrating steps" + budget_note(e)])
     md.append(table(["drag / check", "steps (moved)", "median ms", "p95 ms", "p99 ms", "max ms", "begin ms",
                      "back render", "surface", "move", "check", "triangles", "notes"], rows))
     md.append("\nGoals on the step are judged on the larger of the all-steps and the moved-only figure (a step "
