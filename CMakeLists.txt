@@ -124,7 +124,7 @@ if(OFS_VIEWER_SRC)
   add_executable(ofs-viewer ${OFS_VIEWER_SRC} src/cli/cli_common.cpp)
   target_link_libraries(ofs-viewer PRIVATE ofs_core glfw PkgConfig::IMGUI PkgConfig::STB)
   # The viewer tests start ofs-viewer and compare with ofs replay: both must be current.
-  foreach(t test_viewer test_viewer_input test_viewer_aids)
+  foreach(t test_viewer test_viewer_input test_viewer_aids test_viewer_budget)
     if(TARGET ${t})
       add_dependencies(${t} ofs-viewer)
     endif()

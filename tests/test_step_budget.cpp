@@ -57,12 +57,16 @@ Steps run(BallDrag& d, std::uint64_t budget, int catch_up = 0) {
 
 }  // namespace
 
-TEST(StepBudget, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
+// Budgets of 2000 units and of one (every step's guidance cut after its first leg or before
+// its settling, the catch-up a chain of resumed pieces): the same guarantees, and it ends.
+class StepBudgetOf : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(StepBudgetOf, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
   BallDrag d;
   const double eps = default_tolerance(d.scene);
   const std::size_t terrain = d.scene.part_index("terrain");
   const Steps free_run = run(d, 0);
-  const Steps cut_run = run(d, 2000, 200);
+  const Steps cut_run = run(d, GetParam(), 200);
   int cuts = 0;
   std::optional<std::size_t> first_cut;
   for (std::size_t i = 0; i < cut_run.steps.size(); ++i) {
@@ -74,7 +78,7 @@ TEST(StepBudget, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
     if (!first_cut) first_cut = i;
     EXPECT_NE(st.moves.find(" cut"), std::string::npos) << st.moves;
   }
-  ASSERT_GE(cuts, 3) << "a budget of 2000 work units cuts a slide over the bumps";
+  ASSERT_GE(cuts, 3) << "a budget of " << GetParam() << " work units cuts the guidance over the bumps";
   for (const DragStep& st : free_run.steps) EXPECT_FALSE(st.cut) << "no budget, no cut";
   // Up to the first cut the runs are the same; that step did less work than without a budget.
   for (std::size_t i = 0; i < *first_cut; ++i)
@@ -97,6 +101,8 @@ TEST(StepBudget, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
   EXPECT_GT(last.translation.x, 0.8);
   EXPECT_GT(free_run.steps.back().translation.x, 0.8);
 }
+
+INSTANTIATE_TEST_SUITE_P(Budgets, StepBudgetOf, ::testing::Values(2000u, 1u));
 
 TEST(StepBudget, TheCutIsDeterministic) {
   BallDrag d;

@@ -74,6 +74,17 @@ void write_json_result(const std::optional<std::string>& json_file, const nlohma
   }
 }
 
+std::uint64_t parse_step_budget_option(const std::string& text) {
+  if (text == "off") return 0;
+  try {
+    std::size_t used = 0;
+    const unsigned long long n = std::stoull(text, &used);
+    if (used == text.size() && n >= 1 && text[0] != '-' && text[0] != '+') return n;
+  } catch (const std::exception&) {
+  }
+  throw Error("--step-budget: '" + text + "' is not a whole number of work units (1 or more) or off");
+}
+
 std::optional<double> parse_length_option(const std::string& flag, const std::optional<std::string>& text) {
   if (!text) return std::nullopt;
   double v = 0.0;

@@ -1,6 +1,7 @@
 // Helpers the CLI's sub-commands share: the view a command renders or drags in (the
 // --camera / --size options or the scene's default) with a depth range fitted to the scene.
 #pragma once
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -52,6 +53,9 @@ void write_json_result(const std::optional<std::string>& json_file, const nlohma
 // A length option (metres, finite, >= 0) parsed: nothing when absent; throws
 // ofs::Error("FLAG: ...") naming the text when it is not such a length.
 std::optional<double> parse_length_option(const std::string& flag, const std::optional<std::string>& text);
+// --step-budget: a whole number of exact work units, 1 or more (DragOptions::step_work_budget),
+// or "off" (0: no budget). Throws ofs::Error("--step-budget: ...") naming the text otherwise.
+std::uint64_t parse_step_budget_option(const std::string& text);
 // The --tolerance value parsed on its own (nothing when absent), to reject it before loading.
 std::optional<double> parse_tolerance_option(const std::optional<std::string>& tolerance_opt);
 

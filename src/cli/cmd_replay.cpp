@@ -20,18 +20,6 @@
 namespace ofs::cli {
 namespace {
 
-// --step-budget: a whole number of exact work units (DragOptions::step_work_budget), or off.
-std::uint64_t parse_step_budget(const std::string& text) {
-  if (text == "off") return 0;
-  try {
-    std::size_t used = 0;
-    const unsigned long long n = std::stoull(text, &used);
-    if (used == text.size() && n >= 1 && text[0] != '-' && text[0] != '+') return n;
-  } catch (const std::exception&) {
-  }
-  throw Error("--step-budget: '" + text + "' is not a whole number of work units (1 or more) or off");
-}
-
 std::vector<glm::dvec2> parse_path(const std::string& text) {
   std::vector<glm::dvec2> out;
   std::istringstream in(text);
@@ -156,7 +144,7 @@ int run_replay(const std::vector<std::string>& argv) {
     if (*c > 0.0 && (options.technique.kind != TechniqueKind::Ofs || options.collision != CollisionCheck::Exact))
       throw Error("--keep-clearance needs --technique ofs and --collision exact");
   }
-  if (auto b = args.get("--step-budget")) options.step_work_budget = parse_step_budget(*b);
+  if (auto b = args.get("--step-budget")) options.step_work_budget = parse_step_budget_option(*b);
   Viewport vp = parse_size(args.get("--size").value_or("800x600"));
   int steps = 0;
   if (auto s = args.get("--steps")) {

@@ -379,11 +379,11 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   const glm::dvec3 t_prev = translation_;
   const std::optional<std::uint32_t> prev_face = current_face_;
   const auto tch = Clock::now();
-  // The last step's slide, cut by the work budget where it left the part, at the same pixel
+  // The last step's guidance, cut by the work budget where it left the part, at the same pixel
   // (the mouse rests): this step goes on with it (no raster, no new plane move).
-  std::optional<CutSlide> resume;
-  if (cut_slide_ && cut_slide_->pixel == pixel && cut_slide_->at == t_prev) resume = std::move(cut_slide_);
-  cut_slide_.reset();
+  std::optional<Resume> resume;
+  if (resume_ && resume_->pixel == pixel && resume_->at == t_prev) resume = std::move(resume_);
+  resume_.reset();
   if (auto mated = resume ? std::nullopt : planar_mate_step(ray)) {  // a planar mate keeps the part to its plane (drag_mates.cpp)
     mated->timings.move_ms = ms_since(tch);
     tm.move_ms = mated->timings.move_ms;
@@ -450,7 +450,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   auto cut_here = [&] {
     if (!step.cut) step.moves += " cut", step.cut = true;
   };
-  // A slide the budget cut is kept (cut_slide_) for the next step at this pixel to go on with.
+  // A slide the budget cut is kept (resume_) for the next step at this pixel to go on with.
   auto slide = [&](const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind, bool* pinned = nullptr,
                    const std::vector<glm::dvec3>& supports = {}, const std::vector<glm::dvec3>& known = {},
                    bool goes_on = false) {
@@ -466,7 +466,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
         // Deepen and pull keep every contact they met; the approach only those it slides along.
         std::vector<glm::dvec3> held;
         if (kind != SlideKind::Approach) held.assign(met.begin() + std::ptrdiff_t(met_before), met.end());
-        cut_slide_ = CutSlide{kind, *r, goal, pixel, held};
+        resume_ = Resume{Resume::Slide, *r, pixel, kind, goal, held, std::nullopt, {}};
       }
     }
     return r;
@@ -486,8 +486,12 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // rising above that surface within the slide's reach (skate_only), could only skate: no
   // deepening is tried.
   auto settle = [&](glm::dvec3& t, const std::optional<Impact>& snap = std::nullopt) {
-    if (!step.cut && over_budget()) cut_here();
     if (step.cut) return;
+    if (over_budget()) {  // left for the next step at this pixel
+      cut_here();
+      resume_ = Resume{Resume::Settle, t, pixel, SlideKind::Deepen, glm::dvec3(0.0), {}, snap, {}};
+      return;
+    }
     const bool rests = snap && surface_plane && glm::length(glm::cross(snap->normal, surface_plane->normal)) <= kOrthogonal;
     std::optional<glm::dvec3> slid;
     if (!(rests && skate_only(t, ray, *surface_plane, snap->normal)))
@@ -496,11 +500,17 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     else if (auto dropped = drop_into(t, ray)) t = *dropped, step.moves += " fit snap";
   };
   if (resume) {
-    // The cut slide goes on; an approach or a pull that ends here settles as it would have.
-    // Where it gets nowhere it had ended: the step keeps the pose.
-    if (auto r = slide(t_prev, resume->goal, resume->kind, nullptr, {}, resume->held, true)) {
-      t2 = *r;
-      if (resume->kind != SlideKind::Deepen) settle(t2);
+    switch (resume->what) {
+      case Resume::Slide:
+        // The cut slide goes on; an approach or a pull that ends here settles as it would have.
+        // Where it gets nowhere it had ended: the step keeps the pose.
+        if (auto r = slide(t_prev, resume->goal, resume->kind, nullptr, {}, resume->held, true)) {
+          t2 = *r;
+          if (resume->kind != SlideKind::Deepen) settle(t2);
+        }
+        break;
+      case Resume::Settle: settle(t2, resume->snap); break;
+      case Resume::Channel: maybe_enter_channel(resume->lines, t2, ray); break;
     }
   } else if (!penetrating && step.mode == StepMode::Surface) {
     const std::optional<Impact> snapped = snap_along(t2, ray);
@@ -582,13 +592,17 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   }
   if (!pinned_now) pin_memo_.reset();
   pinned_last_ = pinned_now;
-  if (!lines.empty() && !step.cut && over_budget()) cut_here();
   if (!lines.empty() && !step.cut) {
     // The channel's line: the one the contact normals agree on, else the last slide's motion.
     std::vector<glm::dvec3> candidates;
     if (auto u = channel_axis(met)) candidates.push_back(*u);
     candidates.push_back(lines.back());
-    maybe_enter_channel(candidates, t2, ray);
+    if (over_budget()) {  // left for the next step at this pixel
+      cut_here();
+      resume_ = Resume{Resume::Channel, t2, pixel, SlideKind::Approach, glm::dvec3(0.0), {}, std::nullopt, candidates};
+    } else {
+      maybe_enter_channel(candidates, t2, ray);
+    }
   }
   tm.move_ms = guide_ms + ms_since(tmv);
   step.translation = t2;

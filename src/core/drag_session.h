@@ -267,7 +267,7 @@ class DragSession {
                                          bool* cut = nullptr) const;
   // The slide cap of the drag's slides (allowance, budget) at `pixel` (world size of a pixel).
   SlideCap slide_cap(const Ray& ray, SlideKind kind, double pixel, const std::vector<glm::dvec3>& known_contacts) const;
-  // The rest of a slide the work budget cut (CutSlide), from `from` (where it stopped): taken
+  // The rest of a slide the work budget cut (Resume::Slide), from `from` (where it stopped): taken
   // when it moves the part a quarter pixel or more (a deepening not into free space: the cut
   // part of it was accepted already); cut again by the budget as guided_slide is.
   std::optional<glm::dvec3> continue_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
@@ -338,16 +338,21 @@ class DragSession {
   std::optional<PinMemo> pin_memo_;
   bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
   bool guided_last_ = false;  // the last blocked step was guided by the fit or the approach (PopAhead's start)
-  // A slide the work budget cut (DragStep::cut): where it left the part (`at`), toward what,
-  // at which pixel, with the contacts it holds there (deepen, pull). The next step at the same
-  // pixel from `at` goes on with it (continue_slide).
-  struct CutSlide {
-    SlideKind kind;
-    glm::dvec3 at, goal;
-    glm::dvec2 pixel;
+  // Where the work budget cut a step's guidance (DragStep::cut), what the next step at the same
+  // pixel from the pose it left (`at`) goes on with: the slide it stopped (toward `goal`, with
+  // the contacts it holds there: deepen, pull), the settling (a deepening, else the fit snap)
+  // it did not start after a snap or a slide, or the channel recognition from `lines`.
+  struct Resume {
+    enum What { Slide, Settle, Channel } what = Slide;
+    glm::dvec3 at{0.0};
+    glm::dvec2 pixel{0.0};
+    SlideKind kind = SlideKind::Approach;  // Slide
+    glm::dvec3 goal{0.0};
     std::vector<glm::dvec3> held;
+    std::optional<Impact> snap;        // Settle: the snap that brought the part to `at`, if one did
+    std::vector<glm::dvec3> lines;     // Channel: maybe_enter_channel's candidates
   };
-  std::optional<CutSlide> cut_slide_;
+  std::optional<Resume> resume_;
   // The step's work budget: this thread's exact work count (ExactStats::work) at which its
   // guidance stops (0: none), and whether it has been reached.
   std::uint64_t step_work_until_ = 0;

@@ -94,6 +94,7 @@ DragOptions press_options(App& app) {
   o.clearance = true;  // the status line's readout and the line between the closest points
   o.hidden = app.hidden;  // neither surfaces nor picked; still collide
   o.section = section_plane(app);
+  if (app.options.step_budget) o.step_work_budget = *app.options.step_budget;  // --step-budget
   return o;
 }
 
@@ -379,15 +380,22 @@ void move(App& app, glm::dvec2 wp) {
   }
 }
 
+namespace {
+
+bool cut_last(const Drag& d) { return d.handle == Handle::None && d.session && d.last && d.last->cut; }
+
+}  // namespace
+
 bool go_on(App& app) {
-  if (!app.drag || app.drag->handle != Handle::None || !app.drag->session || !app.drag->last || !app.drag->last->cut)
-    return false;
+  if (!app.drag || !cut_last(*app.drag)) return false;
+  Drag& d = *app.drag;
   try {
-    step_at(app, *app.drag, app.drag->path.back());
+    step_at(app, d, d.path.back());
+    d.path.push_back(d.path.back());  // a step at the same pixel: the moved line's path replays it
     app.dirty_views = true;
   } catch (const Error& e) {
     fail(app, e.what());
-    app.drag->last.reset();
+    d.last.reset();
   }
   return true;
 }
@@ -453,6 +461,16 @@ void lift(App& app, bool on) {
 
 void release(App& app) {
   if (!app.drag) return;
+  // A part still short of where its cut guidance goes catches up first (at most 200 steps), as
+  // `ofs replay` does after its path: the release commits where the drag comes to rest.
+  for (int k = 0; k < 200 && cut_last(*app.drag); ++k) {
+    try {
+      step_at(app, *app.drag, app.drag->path.back());
+    } catch (const Error& e) {
+      fail(app, e.what());
+      break;
+    }
+  }
   Drag d = std::move(*app.drag);
   app.drag.reset();
   app.dirty_views = true;
@@ -492,6 +510,10 @@ void release(App& app) {
                (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode
                + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)")
                + (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : "")
+               + (app.options.step_budget ? " step-budget " + (d.options.step_work_budget
+                                                                  ? std::to_string(d.options.step_work_budget)
+                                                                  : std::string("off"))
+                                          : "")
                + (ends_in ? std::string(" mate ") + to_string(ends_in->kind) + " with '" + ends_in->other + "'" : "")
                + (d.session && d.session->mate_released() ? " (its mate released)" : "")
                + replay_view_text(app, d.options));

@@ -10,11 +10,13 @@ const char* viewer_usage() {
   return "usage: ofs-viewer [SCENE] [--size WxH] [--camera \"eye=X,Y,Z target=X,Y,Z up=X,Y,Z fov=DEG\"]\n"
          "                  [--technique ofs|visible|mouse-ray|view-plane|axis:XZ] [--collision exact|framebuffer]\n"
          "                  [--screenshot FILE] [--four-view] [--deflection LENGTH] [--tolerance LENGTH]\n"
-         "                  [--keep-clearance LENGTH] [--mates on|off] [--timings FILE]\n"
+         "                  [--keep-clearance LENGTH] [--mates on|off] [--step-budget N|off] [--timings FILE]\n"
          "  SCENE: builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply, .step, .stp, .iges, .igs or .brep\n"
          "         (default builtin:chair-assembly); --deflection: CAD tessellation in metres;\n"
          "         --tolerance: contact tolerance in metres (default: from the data);\n"
          "         --keep-clearance: OFS drags (exact collision) keep this distance from every part;\n"
+         "         --step-budget: exact work units after which a drag step's guidance stops and goes on\n"
+         "         at the next frame (default 150000; off: never);\n"
          "         --timings: record the viewer's own frame, grab and drag-frame times and write them\n"
          "         as JSON to FILE at exit (views re-rendered every frame outside drags; format:\n"
          "         benchmarks/report.py)\n"
@@ -72,6 +74,8 @@ ViewerOptions parse_viewer_options(int argc, const char* const* argv) {
       const std::string v = value();
       if (v != "on" && v != "off") throw Error("--mates: '" + v + "' is not on or off");
       o.mates = v == "on";
+    } else if (a == "--step-budget") {
+      o.step_budget = cli::parse_step_budget_option(value());
     } else if (a == "--deflection") {
       o.load = cli::load_options_for(value());
     } else if (a == "--four-view") {
