@@ -65,4 +65,21 @@ std::vector<std::uint32_t> triangle_spatial_order(const std::vector<glm::dvec3>&
   return spatial_order(centres);
 }
 
+std::vector<std::uint32_t> vertices_by_first_use(const std::vector<glm::uvec3>& triangles,
+                                                 const std::vector<std::uint32_t>& order, std::uint32_t vertex_count) {
+  constexpr std::uint32_t kNone = ~std::uint32_t(0);
+  std::vector<std::uint32_t> renumber(vertex_count, kNone);
+  std::uint32_t next = 0;
+  for (const std::uint32_t t : order) {
+    if (t >= triangles.size()) continue;
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = triangles[t][c];
+      if (v < vertex_count && renumber[v] == kNone) renumber[v] = next++;
+    }
+  }
+  for (std::uint32_t& r : renumber)
+    if (r == kNone) r = next++;
+  return renumber;
+}
+
 }  // namespace ofs

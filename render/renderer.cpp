@@ -163,6 +163,17 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     // software rasterizer is mostly per vertex. Triangle order, hence gl_PrimitiveID, is kept.
     g.uploaded = weld_positions(world);
     const std::uint32_t distinct = world.empty() ? 0 : *std::max_element(g.uploaded.begin(), g.uploaded.end()) + 1;
+    // Numbered in the order the spatial draw (below) first uses them (geometry/mesh_order.h).
+    const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
+    {
+      std::vector<glm::uvec3> welded(p.mesh.triangles.size());
+      for (std::size_t t = 0; t < welded.size(); ++t) {
+        const glm::uvec3& o = p.mesh.triangles[t];
+        welded[t] = {g.uploaded[o.x], g.uploaded[o.y], g.uploaded[o.z]};
+      }
+      const std::vector<std::uint32_t> renumber = vertices_by_first_use(welded, order, distinct);
+      for (std::uint32_t& u : g.uploaded) u = renumber[u];
+    }
     verts.assign(std::size_t(distinct) * 3, 0.0f);
     for (std::size_t k = 0; k < world.size(); ++k) {
       const glm::dvec3 d = world[k] - g.centre;
@@ -182,7 +193,6 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     g.vao = indexed_vertex_array(g.vbo, g.ibo, tris.data(), tris.size() * sizeof(glm::uvec3));
     // The same triangles in spatial order, for the passes that read no face id.
     std::vector<glm::uvec3> spatial(tris.size());
-    const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
     for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
     g.spatial_vao = indexed_vertex_array(g.vbo, g.spatial_ibo, spatial.data(), spatial.size() * sizeof(glm::uvec3));
     std::vector<glm::vec3> uploaded_positions(distinct);

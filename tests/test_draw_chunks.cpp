@@ -151,3 +151,37 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
 }
 
 }  // namespace
+
+// The upload's vertex numbering (geometry/mesh_order.h vertices_by_first_use): a permutation in
+// which, walking the triangles in draw order, each vertex met for the first time gets the next
+// number; unused vertices follow in their order; indices out of range are ignored.
+TEST(VerticesByFirstUse, NumbersVerticesInTheOrderTheDrawFirstUsesThem) {
+  std::vector<glm::dvec2> profile;
+  for (int k = 0; k <= 20; ++k) {
+    const double a = -M_PI / 2 + M_PI * k / 20;
+    profile.push_back({k == 0 || k == 20 ? 0.0 : std::cos(a), std::sin(a)});
+  }
+  Mesh m = make_lathe(profile, unit_circle(24));
+  const std::uint32_t n = std::uint32_t(m.vertices.size()) + 2;  // two vertices no triangle uses
+  m.triangles.push_back({0, 1, n + 5});                          // and a corner out of range
+  const std::vector<std::uint32_t> order = triangle_spatial_order(m.vertices, m.triangles);
+  const std::vector<std::uint32_t> r = vertices_by_first_use(m.triangles, order, n);
+  ASSERT_EQ(r.size(), n);
+  std::vector<char> hit(n, 0);
+  for (std::uint32_t v : r) {
+    ASSERT_LT(v, n);
+    EXPECT_FALSE(hit[v]) << "a permutation";
+    hit[v] = 1;
+  }
+  std::uint32_t next = 0;
+  std::vector<char> seen(n, 0);
+  for (std::uint32_t t : order)
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = m.triangles[t][c];
+      if (v >= n || seen[v]) continue;
+      seen[v] = 1;
+      EXPECT_EQ(r[v], next++) << "vertex " << v;
+    }
+  EXPECT_EQ(r[n - 2], next);
+  EXPECT_EQ(r[n - 1], next + 1);
+}
