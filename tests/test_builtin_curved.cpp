@@ -12,6 +12,7 @@
 #include "geometry/exact_reference.h"
 #include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
+#include "src/core/drag_tuning.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -92,4 +93,30 @@ TEST(TerrainDrag, ABallSlidOverTheBumpsStaysOnThemNeverPenetrating) {
   // It rides the bumps: in contact on most steps, and it got across.
   EXPECT_GE(on_surface, int(run.steps.size()) * 3 / 4);
   EXPECT_GT(run.final_translation.x - s.parts[ball].translation.x, 0.8);
+}
+
+// Quick mouse jumps (~57 px an event) over the bumps: where the plane move is blocked and no
+// fit guides the ball, it pops onto the bump under the cursor; it is not deepened along the new
+// ray from where it was, which left it 50 and then 100 px behind the cursor.
+TEST(TerrainDrag, AQuickJumpingCursorKeepsTheBallUnderIt) {
+  Scene s = make_terrain_scene(24, "ball", 1200);
+  const double eps = default_tolerance(s);
+  const std::size_t ball = s.part_index("mover"), terrain = s.part_index("terrain");
+  const Camera cam = s.cameras.front();
+  const Viewport vp{800, 600};
+  const Bounds b = s.part_bounds(ball);
+  const glm::dvec3 top(0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z));
+  const glm::dvec2 p0 = pixel_of(cam, vp, top), p1 = pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0));
+  std::vector<glm::dvec2> path;
+  for (int k = 0; k <= 8; ++k) path.push_back(glm::round(p0 + (p1 - p0) * (k / 8.0)));
+  ASSERT_GT(glm::length(path[2] - path[1]), 50.0);
+  const DragRun run = drag(s, "mover", cam, vp, path);
+  ASSERT_EQ(run.steps.size(), 8u);
+  for (std::size_t i = 0; i < run.steps.size(); ++i) {
+    const glm::dvec3 t = s.parts[ball].translation + run.steps[i].translation;
+    ASSERT_NE(reference_classify(s, ball, t, {terrain}, eps), Relation::Penetrating) << "step " << i;
+    const glm::dvec2 grab = pixel_of(cam, vp, run.grab + run.steps[i].translation);
+    EXPECT_LE(glm::length(grab - path[i + 1]), tuning::kSlideAllowancePx + 1.0)
+        << "step " << i << " [" << run.steps[i].moves << "]";
+  }
 }

@@ -8,7 +8,6 @@
 #include "drag_harness.h"
 #include "geometry/builtin_curved.h"
 #include "geometry/exact_reference.h"
-#include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"
 
@@ -27,7 +26,10 @@ struct BallDrag {
     const Bounds b = scene.part_bounds(ball);
     const glm::dvec3 top(0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z));
     const glm::dvec2 p0 = pixel_of(cam, vp, top), p1 = pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0));
-    const int n = kAddressSanitizer ? 8 : 24;
+    // 24 events of ~13 px, under ASan too: after jumps of ~57 px an approach may end as far from
+    // the cursor as the jump (its lateral cap is the larger of the allowance and the offset it
+    // starts from), with or without a budget, which the catch-up check below does not allow.
+    const int n = 24;
     for (int k = 0; k <= n; ++k) pixels.push_back(glm::round(p0 + (p1 - p0) * (double(k) / n)));
   }
 };

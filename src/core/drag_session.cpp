@@ -559,8 +559,11 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     } else if (auto pulled = (start_pop(), slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull))) {
       t2 = *pulled;  // toward the cursor, guided by a fit (a steep view of a chamfer)
       settle(t2);
-    } else if (auto deeper = deepen(t_prev, &pinned_deeper)) {
-      t2 = *deeper;  // the plane's move is blocked, but the part can go on along the ray (a shaft in its hole)
+    } else if (auto deeper = held ? deepen(t_prev, &pinned_deeper) : std::nullopt) {
+      // The plane's move is blocked, but the part can go on along the ray (a shaft in its hole).
+      // Not when the cursor has jumped away from it (a quick move over a bumpy surface): deepened
+      // along the new ray from where it was, it would stay that far from the cursor; it pops.
+      t2 = *deeper;
     } else if ((pinned || pinned_deeper) && held) {
       t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
       step.moves += " pinned";
