@@ -145,6 +145,17 @@ struct ViewRenderer::Impl {
                   const glm::mat4& proj, const glm::vec4& clip);
   void draw_outline(const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style,
                     const glm::mat4& proj, const glm::vec4& clip);
+  // The GL state of a shaded pass into `fbo` (depth test, clip plane, reversed-Z), its clear,
+  // and the state draw leaves behind.
+  void begin_pass(GLuint fbo, const Viewport& vp, bool section) const;
+  void clear_pass() const;
+  void end_state() const;
+  static std::vector<char> moving_flags(const ViewStyle& style, std::size_t parts);
+  // Whether slot's static image is the one for `key` at this size and sample count.
+  bool static_current(int slot, std::uint64_t key, const Viewport& vp, int samples) const;
+  // Draws the parts that stay into cache c (made to vp and `samples` if needed) as image `key`.
+  void draw_static(Cache& c, std::uint64_t key, int samples, const Scene& scene, const Camera& camera,
+                   const Viewport& vp, const ViewStyle& style, const std::vector<char>& moving);
 };
 
 namespace {
@@ -261,6 +272,60 @@ void ViewRenderer::Impl::ensure_cache(Cache& c, int w, int h, int n) {
   release_cache(c);
   c.w = w, c.h = h, c.samples = n;
   renderbuffer_target(n, w, h, c.fbo, c.color, c.depth, "static image");
+}
+
+void ViewRenderer::Impl::begin_pass(GLuint fbo, const Viewport& vp, bool section) const {
+  const bool reversed = renderer.reversed_z();
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, vp.width, vp.height);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
+  if (reversed) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  if (section) glEnable(GL_CLIP_DISTANCE0);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glFrontFace(GL_CCW);
+  glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
+}
+
+void ViewRenderer::Impl::clear_pass() const {
+  const float far_z = renderer.reversed_z() ? 0.0f : 1.0f;
+  glClearBufferfv(GL_COLOR, 0, kBackground);
+  glClearBufferfv(GL_DEPTH, 0, &far_z);
+}
+
+void ViewRenderer::Impl::end_state() const {
+  if (renderer.reversed_z()) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  glDisable(GL_CLIP_DISTANCE0);
+  glDisable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+std::vector<char> ViewRenderer::Impl::moving_flags(const ViewStyle& style, std::size_t parts) {
+  std::vector<char> moving(parts, 0);
+  for (std::size_t i : style.moving)
+    if (i < moving.size()) moving[i] = 1;
+  return moving;
+}
+
+bool ViewRenderer::Impl::static_current(int slot, std::uint64_t key, const Viewport& vp, int n) const {
+  const auto it = caches.find(slot);
+  return key != 0 && it != caches.end() && it->second.fbo && it->second.key == key && it->second.w == vp.width &&
+         it->second.h == vp.height && it->second.samples == n;
+}
+
+void ViewRenderer::Impl::draw_static(Cache& c, std::uint64_t key, int n, const Scene& scene, const Camera& camera,
+                                     const Viewport& vp, const ViewStyle& style, const std::vector<char>& moving) {
+  ensure_cache(c, vp.width, vp.height, n);
+  begin_pass(c.fbo, vp, style.section.has_value());
+  clear_pass();
+  draw_parts(scene, camera, style, false, renderer.projection(camera, vp), eye_clip_plane(style.section, camera),
+             Subset::Static, moving);
+  c.key = key;
+  ++static_images;
 }
 
 ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const ViewRendererOptions& options)
@@ -505,43 +570,22 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   const glm::vec4 clip = eye_clip_plane(style.section, camera);
   const bool ms = m.samples > 0 && !style.xray;
   const GLuint target_fbo = ms ? t.ms_fbo : t.fbo;
-  std::vector<char> moving(m.parts.size(), 0);
-  for (std::size_t i : style.moving)
-    if (i < moving.size()) moving[i] = 1;
+  const std::vector<char> moving = Impl::moving_flags(style, m.parts.size());
   // The parts that stay, then the moving ones; the edges over all of them, then the highlighted
   // face: the same order with or without the cached image of the parts that stay (touching
   // parts, the common case, must not depend on it).
-  const bool cached = !style.moving.empty() && !style.xray && style.static_key != 0;
+  bool cached = !style.moving.empty() && !style.xray && style.static_key != 0;
   using Subset = Impl::Subset;
-  auto begin_pass = [&](GLuint fbo) {
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glViewport(0, 0, vp.width, vp.height);
-    glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_BLEND);
-    if (reversed) glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
-    if (style.section) glEnable(GL_CLIP_DISTANCE0);
-    glEnable(GL_DEPTH_TEST);
-    glDepthMask(GL_TRUE);
-    glFrontFace(GL_CCW);
-    glDepthFunc(reversed ? GL_GEQUAL : GL_LEQUAL);
-  };
-  auto clear = [&] {
-    const float far_z = reversed ? 0.0f : 1.0f;
-    glClearBufferfv(GL_COLOR, 0, kBackground);
-    glClearBufferfv(GL_DEPTH, 0, &far_z);
-  };
+  auto begin_pass = [&](GLuint fbo) { m.begin_pass(fbo, vp, style.section.has_value()); };
+  const std::uint64_t key = style.static_key ^ static_state_hash(camera, vp, style);
+  const int cache_samples = ms ? m.samples : 0;
+  // Deferred: one pass now, prepare_static draws the image later.
+  if (cached && style.defer_static && !m.static_current(slot, key, vp, cache_samples)) cached = false;
   if (cached) {
     // The parts that stay, drawn once per key into the cache, copied in each frame.
     Impl::Cache& c = m.caches[slot];
-    m.ensure_cache(c, vp.width, vp.height, ms ? m.samples : 0);
-    const std::uint64_t key = style.static_key ^ static_state_hash(camera, vp, style);
-    if (c.key != key || key == 0) {
-      begin_pass(c.fbo);
-      clear();
-      m.draw_parts(scene, camera, style, false, proj, clip, Subset::Static, moving);
-      c.key = key;
-      ++m.static_images;
-    }
+    if (!m.static_current(slot, key, vp, cache_samples))
+      m.draw_static(c, key, cache_samples, scene, camera, vp, style, moving);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, c.fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
     glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
@@ -550,7 +594,7 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     m.draw_parts(scene, camera, style, false, proj, clip, Subset::Moving, moving);
   } else {
     begin_pass(target_fbo);
-    clear();
+    m.clear_pass();
     m.draw_parts(scene, camera, style, false, proj, clip, Subset::All, moving);
   }
   if (style.xray) {
@@ -590,15 +634,26 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.fbo);
     glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  if (reversed) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
-  glDisable(GL_CLIP_DISTANCE0);
-  glDisable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glBindVertexArray(0);
-  glUseProgram(0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  m.end_state();
   if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while drawing a view");
   return t.color;
+}
+
+bool ViewRenderer::prepare_static(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
+                                  const ViewStyle& style) {
+  Impl& m = *impl_;
+  if (style.moving.empty() || style.xray || style.static_key == 0) return false;
+  if (scene.parts.size() != m.parts.size())
+    throw Error("view renderer: the scene has " + std::to_string(scene.parts.size()) + " parts but it was built for " +
+                std::to_string(m.parts.size()));
+  if (vp.width < 1 || vp.height < 1) throw Error("view renderer: empty viewport");
+  const std::uint64_t key = style.static_key ^ static_state_hash(camera, vp, style);
+  const int samples = m.samples;  // (not with X-ray, as draw's cache)
+  if (m.static_current(slot, key, vp, samples)) return false;
+  m.draw_static(m.caches[slot], key, samples, scene, camera, vp, style, Impl::moving_flags(style, m.parts.size()));
+  m.end_state();
+  if (glGetError() != GL_NO_ERROR) throw Error("view renderer: OpenGL error while drawing a static image");
+  return true;
 }
 
 void ViewRenderer::prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
@@ -611,6 +666,7 @@ void ViewRenderer::prepare_drag_frames(int slot, const Scene& scene, const Camer
   style.outline = {moving};
   style.xray.reset();
   style.static_key = ~std::uint64_t(0);
+  style.defer_static = false;  // (the frame primes the cache's memory too)
   style.colors.highlight_part = static_cast<std::uint32_t>(moving);
   style.colors.highlight_face = pm.first_face;
   const std::size_t counted = impl_->static_images;

@@ -31,6 +31,10 @@ struct ViewStyle {
   // everything, touching parts included. Not with X-ray.
   std::vector<std::size_t> moving;
   std::uint64_t static_key = 0;
+  // With a static_key whose image is not drawn yet: draw this frame in one pass (every part,
+  // the same image) and leave that image to prepare_static, at a moment nothing else is drawn
+  // (the viewer: a press's first frame, then its first idle frame).
+  bool defer_static = false;
 };
 
 struct ViewRendererOptions {
@@ -62,6 +66,10 @@ class ViewRenderer {
   // at this viewport or the part has no triangles. Throws as draw (and for a part out of range).
   void prepare_drag_frames(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, ViewStyle style,
                            std::size_t moving);
+  // Draws `slot`'s cached image of the parts that stay (ViewStyle::static_key) for this camera,
+  // viewport and style if it is not current; whether it drew. Leaves framebuffer 0 bound.
+  // Throws as draw.
+  bool prepare_static(int slot, const Scene& scene, const Camera& camera, const Viewport& vp, const ViewStyle& style);
   // Copies the last image drawn into `slot` into framebuffer 0 (a window) with its top-left
   // corner at window pixel (x0, y0), rows counted from the top of a window `window_height`
   // pixels tall: a blit, no shading (a textured quad costs a software rasterizer some 4 ms at

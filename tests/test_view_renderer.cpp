@@ -445,3 +445,40 @@ TEST(ViewRenderer, TheStaticImageIsDrawnOncePerPressAndPreparingCountsNone) {
   EXPECT_EQ(g.draw(drag).pixels, drag_before.pixels);
   EXPECT_EQ(g.view->static_images_drawn(), 1u);
 }
+
+// ViewStyle::defer_static (the viewer's drags): a press's first frame is drawn in one pass and
+// draws no static image; prepare_static (an idle frame) draws it once (again: nothing), and the
+// drag frames after it reuse it; every image is the one drawn without the cache.
+TEST(ViewRenderer, ADeferredStaticImageIsDrawnByPrepareStaticAndTheImagesAreTheSame) {
+  Fixture f;
+  const Camera c = front_camera();
+  ViewStyle all;
+  all.edges = true;
+  all.outline = {1};
+  all.colors.highlight_part = 1;
+  ViewStyle drag = all;
+  drag.moving = {1};
+  drag.static_key = 9;
+  drag.defer_static = true;
+  f.scene.parts[1].translation = {0.1, 0.0, 0.0};
+  const ImageRGBA reference = f.draw(all);
+  EXPECT_EQ(f.draw(drag).pixels, reference.pixels);
+  EXPECT_EQ(f.view->static_images_drawn(), 0u) << "the press's frame: one pass, no static image";
+  EXPECT_TRUE(f.view->prepare_static(0, f.scene, c, kVp, drag));
+  EXPECT_EQ(f.view->static_images_drawn(), 1u);
+  EXPECT_FALSE(f.view->prepare_static(0, f.scene, c, kVp, drag)) << "already current";
+  for (double x : {0.2, 0.35}) {
+    f.scene.parts[1].translation = {x, 0.0, 0.0};
+    const ImageRGBA a = f.draw(all), b = f.draw(drag);
+    EXPECT_EQ(a.pixels, b.pixels) << "pose " << x;
+  }
+  EXPECT_EQ(f.view->static_images_drawn(), 1u) << "the drag frames reuse it";
+  Camera other = c;
+  other.zfar *= 1.25;  // a new camera: deferred again, and prepared again
+  f.draw(drag, other);
+  EXPECT_EQ(f.view->static_images_drawn(), 1u);
+  EXPECT_TRUE(f.view->prepare_static(0, f.scene, other, kVp, drag));
+  EXPECT_EQ(f.view->static_images_drawn(), 2u);
+  ViewStyle none = all;  // nothing moving: nothing to prepare
+  EXPECT_FALSE(f.view->prepare_static(0, f.scene, c, kVp, none));
+}

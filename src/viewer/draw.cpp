@@ -69,6 +69,19 @@ void draw_views(App& app) {
     app.dirty_views = false;
     if (app.timings.on) glFinish();  // the views' render finished: scene_ms is its whole cost
     app.last_render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  } else if (app.drag && !app.pending_move) {
+    // A drag's idle frame (nothing moved): the image of the parts that stay, which the press's
+    // frame left for now (ViewStyle::defer_static), so that the drag frames reuse it.
+    const ViewStyle style = view_style(app);
+    const std::size_t static_images = app.view_renderer->static_images_drawn();
+    for (int i : views) {
+      const View& v = app.layout.views[i];
+      if (v.rect.empty()) continue;
+      Camera cam = view_camera(v, app.scene);
+      if (i >= 0 && i < int(app.drag->view_depth.size())) cam = hold_depth_range(app.drag->view_depth[i], cam);
+      app.view_renderer->prepare_static(i, app.scene, cam, v.viewport(), style);
+    }
+    app.timings.static_images += app.view_renderer->static_images_drawn() - static_images;
   }
   for (int i : views) {
     const View& v = app.layout.views[i];

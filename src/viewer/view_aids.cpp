@@ -230,6 +230,7 @@ ViewStyle view_style(const App& app) {
     s.moving = app.drag->riders;
     s.moving.push_back(app.drag->part);
     s.static_key = app.drag->serial;
+    s.defer_static = true;  // the press's frame in one pass; the image at the next idle frame (draw_views)
   } else if (app.selected) {
     co.highlight_part = *app.selected;
   }
