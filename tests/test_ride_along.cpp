@@ -235,3 +235,39 @@ TEST(RideAlong, ThePartsOwnStructureGivenGivesTheSameRiders) {
   }
   EXPECT_GE(with_riders, 4);  // the tray, the chair's base and post, the plate, the car's body
 }
+
+// DragOptions::mover (the viewer keeps the last presses' moving structures): a session given the
+// group's structure from an earlier one drags exactly as one that builds it; a structure of
+// another part is refused at begin with one line.
+TEST(RideAlong, AKeptMovingStructureDragsAsABuiltOne) {
+  GlContext::shared_headless();
+  const Scene s = make_builtin_scene("tray-cups");
+  const Camera cam = tray_camera();
+  Renderer renderer(s);
+  const glm::dvec3 press{-0.72, 0.77, 0.12};
+  const glm::dvec2 p0 = pixel_of(cam, kVp, press);
+  DragOptions o;
+  o.technique = parse_technique("ofs");
+  o.group = true;
+  DragSession built(s, renderer, s.part_index("tray"), cam, kVp, p0, o);
+  ASSERT_EQ(built.riders().size(), 3u);
+  DragOptions again = o;
+  again.riders = built.riders();
+  again.mover = built.exact_mover();
+  DragSession reused(s, renderer, s.part_index("tray"), cam, kVp, p0, again);
+  EXPECT_EQ(reused.exact_mover(), built.exact_mover());
+  for (int k = 1; k <= 30; ++k) {
+    const glm::dvec2 p = glm::round(p0 + (pixel_of(cam, kVp, press + glm::dvec3(0.9, 0, 0)) - p0) * (k / 30.0));
+    const DragStep a = built.update(p), b = reused.update(p);
+    ASSERT_EQ(a.translation, b.translation) << "step " << k;
+    ASSERT_EQ(a.relation, b.relation) << "step " << k;
+  }
+  DragOptions wrong = o;
+  wrong.mover = std::make_shared<ExactMover>(s.parts[s.part_index("cup-1")]);
+  try {
+    DragSession bad(s, renderer, s.part_index("tray"), cam, kVp, p0, wrong);
+    FAIL() << "a structure of another part was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the given mover structure has"), std::string::npos) << e.what();
+  }
+}

@@ -89,7 +89,10 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
   // structure is built there.
   std::promise<const ExactStatic*> static_built;
   std::future<const ExactStatic*> static_ready = static_built.get_future();
-  auto exact_build = std::async(std::launch::async, [this, &scene, &static_built] {
+  if (options.mover && options.mover->triangle_count() != mover_part_.triangle_count())
+    throw Error("drag options: the given mover structure has " + std::to_string(options.mover->triangle_count()) +
+                " triangles, the moving part " + std::to_string(mover_part_.triangle_count()));
+  auto exact_build = std::async(std::launch::async, [this, &scene, &static_built, &options] {
     try {
       exact_static_ = std::make_unique<ExactStatic>(scene, static_parts_);
     } catch (...) {
@@ -97,7 +100,7 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
       throw;
     }
     static_built.set_value(exact_static_.get());
-    return std::make_unique<ExactMover>(mover_part_);
+    return options.mover ? options.mover : std::shared_ptr<const ExactMover>(std::make_shared<ExactMover>(mover_part_));
   });
   std::vector<bool> seen = include;  // the static parts the user can see: the surfaces
   for (std::size_t i = 0; i < seen.size() && i < options.hidden.size(); ++i) seen[i] = seen[i] && !options.hidden[i];

@@ -77,6 +77,11 @@ struct DragOptions {
   // always runs one leg, and a blocked move's rules that fail are not cut: each step still
   // ends in one of them (no step freezes). 0: no budget.
   std::uint64_t step_work_budget = tuning::kStepWorkBudget;
+  // The moving part's (or group's) exact structure, made before from the same part and riders
+  // at the same relative poses and transforms (the viewer keeps those of its last presses,
+  // DragSession::exact_mover): used instead of building it (a 91k-triangle group: 15-30 ms of
+  // the press). It is only read. Throws ofs::Error at begin if its triangle count differs.
+  std::shared_ptr<const ExactMover> mover;
 };
 
 // A pair (the dragged part, another part) that already interfered at the press deeper than the
@@ -138,6 +143,9 @@ class DragSession {
   const std::vector<std::size_t>& riders() const { return riders_; }
   glm::dvec3 rider_translation(std::size_t rider) const;
   double begin_ms() const { return begin_ms_; }
+  // The moving part's (or group's) exact structure, to keep for a later press of the same part
+  // and riders (DragOptions::mover).
+  const std::shared_ptr<const ExactMover>& exact_mover() const { return exact_mover_; }
   double tolerance() const { return tolerance_; }
   const std::vector<StoredPair>& stored_pairs() const { return stored_; }
   // Writes the session's pose into the scene (the release), the riders' too, and the part's
@@ -305,7 +313,7 @@ class DragSession {
   DragOptions options_;
   ItemDepth static_front_;
   std::unique_ptr<ExactStatic> exact_static_;
-  std::unique_ptr<ExactMover> exact_mover_;
+  std::shared_ptr<const ExactMover> exact_mover_;
   std::unique_ptr<FitSnap> fit_;  // flush-face corrections into fits
   // The technique's interpenetration check (exact or framebuffer); DragStep::relation is
   // always the exact classification, so that a framebuffer run reports what really happened.

@@ -106,6 +106,7 @@ void poll_loader(App& app) {
     app.view_renderer = std::move(view_renderer);
     app.drag_warm = false;
     app.part_alone.clear();  // another scene's parts
+    app.kept_movers.clear();
   } catch (const Error& e) {
     fail(app, r->path + ": cannot draw it (" + e.what() + ")");
     return;

@@ -163,6 +163,18 @@ struct App {
   };
   static constexpr std::size_t kKeptPartTriangles = 2000000;
   std::vector<PartAlone> part_alone;
+  // The moving structures of the last presses (the part and its riders as one,
+  // DragSession::exact_mover, most recent last), with what each was made from (the part's and
+  // the riders' transforms and the riders' offsets from the part, src/viewer/drag.cpp
+  // mover_key): a press of the same part and riders, none turned nor moved relative to the
+  // others, takes one instead of building it (DragOptions::mover). The load's warm-up makes the
+  // largest part's. Kept for scenes up to kKeptPartTriangles.
+  struct KeptMover {
+    std::vector<double> key;
+    std::shared_ptr<const ExactMover> mover;
+  };
+  static constexpr std::size_t kKeptMovers = 4;
+  std::vector<KeptMover> kept_movers;
   CameraDrag camera_drag;
   Handle hovered_handle = Handle::None;
   glm::dvec2 cursor{0.0};  // window pixels

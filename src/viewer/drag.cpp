@@ -141,6 +141,43 @@ void find_group(App& app, Drag& d) {
   for (std::size_t r : d.riders) d.rider_start.push_back(app.scene.parts[r].translation);
 }
 
+// What a press's moving structure is made from (App::KeptMover): the part, the riders, their
+// transforms and the riders' offsets from the part.
+std::vector<double> mover_key(const App& app, const Drag& d) {
+  const Part& base = app.scene.parts[d.part];
+  std::vector<double> key;
+  auto add = [&](std::size_t i) {
+    const Part& p = app.scene.parts[i];
+    key.push_back(double(i));
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) key.push_back(p.transform[c][r]);
+    for (int k = 0; k < 3; ++k) key.push_back(p.translation[k] - base.translation[k]);
+  };
+  add(d.part);
+  for (std::size_t r : d.riders) add(r);
+  return key;
+}
+
+// A kept moving structure for the press `d` (its riders found), if one was made from the same.
+std::shared_ptr<const ExactMover> kept_mover(const App& app, const Drag& d) {
+  const std::vector<double> key = mover_key(app, d);
+  for (const App::KeptMover& k : app.kept_movers)
+    if (k.key == key) return k.mover;
+  return nullptr;
+}
+
+// Keeps a session's moving structure for later presses of the same part and riders.
+void keep_mover(App& app, const Drag& d, const DragSession& session) {
+  std::size_t tris = 0;
+  for (const Part& p : app.scene.parts) tris += p.triangle_count();
+  if (tris > App::kKeptPartTriangles || !session.exact_mover()) return;
+  std::vector<double> key = mover_key(app, d);
+  auto& kept = app.kept_movers;
+  kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const App::KeptMover& k) { return k.key == key; }), kept.end());
+  kept.push_back({std::move(key), session.exact_mover()});
+  if (kept.size() > App::kKeptMovers) kept.erase(kept.begin());
+}
+
 // The hidden parts and the section plane of a drag, as `ofs replay` takes them (--hide, --section).
 std::string replay_view_text(const App& app, const DragOptions& o) {
   std::string names;
@@ -264,7 +301,9 @@ bool press(App& app, glm::dvec2 wp) {
   try {
     find_group(app, d);
     if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
+    d.options.mover = kept_mover(app, d);
     d.session = std::make_unique<DragSession>(app.scene, *app.renderer, *part, d.camera, d.vp, p, d.options);
+    keep_mover(app, d, *d.session);
   } catch (const Error& e) {
     fail(app, e.what());
     return false;
@@ -321,7 +360,9 @@ void warm_up_drag(App& app) {
       d.options = grab_options(app);
       find_group(app, d);
       if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
+      d.options.mover = kept_mover(app, d);
       session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, cam, v.viewport(), *px, d.options);
+      keep_mover(app, d, *session);  // the largest part's first press takes it
     }
   } catch (const std::exception&) {
     // An optimization only: the first grab reports whatever this met.
