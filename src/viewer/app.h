@@ -168,7 +168,7 @@ struct App {
   // the riders' transforms and the riders' offsets from the part, src/viewer/drag.cpp
   // mover_key): a press of the same part and riders, none turned nor moved relative to the
   // others, takes one instead of building it (DragOptions::mover). The load's warm-up makes the
-  // largest part's. Kept for scenes up to kKeptPartTriangles.
+  // largest part's. Kept for scenes up to kKeptPartTriangles, and that many triangles in all.
   struct KeptMover {
     std::vector<double> key;
     std::shared_ptr<const ExactMover> mover;

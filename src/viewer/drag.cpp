@@ -175,7 +175,13 @@ void keep_mover(App& app, const Drag& d, const DragSession& session) {
   auto& kept = app.kept_movers;
   kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const App::KeptMover& k) { return k.key == key; }), kept.end());
   kept.push_back({std::move(key), session.exact_mover()});
-  if (kept.size() > App::kKeptMovers) kept.erase(kept.begin());
+  // At most kKeptMovers, and kKeptPartTriangles in all (the oldest go first).
+  auto total = [&] {
+    std::size_t n = 0;
+    for (const App::KeptMover& k : kept) n += k.mover->triangle_count();
+    return n;
+  };
+  while (kept.size() > App::kKeptMovers || (kept.size() > 1 && total() > App::kKeptPartTriangles)) kept.erase(kept.begin());
 }
 
 // The hidden parts and the section plane of a drag, as `ofs replay` takes them (--hide, --section).
