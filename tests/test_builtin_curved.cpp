@@ -74,14 +74,26 @@ TEST(ChannelScene, TheBallHasClearanceToBothWalls) {
   EXPECT_EQ(relation_eps(s, "ball", t + lift - 0.005 * x), Relation::Penetrating);
 }
 
-TEST(TerrainDrag, ABallSlidOverTheBumpsStaysOnThemNeverPenetrating) {
+// The 1,200-triangle ball on the 24-cell terrain, seen by the scene's camera at 800x600, pressed
+// on its top.
+struct BallOnTerrain {
   Scene s = make_terrain_scene(24, "ball", 1200);
-  const double eps = default_tolerance(s);
-  const std::size_t ball = s.part_index("mover"), terrain = s.part_index("terrain");
-  const Camera cam = s.cameras.front();
-  const Viewport vp{800, 600};
-  const Bounds b = s.part_bounds(ball);
-  const glm::dvec3 top(0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z));
+  double eps = default_tolerance(s);
+  std::size_t ball = s.part_index("mover"), terrain = s.part_index("terrain");
+  Camera cam = s.cameras.front();
+  Viewport vp{800, 600};
+  glm::dvec3 top = top_of(s.part_bounds(ball));
+  static glm::dvec3 top_of(const Bounds& b) { return {0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z)}; }
+};
+
+TEST(TerrainDrag, ABallSlidOverTheBumpsStaysOnThemNeverPenetrating) {
+  BallOnTerrain f;
+  Scene& s = f.s;
+  const double eps = f.eps;
+  const std::size_t ball = f.ball, terrain = f.terrain;
+  const Camera& cam = f.cam;
+  const Viewport vp = f.vp;
+  const glm::dvec3 top = f.top;
   const DragRun run = drag(s, "mover", cam, vp, {pixel_of(cam, vp, top), pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0))},
                            "ofs", kAddressSanitizer ? 10 : 30);
   int on_surface = 0;
@@ -99,13 +111,13 @@ TEST(TerrainDrag, ABallSlidOverTheBumpsStaysOnThemNeverPenetrating) {
 // fit guides the ball, it pops onto the bump under the cursor; it is not deepened along the new
 // ray from where it was, which left it 50 and then 100 px behind the cursor.
 TEST(TerrainDrag, AQuickJumpingCursorKeepsTheBallUnderIt) {
-  Scene s = make_terrain_scene(24, "ball", 1200);
-  const double eps = default_tolerance(s);
-  const std::size_t ball = s.part_index("mover"), terrain = s.part_index("terrain");
-  const Camera cam = s.cameras.front();
-  const Viewport vp{800, 600};
-  const Bounds b = s.part_bounds(ball);
-  const glm::dvec3 top(0.5 * (b.min.x + b.max.x), b.max.y, 0.5 * (b.min.z + b.max.z));
+  BallOnTerrain f;
+  Scene& s = f.s;
+  const std::size_t ball = f.ball, terrain = f.terrain;
+  const Camera& cam = f.cam;
+  const Viewport vp = f.vp;
+  const glm::dvec3 top = f.top;
+  const double eps = f.eps;
   const glm::dvec2 p0 = pixel_of(cam, vp, top), p1 = pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0));
   std::vector<glm::dvec2> path;
   for (int k = 0; k <= 8; ++k) path.push_back(glm::round(p0 + (p1 - p0) * (k / 8.0)));

@@ -175,9 +175,7 @@ TEST(ViewerAids, HidingTheBlockLetsAClickSelectThePinBehindItAndTheBlockStillCol
   EXPECT_NE(line_with(s.out, "ofs-viewer: moved part").find("hide \"block-1\""), std::string::npos) << s.out;
   // Every step of the same drag, replayed with the block hidden: never into the block, by the
   // reference (no code shared with the core) at the scene's contact tolerance.
-  const std::string cmd = "'" + std::string(OFS_CLI) + "' replay '" + f.doc.string() + "' --part pin-1 --technique " +
-                          m->technique + " --size " + m->size + " --camera '" + m->camera + "' --path '" + m->path +
-                          "' --hide block-1";
+  const std::string cmd = replay_command(f.doc, "pin-1", *m, "--hide block-1");
   const auto [out, status] = capture(cmd + " 2>&1");
   ASSERT_EQ(status, 0) << out;
   const json j = json::parse(out);

@@ -74,9 +74,7 @@ TEST(ViewerBudget, ACutDragGoesOnWhileTheMouseRestsAndReplaysExactly) {
                                     ofs::default_tolerance(scene)),
             ofs::Relation::Penetrating);
   // The replay of that path with the same budget ends where the viewer's drag did, exactly.
-  const std::string cmd = "'" + std::string(OFS_CLI) + "' replay '" + doc.string() + "' --part mover --technique " +
-                          m->technique + " --size " + m->size + " --camera '" + m->camera + "' --path '" + m->path +
-                          "' --step-budget 1";
+  const std::string cmd = replay_command(doc, "mover", *m, "--step-budget 1");
   const auto [out, status] = capture(cmd);
   ASSERT_EQ(status, 0) << out;
   const json j = json::parse(out);

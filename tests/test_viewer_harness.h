@@ -209,6 +209,14 @@ inline std::optional<Moved> parse_moved(const std::string& out) {
   return moved_from(m);
 }
 
+// The `ofs replay` command line that redoes a viewer drag (its moved line `m`) of part `part`
+// in `doc`, with `extra` options (the viewer's --keep-clearance, --hide, ...).
+inline std::string replay_command(const fs::path& doc, const std::string& part, const Moved& m,
+                                  const std::string& extra = "") {
+  return "'" + std::string(OFS_CLI) + "' replay '" + doc.string() + "' --part " + part + " --technique " +
+         m.technique + " --size " + m.size + " --camera '" + m.camera + "' --path '" + m.path + "' " + extra;
+}
+
 inline std::vector<Moved> parse_all_moved(const std::string& out) {
   std::vector<Moved> all;
   for (auto it = std::sregex_iterator(out.begin(), out.end(), moved_regex()); it != std::sregex_iterator(); ++it)

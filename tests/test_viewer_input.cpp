@@ -521,9 +521,7 @@ TEST(ViewerInput, KeepClearanceHoldsADraggedPartAtC) {
   EXPECT_NE(s.out.find("keep-clearance 0.02"), std::string::npos) << s.out;
   EXPECT_NEAR(m->translation.y, 0.02, 1e-6);  // C above the step's top (float32 data: within its tolerance)
   EXPECT_LT(m->translation.x, -0.01);
-  const std::string cmd = "'" + std::string(OFS_CLI) + "' replay '" + doc.string() + "' --part P --technique " +
-                          m->technique + " --size " + m->size + " --camera '" + m->camera + "' --path '" + m->path +
-                          "' --keep-clearance 0.02";
+  const std::string cmd = replay_command(doc, "P", *m, "--keep-clearance 0.02");
   const auto [out, status] = capture(cmd);
   ASSERT_EQ(status, 0) << out;
   const json j = json::parse(out);
