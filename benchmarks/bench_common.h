@@ -261,9 +261,8 @@ struct DragResult {
   std::string error;
   double begin_ms = 0;
   std::vector<DragStep> steps;
-  // Where the path's last step was cut by the work budget (DragStep::cut), the updates at the
-  // last pixel until one is not (as the viewer runs them while the mouse rests; at most 200),
-  // after the path and not in `steps`, and the slowest of them.
+  // Where the path's last step was cut by the work budget (DragStep::cut), the steps of its
+  // catch-up (DragSession::catch_up), after the path and not in `steps`, and the slowest of them.
   int catch_up_steps = 0;
   double catch_up_max_ms = 0.0;
   glm::dvec3 final_translation{0.0};  // the part's world translation at release (after catching up)
@@ -309,13 +308,10 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
                      (unsigned long long)r.steps.back().queries.slow_pairs, (unsigned long long)r.steps.back().queries.nodes, r.steps.back().moves.c_str(),
                      r.steps.back().translation.x, r.steps.back().translation.y, r.steps.back().translation.z);
     }
-  if (!r.steps.empty() && r.steps.back().cut)
-    while (r.catch_up_steps < 200) {
-      const DragStep more = s->update(path.back());
-      ++r.catch_up_steps;
-      r.catch_up_max_ms = std::max(r.catch_up_max_ms, more.timings.total_ms);
-      if (!more.cut) break;
-    }
+  for (const DragStep& more : s->catch_up()) {
+    ++r.catch_up_steps;
+    r.catch_up_max_ms = std::max(r.catch_up_max_ms, more.timings.total_ms);
+  }
   r.final_translation = s->part_translation();
   if (env_int("OFS_BENCH_TRACE", 0)) {
     std::vector<std::size_t> others;

@@ -147,7 +147,6 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
   m.color_key = glGetUniformLocation(m.color_program, "u_key");
 
   m.parts.resize(scene.parts.size());
-  std::vector<float> verts;
   for (std::size_t i = 0; i < scene.parts.size(); ++i) {
     const Part& p = scene.parts[i];
     Impl::PartGpu& g = m.parts[i];
@@ -163,42 +162,30 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     // software rasterizer is mostly per vertex. Triangle order, hence gl_PrimitiveID, is kept.
     g.uploaded = weld_positions(world);
     const std::uint32_t distinct = world.empty() ? 0 : *std::max_element(g.uploaded.begin(), g.uploaded.end()) + 1;
-    // Numbered in the order the spatial draw (below) first uses them (geometry/mesh_order.h).
-    const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
-    {
-      std::vector<glm::uvec3> welded(p.mesh.triangles.size());
-      for (std::size_t t = 0; t < welded.size(); ++t) {
-        const glm::uvec3& o = p.mesh.triangles[t];
-        welded[t] = {g.uploaded[o.x], g.uploaded[o.y], g.uploaded[o.z]};
-      }
-      const std::vector<std::uint32_t> renumber = vertices_by_first_use(welded, order, distinct);
-      for (std::uint32_t& u : g.uploaded) u = renumber[u];
-    }
-    verts.assign(std::size_t(distinct) * 3, 0.0f);
-    for (std::size_t k = 0; k < world.size(); ++k) {
-      const glm::dvec3 d = world[k] - g.centre;
-      float* out = &verts[std::size_t(g.uploaded[k]) * 3];
-      out[0] = float(d.x), out[1] = float(d.y), out[2] = float(d.z);
-    }
     std::vector<glm::uvec3> tris(p.mesh.triangles.size());
     for (std::size_t t = 0; t < tris.size(); ++t) {
       const glm::uvec3& o = p.mesh.triangles[t];
       tris[t] = {g.uploaded[o.x], g.uploaded[o.y], g.uploaded[o.z]};
     }
+    // Numbered in the order the spatial draw (below) first uses them (geometry/mesh_order.h).
+    const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
+    const std::vector<std::uint32_t> renumber = vertices_by_first_use(tris, order, distinct);
+    for (std::uint32_t& u : g.uploaded) u = renumber[u];
+    for (glm::uvec3& t : tris) t = {renumber[t.x], renumber[t.y], renumber[t.z]};
+    std::vector<glm::vec3> positions(distinct);
+    for (std::size_t k = 0; k < world.size(); ++k) positions[g.uploaded[k]] = glm::vec3(world[k] - g.centre);
     g.index_count = GLsizei(p.mesh.triangles.size() * 3);
     glGenBuffers(1, &g.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(verts.size() * sizeof(float)), verts.data(), GL_STATIC_DRAW);
+    static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "vec3 must be tightly packed");
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(positions.size() * sizeof(glm::vec3)), positions.data(), GL_STATIC_DRAW);
     static_assert(sizeof(glm::uvec3) == 3 * sizeof(GLuint), "uvec3 must be tightly packed");
     g.vao = indexed_vertex_array(g.vbo, g.ibo, tris.data(), tris.size() * sizeof(glm::uvec3));
     // The same triangles in spatial order, for the passes that read no face id.
     std::vector<glm::uvec3> spatial(tris.size());
     for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
     g.spatial_vao = indexed_vertex_array(g.vbo, g.spatial_ibo, spatial.data(), spatial.size() * sizeof(glm::uvec3));
-    std::vector<glm::vec3> uploaded_positions(distinct);
-    for (std::size_t k = 0; k < uploaded_positions.size(); ++k)
-      uploaded_positions[k] = {verts[3 * k], verts[3 * k + 1], verts[3 * k + 2]};
-    g.chunks = make_draw_chunks(uploaded_positions, spatial);
+    g.chunks = make_draw_chunks(positions, spatial);
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
   m.warm_up(scene);

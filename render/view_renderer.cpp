@@ -151,6 +151,12 @@ struct ViewRenderer::Impl {
   void clear_pass() const;
   void end_state() const;
   static std::vector<char> moving_flags(const ViewStyle& style, std::size_t parts);
+  // Throws for a scene of other parts or an empty viewport (draw, prepare_static).
+  void check(const Scene& scene, const Viewport& vp) const;
+  // Whether the style draws the parts that stay from a cached image (ViewStyle::static_key).
+  static bool caches_static(const ViewStyle& style) {
+    return !style.moving.empty() && !style.xray && style.static_key != 0;
+  }
   // Whether slot's static image is the one for `key` at this size and sample count.
   bool static_current(int slot, std::uint64_t key, const Viewport& vp, int samples) const;
   // Draws the parts that stay into cache c (made to vp and `samples` if needed) as image `key`.
@@ -302,6 +308,13 @@ void ViewRenderer::Impl::end_state() const {
   glBindVertexArray(0);
   glUseProgram(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void ViewRenderer::Impl::check(const Scene& scene, const Viewport& vp) const {
+  if (scene.parts.size() != parts.size())
+    throw Error("view renderer: the scene has " + std::to_string(scene.parts.size()) + " parts but it was built for " +
+                std::to_string(parts.size()));
+  if (vp.width < 1 || vp.height < 1) throw Error("view renderer: empty viewport");
 }
 
 std::vector<char> ViewRenderer::Impl::moving_flags(const ViewStyle& style, std::size_t parts) {
@@ -559,10 +572,7 @@ void ViewRenderer::Impl::draw_outline(const Scene& scene, const Camera& camera, 
 unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
                             const ViewStyle& style) {
   Impl& m = *impl_;
-  if (scene.parts.size() != m.parts.size())
-    throw Error("view renderer: the scene has " + std::to_string(scene.parts.size()) + " parts but it was built for " +
-                std::to_string(m.parts.size()));
-  if (vp.width < 1 || vp.height < 1) throw Error("view renderer: empty viewport");
+  m.check(scene, vp);
   Impl::Target& t = m.targets[slot];
   m.ensure(t, vp.width, vp.height);
   const bool reversed = m.renderer.reversed_z();
@@ -574,18 +584,17 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
   // The parts that stay, then the moving ones; the edges over all of them, then the highlighted
   // face: the same order with or without the cached image of the parts that stay (touching
   // parts, the common case, must not depend on it).
-  bool cached = !style.moving.empty() && !style.xray && style.static_key != 0;
   using Subset = Impl::Subset;
   auto begin_pass = [&](GLuint fbo) { m.begin_pass(fbo, vp, style.section.has_value()); };
   const std::uint64_t key = style.static_key ^ static_state_hash(camera, vp, style);
   const int cache_samples = ms ? m.samples : 0;
-  // Deferred: one pass now, prepare_static draws the image later.
-  if (cached && style.defer_static && !m.static_current(slot, key, vp, cache_samples)) cached = false;
+  const bool current = Impl::caches_static(style) && m.static_current(slot, key, vp, cache_samples);
+  // Deferred and not drawn yet: one pass now, prepare_static draws the image later.
+  const bool cached = Impl::caches_static(style) && (current || !style.defer_static);
   if (cached) {
     // The parts that stay, drawn once per key into the cache, copied in each frame.
     Impl::Cache& c = m.caches[slot];
-    if (!m.static_current(slot, key, vp, cache_samples))
-      m.draw_static(c, key, cache_samples, scene, camera, vp, style, moving);
+    if (!current) m.draw_static(c, key, cache_samples, scene, camera, vp, style, moving);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, c.fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target_fbo);
     glBlitFramebuffer(0, 0, vp.width, vp.height, 0, 0, vp.width, vp.height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
@@ -642,11 +651,8 @@ unsigned ViewRenderer::draw(int slot, const Scene& scene, const Camera& camera, 
 bool ViewRenderer::prepare_static(int slot, const Scene& scene, const Camera& camera, const Viewport& vp,
                                   const ViewStyle& style) {
   Impl& m = *impl_;
-  if (style.moving.empty() || style.xray || style.static_key == 0) return false;
-  if (scene.parts.size() != m.parts.size())
-    throw Error("view renderer: the scene has " + std::to_string(scene.parts.size()) + " parts but it was built for " +
-                std::to_string(m.parts.size()));
-  if (vp.width < 1 || vp.height < 1) throw Error("view renderer: empty viewport");
+  if (!Impl::caches_static(style)) return false;
+  m.check(scene, vp);
   const std::uint64_t key = style.static_key ^ static_state_hash(camera, vp, style);
   const int samples = m.samples;  // (not with X-ray, as draw's cache)
   if (m.static_current(slot, key, vp, samples)) return false;

@@ -17,9 +17,8 @@ namespace ofs::testing {
 
 struct DragRun {
   std::vector<DragStep> steps;
-  // Where the last step was cut by the work budget (DragStep::cut), the updates at the last
-  // pixel until one is not (at most 200), as the viewer runs them while the mouse rests before
-  // the release: the part catches up. Not in `steps`.
+  // Where the last step was cut by the work budget (DragStep::cut), its catch-up
+  // (DragSession::catch_up), as the viewer runs it before the release. Not in `steps`.
   std::vector<DragStep> catch_up;
   glm::dvec3 final_translation{0.0};  // the part's world pose translation at release
   glm::dvec3 grab{0.0};
@@ -49,17 +48,12 @@ inline DragRun drag_with(Scene& scene, const std::string& part, const Camera& ca
                     st.timings.total_ms, (unsigned long long)st.queries.work());
       }
     }
-  while (!run.steps.empty() && (run.catch_up.empty() ? run.steps.back().cut : run.catch_up.back().cut) &&
-         run.catch_up.size() < 200)
-  {
-    run.catch_up.push_back(s.update(glm::round(path.back())));
-    if (std::getenv("OFS_TEST_VERBOSE")) {
-      const DragStep& st = run.catch_up.back();
+  run.catch_up = s.catch_up();
+  if (std::getenv("OFS_TEST_VERBOSE"))
+    for (const DragStep& st : run.catch_up)
       std::printf("  catch-up t (%.6g,%.6g,%.6g) %s [%s] %.2f ms work %llu\n", st.translation.x, st.translation.y,
                   st.translation.z, to_string(st.relation), st.moves.c_str(), st.timings.total_ms,
                   (unsigned long long)st.queries.work());
-    }
-  }
   run.final_translation = s.part_translation();
   if (commit) s.commit(scene);
   return run;

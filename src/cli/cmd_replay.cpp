@@ -201,10 +201,9 @@ int run_replay(const std::vector<std::string>& argv) {
   auto frames = args.get("--frames");
   if (frames) std::filesystem::create_directories(*frames);
   nlohmann::json steps_json = nlohmann::json::array();
-  bool last_penetrating = false, last_cut = false;
+  bool last_penetrating = false;
   for (std::size_t i = 1; i < path.size(); ++i) {
     DragStep st = session.update(path[i]);
-    last_cut = st.cut;
     nlohmann::json s;
     s["pixel"] = {st.pixel.x, st.pixel.y};
     s["translation"] = vec(st.translation);
@@ -258,13 +257,9 @@ int run_replay(const std::vector<std::string>& argv) {
   out["steps"] = steps_json;
   // The release comes after the part has caught up: a last step the work budget cut goes on at
   // the last pixel, as the viewer does while the mouse rests (at most 200 steps).
-  int catch_up = 0;
-  for (; last_cut && catch_up < 200; ++catch_up) {
-    const DragStep st = session.update(path.back());
-    last_cut = st.cut;
-    last_penetrating = st.relation == Relation::Penetrating;
-  }
-  out["catch_up_steps"] = catch_up;
+  const std::vector<DragStep> caught_up = session.catch_up();
+  if (!caught_up.empty()) last_penetrating = caught_up.back().relation == Relation::Penetrating;
+  out["catch_up_steps"] = caught_up.size();
   out["final"] = {{"translation", vec(session.delta())}, {"rotation", rotation_of(scene.parts[part].transform)},
                   {"penetrating", last_penetrating}, {"mate", mate_json(session.mate())},
                   {"mate_at_press", mate_json(session.mate_at_press())}, {"mate_released", session.mate_released()}};

@@ -30,7 +30,8 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
                                                     SlideKind kind, bool* pinned,
                                                     const std::vector<glm::dvec3>& supports,
                                                     std::vector<glm::dvec3>* met,
-                                                    const std::vector<glm::dvec3>& known_contacts, bool* cut) const {
+                                                    const std::vector<glm::dvec3>& known_contacts, bool* cut,
+                                                    bool continuation) const {
   const double pixel = pixel_size_at(from, ray);
   if (pinned) *pinned = false;
   if (cut) *cut = false;
@@ -39,13 +40,16 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   // within 2 |goal - from| of `from`: a goal nearer than an eighth of a pixel (a push that
   // rounds to nothing) gives less than the quarter pixel a slide needs. A pull needs the grab
   // point a pixel or more off the ray.
-  if (2.0 * glm::length(goal - from) < 0.25 * pixel) return std::nullopt;
-  if (kind == SlideKind::Pull && glm::length(ray_offset(ray, grab_point(from))) < pixel) return std::nullopt;
+  if (!continuation && 2.0 * glm::length(goal - from) < 0.25 * pixel) return std::nullopt;
+  if (!continuation && kind == SlideKind::Pull && glm::length(ray_offset(ray, grab_point(from))) < pixel)
+    return std::nullopt;
   // Whether the slide (done, or the part of it run so far: the step's work budget stops it
   // only where this holds) is a move the drag takes.
   auto accepts = [&](const SlideResult& r) {
     // Less than a quarter pixel of motion is no slide (a part pressed flat against a wall).
     if (glm::length(r.translation - from) < 0.25 * pixel) return false;
+    // The rest of a cut slide: the part run before was accepted; not a deepening into free space.
+    if (continuation) return !(kind == SlideKind::Deepen && r.reached_goal);
     // Every contact the slide met lies along one of the supports (within ~15 deg: the facets of
     // a chamfer, of a float32 face).
     bool on_support = !r.normals.empty();
@@ -73,40 +77,17 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
     return !r.reached_goal && gain > min_gain &&
            (r.converged || r.constraints >= 2 || (gain > 3.0 * min_gain && !on_support));
   };
-  SlideCap cap = slide_cap(ray, kind, pixel, known_contacts);
+  SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
+  cap.leave_contacts = kind == SlideKind::Approach;
+  cap.known_contacts = known_contacts;
+  cap.min_escape = 0.125 * pixel;
+  cap.work_until = step_work_until_;
   cap.may_stop = accepts;
   SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
   if (pinned) *pinned = r.converged && r.constraints >= 3;
   if (!accepts(r)) return std::nullopt;
   if (cut) *cut = r.cut;
   if (met) met->insert(met->end(), r.normals.begin(), r.normals.end());
-  return r.translation;
-}
-
-SlideCap DragSession::slide_cap(const Ray& ray, SlideKind kind, double pixel,
-                                const std::vector<glm::dvec3>& known_contacts) const {
-  SlideCap cap{ray, grab_press_ - start_translation_, kSlideAllowancePx * pixel};
-  cap.leave_contacts = kind == SlideKind::Approach;
-  cap.known_contacts = known_contacts;
-  cap.min_escape = 0.125 * pixel;
-  cap.work_until = step_work_until_;
-  return cap;
-}
-
-std::optional<glm::dvec3> DragSession::continue_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
-                                                      SlideKind kind, const std::vector<glm::dvec3>& known_contacts,
-                                                      std::vector<glm::dvec3>* met, bool* cut) const {
-  const double pixel = pixel_size_at(from, ray);
-  *cut = false;
-  auto goes_on = [&](const SlideResult& r) {
-    return glm::length(r.translation - from) >= 0.25 * pixel && !(kind == SlideKind::Deepen && r.reached_goal);
-  };
-  SlideCap cap = slide_cap(ray, kind, pixel, known_contacts);
-  cap.may_stop = goes_on;
-  const SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
-  if (!goes_on(r)) return std::nullopt;
-  *cut = r.cut;
-  met->insert(met->end(), r.normals.begin(), r.normals.end());
   return r.translation;
 }
 

@@ -134,6 +134,12 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
 
 DragSession::~DragSession() = default;
 
+std::vector<DragStep> DragSession::catch_up(int max_steps) {
+  std::vector<DragStep> steps;
+  while (last_cut_ && int(steps.size()) < max_steps) steps.push_back(update(prev_pixel_));
+  return steps;
+}
+
 std::vector<std::size_t> DragSession::engaged_at(const glm::dvec3& t) const {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < stored_.size(); ++i) {
@@ -284,6 +290,7 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   }
   translation_ = step.translation;
   prev_pixel_ = pixel;
+  last_cut_ = step.cut;
   // The exact classification of the result: the technique's own check when it is exact; with
   // the framebuffer check it is the ground truth reported beside it, and not timed.
   const double total_before_truth = ms_since(t0);
@@ -459,8 +466,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
                    bool goes_on = false) {
     bool cut = false;
     const std::size_t met_before = met.size();
-    auto r = goes_on ? continue_slide(from, goal, ray, kind, known, &met, &cut)
-                     : guided_slide(from, goal, ray, kind, pinned, supports, &met, known, &cut);
+    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met, known, &cut, goes_on);
     if (r) {
       lines.push_back(*r - from);
       step.moves += kind == SlideKind::Approach ? " approach" : kind == SlideKind::Pull ? " pull" : " deepen";

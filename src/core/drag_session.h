@@ -119,7 +119,7 @@ struct DragStep {
   std::optional<Clearance> clearance;
   // The step's guidance stopped at the work budget (DragOptions::step_work_budget): the part
   // is short of where the guidance would take it. Call update again (the same pixel, if the
-  // mouse has not moved) to go on; moves then ends in "cut" too.
+  // mouse has not moved; or catch_up) to go on; moves then ends in "cut" too.
   bool cut = false;
 };
 
@@ -133,6 +133,10 @@ class DragSession {
 
   // One mouse event at `pixel`. Throws ofs::Error if the pixel is outside the viewport.
   DragStep update(glm::dvec2 pixel);
+  // Where the last step was cut by the work budget (DragStep::cut), the steps at its pixel
+  // until one is not, at most `max_steps`: the part catches up, as when the mouse rests before
+  // the release (the viewer, `ofs replay`). Empty where it was not cut.
+  std::vector<DragStep> catch_up(int max_steps = 200);
 
   glm::dvec3 delta() const { return translation_ - start_translation_; }  // since the press
   const glm::dvec3& part_translation() const { return translation_; }  // the pose, exactly
@@ -267,20 +271,15 @@ class DragSession {
   // tolerances above the plane (no wall, step or part standing on it to deepen against).
   bool skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface, const glm::dvec3& up) const;
   enum class SlideKind { Approach, Pull, Deepen };
+  // The tight-fit slides (drag_fits.cpp). cut: set when the step's work budget stopped it.
+  // continuation: the rest of a slide the budget cut (Resume::Slide), from where it stopped,
+  // taken when it moves the part a quarter pixel (a deepening: not into free space).
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                          SlideKind kind, bool* pinned = nullptr,
                                          const std::vector<glm::dvec3>& supports = {},
                                          std::vector<glm::dvec3>* met = nullptr,
                                          const std::vector<glm::dvec3>& known_contacts = {},
-                                         bool* cut = nullptr) const;
-  // The slide cap of the drag's slides (allowance, budget) at `pixel` (world size of a pixel).
-  SlideCap slide_cap(const Ray& ray, SlideKind kind, double pixel, const std::vector<glm::dvec3>& known_contacts) const;
-  // The rest of a slide the work budget cut (Resume::Slide), from `from` (where it stopped): taken
-  // when it moves the part a quarter pixel or more (a deepening not into free space: the cut
-  // part of it was accepted already); cut again by the budget as guided_slide is.
-  std::optional<glm::dvec3> continue_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
-                                           SlideKind kind, const std::vector<glm::dvec3>& known_contacts,
-                                           std::vector<glm::dvec3>* met, bool* cut) const;
+                                         bool* cut = nullptr, bool continuation = false) const;
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
@@ -326,6 +325,7 @@ class DragSession {
   Bounds rest_box_;                        // their box
   glm::dvec3 grab_press_{0.0};   // grab point at the press (world)
   glm::dvec2 prev_pixel_{0.0};
+  bool last_cut_ = false;  // the last step's DragStep::cut
   std::optional<std::uint32_t> current_face_;
   double scene_size_ = 1.0;      // bounding-sphere diameter: bounds for snaps and pops
   double tie_tolerance_ = 0.0;   // raster depth tolerance

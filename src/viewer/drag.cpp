@@ -168,9 +168,7 @@ std::shared_ptr<const ExactMover> kept_mover(const App& app, const Drag& d) {
 
 // Keeps a session's moving structure for later presses of the same part and riders.
 void keep_mover(App& app, const Drag& d, const DragSession& session) {
-  std::size_t tris = 0;
-  for (const Part& p : app.scene.parts) tris += p.triangle_count();
-  if (tris > App::kKeptPartTriangles || !session.exact_mover()) return;
+  if (app.triangles > App::kKeptPartTriangles || !session.exact_mover()) return;
   std::vector<double> key = mover_key(app, d);
   auto& kept = app.kept_movers;
   kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const App::KeptMover& k) { return k.key == key; }), kept.end());
@@ -182,6 +180,17 @@ void keep_mover(App& app, const Drag& d, const DragSession& session) {
     return n;
   };
   while (kept.size() > App::kKeptMovers || (kept.size() > 1 && total() > App::kKeptPartTriangles)) kept.erase(kept.begin());
+}
+
+// The press's drag session at view pixel px (d.part and d.options set): the riders, then the
+// session, with a kept moving structure where one was made from the same; keeps its own.
+std::unique_ptr<DragSession> open_session(App& app, Drag& d, const Camera& cam, const Viewport& vp, glm::dvec2 px) {
+  find_group(app, d);
+  if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
+  d.options.mover = kept_mover(app, d);
+  auto session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, cam, vp, px, d.options);
+  keep_mover(app, d, *session);
+  return session;
 }
 
 // The hidden parts and the section plane of a drag, as `ofs replay` takes them (--hide, --section).
@@ -305,11 +314,7 @@ bool press(App& app, glm::dvec2 wp) {
   d.options = grab_options(app);
   d.path = {p};
   try {
-    find_group(app, d);
-    if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
-    d.options.mover = kept_mover(app, d);
-    d.session = std::make_unique<DragSession>(app.scene, *app.renderer, *part, d.camera, d.vp, p, d.options);
-    keep_mover(app, d, *d.session);
+    d.session = open_session(app, d, d.camera, d.vp, p);
   } catch (const Error& e) {
     fail(app, e.what());
     return false;
@@ -364,11 +369,7 @@ void warm_up_drag(App& app) {
       Drag d;  // as press: the group, then the session
       d.part = *largest;
       d.options = grab_options(app);
-      find_group(app, d);
-      if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
-      d.options.mover = kept_mover(app, d);
-      session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, cam, v.viewport(), *px, d.options);
-      keep_mover(app, d, *session);  // the largest part's first press takes it
+      session = open_session(app, d, cam, v.viewport(), *px);  // the largest part's first press takes its mover
     }
   } catch (const std::exception&) {
     // An optimization only: the first grab reports whatever this met.
@@ -387,10 +388,9 @@ void warm_up_drag(App& app) {
 
 namespace {
 
-// One session step at view pixel p (the path's end when the mouse rests: a step the work
-// budget cut goes on).
-void step_at(App& app, Drag& d, glm::dvec2 p) {
-  DragStep st = d.session->update(p);
+// A session step's outcome into the drag (its pose, relation, mode, the step shown).
+void take_step(App& app, Drag& d, const DragStep& st) {
+  const glm::dvec2 p = st.pixel;
   d.translation = d.session->part_translation();
   d.relation = st.relation;
   d.mode = d.lifting ? "free" : to_string(st.mode);
@@ -402,6 +402,9 @@ void step_at(App& app, Drag& d, glm::dvec2 p) {
                 st.cut ? " cut" : "");
   d.last = st;
 }
+
+// One session step at view pixel p.
+void step_at(App& app, Drag& d, glm::dvec2 p) { take_step(app, d, d.session->update(p)); }
 
 }  // namespace
 
@@ -508,14 +511,13 @@ void lift(App& app, bool on) {
 
 void release(App& app) {
   if (!app.drag) return;
-  // A part still short of where its cut guidance goes catches up first (at most 200 steps), as
-  // `ofs replay` does after its path: the release commits where the drag comes to rest.
-  for (int k = 0; k < 200 && cut_last(*app.drag); ++k) {
+  // A part still short of where its cut guidance goes catches up first (DragSession::catch_up),
+  // as `ofs replay` does after its path: the release commits where the drag comes to rest.
+  if (cut_last(*app.drag)) {
     try {
-      step_at(app, *app.drag, app.drag->path.back());
+      for (const DragStep& st : app.drag->session->catch_up()) take_step(app, *app.drag, st);
     } catch (const Error& e) {
       fail(app, e.what());
-      break;
     }
   }
   Drag d = std::move(*app.drag);

@@ -43,6 +43,14 @@ void draw_measure(ImDrawList* bg, const App& app, const View& v) {
   }
 }
 
+// View i's camera as drawn: during a drag each view's depth range is held (hold_depth_range),
+// so that the parts that stay are drawn once per press.
+Camera drawn_camera(App& app, int i) {
+  Camera cam = view_camera(app.layout.views[i], app.scene);
+  if (app.drag && i >= 0 && i < int(app.drag->view_depth.size())) cam = hold_depth_range(app.drag->view_depth[i], cam);
+  return cam;
+}
+
 }  // namespace
 
 void draw_views(App& app) {
@@ -59,11 +67,7 @@ void draw_views(App& app) {
     for (int i : views) {
       View& v = app.layout.views[i];
       if (v.rect.empty()) continue;
-      // During a drag each view's depth range is held (hold_depth_range): the parts that stay
-      // are drawn once per press.
-      Camera cam = view_camera(v, app.scene);
-      if (app.drag && i >= 0 && i < int(app.drag->view_depth.size())) cam = hold_depth_range(app.drag->view_depth[i], cam);
-      v.texture = app.view_renderer->draw(i, app.scene, cam, v.viewport(), style);
+      v.texture = app.view_renderer->draw(i, app.scene, drawn_camera(app, i), v.viewport(), style);
     }
     app.timings.static_images += app.view_renderer->static_images_drawn() - static_images;
     app.dirty_views = false;
@@ -77,9 +81,7 @@ void draw_views(App& app) {
     for (int i : views) {
       const View& v = app.layout.views[i];
       if (v.rect.empty()) continue;
-      Camera cam = view_camera(v, app.scene);
-      if (i >= 0 && i < int(app.drag->view_depth.size())) cam = hold_depth_range(app.drag->view_depth[i], cam);
-      app.view_renderer->prepare_static(i, app.scene, cam, v.viewport(), style);
+      app.view_renderer->prepare_static(i, app.scene, drawn_camera(app, i), v.viewport(), style);
     }
     app.timings.static_images += app.view_renderer->static_images_drawn() - static_images;
   }
