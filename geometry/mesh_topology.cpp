@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <tuple>
@@ -196,6 +197,49 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
   info.closed = closed;
   info.manifold = edge_manifold && oriented && vertex_manifold;
   return info;
+}
+
+}  // namespace ofs
+
+namespace ofs {
+
+std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info) {
+  const std::size_t shells = info.shell_closed.size();
+  std::vector<int> side(shells, 0);
+  if (shells == 0 || info.shell.size() != mesh.triangles.size()) return side;
+  const std::vector<std::uint32_t> id = weld_positions(mesh.vertices);
+  std::vector<double> volume(shells, 0.0);
+  std::vector<Bounds> box(shells);
+  std::vector<DirectedEdge> directed;  // (tri: the shell)
+  directed.reserve(mesh.triangles.size() * 3);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const std::uint32_t s = info.shell[f];
+    if (s >= shells || !info.shell_closed[s]) continue;
+    const glm::uvec3& t = mesh.triangles[f];
+    const glm::dvec3 &a = mesh.vertices[t.x], &b = mesh.vertices[t.y], &c = mesh.vertices[t.z];
+    volume[s] += glm::dot(a, glm::cross(b, c)) / 6.0;
+    box[s].add(a), box[s].add(b), box[s].add(c);
+    const std::uint32_t v[3] = {id[t.x], id[t.y], id[t.z]};
+    for (int k = 0; k < 3; ++k) directed.push_back({v[k], v[(k + 1) % 3], s});
+  }
+  for (std::uint32_t s = 0; s < shells; ++s)
+    if (info.shell_closed[s]) side[s] = 1;  // until an edge or the volume says otherwise
+  // Consistently oriented: no directed edge twice within a shell (a closed shell's edges have
+  // two uses each, so each appears once in each direction).
+  std::sort(directed.begin(), directed.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
+    return std::tie(x.tri, x.a, x.b) < std::tie(y.tri, y.a, y.b);
+  });
+  for (std::size_t i = 1; i < directed.size(); ++i)
+    if (directed[i].tri == directed[i - 1].tri && directed[i].a == directed[i - 1].a && directed[i].b == directed[i - 1].b)
+      side[directed[i].tri] = 0;
+  for (std::uint32_t s = 0; s < shells; ++s) {
+    if (side[s] == 0) continue;
+    // (The volume about the box's corner would round less; the threshold is far above either.)
+    const double diag = glm::length(box[s].max - box[s].min);
+    if (!(std::abs(volume[s]) > 1e-6 * diag * diag * diag)) side[s] = 0;
+    else side[s] = volume[s] > 0.0 ? 1 : -1;
+  }
+  return side;
 }
 
 }  // namespace ofs

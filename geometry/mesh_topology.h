@@ -35,6 +35,15 @@ const MeshInfo& mesh_info_of(const Part& part, MeshInfo& scratch);
 // where that would weld them into one. O(#F).
 MeshInfo concatenated_mesh_info(const std::vector<const MeshInfo*>& parts);
 
+// Which side of each shell (info.shell_closed's numbering) its own other faces hide from any
+// eye outside it: +1 for a closed shell whose faces are consistently oriented outward (its back
+// faces, CCW front, are hidden), -1 for one oriented inward (its front faces are), 0 for any
+// other (open, a directed edge used twice, or a signed volume too small to say which way it
+// turns: under 1e-6 of its box's diagonal cubed). `info` must be compute_mesh_info's for `mesh`
+// (its shell per triangle). Treats a closed shell as a solid's boundary (not self-crossing), as
+// the rest of the project does. O(#F log #F).
+std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info);
+
 // Welded vertex ids: vertices at exactly equal positions (-0 and +0 alike) share one id; the
 // ids are 0, 1, ... up to the number of distinct positions, in order of position. O(#V log #V).
 std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& vertices);

@@ -19,18 +19,33 @@ constexpr double kFacing = 1e-3;
 }  // namespace
 
 std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles,
-                                        std::uint32_t per_chunk) {
+                                        std::uint32_t per_chunk, const std::vector<std::uint32_t>& solid_of,
+                                        const std::vector<DrawSolid>& solids) {
   std::vector<DrawChunk> out;
   per_chunk = std::max<std::uint32_t>(per_chunk, 1);
+  // The hidden side of triangle t's solid (None without one).
+  auto side = [&](std::size_t t) {
+    const std::uint32_t s = t < solid_of.size() ? solid_of[t] : kNoSolid;
+    return s < solids.size() ? solids[s].hidden : FaceCull::None;
+  };
   std::vector<glm::dvec3> normals;
-  for (std::size_t a = 0; a < triangles.size(); a += per_chunk) {
+  for (std::size_t a = 0; a < triangles.size();) {
     DrawChunk c;
     c.first = std::uint32_t(a);
-    c.count = std::uint32_t(std::min<std::size_t>(per_chunk, triangles.size() - a));
-    bool any = false, bad = false;
+    c.hidden = side(a);
+    std::size_t end = a + 1;
+    while (end < triangles.size() && end - a < per_chunk && side(end) == c.hidden) ++end;
+    c.count = std::uint32_t(end - a);
+    bool any = false, bad = false, any_solid = false;
     normals.clear();
     glm::dvec3 sum(0.0);
-    for (std::size_t t = a; t < a + c.count; ++t) {
+    for (std::size_t t = a; t < end; ++t) {
+      if (c.hidden != FaceCull::None) {
+        const DrawSolid& s = solids[solid_of[t]];
+        c.solid_lo = any_solid ? glm::min(c.solid_lo, s.lo) : s.lo;
+        c.solid_hi = any_solid ? glm::max(c.solid_hi, s.hi) : s.hi;
+        any_solid = true;
+      }
       const glm::uvec3& tri = triangles[t];
       if (tri.x >= positions.size() || tri.y >= positions.size() || tri.z >= positions.size()) {
         bad = true;  // (the renderer rejects such meshes; never culled here)
@@ -49,6 +64,7 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
     }
     if (!any || bad) {  // an index out of range or a non-finite corner: never culled
       c.lo = glm::dvec3(-HUGE_VAL), c.hi = glm::dvec3(HUGE_VAL);
+      c.hidden = FaceCull::None;
     } else if (glm::length(sum) > 1e-9 * double(normals.size())) {
       c.axis = glm::normalize(sum);
       double widest = 0.0;
@@ -56,6 +72,7 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
       if (widest < kHalfPi - kFacing) c.half_angle = widest;
     }
     out.push_back(c);
+    a = end;
   }
   return out;
 }
@@ -97,45 +114,104 @@ bool culled(const DrawChunk& c, const glm::dmat4& mv, const glm::dmat4& mvp, con
 
 }  // namespace
 
+namespace {
+
+// Appends chunks to a ChunkDraws, consecutive ones merged into one entry.
+class Runs {
+ public:
+  explicit Runs(ChunkDraws& out) : out_(out) {
+    out_.counts.clear();
+    out_.offsets.clear();
+    out_.triangles = 0;
+  }
+  ~Runs() { close(); }
+  void add(const DrawChunk& c) {
+    if (open_ && c.first == end_) {
+      end_ += c.count;
+      return;
+    }
+    close();
+    first_ = c.first, end_ = c.first + c.count, open_ = true;
+  }
+  void close() {
+    if (!open_) return;
+    out_.counts.push_back(int((end_ - first_) * 3));
+    out_.offsets.push_back(reinterpret_cast<const void*>(std::uintptr_t(first_) * 3 * sizeof(std::uint32_t)));
+    out_.triangles += end_ - first_;
+    open_ = false;
+  }
+
+ private:
+  ChunkDraws& out_;
+  std::uint32_t first_ = 0, end_ = 0;
+  bool open_ = false;
+};
+
+// The facing test looks from the eye point through a perspective projection (w = -z_eye) and a
+// modelview that keeps orientation; for anything else it is not made.
+bool facing_testable(const glm::dmat4& modelview, const glm::dmat4& projection) {
+  const bool perspective = projection[3][3] == 0.0 && projection[2][3] != 0.0;
+  return perspective && glm::determinant(glm::dmat3(modelview)) > 0.0;
+}
+
+glm::dvec3 eye_of(const glm::dmat4& modelview) {
+  return glm::dvec3(glm::inverse(modelview) * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+}
+
+// Whether the run's solids lie wholly beyond the near plane (eye distance `near`) and, with a
+// section, wholly on its kept side: then their hidden faces are behind their others.
+bool solids_whole(const DrawChunk& c, const glm::dmat4& mv, double near, const glm::dvec4& eye_clip) {
+  if (c.hidden == FaceCull::None || !std::isfinite(c.solid_lo.x) || !std::isfinite(c.solid_hi.x)) return false;
+  const bool section = eye_clip != glm::dvec4(0, 0, 0, 1);
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec4 p(k & 1 ? c.solid_hi.x : c.solid_lo.x, k & 2 ? c.solid_hi.y : c.solid_lo.y,
+                       k & 4 ? c.solid_hi.z : c.solid_lo.z, 1.0);
+    const glm::dvec4 e = mv * p;
+    const double size = glm::length(glm::dvec3(e));
+    if (!(-e.z > near + kRel * (size + near))) return false;
+    if (section && !(glm::dot(eye_clip, e) > kRel * (size + std::abs(eye_clip.w)))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void visible_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4& modelview, const glm::dmat4& projection,
                     const glm::dvec4& eye_clip, FaceCull cull, ChunkDraws& out) {
-  out.counts.clear();
-  out.offsets.clear();
-  out.triangles = 0;
   const glm::dmat4 mvp = projection * modelview;
-  const glm::dvec3 eye(glm::inverse(modelview) * glm::dvec4(0.0, 0.0, 0.0, 1.0));
-  // The facing test looks from the eye point through a perspective projection (w = -z_eye) and a
-  // modelview that keeps orientation; for anything else it is not made.
-  const bool perspective = projection[3][3] == 0.0 && projection[2][3] != 0.0;
-  if (!perspective || !(glm::determinant(glm::dmat3(modelview)) > 0.0)) cull = FaceCull::None;
-  std::uint32_t run_first = 0, run_end = 0;
-  bool open = false;
-  auto close = [&] {
-    if (!open) return;
-    out.counts.push_back(int((run_end - run_first) * 3));
-    out.offsets.push_back(reinterpret_cast<const void*>(std::uintptr_t(run_first) * 3 * sizeof(std::uint32_t)));
-    out.triangles += run_end - run_first;
-    open = false;
-  };
+  const glm::dvec3 eye = eye_of(modelview);
+  if (!facing_testable(modelview, projection)) cull = FaceCull::None;
+  Runs runs(out);
+  for (const DrawChunk& c : chunks)
+    if (!culled(c, modelview, mvp, eye_clip, eye, cull)) runs.add(c);
+}
+
+void visible_sided_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4& modelview,
+                          const glm::dmat4& projection, double near, const glm::dvec4& eye_clip, SidedDraws& out) {
+  const glm::dmat4 mvp = projection * modelview;
+  const glm::dvec3 eye = eye_of(modelview);
+  const bool sided = facing_testable(modelview, projection) && near > 0.0 && std::isfinite(near);
+  Runs both(out.both), back(out.cull_back), front(out.cull_front);
   for (const DrawChunk& c : chunks) {
-    if (culled(c, modelview, mvp, eye_clip, eye, cull)) {
-      close();
-      continue;
-    }
-    if (open && c.first == run_end) {
-      run_end += c.count;
-    } else {
-      close();
-      run_first = c.first, run_end = c.first + c.count, open = true;
-    }
+    const FaceCull cull = sided && solids_whole(c, modelview, near, eye_clip) ? c.hidden : FaceCull::None;
+    if (culled(c, modelview, mvp, eye_clip, eye, cull)) continue;
+    (cull == FaceCull::Back ? back : cull == FaceCull::Front ? front : both).add(c);
   }
-  close();
 }
 
 void draw_chunks(const ChunkDraws& draws) {
   if (draws.counts.empty()) return;
   static_assert(sizeof(GLsizei) == sizeof(int), "GLsizei must be an int");
   glMultiDrawElements(GL_TRIANGLES, draws.counts.data(), GL_UNSIGNED_INT, draws.offsets.data(), GLsizei(draws.offsets.size()));
+}
+
+void draw_sided_chunks(const SidedDraws& draws) {
+  glDisable(GL_CULL_FACE);
+  draw_chunks(draws.both);
+  glEnable(GL_CULL_FACE);
+  if (!draws.cull_back.counts.empty()) glCullFace(GL_BACK), draw_chunks(draws.cull_back);
+  if (!draws.cull_front.counts.empty()) glCullFace(GL_FRONT), draw_chunks(draws.cull_front);
+  glDisable(GL_CULL_FACE);
 }
 
 }  // namespace ofs

@@ -167,8 +167,20 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
       const glm::uvec3& o = p.mesh.triangles[t];
       tris[t] = {g.uploaded[o.x], g.uploaded[o.y], g.uploaded[o.z]};
     }
-    // Numbered in the order the spatial draw (below) first uses them (geometry/mesh_order.h).
-    const std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
+    // The shells that bound solids (geometry/mesh_topology.h): a view may leave out the faces
+    // their other faces hide (render/draw_chunks.h DrawSolid). Oriented as drawn (world).
+    MeshInfo info_scratch;
+    const MeshInfo& info = mesh_info_of(p, info_scratch);
+    const std::vector<int> sides = shell_solid_sides(Mesh{world, p.mesh.triangles}, info);
+    auto side_of = [&](std::uint32_t t) {
+      const std::uint32_t sh = t < info.shell.size() ? info.shell[t] : MeshInfo::kNoShell;
+      return sh < sides.size() ? sides[sh] : 0;
+    };
+    // Numbered in the order the spatial draw (below) first uses them (geometry/mesh_order.h),
+    // which takes the solids' faces first, those of solids turned inside out last (so that few
+    // runs mix them), each in spatial order.
+    std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return side_of(a) > side_of(b); });
     const std::vector<std::uint32_t> renumber = vertices_by_first_use(tris, order, distinct);
     for (std::uint32_t& u : g.uploaded) u = renumber[u];
     for (glm::uvec3& t : tris) t = {renumber[t.x], renumber[t.y], renumber[t.z]};
@@ -185,7 +197,23 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     std::vector<glm::uvec3> spatial(tris.size());
     for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
     g.spatial_vao = indexed_vertex_array(g.vbo, g.spatial_ibo, spatial.data(), spatial.size() * sizeof(glm::uvec3));
-    g.chunks = make_draw_chunks(positions, spatial);
+    std::vector<DrawSolid> solids(sides.size());
+    std::vector<char> seen(sides.size(), 0);
+    std::vector<std::uint32_t> solid_of(spatial.size(), kNoSolid);
+    for (std::size_t t = 0; t < spatial.size(); ++t) {
+      const std::uint32_t sh = order[t] < info.shell.size() ? info.shell[order[t]] : MeshInfo::kNoShell;
+      if (sh >= sides.size() || sides[sh] == 0) continue;
+      solid_of[t] = sh;
+      DrawSolid& d = solids[sh];
+      d.hidden = sides[sh] > 0 ? FaceCull::Back : FaceCull::Front;
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 q(positions[spatial[t][k]]);
+        d.lo = seen[sh] ? glm::min(d.lo, q) : q;
+        d.hi = seen[sh] ? glm::max(d.hi, q) : q;
+        seen[sh] = 1;
+      }
+    }
+    g.chunks = make_draw_chunks(positions, spatial, 256, solid_of, solids);
   }
   if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while uploading the scene");
   m.warm_up(scene);

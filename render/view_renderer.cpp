@@ -124,6 +124,8 @@ struct ViewRenderer::Impl {
   std::map<int, Cache> caches;
   std::size_t static_images = 0;  // static_images_drawn
   ChunkDraws chunk_draws;         // scratch of draw_parts
+  SidedDraws sided_draws;
+  bool solid_culling = true;  // ViewRendererOptions::solid_culling
 
   // Which parts a pass draws: all, those that stay (not moving) or the moving ones.
   enum class Subset { All, Static, Moving };
@@ -365,6 +367,7 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
   m.samples = options.samples >= 0 ? std::min(options.samples, int(max_samples))
                                    : (software_rasterizer() ? 0 : std::min(4, int(max_samples)));
   if (m.samples == 1) m.samples = 0;
+  m.solid_culling = options.solid_culling;
   m.parts.resize(scene.parts.size());
   for (std::size_t i = 0; i < scene.parts.size(); ++i) {
     Impl::PartLines& pl = m.parts[i];
@@ -430,10 +433,6 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
     const Renderer::PartMesh pm = renderer.part_mesh(i);
     if (pm.index_count == 0) return;
     const bool caps = style.section && parts[i].closed;
-    // A closed part's back faces are hidden behind its front faces, unless the section shows them.
-    const bool cull_back = parts[i].closed && !caps;
-    if (cull_back) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
-    else glDisable(GL_CULL_FACE);
     const glm::mat4 mv = renderer.modelview(camera, i, scene.parts[i].translation);
     glUniformMatrix4fv(u.mv, 1, GL_FALSE, glm::value_ptr(mv));
     glUniform1ui(u.first, pm.first_face);
@@ -444,12 +443,24 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
     glUniform1f(u.tint, tinted ? 0.45f : 0.0f);
     glUniform1i(u.caps, caps ? 1 : 0);
     // In spatial order (Renderer::PartMesh::spatial_vao), without the runs of it that are
-    // off-screen, cut away or culled back faces only (render/draw_chunks.h: the same pixels);
-    // the highlighted face is drawn from the file-order buffer, where its index is.
+    // off-screen, cut away or culled faces only (render/draw_chunks.h: the same pixels); the
+    // highlighted face is drawn from the file-order buffer, where its index is.
     glBindVertexArray(pm.spatial_vao);
-    visible_chunks(*pm.chunks, glm::dmat4(mv), glm::dmat4(proj), glm::dvec4(clip),
-                   cull_back ? FaceCull::Back : FaceCull::None, chunk_draws);
-    draw_chunks(chunk_draws);
+    if (translucent || caps || !solid_culling) {
+      // The section's caps are a closed part's back faces; an X-ray layer is every front face
+      // (a closed part's back faces are behind them).
+      const bool cull_back = parts[i].closed && !caps;
+      if (cull_back) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
+      else glDisable(GL_CULL_FACE);
+      visible_chunks(*pm.chunks, glm::dmat4(mv), glm::dmat4(proj), glm::dvec4(clip),
+                     cull_back ? FaceCull::Back : FaceCull::None, chunk_draws);
+      draw_chunks(chunk_draws);
+    } else {
+      // Both faces, less those a solid's other faces hide (a closed part's back faces; in an
+      // open part, those of its shells that bound solids).
+      visible_sided_chunks(*pm.chunks, glm::dmat4(mv), glm::dmat4(proj), camera.znear, glm::dvec4(clip), sided_draws);
+      draw_sided_chunks(sided_draws);
+    }
   };
   // The parts that stay first, then the moving ones (the order a cached image implies).
   for (Subset pass : {Subset::Static, Subset::Moving})

@@ -43,6 +43,11 @@ struct ViewRendererOptions {
   // rasterizer (llvmpipe), where it costs more than the rest of the frame; X-ray is drawn
   // without it.
   int samples = -1;
+  // Leave out the faces a solid's other faces hide from the eye (render/draw_chunks.h
+  // SidedDraws): a closed part's back faces, and in an open part those of its shells that bound
+  // solids (the ToyCar's body: 35k of its 89k triangles). The same pixels; off: only a closed
+  // part's back faces, and those from wherever the eye is (for comparison).
+  bool solid_culling = true;
 };
 
 class ViewRenderer {

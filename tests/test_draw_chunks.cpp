@@ -150,6 +150,87 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
   EXPECT_GT(draws.triangles, d.triangles.size() / 3);
 }
 
+// Runs over solids (DrawChunk::hidden): cut where the hidden side changes, each with its
+// solids' box; a two-sided draw culls a run's hidden side only when every corner of that box is
+// beyond the near plane (so the eye is outside it and none of it is clipped) and, with a
+// section, on the kept side; and the runs of a solid seen from outside then leave out its far
+// half.
+TEST(DrawChunks, ASolidsHiddenSideIsCulledOnlyFromOutsideItAndWholeInView) {
+  Drawn d = sphere();
+  const std::size_t n = d.triangles.size();
+  // The same sphere turned inside out and moved to x = 3 (a cavity's shell: its front faces hidden).
+  for (std::size_t t = 0; t < n; ++t) {
+    glm::uvec3 tri = d.triangles[t];
+    std::swap(tri.y, tri.z);
+    d.triangles.push_back(tri + glm::uvec3(std::uint32_t(d.positions.size())));
+  }
+  const std::size_t nv = d.positions.size();
+  for (std::size_t v = 0; v < nv; ++v) d.positions.push_back(d.positions[v] + glm::vec3(3, 0, 0));
+  const std::vector<DrawSolid> solids = {{{-1, -1, -1}, {1, 1, 1}, FaceCull::Back}, {{2, -1, -1}, {4, 1, 1}, FaceCull::Front}};
+  std::vector<std::uint32_t> solid_of(2 * n);
+  for (std::size_t t = 0; t < 2 * n; ++t) solid_of[t] = t < n ? 0 : 1;
+  solid_of[5] = kNoSolid;  // one triangle of the first sphere on no solid: its run is two-sided
+  const std::vector<DrawChunk> chunks = make_draw_chunks(d.positions, d.triangles, 64, solid_of, solids);
+  for (const DrawChunk& c : chunks) {
+    for (std::uint32_t t = c.first; t < c.first + c.count; ++t) {
+      const FaceCull side = solid_of[t] == kNoSolid ? FaceCull::None : solids[solid_of[t]].hidden;
+      ASSERT_EQ(c.hidden, side) << "a run never mixes sides";
+    }
+    if (c.hidden == FaceCull::Back) {
+      EXPECT_EQ(c.solid_hi, glm::dvec3(1, 1, 1));
+    }
+    if (c.hidden == FaceCull::Front) {
+      EXPECT_EQ(c.solid_lo, glm::dvec3(2, -1, -1));
+    }
+  }
+  EXPECT_EQ(chunks[0].count, 5u);
+  EXPECT_EQ(chunks[1].count, 1u);
+  EXPECT_EQ(chunks[1].hidden, FaceCull::None);
+
+  const glm::dmat4 proj = glm::perspective(glm::radians(45.0), 1.5, 0.1, 100.0);
+  auto count = [](const ChunkDraws& c) { return c.triangles; };
+  auto sided = [&](const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec4& clip, double near = 0.1) {
+    SidedDraws out;
+    visible_sided_chunks(chunks, glm::lookAt(eye, target, glm::dvec3(0, 1, 0)), proj, near, clip, out);
+    return out;
+  };
+  const glm::dvec4 keep_all(0, 0, 0, 1);
+  // From outside both, both whole in view: each culls its hidden side, and the facing test
+  // leaves out the runs wholly on that side (the far half of each: the inside-out sphere's far
+  // half faces the eye); only the run of the lone triangle draws both faces.
+  SidedDraws far = sided({1.5, 0, 12}, {1.5, 0, 0}, keep_all);
+  EXPECT_EQ(count(far.both), 1u) << "the run of the lone triangle";
+  EXPECT_GT(count(far.cull_back), n / 3);
+  EXPECT_LT(count(far.cull_back), n * 3 / 4);
+  EXPECT_GT(count(far.cull_front), n / 3);
+  EXPECT_LT(count(far.cull_front), n * 3 / 4);
+  // The eye inside the first sphere: its faces all drawn, both sides.
+  SidedDraws inside = sided({0, 0, 0.5}, {0, 0, -1}, keep_all);
+  EXPECT_EQ(count(inside.cull_back), 0u);
+  // Outside its box, but the near plane reaching into it (a far near plane): not culled.
+  SidedDraws clipped = sided({0, 0, 1.5}, {0, 0, 0}, keep_all, 0.6);
+  EXPECT_EQ(count(clipped.cull_back), 0u);
+  SidedDraws unclipped = sided({0, 0, 1.5}, {0, 0, 0}, keep_all, 0.4);
+  EXPECT_GT(count(unclipped.cull_back), 0u);
+  // A section through the first sphere (x > 0.5 cut away, in eye space): its inside shows, so
+  // it is drawn two-sided; the second lies beyond the cut and is culled by it.
+  const glm::dmat4 look = glm::lookAt(glm::dvec3(1.5, 0, 12), glm::dvec3(1.5, 0, 0), glm::dvec3(0, 1, 0));
+  const glm::dvec4 cut = glm::transpose(glm::inverse(look)) * glm::dvec4(-1.0, 0.0, 0.0, 0.5);
+  SidedDraws sectioned = sided({1.5, 0, 12}, {1.5, 0, 0}, cut);
+  EXPECT_EQ(count(sectioned.cull_back), 0u);
+  EXPECT_EQ(count(sectioned.cull_front), 0u);
+  EXPECT_GT(count(sectioned.both), n / 3);
+  // A section that keeps both whole: culled as without it.
+  const glm::dvec4 aside = glm::transpose(glm::inverse(look)) * glm::dvec4(-1.0, 0.0, 0.0, 5.0);
+  SidedDraws kept = sided({1.5, 0, 12}, {1.5, 0, 0}, aside);
+  EXPECT_EQ(count(kept.cull_back), count(far.cull_back));
+  EXPECT_EQ(count(kept.cull_front), count(far.cull_front));
+  // An orthographic projection: everything two-sided.
+  SidedDraws ortho;
+  visible_sided_chunks(chunks, look, glm::ortho(-6.0, 6.0, -4.0, 4.0, 0.1, 100.0), 0.1, keep_all, ortho);
+  EXPECT_EQ(count(ortho.both), 2 * n);
+}
+
 }  // namespace
 
 // The upload's vertex numbering (geometry/mesh_order.h vertices_by_first_use): a permutation in

@@ -104,6 +104,42 @@ TEST(MeshShells, ComponentsAndTheirClosedness) {
   EXPECT_TRUE(d.closed);
 }
 
+// Which side of a shell its other faces hide: a cube's back faces (+1), an inside-out cube's
+// front faces (-1, as a cavity's shell is oriented), nothing on an open sheet, a cube with one
+// face turned the other way, or a closed shell with no volume (two triangles back to back).
+TEST(MeshShells, SolidSidesFollowTheOrientationAndTheVolumesSign) {
+  auto sides = [](const Mesh& m) { return shell_solid_sides(m, compute_mesh_info(m)); };
+  EXPECT_EQ(sides(kCube), std::vector<int>{1});
+  Mesh inverted = kCube;
+  for (glm::uvec3& t : inverted.triangles) std::swap(t.y, t.z);
+  EXPECT_EQ(sides(inverted), std::vector<int>{-1});
+  Mesh inverted_aside = inverted;
+  for (glm::dvec3& v : inverted_aside.vertices) v.x += 10.0;
+  EXPECT_EQ(sides(merge({sheet(-4, 4, 0), kCube, inverted_aside})), (std::vector<int>{0, 1, -1}));
+  Mesh flipped = kCube;
+  std::swap(flipped.triangles[3].y, flipped.triangles[3].z);
+  const MeshInfo fi = compute_mesh_info(flipped);
+  ASSERT_TRUE(fi.shell_closed[0]) << "still closed, only one triangle turned";
+  EXPECT_EQ(shell_solid_sides(flipped, fi), std::vector<int>{0});
+  Mesh flat;
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  flat.triangles = {{0, 1, 2}, {0, 2, 1}};
+  const MeshInfo flat_info = compute_mesh_info(flat);
+  ASSERT_TRUE(flat_info.shell_closed[0]);
+  EXPECT_EQ(shell_solid_sides(flat, flat_info), std::vector<int>{0});
+  // Split per face (no shared indices): welded, still the cube's +1; a degenerate triangle
+  // has no shell and changes nothing.
+  Mesh split;
+  for (const glm::uvec3& t : kCube.triangles) {
+    const unsigned b = static_cast<unsigned>(split.vertices.size());
+    for (int k = 0; k < 3; ++k) split.vertices.push_back(kCube.vertices[t[k]]);
+    split.triangles.push_back({b, b + 1, b + 2});
+  }
+  split.triangles.push_back({0, 0, 1});
+  EXPECT_EQ(sides(split), std::vector<int>{1});
+  EXPECT_TRUE(shell_solid_sides(kCube, MeshInfo{}).empty()) << "an info of another mesh";
+}
+
 // The info of meshes appended one after the other, each welded on its own: the same as the
 // appended mesh's own where the parts share no position (every field), and where they do (two
 // cubes face to face, sharing a face's four corners), each keeps its own closed shell where
