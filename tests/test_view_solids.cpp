@@ -3,8 +3,8 @@
 // open part, on a made open part holding a closed ball and an inside-out box (a cavity's shell)
 // over an open sheet, from outside, from inside the ball, with the near plane cutting into it
 // and with a section through it; and on the real ToyCar (a 89k-triangle open body of 47 shells,
-// 13 of them closed), where it does leave faces out, up to pixels where two faces round to one
-// depth.
+// 13 of them closed), where it does leave faces out, and on the SheenChair and the milk truck,
+// up to pixels where two faces round to one depth.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -182,6 +182,33 @@ TEST(ViewSolids, TheToyCarDrawsTheSamePixelsWithFewerFaces) {
                        glm::dmat4(renderer.projection(file, vp)), file.znear, glm::dvec4(0, 0, 0, 1), d);
   EXPECT_GT(d.cull_back.triangles, 30000u) << "most of the body's closed shells cull their back faces";
   EXPECT_GT(d.both.triangles, 40000u) << "its open shells draw both";
+}
+
+// Other real models made by others, open parts with closed shells among their open ones (the
+// SheenChair's fabric, the milk truck's body), from the four sides and above: the same pixels
+// up to depth-rounding ties.
+TEST(ViewSolids, OtherRealModelsDrawTheSamePixels) {
+  ASSERT_TRUE(kNoDisplay);
+  GlContext::shared_headless();
+  for (const char* file : {"SheenChair/glTF/SheenChair.gltf", "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"}) {
+    const Scene s = load_scene(std::string(OFS_SHARED_DIR) + "/data/gltf/" + file);
+    std::size_t solid_shells = 0;
+    for (const Part& p : s.parts)
+      for (int side : shell_solid_sides(p.mesh, p.info)) solid_shells += side != 0;
+    EXPECT_GT(solid_shells, 0u) << file;
+    const Bounds b = s.bounds();
+    std::vector<Camera> cameras;
+    for (int k = 0; k < 5; ++k) {
+      const double a = 2.0 * M_PI * (k + 0.2) / 4;
+      const glm::dvec3 dir = k == 4 ? glm::dvec3(0.1, 1.0, 0.2) : glm::dvec3(std::cos(a), 0.4, std::sin(a));
+      Camera c = looking(b.center() + glm::normalize(dir) * (2.2 * b.radius()), b.center(), 1e-3 * b.radius());
+      c.zfar = 6.0 * b.radius();
+      cameras.push_back(c);
+    }
+    const Differences d = differences(s, cameras, Viewport{400, 300}, SectionPlane{{0, 0, 1}, b.center().z});
+    EXPECT_LE(d.pixels, 10u) << file;
+    EXPECT_EQ(d.other_part, 0u) << file;
+  }
 }
 
 }  // namespace
