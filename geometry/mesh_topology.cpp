@@ -207,11 +207,10 @@ std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info) {
   const std::size_t shells = info.shell_closed.size();
   std::vector<int> side(shells, 0);
   if (shells == 0 || info.shell.size() != mesh.triangles.size()) return side;
-  const std::vector<std::uint32_t> id = weld_positions(mesh.vertices);
+  for (std::uint32_t s = 0; s < shells; ++s)
+    if (info.shell_closed[s]) side[s] = 1;  // until an edge or the volume says otherwise
   std::vector<double> volume(shells, 0.0);
   std::vector<Bounds> box(shells);
-  std::vector<DirectedEdge> directed;  // (tri: the shell)
-  directed.reserve(mesh.triangles.size() * 3);
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const std::uint32_t s = info.shell[f];
     if (s >= shells || !info.shell_closed[s]) continue;
@@ -219,19 +218,29 @@ std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info) {
     const glm::dvec3 &a = mesh.vertices[t.x], &b = mesh.vertices[t.y], &c = mesh.vertices[t.z];
     volume[s] += glm::dot(a, glm::cross(b, c)) / 6.0;
     box[s].add(a), box[s].add(b), box[s].add(c);
-    const std::uint32_t v[3] = {id[t.x], id[t.y], id[t.z]};
-    for (int k = 0; k < 3; ++k) directed.push_back({v[k], v[(k + 1) % 3], s});
   }
-  for (std::uint32_t s = 0; s < shells; ++s)
-    if (info.shell_closed[s]) side[s] = 1;  // until an edge or the volume says otherwise
   // Consistently oriented: no directed edge twice within a shell (a closed shell's edges have
-  // two uses each, so each appears once in each direction).
-  std::sort(directed.begin(), directed.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
-    return std::tie(x.tri, x.a, x.b) < std::tie(y.tri, y.a, y.b);
-  });
-  for (std::size_t i = 1; i < directed.size(); ++i)
-    if (directed[i].tri == directed[i - 1].tri && directed[i].a == directed[i - 1].a && directed[i].b == directed[i - 1].b)
-      side[directed[i].tri] = 0;
+  // two uses each, so each appears once in each direction). A manifold mesh is oriented as a
+  // whole (MeshInfo::manifold), so only the others are looked at edge by edge.
+  if (!info.manifold) {
+    const std::vector<std::uint32_t> id = weld_positions(mesh.vertices);
+    std::vector<DirectedEdge> directed;  // (tri: the shell)
+    directed.reserve(mesh.triangles.size() * 3);
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+      const std::uint32_t s = info.shell[f];
+      if (s >= shells || !info.shell_closed[s]) continue;
+      const glm::uvec3& t = mesh.triangles[f];
+      const std::uint32_t v[3] = {id[t.x], id[t.y], id[t.z]};
+      for (int k = 0; k < 3; ++k) directed.push_back({v[k], v[(k + 1) % 3], s});
+    }
+    std::sort(directed.begin(), directed.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
+      return std::tie(x.tri, x.a, x.b) < std::tie(y.tri, y.a, y.b);
+    });
+    for (std::size_t i = 1; i < directed.size(); ++i)
+      if (directed[i].tri == directed[i - 1].tri && directed[i].a == directed[i - 1].a &&
+          directed[i].b == directed[i - 1].b)
+        side[directed[i].tri] = 0;
+  }
   for (std::uint32_t s = 0; s < shells; ++s) {
     if (side[s] == 0) continue;
     // (The volume about the box's corner would round less; the threshold is far above either.)

@@ -41,7 +41,8 @@ MeshInfo concatenated_mesh_info(const std::vector<const MeshInfo*>& parts);
 // other (open, a directed edge used twice, or a signed volume too small to say which way it
 // turns: under 1e-6 of its box's diagonal cubed). `info` must be compute_mesh_info's for `mesh`
 // (its shell per triangle). Treats a closed shell as a solid's boundary (not self-crossing), as
-// the rest of the project does. O(#F log #F).
+// the rest of the project does. O(#F) for a manifold mesh (oriented as a whole), else
+// O(#F log #F).
 std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info);
 
 // Welded vertex ids: vertices at exactly equal positions (-0 and +0 alike) share one id; the

@@ -180,7 +180,12 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     // which takes the solids' faces first, those of solids turned inside out last (so that few
     // runs mix them), each in spatial order.
     std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return side_of(a) > side_of(b); });
+    if (std::any_of(sides.begin(), sides.end(), [](int s) { return s != 0; })) {
+      std::vector<std::uint32_t> by_side[3];  // +1, 0, -1
+      for (std::uint32_t t : order) by_side[1 - side_of(t)].push_back(t);
+      order.clear();
+      for (const auto& b : by_side) order.insert(order.end(), b.begin(), b.end());
+    }
     const std::vector<std::uint32_t> renumber = vertices_by_first_use(tris, order, distinct);
     for (std::uint32_t& u : g.uploaded) u = renumber[u];
     for (glm::uvec3& t : tris) t = {renumber[t.x], renumber[t.y], renumber[t.z]};
