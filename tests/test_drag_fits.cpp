@@ -7,6 +7,8 @@
 
 #include "drag_harness.h"
 #include "geometry/builtin_curved.h"
+#include "geometry/builtin_turned.h"
+#include "geometry/scene_io.h"
 #include "geometry/builtin_params.h"
 #include "geometry/tolerance.h"
 #include "geometry/exact_reference.h"
@@ -115,6 +117,57 @@ TEST(FitSnap, NothingToCentreOnAFlatFloor) {
   FitSnap fit(s, s.part_index("P"), rest);
   // P resting on its block: flush with it, but no walls around an axis to centre between.
   for (const auto& c : fit.corrections(s.parts[s.part_index("P")].translation, 0.01)) EXPECT_LT(c.prism, 3);
+}
+
+// The ring centrings' wide scan is kept while the part's box stays inside it (FitSnap::
+// wide_faces): along a drag's poses, one FitSnap answers as a fresh one does at each pose, on a
+// separately tessellated pin over its bore (its ring found) and on the real ToyCar's glass in
+// its body (a part inside a large one: the wide scan meets ~90k faces).
+void expect_rings_as_fresh(const Scene& s, std::size_t part, const std::vector<glm::dvec3>& poses, double reach,
+                           std::size_t* found) {
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    if (i != part) others.push_back(i);
+  const ExactStatic rest(s, others);
+  const FitSnap kept(s, part, rest);
+  for (const glm::dvec3& t : poses) {
+    const FitSnap fresh(s, part, rest);
+    const auto a = kept.ring_centrings(t, reach), b = fresh.ring_centrings(t, reach);
+    ASSERT_EQ(a.size(), b.size()) << "at " << t.x << "," << t.y << "," << t.z;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].d, b[k].d);
+      EXPECT_EQ(a[k].axis, b[k].axis);
+      EXPECT_EQ(a[k].support, b[k].support);
+    }
+    *found += a.size();
+  }
+}
+
+TEST(FitSnap, TheKeptWideScanAnswersAsAFreshOne) {
+  TurnedFitParams p;
+  p.clearance = 0.02;
+  p.hole_segments = 64;
+  p.pin_segments = 57;
+  p.turn_deg = 20.0;
+  TurnedFitInfo info;
+  const Scene fit = make_turned_fit(p, &info);
+  std::vector<glm::dvec3> poses;
+  // Down onto the mouth, off the axis by up to a tenth of the radius, then sideways.
+  const glm::dvec3 over = info.seat_translation + (info.shaft_length + 0.002) * info.axis;
+  const glm::dvec3 side = glm::normalize(glm::cross(info.axis, glm::dvec3(1, 0, 0)));
+  for (int k = 0; k < 12; ++k) poses.push_back(over - 0.0004 * k * info.axis + 0.0005 * std::sin(k) * side);
+  for (int k = 0; k < 8; ++k) poses.push_back(over + 0.002 * k * side);
+  std::size_t found = 0;
+  expect_rings_as_fresh(fit, fit.part_index("pin"), poses, 0.004, &found);
+  EXPECT_GT(found, 0u) << "the pin's ring is centred on the bore's";
+
+  const Scene car = load_scene(std::string(OFS_SHARED_DIR) + "/data/gltf/ToyCar/glTF/ToyCar.gltf");
+  const std::size_t glass = car.part_index("Glass");
+  const Bounds b = car.part_bounds(glass);
+  poses.clear();
+  for (int k = 0; k < 10; ++k) poses.push_back(glm::dvec3(2e-4 * k, 1e-4 * (k % 3), -1.5e-4 * k) * (b.radius() / 0.01));
+  std::size_t car_found = 0;
+  expect_rings_as_fresh(car, glass, poses, 2e-4, &car_found);
 }
 
 // A slide that starts on a contact it knows (the snap's, met moving the same way) does not meet

@@ -85,6 +85,7 @@ FitSnap::FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others
   }
   std::sort(by_normal_.begin(), by_normal_.end());
   slot_.assign(scene.face_count(), -1);
+  world_.resize(scene.parts.size());
   find_mover_axes();
 }
 
@@ -136,40 +137,51 @@ const FitSnap::StaticTri& FitSnap::static_tri(std::uint32_t face) const {
   const FaceRef ref = scene_.face(face);
   const Part& p = scene_.parts[ref.part];
   const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
-  const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
+  std::vector<glm::dvec3>& world = world_[ref.part];
+  if (world.empty()) {
+    world = p.world_vertices_at_rest();
+    for (glm::dvec3& v : world) v += p.translation;
+  }
+  const glm::dvec3 a = world[tri.x], b = world[tri.y], c = world[tri.z];
   st.box.add(a), st.box.add(b), st.box.add(c);
   st.centroid = (a + b + c) / 3.0;
   st.area = 0.5 * glm::length(glm::cross(b - a, c - a));
   const bool degenerate = ref.triangle < p.info.degenerate.size() && p.info.degenerate[ref.triangle];
-  if (auto n = unit_normal(a, b, c); n && !degenerate) {
-    st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
-    // Mover faces with the opposite normal (within 1e-9 in the dot product: |n + m| < 4.5e-5):
-    // the 1e-3 cell of -n, and its neighbours along each axis where -n lies within 1e-4 of
-    // the cell's side.
-    const glm::dvec3 m = -st.n;
-    std::int64_t lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) {
-      const double f = m[k] * 1e3, q = std::floor(f);
-      lo[k] = hi[k] = static_cast<std::int64_t>(q);
-      if (f - q < 0.1) --lo[k];
-      if (f - q > 0.9) ++hi[k];
-    }
-    st.first_partner = static_cast<std::uint32_t>(partners_.size());
-    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-          const std::uint64_t key = std::uint64_t(cell_key(x, y, z));
-          auto it = std::lower_bound(by_normal_.begin(), by_normal_.end(), key << kFaceBits);
-          for (; it != by_normal_.end() && (*it >> kFaceBits) == key; ++it) {
-            const std::uint32_t face = std::uint32_t(*it & ((std::uint64_t(1) << kFaceBits) - 1));
-            if (glm::dot(mover_planes_[face].n, st.n) <= -1.0 + 1e-9) partners_.push_back(face);
-          }
-        }
-    std::sort(partners_.begin() + st.first_partner, partners_.end());
-    st.partner_count = static_cast<std::uint32_t>(partners_.size()) - st.first_partner;
-  }
+  if (auto n = unit_normal(a, b, c); n && !degenerate) st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
   tris_.push_back(st);
   return tris_.back();
+}
+
+const FitSnap::StaticTri& FitSnap::static_tri_paired(std::uint32_t face) const {
+  static_tri(face);
+  StaticTri& st = tris_[static_cast<std::size_t>(slot_[face])];
+  if (st.paired || !st.ok) return st;
+  st.paired = true;
+  // Mover faces with the opposite normal (within 1e-9 in the dot product: |n + m| < 4.5e-5):
+  // the 1e-3 cell of -n, and its neighbours along each axis where -n lies within 1e-4 of the
+  // cell's side.
+  const glm::dvec3 m = -st.n;
+  std::int64_t lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    const double f = m[k] * 1e3, q = std::floor(f);
+    lo[k] = hi[k] = static_cast<std::int64_t>(q);
+    if (f - q < 0.1) --lo[k];
+    if (f - q > 0.9) ++hi[k];
+  }
+  st.first_partner = static_cast<std::uint32_t>(partners_.size());
+  for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+    for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+      for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+        const std::uint64_t key = std::uint64_t(cell_key(x, y, z));
+        auto it = std::lower_bound(by_normal_.begin(), by_normal_.end(), key << kFaceBits);
+        for (; it != by_normal_.end() && (*it >> kFaceBits) == key; ++it) {
+          const std::uint32_t f = std::uint32_t(*it & ((std::uint64_t(1) << kFaceBits) - 1));
+          if (glm::dot(mover_planes_[f].n, st.n) <= -1.0 + 1e-9) partners_.push_back(f);
+        }
+      }
+  std::sort(partners_.begin() + st.first_partner, partners_.end());
+  st.partner_count = static_cast<std::uint32_t>(partners_.size()) - st.first_partner;
+  return st;
 }
 
 std::vector<std::uint32_t> FitSnap::faces_near(const glm::dvec3& t, double pad) const {
@@ -186,7 +198,7 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
   // planes are within reach of each other; one constraint per distinct (normal, offset).
   std::vector<Constraint> raw;
   for (std::uint32_t face : faces_near(t, reach)) {
-    const StaticTri& st = static_tri(face);
+    const StaticTri& st = static_tri_paired(face);
     if (!st.ok || !st.partner_count || !near(st.box, mover_box, reach)) continue;
     for (std::uint32_t x = st.first_partner; x < st.first_partner + st.partner_count; ++x) {
       const std::uint32_t j = partners_[x];
@@ -312,16 +324,13 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
         fits[k].m += st.area * glm::outerProduct(st.n, st.n), any = any || ++fits[k].rough >= 3;
   }
   if (!any) return out;
-  // Static triangles within the box grown by the part's size (a bore's far wall, when the part
-  // sits off its axis at the mouth).
-  const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
-  const std::vector<std::uint32_t> faces = faces_near(t, grow);
-  for (std::uint32_t face : faces) static_tri(face);  // cached first: tris_ stops growing
-  std::vector<const StaticTri*> tris_near;
-  for (std::uint32_t face : faces) {
-    const StaticTri& st = static_tri(face);
-    if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back(&st);
-  }
+  // Per seed axis, refined, the part's ring along it: the wide scan below is made only where
+  // one is round.
+  struct Ring {
+    glm::dvec3 a{0.0}, cm{0.0};
+    double radius = 0.0, lo = 0.0, hi = 0.0;
+  };
+  std::vector<Ring> rings;
   for (std::size_t k = 0; k < mover_axes_.size(); ++k) {
     // Refine the axis on the static faces near the part running roughly along its axis: the
     // direction their normals are most orthogonal to (the smallest eigenvector of
@@ -363,6 +372,20 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     cm /= area_m;
     double radius = 0.0;
     for (const glm::dvec3& q : ring_pts) radius = std::max(radius, glm::length(flat(q - cm)));
+    rings.push_back({a, cm, radius, lo, hi});
+  }
+  if (rings.empty()) return out;
+  // Static triangles within the box grown by the part's size (a bore's far wall, when the part
+  // sits off its axis at the mouth).
+  const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
+  std::vector<const StaticTri*> tris_near;
+  for (std::uint32_t face : wide_faces(mover_box, grow)) {
+    const StaticTri& st = static_tri(face);
+    if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back(&st);
+  }
+  for (const Ring& r : rings) {
+    const glm::dvec3& a = r.a;
+    auto flat = [&](const glm::dvec3& v) { return v - glm::dot(v, a) * a; };
     // The static ring: faces along the axis around the part's ring (within its radius and the
     // reach of it, within a ring length of its extent along the axis), surrounding it (their normals'
     // area-weighted mean well inside the unit disc), and its area-weighted centre.
@@ -372,7 +395,7 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     for (const StaticTri* tri : tris_near) {
       const StaticTri& nt = *tri;
       if (std::abs(glm::dot(nt.n, a)) > kRing) continue;
-      if (glm::length(flat(nt.centroid - cm)) > radius + 2.0 * reach) continue;
+      if (glm::length(flat(nt.centroid - r.cm)) > r.radius + 2.0 * reach) continue;
       double tlo = HUGE_VAL, thi = -HUGE_VAL;
       for (int c = 0; c < 8; ++c) {
         const glm::dvec3 corner{c & 1 ? nt.box.max.x : nt.box.min.x, c & 2 ? nt.box.max.y : nt.box.min.y,
@@ -380,7 +403,7 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
         tlo = std::min(tlo, glm::dot(corner, a)), thi = std::max(thi, glm::dot(corner, a));
       }
       // (A ring length either way: a shaft resting on a bore's mouth is centred before it enters.)
-      if (thi < lo - (hi - lo) - reach || tlo > hi + (hi - lo) + reach) continue;
+      if (thi < r.lo - (r.hi - r.lo) - reach || tlo > r.hi + (r.hi - r.lo) + reach) continue;
       cs += nt.area * nt.centroid;
       nsum += nt.area * nt.n;
       area_s += nt.area;
@@ -388,12 +411,30 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     }
     if (walls < 3 || !(area_s > 0.0) || glm::length(nsum) > 0.5 * area_s) continue;
     Correction c;
-    c.d = flat(cs / area_s - cm);
+    c.d = flat(cs / area_s - r.cm);
     c.axis = a;
     c.support = c.prism = walls;
     if (glm::length(c.d) <= reach) out.push_back(c);
   }
   return out;
+}
+
+const std::vector<std::uint32_t>& FitSnap::wide_faces(const Bounds& mover_box, double grow) const {
+  Bounds need = mover_box;
+  need.min -= glm::dvec3(grow), need.max += glm::dvec3(grow);
+  const bool inside = !wide_box_.empty && glm::all(glm::greaterThanEqual(need.min, wide_box_.min)) &&
+                      glm::all(glm::lessThanEqual(need.max, wide_box_.max));
+  if (!inside) {
+    // A quarter of the box's size more on each side: the next steps of the drag read it again.
+    const glm::dvec3 margin = 0.25 * (need.max - need.min);
+    wide_box_ = need;
+    wide_box_.min -= margin, wide_box_.max += margin;
+    wide_faces_ = others_.faces_near(wide_box_.min, wide_box_.max);
+    std::sort(wide_faces_.begin(), wide_faces_.end());  // face order: the results do not depend on the tree
+    tris_.reserve(tris_.size() + wide_faces_.size());
+    for (std::uint32_t face : wide_faces_) static_tri(face);  // cached first: tris_ stops growing
+  }
+  return wide_faces_;
 }
 
 std::optional<FitSnap::Flush> FitSnap::flush_pose(const ExactMover& mover, const ExactStatic& scene,

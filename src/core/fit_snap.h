@@ -71,7 +71,9 @@ class FitSnap {
     glm::dvec3 n;  // unit normal
     double h;      // n . x on the plane (mover: at rest)
   };
-  // A static face's world data and its flush partners, cached on first use.
+  // A static face's world data, cached on first use, and its flush partners, on the first use
+  // that needs them (the ring centrings scan many more faces than the flush pairs: a part inside
+  // a large one, a car's glass in its body, met 40k faces there, ~2 us each to pair).
   struct StaticTri {
     Bounds box;                  // world box
     glm::dvec3 n{0.0};           // unit normal
@@ -80,12 +82,18 @@ class FitSnap {
     double area = 0.0;
     std::uint32_t first_partner = 0, partner_count = 0;  // mover faces antiparallel to it (in partners_)
     bool ok = false;  // not degenerate
+    bool paired = false;  // first_partner and partner_count are set
   };
   static std::int64_t cell_key(std::int64_t qx, std::int64_t qy, std::int64_t qz);  // 1e-3 grid cell
   void find_mover_axes();
   const StaticTri& static_tri(std::uint32_t face) const;
+  const StaticTri& static_tri_paired(std::uint32_t face) const;  // with its partners
   // The static faces whose boxes come within `pad` of the part's box at t, by face id.
   std::vector<std::uint32_t> faces_near(const glm::dvec3& t, double pad) const;
+  // A superset of the faces within `grow` of mover_box, by face id, each cached (static_tri):
+  // those of a box a quarter larger each way, kept while the drag's next boxes lie inside it
+  // (the ring centrings' wide scan: around a part inside a large one, the whole of that).
+  const std::vector<std::uint32_t>& wide_faces(const Bounds& mover_box, double grow) const;
 
   const Scene& scene_;
   std::size_t part_;
@@ -103,6 +111,9 @@ class FitSnap {
   mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
   mutable std::vector<StaticTri> tris_;
   mutable std::vector<std::uint32_t> partners_;
+  mutable std::vector<std::vector<glm::dvec3>> world_;  // per scene part, its world vertices once a face of it is cached
+  mutable Bounds wide_box_;                             // wide_faces' query box
+  mutable std::vector<std::uint32_t> wide_faces_;
 };
 
 }  // namespace ofs
