@@ -213,6 +213,33 @@ int main(int argc, char** argv) {
     const glm::dvec3 goal = 2.0 * s.bounds().center() - *press;
     latency(st, p.name, *press, goal, CollisionCheck::Exact, path);
   })->Iterations(1)->Unit(benchmark::kMillisecond);
+  // A real model made by others (issue 12: real data, not the project's own): the shared
+  // ToyCar's glass (2.5k triangles), stored interfering with the body (89k) at its frame,
+  // pressed where the file camera sees it and dragged out over the bonnet.
+  benchmark::RegisterBenchmark("latency/toycar/glass/exact", [](benchmark::State& st) {
+    const std::string path = shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf";
+    Scene s;
+    try {
+      s = load_scene(path);
+    } catch (const std::exception& e) {
+      st.SkipWithError(e.what());
+      return;
+    }
+    const std::size_t glass = s.part_index("Glass");
+    const Camera cam = s.cameras.front();
+    const Part& p = s.parts[glass];
+    std::optional<glm::dvec3> press;
+    for (std::size_t k = 0; k < p.triangle_count() && !press; k += 7) {
+      const glm::uvec3 t = p.mesh.triangles[k];
+      const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
+      if (auto hit = raycast_part(s, glass, cam.ray(kVp, pixel_of(cam, kVp, c) + glm::dvec2(0.5)))) press = hit->point;
+    }
+    if (!press) {
+      st.SkipWithError("no pixel of the glass is visible");
+      return;
+    }
+    latency(st, "Glass", *press, *press + glm::dvec3(0.0, 0.0, 0.015), CollisionCheck::Exact, path);
+  })->Iterations(1)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

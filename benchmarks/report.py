@@ -81,8 +81,10 @@ FLOAT_ROWS = ["latency/turned-assembly/pin-2/exact", "latency/step-linkrods/part
 # (terrain-13k/ball-clearance: the same drag with the live clearance readout on, issue 15.)
 ROWS_13K = ["latency/terrain-13k/ball/exact", "latency/terrain-13k/torus/exact", "latency/channel/rounded/exact",
             "latency/mover-10k/terrain/exact", "latency/terrain-13k/ball-clearance/exact"]
+# (toycar/glass: a real model made by others, the ToyCar's glass dragged out of its body.)
 ROWS_100K = ["latency/terrain-100k/ball/exact", "latency/terrain-100k/torus/exact",
-             "latency/mover-100k/terrain/exact", "latency/turned-assembly-100k/pins/exact"]
+             "latency/mover-100k/terrain/exact", "latency/turned-assembly-100k/pins/exact",
+             "latency/toycar/glass/exact"]
 ROWS_1M = ["latency/terrain-1m/ball/exact"]
 EXPECTED_LATENCY_ROWS = LOUNGE_ROWS + FLOAT_ROWS + ROWS_13K + ROWS_100K + ROWS_1M
 REFERENCES = [("reference/sort-1M", "ref_sort_ms"), ("reference/memcpy-1M-tris", "ref_memcpy_ms")]
@@ -655,7 +657,7 @@ plot 'accuracy.dat' u 1:2 w lp pt 7 lc rgb '#cc4444' t 'framebuffer FP rate', \\
         ("\nCurved and large scenes (issue 12): the 13k rows (terrain-13k, channel, mover-10k):\n\n", ROWS_13K,
          [("median step", "median", "g13k_median_ms"), ("p99 step", "p99", "g13k_p99_ms"),
           ("max step", "max", "g13k_max_ms")]),
-        ("\nThe 100k rows (terrain-100k, mover-100k, turned-assembly-100k):\n\n", ROWS_100K,
+        ("\nThe 100k rows (terrain-100k, mover-100k, turned-assembly-100k, the real ToyCar's glass):\n\n", ROWS_100K,
          [("median step", "median", "g100k_median_ms"), ("p99 step", "p99", "g100k_p99_ms"),
           ("drag start", "begin", "g100k_begin_ms")]),
         ("\nThe 1M row (terrain-1m):\n\n", ROWS_1M,
