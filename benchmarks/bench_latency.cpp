@@ -25,16 +25,22 @@ namespace {
 
 const Viewport kVp{800, 600};
 
+// The scene in `path`, or nothing with the row skipped (the report counts its goals missed).
+std::optional<Scene> load_or_skip(benchmark::State& st, const std::string& path) {
+  try {
+    return load_scene(path);
+  } catch (const std::exception& e) {
+    st.SkipWithError(e.what());
+    return std::nullopt;
+  }
+}
+
 void latency(benchmark::State& st, const std::string& part, glm::dvec3 press_world, glm::dvec3 goal_world,
              CollisionCheck check, const std::string& source = "builtin:lounge") {
   GlContext::shared_headless();
-  Scene scene;
-  try {
-    scene = load_scene(source);
-  } catch (const std::exception& e) {
-    st.SkipWithError(e.what());  // the report counts the row's goal as missed
-    return;
-  }
+  const std::optional<Scene> loaded = load_or_skip(st, source);
+  if (!loaded) return;
+  const Scene& scene = *loaded;
   Renderer renderer(scene);
   prepare_exact_memory(scene);  // as the viewer's load does (src/viewer/scene_loader.cpp)
   const Camera cam = scene.cameras.empty() ? auto_camera(scene.bounds().center(), scene.bounds().radius(), kVp)
@@ -123,6 +129,18 @@ void register_terrain(const char* name, int grid, const char* mover, int mover_t
   })->Iterations(1)->Unit(benchmark::kMillisecond);
 }
 
+// Where a user can press the part: the first hit on it of the view's ray through the pixel of
+// one of its triangles' centroids (every stride-th, in order); nothing if none is seen.
+std::optional<glm::dvec3> seen_point(const Scene& s, std::size_t part, const Camera& cam, std::size_t stride) {
+  const Part& p = s.parts[part];
+  for (std::size_t k = 0; k < p.triangle_count(); k += std::max<std::size_t>(stride, 1)) {
+    const glm::uvec3 t = p.mesh.triangles[k];
+    const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
+    if (auto hit = raycast_part(s, part, cam.ray(kVp, pixel_of(cam, kVp, c) + glm::dvec2(0.5)))) return hit->point;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,56 +202,31 @@ int main(int argc, char** argv) {
   })->Iterations(1)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("latency/step-linkrods/part/exact", [](benchmark::State& st) {
     const std::string path = "/usr/share/opencascade/data/step/linkrods.step";
-    Scene s;
-    try {
-      s = load_scene(path);
-    } catch (const std::exception& e) {
-      st.SkipWithError(e.what());
-      return;
-    }
-    // The smallest part, pressed where the view's ray through a triangle's centroid hits it,
-    // dragged across the scene's centre.
+    const std::optional<Scene> s = load_or_skip(st, path);
+    if (!s) return;
+    // The smallest part, pressed where the view sees it, dragged across the scene's centre.
     std::size_t part = 0;
-    for (std::size_t i = 1; i < s.parts.size(); ++i)
-      if (s.parts[i].triangle_count() < s.parts[part].triangle_count()) part = i;
-    const Camera cam = s.cameras.empty() ? auto_camera(s.bounds().center(), s.bounds().radius(), kVp) : s.cameras.front();
-    const Part& p = s.parts[part];
-    std::optional<glm::dvec3> press;
-    for (std::size_t k = 0; k < p.triangle_count() && !press; k += std::max<std::size_t>(1, p.triangle_count() / 64)) {
-      const glm::uvec3 t = p.mesh.triangles[k];
-      const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
-      const glm::dvec2 px = pixel_of(cam, kVp, c);
-      if (auto hit = raycast_part(s, part, cam.ray(kVp, px + glm::dvec2(0.5)))) press = hit->point;
-    }
+    for (std::size_t i = 1; i < s->parts.size(); ++i)
+      if (s->parts[i].triangle_count() < s->parts[part].triangle_count()) part = i;
+    const Camera cam = s->cameras.empty() ? auto_camera(s->bounds().center(), s->bounds().radius(), kVp) : s->cameras.front();
+    const std::optional<glm::dvec3> press =
+        seen_point(*s, part, cam, std::max<std::size_t>(1, s->parts[part].triangle_count() / 64));
     if (!press) {
       st.SkipWithError("no pixel of the part is visible");
       return;
     }
     // To the other side of the scene's centre (a single part: over its own former place).
-    const glm::dvec3 goal = 2.0 * s.bounds().center() - *press;
-    latency(st, p.name, *press, goal, CollisionCheck::Exact, path);
+    const glm::dvec3 goal = 2.0 * s->bounds().center() - *press;
+    latency(st, s->parts[part].name, *press, goal, CollisionCheck::Exact, path);
   })->Iterations(1)->Unit(benchmark::kMillisecond);
   // A real model made by others (issue 12: real data, not the project's own): the shared
   // ToyCar's glass (2.5k triangles), stored interfering with the body (89k) at its frame,
   // pressed where the file camera sees it and dragged out over the bonnet.
   benchmark::RegisterBenchmark("latency/toycar/glass/exact", [](benchmark::State& st) {
     const std::string path = shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf";
-    Scene s;
-    try {
-      s = load_scene(path);
-    } catch (const std::exception& e) {
-      st.SkipWithError(e.what());
-      return;
-    }
-    const std::size_t glass = s.part_index("Glass");
-    const Camera cam = s.cameras.front();
-    const Part& p = s.parts[glass];
-    std::optional<glm::dvec3> press;
-    for (std::size_t k = 0; k < p.triangle_count() && !press; k += 7) {
-      const glm::uvec3 t = p.mesh.triangles[k];
-      const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
-      if (auto hit = raycast_part(s, glass, cam.ray(kVp, pixel_of(cam, kVp, c) + glm::dvec2(0.5)))) press = hit->point;
-    }
+    const std::optional<Scene> s = load_or_skip(st, path);
+    if (!s) return;
+    const std::optional<glm::dvec3> press = seen_point(*s, s->part_index("Glass"), s->cameras.front(), 7);
     if (!press) {
       st.SkipWithError("no pixel of the glass is visible");
       return;
