@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <random>
 
 #include "geometry/mesh_builders.h"
@@ -185,13 +187,20 @@ TEST(ViewSolids, TheToyCarDrawsTheSamePixelsWithFewerFaces) {
 }
 
 // Other real models made by others, open parts with closed shells among their open ones (the
-// SheenChair's fabric, the milk truck's body), from the four sides and above: the same pixels
-// up to depth-rounding ties.
+// SheenChair's fabric, the milk truck's body), and CAD solids from STEP (occt-misc's linkrods
+// and screw: closed parts, their back faces culled as before), from the four sides and above:
+// the same pixels up to depth-rounding ties.
 TEST(ViewSolids, OtherRealModelsDrawTheSamePixels) {
   ASSERT_TRUE(kNoDisplay);
   GlContext::shared_headless();
-  for (const char* file : {"SheenChair/glTF/SheenChair.gltf", "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"}) {
-    const Scene s = load_scene(std::string(OFS_SHARED_DIR) + "/data/gltf/" + file);
+  const std::string gltf = std::string(OFS_SHARED_DIR) + "/data/gltf/", occt = "/usr/share/opencascade/data/step/";
+  for (const std::string& file : {gltf + "SheenChair/glTF/SheenChair.gltf", gltf + "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf",
+                                  occt + "linkrods.step", occt + "screw.step"}) {
+    if (file.rfind(occt, 0) == 0 && !std::filesystem::exists(file)) {
+      std::printf("(%s missing: occt-misc is not installed)\n", file.c_str());  // as tests/test_cad_load.cpp
+      continue;
+    }
+    const Scene s = load_scene(file);
     std::size_t solid_shells = 0;
     for (const Part& p : s.parts)
       for (int side : shell_solid_sides(p.mesh, p.info)) solid_shells += side != 0;
