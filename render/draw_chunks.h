@@ -70,8 +70,9 @@ void draw_chunks(const ChunkDraws& draws);
 // A draw of both faces split by the faces each run can leave out: a run whose solids
 // (DrawChunk::hidden) lie wholly in front of the near plane (so the eye is outside them and
 // none of them is clipped open) and, with a section, wholly on its kept side, is drawn with
-// their hidden faces culled; the rest with none. The same pixels as drawing every face: from
-// outside a solid, a ray meets its near side before its far side. Made for a perspective
+// their hidden faces culled; the rest with none. The same pixels as drawing every face (up to
+// pixels where two faces round to one depth): from outside a solid, a ray meets its near side
+// before its far side. Made for a perspective
 // projection whose near plane is at `near` (eye distance), else everything is in `both`.
 struct SidedDraws {
   ChunkDraws both, cull_back, cull_front;

@@ -45,8 +45,9 @@ struct ViewRendererOptions {
   int samples = -1;
   // Leave out the faces a solid's other faces hide from the eye (render/draw_chunks.h
   // SidedDraws): a closed part's back faces, and in an open part those of its shells that bound
-  // solids (the ToyCar's body: 35k of its 89k triangles). The same pixels; off: only a closed
-  // part's back faces, and those from wherever the eye is (for comparison).
+  // solids (the ToyCar's body: 35k of its 89k triangles). The same pixels, up to those where two
+  // faces round to one depth; off: only a closed part's back faces, and those from wherever the
+  // eye is (for comparison).
   bool solid_culling = true;
 };
 

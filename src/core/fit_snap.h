@@ -20,7 +20,8 @@ class FitSnap {
   // triangles are skipped. `others` holds the static parts (every part but this one, as the
   // drag's exact check has them): its tree finds the static faces near the part. `tolerance`:
   // the contact tolerance eps (geometry/tolerance.h); face pairs within it are one plane.
-  // Cost: O(mover triangles). Scene and others must outlive the FitSnap.
+  // Cost: O(mover triangles). Scene and others must outlive the FitSnap, and the static parts
+  // stay where they are meanwhile (their faces are cached, as a drag's are).
   FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others, double tolerance = 0.0);
 
   // Corrections d with |d| <= reach, best first: first the equal-clearance centrings for the
@@ -46,7 +47,9 @@ class FitSnap {
   // the static ring when they surround it, and the part's faces along it its ring; the
   // correction orthogonal to the axis puts the part's ring centre (area-weighted centroid) on
   // the static ring's. One correction per axis (support = prism = the static walls), at most
-  // two. Cost: one tree query for the static faces near the part, O(those + mover triangles).
+  // two. Cost: one tree query for the static faces near the part, O(those + mover triangles);
+  // where a ring is round, the faces within the part's box grown by half its size too, from a
+  // superset kept while the next boxes lie inside it (wide_faces).
   std::vector<Correction> ring_centrings(const glm::dvec3& t, double reach) const;
   // The part's own round axes (unit, at most two; empty for a part with none), the seeds of
   // ring_centrings: a caller can skip the scan when none suits it.
@@ -72,8 +75,8 @@ class FitSnap {
     double h;      // n . x on the plane (mover: at rest)
   };
   // A static face's world data, cached on first use, and its flush partners, on the first use
-  // that needs them (the ring centrings scan many more faces than the flush pairs: a part inside
-  // a large one, a car's glass in its body, met 40k faces there, ~2 us each to pair).
+  // that needs them (the ring centrings scan many more faces than the flush pairs: around a part
+  // inside a large one, a car's glass in its body, 91k faces, most never paired).
   struct StaticTri {
     Bounds box;                  // world box
     glm::dvec3 n{0.0};           // unit normal
