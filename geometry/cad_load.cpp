@@ -656,13 +656,6 @@ glm::dmat4 z_up_to_y_up() {
   return m;
 }
 
-double signed_volume(const Mesh& m) {
-  double v = 0.0;
-  for (const glm::uvec3& t : m.triangles)
-    v += glm::dot(m.vertices[t.x], glm::cross(m.vertices[t.y], m.vertices[t.z]));
-  return v / 6.0;
-}
-
 Scene load_in_process(const std::string& path, Format f, const CadOptions& opt) {
   static std::mutex occt_mutex;  // OCCT's statics (units, messenger, XCAF application) are global
   std::lock_guard<std::mutex> lock(occt_mutex);

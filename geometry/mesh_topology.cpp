@@ -35,6 +35,12 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& v) {
 
 namespace {
 
+// The signed volume of the tetrahedron (origin, a, b, c): a closed mesh's sum is its volume,
+// positive when its faces turn outward (CCW seen from outside).
+double tetra_volume(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  return glm::dot(a, glm::cross(b, c)) / 6.0;
+}
+
 struct DirectedEdge {
   std::uint32_t a, b;
   std::uint32_t tri = 0;  // index into the welded triangle list (not compared)
@@ -199,9 +205,11 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
   return info;
 }
 
-}  // namespace ofs
-
-namespace ofs {
+double signed_volume(const Mesh& mesh) {
+  double v = 0.0;
+  for (const glm::uvec3& t : mesh.triangles) v += tetra_volume(mesh.vertices[t.x], mesh.vertices[t.y], mesh.vertices[t.z]);
+  return v;
+}
 
 std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info) {
   const std::size_t shells = info.shell_closed.size();
@@ -216,7 +224,7 @@ std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info) {
     if (s >= shells || !info.shell_closed[s]) continue;
     const glm::uvec3& t = mesh.triangles[f];
     const glm::dvec3 &a = mesh.vertices[t.x], &b = mesh.vertices[t.y], &c = mesh.vertices[t.z];
-    volume[s] += glm::dot(a, glm::cross(b, c)) / 6.0;
+    volume[s] += tetra_volume(a, b, c);
     box[s].add(a), box[s].add(b), box[s].add(c);
   }
   // Consistently oriented: no directed edge twice within a shell (a closed shell's edges have

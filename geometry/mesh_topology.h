@@ -35,6 +35,11 @@ const MeshInfo& mesh_info_of(const Part& part, MeshInfo& scratch);
 // where that would weld them into one. O(#F).
 MeshInfo concatenated_mesh_info(const std::vector<const MeshInfo*>& parts);
 
+// The signed volume a closed mesh encloses (the sum over its triangles of the tetrahedra they
+// make with the origin): positive when its faces turn outward (CCW seen from outside). In
+// doubles; O(#F).
+double signed_volume(const Mesh& mesh);
+
 // Which side of each shell (info.shell_closed's numbering) its own other faces hide from any
 // eye outside it: +1 for a closed shell whose faces are consistently oriented outward (its back
 // faces, CCW front, are hidden), -1 for one oriented inward (its front faces are), 0 for any

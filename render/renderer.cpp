@@ -179,11 +179,11 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     // Numbered in the order the spatial draw (below) first uses them (geometry/mesh_order.h),
     // which takes the solids' faces first, those of solids turned inside out last (so that few
     // runs mix them), each in spatial order.
-    std::vector<std::uint32_t> order = triangle_spatial_order(world, p.mesh.triangles);
-    if (std::any_of(sides.begin(), sides.end(), [](int s) { return s != 0; })) {
+    std::vector<std::uint32_t> order;
+    {
       std::vector<std::uint32_t> by_side[3];  // +1, 0, -1
-      for (std::uint32_t t : order) by_side[1 - side_of(t)].push_back(t);
-      order.clear();
+      for (std::uint32_t t : triangle_spatial_order(world, p.mesh.triangles)) by_side[1 - side_of(t)].push_back(t);
+      order.reserve(p.mesh.triangles.size());
       for (const auto& b : by_side) order.insert(order.end(), b.begin(), b.end());
     }
     const std::vector<std::uint32_t> renumber = vertices_by_first_use(tris, order, distinct);
@@ -202,20 +202,18 @@ Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(s
     std::vector<glm::uvec3> spatial(tris.size());
     for (std::size_t t = 0; t < spatial.size(); ++t) spatial[t] = tris[order[t]];
     g.spatial_vao = indexed_vertex_array(g.vbo, g.spatial_ibo, spatial.data(), spatial.size() * sizeof(glm::uvec3));
-    std::vector<DrawSolid> solids(sides.size());
-    std::vector<char> seen(sides.size(), 0);
+    // Each solid's box in the uploaded coordinates, and the solid of each triangle drawn.
+    std::vector<DrawSolid> solids(sides.size(), DrawSolid{glm::dvec3(HUGE_VAL), glm::dvec3(-HUGE_VAL), FaceCull::None});
+    for (std::size_t sh = 0; sh < sides.size(); ++sh)
+      solids[sh].hidden = sides[sh] > 0 ? FaceCull::Back : sides[sh] < 0 ? FaceCull::Front : FaceCull::None;
     std::vector<std::uint32_t> solid_of(spatial.size(), kNoSolid);
     for (std::size_t t = 0; t < spatial.size(); ++t) {
-      const std::uint32_t sh = order[t] < info.shell.size() ? info.shell[order[t]] : MeshInfo::kNoShell;
-      if (sh >= sides.size() || sides[sh] == 0) continue;
+      if (side_of(order[t]) == 0) continue;
+      const std::uint32_t sh = info.shell[order[t]];
       solid_of[t] = sh;
-      DrawSolid& d = solids[sh];
-      d.hidden = sides[sh] > 0 ? FaceCull::Back : FaceCull::Front;
       for (int k = 0; k < 3; ++k) {
-        const glm::dvec3 q(positions[spatial[t][k]]);
-        d.lo = seen[sh] ? glm::min(d.lo, q) : q;
-        d.hi = seen[sh] ? glm::max(d.hi, q) : q;
-        seen[sh] = 1;
+        solids[sh].lo = glm::min(solids[sh].lo, glm::dvec3(positions[spatial[t][k]]));
+        solids[sh].hi = glm::max(solids[sh].hi, glm::dvec3(positions[spatial[t][k]]));
       }
     }
     g.chunks = make_draw_chunks(positions, spatial, 256, solid_of, solids);

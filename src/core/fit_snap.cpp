@@ -85,7 +85,6 @@ FitSnap::FitSnap(const Scene& scene, std::size_t part, const ExactStatic& others
   }
   std::sort(by_normal_.begin(), by_normal_.end());
   slot_.assign(scene.face_count(), -1);
-  world_.resize(scene.parts.size());
   find_mover_axes();
 }
 
@@ -137,12 +136,7 @@ const FitSnap::StaticTri& FitSnap::static_tri(std::uint32_t face) const {
   const FaceRef ref = scene_.face(face);
   const Part& p = scene_.parts[ref.part];
   const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
-  std::vector<glm::dvec3>& world = world_[ref.part];
-  if (world.empty()) {
-    world = p.world_vertices_at_rest();
-    for (glm::dvec3& v : world) v += p.translation;
-  }
-  const glm::dvec3 a = world[tri.x], b = world[tri.y], c = world[tri.z];
+  const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
   st.box.add(a), st.box.add(b), st.box.add(c);
   st.centroid = (a + b + c) / 3.0;
   st.area = 0.5 * glm::length(glm::cross(b - a, c - a));

@@ -114,7 +114,6 @@ class FitSnap {
   mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
   mutable std::vector<StaticTri> tris_;
   mutable std::vector<std::uint32_t> partners_;
-  mutable std::vector<std::vector<glm::dvec3>> world_;  // per scene part, its world vertices once a face of it is cached
   mutable Bounds wide_box_;                             // wide_faces' query box
   mutable std::vector<std::uint32_t> wide_faces_;
 };
