@@ -161,7 +161,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
   const Bvh::Node& nb = B.nodes[j];
   const bool pen = until_ == ImpactUntil::FirstPenetration;
   const double ds = std::max(std::abs(lo_s_), std::abs(s1)) * max_abs(d_);
-  mmask = umask = 0;
+  mmask = 0;
   glm::dvec3 mv[12], uv[12];  // the mover leaf's rest vertices; the static leaf's world vertices
   glm::dvec3 mn_unit[4], un_unit[4];
   double mn_err[4], un_err[4];
@@ -220,8 +220,8 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
   for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
     const std::uint32_t ut = B.prim[y];
     const TriFilter& f = c_.s.set.flt[ut];
-    if (!f.ok) continue;
     const int ky = static_cast<int>(y - nb.first);
+    if (!f.ok || (umask >> ky & 1u)) continue;
     const double r = pen && c_.r(ut) > 0.0 &&
                              !same_way(un_unit[ky], un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
                          ? c_.r(ut)
@@ -240,6 +240,35 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
             : 0.0;
     if (plane_apart(f.n, f.en, mv[3 * kx] + t0_, uv, nu, -1.0, allowance(r, f.n))) mmask |= 1u << kx;
   }
+}
+
+unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
+                           const ExactStatic::Impl& s, std::uint32_t j, unsigned dead) {
+  const Bvh& B = s.set.bvh;
+  const Bvh::Node& nb = B.nodes[j];
+  const double ds = std::max(std::abs(s0), std::abs(s1)) * max_abs(d);
+  const double sm = std::max(max_abs(box.lo), max_abs(box.hi));
+  for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
+    const int ky = static_cast<int>(y - nb.first);
+    const std::uint32_t ut = B.prim[y];
+    const TriFilter& f = s.set.flt[ut];
+    if (!f.ok || (dead >> ky & 1u)) continue;
+    const glm::dvec3& off = s.parts[s.part_of[ut]].offset;
+    double su = 0.0;
+    for (int k = 0; k < 3; ++k) su = std::max(su, max_abs(s.set.a(ut, k) + off) + max_abs(off));
+    // As plane_masks' plane_apart with no allowance, over the box's corners (its support).
+    const double nd = glm::dot(f.n, d);
+    const double sw_lo = std::min(s0 * nd, s1 * nd), sw_hi = std::max(s0 * nd, s1 * nd);
+    const double err = 4.0 * (sm + su + max_abs(t0) + ds) * (f.en + 1e-14 * max_abs(f.n));
+    const double no = glm::dot(f.n, s.set.a(ut, 0) + off - t0);
+    if (box_support_min(f.n, box) - no + sw_lo > err || box_support_max(f.n, box) - no + sw_hi < -err)
+      dead |= 1u << ky;
+  }
+  return dead;
+}
+
+unsigned ToiCertificates::static_planes_apart(std::uint32_t i, std::uint32_t j, double s1, unsigned dead) const {
+  return leaf_planes_apart(c_.m.set.bvh.nodes[i].box, t0_, d_, lo_s_, s1, c_.s, j, dead);
 }
 
 }  // namespace ofs::exact

@@ -95,6 +95,21 @@ inline bool flat_nodes_clear(const NodeSlab& sa, const Box& box, const NodeSlab&
   return mmin + r * (1.0 - 1e-9) - err >= sb.hi;
 }
 
+// A static leaf j against a mover node (rest box `box`) translated by t0 + s d for s in
+// [s0, s1] (classify: d = 0): `dead` with the bit of each triangle of the leaf added whose plane
+// has the whole box strictly on one side at every such pose (doubles with error margins, as
+// plane_masks'): none of the node's triangles touches it, so no pair of the two matters to any
+// rule, Contact included. A bit stays true for the node's children (their boxes lie inside).
+// Worth asking (a speed choice only): the mover node is at most half the static leaf's size
+// (the sum of its box's extents). Against a leaf of small triangles a larger node straddles
+// their planes: on a 4.5k-triangle ball over a 100k-triangle terrain asking always cost 4%.
+inline bool leaf_planes_worth(const Box& mover_node, const Box& static_leaf) {
+  const glm::dvec3 ea = mover_node.hi - mover_node.lo, eb = static_leaf.hi - static_leaf.lo;
+  return ea.x + ea.y + ea.z <= 0.5 * (eb.x + eb.y + eb.z);
+}
+unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
+                           const ExactStatic::Impl& s, std::uint32_t j, unsigned dead);
+
 // Time of impact's certificates for one query (t0 + s d, s in [lo_s, hi_s]); s1 is the end of
 // the interval still open (the best bound so far). All false when the static set's
 // certificates are off.
@@ -121,8 +136,14 @@ class ToiCertificates {
   // with an allowance r (FirstPenetration), within r |n|_1 of one side is enough when no
   // triangle of the other leaf can face the same way (moved by a max-norm r it is weakly on
   // that side: no pair crosses deeper than r, none is a same-orientation coplanar overlap).
+  // (static_mask's bits set on entry are taken as already shown and not tested again.)
   void plane_masks(std::uint32_t mover_leaf, std::uint32_t static_leaf, double s1, unsigned& mover_mask,
                    unsigned& static_mask) const;
+  // A static leaf against an inner mover node: `dead` with the bit of each triangle of the leaf
+  // added whose plane has the mover node's whole box strictly on one side over [lo_s, s1]: none
+  // of the node's triangles touches it (inherited down the node's subtree, as the box shrinks).
+  unsigned static_planes_apart(std::uint32_t mover_node, std::uint32_t static_leaf, double s1,
+                               unsigned dead) const;
 
  private:
   const ToiCtx& c_;

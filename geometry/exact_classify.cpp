@@ -190,7 +190,12 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
     if (st.mover_behind) sample_mover.emplace_back(mt, pi);
     if (st.static_behind) sample_static.push_back(ut);
     return false;
-  }, skip, /*deep_first=*/n_open > 0);
+  }, skip, /*deep_first=*/n_open > 0, [&](std::uint32_t i, std::uint32_t j, unsigned dead) {
+    const Box& mb = m.set.bvh.nodes[i].box;
+    return s.certificates && leaf_planes_worth(mb, s.set.bvh.nodes[j].box)
+               ? leaf_planes_apart(mb, t, glm::dvec3(0.0), 0.0, 0.0, s, j, dead)
+               : dead;
+  });
   if (pen) return Relation::Penetrating;
 
   // (4) boundary-only touches from the inner side: exact centroid tests.

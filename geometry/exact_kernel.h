@@ -541,32 +541,45 @@ inline bool deeper(const Box& a1, const Box& b1, const Box& a2, const Box& b2) {
 // sooner, since a pair of boxes that barely overlap (a sliver of a fan-triangulated face
 // next to a small triangle) rarely holds touching triangles. Only the order changes: every
 // overlapping pair is still visited unless leaf stops.
-template <class MB, class F, class S>
-bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip,
-                    bool deep_first = false) {
+// planes(i, j, dead), for static leaf j and inner mover node i: `dead` with the bits added of
+// the leaf's triangles that no triangle below node i can matter to (leaf_planes_apart); the
+// bits are inherited down node i's subtree, and a leaf all dead is dropped.
+template <class MB, class F, class S, class P>
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip, bool deep_first,
+                    P&& planes) {
   const Bvh& mover = ms.bvh;
   const Bvh& stat = ss.bvh;
   if (mover.empty() || stat.empty()) return false;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack;
+  struct Entry {
+    std::uint32_t i, j;
+    unsigned dead;
+  };
+  std::vector<Entry> stack;
   stack.reserve(128);
-  stack.emplace_back(0u, 0u);
+  stack.push_back({0u, 0u, 0u});
   std::uint64_t visited = 0;  // (ExactStats::nodes, added once)
   struct Count {
     std::uint64_t& n;
     ~Count() { exact_stats().nodes += n; }
   } count{visited};
   while (!stack.empty()) {
-    const auto [i, j] = stack.back();
+    const auto [i, j, dead_in] = stack.back();
     stack.pop_back();
     ++visited;
     const Bvh::Node& a = mover.nodes[i];
     const Bvh::Node& b = stat.nodes[j];
     if (skip(i, j) || !overlap(mover_box(a.box), b.box)) continue;
+    unsigned dead = dead_in;
+    if (b.count && !a.count) {
+      dead = planes(i, j, dead);
+      if (dead == (1u << b.count) - 1u) continue;
+    }
     if (a.count && b.count) {
       for (std::uint32_t x = a.first; x < a.first + a.count; ++x) {
         const std::uint32_t mt = mover.prim[x];
         const Box ab = mover_box(ms.boxes[mt]);
         for (std::uint32_t y = b.first; y < b.first + b.count; ++y) {
+          if (dead >> (y - b.first) & 1u) continue;
           const std::uint32_t st = stat.prim[y];
           if (overlap(ab, ss.boxes[st]) && leaf(mt, st)) return true;
         }
@@ -575,15 +588,21 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
     }
     const glm::dvec3 ea = a.box.hi - a.box.lo, eb = b.box.hi - b.box.lo;
     const bool split_a = !a.count && (b.count || ea.x + ea.y + ea.z >= eb.x + eb.y + eb.z);
-    std::pair<std::uint32_t, std::uint32_t> c1(a.first, j), c2(a.first + 1, j);
-    if (!split_a) c1 = {i, b.first}, c2 = {i, b.first + 1};
-    if (deep_first && deeper(mover_box(mover.nodes[c1.first].box), stat.nodes[c1.second].box,
-                             mover_box(mover.nodes[c2.first].box), stat.nodes[c2.second].box))
+    Entry c1{a.first, j, dead}, c2{a.first + 1, j, dead};
+    if (!split_a) c1 = {i, b.first, 0u}, c2 = {i, b.first + 1, 0u};
+    if (deep_first && deeper(mover_box(mover.nodes[c1.i].box), stat.nodes[c1.j].box,
+                             mover_box(mover.nodes[c2.i].box), stat.nodes[c2.j].box))
       std::swap(c1, c2);
     stack.push_back(c1);
     stack.push_back(c2);  // popped first
   }
   return false;
+}
+template <class MB, class F, class S>
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip,
+                    bool deep_first = false) {
+  return traverse_pairs(ms, ss, mover_box, leaf, skip, deep_first,
+                        [](std::uint32_t, std::uint32_t, unsigned dead) { return dead; });
 }
 template <class MB, class F>
 bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf) {

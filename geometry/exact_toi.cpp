@@ -73,6 +73,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   struct Item {
     double key;
     std::uint32_t i, j;
+    unsigned dead = 0;  // static leaf j: its triangles no pair of mover node i touches
     bool operator<(const Item& o) const { return key > o.key; }
   };
   struct Cand {
@@ -218,8 +219,13 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (apart_node(it.j)) continue;
     if (cert.nodes_clear(it.i, it.j, std::min(hi_s, best_sup))) continue;
     if (cert.nodes_apart(it.i, it.j, std::min(hi_s, best_sup))) continue;
+    unsigned dead = it.dead;
+    if (nb.count && !na.count && cert.on() && leaf_planes_worth(na.box, nb.box)) {
+      dead = cert.static_planes_apart(it.i, it.j, std::min(hi_s, best_sup), dead);
+      if (dead == (1u << nb.count) - 1u) continue;
+    }
     if (na.count && nb.count) {
-      unsigned mmask = 0, umask = 0;
+      unsigned mmask = 0, umask = dead;
       if (cert.on()) {
         const double s1 = std::min(hi_s, best_sup);
         if (cert.leaves_apart(it.i, it.j, s1)) continue;
@@ -241,7 +247,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       const std::uint32_t j = split_a ? it.j : nb.first + k;
       if (sweep_interval(A.nodes[i].box, t0, d, lo_s, std::min(hi_s, best_sup), B.nodes[j].box, pad,
                          e0, e1))
-        heap.push({e0, i, j});
+        heap.push({e0, i, j, split_a ? dead : 0u});
     }
   }
   if (cands.empty()) return none;

@@ -114,6 +114,36 @@ TEST(PairCertificates, BallOnABumpyTerrainAgreesWithoutThem) {
   compare(u, glm::dvec3(0, -1, 0), 0.2, kPoses, 13u);
 }
 
+// A fine ball (20k triangles) over a coarse terrain (facets of 12 cm, the ball's of ~5 mm): the
+// static leaves' planes against whole mover nodes (leaf_planes_apart) drop most node pairs.
+TEST(PairCertificates, FineBallOverLargeFacetsAgreesWithoutThem) {
+  Queries u = setup(make_terrain_scene(16, "ball", 20000), "mover");
+  compare(u, glm::dvec3(0, -1, 0), 0.2, kPoses / 2, 29u);
+}
+
+// The same ball landed on the terrain and slid 10 cm along it (the approach leg of a drag):
+// the same impact, with under half the node pairs and a quarter of the triangle pairs (without
+// the leaf planes: all the node pairs and 60% of the triangle pairs).
+TEST(PairCertificates, LeafPlanesDropMostNodePairsOfAFineBallSlidingOnLargeFacets) {
+  Queries u = setup(make_terrain_scene(16, "ball", 20000), "mover");
+  const glm::dvec3 rest = u.scene.parts[u.part].translation;
+  const Impact land = time_of_impact(*u.mover, rest, {0, -1, 0}, 0.0, 0.1, *u.without, ImpactUntil::FirstPenetration);
+  ASSERT_TRUE(land.hit);
+  ASSERT_EQ(classify(*u.mover, land.translation, *u.without), Relation::Contact);
+  const glm::dvec3 d(0.1, 0.0, 0.0);
+  ExactStats a = exact_stats();
+  const Impact with = time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.with, ImpactUntil::FirstPenetration);
+  const ExactStats w = exact_stats() - a;
+  a = exact_stats();
+  const Impact without =
+      time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.without, ImpactUntil::FirstPenetration);
+  const ExactStats wo = exact_stats() - a;
+  expect_same(with, without, "slide");
+  EXPECT_TRUE(with.hit) << "the terrain rises within 10 cm";
+  EXPECT_LT(w.nodes, wo.nodes / 2) << w.nodes << " of " << wo.nodes;
+  EXPECT_LT(w.pairs, wo.pairs / 4) << w.pairs << " of " << wo.pairs;
+}
+
 TEST(PairCertificates, ExactGridDataAtZeroToleranceAgreesWithoutThem) {
   Queries u = setup(make_builtin_scene("bolt-plate"), "bolt", 0.0);
   compare(u, glm::dvec3(0, -1, 0), 0.02, kPoses, 17u);
