@@ -90,8 +90,8 @@ void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std
 
 
 ToiCertificates::ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s,
-                                 double hi_s, ImpactUntil until, const std::vector<char>& apart)
-    : c_(c), t0_(t0), d_(d), lo_s_(lo_s), hi_s_(hi_s), until_(until) {
+                                 double hi_s, double pad, ImpactUntil until, const std::vector<char>& apart)
+    : c_(c), t0_(t0), d_(d), lo_s_(lo_s), hi_s_(hi_s), pad_(pad), until_(until) {
   for (std::size_t pi = 0; pi < c.s.parts.size(); ++pi)
     if (!apart[pi] && c.s.parts[pi].tri_count > 0) min_r_ = std::min(min_r_, c.s.parts[pi].allowance);
   cull_ = c.s.certificates && until == ImpactUntil::FirstPenetration && min_r_ > 0.0 && min_r_ < HUGE_VAL;
@@ -243,7 +243,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
 }
 
 unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           const ExactStatic::Impl& s, std::uint32_t j, unsigned dead) {
+                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead) {
   const Bvh& B = s.set.bvh;
   const Bvh::Node& nb = B.nodes[j];
   const double ds = std::max(std::abs(s0), std::abs(s1)) * max_abs(d);
@@ -252,7 +252,13 @@ unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec
     const int ky = static_cast<int>(y - nb.first);
     const std::uint32_t ut = B.prim[y];
     const TriFilter& f = s.set.flt[ut];
-    if (!f.ok || (dead >> ky & 1u)) continue;
+    if (dead >> ky & 1u) continue;
+    double e0, e1;
+    if (!sweep_interval(box, t0, d, s0, s1, s.set.boxes[ut], pad, e0, e1)) {  // the triangle's own box
+      dead |= 1u << ky;
+      continue;
+    }
+    if (!f.ok) continue;
     const glm::dvec3& off = s.parts[s.part_of[ut]].offset;
     double su = 0.0;
     for (int k = 0; k < 3; ++k) su = std::max(su, max_abs(s.set.a(ut, k) + off) + max_abs(off));
@@ -268,7 +274,7 @@ unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec
 }
 
 unsigned ToiCertificates::static_planes_apart(std::uint32_t i, std::uint32_t j, double s1, unsigned dead) const {
-  return leaf_planes_apart(c_.m.set.bvh.nodes[i].box, t0_, d_, lo_s_, s1, c_.s, j, dead);
+  return leaf_planes_apart(c_.m.set.bvh.nodes[i].box, t0_, d_, lo_s_, s1, pad_, c_.s, j, dead);
 }
 
 }  // namespace ofs::exact

@@ -108,7 +108,7 @@ inline bool leaf_planes_worth(const Box& mover_node, const Box& static_leaf) {
   return ea.x + ea.y + ea.z <= 0.5 * (eb.x + eb.y + eb.z);
 }
 unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           const ExactStatic::Impl& s, std::uint32_t j, unsigned dead);
+                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead);
 
 // Time of impact's certificates for one query (t0 + s d, s in [lo_s, hi_s]); s1 is the end of
 // the interval still open (the best bound so far). All false when the static set's
@@ -116,8 +116,9 @@ unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec
 class ToiCertificates {
  public:
   // apart: the static parts the query already dropped (by part index).
+  // pad: the query's box padding (query_pad).
   ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s, double hi_s,
-                  ImpactUntil until, const std::vector<char>& apart);
+                  double pad, ImpactUntil until, const std::vector<char>& apart);
   bool on() const { return c_.s.certificates; }
   // FirstPenetration with an allowance r > 0: a flat mover node facing a flat static node
   // (unit normals within 0.1 of opposite) whose points stay on the outer side of the static
@@ -148,7 +149,7 @@ class ToiCertificates {
  private:
   const ToiCtx& c_;
   glm::dvec3 t0_, d_;
-  double lo_s_, hi_s_;
+  double lo_s_, hi_s_, pad_;
   ImpactUntil until_;
   double min_r_ = HUGE_VAL;  // the least allowance of the parts in the query
   bool cull_ = false;        // nodes_clear applies

@@ -193,7 +193,7 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   }, skip, /*deep_first=*/n_open > 0, [&](std::uint32_t i, std::uint32_t j, unsigned dead) {
     const Box& mb = m.set.bvh.nodes[i].box;
     return s.certificates && leaf_planes_worth(mb, s.set.bvh.nodes[j].box)
-               ? leaf_planes_apart(mb, t, glm::dvec3(0.0), 0.0, 0.0, s, j, dead)
+               ? leaf_planes_apart(mb, t, glm::dvec3(0.0), 0.0, 0.0, pad, s, j, dead)
                : dead;
   });
   if (pen) return Relation::Penetrating;

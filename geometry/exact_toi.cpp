@@ -110,10 +110,12 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     return std::make_pair(ma, ua) < std::make_pair(mb, ub);
   };
   // One pair along the line: a candidate when it touches (or penetrates) no later than best_sup.
-  auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut) {
+  // boxed_to: the pair's swept boxes are known to meet up to that s (skip the test while the
+  // bound has not shrunk below it).
+  auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut, double boxed_to = -HUGE_VAL) {
     if (apart[c.s.part_of[ut]]) return;
-    if (!sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup), c.s.set.boxes[ut],
-                        pad, e0, e1))
+    if (boxed_to != std::min(hi_s, best_sup) &&
+        !sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup), c.s.set.boxes[ut], pad, e0, e1))
       return;
     ++exact_stats().pairs;
     pair_checkpoint();
@@ -198,7 +200,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     }
   }
   // Pair certificates (exact_certificates.h): node and leaf pairs that hold no candidate.
-  const ToiCertificates cert(c, t0, d, lo_s, hi_s, until, apart);
+  const ToiCertificates cert(c, t0, d, lo_s, hi_s, pad, until, apart);
   auto is_cand = [&](std::uint32_t ut) {
     return !cand_tris.empty() && std::binary_search(cand_tris.begin(), cand_tris.end(), ut);
   };
@@ -225,18 +227,26 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       if (dead == (1u << nb.count) - 1u) continue;
     }
     if (na.count && nb.count) {
-      unsigned mmask = 0, umask = dead;
-      if (cert.on()) {
-        const double s1 = std::min(hi_s, best_sup);
-        if (cert.leaves_apart(it.i, it.j, s1)) continue;
-        cert.plane_masks(it.i, it.j, s1, mmask, umask);
-      }
+      // The pairs whose swept boxes meet first (bit 4 x + y; most pairs of a fine part over
+      // large facets fail it), and only if some do, the leaf certificates.
+      const double s1 = std::min(hi_s, best_sup);
+      if (cert.on() && cert.leaves_apart(it.i, it.j, s1)) continue;
+      unsigned live = 0;
       for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
         for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
-          if ((mmask >> (x - na.first) & 1u) || (umask >> (y - nb.first) & 1u)) continue;
           const std::uint32_t mt = A.prim[x], ut = B.prim[y];
-          if (is_cand(ut)) continue;  // done above
-          eval_pair(mt, ut);
+          if ((dead >> (y - nb.first) & 1u) || apart[c.s.part_of[ut]] || is_cand(ut)) continue;  // (candidates: done above)
+          if (sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, s1, c.s.set.boxes[ut], pad, e0, e1))
+            live |= 1u << (4 * (x - na.first) + (y - nb.first));
+        }
+      if (!live) continue;
+      unsigned mmask = 0, umask = dead;
+      if (cert.on()) cert.plane_masks(it.i, it.j, s1, mmask, umask);
+      for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
+        for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
+          if (!(live >> (4 * (x - na.first) + (y - nb.first)) & 1u)) continue;
+          if ((mmask >> (x - na.first) & 1u) || (umask >> (y - nb.first) & 1u)) continue;
+          eval_pair(A.prim[x], B.prim[y], s1);
         }
       continue;
     }
