@@ -12,6 +12,7 @@
 #include "geometry/builtin_params.h"
 #include "geometry/tolerance.h"
 #include "geometry/exact_reference.h"
+#include "geometry/exact_stats.h"
 #include "src/core/channel.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
@@ -75,6 +76,25 @@ TEST(Channel, AShaftInItsHoleIsHeldSidewaysAPartOnTheFloorIsNot) {
   EXPECT_TRUE(laterally_confined(*loose.mover, *loose.plate, Bolt::on_axis(0.006), down, kReach));
   // Resting beside the hole on the plate's top: free sideways.
   EXPECT_FALSE(laterally_confined(*tight.mover, *tight.plate, glm::dvec3(0.0), down, kReach));
+}
+
+// The contacts met order the sideways tries: the same answers, and a bolt resting on the
+// plate's top (its contact pointing up) tested along a horizontal line (-z) is found free by the
+// first try (up), where the fixed order needs two (down into the plate first, then up).
+TEST(Channel, ContactsMetOrderTheSidewaysTriesNotTheAnswer) {
+  Bolt tight("bolt-plate");
+  const glm::dvec3 down(0, -1, 0), along(0, 0, -1), up(0, 1, 0);
+  EXPECT_TRUE(laterally_confined(*tight.mover, *tight.plate, Bolt::on_axis(0.006), down, kReach, {{1, 0, 0}}));
+  const glm::dvec3 on_top(0.0);
+  ExactStats a = exact_stats();
+  EXPECT_FALSE(laterally_confined(*tight.mover, *tight.plate, on_top, along, kReach));
+  const std::uint64_t fixed = (exact_stats() - a).toi;
+  Bolt fresh("bolt-plate");  // (no memo of the first's queries)
+  a = exact_stats();
+  EXPECT_FALSE(laterally_confined(*fresh.mover, *fresh.plate, on_top, along, kReach, {up}));
+  const std::uint64_t ordered = (exact_stats() - a).toi;
+  EXPECT_EQ(ordered, 1u);
+  EXPECT_EQ(fixed, 2u);
 }
 
 TEST(FitSnap, CentresAShaftStuckAtTheMouthOfAZeroClearanceHole) {

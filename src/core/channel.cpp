@@ -1,6 +1,8 @@
 // Channels: the line of a rank-two contact set, lateral confinement, the nearest point to a ray.
 #include "src/core/channel.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "src/core/drag_tuning.h"
@@ -36,17 +38,31 @@ std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals) {
 }
 
 bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                        const glm::dvec3& axis, double reach) {
+                        const glm::dvec3& axis, double reach, const std::vector<glm::dvec3>& contacts) {
   // An orthonormal pair spanning the plane orthogonal to the axis.
   const glm::dvec3 helper = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   const glm::dvec3 p = glm::normalize(glm::cross(axis, helper));
   const glm::dvec3 q = glm::cross(axis, p);
+  // Where the contacts point (the sum of their unit normals).
+  glm::dvec3 away(0.0);
+  for (const glm::dvec3& n : contacts)
+    if (glm::length(n) > 0.0) away += glm::normalize(n);
   // Opposite directions first (0, 180, 90, 270, 45, 225, 135, 315 degrees): a part resting on
-  // one side (a ball on a floor) is free on the other, and the first free leg ends the test.
+  // one side (a ball on a floor) is free on the other, and the first free leg ends the test;
+  // those the contacts point along before the others (a stable sort: no contacts, that order).
+  struct Way {
+    glm::dvec3 w;
+    double along;
+  };
+  std::vector<Way> ways;
   for (int k : {0, 4, 2, 6, 1, 5, 3, 7}) {
     const double a = k * M_PI / 4.0;
     const glm::dvec3 w = std::cos(a) * p + std::sin(a) * q;
-    const Impact imp = time_of_impact(mover, t, w, 0.0, reach, scene, ImpactUntil::FirstPenetration);
+    ways.push_back({w, glm::dot(w, away)});
+  }
+  std::stable_sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) { return a.along > b.along; });
+  for (const Way& way : ways) {
+    const Impact imp = time_of_impact(mover, t, way.w, 0.0, reach, scene, ImpactUntil::FirstPenetration);
     if (!imp.hit) return false;
   }
   return true;

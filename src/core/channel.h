@@ -20,9 +20,12 @@ std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals);
 // True when the part at `t` cannot move sideways (orthogonally to `axis`) by `reach` in any of
 // eight evenly spread directions without penetrating: exact times of impact (FirstPenetration)
 // along each. A part against a wall or in a corner is free in some of them; a shaft in a hole
-// whose clearance is under `reach` is not. Cost: eight time-of-impact queries.
+// whose clearance is under `reach` is not. Cost: up to eight time-of-impact queries; the first
+// free one ends the test, so they are tried in order of how far each points along `contacts`
+// (contact normals met near t, pointing away from what they touch: a ball on a terrain is free
+// where its contacts point), then opposite directions first. The answer does not depend on it.
 bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                        const glm::dvec3& axis, double reach);
+                        const glm::dvec3& axis, double reach, const std::vector<glm::dvec3>& contacts = {});
 
 // The parameter s of the point g + s*axis nearest the ray, and the squared sine of the angle
 // between the ray and the axis (1 - cos^2). Nothing when they are parallel within 1e-12.

@@ -163,7 +163,7 @@ bool DragSession::skate_only(const glm::dvec3& t, const Ray& ray, const FacePlan
 // have centred the shaft); one counts as a channel when the part can move along it and cannot
 // move sideways off it by the slide allowance, here and one allowance further along.
 void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
-                                      bool held_further_in) {
+                                      bool held_further_in, const std::vector<glm::dvec3>& contacts) {
   if (channel_) return;
   const double pixel = pixel_size_at(t, ray);
   const double reach = kSlideAllowancePx * pixel;
@@ -175,7 +175,7 @@ void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, cons
     for (int i = 0; i < 3; ++i)
       if (std::abs(u[i]) < 1e-9 * glm::length(u)) u[i] = 0.0;
     u = glm::normalize(u);
-      if (!held_further_in && !laterally_confined(*exact_mover_, *exact_static_, t, u, reach)) continue;
+    if (!held_further_in && !laterally_confined(*exact_mover_, *exact_static_, t, u, reach, contacts)) continue;
     // A channel holds on along its line: one allowance further in a free direction the part
     // is still held (a funnel or a chamfer is free outward but holds nothing there). At a
     // chamfered mouth (held_further_in) the walls may begin deeper: two and four allowances in.
@@ -186,7 +186,7 @@ void DragSession::maybe_enter_channel(const std::vector<glm::dvec3>& lines, cons
                         time_of_impact(*exact_mover_, t, d, 0.0, k * reach, *exact_static_,
                                        ImpactUntil::FirstPenetration).hit))
           break;
-        if (laterally_confined(*exact_mover_, *exact_static_, t + k * reach * d, u, reach)) {
+        if (laterally_confined(*exact_mover_, *exact_static_, t + k * reach * d, u, reach, contacts)) {
           channel_ = u;
           return;
         }

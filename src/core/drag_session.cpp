@@ -613,7 +613,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       cut_here();
       resume_ = Resume{Resume::Channel, t2, pixel, SlideKind::Approach, glm::dvec3(0.0), {}, std::nullopt, candidates};
     } else {
-      maybe_enter_channel(candidates, t2, ray);
+      maybe_enter_channel(candidates, t2, ray, false, met);
     }
   }
   tm.move_ms = guide_ms + ms_since(tmv);

@@ -298,9 +298,10 @@ class DragSession {
   // After a step that slid: enter a channel when one of the candidate lines (from the
   // slides' contact normals and motion) is free at `t` and the part cannot move sideways off
   // it, there and one allowance further along (only there when `held_further_in`: a fit's
-  // walls gave the line and the part is at its chamfered mouth).
+  // walls gave the line and the part is at its chamfered mouth). contacts: the contact normals
+  // the slides met (they order laterally_confined's directions).
   void maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
-                           bool held_further_in = false);
+                           bool held_further_in = false, const std::vector<glm::dvec3>& contacts = {});
   double pixel_size_at(const glm::dvec3& t, const Ray& ray) const;
   void check_pixel(glm::dvec2 pixel) const;
 
