@@ -243,11 +243,12 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
 }
 
 unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead) {
+                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead, double* entry) {
   const Bvh& B = s.set.bvh;
   const Bvh::Node& nb = B.nodes[j];
   const double ds = std::max(std::abs(s0), std::abs(s1)) * max_abs(d);
   const double sm = std::max(max_abs(box.lo), max_abs(box.hi));
+  double first = HUGE_VAL;  // the least s at which a live triangle can be touched
   for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
     const int ky = static_cast<int>(y - nb.first);
     const std::uint32_t ut = B.prim[y];
@@ -258,23 +259,44 @@ unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec
       dead |= 1u << ky;
       continue;
     }
-    if (!f.ok) continue;
+    if (!f.ok) {
+      first = std::min(first, e0);
+      continue;
+    }
     const glm::dvec3& off = s.parts[s.part_of[ut]].offset;
     double su = 0.0;
     for (int k = 0; k < 3; ++k) su = std::max(su, max_abs(s.set.a(ut, k) + off) + max_abs(off));
-    // As plane_masks' plane_apart with no allowance, over the box's corners (its support).
+    // As plane_masks' plane_apart with no allowance, over the box's corners (its support): at s
+    // the box is strictly on the plane's outer side where lo + s nd > err, strictly on its inner
+    // side where hi + s nd < -err; the s where neither holds form an interval, widened for the
+    // rounding of its ends. None of them in [e0, e1]: the triangle is touched by no pair.
     const double nd = glm::dot(f.n, d);
-    const double sw_lo = std::min(s0 * nd, s1 * nd), sw_hi = std::max(s0 * nd, s1 * nd);
     const double err = 4.0 * (sm + su + max_abs(t0) + ds) * (f.en + 1e-14 * max_abs(f.n));
     const double no = glm::dot(f.n, s.set.a(ut, 0) + off - t0);
-    if (box_support_min(f.n, box) - no + sw_lo > err || box_support_max(f.n, box) - no + sw_hi < -err)
+    const double lo = box_support_min(f.n, box) - no, hi = box_support_max(f.n, box) - no;
+    double a = -HUGE_VAL, b = HUGE_VAL;
+    if (nd > 0.0) {
+      a = (-err - hi) / nd, b = (err - lo) / nd;
+    } else if (nd < 0.0) {
+      a = (err - lo) / nd, b = (-err - hi) / nd;
+    } else if (lo > err || hi < -err) {
+      a = HUGE_VAL, b = -HUGE_VAL;
+    }
+    const double wa = 1e-12 * std::abs(a) + 1e-300, wb = 1e-12 * std::abs(b) + 1e-300;
+    a -= wa, b += wb;
+    if (!(a <= e1 && b >= e0)) {
       dead |= 1u << ky;
+      continue;
+    }
+    first = std::min(first, std::max(a, e0));
   }
+  if (entry) *entry = first;
   return dead;
 }
 
-unsigned ToiCertificates::static_planes_apart(std::uint32_t i, std::uint32_t j, double s1, unsigned dead) const {
-  return leaf_planes_apart(c_.m.set.bvh.nodes[i].box, t0_, d_, lo_s_, s1, pad_, c_.s, j, dead);
+unsigned ToiCertificates::static_planes_apart(std::uint32_t i, std::uint32_t j, double s1, unsigned dead,
+                                              double* entry) const {
+  return leaf_planes_apart(c_.m.set.bvh.nodes[i].box, t0_, d_, lo_s_, s1, pad_, c_.s, j, dead, entry);
 }
 
 }  // namespace ofs::exact

@@ -107,8 +107,12 @@ inline bool leaf_planes_worth(const Box& mover_node, const Box& static_leaf) {
   const glm::dvec3 ea = mover_node.hi - mover_node.lo, eb = static_leaf.hi - static_leaf.lo;
   return ea.x + ea.y + ea.z <= 0.5 * (eb.x + eb.y + eb.z);
 }
+// entry (when given): the least s in [s0, s1] at which a triangle of the leaf left live can be
+// touched (a lower bound: its box's entry, or where the node's box stops being strictly on one
+// side of its plane); HUGE_VAL when every one is dead.
 unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead);
+                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead,
+                           double* entry = nullptr);
 
 // Time of impact's certificates for one query (t0 + s d, s in [lo_s, hi_s]); s1 is the end of
 // the interval still open (the best bound so far). All false when the static set's
@@ -144,7 +148,7 @@ class ToiCertificates {
   // added whose plane has the mover node's whole box strictly on one side over [lo_s, s1]: none
   // of the node's triangles touches it (inherited down the node's subtree, as the box shrinks).
   unsigned static_planes_apart(std::uint32_t mover_node, std::uint32_t static_leaf, double s1,
-                               unsigned dead) const;
+                               unsigned dead, double* entry = nullptr) const;
 
  private:
   const ToiCtx& c_;

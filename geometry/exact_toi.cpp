@@ -221,11 +221,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     if (apart_node(it.j)) continue;
     if (cert.nodes_clear(it.i, it.j, std::min(hi_s, best_sup))) continue;
     if (cert.nodes_apart(it.i, it.j, std::min(hi_s, best_sup))) continue;
-    unsigned dead = it.dead;
-    if (nb.count && !na.count && cert.on() && leaf_planes_worth(na.box, nb.box)) {
-      dead = cert.static_planes_apart(it.i, it.j, std::min(hi_s, best_sup), dead);
-      if (dead == (1u << nb.count) - 1u) continue;
-    }
+    const unsigned dead = it.dead;
     if (na.count && nb.count) {
       // The pairs whose swept boxes meet first (bit 4 x + y; most pairs of a fine part over
       // large facets fail it), and only if some do, the leaf certificates.
@@ -255,9 +251,19 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     for (int k = 0; k < 2; ++k) {
       const std::uint32_t i = split_a ? na.first + k : it.i;
       const std::uint32_t j = split_a ? it.j : nb.first + k;
-      if (sweep_interval(A.nodes[i].box, t0, d, lo_s, std::min(hi_s, best_sup), B.nodes[j].box, pad,
-                         e0, e1))
-        heap.push({e0, i, j, split_a ? dead : 0u});
+      if (!sweep_interval(A.nodes[i].box, t0, d, lo_s, std::min(hi_s, best_sup), B.nodes[j].box, pad, e0, e1))
+        continue;
+      unsigned child_dead = split_a ? dead : 0u;
+      const Bvh::Node& cb = B.nodes[j];
+      if (cb.count && cert.on() && leaf_planes_worth(A.nodes[i].box, cb.box)) {
+        // A static leaf: its triangles the node cannot touch, and the first s it can touch one
+        // (a tighter key: the pairs near the first contact come first, the rest after the bound).
+        double entry = e0;
+        child_dead = cert.static_planes_apart(i, j, std::min(hi_s, best_sup), child_dead, &entry);
+        if (child_dead == (1u << cb.count) - 1u) continue;
+        e0 = std::max(e0, entry);
+      }
+      heap.push({e0, i, j, child_dead});
     }
   }
   if (cands.empty()) return none;

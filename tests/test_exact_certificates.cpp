@@ -144,6 +144,29 @@ TEST(PairCertificates, LeafPlanesDropMostNodePairsOfAFineBallSlidingOnLargeFacet
   EXPECT_LT(w.pairs, wo.pairs / 4) << w.pairs << " of " << wo.pairs;
 }
 
+// The same ball pressed on along a long oblique line into the terrain (a deepening along the
+// mouse ray): the node pairs are queued at the first s where they can touch a facet, so the
+// search reaches the first contact first: the same impact, with under a tenth of the node
+// pairs of the search without certificates (856 of 9,759; queued at their boxes' entry, 1,030).
+TEST(PairCertificates, NodePairsQueuedAtTheirFirstTouchReachTheFirstContactFirst) {
+  Queries u = setup(make_terrain_scene(16, "ball", 20000), "mover");
+  const glm::dvec3 rest = u.scene.parts[u.part].translation;
+  const Impact land = time_of_impact(*u.mover, rest, {0, -1, 0}, 0.0, 0.1, *u.without, ImpactUntil::FirstPenetration);
+  ASSERT_TRUE(land.hit);
+  const glm::dvec3 d(1.0, -1.5, 0.5);  // 1.9 m
+  ExactStats a = exact_stats();
+  const Impact with = time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.with, ImpactUntil::FirstPenetration);
+  const ExactStats w = exact_stats() - a;
+  a = exact_stats();
+  const Impact without =
+      time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.without, ImpactUntil::FirstPenetration);
+  const ExactStats wo = exact_stats() - a;
+  expect_same(with, without, "press");
+  EXPECT_TRUE(with.hit);
+  EXPECT_LT(with.s, 1e-3) << "it rests on the terrain";
+  EXPECT_LT(w.nodes, wo.nodes / 10) << w.nodes << " of " << wo.nodes;
+}
+
 TEST(PairCertificates, ExactGridDataAtZeroToleranceAgreesWithoutThem) {
   Queries u = setup(make_builtin_scene("bolt-plate"), "bolt", 0.0);
   compare(u, glm::dvec3(0, -1, 0), 0.02, kPoses, 17u);
