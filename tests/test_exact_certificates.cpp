@@ -121,50 +121,60 @@ TEST(PairCertificates, FineBallOverLargeFacetsAgreesWithoutThem) {
   compare(u, glm::dvec3(0, -1, 0), 0.2, kPoses / 2, 29u);
 }
 
+namespace {
+
+// The 20k-triangle ball landed on the coarse terrain (straight down from where it hovers).
+glm::dvec3 landed_fine_ball(Queries& u) {
+  const glm::dvec3 rest = u.scene.parts[u.part].translation;
+  const Impact land = time_of_impact(*u.mover, rest, {0, -1, 0}, 0.0, 0.1, *u.without, ImpactUntil::FirstPenetration);
+  EXPECT_TRUE(land.hit);
+  return land.translation;
+}
+
+// One time of impact (FirstPenetration, s in [0, 1]) with and without the certificates, each
+// with the work it counted.
+struct Both {
+  Impact with, without;
+  ExactStats w, wo;
+};
+Both both_ways(Queries& u, const glm::dvec3& t, const glm::dvec3& d) {
+  Both r;
+  ExactStats a = exact_stats();
+  r.with = time_of_impact(*u.mover, t, d, 0.0, 1.0, *u.with, ImpactUntil::FirstPenetration);
+  r.w = exact_stats() - a;
+  a = exact_stats();
+  r.without = time_of_impact(*u.mover, t, d, 0.0, 1.0, *u.without, ImpactUntil::FirstPenetration);
+  r.wo = exact_stats() - a;
+  return r;
+}
+
+}  // namespace
+
 // The same ball landed on the terrain and slid 10 cm along it (the approach leg of a drag):
 // the same impact, with under half the node pairs and a quarter of the triangle pairs (without
 // the leaf planes: all the node pairs and 60% of the triangle pairs).
 TEST(PairCertificates, LeafPlanesDropMostNodePairsOfAFineBallSlidingOnLargeFacets) {
   Queries u = setup(make_terrain_scene(16, "ball", 20000), "mover");
-  const glm::dvec3 rest = u.scene.parts[u.part].translation;
-  const Impact land = time_of_impact(*u.mover, rest, {0, -1, 0}, 0.0, 0.1, *u.without, ImpactUntil::FirstPenetration);
-  ASSERT_TRUE(land.hit);
-  ASSERT_EQ(classify(*u.mover, land.translation, *u.without), Relation::Contact);
-  const glm::dvec3 d(0.1, 0.0, 0.0);
-  ExactStats a = exact_stats();
-  const Impact with = time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.with, ImpactUntil::FirstPenetration);
-  const ExactStats w = exact_stats() - a;
-  a = exact_stats();
-  const Impact without =
-      time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.without, ImpactUntil::FirstPenetration);
-  const ExactStats wo = exact_stats() - a;
-  expect_same(with, without, "slide");
-  EXPECT_TRUE(with.hit) << "the terrain rises within 10 cm";
-  EXPECT_LT(w.nodes, wo.nodes / 2) << w.nodes << " of " << wo.nodes;
-  EXPECT_LT(w.pairs, wo.pairs / 4) << w.pairs << " of " << wo.pairs;
+  const glm::dvec3 landed = landed_fine_ball(u);
+  ASSERT_EQ(classify(*u.mover, landed, *u.without), Relation::Contact);
+  const Both r = both_ways(u, landed, {0.1, 0.0, 0.0});
+  expect_same(r.with, r.without, "slide");
+  EXPECT_TRUE(r.with.hit) << "the terrain rises within 10 cm";
+  EXPECT_LT(r.w.nodes, r.wo.nodes / 2) << r.w.nodes << " of " << r.wo.nodes;
+  EXPECT_LT(r.w.pairs, r.wo.pairs / 4) << r.w.pairs << " of " << r.wo.pairs;
 }
 
-// The same ball pressed on along a long oblique line into the terrain (a deepening along the
-// mouse ray): the node pairs are queued at the first s where they can touch a facet, so the
+// The same ball pressed on along a long oblique line into the terrain (1.9 m: a deepening along
+// the mouse ray): the node pairs are queued at the first s where they can touch a facet, so the
 // search reaches the first contact first: the same impact, with under a tenth of the node
 // pairs of the search without certificates (856 of 9,759; queued at their boxes' entry, 1,030).
 TEST(PairCertificates, NodePairsQueuedAtTheirFirstTouchReachTheFirstContactFirst) {
   Queries u = setup(make_terrain_scene(16, "ball", 20000), "mover");
-  const glm::dvec3 rest = u.scene.parts[u.part].translation;
-  const Impact land = time_of_impact(*u.mover, rest, {0, -1, 0}, 0.0, 0.1, *u.without, ImpactUntil::FirstPenetration);
-  ASSERT_TRUE(land.hit);
-  const glm::dvec3 d(1.0, -1.5, 0.5);  // 1.9 m
-  ExactStats a = exact_stats();
-  const Impact with = time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.with, ImpactUntil::FirstPenetration);
-  const ExactStats w = exact_stats() - a;
-  a = exact_stats();
-  const Impact without =
-      time_of_impact(*u.mover, land.translation, d, 0.0, 1.0, *u.without, ImpactUntil::FirstPenetration);
-  const ExactStats wo = exact_stats() - a;
-  expect_same(with, without, "press");
-  EXPECT_TRUE(with.hit);
-  EXPECT_LT(with.s, 1e-3) << "it rests on the terrain";
-  EXPECT_LT(w.nodes, wo.nodes / 10) << w.nodes << " of " << wo.nodes;
+  const Both r = both_ways(u, landed_fine_ball(u), {1.0, -1.5, 0.5});
+  expect_same(r.with, r.without, "press");
+  EXPECT_TRUE(r.with.hit);
+  EXPECT_LT(r.with.s, 1e-3) << "it rests on the terrain";
+  EXPECT_LT(r.w.nodes, r.wo.nodes / 10) << r.w.nodes << " of " << r.wo.nodes;
 }
 
 TEST(PairCertificates, ExactGridDataAtZeroToleranceAgreesWithoutThem) {
