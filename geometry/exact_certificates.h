@@ -95,21 +95,23 @@ inline bool flat_nodes_clear(const NodeSlab& sa, const Box& box, const NodeSlab&
   return mmin + r * (1.0 - 1e-9) - err >= sb.hi;
 }
 
-// A static leaf j against a mover node (rest box `box`) translated by t0 + s d for s in
-// [s0, s1] (classify: d = 0): `dead` with the bit of each triangle of the leaf added whose plane
-// has the whole box strictly on one side at every such pose (doubles with error margins, as
-// plane_masks'): none of the node's triangles touches it, so no pair of the two matters to any
-// rule, Contact included. A bit stays true for the node's children (their boxes lie inside).
-// Worth asking (a speed choice only): the mover node is at most half the static leaf's size
-// (the sum of its box's extents). Against a leaf of small triangles a larger node straddles
-// their planes: on a 4.5k-triangle ball over a 100k-triangle terrain asking always cost 4%.
+// Whether leaf_planes_apart is worth asking (a speed choice only): the mover node is at most
+// half the static leaf's size (the sum of its box's extents). Against a leaf of small triangles
+// a larger node straddles their planes: on a 4.5k-triangle ball over a 100k-triangle terrain
+// asking always cost 4%.
 inline bool leaf_planes_worth(const Box& mover_node, const Box& static_leaf) {
   const glm::dvec3 ea = mover_node.hi - mover_node.lo, eb = static_leaf.hi - static_leaf.lo;
   return ea.x + ea.y + ea.z <= 0.5 * (eb.x + eb.y + eb.z);
 }
-// entry (when given): the least s in [s0, s1] at which a triangle of the leaf left live can be
-// touched (a lower bound: its box's entry, or where the node's box stops being strictly on one
-// side of its plane); HUGE_VAL when every one is dead.
+// A static leaf j against a mover node (rest box `box`) translated by t0 + s d for s in
+// [s0, s1] (classify: d = 0, s0 = s1 = 0; pad: the query's box padding): `dead` with the bit of
+// each triangle of the leaf added that the node cannot touch at any such pose: the triangle's
+// own box missed by the node's swept box, or its plane with the whole box strictly on one side
+// at every pose (doubles with error margins, as plane_masks'). No pair of the node's triangles
+// with it matters to any rule, Contact included, and the bit stays true for the node's children
+// (their boxes lie inside). entry (when given): the least s at which a triangle left live can be
+// touched (a lower bound: where its box is entered and the node's box stops lying strictly on
+// one side of its plane); HUGE_VAL when every one is dead.
 unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
                            double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead,
                            double* entry = nullptr);
@@ -144,9 +146,7 @@ class ToiCertificates {
   // (static_mask's bits set on entry are taken as already shown and not tested again.)
   void plane_masks(std::uint32_t mover_leaf, std::uint32_t static_leaf, double s1, unsigned& mover_mask,
                    unsigned& static_mask) const;
-  // A static leaf against an inner mover node: `dead` with the bit of each triangle of the leaf
-  // added whose plane has the mover node's whole box strictly on one side over [lo_s, s1]: none
-  // of the node's triangles touches it (inherited down the node's subtree, as the box shrinks).
+  // leaf_planes_apart for mover node i (inner or leaf) and static leaf j over [lo_s, s1].
   unsigned static_planes_apart(std::uint32_t mover_node, std::uint32_t static_leaf, double s1,
                                unsigned dead, double* entry = nullptr) const;
 
