@@ -10,29 +10,6 @@
 namespace ofs {
 namespace exact {
 
-// Interval of s in [s0, s1] where box a (rest) + t0 + s*d can overlap box b, widened for
-// rounding. False when empty.
-bool sweep_interval(const Box& a, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                    const Box& b, double pad, double& e0, double& e1) {
-  e0 = s0;
-  e1 = s1;
-  for (int i = 0; i < 3; ++i) {
-    const double c1 = b.hi[i] + pad - a.lo[i] - t0[i];  // s*d_i <= c1
-    const double c2 = b.lo[i] - pad - a.hi[i] - t0[i];  // s*d_i >= c2
-    if (d[i] == 0.0) {
-      if (c2 > 0.0 || c1 < 0.0) return false;
-      continue;
-    }
-    double x = c2 / d[i], y = c1 / d[i];
-    if (d[i] < 0.0) std::swap(x, y);
-    const double w = 1e-12 * (std::abs(x) + std::abs(y)) + 1e-300;
-    e0 = std::max(e0, x - w);
-    e1 = std::min(e1, y + w);
-    if (!(e0 <= e1)) return false;
-  }
-  return true;
-}
-
 Q nearest_double_q(const Q& x, double& out) {
   const std::pair<double, double> iv = CGAL::to_interval(x);
   if (iv.first == iv.second) {
