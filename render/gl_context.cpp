@@ -20,6 +20,7 @@
 #endif
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <epoxy/egl.h>
@@ -175,7 +176,18 @@ void keep_freed_heap_memory() {
 #endif
 }
 
+int use_spare_raster_threads() {
+  static const int set = [] {
+    const unsigned cores = std::thread::hardware_concurrency();
+    if (cores < 2 || cores > 4 || std::getenv("LP_NUM_THREADS")) return 0;
+    setenv("LP_NUM_THREADS", std::to_string(2 * cores).c_str(), 0);
+    return int(2 * cores);
+  }();
+  return set;
+}
+
 std::unique_ptr<GlContext> GlContext::create_headless() {
+  use_spare_raster_threads();
   keep_freed_heap_memory();
   std::unique_ptr<GlContext> ctx(new GlContext());
   ctx->impl_ = std::make_unique<Impl>();

@@ -17,6 +17,16 @@ namespace ofs {
 // does nothing.
 void keep_freed_heap_memory();
 
+// On a machine of 2 to 4 cores, gives Mesa's software rasterizer (llvmpipe) twice as many
+// raster threads as cores, unless LP_NUM_THREADS is set already: with one per core (its
+// default), the drag's small passes (the moving part's back faces, the framebuffer check) ran
+// 20-40% slower on the 2-core CI machine (a 4.5k-triangle ball's back image 0.79 -> 0.46 ms, a
+// 100k one's 4.2 -> 3.8 ms), and full views the same. The same pixels: the tiles are the same
+// work, only shared among more threads. Other drivers ignore the variable. Process-wide, once;
+// must run before the GL driver is loaded (GlContext::create_headless calls it; the viewer
+// before it opens its window). Returns the thread count it set, 0 where it set none.
+int use_spare_raster_threads();
+
 class GlContext {
  public:
   // Creates and makes current a headless GL 4.5 core context (falls back to 3.3 core).

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <thread>
 
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>  // header-only (libstb-dev); the test target has no stb include path
@@ -149,6 +150,23 @@ TEST(Render, NoDisplay) {
   GlContext& ctx = GlContext::shared_headless();  // renders with DISPLAY unset
   EXPECT_FALSE(ctx.renderer_name().empty());
   std::printf("headless GL: %s\n", ctx.description().c_str());
+}
+
+// The software rasterizer's threads: twice the cores on a 2-4 core machine unless the user
+// chose (LP_NUM_THREADS), set before the first context (render/gl_context.h).
+TEST(Render, SpareRasterThreadsOnlyWhereTheUserChoseNone) {
+  GlContext::shared_headless();
+  const int set = use_spare_raster_threads();  // (once per process: the context's call decided)
+  const unsigned cores = std::thread::hardware_concurrency();
+  const char* env = std::getenv("LP_NUM_THREADS");
+  if (set > 0) {
+    EXPECT_TRUE(cores >= 2 && cores <= 4);
+    EXPECT_EQ(set, int(2 * cores));
+    ASSERT_NE(env, nullptr);
+    EXPECT_EQ(std::string(env), std::to_string(set));
+  } else if (cores >= 2 && cores <= 4) {
+    EXPECT_NE(env, nullptr) << "left unset only where the user had set it";
+  }
 }
 
 class DepthMapping : public testing::TestWithParam<bool> {

@@ -79,6 +79,7 @@ int run(int argc, char** argv) {
     std::cout << viewer_usage();
     return 0;
   }
+  ofs::use_spare_raster_threads();  // before the GL driver loads (render/gl_context.h)
   glfwSetErrorCallback(glfw_error);
   if (!glfwInit()) {
     std::cerr << "ofs-viewer: cannot open a window (" << g_glfw_error
