@@ -196,7 +196,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
                          double sign_s, double allow) {
     const double nd = sign_s * glm::dot(n, d_);
     const double sw_lo = std::min(lo_s_ * nd, s1 * nd), sw_hi = std::max(lo_s_ * nd, s1 * nd);
-    const double err = 4.0 * scale * (en + 1e-14 * max_abs(n));
+    const double err = plane_error(scale, n, en);
     double mn = HUGE_VAL, mx = -HUGE_VAL;
     for (int k = 0; k < np; ++k) {
       const double v = glm::dot(n, pts[k] - origin);
@@ -214,9 +214,6 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     }
     return false;
   };
-  auto allowance = [](double r, const glm::dvec3& n) {
-    return r > 0.0 ? r * (1.0 - 1e-9) * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) : 0.0;
-  };
   for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
     const std::uint32_t ut = B.prim[y];
     const TriFilter& f = c_.s.set.flt[ut];
@@ -227,7 +224,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
                          ? c_.r(ut)
                          : 0.0;
     // Mover vertices at t0 + s d against the static plane through its world vertex.
-    if (plane_apart(f.n, f.en, uv[3 * ky] - t0_, mv, nm, 1.0, allowance(r, f.n))) umask |= 1u << ky;
+    if (plane_apart(f.n, f.en, uv[3 * ky] - t0_, mv, nm, 1.0, allowance_along(r, f.n))) umask |= 1u << ky;
   }
   for (std::uint32_t x = na.first; x < na.first + na.count; ++x) {
     const TriFilter& f = c_.m.set.flt[A.prim[x]];
@@ -238,7 +235,7 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
                 !same_way(mn_unit[kx], mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
             ? r_leaf
             : 0.0;
-    if (plane_apart(f.n, f.en, mv[3 * kx] + t0_, uv, nu, -1.0, allowance(r, f.n))) mmask |= 1u << kx;
+    if (plane_apart(f.n, f.en, mv[3 * kx] + t0_, uv, nu, -1.0, allowance_along(r, f.n))) mmask |= 1u << kx;
   }
 }
 
@@ -271,7 +268,7 @@ unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec
     // side where hi + s nd < -err; the s where neither holds form an interval, widened for the
     // rounding of its ends. None of them in [e0, e1]: the triangle is touched by no pair.
     const double nd = glm::dot(f.n, d);
-    const double err = 4.0 * (sm + su + max_abs(t0) + ds) * (f.en + 1e-14 * max_abs(f.n));
+    const double err = plane_error(sm + su + max_abs(t0) + ds, f.n, f.en);
     const double no = glm::dot(f.n, s.set.a(ut, 0) + off - t0);
     const double lo = box_support_min(f.n, box) - no, hi = box_support_max(f.n, box) - no;
     double a = -HUGE_VAL, b = HUGE_VAL;

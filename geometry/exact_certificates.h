@@ -19,6 +19,16 @@ inline double box_support_min(const glm::dvec3& w, const Box& b) {
 }
 inline double box_support_max(const glm::dvec3& w, const Box& b) { return -box_support_min(-w, b); }
 
+// The rounding margin of n . (p - origin) for a triangle filter's normal n (each component
+// within en of the exact one's direction) and points of magnitude up to `scale`.
+inline double plane_error(double scale, const glm::dvec3& n, double en) {
+  return 4.0 * scale * (en + 1e-14 * max_abs(n));
+}
+// The allowance r along a normal n: r |n|_1 (short of it by 1e-9 for rounding), or 0 for r <= 0.
+inline double allowance_along(double r, const glm::dvec3& n) {
+  return r > 0.0 ? r * (1.0 - 1e-9) * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) : 0.0;
+}
+
 // A cheap certificate that pair_state(..., r) reports no penetration evidence (no crossing
 // deeper than r, no same-orientation coplanar overlap, no inner-side touch deeper than r): each
 // triangle lies on the outer side (its CCW normal's) of the other's plane, or within r |n|_1
@@ -33,8 +43,8 @@ inline bool pair_clear_at(const glm::dvec3 a[3], const TriFilter& fa, const glm:
   for (int k = 0; k < 3; ++k) scale += std::max(max_abs(a[k]), max_abs(b[k]));
   auto outside = [&](const glm::dvec3& n, double en, const glm::dvec3& origin, const glm::dvec3* p,
                      const glm::dvec3& shift) {
-    const double allow = r > 0.0 ? r * (1.0 - 1e-9) * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z)) : 0.0;
-    const double err = 4.0 * scale * (en + 1e-14 * max_abs(n));
+    const double allow = allowance_along(r, n);
+    const double err = plane_error(scale, n, en);
     for (int k = 0; k < 3; ++k)
       if (!(glm::dot(n, p[k] + shift - origin) > err - allow)) return false;
     return true;

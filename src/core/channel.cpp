@@ -2,7 +2,6 @@
 #include "src/core/channel.h"
 
 #include <algorithm>
-
 #include <cmath>
 
 #include "src/core/drag_tuning.h"
