@@ -2,12 +2,15 @@
 // a step): a step whose guidance has spent the budget stops short at a valid pose (never
 // penetrating, by the independent reference, geometry/exact_reference.h), does less work than
 // the same step without a budget, and the updates after it at the same pixel catch up with the
-// cursor; the cut is deterministic; the default budget changes nothing on a light scene.
+// cursor; the cut is deterministic; the default budget changes nothing on a light scene; a
+// blocked move whose rules all fail slowly is cut too and goes on at the next steps.
 #include <gtest/gtest.h>
 
 #include "drag_harness.h"
 #include "geometry/builtin_curved.h"
 #include "geometry/exact_reference.h"
+#include "geometry/raycast.h"
+#include "geometry/scene_io.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"
 
@@ -125,4 +128,66 @@ TEST(StepBudget, TheDefaultBudgetChangesNothingOnALightScene) {
     EXPECT_FALSE(dflt.steps[i].cut) << "step " << i;
     EXPECT_EQ(none.steps[i].translation, dflt.steps[i].translation) << "step " << i;
   }
+}
+
+// A blocked move whose rules all fail slowly (the real ToyCar's glass, stored interfering with
+// the body at its frame, pushed into it: its approach, pull and deepening slide ~100k work units
+// a leg along the frame before each fails, 4.8M units, ~0.4 s, in one step without a budget):
+// with the budget, each step stops the rules at it and keeps the glass where it was; once the
+// mouse rests, the steps at that pixel go on from where the rules got to
+// (DragSession::ChainMemo) until they give the answer the unbudgeted step gives: pinned, at
+// the same pose.
+TEST(StepBudget, ABlockedMoveWhoseRulesOutrunTheBudgetKeepsThePoseAndGoesOnAtRest) {
+  GlContext::shared_headless();
+  const Scene car = load_scene(std::string(OFS_SHARED_DIR) + "/data/gltf/ToyCar/glTF/ToyCar.gltf");
+  const std::size_t glass = car.part_index("Glass");
+  const Camera cam = car.cameras.front();
+  const Viewport vp{800, 600};
+  // The press: a seen point of the glass (the first triangle centroid whose pixel's ray hits it).
+  std::optional<glm::dvec3> press;
+  const Part& p = car.parts[glass];
+  for (std::size_t k = 0; k < p.triangle_count() && !press; k += 7) {
+    const glm::uvec3 t = p.mesh.triangles[k];
+    const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
+    if (auto hit = raycast_part(car, glass, cam.ray(vp, pixel_of(cam, vp, c) + glm::dvec2(0.5)))) press = hit->point;
+  }
+  ASSERT_TRUE(press);
+  // Then pushed toward the bonnet 0.25 mm an event (as the benchmark row begins), each at a
+  // pixel of its own.
+  std::vector<glm::dvec2> px;
+  for (int k = 0; k <= 6; ++k) px.push_back(glm::round(pixel_of(cam, vp, *press + glm::dvec3(0.0, 0.0, 0.015 * k / 60.0))));
+  for (std::size_t k = 2; k < px.size(); ++k) ASSERT_NE(px[k], px[k - 1]);
+  Renderer renderer(car);
+  DragOptions o;
+  o.technique = parse_technique("ofs");
+  o.step_work_budget = 0;
+  std::vector<DragStep> free_run;
+  {
+    DragSession s(car, renderer, glass, cam, vp, px[0], o);
+    for (std::size_t i = 1; i < px.size(); ++i) free_run.push_back(s.update(px[i]));
+  }
+  ASSERT_NE(free_run[0].moves.find("pinned"), std::string::npos) << free_run[0].moves;
+  ASSERT_GT(free_run[0].queries.work(), 20 * tuning::kStepWorkBudget) << "the rules fail slowly here";
+  o.step_work_budget = tuning::kStepWorkBudget;
+  DragSession s(car, renderer, glass, cam, vp, px[0], o);
+  std::vector<DragStep> kept;
+  for (std::size_t i = 1; i < px.size(); ++i) kept.push_back(s.update(px[i]));
+  const std::vector<DragStep> rest = s.catch_up();
+  // Every step: the budget, one leg, and at most one snap onto the dyadic grid or one escape
+  // past a contact (the glass's slowest: ~0.8M units).
+  std::vector<DragStep> all = kept;
+  all.insert(all.end(), rest.begin(), rest.end());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    EXPECT_LE(all[i].queries.work(), 6 * tuning::kStepWorkBudget) << "step " << i << ": " << all[i].moves;
+  // While the mouse moves: the glass where it was, every step cut.
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_NE(kept[i].moves.find(" kept cut"), std::string::npos) << "step " << i << ": " << kept[i].moves;
+    EXPECT_EQ(kept[i].translation, free_run[i].translation) << "step " << i;
+  }
+  // At rest: the rules go on and end as without the budget, in a few steps.
+  ASSERT_FALSE(rest.empty());
+  EXPECT_LT(rest.size(), 40u);
+  EXPECT_FALSE(rest.back().cut);
+  EXPECT_NE(rest.back().moves.find("pinned"), std::string::npos) << rest.back().moves;
+  for (const DragStep& st : rest) EXPECT_EQ(st.translation, free_run.back().translation) << st.moves;
 }

@@ -31,7 +31,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
                                                     const std::vector<glm::dvec3>& supports,
                                                     std::vector<glm::dvec3>* met,
                                                     const std::vector<glm::dvec3>& known_contacts, bool* cut,
-                                                    bool continuation) const {
+                                                    bool continuation, SlideProgress* unfinished) const {
   const double pixel = pixel_size_at(from, ray);
   if (pinned) *pinned = false;
   if (cut) *cut = false;
@@ -40,8 +40,12 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   // within 2 |goal - from| of `from`: a goal nearer than an eighth of a pixel (a push that
   // rounds to nothing) gives less than the quarter pixel a slide needs. A pull needs the grab
   // point a pixel or more off the ray.
-  if (!continuation && 2.0 * glm::length(goal - from) < 0.25 * pixel) return std::nullopt;
-  if (!continuation && kind == SlideKind::Pull && glm::length(ray_offset(ray, grab_point(from))) < pixel)
+  // (A slide going on from where the budget stopped it passed them when it began.)
+  const bool goes_on = unfinished && unfinished->legs > 0;
+  const SlideProgress before = goes_on ? *unfinished : SlideProgress{};
+  if (unfinished) *unfinished = SlideProgress{};
+  if (!continuation && !goes_on && 2.0 * glm::length(goal - from) < 0.25 * pixel) return std::nullopt;
+  if (!continuation && !goes_on && kind == SlideKind::Pull && glm::length(ray_offset(ray, grab_point(from))) < pixel)
     return std::nullopt;
   // Whether the slide (done, or the part of it run so far: the step's work budget stops it
   // only where this holds) is a move the drag takes.
@@ -83,7 +87,16 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
   cap.min_escape = 0.125 * pixel;
   cap.work_until = step_work_until_;
   cap.may_stop = accepts;
-  SlideResult r = ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap);
+  if (unfinished) cap.stop_until = chain_work_until_;
+  if (goes_on) cap.known_contacts = before.held;
+  SlideResult r = goes_on ? ofs::guided_slide(*exact_mover_, *exact_static_, before.at, before.goal, cap,
+                                              std::max(1, kSlideLegs - before.legs))
+                          : ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap, kSlideLegs);
+  if (r.cut && !accepts(r)) {  // (only with unfinished: stopped at stop_until, not to be taken yet)
+    *unfinished = SlideProgress{r.translation, goes_on ? before.goal : goal, r.active, before.legs + std::max(1, r.legs)};
+    if (cut) *cut = true;
+    return std::nullopt;
+  }
   if (pinned) *pinned = r.converged && r.constraints >= 3;
   if (!accepts(r)) return std::nullopt;
   if (cut) *cut = r.cut;

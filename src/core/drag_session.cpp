@@ -394,6 +394,9 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   std::optional<Resume> resume;
   if (resume_ && resume_->pixel == pixel && resume_->at == t_prev) resume = std::move(resume_);
   resume_.reset();
+  // A blocked move's rules the budget stopped at the last step (ChainMemo), for this step's.
+  std::optional<ChainMemo> chain_memo = std::move(chain_memo_);
+  chain_memo_.reset();
   if (auto mated = resume ? std::nullopt : planar_mate_step(ray)) {  // a planar mate keeps the part to its plane (drag_mates.cpp)
     mated->timings.move_ms = ms_since(tch);
     tm.move_ms = mated->timings.move_ms;
@@ -445,7 +448,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // position (a shaft at its hole's plain mouth) comes first, as in the blocked move's guidance
   // below (whose first rule, the pin memo, does not apply to a part that was not pinned here).
   if (penetrating && step.mode == StepMode::Surface && surface_plane && tolerance_ > 0.0 &&
-      !(pin_memo_ && pin_memo_->pose == t_prev) && !fit_here()) {
+      !(pin_memo_ && pin_memo_->pose == t_prev) && !(chain_memo && chain_memo->pose == t_prev) && !fit_here()) {
     const glm::dvec3& sn = surface_plane->normal;
     if (auto down = lift_off_facets(t_prev, t2, glm::dot(sn, ray.direction) < 0.0 ? sn : -sn))
       t2 = *down, penetrating = false;
@@ -461,12 +464,15 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (!step.cut) step.moves += " cut", step.cut = true;
   };
   // A slide the budget cut is kept (resume_) for the next step at this pixel to go on with.
+  // unfinished: a blocked move's slide (the chain's, ChainMemo), stopped at the budget even
+  // before the drag could take it.
   auto slide = [&](const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind, bool* pinned = nullptr,
                    const std::vector<glm::dvec3>& supports = {}, const std::vector<glm::dvec3>& known = {},
-                   bool goes_on = false) {
+                   bool goes_on = false, SlideProgress* unfinished = nullptr) {
     bool cut = false;
     const std::size_t met_before = met.size();
-    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met, known, &cut, goes_on);
+    const glm::dvec3 aim = unfinished && unfinished->legs > 0 ? unfinished->goal : goal;
+    auto r = guided_slide(from, goal, ray, kind, pinned, supports, &met, known, &cut, goes_on, unfinished);
     if (r) {
       lines.push_back(*r - from);
       step.moves += kind == SlideKind::Approach ? " approach" : kind == SlideKind::Pull ? " pull" : " deepen";
@@ -475,7 +481,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
         // Deepen and pull keep every contact they met; the approach only those it slides along.
         std::vector<glm::dvec3> held;
         if (kind != SlideKind::Approach) held.assign(met.begin() + std::ptrdiff_t(met_before), met.end());
-        resume_ = Resume{Resume::Slide, *r, pixel, kind, goal, held, std::nullopt, {}};
+        resume_ = Resume{Resume::Slide, *r, pixel, kind, aim, held, std::nullopt, {}};
       }
     }
     return r;
@@ -484,8 +490,10 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   std::vector<glm::dvec3> surface_normal;
   if (surface_plane) surface_normal.push_back(surface_plane->normal);
   // known: contacts met on the way to `from` along the ray (the snap's), not met again.
-  auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr, const std::vector<glm::dvec3>& known = {}) {
-    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned, surface_normal, known);
+  auto deepen = [&](const glm::dvec3& from, bool* pinned = nullptr, const std::vector<glm::dvec3>& known = {},
+                    SlideProgress* unfinished = nullptr) {
+    return slide(from, from + 2.0 * scene_size_ * ray.direction, SlideKind::Deepen, pinned, surface_normal, known,
+                 false, unfinished);
   };
   // After a move that rests on something: a snap blocked short of a fit (a shaft over its
   // hole, off-axis by a pixel) slides on; resting on the plain (unchamfered) mouth of a round
@@ -553,26 +561,62 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     const bool guided_last = guided_last_;
     guided_last_ = false;
     if (!(same_push && held) && !guided_last) start_pop();
+    // The rules' slides under the work budget (ChainMemo): a chain the budget stopped at this
+    // pose and pixel goes on at the rule it stopped in.
+    if (chain_memo && !(chain_memo->pose == t_prev && chain_memo->pixel == pixel)) chain_memo.reset();
+    int first_rule = 1, cut_rule = 0;
+    SlideProgress progress;
+    if (chain_memo) first_rule = chain_memo->rule, progress = chain_memo->slide, pinned = chain_memo->pinned;
+    bool chain_slid = false;
+    chain_work_until_ = options_.step_work_budget ? exact_stats().work() + options_.step_work_budget : 0;
+    auto chain_over = [&] { return chain_work_until_ != 0 && exact_stats().work() >= chain_work_until_; };
+    // Rule k's slide: not run before the rule the chain goes on at, nor once an earlier rule of
+    // this step has spent the rules' budget (every step runs at least one leg: the chain gets on).
+    auto chain_slide = [&](int rule, auto&& run) -> std::optional<glm::dvec3> {
+      if (cut_rule || rule < first_rule) return std::nullopt;
+      if (rule != first_rule) progress = SlideProgress{};
+      if (chain_slid && chain_over()) {
+        cut_rule = rule;
+        return std::nullopt;
+      }
+      chain_slid = true;
+      std::optional<glm::dvec3> r = run(&progress);
+      if (!r && progress.legs > 0) cut_rule = rule;
+      return r;
+    };
     if (same_push && held) {
       t2 = t_prev;
       step.moves += " pinned";
       pinned_now = true;
-    } else if (fit_here()) {
+    } else if (!chain_memo && fit_here()) {
       t2 = *fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
       step.moves += " fit channel";
       guided_last_ = true;
-    } else if (auto slid = slide(t_prev, t2, SlideKind::Approach, &pinned, supports)) {
+    } else if (auto slid = chain_slide(1, [&](SlideProgress* p) {
+                 return slide(t_prev, t2, SlideKind::Approach, &pinned, supports, {}, false, p);
+               })) {
       t2 = *slid;
       settle(t2);
       guided_last_ = true;
-    } else if (auto pulled = (start_pop(), slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull))) {
+    } else if (auto pulled = (start_pop(), chain_slide(2, [&](SlideProgress* p) {
+                                return slide(t_prev, t_prev - ray_offset(ray, grab_point(t_prev)), SlideKind::Pull,
+                                             nullptr, {}, {}, false, p);
+                              }))) {
       t2 = *pulled;  // toward the cursor, guided by a fit (a steep view of a chamfer)
       settle(t2);
-    } else if (auto deeper = held ? deepen(t_prev, &pinned_deeper) : std::nullopt) {
+    } else if (auto deeper = held ? chain_slide(3, [&](SlideProgress* p) { return deepen(t_prev, &pinned_deeper, {}, p); })
+                                  : std::nullopt) {
       // The plane's move is blocked, but the part can go on along the ray (a shaft in its hole).
       // Not when the cursor has jumped away from it (a quick move over a bumpy surface): deepened
       // along the new ray from where it was, it would stay that far from the cursor; it pops.
       t2 = *deeper;
+    } else if (cut_rule) {
+      // The budget stopped the rules before one applied: the part stays where it was, and the
+      // next step goes on with them (ChainMemo).
+      t2 = t_prev;
+      step.moves += " kept";
+      cut_here();
+      chain_memo_ = ChainMemo{t_prev, pixel, cut_rule, progress, pinned};
     } else if ((pinned || pinned_deeper) && held) {
       t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
       step.moves += " pinned";
@@ -602,6 +646,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
       }
     }
   }
+  chain_work_until_ = 0;
   if (!pinned_now) pin_memo_.reset();
   pinned_last_ = pinned_now;
   if (!lines.empty() && !step.cut) {

@@ -271,15 +271,27 @@ class DragSession {
   // tolerances above the plane (no wall, step or part standing on it to deepen against).
   bool skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface, const glm::dvec3& up) const;
   enum class SlideKind { Approach, Pull, Deepen };
+  // A blocked move's slide that the step's work budget stopped before the drag could take it
+  // (ChainMemo): how far it had got (a valid pose the part is not moved to), the contacts
+  // holding it there, its goal and the legs it has run.
+  struct SlideProgress {
+    glm::dvec3 at{0.0}, goal{0.0};
+    std::vector<glm::dvec3> held;
+    int legs = 0;  // 0: none (nothing to go on with)
+  };
   // The tight-fit slides (drag_fits.cpp). cut: set when the step's work budget stopped it.
   // continuation: the rest of a slide the budget cut (Resume::Slide), from where it stopped,
   // taken when it moves the part a quarter pixel (a deepening: not into free space).
+  // unfinished (the blocked chain's slides): with legs, the slide goes on from there toward its
+  // goal instead (judged as a slide from `from`); and at the budget the slide stops even where
+  // the drag could not take it yet: nothing is returned, *unfinished says where it got to.
   std::optional<glm::dvec3> guided_slide(const glm::dvec3& from, const glm::dvec3& goal, const Ray& ray,
                                          SlideKind kind, bool* pinned = nullptr,
                                          const std::vector<glm::dvec3>& supports = {},
                                          std::vector<glm::dvec3>* met = nullptr,
                                          const std::vector<glm::dvec3>& known_contacts = {},
-                                         bool* cut = nullptr, bool continuation = false) const;
+                                         bool* cut = nullptr, bool continuation = false,
+                                         SlideProgress* unfinished = nullptr) const;
   // In a channel (see src/core/channel.h): the pose along the channel nearest the ray, or
   // nothing when the part is not in one, the ray runs along it, or the cursor broke away.
   std::optional<glm::dvec3> follow_channel(const glm::dvec3& from, const Ray& ray);
@@ -345,6 +357,22 @@ class DragSession {
     glm::dvec3 push;  // the unit direction it was pushed in
   };
   std::optional<PinMemo> pin_memo_;
+  // A blocked move whose rules the work budget stopped before one applied (DragStep::cut, moves
+  // "kept cut"): the part stayed at `pose`. The next step from there at the same pixel (the
+  // mouse rests: the viewer's go_on, catch_up) goes on with rule `rule` (1 approach, 2 pull,
+  // 3 deepen) from where its slide got to; the rules before it are not run again. A step at
+  // another pixel starts them again (a slide suspended toward the last pixel's goal and taken
+  // up under the new cursor goes elsewhere than either: a turned pin then missed its bore). So
+  // a blocked step costs the budget and one leg (the ToyCar's glass in its frame: 4.8M work
+  // units in one step before), and the rules' answer comes once the mouse rests.
+  struct ChainMemo {
+    glm::dvec3 pose{0.0};
+    glm::dvec2 pixel{0.0};
+    int rule = 1;
+    SlideProgress slide;
+    bool pinned = false;  // the approach's (it converged against three contacts)
+  };
+  std::optional<ChainMemo> chain_memo_;
   bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
   bool guided_last_ = false;  // the last blocked step was guided by the fit or the approach (PopAhead's start)
   // Where the work budget cut a step's guidance (DragStep::cut), what the next step at the same
@@ -366,6 +394,10 @@ class DragSession {
   // guidance stops (0: none), and whether it has been reached.
   std::uint64_t step_work_until_ = 0;
   bool over_budget() const { return step_work_until_ != 0 && exact_stats().work() >= step_work_until_; }
+  // A blocked move's rules get a budget of their own, from where they start (ChainMemo): the
+  // work count at which their slides stop unfinished (0: none). What the step spent before them
+  // (the check, the fit at the last pose) does not cut them.
+  std::uint64_t chain_work_until_ = 0;
   std::optional<Mate> mate_at_press_;
   bool mate_released_ = false;
   std::vector<std::size_t> static_parts_;  // exact_static_'s parts (scene indices), in its order

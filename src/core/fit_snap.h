@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "geometry/exact.h"
+#include "geometry/huge_pages.h"
 #include "geometry/scene.h"
 
 namespace ofs {
@@ -112,7 +113,9 @@ class FitSnap {
   Bounds rest_box_;  // the part's box at rest
   std::vector<glm::dvec3> mover_axes_;  // the part's round axes (find_mover_axes), best first
   mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
-  mutable std::vector<StaticTri> tris_;
+  // (Big blocks, reused by the next presses: around a part inside a large one, a car's glass
+  // in its body, the wide scan caches ~100k faces, 13 MB, whose first touch cost 34 ms.)
+  mutable BigVector<StaticTri> tris_;
   mutable std::vector<std::uint32_t> partners_;
   mutable Bounds wide_box_;                             // wide_faces' query box
   mutable std::vector<std::uint32_t> wide_faces_;

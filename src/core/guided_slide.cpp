@@ -206,14 +206,30 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   // between facet contacts a rounding apart) stop the slide as converged.
   glm::dvec3 mark = r.translation;
   int legs_run = 0;  // (leg restarts at a snap)
+  // At the work budget, after a first leg: whether the slide stops here (where may_stop takes
+  // it; or anywhere past stop_until).
+  auto past_stop_until = [&] {
+    return cap.stop_until != 0 && legs_run > 0 && exact_stats().work() >= cap.stop_until;
+  };
+  auto budget_stops = [&] {
+    if (past_stop_until()) return true;
+    if (cap.work_until == 0 || legs_run == 0 || exact_stats().work() < cap.work_until) return false;
+    SlideResult so_far = r;
+    so_far.constraints = independent_count(normals);
+    return !cap.may_stop || cap.may_stop(so_far);
+  };
+  // Past stop_until, also before a snap or an escape (each costs many exact queries): a later
+  // call, going on from here, meets the same contacts and tries them then.
+  auto converged_stops = [&] {
+    if (!past_stop_until()) return false;
+    r.converged = false;
+    r.cut = true;
+    return true;
+  };
   for (; leg < max_legs; ++leg, ++legs_run) {
-    if (cap.work_until != 0 && legs_run > 0 && exact_stats().work() >= cap.work_until) {
-      SlideResult so_far = r;
-      so_far.constraints = independent_count(normals);
-      if (!cap.may_stop || cap.may_stop(so_far)) {
-        r.cut = true;
-        break;
-      }
+    if (budget_stops()) {
+      r.cut = true;
+      break;
     }
     if (leg > 0 && leg % 8 == 0) {
       if (glm::length(r.translation - mark) <= 1e-4 * cap.max_distance) {
@@ -234,6 +250,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       if (std::abs(v[i]) < 1e-9 * glm::length(v)) v[i] = 0.0;
     if (glm::length(v) <= 1e-12 * scale) {
       r.converged = true;
+      if (converged_stops()) break;
       if (try_snap() || try_escape()) continue;
       break;
     }
@@ -264,6 +281,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
       for (const auto& n : normals) known = known || glm::length(n - imp.normal) < 1e-12;
       if (known && imp.s <= 0.0) {
         r.converged = true;  // the same contact blocks again: nothing left to slide along
+        if (converged_stops()) break;
         if (try_snap() || try_escape()) continue;
         break;
       }
@@ -289,9 +307,12 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   if (may_resnap && leg >= max_legs && !r.converged && !r.capped && !r.reached_goal && !r.cut && try_snap()) {
     SlideResult rest = guided_slide(mover, scene, r.translation, goal, cap, -max_legs);  // once: no more re-snaps
     rest.normals.insert(rest.normals.begin(), r.normals.begin(), r.normals.end());
+    rest.legs += legs_run;
     return rest;
   }
   r.constraints = independent_count(normals);
+  r.active = normals;
+  r.legs = legs_run;
   return r;
 }
 

@@ -38,6 +38,11 @@ struct SlideCap {
   // budget. Deterministic: the count depends on the queries alone, not on the clock.
   std::uint64_t work_until = 0;
   std::function<bool(const SlideResult&)> may_stop{};
+  // A second work count (0: none) at which the slide stops, after a first leg, even where
+  // may_stop rejects the slide so far, and before a snap or an escape (several exact queries
+  // each): the drag's blocked chain, which then ends the step at the last valid pose and goes
+  // on later (`active` and `legs` of the result let a later call continue from r.translation).
+  std::uint64_t stop_until = 0;
 };
 
 struct SlideResult {
@@ -48,6 +53,8 @@ struct SlideResult {
   bool cut = false;             // stopped at the work budget (SlideCap::work_until)
   int constraints = 0;          // independent contact normals active at the end
   std::vector<glm::dvec3> normals;  // the contact normals met, in order
+  std::vector<glm::dvec3> active;   // the contacts holding the part at the end (the working set)
+  int legs = 0;                     // legs run in all (max_legs counts those since a re-snap)
 };
 
 // The offset of point p from the ray's line, orthogonal to the ray (zero when p is on it).
@@ -66,7 +73,8 @@ std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactSta
 glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dvec3>& normals);
 
 // Slides from `from` (not Penetrating) toward `goal` in at most `max_legs` exact legs.
+inline constexpr int kSlideLegs = 96;
 SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
-                         const glm::dvec3& goal, const SlideCap& cap, int max_legs = 96);
+                         const glm::dvec3& goal, const SlideCap& cap, int max_legs = kSlideLegs);
 
 }  // namespace ofs
