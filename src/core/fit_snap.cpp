@@ -293,13 +293,21 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
   return props;
 }
 
+namespace {
+// The ring centrings' faces near an axis: |cos| of a face's normal to it (kSeed: near a seed, one
+// of the part's own axes; kRing: on the ring of the refined axis). The wide scan keeps only the
+// faces within kWideAlong of a seed: a face with |n . a| <= kRing has |n . seed| <= kRing +
+// |a - seed| (unit n), so every ring whose refined axis lies within kWideAlong - kRing of its
+// seed finds all its faces there; another ring scans every face of the wide box.
+constexpr double kSeed = 0.05, kRing = 0.02, kWideAlong = 0.2;
+}  // namespace
+
 std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, double reach) const {
   std::vector<Correction> out;
   if (mover_axes_.empty()) return out;
   const Part& mp = scene_.parts[part_];
   Bounds mover_box = rest_box_;
   mover_box.min += t, mover_box.max += t;
-  constexpr double kSeed = 0.05, kRing = 0.02;  // |cos| to an axis: near it / on its ring
   // Per seed axis, the static faces within reach of the part's box running roughly along it:
   // their count and sum area n n^T, whose smallest eigenvector refines the axis (below). An axis
   // needs three such faces: when no seed has them, the wider scan is not made (a ball over a
@@ -325,6 +333,7 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     double radius = 0.0, lo = 0.0, hi = 0.0;
   };
   std::vector<Ring> rings;
+  bool along_seeds = true;  // every ring's axis within kWideAlong - kRing of its seed
   for (std::size_t k = 0; k < mover_axes_.size(); ++k) {
     // Refine the axis on the static faces near the part running roughly along its axis: the
     // direction their normals are most orthogonal to (the smallest eigenvector of
@@ -367,13 +376,23 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
     double radius = 0.0;
     for (const glm::dvec3& q : ring_pts) radius = std::max(radius, glm::length(flat(q - cm)));
     rings.push_back({a, cm, radius, lo, hi});
+    along_seeds = along_seeds && glm::length(a - seed) <= kWideAlong - kRing;
   }
   if (rings.empty()) return out;
   // Static triangles within the box grown by the part's size (a bore's far wall, when the part
-  // sits off its axis at the mouth).
+  // sits off its axis at the mouth): those near the seeds, unless a ring's axis is far from its.
   const double grow = glm::length(mover_box.max - mover_box.min) * 0.5 + reach;
   std::vector<const StaticTri*> tris_near;
-  for (std::uint32_t face : wide_faces(mover_box, grow)) {
+  std::vector<std::uint32_t> every;
+  if (!along_seeds) {
+    Bounds need = mover_box;
+    need.min -= glm::dvec3(grow), need.max += glm::dvec3(grow);
+    every = others_.faces_near(need.min, need.max);
+    std::sort(every.begin(), every.end());  // face order: the results do not depend on the tree
+    tris_.reserve(tris_.size() + every.size());  // (cached first: tris_ stops growing)
+    for (std::uint32_t face : every) static_tri(face);
+  }
+  for (std::uint32_t face : along_seeds ? wide_faces(mover_box, grow) : every) {
     const StaticTri& st = static_tri(face);
     if (st.ok && near(st.box, mover_box, grow)) tris_near.push_back(&st);
   }
@@ -423,7 +442,20 @@ const std::vector<std::uint32_t>& FitSnap::wide_faces(const Bounds& mover_box, d
     const glm::dvec3 margin = 0.25 * (need.max - need.min);
     wide_box_ = need;
     wide_box_.min -= margin, wide_box_.max += margin;
-    wide_faces_ = others_.faces_near(wide_box_.min, wide_box_.max);
+    // Only the faces near a seed axis are kept and cached (their normals found here, not
+    // stored: around a car's glass, 97k faces of the body meet the box, a fifth of them near).
+    std::vector<std::uint32_t> faces = others_.faces_near(wide_box_.min, wide_box_.max);
+    wide_faces_.clear();
+    for (std::uint32_t face : faces) {
+      const FaceRef ref = scene_.face(face);
+      const Part& p = scene_.parts[ref.part];
+      const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
+      const std::optional<glm::dvec3> n = unit_normal(p.world_vertex(tri.x), p.world_vertex(tri.y), p.world_vertex(tri.z));
+      if (!n) continue;  // (degenerate: never a wall)
+      bool near_seed = false;
+      for (const glm::dvec3& a : mover_axes_) near_seed = near_seed || std::abs(glm::dot(*n, a)) <= kWideAlong;
+      if (near_seed) wide_faces_.push_back(face);
+    }
     std::sort(wide_faces_.begin(), wide_faces_.end());  // face order: the results do not depend on the tree
     tris_.reserve(tris_.size() + wide_faces_.size());
     for (std::uint32_t face : wide_faces_) static_tri(face);  // cached first: tris_ stops growing

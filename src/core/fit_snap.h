@@ -94,9 +94,11 @@ class FitSnap {
   const StaticTri& static_tri_paired(std::uint32_t face) const;  // with its partners
   // The static faces whose boxes come within `pad` of the part's box at t, by face id.
   std::vector<std::uint32_t> faces_near(const glm::dvec3& t, double pad) const;
-  // A superset of the faces within `grow` of mover_box, by face id, each cached (static_tri):
-  // those of a box a quarter larger each way, kept while the drag's next boxes lie inside it
-  // (the ring centrings' wide scan: around a part inside a large one, the whole of that).
+  // A superset of the faces within `grow` of mover_box whose normals lie within kWideAlong
+  // (fit_snap.cpp) of orthogonal to one of the part's round axes, by face id, each cached
+  // (static_tri): those of a box a quarter larger each way, kept while the drag's next boxes
+  // lie inside it (the ring centrings' wide scan: around a part inside a large one, the whole
+  // of that).
   const std::vector<std::uint32_t>& wide_faces(const Bounds& mover_box, double grow) const;
 
   const Scene& scene_;
