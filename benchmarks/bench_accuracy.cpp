@@ -3,7 +3,7 @@
 // of the framebuffer test at 256^2 .. 2048^2 and of FCL collide() (behind the exact check's
 // whole-scene box pre-check, bench_common.h FclScene), overall and per category;
 // and the exact classification itself checked against the brute-force Epeck reference
-// (geometry/exact_reference.h) on a subsample.
+// (tests/reference/reference.h) on a subsample.
 // Positives = poses the exact check calls Penetrating; a false positive is a Separate or Contact
 // pose reported as a collision. Environment: OFS_BENCH_POSES (default 5000; quick 24),
 // OFS_BENCH_SEED (default 2005), OFS_BENCH_REF (reference subsample size, default 120; quick 3).
@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "render/framebuffer_collision.h"
 #include "render/renderer.h"
 

@@ -19,12 +19,12 @@
 
 #include <glm/glm.hpp>
 
-#include "geometry/builtin_params.h"
-#include "geometry/builtin_scenes.h"
-#include "geometry/exact.h"
+#include "geometry/builtin/params.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/exact/exact.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
 #include "src/core/drag_session.h"
@@ -394,7 +394,7 @@ inline void step_counters(benchmark::State& st, const std::vector<DragStep>& ste
   }
 }
 
-// The whole-scene box pre-check of the exact check (geometry/exact_classify.cpp: the mover's
+// The whole-scene box pre-check of the exact check (geometry/exact/classify.cpp: the mover's
 // world box, padded by 1e-12 of the coordinates' scale, against the static set's box), for
 // timing other checks behind the same test: false when the closed boxes are apart, so that
 // nothing can touch. lo/hi: the mover's box at rest (translation not applied); slo/shi: the

@@ -23,9 +23,9 @@
 #include <random>
 
 #include "bench_common.h"
-#include "geometry/builtin_curved.h"
-#include "geometry/builtin_scenes.h"
-#include "geometry/exact.h"
+#include "geometry/builtin/curved.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/exact/exact.h"
 #include "geometry/mesh_topology.h"
 
 using namespace ofs;

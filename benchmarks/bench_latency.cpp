@@ -13,10 +13,10 @@
 #include <string>
 
 #include "bench_common.h"
-#include "geometry/builtin_curved.h"
-#include "geometry/builtin_turned.h"
+#include "geometry/builtin/curved.h"
+#include "geometry/builtin/turned.h"
 #include "geometry/raycast.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 using namespace ofs;
 using namespace ofs::bench;
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
                                      latency(st, "pin-2", press, goal, c, "builtin:turned-assembly");
                                    })->Iterations(1)->Unit(benchmark::kMillisecond);
   }
-  // Curved and large scenes (issue 12): generated, float32 (geometry/builtin_curved.h).
+  // Curved and large scenes (issue 12): generated, float32 (geometry/builtin/curved.h).
   register_terrain("latency/terrain-13k/ball/exact", 64, "ball", 4500);     // 8,960 + 4,480 triangles
   register_terrain("latency/terrain-13k/torus/exact", 64, "torus", 4500);   // 8,960 + 4,608
   register_terrain("latency/terrain-13k/ball-clearance/exact", 64, "ball", 4500, true);  // the readout on

@@ -525,7 +525,7 @@ def main():
                                   "(bench_accuracy › reference/exact_vs_epeck absent)")
             md.append("\n**Exact check vs brute-force reference**: not measured.\n")
         else:
-            md.append(f"\n**Exact check vs brute-force reference** (geometry/exact_reference.h: CGAL Epeck on every "
+            md.append(f"\n**Exact check vs brute-force reference** (tests/reference/reference.h: CGAL Epeck on every "
                       f"box-overlapping triangle pair plus exact ray-parity containment, no code shared with the core): "
                       f"{num(r.get('checked'))} poses checked (evenly spread over the set), {num(r.get('agree'))} agree, "
                       f"**{num(r.get('disagree'))} disagree**; {num(r.get('ms_per_pose'))} ms per pose for the "

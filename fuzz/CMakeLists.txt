@@ -1,7 +1,8 @@
 # Standalone build of the libFuzzer target fuzz_load (scripts/fuzz.sh configures it with clang;
-# not part of the main build). The loader's sources (geometry/*.cpp without the exact core,
-# which load_scene does not use) are compiled with -fsanitize=fuzzer-no-link,address,undefined,
-# the target itself with -fsanitize=fuzzer.
+# not part of the main build). The loader's sources (geometry/, geometry/io/ and
+# geometry/builtin/: the model and the loaders; not the exact core, which load_scene does not
+# use) are compiled with -fsanitize=fuzzer-no-link,address,undefined, the target itself with
+# -fsanitize=fuzzer.
 cmake_minimum_required(VERSION 3.20)
 project(OFS_FUZZ LANGUAGES C CXX)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -18,11 +19,11 @@ find_package(CGAL REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(OpenCASCADE REQUIRED CONFIG)  # geometry/cad_load.cpp (STEP, IGES, BREP)
+find_package(OpenCASCADE REQUIRED CONFIG)  # geometry/io/cad_load.cpp (STEP, IGES, BREP)
 
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
-file(GLOB GEOMETRY_SRC CONFIGURE_DEPENDS ${OFS_ROOT}/geometry/*.cpp)
-list(FILTER GEOMETRY_SRC EXCLUDE REGEX "/exact_[^/]*\\.cpp$")
+file(GLOB GEOMETRY_SRC CONFIGURE_DEPENDS ${OFS_ROOT}/geometry/*.cpp ${OFS_ROOT}/geometry/io/*.cpp
+     ${OFS_ROOT}/geometry/builtin/*.cpp)
 add_library(ofs_geometry_fuzz STATIC ${GEOMETRY_SRC})
 target_include_directories(ofs_geometry_fuzz PUBLIC ${OFS_ROOT})
 target_compile_options(ofs_geometry_fuzz PRIVATE ${SAN} -fsanitize=fuzzer-no-link)

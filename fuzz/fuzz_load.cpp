@@ -5,7 +5,7 @@
 // first line with 'S' or 'G' in column 73 -> .igs, "OFF" near the start -> .off, "solid" ->
 // .stl, a line starting v/f/#/o/g -> .obj, else binary .stl), so real model files and the
 // tests/data/bad corpus work unchanged as seeds. OCCT reads CAD inputs in a child process (see
-// geometry/cad_load.h): its crashes and hangs come back as error lines, and OCCT's own code is
+// geometry/io/cad_load.h): its crashes and hangs come back as error lines, and OCCT's own code is
 // not instrumented, so those inputs exercise our pre-checks, the checks on OCCT's model and
 // the child's protocol. The contract under test: load_scene either
 // returns a scene or throws ofs::Error with a one-line message naming the file; anything else
@@ -23,7 +23,7 @@
 #include <string>
 
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 namespace {
 

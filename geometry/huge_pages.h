@@ -5,7 +5,7 @@
 // the 2-core CI machine): a 1M-triangle scene's structures (~240 MiB) spent half their build
 // in page faults. So freed blocks are kept (BlockCache, up to 1 GiB in all) and handed to the
 // next structures: a press after the first (or after prepare_exact_memory at load,
-// geometry/exact.h) faults no page. Smaller blocks use operator new. Not under AddressSanitizer
+// geometry/exact/exact.h) faults no page. Smaller blocks use operator new. Not under AddressSanitizer
 // (it would hide a use after free).
 #pragma once
 #include <cstddef>

@@ -15,7 +15,7 @@ namespace ofs {
 
 // The 63-bit Z-order (Morton) code of p: each axis quantized to 21 bits as (p - lo) * scale, a
 // value outside [0, 2097151] (or NaN) counting as 0, x in the highest of each three bits. The
-// exact core's BVH build sorts by it too (geometry/exact_structures.cpp).
+// exact core's BVH build sorts by it too (geometry/exact/structures.cpp).
 std::uint64_t morton_code(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& scale);
 // morton_code's scale for a box of this extent: 2097151 / extent per axis, 0 for an axis of no
 // (or no finite) extent.

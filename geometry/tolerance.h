@@ -1,6 +1,6 @@
 // The contact tolerance: how deep two parts may overlap and still count as touching.
 //
-// Definition (decided exactly, see geometry/exact.h): a pair of triangles penetrates at
+// Definition (decided exactly, see geometry/exact/exact.h): a pair of triangles penetrates at
 // tolerance eps when no translation y with max(|y.x|, |y.y|, |y.z|) <= eps of one of them
 // separates them (makes their relative interiors disjoint); two parts penetrate when some
 // pair of their triangles does, or (closed parts) when one of the volume rules holds with the

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "geometry/builtin_scenes.h"
-#include "geometry/exact.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/exact/exact.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
 #include "src/core/drag_session.h"

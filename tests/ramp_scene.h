@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/scene.h"

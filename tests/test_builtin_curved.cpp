@@ -1,15 +1,15 @@
-// The curved benchmark scenes (geometry/builtin_curved.h): what they are (closed parts, float32
+// The curved benchmark scenes (geometry/builtin/curved.h): what they are (closed parts, float32
 // coordinates, the stated triangle counts, the mover clear of the terrain) and a drag on them:
 // a ball slid over the bumpy terrain stays on it and no step penetrates deeper than the contact
-// tolerance, by the independent reference (geometry/exact_reference.h).
+// tolerance, by the independent reference (tests/reference/reference.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "drag_harness.h"
-#include "geometry/builtin_curved.h"
+#include "geometry/builtin/curved.h"
 #include "geometry/error.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"

@@ -11,8 +11,8 @@
 #include <numeric>
 #include <set>
 
-#include "geometry/builtin_params.h"
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/params.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
@@ -188,7 +188,7 @@ TEST(BuiltinScenes, NamesInDocumentationOrder) {
 }
 
 // The grid-exact scenes (every vertex on the 2^-32 m grid, parts only touching); the turned
-// ones are float-authored on purpose (geometry/builtin_turned.h).
+// ones are float-authored on purpose (geometry/builtin/turned.h).
 bool grid_exact(const std::string& name) { return name.rfind("turned-", 0) != 0; }
 
 TEST(BuiltinScenes, TurnedScenesAreFloatDataAsACadExportWritesThem) {

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <map>
 
-#include "geometry/exact_reference.h"
-#include "geometry/interference.h"
-#include "geometry/scene_io.h"
+#include "tests/reference/reference.h"
+#include "geometry/exact/interference.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/scene_merge.h"
 #include "geometry/tolerance.h"
 

@@ -1,4 +1,4 @@
-// STEP / IGES / BREP import (geometry/cad_load.h) on real CAD files from Debian's occt-misc
+// STEP / IGES / BREP import (geometry/io/cad_load.h) on real CAD files from Debian's occt-misc
 // (/usr/share/opencascade/data, read where the package puts them, never copied here; skipped
 // when missing) and on small STEP files written by the test (a 10 x 20 x 30 mm box, an assembly
 // of two placed instances of it): parts, names, triangle counts, closed and outward, bounds in
@@ -18,9 +18,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/cad_load.h"
+#include "geometry/io/cad_load.h"
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "tests/shell.h"
 #include "tests/temp_dir.h"
 

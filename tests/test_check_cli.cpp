@@ -1,6 +1,6 @@
 // `ofs check` (the interference report) and the tolerance in `ofs info` / `ofs replay`: exit
 // status 0 / 1 / 2, the JSON, and pair-by-pair agreement with the independent Epeck reference
-// (geometry/exact_reference.h) that knows the tolerance.
+// (tests/reference/reference.h) that knows the tolerance.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -12,11 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/builtin_scenes.h"
-#include "geometry/builtin_turned.h"
-#include "geometry/exact_reference.h"
-#include "geometry/interference.h"
-#include "geometry/scene_io.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/builtin/turned.h"
+#include "tests/reference/reference.h"
+#include "geometry/exact/interference.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "shell.h"
 #include "src/core/scenarios.h"
@@ -127,7 +127,7 @@ TEST(ReplayCli, ReportsToleranceStoredPairsAndEngagedSteps) {
   // The seated press fit: the pin is stored interfering with the block; nudged on screen it
   // stays engaged (a stored pair may stay as deep as stored), and no step is penetrating.
   const Scene s = make_builtin_scene("turned-pin-stored");
-  TurnedFitParams p;  // the scene's (geometry/builtin_scenes.cpp)
+  TurnedFitParams p;  // the scene's (geometry/builtin/scenes.cpp)
   p.clearance = -0.004, p.hole_segments = 24, p.pin_segments = 17, p.seated = true, p.wall = true;
   TurnedFitInfo info;
   make_turned_fit(p, &info);

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/builtin_params.h"
+#include "geometry/builtin/params.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/tolerance.h"
 #include "src/core/clearance.h"

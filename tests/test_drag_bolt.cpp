@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "drag_harness.h"
-#include "geometry/builtin_params.h"
+#include "geometry/builtin/params.h"
 
 using namespace ofs;
 using namespace ofs::testing;

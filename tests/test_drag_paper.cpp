@@ -4,7 +4,7 @@
 #include <set>
 
 #include "drag_harness.h"
-#include "geometry/builtin_params.h"
+#include "geometry/builtin/params.h"
 #include "geometry/mesh_builders.h"
 
 using namespace ofs;

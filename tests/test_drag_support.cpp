@@ -2,14 +2,14 @@
 // chair with a backrest taller than the table's top, pushed backrest-first into the table from
 // elevated views, ends on the table top or stopped on the floor at the table; a picture frame on
 // a wall pushed into a shelf stays on the wall. No step penetrates, by the independent reference
-// (geometry/exact_reference.h).
+// (tests/reference/reference.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "geometry/builtin_params.h"
-#include "geometry/exact_reference.h"
+#include "geometry/builtin/params.h"
+#include "tests/reference/reference.h"
 #include "geometry/tolerance.h"
 #include "tests/drag_harness.h"
 

@@ -1,15 +1,15 @@
-// Float-authored loose fits in general orientations (geometry/builtin_turned.h): a pin brought
+// Float-authored loose fits in general orientations (geometry/builtin/turned.h): a pin brought
 // over its hole, from straight down the hole's axis and from 35 and 60 degrees off it, seats on
 // the axis within the clearance with its head on the block, and no step penetrates deeper than
-// the contact tolerance, by the independent Epeck reference (geometry/exact_reference.h).
+// the contact tolerance, by the independent Epeck reference (tests/reference/reference.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "drag_harness.h"
-#include "geometry/builtin_scenes.h"
-#include "geometry/builtin_turned.h"
-#include "geometry/exact_reference.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/builtin/turned.h"
+#include "tests/reference/reference.h"
 #include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
 

@@ -4,10 +4,10 @@
 // the hole's chamfer is decided by the double filter alone (exact normals of grid facets).
 #include <gtest/gtest.h>
 
-#include "geometry/builtin_params.h"
-#include "geometry/builtin_scenes.h"
-#include "geometry/exact.h"
-#include "geometry/exact_stats.h"
+#include "geometry/builtin/params.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/stats.h"
 
 using namespace ofs;
 using namespace ofs::builtin;

@@ -8,10 +8,10 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "geometry/builtin_curved.h"
-#include "geometry/builtin_turned.h"
-#include "geometry/exact.h"
-#include "geometry/exact_kernel.h"  // white box: the built arrays (tests only; CGAL headers)
+#include "geometry/builtin/curved.h"
+#include "geometry/builtin/turned.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/internal/kernel.h"  // white box: the built arrays (tests only; CGAL headers)
 #include "geometry/parallel.h"
 
 using namespace ofs;

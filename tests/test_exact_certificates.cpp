@@ -8,11 +8,11 @@
 
 #include <random>
 
-#include "geometry/builtin_curved.h"
-#include "geometry/builtin_scenes.h"
-#include "geometry/builtin_turned.h"
-#include "geometry/exact.h"
-#include "geometry/exact_stats.h"
+#include "geometry/builtin/curved.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/builtin/turned.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/stats.h"
 #include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
 

@@ -4,9 +4,9 @@
 // shaft through a plate, and degenerate / non-manifold static meshes.
 #include <gtest/gtest.h>
 
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "test_exact_meshes.h"
 
 using namespace ofs;
@@ -240,7 +240,7 @@ TEST(ExactClassify, CandidatesNeverChangeTheAnswer) {
   }
 }
 
-// The box-separation pruning (exact_classify.cpp header): a part whose exact box is weakly
+// The box-separation pruning (geometry/exact/classify.cpp header): a part whose exact box is weakly
 // separated from the mover's by an axis plane can only touch. The cases next to it must stay
 // Penetrating: a face coplanar with a same-orientation face, a box touching the bottom of a
 // closed box from inside, and a penetration of another part while resting on a separated one.

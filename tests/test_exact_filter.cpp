@@ -13,8 +13,8 @@
 
 #include <random>
 
-#include "geometry/exact_filter_ops.h"
-#include "geometry/exact_kernel.h"  // white box: the filter and the exact pair tests (CGAL headers)
+#include "geometry/exact/internal/filter_ops.h"
+#include "geometry/exact/internal/kernel.h"  // white box: the filter and the exact pair tests (CGAL headers)
 #include "geometry/sanitizer.h"
 
 using namespace ofs;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/scene.h"
 

@@ -2,7 +2,7 @@
 // seeded random translations of random small convex meshes (boxes, tetrahedra, octahedra on a
 // dyadic grid, so that coplanar faces, touching edges and vertex contacts are frequent).
 //
-// The references (geometry/exact_reference.h, ReferenceConvexScene; no code shared with
+// The references (tests/reference/reference.h, ReferenceConvexScene; no code shared with
 // geometry/exact_*): classify by CGAL Epeck constructions of the intersection polytope (they
 // touch iff it is non-empty, the interiors overlap iff its points' centroid is strictly inside
 // both); time of impact by the Minkowski difference's half-spaces in Gmpq.
@@ -15,8 +15,8 @@
 #include <memory>
 #include <random>
 
-#include "geometry/exact.h"
-#include "geometry/exact_reference.h"
+#include "geometry/exact/exact.h"
+#include "tests/reference/reference.h"
 #include "test_exact_meshes.h"
 
 using namespace ofs;

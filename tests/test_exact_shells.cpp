@@ -11,9 +11,9 @@
 #include <random>
 
 #include "drag_harness.h"
-#include "geometry/exact.h"
-#include "geometry/exact_kernel.h"  // white box: point_in_solid (tests only; CGAL headers)
-#include "geometry/exact_reference.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/internal/kernel.h"  // white box: point_in_solid (tests only; CGAL headers)
+#include "tests/reference/reference.h"
 #include "test_exact_meshes.h"
 
 using namespace ofs;
@@ -349,7 +349,7 @@ struct Solid1 {
 
 TEST(PointInSolid, RaysThroughEveryFixedDirectionHitVerticesAndAreReShot) {
   // A deformed cube whose eight corners are exactly the eight fixed ray directions of
-  // exact_inside.cpp (one per octant): from the origin every fixed ray passes through a vertex
+  // geometry/exact/inside.cpp (one per octant): from the origin every fixed ray passes through a vertex
   // (undecided), so only the further directions decide it.
   const glm::dvec3 dirs[8] = {{0.5773, 0.6124, 0.5401},  {-0.4871, 0.5312, 0.6934}, {0.6601, -0.4333, 0.6131},
                               {0.5137, 0.6789, -0.5249}, {-0.6263, -0.5477, 0.5548}, {0.4409, -0.6997, -0.5622},

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "geometry/error.h"
-#include "geometry/exact.h"
-#include "geometry/exact_stats.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/stats.h"
 #include "geometry/mesh_builders.h"
 #include "test_exact_meshes.h"
 
@@ -293,7 +293,7 @@ TEST(ExactToi, FirstTouchFromInsideAClosedPartIsNotCalledContact) {
 }
 
 // FirstPenetration from resting contacts: parts weakly separated from the mover along an axis
-// that the direction does not close are skipped (exact_toi.cpp); the cases around that rule.
+// that the direction does not close are skipped (geometry/exact/toi.cpp); the cases around that rule.
 TEST(ExactToi, FirstPenetrationFromRestingContacts) {
   const Mesh cube = box_mesh({0, 0, 0}, {1, 1, 1});
   {

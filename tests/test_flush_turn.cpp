@@ -1,6 +1,6 @@
 // Issue 16, part 2: exact face-flush turning (src/core/flush_turn.h). A box lying on one edge on
 // a tilted ramp is turned flush onto the ramp and rests there in contact, by the independent
-// Epeck reference (geometry/exact_reference.h); a turn into a block on the ramp is refused with
+// Epeck reference (tests/reference/reference.h); a turn into a block on the ramp is refused with
 // one line naming it; bad indices are refused with one line.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 
 #include "geometry/error.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "src/core/flush_turn.h"

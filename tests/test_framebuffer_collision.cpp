@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "render/framebuffer_collision.h"

@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 using namespace ofs;
 using nlohmann::json;

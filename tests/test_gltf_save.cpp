@@ -22,10 +22,10 @@
 
 #include "gltf_validator.h"
 #include "shell.h"
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
-#include "geometry/gltf_load.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/gltf_load.h"
+#include "geometry/io/scene_io.h"
 
 using namespace ofs;
 using nlohmann::json;

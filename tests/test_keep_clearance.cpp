@@ -3,7 +3,7 @@
 // floor, above a tilted float32 face and along what it meets, and goes into a bore at C from
 // its walls and its top. Every distance here is the test's own brute force over all triangle
 // pairs (no code shared with the core), every "never penetrates" the independent Epeck
-// reference (geometry/exact_reference.h).
+// reference (tests/reference/reference.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "geometry/builtin_turned.h"
+#include "geometry/builtin/turned.h"
 #include "geometry/error.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "geometry/tolerance.h"
 #include "tests/drag_harness.h"
 

@@ -14,11 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "drag_harness.h"
-#include "geometry/builtin_params.h"
+#include "geometry/builtin/params.h"
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "shell.h"
-#include "geometry/builtin_turned.h"
+#include "geometry/builtin/turned.h"
 #include "src/core/drag_tuning.h"
 
 using namespace ofs;

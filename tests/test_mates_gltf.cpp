@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "gltf_validator.h"
 
 namespace fs = std::filesystem;

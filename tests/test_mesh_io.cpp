@@ -12,7 +12,7 @@
 
 #include "geometry/error.h"
 #include "geometry/mesh_topology.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 using namespace ofs;
 namespace fs = std::filesystem;

@@ -18,7 +18,7 @@
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>  // header-only (libstb-dev); the test target has no stb include path
 
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/camera.h"
 #include "geometry/error.h"
 #include "geometry/scene.h"

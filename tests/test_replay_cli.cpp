@@ -13,12 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "shell.h"
-#include "geometry/builtin_curved.h"
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/curved.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/camera.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "geometry/raycast.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/core/scenarios.h"
 
 namespace fs = std::filesystem;
@@ -131,7 +131,7 @@ TEST(ReplayCli, BadInputIsOneClearLine) {
 // work unit cuts the slides of a ball over the bumpy terrain, the release waits for the part to
 // catch up (catch_up_steps), and the final pose is never penetrating, as with the budget off.
 TEST(ReplayCli, StepBudgetCutsAndTheReleaseCatchesUp) {
-  // The ball over the terrain (geometry/builtin_curved.h), saved as a glTF file, pressed on its
+  // The ball over the terrain (geometry/builtin/curved.h), saved as a glTF file, pressed on its
   // top and led 0.6 m along +x.
   const fs::path file = fs::temp_directory_path() / ("ofs_replay_terrain_" + std::to_string(::getpid()) + ".gltf");
   ofs::Scene scene = ofs::make_terrain_scene(24, "ball", 1200);

@@ -1,17 +1,17 @@
 // Issue 15 part 1: ride-along groups from the contact graph. A tray carries its cups and the
 // tall cup stops the group at a cabinet's opening; a base carries its post and the seat on the
 // post (a chain); a plate carries the bolt seated in it; with the group off the riders stay.
-// No part of a group ever penetrates, by the independent reference (geometry/exact_reference.h).
+// No part of a group ever penetrates, by the independent reference (tests/reference/reference.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <string>
 
-#include "geometry/builtin_params.h"
+#include "geometry/builtin/params.h"
 #include "geometry/error.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "geometry/mesh_builders.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "src/core/ride_along.h"
 #include "tests/drag_harness.h"

@@ -21,7 +21,7 @@
 #include <string>
 #include <thread>
 
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 using namespace ofs;
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 // step the moved part's pose is checked twice:
 //  - with the exact core: classify(ExactMover, t, ExactStatic) is not Penetrating (and equals
 //    the relation the step reports);
-//  - with an independent brute force: geometry/exact_reference.h (CGAL Epeck on every
+//  - with an independent brute force: tests/reference/reference.h (CGAL Epeck on every
 //    box-overlapping triangle pair, ray-parity containment; no code shared with the
 //    accelerated core), run on the triangles that can matter, chosen by plain loops over all
 //    triangles (no BVH): static triangles whose boxes overlap the moved part's box. Parts of
@@ -18,7 +18,7 @@
 // float-authored turned scenes store a press fit: they are dragged as stored. Each drag uses
 // the session's contact tolerance and stored pairs (src/core/drag_session.h); the reference
 // gets the same tolerance and, for each stored pair, its own brute-force depth at the press
-// (geometry/exact_reference.h's reference_depth; the core's where that would take too long),
+// (tests/reference/reference.h's reference_depth; the core's where that would take too long),
 // so "never penetrates" reads: no interference deeper than the tolerance that was not stored,
 // and none deeper than stored. Drags end committed, so the scenes drift into new
 // configurations. Memory: resident set size after the
@@ -50,8 +50,8 @@
 
 #include "drag_harness.h"
 #include "geometry/error.h"
-#include "geometry/exact_reference.h"
-#include "geometry/scene_io.h"
+#include "tests/reference/reference.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/sanitizer.h"
 #include "geometry/scene_merge.h"
 

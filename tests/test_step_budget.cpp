@@ -1,16 +1,16 @@
 // The drag step's work budget (DragOptions::step_work_budget, issue 12: a user must never feel
 // a step): a step whose guidance has spent the budget stops short at a valid pose (never
-// penetrating, by the independent reference, geometry/exact_reference.h), does less work than
+// penetrating, by the independent reference, tests/reference/reference.h), does less work than
 // the same step without a budget, and the updates after it at the same pixel catch up with the
 // cursor; the cut is deterministic; the default budget changes nothing on a light scene; a
 // blocked move whose rules all fail slowly is cut too and goes on at the next steps.
 #include <gtest/gtest.h>
 
 #include "drag_harness.h"
-#include "geometry/builtin_curved.h"
-#include "geometry/exact_reference.h"
+#include "geometry/builtin/curved.h"
+#include "tests/reference/reference.h"
 #include "geometry/raycast.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"
 

@@ -1,4 +1,4 @@
-// The contact tolerance (geometry/tolerance.h, geometry/exact.h) and stored interference:
+// The contact tolerance (geometry/tolerance.h, geometry/exact/exact.h) and stored interference:
 // float32 parts resting on faces turned off every axis are in Contact (at tolerance 0 their
 // rounding makes them Penetrating), stay in contact when slid and snapped, and penetrate once
 // deeper than the tolerance; the degenerate cases first (flush, touching edges, zero
@@ -8,11 +8,11 @@
 
 #include <cmath>
 
-#include "geometry/builtin_params.h"
-#include "geometry/builtin_scenes.h"
-#include "geometry/builtin_turned.h"
+#include "geometry/builtin/params.h"
+#include "geometry/builtin/scenes.h"
+#include "geometry/builtin/turned.h"
 #include "geometry/error.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/tolerance.h"
 #include "test_exact_meshes.h"
 

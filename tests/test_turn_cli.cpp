@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/camera.h"
-#include "geometry/exact_reference.h"
-#include "geometry/scene_io.h"
+#include "tests/reference/reference.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "shell.h"
 #include "tests/ramp_scene.h"

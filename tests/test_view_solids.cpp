@@ -15,7 +15,7 @@
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/scene.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "render/draw_chunks.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"

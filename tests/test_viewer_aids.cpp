@@ -8,8 +8,8 @@
 
 #include <cmath>
 
-#include "geometry/builtin_params.h"
-#include "geometry/exact_reference.h"
+#include "geometry/builtin/params.h"
+#include "tests/reference/reference.h"
 #include "geometry/raycast.h"
 #include "geometry/tolerance.h"
 #include "render/renderer.h"

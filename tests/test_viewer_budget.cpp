@@ -3,12 +3,12 @@
 // cut; while the mouse rests the viewer goes on at the same pixel (each such step is in the
 // moved line's path as a repeated pixel), the release waits for the part to catch up, and
 // `ofs replay` with that path and budget reproduces the drag exactly. The final pose never
-// penetrates, by the independent reference (geometry/exact_reference.h).
+// penetrates, by the independent reference (tests/reference/reference.h).
 // Skipped (with a message) where xvfb-run or xdotool is missing.
 #include "tests/test_viewer_harness.h"
 
-#include "geometry/builtin_curved.h"
-#include "geometry/exact_reference.h"
+#include "geometry/builtin/curved.h"
+#include "tests/reference/reference.h"
 #include "geometry/tolerance.h"
 
 namespace {

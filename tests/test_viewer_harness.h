@@ -27,7 +27,7 @@
 #include "geometry/camera.h"
 #include "gltf_validator.h"
 #include "shell.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/core/scenarios.h"
 
 namespace ofs_viewer_test {

@@ -10,9 +10,9 @@
 
 #include <cmath>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/raycast.h"
-#include "geometry/exact_reference.h"
+#include "tests/reference/reference.h"
 #include "tests/ramp_scene.h"
 #include "src/core/scenarios.h"
 

@@ -9,7 +9,7 @@
 
 #include "geometry/camera.h"
 #include "geometry/scene.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 namespace ofs::cli {
 
@@ -61,7 +61,7 @@ std::optional<double> parse_tolerance_option(const std::optional<std::string>& t
 
 // The load options from --deflection LENGTH (the CAD tessellation's chordal deflection in
 // metres: finite, > 0; absent: the default, 0.001 x the model's diagonal; see
-// geometry/cad_load.h). Throws ofs::Error("--deflection: ...") naming the text when malformed.
+// geometry/io/cad_load.h). Throws ofs::Error("--deflection: ...") naming the text when malformed.
 LoadOptions load_options_for(const std::optional<std::string>& deflection_opt);
 
 }  // namespace ofs::cli

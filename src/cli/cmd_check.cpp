@@ -1,4 +1,4 @@
-// ofs check SCENE [--json] [--tolerance L]: the interference report (geometry/interference.h).
+// ofs check SCENE [--json] [--tolerance L]: the interference report (geometry/exact/interference.h).
 // Exit status: 0 when no pair interferes, 1 when some pair does, 2 on errors.
 // JSON schema: {"scene": S, "tolerance": L, "parts": N, "interferences": [{"a", "b", "depth",
 // "point": [x,y,z], "face_a", "face_b"}], "contacts": [{"a", "b", "point", "face_a", "face_b"}],
@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/interference.h"
-#include "geometry/scene_io.h"
+#include "geometry/exact/interference.h"
+#include "geometry/io/scene_io.h"
 #include "src/cli/cli_common.h"
 #include "src/cli/command.h"
 

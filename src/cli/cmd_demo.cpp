@@ -9,7 +9,7 @@
 #include <iostream>
 #include <system_error>
 
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
 #include "render/gl_context.h"
 #include "render/image.h"

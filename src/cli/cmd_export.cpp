@@ -1,9 +1,9 @@
 // ofs export SCENE OUT.gltf|OUT.glb [--deflection LENGTH]: writes any loadable scene
 // (builtin:NAME, glTF, STL, OBJ, OFF, PLY, STEP, IGES, BREP: its tessellation) as glTF through
-// save_scene (atomic; see geometry/gltf_save.h for what is kept).
+// save_scene (atomic; see geometry/io/gltf_save.h for what is kept).
 #include <iostream>
 
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/cli/cli_common.h"
 #include "src/cli/command.h"
 

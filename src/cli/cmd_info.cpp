@@ -4,14 +4,14 @@
 // "max": [x,y,z]}, "closed", "manifold", "degenerate_triangles", "first_face"}],
 // "cameras": [{"name", "eye", "target", "up", "fov_deg"}], "tolerance": {"length", "from"},
 // "deflection": metres or null, "notes": [strings]}. A CAD file's parts are named after its
-// products (geometry/cad_load.h); --deflection LENGTH sets its tessellation.
+// products (geometry/io/cad_load.h); --deflection LENGTH sets its tessellation.
 #include <iomanip>
 #include <sstream>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/cli/cli_common.h"
 #include "src/cli/command.h"
 

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/renderer.h"

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "render/gl_context.h"
 #include "src/cli/cli_common.h"
 #include "src/cli/command.h"

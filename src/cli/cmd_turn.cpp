@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/cli/cli_common.h"
 #include "src/cli/command.h"
 #include "src/core/flush_turn.h"

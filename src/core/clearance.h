@@ -7,7 +7,7 @@
 
 #include <glm/glm.hpp>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/scene.h"
 
 namespace ofs {
@@ -28,8 +28,8 @@ struct Clearance {
 // first (one part_contacts traversal). relation: classify(mover, t, statics) when known (the
 // drag has it each step): in contact the touching pair that classify met, else the first found,
 // settles it; apart, a gap found within `tolerance` is reported as it is (within the tolerance
-// of the least; geometry/exact.h's closest_points with a known relation). Nothing when the
-// static side is empty. Cost: closest_points (geometry/exact.h), plus that traversal.
+// of the least; geometry/exact/exact.h's closest_points with a known relation). Nothing when the
+// static side is empty. Cost: closest_points (geometry/exact/exact.h), plus that traversal.
 std::optional<Clearance> clearance_at(const Scene& scene, const ExactMover& mover, const glm::dvec3& t,
                                       const ExactStatic& statics, double tolerance, bool stored,
                                       std::optional<Relation> relation = std::nullopt);

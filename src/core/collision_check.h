@@ -1,5 +1,5 @@
 // CollisionChecker: the drag's interpenetration check behind one interface, so that a
-// DragSession (and the benchmarks) can run the exact check (CGAL, geometry/exact.h) or the
+// DragSession (and the benchmarks) can run the exact check (CGAL, geometry/exact/exact.h) or the
 // framebuffer check of the paper's reference [11] (render/framebuffer_collision.h).
 #pragma once
 #include <cstddef>
@@ -9,7 +9,7 @@
 
 #include <glm/glm.hpp>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/scene.h"
 #include "render/framebuffer_collision.h"
 #include "render/renderer.h"
@@ -28,7 +28,7 @@ class CollisionChecker {
 };
 
 // classify() on structures built elsewhere (the drag builds them once at grab time); both must
-// outlive the checker. Cost: that of classify (see geometry/exact.h).
+// outlive the checker. Cost: that of classify (see geometry/exact/exact.h).
 class ExactCollisionChecker final : public CollisionChecker {
  public:
   ExactCollisionChecker(const ExactMover& mover, const ExactStatic& statics) : mover_(mover), statics_(statics) {}

@@ -1,7 +1,7 @@
 // DragSession's step under "stop at clearance C" (issue 15, DragOptions::keep_clearance): the
 // paper's surface choice and plane move, with the part held at C above its movement surface
 // instead of on it, every move checked continuously against the clearance
-// (geometry/exact.h's clearance_impact) and the exact check, and a blocked move sliding on along
+// (geometry/exact/exact.h's clearance_impact) and the exact check, and a blocked move sliding on along
 // what it met at C (collide and slide), then stopping: no pop, no fit guidance.
 #include <algorithm>
 #include <cmath>

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "geometry/camera.h"
-#include "geometry/exact.h"
-#include "geometry/exact_stats.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/stats.h"
 #include "geometry/scene.h"
 #include "render/renderer.h"
 #include "src/core/clearance.h"
@@ -88,7 +88,7 @@ struct DragOptions {
 // tolerance: during the drag it may interfere no deeper than `depth` + tolerance.
 struct StoredPair {
   std::size_t part = 0;  // the other part (index into scene.parts)
-  double depth = 0.0;    // as stored (max-norm depth of its deepest triangle pair; geometry/exact.h)
+  double depth = 0.0;    // as stored (max-norm depth of its deepest triangle pair; geometry/exact/exact.h)
   bool volume = false;   // a containment the depth does not measure: the volume rules are off for it
 };
 
@@ -106,7 +106,7 @@ struct DragStep {
   std::optional<std::uint32_t> surface_face;  // global face id of the movement surface
   Relation relation = Relation::Separate;     // exact classification of the resulting pose
   StepTimings timings;
-  // The exact core's work in this step (queries and triangle pairs, geometry/exact_stats.h),
+  // The exact core's work in this step (queries and triangle pairs, geometry/exact/stats.h),
   // the final classification and stored-pair checks included: deterministic, unlike timings.
   ExactStats queries;
   // What moved the part, in order, space-separated (for tests and diagnostics): plane, snap,

@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/huge_pages.h"
 #include "geometry/scene.h"
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "geometry/error.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/tolerance.h"
 
 namespace ofs {

@@ -2,7 +2,7 @@
 #include "src/core/guided_slide.h"
 
 #include "src/core/drag_tuning.h"
-#include "geometry/exact_stats.h"
+#include "geometry/exact/stats.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "geometry/error.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/mesh_topology.h"
 
 namespace ofs {

@@ -7,7 +7,7 @@
 
 #include <glm/glm.hpp>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/scene.h"
 
 namespace ofs {

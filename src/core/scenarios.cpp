@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "geometry/builtin_params.h"
-#include "geometry/builtin_scenes.h"
+#include "geometry/builtin/params.h"
+#include "geometry/builtin/scenes.h"
 #include "geometry/mesh_builders.h"
 
 namespace ofs {

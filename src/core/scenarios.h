@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "geometry/camera.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "geometry/scene.h"
 
 namespace ofs {

@@ -8,7 +8,7 @@
 #include <GLFW/glfw3.h>
 
 #include "geometry/error.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/core/flush_turn.h"
 #include "src/viewer/drag.h"
 #include "src/viewer/rotation.h"

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "geometry/exact.h"
-#include "geometry/interference.h"
+#include "geometry/exact/exact.h"
+#include "geometry/exact/interference.h"
 #include "geometry/scene.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "render/renderer.h"
 #include "render/view_renderer.h"
 #include "src/core/drag_session.h"
@@ -106,7 +106,7 @@ struct App {
   Scene scene;
   std::string source;      // what was opened (path or builtin:NAME), for the title
   std::string save_path;   // where Ctrl+S writes ("" until known: builtin, mesh files)
-  SourceDocument document;  // the opened glTF's bytes, which every save edits (geometry/scene_io.h)
+  SourceDocument document;  // the opened glTF's bytes, which every save edits (geometry/io/scene_io.h)
   std::unique_ptr<Renderer> renderer;
   std::unique_ptr<ViewRenderer> view_renderer;  // the views' shading, edges, section, X-ray (same meshes)
   History history;
@@ -129,7 +129,7 @@ struct App {
   std::optional<double> tolerance;
   double auto_tolerance = 0.0;     // default_tolerance of the scene (cached: tolerance_of)
   std::string auto_tolerance_key;  // which scene it was computed for
-  // The interference report (geometry/interference.h) of the scene as last checked (the panel's
+  // The interference report (geometry/exact/interference.h) of the scene as last checked (the panel's
   // button), and the pair clicked in it (highlighted, its first part selected).
   std::optional<InterferenceReport> interference;
   std::optional<std::size_t> interference_pick;

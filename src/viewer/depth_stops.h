@@ -6,7 +6,7 @@
 
 #include <glm/glm.hpp>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 
 namespace ofs::viewer {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 
 namespace ofs::viewer {
 

@@ -5,8 +5,8 @@
 #include <new>
 
 #include "geometry/error.h"
-#include "geometry/exact.h"
-#include "geometry/scene_io.h"
+#include "geometry/exact/exact.h"
+#include "geometry/io/scene_io.h"
 
 namespace ofs::viewer {
 
@@ -22,7 +22,7 @@ LoadResult load(std::string path, LoadOptions options) {
       r.error = path + ": the scene has no parts";
     } else {
       // The exact structures' memory touched here, off the main thread, not at the first press
-      // (geometry/exact.h). An optimization only: a scene the exact core refuses, or too large to
+      // (geometry/exact/exact.h). An optimization only: a scene the exact core refuses, or too large to
       // build them for, is still loaded, and the press that needs them reports it.
       try {
         prepare_exact_memory(*r.scene);

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "geometry/scene.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 
 namespace ofs::viewer {
 

@@ -175,7 +175,7 @@ std::string length_text(double m) {
   return b;
 }
 
-// The interference report (geometry/interference.h) as last checked: interfering pairs (with
+// The interference report (geometry/exact/interference.h) as last checked: interfering pairs (with
 // depth) then contacts; a click on a pair selects its first part and highlights both.
 void interference_panel(App& app) {
   if (!app.interference || !app.has_scene) return;

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "geometry/error.h"
-#include "geometry/exact.h"
+#include "geometry/exact/exact.h"
 #include "src/core/clearance.h"
 #include "src/viewer/drag.h"
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "geometry/camera.h"
-#include "geometry/scene_io.h"
+#include "geometry/io/scene_io.h"
 #include "src/core/technique.h"
 
 namespace ofs::viewer {

@@ -1,0 +1,280 @@
+// The exact geometry core's public face: contact vs penetration, directional time of impact,
+// pop, closest points and exact face planes, for a moving part that only translates against a
+// static set of parts. Plain types here; CGAL lives behind this header in geometry/exact_*.cpp.
+//
+// Exactness contract: every decision (side, touching or crossing, inside or out) is made with
+// exact predicates on the vertices as stored (doubles) plus the translation as given (doubles),
+// with v + t evaluated exactly. Contact (touching surfaces, coplanar resting faces, a
+// zero-clearance shaft in its hole) is never Penetrating. Open meshes have no inside.
+//
+// Contact tolerance (geometry/tolerance.h). Each static part carries an allowance r >= 0 (the
+// scene's tolerance eps, or for a pair stored interfering its measured depth + eps). A triangle
+// pair (T of the mover at x, U static) penetrates at r when no translation y in the cube
+// [-r, r]^3 separates their relative interiors: x lies in the interior of P = U (+) (-T) shrunk
+// by that cube, i.e. every facet gap g of P exceeds r |n|_1 (|n|_1 = |n_x| + |n_y| + |n_z|
+// of the facet's normal n), which stays a rational test decided exactly. The closed-solid rules
+// take the same margin: a coplanar same-orientation overlap must be deeper than r in the plane,
+// and an inner-side triangle must reach deeper than r |n|_1 behind the face it touches. Rule 5
+// (containment) needs no touch and is unchanged. Touching (Contact) does not depend on r; r = 0
+// is exact contact. Time of impact (FirstPenetration), back-out and every query built on them
+// use the same allowances, so a part resting on a float32 face tilted off every axis is in
+// Contact, slides on it, and stays within r of it.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/scene.h"
+
+namespace ofs {
+
+enum class Relation { Separate, Contact, Penetrating };
+const char* to_string(Relation r);
+
+// The static side of a drag: the world-space triangles of some parts of a scene (at their
+// current translations), with acceleration structures built once (at grab time).
+// Degenerate triangles are skipped. Face ids reported are the scene's global face ids.
+class ExactStatic {
+ public:
+  // parts: indices into scene.parts. Cost: O(F) for F triangles (per-triangle filter data, a
+  // Morton-ordered linear BVH by radix sort): about 0.2-0.3 s CPU at 1M triangles.
+  ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts);
+  ~ExactStatic();
+  ExactStatic(ExactStatic&&) noexcept;
+  std::size_t triangle_count() const;
+
+  // The parts of the set: k indexes the `parts` list given at construction.
+  std::size_t part_count() const;
+  std::size_t scene_part(std::size_t k) const;
+  // The contact tolerance eps >= 0 (header above): every part's allowance becomes eps and its
+  // volume rules are on. Default 0. Throws ofs::Error for a negative or non-finite eps.
+  void set_tolerance(double eps);
+  // Part k's allowance r >= 0 (a stored interference: its depth + eps) and whether the
+  // closed-solid volume rules (2)-(5) apply to it (off for a stored containment, which no
+  // depth measures). Throws ofs::Error for k out of range or a bad r.
+  void set_allowance(std::size_t k, double r, bool volume_rules = true);
+  double allowance(std::size_t k) const;
+  bool volume_rules(std::size_t k) const;
+  // Leaves part k out of every query (as if it were not in the set), or brings it back.
+  void ignore_part(std::size_t k, bool ignored = true);
+  // The cheap certificates that let time of impact and classify skip triangle pairs (a
+  // triangle's plane with the other side's vertices beyond it, or within the allowance of it;
+  // flat-node slabs; geometry/exact/toi.cpp, geometry/exact/classify.cpp). On by default; every answer is the
+  // same without them (tests compare), only slower.
+  void set_pair_certificates(bool on);
+  // Global face ids of the set's (non-degenerate, not ignored) triangles whose world boxes
+  // meet the closed box [lo, hi], in no particular order. Cost: one walk of the tree's nodes
+  // that meet the box (the near-field queries of the drag's fit snap).
+  std::vector<std::uint32_t> faces_near(const glm::dvec3& lo, const glm::dvec3& hi) const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// A scope for queries run beside another thread's on the same static sets (a drag's pop worked
+// out ahead, src/core/drag_pop.cpp). While one lives on a thread, that thread's queries neither
+// read nor write the sets' memos (classify's, time of impact's, and classify's contact witness),
+// so they may run beside one other thread's queries on the same set (which otherwise must not
+// run concurrently); and once *abandon (if given) is true, its queries stop by throwing
+// ExactAbandoned (looked at every 32 triangle pairs). The answers are otherwise the same; only
+// the memos' savings are lost.
+struct ExactAbandoned : std::exception {
+  const char* what() const noexcept override { return "exact query abandoned"; }
+};
+class ExactSideQueries {
+ public:
+  explicit ExactSideQueries(const std::atomic<bool>* abandon = nullptr);
+  ~ExactSideQueries();
+  ExactSideQueries(const ExactSideQueries&) = delete;
+  ExactSideQueries& operator=(const ExactSideQueries&) = delete;
+
+ private:
+  const std::atomic<bool>* outer_;
+};
+
+// Builds and drops the structures a drag of `scene` builds at its press (an ExactStatic of
+// every part, an ExactMover of the largest), so that their memory is touched once, at load,
+// and reused by the presses (geometry/huge_pages.h BlockCache): the first press then pays no
+// page faults (a 1M-triangle static set: ~400 -> ~210 ms here). Cost: one build; keeps up to
+// that memory (about 240 bytes a triangle) in the process.
+void prepare_exact_memory(const Scene& scene);
+
+// The moving side: one part's triangles at its rest pose (transform applied, translation not);
+// queries place it at a translation t.
+class ExactMover {
+ public:
+  explicit ExactMover(const Part& part);
+  ~ExactMover();
+  ExactMover(ExactMover&&) noexcept;
+  std::size_t triangle_count() const;
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// Optional narrowing from the raster pass: global face ids of static triangles worth testing
+// first. Queries stay correct when it misses a feature (they fall back to the trees).
+struct Candidates {
+  std::vector<std::uint32_t> static_faces;
+};
+
+// Separate, Contact or Penetrating for the mover at translation t.
+// Cost: a tree-vs-tree traversal; near contact most triangle pairs are decided by a certified
+// double-precision filter, the rest in intervals and, for undecided signs only, exactly.
+Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene);
+// The same answer, testing the candidate static faces first: a transversal crossing (or another
+// certain penetration rule) found among them returns Penetrating at once; otherwise the full
+// tree query decides, so a candidate list that misses a feature never changes the result. Ids
+// that are not faces of `scene` (or are degenerate) are ignored. Cost: the full query plus the
+// candidates' pairs when the answer is not Penetrating.
+Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                  const Candidates& candidates);
+
+enum class FeatureKind { None, MoverVertexStaticFace, StaticVertexMoverFace, EdgeEdge, FaceFace };
+
+// A first contact along a direction.
+struct Impact {
+  bool hit = false;
+  double s = 0.0;                 // parameter along d (the exact value rounded, see translation)
+  glm::dvec3 translation{0.0};    // t0 + s*d as stored: never classifies as Penetrating
+  FeatureKind kind = FeatureKind::None;
+  std::uint32_t static_face = 0;  // global face id of the static triangle involved
+  std::uint32_t mover_face = 0;   // triangle index within the mover's part
+  glm::dvec3 point{0.0};          // contact point (world, rounded)
+  // Unit normal of the contact constraint (rounded from the exact facet normal of the
+  // Minkowski difference that gave the bound): from `translation`, moving the mover by a small
+  // delta with dot(normal, delta) < 0 makes this pair touch more deeply / penetrate. Used by
+  // the drag to slide along blocking contacts (god-object projection). Zero when !hit.
+  glm::dvec3 normal{0.0};
+  // classify(translation): Contact; Separate when no double pose on the line touches exactly
+  // (the exact contact is not representable); Penetrating only if the start pose penetrates.
+  Relation relation = Relation::Separate;
+};
+
+enum class ImpactUntil {
+  FirstTouch,        // smallest s where the surfaces first touch
+  FirstPenetration,  // largest s such that no s' in [s_min, s] penetrates (slides along contacts)
+};
+
+// Directional time of impact: the smallest s in [s_min, s_max] at which the mover at t0 + s*d
+// first touches (or first would penetrate, per `until`) the static scene. d need not be unit.
+// Returns hit=false if nothing is met in the interval.
+// Cost: best-first over pairs of tree nodes by swept-box entry, stopping at the best bound found;
+// exact ties of resting contacts (many coplanar pairs) are resolved in doubles where exact.
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, double s_max, const ExactStatic& scene,
+                      ImpactUntil until = ImpactUntil::FirstTouch);
+// The same result, with the raster's candidate static faces evaluated first: they give an early
+// upper bound on s, and the tree search then proves that no other pair meets the mover earlier
+// (a candidate list that misses the first feature only costs time). Unknown ids are ignored.
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
+                      double s_min, double s_max, const ExactStatic& scene,
+                      const Candidates& candidates, ImpactUntil until = ImpactUntil::FirstTouch);
+
+// Pop (the paper's negative mindiff): from a pose t that penetrates, the pose along
+// `toward_viewer` (a direction pointing from the scene to the eye) where the mover rests in
+// contact on the foremost surface: start far enough along the direction that nothing is in
+// front, then time_of_impact back. Nothing if it cannot be resolved along that line.
+std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
+                                 const glm::dvec3& toward_viewer, const ExactStatic& scene);
+// Backing out: the smallest s >= 0 at which the mover at t + s*dir stops penetrating.
+std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, const glm::dvec3& dir,
+                               const ExactStatic& scene);
+
+// Closest points between the mover at t and the static scene (or one static face).
+// The feature of its triangle each closest point lies on: a vertex, an edge, or the interior.
+enum class ClosestFeature { Vertex, Edge, Face };
+const char* to_string(ClosestFeature f);
+struct ClosestPoints {
+  double distance = 0.0;          // 0 when touching or penetrating
+  glm::dvec3 on_mover{0.0}, on_static{0.0};
+  std::uint32_t static_face = 0, mover_face = 0;
+  // Which features realise it (within 1e-9 of the coordinates' scale: a point that close to a
+  // vertex or an edge is on it): where the distance is realised over an area or a segment
+  // (parallel faces straight across, parallel edges side by side), Face-Face or Edge-Edge;
+  // otherwise where the two points lie. Meaningful when distance > 0.
+  ClosestFeature mover_feature = ClosestFeature::Face, static_feature = ClosestFeature::Face;
+};
+// Cost: a depth-first branch-and-bound over the two trees by box distance (doubles; the
+// distance is exact to the rounding of a triangle-triangle distance), then one classify to make
+// a touch exactly 0: about one classify plus the triangle pairs within the distance found.
+ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                             std::optional<std::uint32_t> only_static_face = std::nullopt);
+// The same over the whole static scene when classify(mover, t, scene) is already known (the drag
+// has it for every step): no classify again. Contact, when the last classify of that pose on
+// this set found it: the touching pair it met, O(1) (a part resting on a surface). Otherwise
+// the search stops at the first pair closer than `stop_within` (Contact or Penetrating: the
+// distance is 0 anyway; Separate: the distance found is then within stop_within of the least).
+ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, Relation known,
+                             double stop_within);
+
+// Keep-clearance motion (issue 15): how far the mover at `from` can go along `move` (the
+// fraction s in [0, 1]) without coming closer than `clearance` to any static triangle, by the
+// Euclidean triangle-triangle distance (exact to its rounding), within `slack`: a triangle pair
+// blocks where its distance would drop below its level - slack, and the move stops where it
+// first reaches its level. A pair's level is `clearance`, or its distance at `from` where that
+// is less (a part pressed while resting on the floor, a stored fit): it may not come closer.
+// Per pair the distance along a translation is convex in s (the distance from a segment to a
+// convex Minkowski difference), so the first crossing is found by a convex bracket search and
+// bisection, and no move tunnels through anything, however long. normal: unit, from the
+// blocking static feature toward the mover at the stop (the static face's, turned against the
+// move, where the two touch). Cost: the triangle pairs whose swept boxes come within
+// `clearance` of each other, each a few dozen triangle-triangle distances.
+struct ClearanceImpact {
+  bool hit = false;
+  double s = 1.0;
+  glm::dvec3 normal{0.0};
+  std::uint32_t static_face = 0;
+};
+ClearanceImpact clearance_impact(const ExactMover& mover, const glm::dvec3& from, const glm::dvec3& move,
+                                 const ExactStatic& scene, double clearance, double slack);
+
+// classify against static part k alone (the others left out), at its allowance.
+Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
+                       std::size_t k);
+
+// One static part's contact with the mover, for interference reports and stored pairs.
+struct PartContact {
+  std::size_t part = 0;        // k: index into the static set's parts
+  std::size_t scene_part = 0;  // index into scene.parts
+  Relation relation = Relation::Separate;  // the part alone, at its allowance
+  // How deep the deepest triangle pair penetrates (the largest r at which it still would: the
+  // max-norm depth of the header above), an upper bound in doubles; 0 when no pair does.
+  double depth = 0.0;
+  // The witness: a point where that pair meets (rounded), the static face (global id) and the
+  // mover face (triangle index in its part); for a contact without depth, a touching pair.
+  glm::dvec3 point{0.0};
+  std::uint32_t static_face = 0, mover_face = 0;
+};
+// Every static part that the mover at t touches or penetrates (containment included), in
+// part order. Cost: one full traversal of the overlapping pairs (no early exit), the depth of
+// each penetrating pair, and one classify per part whose box meets the mover's.
+std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t,
+                                       const ExactStatic& scene);
+// Stored interference: every part that penetrates the mover at t at its allowance (the scene's
+// tolerance eps, set before) gets the allowance depth + eps, and if the volume rules still
+// make it penetrate, they are turned off for it; so the mover at t is not Penetrating, may be
+// pulled apart along the fit and pushed back to exactly t, but no pair may go deeper than it
+// was stored (+ eps). Returns those parts' contacts as measured (relation Penetrating).
+std::vector<PartContact> allow_stored_interference(const ExactMover& mover, const glm::dvec3& t,
+                                                   ExactStatic& scene, double eps);
+
+// The supporting plane of a scene face through its stored vertices: unit normal (outward for
+// CCW faces) and a point on it. Nothing for a degenerate (zero-area) face, decided exactly.
+struct FacePlane {
+  glm::dvec3 normal{0.0};
+  glm::dvec3 point{0.0};
+};
+std::optional<FacePlane> face_plane(const Scene& scene, std::uint32_t face_id);
+
+}  // namespace ofs
