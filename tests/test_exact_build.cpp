@@ -102,7 +102,7 @@ TEST(ParallelBuild, StaticStructuresEqualTheOneThreadBuild) {
     SCOPED_TRACE(cores);
     Cores c(cores);
     const ExactStatic many(s, all_parts(s));
-    const ExactStatic::Impl &a = one->impl(), &b = many.impl();
+    const ExactStatic::Impl &a = exact::Access::of(*one), &b = exact::Access::of(many);
     expect_same_set(a.set, b.set);
     expect_same_shells(a.shells, b.shells);
     EXPECT_EQ(a.shell_of, b.shell_of);
@@ -131,10 +131,10 @@ TEST(ParallelBuild, MoverStructuresAndQueriesEqualTheOneThreadBuild) {
   }
   Cores c(2);
   const ExactMover many(s.parts[terrain]);
-  expect_same_set(one->impl().set, many.impl().set);
-  expect_same_shells(one->impl().shells, many.impl().shells);
-  EXPECT_EQ(one->impl().tri_index, many.impl().tri_index);
-  EXPECT_TRUE(same_box(one->impl().box, many.impl().box));
+  expect_same_set(exact::Access::of(*one).set, exact::Access::of(many).set);
+  expect_same_shells(exact::Access::of(*one).shells, exact::Access::of(many).shells);
+  EXPECT_EQ(exact::Access::of(*one).tri_index, exact::Access::of(many).tri_index);
+  EXPECT_TRUE(same_box(exact::Access::of(*one).box, exact::Access::of(many).box));
   // The same answers: the ball against the terrain at its place and pushed into it.
   const ExactStatic st(s, {terrain});
   const ExactMover mv(s.parts[ball]);
@@ -210,7 +210,7 @@ TEST(BlockCache, PreparedMemoryIsReusedAndBuildsTheSameStructures) {
     EXPECT_GT(BlockCache::instance().cached_bytes(), std::size_t(4) << 20);
   }
   const ExactStatic reused(s, statics);
-  expect_same_set(fresh.impl().set, reused.impl().set);
+  expect_same_set(exact::Access::of(fresh).set, exact::Access::of(reused).set);
   const ExactMover mover(s.parts[s.part_index("mover")]);
   for (const glm::dvec3& t : {glm::dvec3(0.0), glm::dvec3(0.0, -0.01, 0.0), glm::dvec3(0.3, -0.05, 0.0)})
     EXPECT_EQ(classify(mover, t, fresh), classify(mover, t, reused));

@@ -330,14 +330,14 @@ struct Solid1 {
     st = std::make_unique<ExactStatic>(scene, std::vector<std::size_t>{0});
   }
   exact::Inside at(const glm::dvec3& p) const {
-    const ExactStatic::Impl& s = st->impl();
+    const ExactStatic::Impl& s = exact::Access::of(*st);
     const ExactStatic::Impl::PartRec& part = s.parts[0];
     return exact::point_in_solid(&p, 1, glm::dvec3(0.0), s.set, part.first_tri, part.tri_count,
                                  part.offset, part.box, glm::dvec3(0.0));
   }
   // The exact centroid of three points.
   exact::Inside centroid(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) const {
-    const ExactStatic::Impl& s = st->impl();
+    const ExactStatic::Impl& s = exact::Access::of(*st);
     const ExactStatic::Impl::PartRec& part = s.parts[0];
     const glm::dvec3 p[3] = {a, b, c};
     return exact::point_in_solid(p, 3, glm::dvec3(0.0), s.set, part.first_tri, part.tri_count,
@@ -397,7 +397,7 @@ TEST(PointInSolid, PointsOnACubesDiagonalPlanesAndOnItsSurface) {
 TEST(PointInSolid, OneShellOfTwo) {
   // The solid of a part's closed shells is a contiguous range: the cube alone, the slab alone.
   const Solid1 s(merge({kSlab, kCube}));
-  const ExactStatic::Impl& im = s.st->impl();
+  const ExactStatic::Impl& im = exact::Access::of(*s.st);
   ASSERT_EQ(im.shells.size(), 2u);
   const glm::dvec3 in_cube(2, 0.5, 0), in_slab(0, -0.25, 0);
   auto in_shell = [&](std::size_t k, const glm::dvec3& p) {
@@ -420,7 +420,7 @@ TEST(ExactShells, TriangleOrderByShellKeepsTheFaceMaps) {
   std::swap(m.triangles[1], m.triangles[7]);  // a cube triangle first-ish, the sheet's second later
   Scene s = make_scene({make_part("mixed", m), make_part("box", kBox)});
   ExactStatic st(s, {0});
-  const ExactStatic::Impl& im = st.impl();
+  const ExactStatic::Impl& im = exact::Access::of(st);
   ASSERT_EQ(im.shells.size(), 2u);
   EXPECT_TRUE(im.shells[0].closed);
   EXPECT_EQ(im.shells[0].tri_count, 12u);
@@ -435,7 +435,7 @@ TEST(ExactShells, TriangleOrderByShellKeepsTheFaceMaps) {
     EXPECT_EQ(im.face_id[tris[0]], s.parts[0].first_face + f);
   }
   ExactMover mv(s.parts[0]);
-  const ExactMover::Impl& mi = mv.impl();
+  const ExactMover::Impl& mi = exact::Access::of(mv);
   ASSERT_EQ(mi.shells.size(), 2u);
   EXPECT_EQ(mi.closed_tris, 12u);
   for (std::uint32_t k = 0; k < mi.set.tris.size(); ++k) {
@@ -451,14 +451,14 @@ TEST(ExactShells, ShellsMayNestIsTheBoxPrefilterOfRuleFive) {
   ExactStatic st(s, {0});
   ExactMover mv(s.parts[1]);
   const double pad = exact::pad_for(8.0);
-  EXPECT_TRUE(exact::shells_may_nest(mv.impl(), kOverCube, st.impl(), pad));
-  EXPECT_TRUE(exact::shells_may_nest(mv.impl(), kOverCube + glm::dvec3(0, 0.125, 0), st.impl(), pad));
-  EXPECT_FALSE(exact::shells_may_nest(mv.impl(), glm::dvec3(-1.5, 0, 0), st.impl(), pad));
-  EXPECT_FALSE(exact::shells_may_nest(mv.impl(), kOverCube + glm::dvec3(0, 3, 0), st.impl(), pad));
+  EXPECT_TRUE(exact::shells_may_nest(exact::Access::of(mv), kOverCube, exact::Access::of(st), pad));
+  EXPECT_TRUE(exact::shells_may_nest(exact::Access::of(mv), kOverCube + glm::dvec3(0, 0.125, 0), exact::Access::of(st), pad));
+  EXPECT_FALSE(exact::shells_may_nest(exact::Access::of(mv), glm::dvec3(-1.5, 0, 0), exact::Access::of(st), pad));
+  EXPECT_FALSE(exact::shells_may_nest(exact::Access::of(mv), kOverCube + glm::dvec3(0, 3, 0), exact::Access::of(st), pad));
   // A part with only an open shell: nothing can nest.
   Scene o = make_scene({make_part("sheet", sheet(-4, 4, 0)), make_part("box", kBox)});
   ExactStatic so(o, {0});
-  EXPECT_FALSE(exact::shells_may_nest(mv.impl(), glm::dvec3(0.0), so.impl(), pad));
+  EXPECT_FALSE(exact::shells_may_nest(exact::Access::of(mv), glm::dvec3(0.0), exact::Access::of(so), pad));
 }
 
 // ---- drags ----

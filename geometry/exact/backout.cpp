@@ -16,7 +16,7 @@ std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
     if (!std::isfinite(t[i]) || !std::isfinite(toward_viewer[i]))
       throw Error("pop_toward: translation and direction must be finite");
   if (toward_viewer == glm::dvec3(0.0)) throw Error("pop_toward: direction is the zero vector");
-  const ToiCtx c{mover.impl(), scene.impl()};
+  const ToiCtx c{exact::Access::of(mover), exact::Access::of(scene)};
   if (c.m.set.tris.empty() || c.s.set.tris.empty()) return std::nullopt;
   const double pad0 = pad_for(std::max(c.m.scale + max_abs(t), c.s.scale));
   double e0, e1;
@@ -35,7 +35,7 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
     if (!std::isfinite(t[i]) || !std::isfinite(dir[i]))
       throw Error("back_out: translation and direction must be finite");
   if (dir == glm::dvec3(0.0)) throw Error("back_out: direction is the zero vector");
-  const ToiCtx c{mover.impl(), scene.impl()};
+  const ToiCtx c{exact::Access::of(mover), exact::Access::of(scene)};
   Impact imp;
   imp.hit = true;
   imp.relation = classify_memo(c.m, t, c.s);

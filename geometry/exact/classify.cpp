@@ -274,13 +274,13 @@ Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
 }  // namespace exact
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
-  return exact::classify_memo(mover.impl(), t, scene.impl());
+  return exact::classify_memo(exact::Access::of(mover), t, exact::Access::of(scene));
 }
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                   const Candidates& candidates) {
-  const ExactMover::Impl& m = mover.impl();
-  const ExactStatic::Impl& s = scene.impl();
+  const ExactMover::Impl& m = exact::Access::of(mover);
+  const ExactStatic::Impl& s = exact::Access::of(scene);
   if (!candidates.static_faces.empty() && !m.set.tris.empty()) {
     const std::vector<std::uint32_t> tris = s.tris_of_faces(candidates.static_faces);
     if (exact::candidates_penetrate(m, t, s, tris)) return Relation::Penetrating;

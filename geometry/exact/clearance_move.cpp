@@ -89,8 +89,8 @@ using namespace exact;
 
 ClearanceImpact clearance_impact(const ExactMover& mover, const glm::dvec3& from, const glm::dvec3& move,
                                  const ExactStatic& scene, double clearance, double slack) {
-  const ExactMover::Impl& m = mover.impl();
-  const ExactStatic::Impl& st = scene.impl();
+  const ExactMover::Impl& m = exact::Access::of(mover);
+  const ExactStatic::Impl& st = exact::Access::of(scene);
   ClearanceImpact out;
   if (m.set.tris.empty() || st.set.tris.empty() || !(clearance > 0.0) || move == V(0.0)) return out;
   const double precision = 1e-3 * slack;

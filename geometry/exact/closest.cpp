@@ -187,8 +187,8 @@ ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const
 
 ClosestPoints closest_points(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, Relation known,
                              double stop_within) {
-  const ExactMover::Impl& m = mover.impl();
-  const ExactStatic::Impl& s = scene.impl();
+  const ExactMover::Impl& m = exact::Access::of(mover);
+  const ExactStatic::Impl& s = exact::Access::of(scene);
   if (known == Relation::Contact && s.witness.is(m.id, s.generation, t)) {
     // The touching pair the classify of this pose met: distance 0 there, its points and features.
     V a[3], b[3];
@@ -212,8 +212,8 @@ namespace {
 ClosestPoints closest_impl(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                            std::optional<std::uint32_t> only_static_face, std::optional<Relation> known,
                            double stop_within) {
-  const ExactMover::Impl& m = mover.impl();
-  const ExactStatic::Impl& s = scene.impl();
+  const ExactMover::Impl& m = exact::Access::of(mover);
+  const ExactStatic::Impl& s = exact::Access::of(scene);
   ClosestPoints out;
   out.distance = HUGE_VAL;
   std::int64_t only = -1;

@@ -33,6 +33,12 @@
 
 namespace ofs {
 
+// The exact core's own way to the structures behind ExactStatic and ExactMover (defined in
+// geometry/exact/internal/kernel.h, which compiles only inside the core and its white-box tests).
+namespace exact {
+struct Access;
+}
+
 enum class Relation { Separate, Contact, Penetrating };
 const char* to_string(Relation r);
 
@@ -72,10 +78,10 @@ class ExactStatic {
   // that meet the box (the near-field queries of the drag's fit snap).
   std::vector<std::uint32_t> faces_near(const glm::dvec3& lo, const glm::dvec3& hi) const;
 
-  struct Impl;
-  const Impl& impl() const { return *impl_; }
+  struct Impl;  // (geometry/exact/internal/kernel.h)
 
  private:
+  friend struct exact::Access;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -115,10 +121,10 @@ class ExactMover {
   ~ExactMover();
   ExactMover(ExactMover&&) noexcept;
   std::size_t triangle_count() const;
-  struct Impl;
-  const Impl& impl() const { return *impl_; }
+  struct Impl;  // (geometry/exact/internal/kernel.h)
 
  private:
+  friend struct exact::Access;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -168,9 +174,10 @@ enum class ImpactUntil {
 
 // Directional time of impact: the smallest s in [s_min, s_max] at which the mover at t0 + s*d
 // first touches (or first would penetrate, per `until`) the static scene. d need not be unit.
-// Returns hit=false if nothing is met in the interval.
+// Returns hit=false if nothing is met in the interval (and for an empty mover or scene).
 // Cost: best-first over pairs of tree nodes by swept-box entry, stopping at the best bound found;
 // exact ties of resting contacts (many coplanar pairs) are resolved in doubles where exact.
+// Throws ofs::Error for a non-finite t0 or d, a zero d, or an empty or NaN [s_min, s_max].
 Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
                       double s_min, double s_max, const ExactStatic& scene,
                       ImpactUntil until = ImpactUntil::FirstTouch);
@@ -184,10 +191,12 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
 // Pop (the paper's negative mindiff): from a pose t that penetrates, the pose along
 // `toward_viewer` (a direction pointing from the scene to the eye) where the mover rests in
 // contact on the foremost surface: start far enough along the direction that nothing is in
-// front, then time_of_impact back. Nothing if it cannot be resolved along that line.
+// front, then time_of_impact back. Nothing if it cannot be resolved along that line. Throws
+// ofs::Error for a non-finite t or direction, or a zero direction.
 std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
                                  const glm::dvec3& toward_viewer, const ExactStatic& scene);
-// Backing out: the smallest s >= 0 at which the mover at t + s*dir stops penetrating.
+// Backing out: the smallest s >= 0 at which the mover at t + s*dir stops penetrating. Throws
+// ofs::Error for a non-finite t or dir, or a zero dir.
 std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, const glm::dvec3& dir,
                                const ExactStatic& scene);
 

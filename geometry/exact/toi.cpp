@@ -30,7 +30,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   if (std::isnan(s_min) || std::isnan(s_max) || s_min > s_max)
     throw Error("time_of_impact: empty parameter interval [" + std::to_string(s_min) + ", " +
                 std::to_string(s_max) + "]");
-  const ToiCtx c{mover.impl(), scene.impl()};
+  const ToiCtx c{exact::Access::of(mover), exact::Access::of(scene)};
   if (c.m.set.tris.empty() || c.s.set.tris.empty()) return none;
   // Clamp to where the swept mover box can meet the scene's box (finite from here on).
   const double pad0 = pad_for(std::max(c.m.scale + max_abs(t0), c.s.scale));
@@ -422,8 +422,8 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
   // The memo (ExactStatic::Impl::ToiMemo): the first impact along a line from a start does not
   // depend on how far the query reaches past it. (Arguments toi_impl refuses never match.)
   if (!exact::memo_on()) return toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
-  const ExactStatic::Impl& s = scene.impl();
-  const std::uint64_t id = mover.impl().id;
+  const ExactStatic::Impl& s = exact::Access::of(scene);
+  const std::uint64_t id = exact::Access::of(mover).id;
   for (const ExactStatic::Impl::ToiMemo& e : s.toi_memo) {
     if (e.mover != id || e.until != until || e.generation != s.generation || e.t0 != t0 || e.d != d ||
         e.s_min != s_min || !(s_max >= s_min))

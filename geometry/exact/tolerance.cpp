@@ -68,13 +68,13 @@ void ExactStatic::ignore_part(std::size_t k, bool ignored) {
 Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
                        std::size_t k) {
   if (k >= scene.part_count()) throw Error("exact static set: part " + std::to_string(k) + " out of range");
-  return classify_impl(mover.impl(), t, scene.impl(), k);
+  return classify_impl(exact::Access::of(mover), t, exact::Access::of(scene), k);
 }
 
 std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t,
                                        const ExactStatic& scene) {
-  const ExactMover::Impl& m = mover.impl();
-  const ExactStatic::Impl& s = scene.impl();
+  const ExactMover::Impl& m = exact::Access::of(mover);
+  const ExactStatic::Impl& s = exact::Access::of(scene);
   std::vector<PartContact> out;
   if (m.set.tris.empty() || s.set.tris.empty()) return out;
   const double pad = pad_for(std::max(m.scale + max_abs(t), s.scale));
@@ -150,7 +150,7 @@ std::vector<PartContact> allow_stored_interference(const ExactMover& mover, cons
     // strict (gap > r |n|_1), so at the stored pose no pair crosses deeper than r.
     const double r = std::max(scene.allowance(c.part), c.depth + eps);
     scene.set_allowance(c.part, r, true);
-    if (classify_impl(mover.impl(), t, scene.impl(), c.part) == Relation::Penetrating)
+    if (classify_impl(exact::Access::of(mover), t, exact::Access::of(scene), c.part) == Relation::Penetrating)
       scene.set_allowance(c.part, scene.allowance(c.part), false);
     stored.push_back(c);
   }

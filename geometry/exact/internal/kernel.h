@@ -269,6 +269,15 @@ struct ExactMover::Impl {
 };
 
 namespace exact {
+// The core's way to the structures behind the public classes (their friend): no accessor in
+// geometry/exact/exact.h.
+struct Access {
+  static const ExactStatic::Impl& of(const ExactStatic& s) { return *s.impl_; }
+  static const ExactMover::Impl& of(const ExactMover& m) { return *m.impl_; }
+};
+}  // namespace exact
+
+namespace exact {
 
 // Filter padding for boxes involving coordinates up to magnitude c.
 inline double pad_for(double c) { return 1e-12 * c + 1e-300; }
