@@ -3,7 +3,7 @@
 // dyadic grid, so that coplanar faces, touching edges and vertex contacts are frequent).
 //
 // The references (tests/reference/reference.h, ReferenceConvexScene; no code shared with
-// geometry/exact_*): classify by CGAL Epeck constructions of the intersection polytope (they
+// geometry/exact/): classify by CGAL Epeck constructions of the intersection polytope (they
 // touch iff it is non-empty, the interiors overlap iff its points' centroid is strictly inside
 // both); time of impact by the Minkowski difference's half-spaces in Gmpq.
 // Seed: OFS_PROPERTY_SEED in the environment, printed on failure.

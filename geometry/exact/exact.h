@@ -1,6 +1,6 @@
 // The exact geometry core's public face: contact vs penetration, directional time of impact,
 // pop, closest points and exact face planes, for a moving part that only translates against a
-// static set of parts. Plain types here; CGAL lives behind this header in geometry/exact_*.cpp.
+// static set of parts. Plain types here; CGAL lives behind this header in geometry/exact/*.cpp.
 //
 // Exactness contract: every decision (side, touching or crossing, inside or out) is made with
 // exact predicates on the vertices as stored (doubles) plus the translation as given (doubles),

@@ -1,7 +1,7 @@
 // A brute-force exact reference for the benchmarks: the relation (Separate / Contact /
 // Penetrating) of a translated part to static parts, decided with CGAL's Epeck (exact rational
 // constructions) on every triangle pair whose boxes overlap, with no code shared with the
-// accelerated core (geometry/exact_*.cpp). Slow by design: O(F_m * F_s) box tests per query.
+// accelerated core (geometry/exact/*.cpp). Slow by design: O(F_m * F_s) box tests per query.
 #pragma once
 #include <cstddef>
 #include <memory>

@@ -1,5 +1,5 @@
 // Exact references for convex closed meshes (tests/reference/reference.h), for the exact core's
-// property tests. No code shared with geometry/exact_*: classification by CGAL Epeck
+// property tests. No code shared with geometry/exact/: classification by CGAL Epeck
 // constructions (the intersection polytope's points), time of impact by separating-axis
 // support functions of the Minkowski difference in Gmpq.
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>

@@ -3,11 +3,9 @@
 // certificates", tests/test_exact_certificates.cpp): flat-node slabs (node pairs with no common
 // point, flat nodes facing each other within the allowance), triangle planes with the other
 // side's vertices beyond them or within the allowance of them, and classify's clear pairs.
-// Internal to geometry/exact_*.cpp.
+// Internal to the exact core (geometry/exact/).
 #pragma once
-#ifndef OFS_EXACT_INTERNAL
-#error "geometry/exact/internal/ is private to the exact core (geometry/exact/): include geometry/exact/exact.h"
-#endif
+#include "geometry/exact/internal/room.h"
 #include <cstdint>
 #include <vector>
 

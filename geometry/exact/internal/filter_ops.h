@@ -1,4 +1,4 @@
-// PRIVATE to geometry/exact_filter*.cpp: the double-precision filter's arithmetic. Rounded
+// Private to geometry/exact/filter*.cpp: the double-precision filter's arithmetic. Rounded
 // dot and cross products with rigorous forward error bounds, certified signs, gap values on a
 // separating axis, and exact signs by error-free transformations (two-sum, two-product,
 // Shewchuk expansions), all without allocation.
@@ -8,9 +8,7 @@
 // tiny absolute term covers underflow of products). Bounds are inflated by (1 + 1e-10) for the
 // rounding of their own evaluation.
 #pragma once
-#ifndef OFS_EXACT_INTERNAL
-#error "geometry/exact/internal/ is private to the exact core (geometry/exact/): include geometry/exact/exact.h"
-#endif
+#include "geometry/exact/internal/room.h"
 #include <algorithm>
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// PRIVATE to geometry/ (included only by geometry/exact_*.cpp): the exact core's one choice of
+// Private to the exact core (geometry/exact/, internal/room.h): the exact core's one choice of
 // number types and its internal structures. Per triangle pair, predicates are evaluated first
 // by a certified double-precision filter (geometry/exact/filter.cpp: forward error bounds, and exact
 // signs by error-free transformations where the geometry allows), then, for what it leaves
@@ -7,9 +7,7 @@
 // (CGAL::Mpzf: exact +,-,* of doubles) or field (CGAL::Gmpq, for the rational time of impact). Every point is a pair (stored double vertex,
 // double offset) and v + offset is never rounded: the offset enters each predicate separately.
 #pragma once
-#ifndef OFS_EXACT_INTERNAL
-#error "geometry/exact/internal/ is private to the exact core (geometry/exact/): include geometry/exact/exact.h"
-#endif
+#include "geometry/exact/internal/room.h"
 #include <CGAL/Gmpq.h>
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Mpzf.h>

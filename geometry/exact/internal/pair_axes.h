@@ -1,12 +1,10 @@
-// PRIVATE to geometry/exact_pair*.cpp: the per-pair primitive's shared building blocks. The
+// Private to geometry/exact/pair*.cpp: the per-pair primitive's shared building blocks. The
 // candidate separating axes of a triangle pair (the facet normals of its Minkowski difference:
 // n_T, n_U and the nine e_T x e_U, or for parallel planes n and the six in-plane edge
 // normals) with the projections of both triangles, over any of the core's number types; and
 // Hybrid, the pair in intervals with an exact (Mpzf) copy built only when a sign is uncertain.
 #pragma once
-#ifndef OFS_EXACT_INTERNAL
-#error "geometry/exact/internal/ is private to the exact core (geometry/exact/): include geometry/exact/exact.h"
-#endif
+#include "geometry/exact/internal/room.h"
 #include "geometry/exact/internal/kernel.h"
 
 namespace ofs {
