@@ -15,7 +15,6 @@
 #include "bench_common.h"
 #include "geometry/builtin/curved.h"
 #include "geometry/builtin/turned.h"
-#include "geometry/raycast.h"
 #include "geometry/io/scene_io.h"
 
 using namespace ofs;
@@ -129,18 +128,6 @@ void register_terrain(const char* name, int grid, const char* mover, int mover_t
   })->Iterations(1)->Unit(benchmark::kMillisecond);
 }
 
-// Where a user can press the part: the first hit on it of the view's ray through the pixel of
-// one of its triangles' centroids (every stride-th, in order); nothing if none is seen.
-std::optional<glm::dvec3> seen_point(const Scene& s, std::size_t part, const Camera& cam, std::size_t stride) {
-  const Part& p = s.parts[part];
-  for (std::size_t k = 0; k < p.triangle_count(); k += std::max<std::size_t>(stride, 1)) {
-    const glm::uvec3 t = p.mesh.triangles[k];
-    const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
-    if (auto hit = raycast_part(s, part, cam.ray(kVp, pixel_of(cam, kVp, c) + glm::dvec2(0.5)))) return hit->point;
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -210,7 +197,7 @@ int main(int argc, char** argv) {
       if (s->parts[i].triangle_count() < s->parts[part].triangle_count()) part = i;
     const Camera cam = s->cameras.empty() ? auto_camera(s->bounds().center(), s->bounds().radius(), kVp) : s->cameras.front();
     const std::optional<glm::dvec3> press =
-        seen_point(*s, part, cam, std::max<std::size_t>(1, s->parts[part].triangle_count() / 64));
+        seen_point(*s, part, cam, kVp, std::max<std::size_t>(1, s->parts[part].triangle_count() / 64));
     if (!press) {
       st.SkipWithError("no pixel of the part is visible");
       return;
@@ -226,7 +213,7 @@ int main(int argc, char** argv) {
     const std::string path = shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf";
     const std::optional<Scene> s = load_or_skip(st, path);
     if (!s) return;
-    const std::optional<glm::dvec3> press = seen_point(*s, s->part_index("Glass"), s->cameras.front(), 7);
+    const std::optional<glm::dvec3> press = seen_point(*s, s->part_index("Glass"), s->cameras.front(), kVp, 7);
     if (!press) {
       st.SkipWithError("no pixel of the glass is visible");
       return;

@@ -9,7 +9,6 @@
 #include "drag_harness.h"
 #include "geometry/builtin/curved.h"
 #include "tests/reference/reference.h"
-#include "geometry/raycast.h"
 #include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"
@@ -143,14 +142,8 @@ TEST(StepBudget, ABlockedMoveWhoseRulesOutrunTheBudgetKeepsThePoseAndGoesOnAtRes
   const std::size_t glass = car.part_index("Glass");
   const Camera cam = car.cameras.front();
   const Viewport vp{800, 600};
-  // The press: a seen point of the glass (the first triangle centroid whose pixel's ray hits it).
-  std::optional<glm::dvec3> press;
-  const Part& p = car.parts[glass];
-  for (std::size_t k = 0; k < p.triangle_count() && !press; k += 7) {
-    const glm::uvec3 t = p.mesh.triangles[k];
-    const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
-    if (auto hit = raycast_part(car, glass, cam.ray(vp, pixel_of(cam, vp, c) + glm::dvec2(0.5)))) press = hit->point;
-  }
+  // The press: where a user can press the glass (as the benchmark row does).
+  const std::optional<glm::dvec3> press = seen_point(car, glass, cam, vp, 7);
   ASSERT_TRUE(press);
   // Then pushed toward the bonnet 0.25 mm an event (as the benchmark row begins), each at a
   // pixel of its own.

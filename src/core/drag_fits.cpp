@@ -93,8 +93,7 @@ std::optional<glm::dvec3> DragSession::guided_slide(const glm::dvec3& from, cons
                                               std::max(1, kSlideLegs - before.legs))
                           : ofs::guided_slide(*exact_mover_, *exact_static_, from, goal, cap, kSlideLegs);
   if (r.cut && !accepts(r)) {  // (only with unfinished: stopped at stop_until, not to be taken yet)
-    *unfinished = SlideProgress{r.translation, goes_on ? before.goal : goal, r.active, before.legs + std::max(1, r.legs)};
-    if (cut) *cut = true;
+    *unfinished = SlideProgress{r.translation, goes_on ? before.goal : goal, r.active, before.legs + r.legs};
     return std::nullopt;
   }
   if (pinned) *pinned = r.converged && r.constraints >= 3;

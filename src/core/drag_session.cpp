@@ -394,9 +394,11 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   std::optional<Resume> resume;
   if (resume_ && resume_->pixel == pixel && resume_->at == t_prev) resume = std::move(resume_);
   resume_.reset();
-  // A blocked move's rules the budget stopped at the last step (ChainMemo), for this step's.
+  // A blocked move's rules the budget stopped at the last step (ChainMemo): this step's, from
+  // the same pose at the same pixel.
   std::optional<ChainMemo> chain_memo = std::move(chain_memo_);
   chain_memo_.reset();
+  if (chain_memo && !(chain_memo->pose == t_prev && chain_memo->pixel == pixel)) chain_memo.reset();
   if (auto mated = resume ? std::nullopt : planar_mate_step(ray)) {  // a planar mate keeps the part to its plane (drag_mates.cpp)
     mated->timings.move_ms = ms_since(tch);
     tm.move_ms = mated->timings.move_ms;
@@ -448,7 +450,7 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
   // position (a shaft at its hole's plain mouth) comes first, as in the blocked move's guidance
   // below (whose first rule, the pin memo, does not apply to a part that was not pinned here).
   if (penetrating && step.mode == StepMode::Surface && surface_plane && tolerance_ > 0.0 &&
-      !(pin_memo_ && pin_memo_->pose == t_prev) && !(chain_memo && chain_memo->pose == t_prev) && !fit_here()) {
+      !(pin_memo_ && pin_memo_->pose == t_prev) && !chain_memo && !fit_here()) {
     const glm::dvec3& sn = surface_plane->normal;
     if (auto down = lift_off_facets(t_prev, t2, glm::dot(sn, ray.direction) < 0.0 ? sn : -sn))
       t2 = *down, penetrating = false;
@@ -563,7 +565,6 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     if (!(same_push && held) && !guided_last) start_pop();
     // The rules' slides under the work budget (ChainMemo): a chain the budget stopped at this
     // pose and pixel goes on at the rule it stopped in.
-    if (chain_memo && !(chain_memo->pose == t_prev && chain_memo->pixel == pixel)) chain_memo.reset();
     int first_rule = 1, cut_rule = 0;
     SlideProgress progress;
     if (chain_memo) first_rule = chain_memo->rule, progress = chain_memo->slide, pinned = chain_memo->pinned;
@@ -574,7 +575,6 @@ DragStep DragSession::step_ofs(const Ray& ray, glm::dvec2 pixel, StepTimings& tm
     // this step has spent the rules' budget (every step runs at least one leg: the chain gets on).
     auto chain_slide = [&](int rule, auto&& run) -> std::optional<glm::dvec3> {
       if (cut_rule || rule < first_rule) return std::nullopt;
-      if (rule != first_rule) progress = SlideProgress{};
       if (chain_slid && chain_over()) {
         cut_rule = rule;
         return std::nullopt;

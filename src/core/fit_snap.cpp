@@ -2,6 +2,7 @@
 #include "src/core/fit_snap.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "geometry/error.h"
@@ -129,18 +130,23 @@ std::int64_t FitSnap::cell_key(std::int64_t qx, std::int64_t qy, std::int64_t qz
   return ((qx + 2000) * 4001 + (qy + 2000)) * 4001 + (qz + 2000);
 }
 
+std::array<glm::dvec3, 3> FitSnap::world_corners(std::uint32_t face, bool* degenerate) const {
+  const FaceRef ref = scene_.face(face);
+  const Part& p = scene_.parts[ref.part];
+  const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
+  if (degenerate) *degenerate = ref.triangle < p.info.degenerate.size() && p.info.degenerate[ref.triangle];
+  return {p.world_vertex(tri.x), p.world_vertex(tri.y), p.world_vertex(tri.z)};
+}
+
 const FitSnap::StaticTri& FitSnap::static_tri(std::uint32_t face) const {
   if (slot_[face] >= 0) return tris_[static_cast<std::size_t>(slot_[face])];
   slot_[face] = static_cast<std::int32_t>(tris_.size());
   StaticTri st;
-  const FaceRef ref = scene_.face(face);
-  const Part& p = scene_.parts[ref.part];
-  const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
-  const glm::dvec3 a = p.world_vertex(tri.x), b = p.world_vertex(tri.y), c = p.world_vertex(tri.z);
+  bool degenerate = false;
+  const auto [a, b, c] = world_corners(face, &degenerate);
   st.box.add(a), st.box.add(b), st.box.add(c);
   st.centroid = (a + b + c) / 3.0;
   st.area = 0.5 * glm::length(glm::cross(b - a, c - a));
-  const bool degenerate = ref.triangle < p.info.degenerate.size() && p.info.degenerate[ref.triangle];
   if (auto n = unit_normal(a, b, c); n && !degenerate) st.n = *n, st.h = glm::dot(*n, a), st.ok = true;
   tris_.push_back(st);
   return tris_.back();
@@ -385,10 +391,7 @@ std::vector<FitSnap::Correction> FitSnap::ring_centrings(const glm::dvec3& t, do
   std::vector<const StaticTri*> tris_near;
   std::vector<std::uint32_t> every;
   if (!along_seeds) {
-    Bounds need = mover_box;
-    need.min -= glm::dvec3(grow), need.max += glm::dvec3(grow);
-    every = others_.faces_near(need.min, need.max);
-    std::sort(every.begin(), every.end());  // face order: the results do not depend on the tree
+    every = faces_near(t, grow);
     tris_.reserve(tris_.size() + every.size());  // (cached first: tris_ stops growing)
     for (std::uint32_t face : every) static_tri(face);
   }
@@ -447,10 +450,8 @@ const std::vector<std::uint32_t>& FitSnap::wide_faces(const Bounds& mover_box, d
     std::vector<std::uint32_t> faces = others_.faces_near(wide_box_.min, wide_box_.max);
     wide_faces_.clear();
     for (std::uint32_t face : faces) {
-      const FaceRef ref = scene_.face(face);
-      const Part& p = scene_.parts[ref.part];
-      const glm::uvec3 tri = p.mesh.triangles[ref.triangle];
-      const std::optional<glm::dvec3> n = unit_normal(p.world_vertex(tri.x), p.world_vertex(tri.y), p.world_vertex(tri.z));
+      const auto [a, b, c] = world_corners(face);
+      const std::optional<glm::dvec3> n = unit_normal(a, b, c);
       if (!n) continue;  // (degenerate: never a wall)
       bool near_seed = false;
       for (const glm::dvec3& a : mover_axes_) near_seed = near_seed || std::abs(glm::dot(*n, a)) <= kWideAlong;

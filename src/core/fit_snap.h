@@ -3,6 +3,7 @@
 // found by voting, so that a part stuck at the mouth of a zero-clearance fit, off its axis by
 // less than a pixel or two, can be centred and go in. The exact core checks every proposal.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -90,6 +91,8 @@ class FitSnap {
   };
   static std::int64_t cell_key(std::int64_t qx, std::int64_t qy, std::int64_t qz);  // 1e-3 grid cell
   void find_mover_axes();
+  // A static face's corners in the world; *degenerate: marked so in its part's MeshInfo.
+  std::array<glm::dvec3, 3> world_corners(std::uint32_t face, bool* degenerate = nullptr) const;
   const StaticTri& static_tri(std::uint32_t face) const;
   const StaticTri& static_tri_paired(std::uint32_t face) const;  // with its partners
   // The static faces whose boxes come within `pad` of the part's box at t, by face id.
@@ -116,7 +119,7 @@ class FitSnap {
   std::vector<glm::dvec3> mover_axes_;  // the part's round axes (find_mover_axes), best first
   mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
   // (Big blocks, reused by the next presses: around a part inside a large one, a car's glass
-  // in its body, the wide scan caches ~100k faces, 13 MB, whose first touch cost 34 ms.)
+  // in its body, the wide scan caches ~30k faces of the 97k in its box, 4 MB.)
   mutable BigVector<StaticTri> tris_;
   mutable std::vector<std::uint32_t> partners_;
   mutable Bounds wide_box_;                             // wide_faces' query box

@@ -1,11 +1,13 @@
 // The paper's scenarios (see scenarios.h).
 #include "src/core/scenarios.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/builtin/params.h"
 #include "geometry/builtin/scenes.h"
 #include "geometry/mesh_builders.h"
+#include "geometry/raycast.h"
 
 namespace ofs {
 
@@ -20,6 +22,17 @@ Camera look_at(const glm::dvec3& eye, const glm::dvec3& target, double fov_deg) 
 glm::dvec2 pixel_of(const Camera& camera, const Viewport& vp, const glm::dvec3& world) {
   const glm::dvec3 p = camera.project(vp, world);
   return {std::floor(p.x), std::floor(p.y)};
+}
+
+std::optional<glm::dvec3> seen_point(const Scene& scene, std::size_t part, const Camera& camera, const Viewport& vp,
+                                     std::size_t stride) {
+  const Part& p = scene.parts[part];
+  for (std::size_t k = 0; k < p.triangle_count(); k += std::max<std::size_t>(stride, 1)) {
+    const glm::uvec3 t = p.mesh.triangles[k];
+    const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
+    if (auto hit = raycast_part(scene, part, camera.ray(vp, pixel_of(camera, vp, c) + glm::dvec2(0.5)))) return hit->point;
+  }
+  return std::nullopt;
 }
 
 namespace {

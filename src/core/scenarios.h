@@ -3,6 +3,7 @@
 // tests, so that all three replay the same drags.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,11 @@ namespace ofs {
 Camera look_at(const glm::dvec3& eye, const glm::dvec3& target, double fov_deg = 45.0);
 // The top-left-origin pixel (rounded down) where a world point shows.
 glm::dvec2 pixel_of(const Camera& camera, const Viewport& vp, const glm::dvec3& world);
+// Where a user can press a part (a drag of real data whose parts no script placed): the first
+// hit on it of the view's ray through the pixel of one of its triangles' centroids (every
+// stride-th, in order); nothing if none is seen.
+std::optional<glm::dvec3> seen_point(const Scene& scene, std::size_t part, const Camera& camera, const Viewport& vp,
+                                     std::size_t stride);
 
 struct Scenario {
   std::string name;         // "fig3-chair-under-table"
