@@ -305,7 +305,7 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
                      r.steps.back().clearance ? r.steps.back().clearance->distance : -1.0,
                      (unsigned long long)r.steps.back().queries.classify,
                      (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
-                     (unsigned long long)r.steps.back().queries.slow_pairs, (unsigned long long)r.steps.back().queries.nodes, r.steps.back().moves.c_str(),
+                     (unsigned long long)r.steps.back().queries.slow_pairs, (unsigned long long)r.steps.back().queries.nodes, moves_text(r.steps.back().moves).c_str(),
                      r.steps.back().translation.x, r.steps.back().translation.y, r.steps.back().translation.z);
     }
   for (const DragStep& more : s->catch_up()) {
@@ -314,9 +314,7 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
   }
   r.final_translation = s->part_translation();
   if (env_int("OFS_BENCH_TRACE", 0)) {
-    std::vector<std::size_t> others;
-    for (std::size_t i = 0; i < scene.parts.size(); ++i)
-      if (i != part) others.push_back(i);
+    const std::vector<std::size_t> others = scene.other_parts(part);
     ExactStatic st(scene, others);
     st.set_tolerance(s->tolerance());
     ExactMover mv(scene.parts[part]);

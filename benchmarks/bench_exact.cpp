@@ -12,8 +12,8 @@
 // 1e-3, gap 0, penetration 1e-3) and for builtin:lounge; the same poses through FCL with its
 // misclassification count; and the structure build time at grab for 10k / 100k / 1M triangles.
 // Like for like: every FCL call is timed behind the exact check's own whole-scene box pre-check
-// (bench_common.h box_precheck_meets), and classify is timed without its memo of recent answers
-// (the overload with candidates, given none, computes every time; a benchmark loop asking one
+// (bench_common.h box_precheck_meets), and classify and time_of_impact are timed without their memos
+// (inside an ExactSideQueries scope, which computes every time; a benchmark loop asking one
 // pose again would otherwise time a table lookup).
 // Quick mode (--quick or OFS_BENCH_QUICK=1): 0.01 s per microbenchmark, no 1M build, 12 poses.
 #include <benchmark/benchmark.h>
@@ -100,7 +100,8 @@ void BM_Classify(benchmark::State& state) {
   Near& n = near_scene();
   const glm::dvec3 t = kLateral + glm::dvec3(0, kPoses[state.range(0)], 0);
   Relation r = Relation::Separate;
-  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*n.mv, t, *n.st, Candidates{}));
+  const ExactSideQueries no_memo;  // every iteration computed, not answered by classify's memo
+  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*n.mv, t, *n.st));
   state.SetLabel(to_string(r));
 }
 
@@ -108,6 +109,7 @@ void BM_Toi(benchmark::State& state) {
   Near& n = near_scene();
   const glm::dvec3 t0 = kLateral + glm::dvec3(0, kPoses[state.range(0)], 0);
   Impact imp;
+  const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
   for (auto _ : state)
     benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, t0, {0, -1, 0}, -0.01, 0.01, *n.st));
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
@@ -121,6 +123,7 @@ void BM_ToiPenetration(benchmark::State& state) {
   Near& n = near_scene();
   const glm::dvec3 d = state.range(0) == 0 ? glm::dvec3(1, 0, 0) : glm::dvec3(1, -0.25, 0.5);
   Impact imp;
+  const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
   for (auto _ : state)
     benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, kLateral, d, 0.0, 0.5, *n.st,
                                                   ImpactUntil::FirstPenetration));
@@ -153,7 +156,8 @@ void BM_LoungeClassify(benchmark::State& state) {
   Lounge& l = lounge();
   const glm::dvec3 t = l.scene.parts[l.mover].translation + glm::dvec3(0, kPoses[state.range(0)], 0);
   Relation r = Relation::Separate;
-  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*l.mv, t, *l.st, Candidates{}));
+  const ExactSideQueries no_memo;  // every iteration computed, not answered by classify's memo
+  for (auto _ : state) benchmark::DoNotOptimize(r = classify(*l.mv, t, *l.st));
   state.SetLabel(to_string(r));
 }
 
@@ -161,6 +165,7 @@ void BM_LoungeToi(benchmark::State& state) {
   Lounge& l = lounge();
   const glm::dvec3 t0 = l.scene.parts[l.mover].translation + glm::dvec3(0, 1e-3, 0);
   Impact imp;
+  const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
   for (auto _ : state)
     benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, {0, -1, 0}, 0.0, 0.01, *l.st));
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
@@ -174,6 +179,7 @@ void BM_LoungeToiPenetration(benchmark::State& state) {
   const glm::dvec3 t0 = l.scene.parts[l.mover].translation;
   const glm::dvec3 d = state.range(0) == 0 ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 0.05, 1);
   Impact imp;
+  const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
   for (auto _ : state)
     benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, d, 0.0, 0.5, *l.st, ImpactUntil::FirstPenetration));
   state.SetLabel(std::string(imp.hit ? "hit s=" + std::to_string(imp.s) + " " : "miss ") + to_string(imp.relation));
@@ -287,8 +293,9 @@ const Realistic& realistic() {
 #endif
       for (int k = 0; k < out.reps; ++k) {
         auto time_exact = [&] {
+          const ExactSideQueries no_memo;  // computed every rep, not answered by classify's memo
           const auto tq = Clock::now();
-          benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static, Candidates{}));
+          benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static));
           ce.push_back(ms_since(tq));
         };
 #if OFS_HAVE_FCL
@@ -327,6 +334,7 @@ const Realistic& realistic() {
         const glm::dvec3 d(std::cos(a), 0.0, std::sin(a));
         Impact imp;
         for (int k = 0; k < out.reps; ++k) {
+          const ExactSideQueries no_memo;  // computed every rep, not answered by the time of impact's memo
           const auto tq = Clock::now();
           benchmark::DoNotOptimize(imp = time_of_impact(*s.exact_mover, p.t, d, 0.0, 0.05 * s.size, *s.exact_static,
                                                         ImpactUntil::FirstPenetration));

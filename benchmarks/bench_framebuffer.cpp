@@ -76,11 +76,12 @@ const Results& results() {
       // The exact check and FCL back to back, in alternating order (each comes first on every
       // other pose, after the framebuffer's GL work), so that neither always finds the caches
       // the other warmed. The exact classification is asked without classify()'s memo of
-      // recent answers (the overload with candidates, given none, computes every time): the
+      // recent answers (inside an ExactSideQueries scope, which computes every time): the
       // pose set was classified when it was made, and FCL keeps no such memo.
       auto time_exact = [&] {
+        const ExactSideQueries no_memo;
         tq = Clock::now();
-        benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static, Candidates{}));
+        benchmark::DoNotOptimize(classify(*s.exact_mover, p.t, *s.exact_static));
         t["exact"] = ms_since(tq);
       };
 #if OFS_HAVE_FCL

@@ -98,4 +98,13 @@ Bounds Scene::bounds() const {
   return b;
 }
 
+double Scene::size() const { return std::max(2.0 * bounds().radius(), 1e-6); }
+
+std::vector<std::size_t> Scene::other_parts(std::size_t part, const std::vector<std::size_t>& except) const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (i != part && std::find(except.begin(), except.end(), i) == except.end()) out.push_back(i);
+  return out;
+}
+
 }  // namespace ofs

@@ -101,6 +101,12 @@ struct Scene {
   // World bounds of part i at its current pose, and of the whole scene.
   Bounds part_bounds(std::size_t i) const;
   Bounds bounds() const;
+  // The scene's size: its bounding sphere's diameter (the diagonal of bounds()), at least 1e-6
+  // (an empty or one-point scene): the reach of snaps, pops and Depth-Pop, and relative steps.
+  double size() const;
+  // Every part's index in order but `part`'s and those in `except` (a drag's riders): the
+  // static set a part moves against.
+  std::vector<std::size_t> other_parts(std::size_t part, const std::vector<std::size_t>& except = {}) const;
 
  private:
   std::vector<std::uint32_t> face_part_;  // global face id -> part index

@@ -42,17 +42,17 @@ inline DragRun drag_with(Scene& scene, const std::string& part, const Camera& ca
       run.steps.push_back(s.update(p));
       if (std::getenv("OFS_TEST_VERBOSE")) {
         const DragStep& st = run.steps.back();
-        std::printf("  %s px (%g,%g) t (%.6g,%.6g,%.6g) %s face %d %s [%s] %.2f ms work %llu\n", technique.c_str(), p.x,
+        std::printf("  %s px (%g,%g) t (%.17g,%.17g,%.17g) %s face %d %s [%s] %.2f ms work %llu\n", technique.c_str(), p.x,
                     p.y, st.translation.x, st.translation.y, st.translation.z, to_string(st.mode),
-                    st.surface_face ? int(*st.surface_face) : -1, to_string(st.relation), st.moves.c_str(),
+                    st.surface_face ? int(*st.surface_face) : -1, to_string(st.relation), moves_text(st.moves).c_str(),
                     st.timings.total_ms, (unsigned long long)st.queries.work());
       }
     }
   run.catch_up = s.catch_up();
   if (std::getenv("OFS_TEST_VERBOSE"))
     for (const DragStep& st : run.catch_up)
-      std::printf("  catch-up t (%.6g,%.6g,%.6g) %s [%s] %.2f ms work %llu\n", st.translation.x, st.translation.y,
-                  st.translation.z, to_string(st.relation), st.moves.c_str(), st.timings.total_ms,
+      std::printf("  catch-up t (%.17g,%.17g,%.17g) %s [%s] %.2f ms work %llu\n", st.translation.x, st.translation.y,
+                  st.translation.z, to_string(st.relation), moves_text(st.moves).c_str(), st.timings.total_ms,
                   (unsigned long long)st.queries.work());
   run.final_translation = s.part_translation();
   if (commit) s.commit(scene);
@@ -76,11 +76,8 @@ inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, co
 
 // The exact relation of part `name` at world translation t against all other parts.
 inline Relation relation_of(const Scene& scene, const std::string& name, const glm::dvec3& t) {
-  std::size_t i = scene.part_index(name);
-  std::vector<std::size_t> others;
-  for (std::size_t k = 0; k < scene.parts.size(); ++k)
-    if (k != i) others.push_back(k);
-  return classify(ExactMover(scene.parts[i]), t, ExactStatic(scene, others));
+  const std::size_t i = scene.part_index(name);
+  return classify(ExactMover(scene.parts[i]), t, ExactStatic(scene, scene.other_parts(i)));
 }
 
 }  // namespace ofs::testing

@@ -129,6 +129,6 @@ TEST(TerrainDrag, AQuickJumpingCursorKeepsTheBallUnderIt) {
     ASSERT_NE(reference_classify(s, ball, t, {terrain}, eps), Relation::Penetrating) << "step " << i;
     const glm::dvec2 grab = pixel_of(cam, vp, run.grab + run.steps[i].translation);
     EXPECT_LE(glm::length(grab - path[i + 1]), tuning::kSlideAllowancePx + 1.0)
-        << "step " << i << " [" << run.steps[i].moves << "]";
+        << "step " << i << " [" << moves_text(run.steps[i].moves) << "]";
   }
 }

@@ -145,9 +145,7 @@ TEST(FitSnap, NothingToCentreOnAFlatFloor) {
 // its body (a part inside a large one: the wide scan meets ~90k faces).
 void expect_rings_as_fresh(const Scene& s, std::size_t part, const std::vector<glm::dvec3>& poses, double reach,
                            std::size_t* found) {
-  std::vector<std::size_t> others;
-  for (std::size_t i = 0; i < s.parts.size(); ++i)
-    if (i != part) others.push_back(i);
+  const std::vector<std::size_t> others = s.other_parts(part);
   const ExactStatic rest(s, others);
   const FitSnap kept(s, part, rest);
   for (const glm::dvec3& t : poses) {
@@ -230,7 +228,7 @@ TEST(DragFits, SeatedFromSixtyDegreesThroughAChannelAndLiftedBackAlongIt) {
   bool channel = false, seated_once = false;
   for (const DragStep& st : r.steps) {
     EXPECT_NE(st.relation, Relation::Penetrating);
-    channel = channel || st.moves.find("channel") != std::string::npos;
+    channel = channel || st.has(Move::Channel) || st.has(Move::FitChannel);
     seated_once = seated_once || st.translation.y == -kShaftLength;
   }
   EXPECT_TRUE(channel);
@@ -257,27 +255,25 @@ TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
                                      pixel_of(cam, vp, {0.1, 0.43, 0.75})};
   DragRun r = drag(s, "seat-cushion", cam, vp, path, "ofs", 59);
   ASSERT_FALSE(r.steps.empty());
-  EXPECT_NE(r.steps.front().moves.find("pinned"), std::string::npos);
+  EXPECT_TRUE(r.steps.front().has(Move::Pinned));
   const std::size_t cushion = s.part_index("seat-cushion");
   const double on_frame = s.part_bounds(s.part_index("frame")).max.y;
   std::size_t first_out = r.steps.size();
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
     EXPECT_NE(r.steps[i].relation, Relation::Penetrating) << "step " << i;
-    if (first_out == r.steps.size() && r.steps[i].moves.find("pinned") == std::string::npos) first_out = i;
+    if (first_out == r.steps.size() && !r.steps[i].has(Move::Pinned)) first_out = i;
     Scene at = s;
     at.parts[cushion].translation += r.steps[i].translation;
     const bool on_the_frame = at.part_bounds(cushion).min.y == on_frame;
-    std::vector<std::size_t> others;
-    for (std::size_t k = 0; k < s.parts.size(); ++k)
-      if (k != cushion) others.push_back(k);
+    const std::vector<std::size_t> others = s.other_parts(cushion);
     EXPECT_TRUE(on_the_frame || reference_classify(s, cushion, at.parts[cushion].translation - glm::dvec3(0, 1e-6, 0),
                                                    others) == Relation::Penetrating)
-        << "step " << i << " floats [" << r.steps[i].moves << "]";
+        << "step " << i << " floats [" << moves_text(r.steps[i].moves) << "]";
   }
   ASSERT_LT(first_out, 60u) << "never broke away";
-  EXPECT_TRUE(r.steps[first_out].moves.find("stopped") != std::string::npos ||
-              r.steps[first_out].moves.find("landed") != std::string::npos)
-      << r.steps[first_out].moves;
+  EXPECT_TRUE(r.steps[first_out].has(Move::Stopped) ||
+              r.steps[first_out].has(Move::Landed))
+      << moves_text(r.steps[first_out].moves);
 }
 
 // An escape (the directions tried when the contacts' cone blocks every remaining motion) is not

@@ -34,10 +34,7 @@ glm::dvec3 turned(const glm::dvec3& p, double deg) {
 }
 
 std::vector<std::size_t> others_than(const Scene& s, std::size_t part) {
-  std::vector<std::size_t> o;
-  for (std::size_t k = 0; k < s.parts.size(); ++k)
-    if (k != part) o.push_back(k);
-  return o;
+  return s.other_parts(part);
 }
 
 // Within `delta` of part `other` (max-norm): some corner of the cube [-delta, delta]^3 added to
@@ -93,7 +90,7 @@ void push_chair(const ChairCase& c) {
     // Never floating: on the floor, or at or above the table top (on it or over it).
     const double y = lowest_y(s, chair, t);
     EXPECT_TRUE(y <= slack || y >= top - slack) << "step " << i << ": lowest point at y = " << y << " ["
-                                                << run.steps[i].moves << "]";
+                                                << moves_text(run.steps[i].moves) << "]";
   }
   // The end: on the table top, or on the floor at the table (stopped at it).
   const double y = lowest_y(s, chair, run.final_translation);
@@ -153,7 +150,7 @@ TEST(PopSupport, PictureSlidOnTheWallIntoAShelfStaysOnTheWall) {
       for (std::size_t i = 0; i < run.steps.size(); ++i) {
         const glm::dvec3 t = s.parts[picture].translation + run.steps[i].translation;
         ASSERT_NE(reference_classify(s, picture, t, others, 0.0), Relation::Penetrating) << "step " << i;
-        EXPECT_EQ(lowest_z(s, picture, t), 0.0) << "step " << i << " [" << run.steps[i].moves << "]";
+        EXPECT_EQ(lowest_z(s, picture, t), 0.0) << "step " << i << " [" << moves_text(run.steps[i].moves) << "]";
         ASSERT_TRUE(run.steps[i].surface_face) << "step " << i;
         const auto plane = face_plane(s, *run.steps[i].surface_face);
         ASSERT_TRUE(plane);
@@ -185,8 +182,8 @@ TEST(PopSupport, CratePushedIntoAWallStopsAtItOnTheFloor) {
       for (std::size_t i = 0; i < run.steps.size(); ++i) {
         const glm::dvec3 t = s.parts[crate].translation + run.steps[i].translation;
         ASSERT_NE(reference_classify(s, crate, t, others, 0.0), Relation::Penetrating) << "step " << i;
-        EXPECT_EQ(lowest_y(s, crate, t), 0.0) << "step " << i << " [" << run.steps[i].moves << "]";
-        stopped = stopped || run.steps[i].moves.find("stopped") != std::string::npos;
+        EXPECT_EQ(lowest_y(s, crate, t), 0.0) << "step " << i << " [" << moves_text(run.steps[i].moves) << "]";
+        stopped = stopped || run.steps[i].has(Move::Stopped);
       }
       EXPECT_TRUE(stopped);
       EXPECT_EQ(lowest_z(s, crate, run.final_translation), 0.0);  // against the wall

@@ -162,14 +162,14 @@ TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
     // the grab point on the cursor (the cursor's pixel centre, within rounding). (A plane move
     // that crosses a neighbouring facet by its float32 rounding is an approach slide instead.)
     ++on_top;
-    deepened += st.moves.find("deepen") != std::string::npos;
-    if (st.moves != "plane snap") continue;
+    deepened += st.has(Move::Deepen);
+    if (st.moves != std::vector<Move>{Move::Plane, Move::Snap}) continue;
     ++snapped;
     const glm::dvec2 at = pixel_of(cam, kVp, run.grab + st.translation);
     EXPECT_LE(glm::length(at - (st.pixel + glm::dvec2(0.5))), 1.0) << "step " << i;
   }
   // The tops' facets miss each other's planes by their float32 rounding (a few tolerances):
-  // a plane move across them is lifted off and set down (DragSession::lift_off_facets), not
+  // a plane move across them is lifted off and set down (TightFitGuide::lift_off_facets), not
   // blocked into the guidance or a pop (it was, in 30 of 120 steps: ~20 ms each).
   EXPECT_GE(snapped, on_top * 9 / 10);
   EXPECT_LE(deepened, 1 + on_top / 20) << "deepening slides on the tops (each a skate of ~14 px)";
@@ -178,13 +178,13 @@ TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
 
 // On the same path, a step that rests the pin on a block's top with nothing but that top's
 // facets within the slide's reach is the paper's move and snap: the snap's time of impact and
-// no deepening slide (it could only skate along the top: DragSession::skate_only). It used to
+// no deepening slide (it could only skate along the top: TightFitGuide::skate_only). It used to
 // try one in every such step, two more times of impact each.
 TEST(TurnedAssemblyDrag, OnABareTopAStepIsTheMoveAndTheSnap) {
   const DragRun run = drag_pin2_across_block3().run;
   int snapped = 0, snap_only = 0;
   for (const DragStep& st : run.steps) {
-    if (st.moves != "plane snap") continue;
+    if (st.moves != std::vector<Move>{Move::Plane, Move::Snap}) continue;
     ++snapped;
     snap_only += st.queries.toi + st.queries.toi_memo == 1;  // one time of impact asked
   }

@@ -77,12 +77,13 @@ TEST(ExactBolt, DropOntoTheAxisSeatsExactly) {
 // offset of 1e-9 r is Penetrating.
 TEST(ExactBolt, ChamferOnChamferIsDecidedInDoubles) {
   Bolt b;
+  const ExactSideQueries no_memo;  // every query computed (the pair counts below), none memoised
   const glm::dvec3 t = b.on_axis(-2 * kChamfer);
   const ExactStats q0 = exact_stats();
-  EXPECT_EQ(classify(b.mv, t, b.st, Candidates{}), Relation::Contact);
+  EXPECT_EQ(classify(b.mv, t, b.st), Relation::Contact);
   const ExactStats d = exact_stats() - q0;
   EXPECT_GT(d.pairs, 0u);
   EXPECT_EQ(d.slow_pairs, 0u);
   const double e = 1e-9 * kBoltRadius;
-  EXPECT_EQ(classify(b.mv, t + glm::dvec3(e, 0.0, 0.0), b.st, Candidates{}), Relation::Penetrating);
+  EXPECT_EQ(classify(b.mv, t + glm::dvec3(e, 0.0, 0.0), b.st), Relation::Penetrating);
 }

@@ -212,16 +212,12 @@ TEST(ExactClassify, StaticPartTranslationIsExact) {
   EXPECT_EQ(classify(mv, {0, (0.1 + 0.2) - 0.3, 0}, st), Relation::Separate);
 }
 
-TEST(ExactClassify, CandidatesNeverChangeTheAnswer) {
-  // Floor (part 0, faces 0..11), a wall box (part 1, faces 12..23), the cube moves (part 2).
+TEST(ExactClassify, AFloorAndAWallTellRestingSunkAndPushedApart) {
+  // Floor (part 0), a wall box (part 1), the cube moves (part 2).
   const Mesh wall = box_mesh({1, 0, -2}, {2, 3, 2});
   Scene s = make_scene({make_part("floor", kFloor), make_part("wall", wall), make_part("m", kCube)});
   ExactStatic st(s, {0, 1});
   ExactMover mv(s.parts[2]);
-  const Candidates none;
-  const Candidates floor_top{{6, 7}};
-  const Candidates wall_only{{12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23}};
-  const Candidates junk{{7, 7, 7, 30, 31, 1000000, 0xffffffffu}};  // duplicates, mover's and unknown ids
   struct Pose {
     glm::dvec3 t;
     Relation want;
@@ -233,11 +229,7 @@ TEST(ExactClassify, CandidatesNeverChangeTheAnswer) {
       {{-0.5, 1e-12, 0}, Relation::Separate},
       {{-0.5, 0, 0}, Relation::Contact},
   };
-  for (const Pose& p : poses) {
-    EXPECT_EQ(classify(mv, p.t, st), p.want) << p.t.x << " " << p.t.y;
-    for (const Candidates* c : {&none, &floor_top, &wall_only, &junk})
-      EXPECT_EQ(classify(mv, p.t, st, *c), p.want) << p.t.x << " " << p.t.y << " cands " << c->static_faces.size();
-  }
+  for (const Pose& p : poses) EXPECT_EQ(classify(mv, p.t, st), p.want) << p.t.x << " " << p.t.y;
 }
 
 // The box-separation pruning (geometry/exact/classify.cpp header): a part whose exact box is weakly

@@ -228,49 +228,16 @@ TEST(ExactToi, SnapThenClassifyIsNeverPenetrating) {
   EXPECT_GE(contacts, on_floor);
 }
 
-TEST(ExactToi, CandidatesGiveTheSameImpact) {
+TEST(ExactToi, ALiftedSlideMeetsAStepsFaceAndADropItsTop) {
   const Mesh step = box_mesh({2, 0, -3}, {4, 0.5, 3});
   World w = world({kFloor, step}, box_mesh({0, 0, 0}, {1, 1, 1}));
   const std::uint32_t sf = w.scene.parts[1].first_face;
-  std::vector<std::uint32_t> all_step;
-  for (std::uint32_t f = sf; f < sf + 12; ++f) all_step.push_back(f);
-  const Candidates floor_only{{6, 7}};     // misses the step: the trees must still find it
-  const Candidates step_face{{sf + 8, sf + 9}};
-  const Candidates junk{{sf + 8, sf + 8, 99999, 0xffffffffu, w.scene.parts[2].first_face}};
-  const Candidates step_all{all_step};
-  auto same = [](const Impact& a, const Impact& b) {
-    EXPECT_EQ(a.hit, b.hit);
-    EXPECT_EQ(a.s, b.s);
-    EXPECT_EQ(a.translation, b.translation);
-    EXPECT_EQ(a.kind, b.kind);
-    EXPECT_EQ(a.static_face, b.static_face);
-    EXPECT_EQ(a.mover_face, b.mover_face);
-    EXPECT_EQ(a.normal, b.normal);
-    EXPECT_EQ(a.relation, b.relation);
-  };
-  struct Q {
-    glm::dvec3 t0, d;
-    ImpactUntil until;
-  };
-  const Q queries[] = {{{0, 0.125, 0}, {1, 0, 0}, ImpactUntil::FirstTouch},
-                       {{0, 0, 0}, {1, 0, 0}, ImpactUntil::FirstPenetration},
-                       {{0, 0, 0}, {1, 0, 0}, ImpactUntil::FirstTouch},
-                       {{2.5, 2, 0.5}, {0, -1, 0}, ImpactUntil::FirstTouch},
-                       {{0.25, 1, 0.125}, {0.3, -0.7, 0.2}, ImpactUntil::FirstTouch}};
-  for (const Q& q : queries) {
-    const Impact ref = time_of_impact(*w.mv, q.t0, q.d, 0.0, 5.0, *w.st, q.until);
-    ASSERT_TRUE(ref.hit);
-    for (const Candidates* c : {&floor_only, &step_face, &junk, &step_all}) {
-      SCOPED_TRACE(c->static_faces.size());
-      same(time_of_impact(*w.mv, q.t0, q.d, 0.0, 5.0, *w.st, *c, q.until), ref);
-    }
-  }
-  // The lifted slide into the step: its vertical face, found with or without the raster's help.
-  const Impact imp = time_of_impact(*w.mv, {0, 0.125, 0}, {1, 0, 0}, 0.0, 5.0, *w.st, floor_only);
+  // The lifted slide into the step: its vertical face x = 2 at s = 1.
+  const Impact imp = time_of_impact(*w.mv, {0, 0.125, 0}, {1, 0, 0}, 0.0, 5.0, *w.st);
   EXPECT_EQ(imp.s, 1.0);
   EXPECT_TRUE(imp.static_face == sf + 8 || imp.static_face == sf + 9) << imp.static_face;
   // Dropped onto the step's top from above: s = 2 - 0.5.
-  EXPECT_EQ(time_of_impact(*w.mv, {2.5, 2, 0.5}, {0, -1, 0}, 0.0, 5.0, *w.st, floor_only).s, 1.5);
+  EXPECT_EQ(time_of_impact(*w.mv, {2.5, 2, 0.5}, {0, -1, 0}, 0.0, 5.0, *w.st).s, 1.5);
 }
 
 TEST(ExactToi, FirstTouchFromInsideAClosedPartIsNotCalledContact) {

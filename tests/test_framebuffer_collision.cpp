@@ -28,19 +28,14 @@ namespace {
 const glm::dvec3 kViews[] = {{0, -1, 0}, {-1, -1, -1}, {0, 0, -1}, {1, -0.3, 0.2}};
 
 Relation exact_relation(const Scene& s, std::size_t part, const glm::dvec3& t) {
-  std::vector<std::size_t> others;
-  for (std::size_t i = 0; i < s.parts.size(); ++i)
-    if (i != part) others.push_back(i);
+  const std::vector<std::size_t> others = s.other_parts(part);
   ExactStatic st(s, others);
   ExactMover mv(s.parts[part]);
   return classify(mv, t, st);
 }
 
 std::vector<std::size_t> others_of(const Scene& s, std::size_t part) {
-  std::vector<std::size_t> o;
-  for (std::size_t i = 0; i < s.parts.size(); ++i)
-    if (i != part) o.push_back(i);
-  return o;
+  return s.other_parts(part);
 }
 
 // Two boxes: "big" (closed) and "small" placed by the caller.

@@ -162,7 +162,7 @@ TEST(KeepClearance, RidesAtCAboveTheFloorThenAboveTheStep) {
       ASSERT_EQ(run.steps.size(), 31u);
       for (std::size_t i = 0; i < run.steps.size(); ++i) {
         const DragStep& st = run.steps[i];
-        SCOPED_TRACE("step " + std::to_string(i) + " [" + st.moves + "]");
+        SCOPED_TRACE("step " + std::to_string(i) + " [" + moves_text(st.moves) + "]");
         const V t = s.parts[T].translation + st.translation;
         ASSERT_NE(reference_classify(s, T, t, {S, floor}, 0.0), Relation::Penetrating);
         ASSERT_EQ(st.mode, StepMode::Surface);
@@ -176,7 +176,7 @@ TEST(KeepClearance, RidesAtCAboveTheFloorThenAboveTheStep) {
           EXPECT_NEAR(y, top + c, slack);
         }
         EXPECT_EQ(st.relation, Relation::Separate);
-        landed += st.moves.find("landed") != std::string::npos;
+        landed += st.has(Move::Landed);
       }
       // Where it ends on the floor it was stopped C from S's face (the mouse went on over s1).
       const V t = s.parts[T].translation + run.final_translation;
@@ -201,12 +201,12 @@ TEST(KeepClearance, StopsAtCFromAWallAndSlidesAlongIt) {
     const DragRun run = drag_with(s, "crate", cam, kVp, path, keeping(c), 30);
     bool stopped = false;
     for (std::size_t i = 0; i < run.steps.size(); ++i) {
-      SCOPED_TRACE("step " + std::to_string(i) + " [" + run.steps[i].moves + "]");
+      SCOPED_TRACE("step " + std::to_string(i) + " [" + moves_text(run.steps[i].moves) + "]");
       const V t = s.parts[crate].translation + run.steps[i].translation;
       ASSERT_NE(reference_classify(s, crate, t, {wall, floor}, 0.0), Relation::Penetrating);
       EXPECT_NEAR(distance(s, crate, t, floor), c, slack);
       EXPECT_GE(distance(s, crate, t, wall), c - slack);
-      stopped = stopped || run.steps[i].moves.find("stopped") != std::string::npos;
+      stopped = stopped || run.steps[i].has(Move::Stopped);
     }
     EXPECT_TRUE(stopped);
     const V t = s.parts[crate].translation + run.final_translation;
@@ -233,7 +233,7 @@ TEST(KeepClearance, SlidesAtCAboveATiltedFloat32Face) {
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
     const V t = s.parts[pin].translation + run.steps[i].translation;
     ASSERT_NE(reference_classify(s, pin, t, {block}, default_tolerance(s)), Relation::Penetrating) << "step " << i;
-    EXPECT_NEAR(distance(s, pin, t, block), c, slack) << "step " << i << " [" << run.steps[i].moves << "]";
+    EXPECT_NEAR(distance(s, pin, t, block), c, slack) << "step " << i << " [" << moves_text(run.steps[i].moves) << "]";
   }
   // It went across the top, in the plane C above it.
   const V moved = run.final_translation - s.parts[pin].translation;
@@ -258,7 +258,7 @@ TEST(KeepClearance, GoesIntoABoreAtCFromItsWalls) {
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
     const V t = s.parts[pin].translation + run.steps[i].translation;
     ASSERT_NE(reference_classify(s, pin, t, {block}, default_tolerance(s)), Relation::Penetrating) << "step " << i;
-    EXPECT_GE(distance(s, pin, t, block), c - slack) << "step " << i << " [" << run.steps[i].moves << "]";
+    EXPECT_GE(distance(s, pin, t, block), c - slack) << "step " << i << " [" << moves_text(run.steps[i].moves) << "]";
   }
   const V t = s.parts[pin].translation + run.final_translation;
   const V tip = info.pin_tip + run.final_translation;
@@ -315,7 +315,7 @@ TEST(KeepClearance, HeldInTheBoreUntilPulledOut) {
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
     const V t = s.parts[pin].translation + run.steps[i].translation;
     ASSERT_NE(reference_classify(s, pin, t, {block}, default_tolerance(s)), Relation::Penetrating) << "step " << i;
-    EXPECT_GE(distance(s, pin, t, block), c - slack) << "step " << i << " [" << run.steps[i].moves << "]";
+    EXPECT_GE(distance(s, pin, t, block), c - slack) << "step " << i << " [" << moves_text(run.steps[i].moves) << "]";
   }
   const V out = info.pin_tip + run.final_translation;
   EXPECT_GT(glm::dot(out - info.hole_top, up), 0.0);  // pulled out, C above the top again

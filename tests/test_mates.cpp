@@ -226,16 +226,16 @@ TEST(Mates, APlanarMateKeepsThePartOnItsPlaneUntilPulledOff) {
     for (int k = 1; k <= 20; ++k) last = d.update(glm::round(press + (past - press) * (k / 20.0)));
     EXPECT_NE(last.relation, Relation::Penetrating);
     if (!mates) {
-      EXPECT_GT(d.part_translation().y, on_t) << last.moves;  // popped onto s, the paper's way
+      EXPECT_GT(d.part_translation().y, on_t) << moves_text(last.moves);  // popped onto s, the paper's way
       continue;
     }
-    EXPECT_EQ(d.part_translation().y, on_t) << last.moves;  // stopped at the step, on t's plane
-    EXPECT_NE(last.moves.find("plane mate stopped"), std::string::npos) << last.moves;
+    EXPECT_EQ(d.part_translation().y, on_t) << moves_text(last.moves);  // stopped at the step, on t's plane
+    EXPECT_EQ(moves_text(last.moves), "plane mate stopped");
     EXPECT_FALSE(d.mate_released());
     // Pulled on, far past the step: the mate lets go and the usual rules pop it onto s.
     for (int k = 1; k <= 12; ++k) last = d.update(glm::round(past + glm::dvec2(6.0 * k, 0.0)));
     EXPECT_TRUE(d.mate_released());
-    EXPECT_GT(d.part_translation().y, on_t) << last.moves;
+    EXPECT_GT(d.part_translation().y, on_t) << moves_text(last.moves);
     EXPECT_NE(last.relation, Relation::Penetrating);
   }
 }

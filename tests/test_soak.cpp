@@ -272,9 +272,7 @@ struct Stats {
 bool separated_models() { return env_long("OFS_SOAK_SEPARATE", 0) != 0; }
 
 Relation classify_now(const Scene& scene, std::size_t part, const glm::dvec3& t) {
-  std::vector<std::size_t> others;
-  for (std::size_t k = 0; k < scene.parts.size(); ++k)
-    if (k != part) others.push_back(k);
+  const std::vector<std::size_t> others = scene.other_parts(part);
   return classify(ExactMover(scene.parts[part]), t, ExactStatic(scene, others));
 }
 
@@ -324,9 +322,7 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
       ++st.misses;  // the centroid is hidden behind another part
       continue;
     }
-    std::vector<std::size_t> others;
-    for (std::size_t k = 0; k < scene.parts.size(); ++k)
-      if (k != part) others.push_back(k);
+    const std::vector<std::size_t> others = scene.other_parts(part);
     const ExactMover mover(p);
     ExactStatic statics(scene, others);
     // The session's tolerance and stored pairs (as stored: models are not separated), and the
@@ -373,7 +369,7 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
                      hex(session->part_translation()).c_str());
       const DragStep step = session->update(path[i]);
       const glm::dvec3 t = session->part_translation();
-      if (trace) std::fprintf(stderr, "soak trace:     to t %s [%s]\n", hex(t).c_str(), step.moves.c_str());
+      if (trace) std::fprintf(stderr, "soak trace:     to t %s [%s]\n", hex(t).c_str(), moves_text(step.moves).c_str());
       const Relation exact = classify(mover, t, statics);
       const Relation brute = brute_force(scene, part, t, kWholePartTriangles, &allow);
       ++st.steps, ++st.brute_checks;

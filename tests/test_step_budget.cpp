@@ -18,6 +18,11 @@ using namespace ofs::testing;
 
 namespace {
 
+// A blocked move whose rules the budget stopped: the part kept where it was, the step cut.
+bool ends_kept_cut(const std::vector<Move>& m) {
+  return m.size() >= 2 && m[m.size() - 2] == Move::Kept && m.back() == Move::Cut;
+}
+
 struct BallDrag {
   Scene scene = make_terrain_scene(24, "ball", 1200);
   Camera cam = scene.cameras.front();
@@ -80,7 +85,7 @@ TEST_P(StepBudgetOf, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
     if (!st.cut) continue;
     ++cuts;
     if (!first_cut) first_cut = i;
-    EXPECT_NE(st.moves.find(" cut"), std::string::npos) << st.moves;
+    EXPECT_EQ(st.moves.back(), Move::Cut) << moves_text(st.moves);
   }
   ASSERT_GE(cuts, 3) << "a budget of " << GetParam() << " work units cuts the guidance over the bumps";
   for (const DragStep& st : free_run.steps) EXPECT_FALSE(st.cut) << "no budget, no cut";
@@ -159,7 +164,7 @@ TEST(StepBudget, ABlockedMoveWhoseRulesOutrunTheBudgetKeepsThePoseAndGoesOnAtRes
     DragSession s(car, renderer, glass, cam, vp, px[0], o);
     for (std::size_t i = 1; i < px.size(); ++i) free_run.push_back(s.update(px[i]));
   }
-  ASSERT_NE(free_run[0].moves.find("pinned"), std::string::npos) << free_run[0].moves;
+  ASSERT_TRUE(free_run[0].has(Move::Pinned)) << moves_text(free_run[0].moves);
   ASSERT_GT(free_run[0].queries.work(), 20 * tuning::kStepWorkBudget) << "the rules fail slowly here";
   o.step_work_budget = tuning::kStepWorkBudget;
   DragSession s(car, renderer, glass, cam, vp, px[0], o);
@@ -171,16 +176,16 @@ TEST(StepBudget, ABlockedMoveWhoseRulesOutrunTheBudgetKeepsThePoseAndGoesOnAtRes
   std::vector<DragStep> all = kept;
   all.insert(all.end(), rest.begin(), rest.end());
   for (std::size_t i = 0; i < all.size(); ++i)
-    EXPECT_LE(all[i].queries.work(), 6 * tuning::kStepWorkBudget) << "step " << i << ": " << all[i].moves;
+    EXPECT_LE(all[i].queries.work(), 6 * tuning::kStepWorkBudget) << "step " << i << ": " << moves_text(all[i].moves);
   // While the mouse moves: the glass where it was, every step cut.
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    EXPECT_NE(kept[i].moves.find(" kept cut"), std::string::npos) << "step " << i << ": " << kept[i].moves;
+    EXPECT_TRUE(ends_kept_cut(kept[i].moves)) << "step " << i << ": " << moves_text(kept[i].moves);
     EXPECT_EQ(kept[i].translation, free_run[i].translation) << "step " << i;
   }
   // At rest: the rules go on and end as without the budget, in a few steps.
   ASSERT_FALSE(rest.empty());
   EXPECT_LT(rest.size(), 40u);
   EXPECT_FALSE(rest.back().cut);
-  EXPECT_NE(rest.back().moves.find("pinned"), std::string::npos) << rest.back().moves;
-  for (const DragStep& st : rest) EXPECT_EQ(st.translation, free_run.back().translation) << st.moves;
+  EXPECT_TRUE(rest.back().has(Move::Pinned)) << moves_text(rest.back().moves);
+  for (const DragStep& st : rest) EXPECT_EQ(st.translation, free_run.back().translation) << moves_text(st.moves);
 }

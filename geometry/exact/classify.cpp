@@ -225,39 +225,6 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   return any_touch ? Relation::Contact : Relation::Separate;
 }
 
-namespace {
-
-// Rules (1)-(3) on the pairs of the given static triangles only: true when one of them proves
-// Penetrating (the full query is then unnecessary; nothing else is concluded).
-bool candidates_penetrate(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
-                          const std::vector<std::uint32_t>& tris) {
-  const double pad = pad_for(std::max(m.scale + max_abs(t), s.scale));
-  auto mover_box = [&](const Box& b) { return shifted(b, t, pad); };
-  for (std::uint32_t ut : tris) {
-    const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
-    const ExactStatic::Impl::PartRec& part = s.parts[s.part_of[ut]];
-    if (part.ignored) continue;
-    const bool both_closed = m.closed && part.closed && part.volume_rules;
-    const bool pen = traverse_mover(m.set, s.set.boxes[ut], mover_box, [&](std::uint32_t mt) {
-      const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
-      const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
-                                         both_closed, -1, part.allowance);
-      if (!st.touch) return false;
-      if (st.cross) return true;
-      if (!both_closed) return false;
-      return (st.coplanar_overlap && st.same_orientation) || st.mover_behind_in_face ||
-             st.static_behind_in_face;
-    });
-    if (pen) return true;
-  }
-  return false;
-}
-
-}  // namespace
-}  // namespace exact
-
-namespace exact {
-
 Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s) {
   if (!memo_on()) return classify_impl(m, t, s);
   for (const ExactStatic::Impl::Memo& e : s.memo)
@@ -275,17 +242,6 @@ Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
 
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
   return exact::classify_memo(exact::Access::of(mover), t, exact::Access::of(scene));
-}
-
-Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
-                  const Candidates& candidates) {
-  const ExactMover::Impl& m = exact::Access::of(mover);
-  const ExactStatic::Impl& s = exact::Access::of(scene);
-  if (!candidates.static_faces.empty() && !m.set.tris.empty()) {
-    const std::vector<std::uint32_t> tris = s.tris_of_faces(candidates.static_faces);
-    if (exact::candidates_penetrate(m, t, s, tris)) return Relation::Penetrating;
-  }
-  return exact::classify_impl(m, t, s);
 }
 
 }  // namespace ofs

@@ -175,14 +175,6 @@ class ExactMover {
   std::unique_ptr<Impl> impl_;
 };
 
-// Optional narrowing from the raster pass: global face ids of static triangles worth testing
-// first. Queries stay correct when it misses a feature (they fall back to the trees).
-// (Not used by the drag: only tests and benchmarks pass one, the benchmarks an empty one to
-// ask without the memos.)
-struct Candidates {
-  std::vector<std::uint32_t> static_faces;
-};
-
 // Separate, Contact or Penetrating for the mover at translation t, against the set's parts
 // that are not ignored, each at its allowance. Empty mover or set, or a non-finite t: Separate.
 // Cost: a tree-vs-tree traversal (stopping at the first certain penetration; when every part
@@ -192,15 +184,6 @@ struct Candidates {
 // cast each (rule 5). The set's memo of its last 8 answers (this mover, this exact t, no setter
 // called since) answers again in O(1). Never throws ofs::Error.
 Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene);
-// The same answer, testing the candidate static faces first: a transversal crossing (or another
-// certain penetration rule) found among them returns Penetrating at once; otherwise the full
-// tree query decides, so a candidate list that misses a feature never changes the result. Ids
-// that are not faces of `scene` (or are degenerate, or repeated) are ignored. Neither reads nor
-// writes classify's memo (an empty list: the full query, always computed). Cost: the full
-// query (no memo) plus the candidates' pairs when the answer is not Penetrating, plus
-// O(candidates x parts) to map the ids.
-Relation classify(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
-                  const Candidates& candidates);
 
 enum class FeatureKind { None, MoverVertexStaticFace, StaticVertexMoverFace, EdgeEdge, FaceFace };
 
@@ -250,13 +233,6 @@ enum class ImpactUntil {
 Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
                       double s_min, double s_max, const ExactStatic& scene,
                       ImpactUntil until = ImpactUntil::FirstTouch);
-// The same result, with the raster's candidate static faces evaluated first: they give an early
-// upper bound on s, and the tree search then proves that no other pair meets the mover earlier
-// (a candidate list that misses the first feature only costs time). Unknown ids are ignored.
-// Neither reads nor writes time of impact's memo. Throws as above.
-Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, double s_max, const ExactStatic& scene,
-                      const Candidates& candidates, ImpactUntil until = ImpactUntil::FirstTouch);
 
 // Pop (the paper's negative mindiff): from a pose t that penetrates, the pose along
 // `toward_viewer` (a direction pointing from the scene to the eye; need not be unit) where the

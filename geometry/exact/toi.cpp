@@ -19,8 +19,7 @@ using namespace exact;
 namespace {
 
 Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d, double s_min,
-                double s_max, const ExactStatic& scene, ImpactUntil until,
-                const Candidates* candidates) {
+                double s_max, const ExactStatic& scene, ImpactUntil until) {
   ++exact_stats().toi;
   Impact none;
   for (int i = 0; i < 3; ++i)
@@ -112,7 +111,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   // One pair along the line: a candidate when it touches (or penetrates) no later than best_sup.
   // boxed_to: the pair's swept boxes are known to meet up to that s (skip the test while the
   // bound has not shrunk below it).
-  auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut, double boxed_to = -HUGE_VAL) {
+  auto eval_pair = [&](std::uint32_t mt, std::uint32_t ut, double boxed_to) {
     if (apart[c.s.part_of[ut]]) return;
     if (boxed_to != std::min(hi_s, best_sup) &&
         !sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, std::min(hi_s, best_sup), c.s.set.boxes[ut], pad, e0, e1))
@@ -183,27 +182,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     cands.push_back({v, mt, ut, frac});
     best_sup = std::min(best_sup, v.sup());
   };
-  // Raster candidates first: every pair of a candidate static triangle is evaluated (or pruned
-  // by the shrinking bound), which gives an early upper bound for the tree search; that search
-  // then skips those triangles and proves nothing earlier exists elsewhere.
-  std::vector<std::uint32_t> cand_tris;
-  if (candidates && !candidates->static_faces.empty()) {
-    cand_tris = c.s.tris_of_faces(candidates->static_faces);
-    for (std::uint32_t ut : cand_tris) {
-      // Mover triangles whose swept box can meet this static triangle's box.
-      const Box ub = c.s.set.boxes[ut];
-      auto mover_box = [&](const Box& bx) { return swept(bx, t0, d, lo_s, std::min(hi_s, best_sup), pad); };
-      traverse_mover(c.m.set, ub, mover_box, [&](std::uint32_t mt) {
-        eval_pair(mt, ut);
-        return false;
-      });
-    }
-  }
   // Pair certificates (geometry/exact/internal/certificates.h): node and leaf pairs that hold no candidate.
   const ToiCertificates cert(c, t0, d, lo_s, hi_s, pad, until, apart);
-  auto is_cand = [&](std::uint32_t ut) {
-    return !cand_tris.empty() && std::binary_search(cand_tris.begin(), cand_tris.end(), ut);
-  };
   if (sweep_interval(A.nodes[0].box, t0, d, lo_s, hi_s, B.nodes[0].box, pad, e0, e1))
     heap.push({e0, 0, 0});
   std::uint64_t visited = 0;  // (ExactStats::nodes, added once)
@@ -231,7 +211,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       for (std::uint32_t x = na.first; x < na.first + na.count; ++x)
         for (std::uint32_t y = nb.first; y < nb.first + nb.count; ++y) {
           const std::uint32_t mt = A.prim[x], ut = B.prim[y];
-          if ((dead >> (y - nb.first) & 1u) || apart[c.s.part_of[ut]] || is_cand(ut)) continue;  // (candidates: done above)
+          if ((dead >> (y - nb.first) & 1u) || apart[c.s.part_of[ut]]) continue;
           if (sweep_interval(c.m.set.boxes[mt], t0, d, lo_s, s1, c.s.set.boxes[ut], pad, e0, e1))
             live |= 1u << (4 * (x - na.first) + (y - nb.first));
         }
@@ -421,7 +401,7 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
                       double s_min, double s_max, const ExactStatic& scene, ImpactUntil until) {
   // The memo (ExactStatic::Impl::ToiMemo): the first impact along a line from a start does not
   // depend on how far the query reaches past it. (Arguments toi_impl refuses never match.)
-  if (!exact::memo_on()) return toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
+  if (!exact::memo_on()) return toi_impl(mover, t0, d, s_min, s_max, scene, until);
   const ExactStatic::Impl& s = exact::Access::of(scene);
   const std::uint64_t id = exact::Access::of(mover).id;
   for (const ExactStatic::Impl::ToiMemo& e : s.toi_memo) {
@@ -435,15 +415,9 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
       return e.impact;
     }
   }
-  const Impact imp = toi_impl(mover, t0, d, s_min, s_max, scene, until, nullptr);
+  const Impact imp = toi_impl(mover, t0, d, s_min, s_max, scene, until);
   s.toi_memo[s.toi_memo_next++ % 8] = {id, s.generation, t0, d, s_min, s_max, until, imp};
   return imp;
-}
-
-Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, double s_max, const ExactStatic& scene,
-                      const Candidates& candidates, ImpactUntil until) {
-  return toi_impl(mover, t0, d, s_min, s_max, scene, until, &candidates);
 }
 
 }  // namespace ofs

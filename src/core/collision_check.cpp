@@ -31,11 +31,8 @@ std::unique_ptr<CollisionChecker> make_collision_checker(CollisionCheck check, c
                                                          const Scene& scene, std::size_t part,
                                                          const glm::dvec3& view_direction, int resolution) {
   if (check == CollisionCheck::Exact) return std::make_unique<ExactCollisionChecker>(mover, statics);
-  std::vector<std::size_t> others;
-  for (std::size_t i = 0; i < scene.parts.size(); ++i)
-    if (i != part) others.push_back(i);
-  return std::make_unique<FramebufferCollisionChecker>(renderer, scene, part, std::move(others), view_direction,
-                                                       resolution);
+  return std::make_unique<FramebufferCollisionChecker>(renderer, scene, part, scene.other_parts(part),
+                                                       view_direction, resolution);
 }
 
 }  // namespace ofs

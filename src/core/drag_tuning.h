@@ -1,12 +1,17 @@
-// Tuning constants of the drag (pixels at the grab point's depth unless said otherwise),
-// shared by the step (drag_session.cpp) and the tight-fit guidance (drag_fits.cpp).
+// The drag's tuning table: every angle and pixel threshold the techniques and the tight-fit
+// guide decide by, each with its reason (pixels at the grab point's depth unless said
+// otherwise). Lengths in the scene's units are relative to the contact tolerance or the scene.
 #pragma once
+#include <cmath>
 #include <cstdint>
+
+#include <glm/glm.hpp>
 
 namespace ofs::tuning {
 
 // |cos| of the angle between a movement plane's normal and the mouse ray below which the
-// plane is seen edge-on and not moved on.
+// plane is seen edge-on (within ~6 degrees) and not moved on: the ray meets it arbitrarily far
+// away (a hole's wall seen from above).
 inline constexpr double kGrazing = 0.1;
 // How far (pixels at the grab point's depth) a guided slide may take the grab point from the
 // mouse ray: the user's "within 3 px of the hole", plus the press's and the cursor's
@@ -14,6 +19,13 @@ inline constexpr double kGrazing = 0.1;
 inline constexpr double kSlideAllowancePx = 5.0;
 // The least depth gain (pixels) that makes a deepening slide a move rather than a skate.
 inline constexpr double kDeepenGainPx = 4.0;
+// Less motion than this (pixels) is no slide: no one sees it, and a part pressed flat against a
+// wall moves that far by rounding alone. A slide whose goal is nearer than half of it is not run
+// (no leg takes the part further from the goal: it could not get that far).
+inline constexpr double kMinSlidePx = 0.25;
+// A slide's escape (the directions tried when the contacts' cone blocks every remaining motion)
+// is not tried once the goal is this close (pixels): it could gain no more than that.
+inline constexpr double kMinEscapePx = 0.125;
 // A part held by its contacts (in a channel, or pinned in a pocket) stays held until the
 // cursor is this far (pixels) from its grab point: then the user is pulling it out.
 inline constexpr double kBreakawayPx = 40.0;
@@ -27,6 +39,20 @@ inline constexpr double kRingReachPx = 24.0;
 // features these tests separate (a wall from a 45-degree chamfer, the facets of a 48-gon) differ
 // by degrees.
 inline constexpr double kOrthogonal = 1e-3;
+// A fit's line (a channel, a round fit's axis) seen within 15 degrees of the mouse ray: the ray
+// runs along it, so its nearest point to the ray is ill-defined and the plane rules apply
+// instead of the channel; a round fit seen so is entered down its axis (the ring centring, then
+// the snap along the bore). Squared sine of the angle (sin^2 15 deg = 0.0670).
+inline constexpr double kAlongAxisSin2 = 0.067;
+// The part's own round axes (the seeds of the ring centrings) are looked at first within a
+// wider cone, sin^2 = 0.1 (18.4 deg): a bore's axis lies a few degrees off the part's.
+inline constexpr double kRoundAxesSin2 = 0.1;
+// A pinned part pushed again within 15 degrees of the push that pinned it is held by the same
+// contacts (the pin memo): the slides are not redone.
+inline const double kSamePushCos = std::cos(glm::radians(15.0));
+// A contact a slide meets lies along one of its supports (the surface it slides on) when their
+// normals are within ~16 degrees (cos 0.96): the facets of a chamfer, of a float32 face.
+inline constexpr double kAlongSupportCos = 0.96;
 // A face supports a popped part when its normal (toward the viewer) is within this angle
 // (degrees) of the drag's up: the scene's +Y, or the wall the part slides on. Steeper faces are
 // walls: a pop lands on them only when the part was in free space (issue 13).

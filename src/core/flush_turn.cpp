@@ -46,9 +46,7 @@ std::uint32_t face_to_turn(const Scene& scene, std::size_t part, std::uint32_t o
 }
 
 std::optional<std::uint32_t> resting_face(const Scene& scene, std::size_t part, double tolerance) {
-  std::vector<std::size_t> others;
-  for (std::size_t k = 0; k < scene.parts.size(); ++k)
-    if (k != part) others.push_back(k);
+  const std::vector<std::size_t> others = scene.other_parts(part);
   if (others.empty()) return std::nullopt;
   ExactStatic statics(scene, others);
   statics.set_tolerance(tolerance);
@@ -92,9 +90,7 @@ FlushTurn flush_turn(const Scene& scene, std::size_t part, std::uint32_t face, s
   if (!to_plane) throw Error("turn: " + face_text(scene, onto) + " is degenerate (no plane)");
   const glm::dvec3 n = to_plane->normal;  // the target's outward normal: the part ends on that side
 
-  std::vector<std::size_t> others;
-  for (std::size_t k = 0; k < scene.parts.size(); ++k)
-    if (k != part) others.push_back(k);
+  const std::vector<std::size_t> others = scene.other_parts(part);
   ExactStatic statics(scene, others);
   statics.set_tolerance(tolerance);
 

@@ -121,10 +121,12 @@ glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dv
   return best;
 }
 
-SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
-                         const glm::dvec3& goal, const SlideCap& cap, int max_legs) {
-  const bool may_resnap = max_legs > 0;  // a negative count: the continuation after a snap
-  max_legs = std::abs(max_legs);
+namespace {
+
+// The slide's legs; may_resnap: out of legs near a pinned pose, it may snap and go on once (the
+// continuation after that snap may not).
+SlideResult slide_legs(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
+                       const glm::dvec3& goal, const SlideCap& cap, int max_legs, bool may_resnap) {
   SlideResult r;
   r.translation = from;
   std::vector<glm::dvec3> normals = cap.known_contacts;
@@ -305,7 +307,7 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   // Out of legs near a pinned pose (many tiny legs across the facets of a polygonal chamfer):
   // snap it and go on from there once.
   if (may_resnap && leg >= max_legs && !r.converged && !r.capped && !r.reached_goal && !r.cut && try_snap()) {
-    SlideResult rest = guided_slide(mover, scene, r.translation, goal, cap, -max_legs);  // once: no more re-snaps
+    SlideResult rest = slide_legs(mover, scene, r.translation, goal, cap, max_legs, false);  // once: no more re-snaps
     rest.normals.insert(rest.normals.begin(), r.normals.begin(), r.normals.end());
     rest.legs += legs_run;
     return rest;
@@ -314,6 +316,13 @@ SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, cons
   r.active = normals;
   r.legs = legs_run;
   return r;
+}
+
+}  // namespace
+
+SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
+                         const glm::dvec3& goal, const SlideCap& cap, int max_legs) {
+  return slide_legs(mover, scene, from, goal, cap, std::max(max_legs, 0), max_legs > 0);
 }
 
 }  // namespace ofs

@@ -72,7 +72,10 @@ std::optional<glm::dvec3> snap_to_dyadic(const ExactMover& mover, const ExactSta
 // produces are checked by the exact core.
 glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dvec3>& normals);
 
-// Slides from `from` (not Penetrating) toward `goal` in at most `max_legs` exact legs.
+// Slides from `from` (not Penetrating) toward `goal` in at most `max_legs` exact legs; out of
+// legs near a pinned pose (many tiny legs across a polygonal chamfer's facets) it snaps onto
+// the contacts' exact point (snap_to_dyadic) and goes on once, for max_legs more. max_legs <= 0:
+// no leg, no snap.
 inline constexpr int kSlideLegs = 96;
 SlideResult guided_slide(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& from,
                          const glm::dvec3& goal, const SlideCap& cap, int max_legs = kSlideLegs);

@@ -1,4 +1,4 @@
-// Technique and collision-check names.
+// Technique and collision-check names, and the free-space plane.
 #include "src/core/technique.h"
 
 #include "geometry/error.h"
@@ -20,6 +20,23 @@ std::string Technique::name() const {
     }
   }
   return "?";
+}
+
+glm::dvec3 free_plane_normal(const glm::dvec3& view_direction) {
+  const glm::dvec3 f = glm::abs(view_direction);
+  if (f.x >= f.y && f.x >= f.z) return {1, 0, 0};
+  if (f.y >= f.z) return {0, 1, 0};
+  return {0, 0, 1};
+}
+
+Technique free_plane_technique(const glm::dvec3& view_direction) {
+  const glm::dvec3 n = free_plane_normal(view_direction);
+  Technique t;
+  t.kind = TechniqueKind::Axis;
+  t.axis_x = n.x == 0.0;
+  t.axis_y = n.y == 0.0;
+  t.axis_z = n.z == 0.0;
+  return t;
 }
 
 Technique parse_technique(const std::string& text) {

@@ -3,6 +3,8 @@
 #pragma once
 #include <string>
 
+#include <glm/glm.hpp>
+
 namespace ofs {
 
 enum class TechniqueKind {
@@ -20,6 +22,13 @@ struct Technique {
 };
 
 enum class CollisionCheck { Exact, Framebuffer };
+
+// The free-space plane (the paper's axis plane in free space) for a view direction: its normal
+// is the world axis most parallel to the view (ties: x before y before z), so the plane is the
+// axis plane most orthogonal to it.
+glm::dvec3 free_plane_normal(const glm::dvec3& view_direction);
+// That plane as an axis technique (the viewer's Shift lift): "axis:YZ", "axis:XZ" or "axis:XY".
+Technique free_plane_technique(const glm::dvec3& view_direction);
 
 // Parses "ofs", "visible", "mouse-ray", "view-plane", "axis:X" .. "axis:XZ" (also "axis X").
 // Throws ofs::Error naming the text.

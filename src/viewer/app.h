@@ -64,19 +64,13 @@ struct Drag {
   PartPose start;  // restored by Esc
   glm::dvec3 translation{0.0};  // the pose shown now
   DragOptions options;          // the technique the drag began with
-  std::unique_ptr<DragSession> session;  // null for a handle drag
+  std::unique_ptr<DragSession> session;  // the drag: its technique, its pose, its structures
   std::vector<glm::dvec2> path;          // view pixels given to the session, press first
-  bool replayable = true;  // false once Depth-Pop, Shift-lift or a handle took part
+  bool replayable = true;  // false once Depth-Pop, Shift-lift, a technique switch or a handle took part
   std::optional<DragStep> last;
   bool lifting = false;    // Shift held: on the free-space plane
   std::optional<glm::dvec3> last_valid;  // last non-penetrating pose (lift and handle drags)
-  // Handle drags (the axis technique's arrows and squares).
-  Handle handle = Handle::None;
-  HandleFrame handle_frame;
-  glm::dvec3 handle_grab{0.0};
-  // Exact structures for Depth-Pop and the handle drag's check, built on first need.
-  std::unique_ptr<ExactStatic> exact_static;
-  std::unique_ptr<ExactMover> exact_mover;
+  Handle handle = Handle::None;  // a handle drag (the axis technique's arrows and squares)
   std::optional<Relation> relation;  // of the pose shown now
   // The ride-along group (App::group, src/core/ride_along.h), found at the press and fixed for
   // the drag: moved by the same delta as the part, checked with it, one undo step with it.

@@ -13,7 +13,6 @@
 #include "geometry/tolerance.h"
 #include "src/viewer/actions.h"
 #include "src/core/ride_along.h"
-#include "src/viewer/depth_stops.h"
 #include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {
@@ -37,53 +36,9 @@ glm::dvec2 view_pixel(const PixelRect& r, glm::dvec2 window_pixel) {
 
 Ray drag_ray(const Drag& d, glm::dvec2 p) { return d.camera.ray(d.vp, p + glm::dvec2(0.5)); }
 
-void ensure_exact(App& app, Drag& d) {
-  if (d.exact_static) return;
-  std::vector<std::size_t> others;
-  for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
-    if (i != d.part && std::find(d.riders.begin(), d.riders.end(), i) == d.riders.end()) others.push_back(i);
-  d.exact_static = std::make_unique<ExactStatic>(app.scene, others);
-  // A group moves as one part (src/core/ride_along.h), as in the drag session.
-  d.exact_mover = std::make_unique<ExactMover>(d.riders.empty() ? app.scene.parts[d.part]
-                                                                 : group_part(app.scene, d.part, d.riders));
-  // The same tolerance and stored interference as the drag session's (src/core/drag_session.h).
-  const double tol = tolerance_of(app);
-  d.exact_static->set_tolerance(tol);
-  allow_stored_interference(*d.exact_mover, d.start.translation, *d.exact_static, tol);
-}
-
-
 // The technique of a session begun now: the panel's, with `axis` replaced by its axis choice.
 Technique drag_technique(const App& app) {
   return app.technique.kind == TechniqueKind::Axis ? app.axis_technique : app.technique;
-}
-
-// The free-space plane (the axis plane most orthogonal to the view) as an axis technique.
-Technique lift_technique(const Camera& c) {
-  const glm::dvec3 f = glm::abs(c.forward());
-  Technique t;
-  t.kind = TechniqueKind::Axis;
-  if (f.x >= f.y && f.x >= f.z) t.axis_y = t.axis_z = true;
-  else if (f.y >= f.z) t.axis_x = t.axis_z = true;
-  else t.axis_x = t.axis_y = true;
-  return t;
-}
-
-// Starts a new session from the pose shown now at the last pixel (Depth-Pop, lift). Returns
-// false (keeping the old session) if that pixel no longer hits the part.
-bool rebase(App& app, Drag& d, const Technique& t) {
-  ShowDragPose shown(app);  // the part and its riders where the drag has them now
-  DragOptions o = d.options;
-  o.technique = t;
-  if (!d.riders.empty()) o.riders = d.riders;  // the press's group, kept
-  try {
-    d.session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, d.camera, d.vp, d.path.back(), o);
-    d.replayable = false;
-    return true;
-  } catch (const Error& e) {
-    fail(app, e.what());
-    return false;
-  }
 }
 
 // The options of every press: the panel's check and tolerance, the hidden parts, the section.
@@ -207,8 +162,6 @@ std::string replay_view_text(const App& app, const DragOptions& o) {
 
 }  // namespace
 
-double scene_extent(const Scene& s) { return std::max(2.0 * s.bounds().radius(), 1e-6); }
-
 double tolerance_of(App& app) {
   if (app.tolerance) return *app.tolerance;
   const std::string key = app.scene.source + "#" + std::to_string(app.scene.face_count());
@@ -280,21 +233,20 @@ bool press(App& app, glm::dvec2 wp) {
     const HandleFrame hf = handle_frame(app.scene.part_bounds(part).center(), d.camera, d.vp);
     const Handle h = pick_handle(hf, d.camera, d.vp, p);
     if (h != Handle::None) {
+      // The axis technique with the handle's point (on its axis or plane) as the grab point.
       auto g = handle_point(h, hf, drag_ray(d, p));
       if (!g) return fail(app, std::string("handle ") + to_string(h) + ": seen edge-on from here; turn the view"), false;
       d.part = part;
       d.start = {app.scene.parts[part].translation, app.scene.parts[part].transform};
       d.translation = d.start.translation;
       d.handle = h;
-      d.handle_frame = hf;
-      d.handle_grab = *g;
-      find_group(app, d);
       d.options.technique = handle_technique(h);
+      d.options.grab = *g;
       d.path = {p};
       d.replayable = false;
       d.mode = "handle";
       try {
-        ensure_exact(app, d);
+        d.session = open_session(app, d, d.camera, d.vp, p);
       } catch (const Error& e) {
         return fail(app, e.what()), false;
       }
@@ -393,7 +345,7 @@ void take_step(App& app, Drag& d, const DragStep& st) {
   const glm::dvec2 p = st.pixel;
   d.translation = d.session->part_translation();
   d.relation = st.relation;
-  d.mode = d.lifting ? "free" : to_string(st.mode);
+  d.mode = d.lifting ? "free" : d.handle != Handle::None ? "handle" : to_string(st.mode);
   if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
   app.last_step_ms = st.timings.total_ms;
   if (std::getenv("OFS_VIEWER_TRACE"))
@@ -414,15 +366,7 @@ void move(App& app, glm::dvec2 wp) {
   const glm::dvec2 p = view_pixel(app.layout.views[d.view].rect, wp);
   if (p == d.path.back()) return;
   try {
-    if (d.handle != Handle::None) {
-      auto g = handle_point(d.handle, d.handle_frame, drag_ray(d, p));
-      if (!g) return;
-      d.translation = d.start.translation + (*g - d.handle_grab);
-      d.relation = classify(*d.exact_mover, d.translation, *d.exact_static);
-      if (*d.relation != Relation::Penetrating) d.last_valid = d.translation;
-    } else {
-      step_at(app, d, p);
-    }
+    step_at(app, d, p);
     d.path.push_back(p);
     app.dirty_views = true;
   } catch (const Error& e) {
@@ -432,7 +376,7 @@ void move(App& app, glm::dvec2 wp) {
 
 namespace {
 
-bool cut_last(const Drag& d) { return d.handle == Handle::None && d.session && d.last && d.last->cut; }
+bool cut_last(const Drag& d) { return d.session && d.last && d.last->cut; }
 
 }  // namespace
 
@@ -455,37 +399,22 @@ void depth_pop(App& app, int steps) {
   Drag& d = *app.drag;
   if (d.handle != Handle::None) return fail(app, "Depth-Pop: not with a handle (it moves along its axis)");
   try {
-    ensure_exact(app, d);
-    const Ray ray = drag_ray(d, d.path.back());
-    const auto stops = depth_stops(*d.exact_mover, *d.exact_static, d.translation, ray.direction, scene_extent(app.scene));
-    if (stops.empty()) return fail(app, "Depth-Pop: no contact position along the mouse ray");
-    int i = nearest_stop(stops, d.translation, ray.direction);
-    const double along = glm::dot(d.translation - stops[i], ray.direction);
-    // At a stop (to rounding: the stops are recomputed from the pose shown, which may differ
-    // from the stop it came from by an ulp), the wheel goes to the neighbour; from a pose
-    // between stops, to the nearest stop on the wheel's side.
-    const bool at_stop = glm::length(d.translation - stops[i]) <= 1e-9 * scene_extent(app.scene);
-    if (at_stop || (steps > 0) == (along > 0.0)) i += steps;
-    if (at_stop && (i < 0 || i >= int(stops.size())))
+    const DragSession::DepthPop pop = d.session->depth_pop(steps);
+    if (pop.count == 0) return fail(app, "Depth-Pop: no contact position along the mouse ray");
+    if (!pop.stop)
       return say(app, std::string("Depth-Pop: no contact ") + (steps > 0 ? "farther" : "nearer") +
-                          " along the ray (" + std::to_string(stops.size()) + " in all)");
-    i = std::clamp(i, 0, int(stops.size()) - 1);
-    const glm::dvec3 before = d.translation;
-    d.translation = stops[i];
-    const Technique t = d.lifting ? lift_technique(d.camera) : d.options.technique;
-    if (!rebase(app, d, t)) {
-      d.translation = before;
-      return;
-    }
-    d.relation = classify(*d.exact_mover, d.translation, *d.exact_static);
+                          " along the ray (" + std::to_string(pop.count) + " in all)");
+    d.translation = d.session->part_translation();
+    d.relation = d.session->relation();
     d.last_valid = d.translation;
     d.last.reset();
     d.mode = "depth-pop";
+    d.replayable = false;
     app.dirty_views = true;
     char tr[160];
     std::snprintf(tr, sizeof tr, "%.17g,%.17g,%.17g", d.translation.x - d.start.translation.x,
                   d.translation.y - d.start.translation.y, d.translation.z - d.start.translation.z);
-    say(app, "Depth-Pop: contact " + std::to_string(i + 1) + " of " + std::to_string(stops.size()) +
+    say(app, "Depth-Pop: contact " + std::to_string(*pop.stop + 1) + " of " + std::to_string(pop.count) +
                  " along the ray, translation " + tr + " " + (d.relation ? to_string(*d.relation) : "?"));
   } catch (const Error& e) {
     fail(app, e.what());
@@ -495,18 +424,30 @@ void depth_pop(App& app, int steps) {
 void lift(App& app, bool on) {
   if (!app.drag || app.drag->handle != Handle::None || app.drag->lifting == on) return;
   Drag& d = *app.drag;
-  const Technique t = on ? lift_technique(d.camera) : d.options.technique;
-  if (!rebase(app, d, t)) return;
+  const Technique t = on ? free_plane_technique(d.camera.forward()) : d.options.technique;
+  try {
+    d.session->set_technique(t);
+  } catch (const Error& e) {
+    return fail(app, e.what());
+  }
+  d.replayable = false;
   d.lifting = on;
   d.mode = on ? "free" : "surface";
-  if (on) {
-    try {
-      ensure_exact(app, d);
-    } catch (const Error& e) {
-      fail(app, e.what());
-    }
-  }
   say(app, on ? "lifted onto the free-space plane (" + t.name() + "), mode free" : "back on the surfaces (" + d.options.technique.name() + ")");
+}
+
+bool switch_technique(App& app, const Technique& t) {
+  if (!app.drag) return true;
+  Drag& d = *app.drag;
+  if (d.handle != Handle::None) return fail(app, "technique: not during a handle drag (release it first)"), false;
+  try {
+    if (!d.lifting) d.session->set_technique(t);  // lifted: taken up at the Shift release
+  } catch (const Error& e) {
+    return fail(app, e.what()), false;
+  }
+  d.options.technique = t;
+  d.replayable = false;
+  return true;
 }
 
 void release(App& app) {
@@ -531,7 +472,7 @@ void release(App& app) {
   if (final_t == d.start.translation) return;
   // The mate the drag ends in (read before the pose is written), replacing the part's old ones.
   std::optional<Mate> ends_in;
-  if (d.session && d.session->part_translation() == final_t) ends_in = d.session->mate();
+  if (d.session->part_translation() == final_t) ends_in = d.session->mate();
   const Part& p = app.scene.parts[d.part];
   Edit e{d.part, d.start, {final_t, p.transform}, "move", {}, {}};
   e.mates.changed = true;
@@ -564,7 +505,7 @@ void release(App& app) {
                                                                   : std::string("off"))
                                           : "")
                + (ends_in ? std::string(" mate ") + to_string(ends_in->kind) + " with '" + ends_in->other + "'" : "")
-               + (d.session && d.session->mate_released() ? " (its mate released)" : "")
+               + (d.session->mate_released() ? " (its mate released)" : "")
                + replay_view_text(app, d.options));
 }
 

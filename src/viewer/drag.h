@@ -1,6 +1,7 @@
 // Dragging parts: the left-button press / move / release of the viewer, running the chosen
-// technique through DragSession (or a handle's constrained motion), plus Depth-Pop (wheel),
-// Shift-lift and Esc-cancel. Every step's pose is exact; the scene changes only at release,
+// technique through DragSession (a handle's drag too: the axis technique with the handle's
+// point as the grab point), plus Depth-Pop (wheel), Shift-lift and Esc-cancel, which change the
+// session without a new one. Every step's pose is exact; the scene changes only at release,
 // as one undoable Edit.
 #pragma once
 #include <optional>
@@ -46,10 +47,15 @@ void move(App& app, glm::dvec2 window_pixel);
 // so the part catches up while the mouse rests. Whether it stepped.
 bool go_on(App& app);
 // Wheel during a drag: step through the contact poses along the mouse ray (+1 farther,
-// -1 nearer).
+// -1 nearer; DragSession::depth_pop).
 void depth_pop(App& app, int steps);
-// Shift pressed / released during a drag: move on the free-space plane / back to the technique.
+// Shift pressed / released during a drag: move on the free-space plane / back to the technique
+// (DragSession::set_technique: the same session, from the pose shown).
 void lift(App& app, bool on);
+// The panel's or a key's technique during a drag: the drag goes on with it from its next step
+// (after the Shift release, when lifted). Not during a handle drag. False (with a message) where
+// it cannot.
+bool switch_technique(App& app, const Technique& t);
 // Release: commits the pose as one Edit (nothing if the part did not move) and prints a line
 // with the path, camera and size so `ofs replay` can repeat the drag.
 void release(App& app);
@@ -58,8 +64,6 @@ void cancel(App& app);
 // The contact tolerance drags use: the panel's / --tolerance value, else the scene's default
 // (geometry/tolerance.h, computed once per opened scene).
 double tolerance_of(App& app);
-// The scene's size: the diagonal of its bounds (at least 1e-6), for steps relative to it.
-double scene_extent(const Scene& scene);
 // The scene as shown this frame: the dragged part (and its riders) at the drag pose (restored
 // by the guard).
 struct ShowDragPose {

@@ -33,9 +33,7 @@ bool penetrates_with(const Scene& scene, std::size_t part, const glm::dmat4& tra
   if (scene.parts.size() < 2) return false;
   Part turned = scene.parts[part];
   turned.transform = transform;
-  std::vector<std::size_t> others;
-  for (std::size_t k = 0; k < scene.parts.size(); ++k)
-    if (k != part) others.push_back(k);
+  const std::vector<std::size_t> others = scene.other_parts(part);
   const ExactStatic st(scene, others);
   const ExactMover mover(turned);
   return classify(mover, turned.translation, st) == Relation::Penetrating;

@@ -122,7 +122,7 @@ void aids(App& app) {
   if (app.section.axis != SectionAxis::Off) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(-1);
-    const double span = scene_extent(app.scene);
+    const double span = app.scene.size();
     double offset = app.section.plane.offset;
     if (ImGui::DragScalar("##offset", ImGuiDataType_Double, &offset, float(span / 400.0), nullptr, nullptr, "%.4g")) {
       app.section.plane.offset = offset;

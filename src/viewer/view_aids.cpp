@@ -104,7 +104,7 @@ void cycle_section(App& app) {
 void move_section(App& app, double notches) {
   if (app.section.axis == SectionAxis::Off || notches == 0.0) return;
   if (app.drag) return fail(app, "section: finish the drag first");
-  app.section.plane.offset += notches * 0.01 * scene_extent(app.scene);
+  app.section.plane.offset += notches * 0.01 * app.scene.size();
   app.dirty_views = true;
   say(app, std::string("section ") + to_string(app.section.axis) + " at " + length_text(app.section.plane.offset));
 }

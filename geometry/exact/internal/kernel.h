@@ -238,8 +238,7 @@ struct ExactStatic::Impl {
   // time_of_impact's memo (geometry/exact/toi.cpp), the same keys plus the line: a query along the same
   // line from the same start (t0, d, s_min, mode) has the same first impact while that impact
   // lies in its range, and none while its range ends within one that found none (the drag's
-  // slides and fits ask the same line again with another reach). Only queries without
-  // candidates.
+  // slides and fits ask the same line again with another reach).
   struct ToiMemo {
     std::uint64_t mover = 0, generation = 0;
     glm::dvec3 t0{0.0}, d{0.0};
@@ -635,46 +634,6 @@ inline void pair_checkpoint() {
 // classify_impl of the whole set through the static set's memo of its last answers (the drag
 // asks the same pose again within a step: a slide's leg end, then a time of impact from it).
 Relation classify_memo(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s);
-// Calls leaf(mover_tri) for every mover triangle whose box, mapped to world by mover_box,
-// overlaps box b; leaf returns true to stop.
-template <class MB, class F>
-bool traverse_mover(const TriSet& ms, const Box& b, MB&& mover_box, F&& leaf) {
-  const Bvh& mover = ms.bvh;
-  if (mover.empty()) return false;
-  std::uint32_t stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Bvh::Node& a = mover.nodes[stack[--top]];
-    if (!overlap(mover_box(a.box), b)) continue;
-    if (a.count) {
-      for (std::uint32_t x = a.first; x < a.first + a.count; ++x)
-        if (overlap(mover_box(ms.boxes[mover.prim[x]]), b) && leaf(mover.prim[x])) return true;
-      continue;
-    }
-    if (top + 2 > 128) {  // (deeper than any tree built here: fall back to a heap stack)
-      std::vector<std::uint32_t> more(stack, stack + top);
-      more.push_back(a.first);
-      more.push_back(a.first + 1);
-      while (!more.empty()) {
-        const Bvh::Node& c = mover.nodes[more.back()];
-        more.pop_back();
-        if (!overlap(mover_box(c.box), b)) continue;
-        if (c.count) {
-          for (std::uint32_t x = c.first; x < c.first + c.count; ++x)
-            if (overlap(mover_box(ms.boxes[mover.prim[x]]), b) && leaf(mover.prim[x])) return true;
-        } else {
-          more.push_back(c.first);
-          more.push_back(c.first + 1);
-        }
-      }
-      return false;
-    }
-    stack[top++] = a.first;
-    stack[top++] = a.first + 1;
-  }
-  return false;
-}
 
 // ---- time of impact support (geometry/exact/toi_pose.cpp) ----
 // The two sides of a query, with per-pair accessors.

@@ -8,7 +8,7 @@
 
 #include "geometry/exact/exact.h"
 
-namespace ofs::viewer {
+namespace ofs {
 
 // Translations t + s * dir (dir: the unit mouse-ray direction, pointing away from the eye), for
 // s in [-extent, extent], at which the mover lands on a surface facing the viewer: coming from
@@ -24,4 +24,4 @@ std::vector<glm::dvec3> depth_stops(const ExactMover& mover, const ExactStatic& 
 // pose); -1 if `stops` is empty.
 int nearest_stop(const std::vector<glm::dvec3>& stops, const glm::dvec3& t, const glm::dvec3& dir);
 
-}  // namespace ofs::viewer
+}  // namespace ofs

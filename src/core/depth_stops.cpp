@@ -1,9 +1,9 @@
 // Depth-Pop: contact poses along the mouse ray.
-#include "src/viewer/depth_stops.h"
+#include "src/core/depth_stops.h"
 
 #include <cmath>
 
-namespace ofs::viewer {
+namespace ofs {
 
 std::vector<glm::dvec3> depth_stops(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
                                     const glm::dvec3& dir, double extent, int max_stops) {
@@ -43,4 +43,4 @@ int nearest_stop(const std::vector<glm::dvec3>& stops, const glm::dvec3& t, cons
   return best;
 }
 
-}  // namespace ofs::viewer
+}  // namespace ofs
