@@ -133,6 +133,14 @@ add_test(NAME Rooms.AnInternalHeaderOutsideItsRoomFailsToCompile
                  ${CMAKE_SOURCE_DIR}/tests/rooms/includes_exact_internal.cpp)
 set_tests_properties(Rooms.AnInternalHeaderOutsideItsRoomFailsToCompile PROPERTIES
                      PASS_REGULAR_EXPRESSION "geometry/exact/internal/ is private to the exact core")
+# The code follows the project's .clang-format (clang-format 14; `make format` applies it).
+find_program(OFS_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(OFS_CLANG_FORMAT)
+  add_test(NAME Style.TheCodeFollowsClangFormat
+           COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/format.sh --check ${OFS_CLANG_FORMAT})
+else()
+  message(WARNING "clang-format not found: the style test is not run (make deps installs it)")
+endif()
 
 # The viewer's view cameras, tested without a window.
 if(TARGET test_viewer_views)

@@ -31,6 +31,11 @@ bench-quick: build
 clean:
 	rm -rf $(BUILD)
 
+# The C++ files in the style of .clang-format (ctest Style.TheCodeFollowsClangFormat checks it).
+.PHONY: format
+format:
+	bash scripts/format.sh
+
 # ---- hardening (issue 7): fuzzing, sanitizers, soak ----
 # fuzz: libFuzzer on load_scene for FUZZ_SECONDS (needs clang + libclang-rt-14-dev).
 # test-asan: the whole suite under ASan+UBSan in ASAN_BUILD, except the viewer tests (under

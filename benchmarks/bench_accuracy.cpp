@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "tests/reference/reference.h"
 #include "render/framebuffer_collision.h"
 #include "render/renderer.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::bench;
@@ -32,8 +32,8 @@ struct Tally {
 };
 
 struct Results {
-  std::vector<std::string> methods;                        // fb256 ... fb2048, fcl
-  std::map<std::string, std::map<std::string, Tally>> t;   // method -> category ("all" too) -> tally
+  std::vector<std::string> methods;                       // fb256 ... fb2048, fcl
+  std::map<std::string, std::map<std::string, Tally>> t;  // method -> category ("all" too) -> tally
   std::map<std::string, int> category_poses;
   std::map<std::string, std::map<std::string, int>> exact_counts;  // category -> relation -> count
   int ref_checked = 0, ref_agree = 0, ref_disagree = 0;
@@ -73,7 +73,8 @@ const Results& results() {
     for (const Scene& s : ps.scenes) {
       renderers.push_back(std::make_unique<Renderer>(s));
       fbs.emplace_back();
-      for (int res : kResolutions) fbs.back().push_back(std::make_unique<FramebufferCollision>(*renderers.back(), s, res));
+      for (int res : kResolutions)
+        fbs.back().push_back(std::make_unique<FramebufferCollision>(*renderers.back(), s, res));
     }
     for (int res : kResolutions) out.methods.push_back("fb" + std::to_string(res));
 #if OFS_HAVE_FCL
@@ -107,8 +108,8 @@ const Results& results() {
       out.exact_counts["all"][to_string(p.exact)]++;
       out.exact_counts[offset_bin(p.offset_rel)][to_string(p.exact)]++;
       // Separated poses: the exact gap, to bin the framebuffer's false positives in pixels.
-      const double gap = p.exact == Relation::Separate
-                             ? closest_points(*s.exact_mover, p.t, *s.exact_static).distance : 0.0;
+      const double gap =
+          p.exact == Relation::Separate ? closest_points(*s.exact_mover, p.t, *s.exact_static).distance : 0.0;
       for (std::size_t k = 0; k < std::size(kResolutions); ++k) {
         FramebufferCollision& fb = *fbs[s.scene][k];
         fb.set_view_direction(p.view);
@@ -151,8 +152,8 @@ const Results& results() {
         out.ref_agree++;
       } else {
         out.ref_disagree++;
-        std::fprintf(stderr, "  REFERENCE MISMATCH pose %zu (%s, %s): exact %s, reference %s, t=(%.17g,%.17g,%.17g)\n", i,
-                     p.category.c_str(), ps.scene_names[s.scene].c_str(), to_string(p.exact), to_string(ref), p.t.x,
+        std::fprintf(stderr, "  REFERENCE MISMATCH pose %zu (%s, %s): exact %s, reference %s, t=(%.17g,%.17g,%.17g)\n",
+                     i, p.category.c_str(), ps.scene_names[s.scene].c_str(), to_string(p.exact), to_string(ref), p.t.x,
                      p.t.y, p.t.z);
       }
       if (out.ref_checked % 20 == 0) std::fprintf(stderr, "  reference: %d / %d\n", out.ref_checked, want);
@@ -227,24 +228,23 @@ int main(int argc, char** argv) {
 #if OFS_HAVE_FCL
   methods.push_back("fcl");
 #endif
-  const char* cats[] = {"all",          "resting",           "approach",          "bolt-tight",
-                        "bolt-loose",   "gltf",              "offset=0",          "offset<1e-5",
-                        "offset 1e-5..1e-4", "offset 1e-4..1e-3", "offset>=1e-3"};
+  const char* cats[] = {"all",      "resting",     "approach",          "bolt-tight",        "bolt-loose",  "gltf",
+                        "offset=0", "offset<1e-5", "offset 1e-5..1e-4", "offset 1e-4..1e-3", "offset>=1e-3"};
   for (const char* c : cats)
-    benchmark::RegisterBenchmark(("exact_counts/" + std::string(c)).c_str(),
-                                 [c](benchmark::State& st) { report_exact(st, c); })
-        ->Iterations(1);
+    benchmark::RegisterBenchmark(("exact_counts/" + std::string(c)).c_str(), [c](benchmark::State& st) {
+      report_exact(st, c);
+    })->Iterations(1);
   for (const std::string& m : methods)
     for (const char* c : cats)
-      benchmark::RegisterBenchmark(("accuracy/" + m + "/" + c).c_str(),
-                                   [m, c](benchmark::State& st) { report_tally(st, m, c); })
-          ->Iterations(1);
+      benchmark::RegisterBenchmark(("accuracy/" + m + "/" + c).c_str(), [m, c](benchmark::State& st) {
+        report_tally(st, m, c);
+      })->Iterations(1);
   for (int res : kResolutions)
     for (const char* bin : {"gap<1px", "gap 1..2px", "gap>=2px"}) {
       const std::string m = "fb" + std::to_string(res);
-      benchmark::RegisterBenchmark(("separated_by_gap/" + m + "/" + bin).c_str(),
-                                   [m, bin](benchmark::State& st) { report_gap(st, m, bin); })
-          ->Iterations(1);
+      benchmark::RegisterBenchmark(("separated_by_gap/" + m + "/" + bin).c_str(), [m, bin](benchmark::State& st) {
+        report_gap(st, m, bin);
+      })->Iterations(1);
     }
   benchmark::RegisterBenchmark("reference/exact_vs_epeck", report_reference)->Iterations(1);
   benchmark::RunSpecifiedBenchmarks();

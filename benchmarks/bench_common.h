@@ -2,8 +2,8 @@
 // near contact (accuracy and speed use the same poses), scenes from the built-ins and from
 // the shared glTF models, and FCL glue when FCL is available (OFS_HAVE_FCL).
 #pragma once
-#include "src/core/scenarios.h"
 #include <benchmark/benchmark.h>
+#include "src/core/scenarios.h"
 
 #include <algorithm>
 #include <chrono>
@@ -22,9 +22,9 @@
 #include "geometry/builtin/params.h"
 #include "geometry/builtin/scenes.h"
 #include "geometry/exact/exact.h"
+#include "geometry/io/scene_io.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
-#include "geometry/io/scene_io.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
 #include "src/core/drag_session.h"
@@ -51,8 +51,10 @@ inline bool quick() { return quick_flag(); }
 inline void strip_quick_flag(int& argc, char** argv) {
   int w = 1;
   for (int r = 1; r < argc; ++r) {
-    if (std::string(argv[r]) == "--quick") quick_flag() = true;
-    else argv[w++] = argv[r];
+    if (std::string(argv[r]) == "--quick")
+      quick_flag() = true;
+    else
+      argv[w++] = argv[r];
   }
   argc = w;
 }
@@ -116,9 +118,9 @@ struct Subject {
 // One pose near contact.
 struct Pose {
   std::size_t subject = 0;
-  glm::dvec3 t{0.0};     // world translation of the part (Part::translation)
-  glm::dvec3 view{0.0};  // view direction for the framebuffer test
-  std::string category;  // resting, approach, bolt-tight, bolt-loose, gltf
+  glm::dvec3 t{0.0};        // world translation of the part (Part::translation)
+  glm::dvec3 view{0.0};     // view direction for the framebuffer test
+  std::string category;     // resting, approach, bolt-tight, bolt-loose, gltf
   double offset_rel = 0.0;  // signed offset / part size (+ toward or into contact), 0 = exact contact
   Relation exact = Relation::Separate;
 };
@@ -232,22 +234,32 @@ inline PoseSet make_poses(int n, unsigned seed) {
     const double dy = k == 0 ? 0.0 : k == 1 ? -kShaftLength : k == 2 ? -2 * kChamfer : -kShaftLength * u01(rng);
     double off = lateral_max > 0 ? lateral_max * u01(rng) : random_offset(rng, 0.4) * s.size;
     const double a = 2 * M_PI * u01(rng);
-    const double tilt = glm::radians(std::vector<double>{0.0, 35.0, 60.0}[std::uniform_int_distribution<int>(0, 2)(rng)]);
+    const double tilt =
+        glm::radians(std::vector<double>{0.0, 35.0, 60.0}[std::uniform_int_distribution<int>(0, 2)(rng)]);
     const double va = 2 * M_PI * u01(rng);
-    Pose p{subj, {kHoleX - kBoltStartX + off * std::cos(a), dy, kHoleZ - kBoltStartZ + off * std::sin(a)},
-           {std::sin(tilt) * std::cos(va), -std::cos(tilt), std::sin(tilt) * std::sin(va)}, cat,
-           off / s.size, Relation::Separate};
+    Pose p{subj,
+           {kHoleX - kBoltStartX + off * std::cos(a), dy, kHoleZ - kBoltStartZ + off * std::sin(a)},
+           {std::sin(tilt) * std::cos(va), -std::cos(tilt), std::sin(tilt) * std::sin(va)},
+           cat,
+           off / s.size,
+           Relation::Separate};
     finish(p);
   };
   const double clearance = builtin::kLooseHoleRadius - builtin::kBoltRadius;
   for (int i = 0; i < std::max(n, 1); ++i) {
     const double r = u01(rng);
-    if (r < 0.25) resting(lounge[std::uniform_int_distribution<std::size_t>(0, lounge.size() - 1)(rng)], "resting");
-    else if (r < 0.55) approach(lounge[std::uniform_int_distribution<std::size_t>(0, lounge.size() - 1)(rng)], "approach");
-    else if (r < 0.75) bolt_pose(bolt, "bolt-tight", 0.0);
-    else if (r < 0.85) bolt_pose(loose, "bolt-loose", 1.5 * clearance);
-    else if (u01(rng) < 0.5) resting(u01(rng) < 0.7 ? duck : box, "gltf");
-    else approach(u01(rng) < 0.7 ? duck : box, "gltf");
+    if (r < 0.25)
+      resting(lounge[std::uniform_int_distribution<std::size_t>(0, lounge.size() - 1)(rng)], "resting");
+    else if (r < 0.55)
+      approach(lounge[std::uniform_int_distribution<std::size_t>(0, lounge.size() - 1)(rng)], "approach");
+    else if (r < 0.75)
+      bolt_pose(bolt, "bolt-tight", 0.0);
+    else if (r < 0.85)
+      bolt_pose(loose, "bolt-loose", 1.5 * clearance);
+    else if (u01(rng) < 0.5)
+      resting(u01(rng) < 0.7 ? duck : box, "gltf");
+    else
+      approach(u01(rng) < 0.7 ? duck : box, "gltf");
   }
   return ps;
 }
@@ -257,7 +269,7 @@ inline PoseSet make_poses(int n, unsigned seed) {
 // look_at and pixel_of: src/core/scenarios.h.
 
 struct DragResult {
-  bool refused = false;     // the session refused to start (error says why)
+  bool refused = false;  // the session refused to start (error says why)
   std::string error;
   double begin_ms = 0;
   std::vector<DragStep> steps;
@@ -297,15 +309,17 @@ inline DragResult run_drag(const Scene& scene, Renderer& renderer, std::size_t p
       // OFS_BENCH_TRACE=1: one line per step on stderr (total ms, mode, moves, the translation since
       // the press, in full): which steps cost, and whether a change kept every step's pose.
       if (env_int("OFS_BENCH_TRACE", 0))
-        std::fprintf(stderr, "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  classify %llu toi %llu pairs %llu slow %llu nodes %llu  [%s]  t %.17g %.17g %.17g\n",
+        std::fprintf(stderr,
+                     "step %zu: %.3f ms  render %.3f surface %.3f move %.3f check %.3f clearance %.3f (%s %.3g)  "
+                     "classify %llu toi %llu pairs %llu slow %llu nodes %llu  [%s]  t %.17g %.17g %.17g\n",
                      r.steps.size(), r.steps.back().timings.total_ms, r.steps.back().timings.back_render_ms,
-                     r.steps.back().timings.surface_ms, r.steps.back().timings.move_ms,
-                     r.steps.back().timings.check_ms, r.steps.back().timings.clearance_ms,
-                     to_string(r.steps.back().relation),
+                     r.steps.back().timings.surface_ms, r.steps.back().timings.move_ms, r.steps.back().timings.check_ms,
+                     r.steps.back().timings.clearance_ms, to_string(r.steps.back().relation),
                      r.steps.back().clearance ? r.steps.back().clearance->distance : -1.0,
                      (unsigned long long)r.steps.back().queries.classify,
                      (unsigned long long)r.steps.back().queries.toi, (unsigned long long)r.steps.back().queries.pairs,
-                     (unsigned long long)r.steps.back().queries.slow_pairs, (unsigned long long)r.steps.back().queries.nodes, moves_text(r.steps.back().moves).c_str(),
+                     (unsigned long long)r.steps.back().queries.slow_pairs,
+                     (unsigned long long)r.steps.back().queries.nodes, moves_text(r.steps.back().moves).c_str(),
                      r.steps.back().translation.x, r.steps.back().translation.y, r.steps.back().translation.z);
     }
   for (const DragStep& more : s->catch_up()) {
@@ -433,8 +447,8 @@ struct FclScene {
   std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> placed;  // part i at its translation
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> moving;  // part i, moved per query
-  std::vector<Box3> rest;   // part i's vertices at rest (translation not applied)
-  std::vector<Box3> world;  // ... at its translation
+  std::vector<Box3> rest;                                      // part i's vertices at rest (translation not applied)
+  std::vector<Box3> world;                                     // ... at its translation
   explicit FclScene(const Scene& s) {
     for (const Part& p : s.parts) {
       parts_.push_back(&p);

@@ -50,12 +50,12 @@ Mesh grid_box(glm::dvec3 lo, glm::dvec3 hi, int n) {
   };
   const glm::dvec3 e = hi - lo;
   const glm::dvec3 X(e.x, 0, 0), Y(0, e.y, 0), Z(0, 0, e.z);
-  face(lo, Y, X);                  // -z
-  face(lo + Z, X, Y);              // +z
-  face(lo, X, Z);                  // -y
-  face(lo + Y, Z, X);              // +y
-  face(lo, Z, Y);                  // -x
-  face(lo + X, Y, Z);              // +x
+  face(lo, Y, X);      // -z
+  face(lo + Z, X, Y);  // +z
+  face(lo, X, Z);      // -y
+  face(lo + Y, Z, X);  // +y
+  face(lo, Z, Y);      // -x
+  face(lo + X, Y, Z);  // +x
   return m;
 }
 
@@ -84,9 +84,8 @@ Near& near_scene() {
     n.scene.finalize();
     n.st = std::make_unique<ExactStatic>(n.scene, std::vector<std::size_t>{0});
     n.mv = std::make_unique<ExactMover>(n.scene.parts[1]);
-    std::printf("near scene: static %zu triangles (closed %d), mover %zu (closed %d)\n",
-                n.st->triangle_count(), int(n.scene.parts[0].info.closed), n.mv->triangle_count(),
-                int(n.scene.parts[1].info.closed));
+    std::printf("near scene: static %zu triangles (closed %d), mover %zu (closed %d)\n", n.st->triangle_count(),
+                int(n.scene.parts[0].info.closed), n.mv->triangle_count(), int(n.scene.parts[1].info.closed));
     return n;
   }();
   return w;
@@ -110,8 +109,7 @@ void BM_Toi(benchmark::State& state) {
   const glm::dvec3 t0 = kLateral + glm::dvec3(0, kPoses[state.range(0)], 0);
   Impact imp;
   const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
-  for (auto _ : state)
-    benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, t0, {0, -1, 0}, -0.01, 0.01, *n.st));
+  for (auto _ : state) benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, t0, {0, -1, 0}, -0.01, 0.01, *n.st));
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
 }
 
@@ -125,8 +123,7 @@ void BM_ToiPenetration(benchmark::State& state) {
   Impact imp;
   const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
   for (auto _ : state)
-    benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, kLateral, d, 0.0, 0.5, *n.st,
-                                                  ImpactUntil::FirstPenetration));
+    benchmark::DoNotOptimize(imp = time_of_impact(*n.mv, kLateral, d, 0.0, 0.5, *n.st, ImpactUntil::FirstPenetration));
   state.SetLabel(std::string(imp.hit ? "hit s=" + std::to_string(imp.s) + " " : "miss ") + to_string(imp.relation));
 }
 
@@ -166,8 +163,7 @@ void BM_LoungeToi(benchmark::State& state) {
   const glm::dvec3 t0 = l.scene.parts[l.mover].translation + glm::dvec3(0, 1e-3, 0);
   Impact imp;
   const ExactSideQueries no_memo;  // every iteration computed, not answered by the memo
-  for (auto _ : state)
-    benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, {0, -1, 0}, 0.0, 0.01, *l.st));
+  for (auto _ : state) benchmark::DoNotOptimize(imp = time_of_impact(*l.mv, t0, {0, -1, 0}, 0.0, 0.01, *l.st));
   state.SetLabel(std::string(imp.hit ? "hit " : "miss ") + to_string(imp.relation));
 }
 
@@ -262,7 +258,7 @@ struct Realistic {
   int poses = 0, reps = 0;
   std::vector<double> classify_ms, fcl_ms, ratio, toi_ms;  // per pose (median of the reps)
   int toi_hits = 0;
-  int exact_precheck_exits = 0;  // poses whose exact answer the box pre-check alone could give
+  int exact_precheck_exits = 0;                          // poses whose exact answer the box pre-check alone could give
   int fcl_precheck_exits = 0, fcl_precheck_changed = 0;  // (changed: must be 0)
 };
 
@@ -304,8 +300,10 @@ const Realistic& realistic() {
           benchmark::DoNotOptimize(fcl_hit = f.collide(fclq[p.subject], p.t));
           cf.push_back(ms_since(tq));
         };
-        if ((i + k) % 2 == 0) time_exact(), time_fcl();
-        else time_fcl(), time_exact();
+        if ((i + k) % 2 == 0)
+          time_exact(), time_fcl();
+        else
+          time_fcl(), time_exact();
 #else
         time_exact();
 #endif
@@ -430,7 +428,9 @@ int main(int argc, char** argv) {
 #endif
   // The realistic rows: computed once, each reported once (not repeated by
   // --benchmark_repetitions: their counters already are per-pose medians).
-  auto once = [](benchmark::internal::Benchmark* b) { b->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond); };
+  auto once = [](benchmark::internal::Benchmark* b) {
+    b->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond);
+  };
   once(benchmark::RegisterBenchmark("realistic/exact/classify", BM_RealisticClassify));
   once(benchmark::RegisterBenchmark("realistic/exact/toi", BM_RealisticToi));
 #if OFS_HAVE_FCL

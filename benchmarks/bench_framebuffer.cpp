@@ -25,9 +25,9 @@ namespace {
 const int kResolutions[] = {256, 512, 1024, 2048};
 
 struct Results {
-  std::vector<std::string> methods;  // exact, fb256 .. fb2048, fcl
+  std::vector<std::string> methods;                                      // exact, fb256 .. fb2048, fcl
   std::map<std::string, std::map<std::string, std::vector<double>>> ms;  // method -> category -> per-pose ms
-  std::map<std::string, std::vector<double>> ratios;  // "a/b" -> per-pose ratio
+  std::map<std::string, std::vector<double>> ratios;                     // "a/b" -> per-pose ratio
   int poses = 0;
   int fcl_precheck_exits = 0;  // FCL queries answered by the box pre-check
 };
@@ -90,8 +90,10 @@ const Results& results() {
         benchmark::DoNotOptimize(fcl[s.scene]->collide(fclq[p.subject], p.t));
         t["fcl"] = ms_since(tq);
       };
-      if (i % 2 == 0) time_exact(), time_fcl();
-      else time_fcl(), time_exact();
+      if (i % 2 == 0)
+        time_exact(), time_fcl();
+      else
+        time_fcl(), time_exact();
 #else
       time_exact();
 #endif
@@ -102,7 +104,8 @@ const Results& results() {
       const double floor_ms = 1e-6;  // clock resolution guard
       for (const auto& [m, v] : t)
         if (m != "exact") out.ratios[m + "/exact"].push_back(std::max(v, floor_ms) / std::max(t["exact"], floor_ms));
-      if (t.count("fcl")) out.ratios["exact/fcl"].push_back(std::max(t["exact"], floor_ms) / std::max(t["fcl"], floor_ms));
+      if (t.count("fcl"))
+        out.ratios["exact/fcl"].push_back(std::max(t["exact"], floor_ms) / std::max(t["fcl"], floor_ms));
       if ((i + 1) % 250 == 0)
         std::fprintf(stderr, "  timed %zu / %zu poses (%.0f s)\n", i + 1, ps.poses.size(), ms_since(t0) / 1000);
     }
@@ -149,17 +152,18 @@ int main(int argc, char** argv) {
 #endif
   for (const std::string& m : methods)
     for (const char* c : {"all", "resting", "approach", "bolt-tight", "bolt-loose", "gltf"})
-      benchmark::RegisterBenchmark(("speed/" + m + "/" + c).c_str(),
-                                   [m, c](benchmark::State& st) { report_speed(st, m, c); })
-          ->Iterations(1);
+      benchmark::RegisterBenchmark(("speed/" + m + "/" + c).c_str(), [m, c](benchmark::State& st) {
+        report_speed(st, m, c);
+      })->Iterations(1);
   for (const std::string& m : methods)
     if (m != "exact")
-      benchmark::RegisterBenchmark(("ratio/" + m + "/exact").c_str(),
-                                   [m](benchmark::State& st) { report_ratio(st, m + "/exact"); })
-          ->Iterations(1);
+      benchmark::RegisterBenchmark(("ratio/" + m + "/exact").c_str(), [m](benchmark::State& st) {
+        report_ratio(st, m + "/exact");
+      })->Iterations(1);
 #if OFS_HAVE_FCL
-  benchmark::RegisterBenchmark("ratio/exact/fcl", [](benchmark::State& st) { report_ratio(st, "exact/fcl"); })
-      ->Iterations(1);
+  benchmark::RegisterBenchmark("ratio/exact/fcl", [](benchmark::State& st) {
+    report_ratio(st, "exact/fcl");
+  })->Iterations(1);
 #endif
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -47,8 +47,7 @@ void latency(benchmark::State& st, const std::string& part, glm::dvec3 press_wor
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 8 : 120);
   const std::vector<glm::dvec2> path{pixel_of(cam, kVp, press_world), pixel_of(cam, kVp, goal_world)};
   DragResult r;
-  for (auto _ : st)
-    r = run_drag(scene, renderer, scene.part_index(part), cam, kVp, path, "ofs", check, steps - 1);
+  for (auto _ : st) r = run_drag(scene, renderer, scene.part_index(part), cam, kVp, path, "ofs", check, steps - 1);
   if (r.refused) {
     st.SkipWithError(r.error.c_str());
     return;
@@ -88,8 +87,8 @@ void latency_generated(benchmark::State& st, const std::function<Scene()>& make,
       std::vector<glm::dvec2> px;
       for (const glm::dvec3& w : plan.path) px.push_back(pixel_of(cam, kVp, w));
       const int between = std::max(0, per_drag / std::max<int>(1, static_cast<int>(px.size()) - 1) - 1);
-      DragResult r = run_drag(scene, renderer, scene.part_index(plan.part), cam, kVp, px, "ofs",
-                              CollisionCheck::Exact, between, clearance);
+      DragResult r = run_drag(scene, renderer, scene.part_index(plan.part), cam, kVp, px, "ofs", CollisionCheck::Exact,
+                              between, clearance);
       if (r.refused) {
         st.SkipWithError(r.error.c_str());
         return;
@@ -120,12 +119,16 @@ glm::dvec3 top_of(const Scene& s, const std::string& part) {
 // Terrain rows: the mover pressed on its top and slid 1.2 m along +x over the bumps.
 // clearance: with the live clearance readout on (issue 15).
 void register_terrain(const char* name, int grid, const char* mover, int mover_tris, bool clearance = false) {
-  benchmark::RegisterBenchmark(name, [=](benchmark::State& st) {
-    auto make = [=] { return make_terrain_scene(grid, mover, mover_tris); };
-    const Scene probe = make();
-    const glm::dvec3 press = top_of(probe, "mover");
-    latency_generated(st, make, {{"mover", {press, press + glm::dvec3(1.2, 0.0, 0.0)}, std::nullopt}}, clearance);
-  })->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(
+      name,
+      [=](benchmark::State& st) {
+        auto make = [=] { return make_terrain_scene(grid, mover, mover_tris); };
+        const Scene probe = make();
+        const glm::dvec3 press = top_of(probe, "mover");
+        latency_generated(st, make, {{"mover", {press, press + glm::dvec3(1.2, 0.0, 0.0)}, std::nullopt}}, clearance);
+      })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace
@@ -136,12 +139,18 @@ int main(int argc, char** argv) {
   add_context();
   for (CollisionCheck c : {CollisionCheck::Exact, CollisionCheck::Framebuffer}) {
     const std::string cs = to_string(c);
-    benchmark::RegisterBenchmark(("latency/lounge/ottoman/" + cs).c_str(), [c](benchmark::State& st) {
-      latency(st, "ottoman", {0.0, 0.4, 1.2}, {0.0, 0.4, 0.2}, c);
-    })->Iterations(1)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("latency/lounge/seat-cushion/" + cs).c_str(), [c](benchmark::State& st) {
-      latency(st, "seat-cushion", {0.0, 0.43, 0.3}, {0.15, 0.43, -0.1}, c);
-    })->Iterations(1)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("latency/lounge/ottoman/" + cs).c_str(),
+                                 [c](benchmark::State& st) {
+                                   latency(st, "ottoman", {0.0, 0.4, 1.2}, {0.0, 0.4, 0.2}, c);
+                                 })
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("latency/lounge/seat-cushion/" + cs).c_str(),
+                                 [c](benchmark::State& st) {
+                                   latency(st, "seat-cushion", {0.0, 0.43, 0.3}, {0.15, 0.43, -0.1}, c);
+                                 })
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
   }
   // Float-authored turned data (issue 11): builtin:turned-assembly (13k triangles), pin 2 from
   // beside its block over block 3's hole; and a STEP import (linkrods.step from occt-misc), a
@@ -151,75 +160,96 @@ int main(int argc, char** argv) {
     make_turned_assembly(7, {0.3, 0.2, 0.9}, 20.0, &info);
     const glm::dmat3 R = info.rotation;
     const glm::dvec3 press = R * glm::dvec3(0.1 + 0.025, 0.056, 0.0);  // pin 2's head top
-    const glm::dvec3 goal = R * glm::dvec3(0.2, 0.056, 0.0);          // over block 3's hole
+    const glm::dvec3 goal = R * glm::dvec3(0.2, 0.056, 0.0);           // over block 3's hole
     for (CollisionCheck c : {CollisionCheck::Exact, CollisionCheck::Framebuffer})
-      benchmark::RegisterBenchmark(("latency/turned-assembly/pin-2/" + std::string(to_string(c))).c_str(),
-                                   [=](benchmark::State& st) {
-                                     latency(st, "pin-2", press, goal, c, "builtin:turned-assembly");
-                                   })->Iterations(1)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(
+          ("latency/turned-assembly/pin-2/" + std::string(to_string(c))).c_str(),
+          [=](benchmark::State& st) { latency(st, "pin-2", press, goal, c, "builtin:turned-assembly"); })
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond);
   }
   // Curved and large scenes (issue 12): generated, float32 (geometry/builtin/curved.h).
-  register_terrain("latency/terrain-13k/ball/exact", 64, "ball", 4500);     // 8,960 + 4,480 triangles
-  register_terrain("latency/terrain-13k/torus/exact", 64, "torus", 4500);   // 8,960 + 4,608
+  register_terrain("latency/terrain-13k/ball/exact", 64, "ball", 4500);                  // 8,960 + 4,480 triangles
+  register_terrain("latency/terrain-13k/torus/exact", 64, "torus", 4500);                // 8,960 + 4,608
   register_terrain("latency/terrain-13k/ball-clearance/exact", 64, "ball", 4500, true);  // the readout on
-  register_terrain("latency/terrain-100k/ball/exact", 221, "ball", 4500);   // 100,334 + 4,480
+  register_terrain("latency/terrain-100k/ball/exact", 221, "ball", 4500);                // 100,334 + 4,480
   register_terrain("latency/terrain-100k/torus/exact", 221, "torus", 4500);
-  register_terrain("latency/terrain-1m/ball/exact", 705, "ball", 4500);     // one static part of 1,002,510
+  register_terrain("latency/terrain-1m/ball/exact", 705, "ball", 4500);  // one static part of 1,002,510
   register_terrain("latency/mover-10k/terrain/exact", 64, "ball", 10000);
   register_terrain("latency/mover-100k/terrain/exact", 64, "ball", 100000);
-  benchmark::RegisterBenchmark("latency/channel/rounded/exact", [](benchmark::State& st) {
-    // The ball pressed on its top and led along the channel's centre line (0 to 90 deg).
-    std::vector<glm::dvec3> path;
-    for (double a = 0.0; a <= 90.0; a += 7.5) path.push_back(channel_point(a) + glm::dvec3(0.0, 0.06, 0.0));
-    latency_generated(st, make_channel_scene, {{"ball", path, std::nullopt}});
-  })->Iterations(1)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("latency/turned-assembly-100k/pins/exact", [](benchmark::State& st) {
-    // 54 fits (~100k triangles): pins 2, 27 and 53, each from beside its block over the next
-    // block's hole, seen from close by (the view a user zooms to).
-    TurnedFitInfo info;
-    make_turned_assembly(54, {0.3, 0.2, 0.9}, 20.0, &info);
-    const glm::dmat3 R = info.rotation;
-    std::vector<DragPlan> plans;
-    for (int k : {2, 27, 53}) {
-      const double x0 = 0.1 * (k - 1);
-      const glm::dvec3 press = R * glm::dvec3(x0 + 0.025, 0.056, 0.0), goal = R * glm::dvec3(x0 + 0.1, 0.056, 0.0);
-      plans.push_back({"pin-" + std::to_string(k), {press, goal}, auto_camera(R * glm::dvec3(x0 + 0.05, 0.03, 0.0), 0.12, kVp)});
-    }
-    latency_generated(st, [] { return make_turned_assembly(54); }, plans);
-  })->Iterations(1)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("latency/step-linkrods/part/exact", [](benchmark::State& st) {
-    const std::string path = "/usr/share/opencascade/data/step/linkrods.step";
-    const std::optional<Scene> s = load_or_skip(st, path);
-    if (!s) return;
-    // The smallest part, pressed where the view sees it, dragged across the scene's centre.
-    std::size_t part = 0;
-    for (std::size_t i = 1; i < s->parts.size(); ++i)
-      if (s->parts[i].triangle_count() < s->parts[part].triangle_count()) part = i;
-    const Camera cam = s->cameras.empty() ? auto_camera(s->bounds().center(), s->bounds().radius(), kVp) : s->cameras.front();
-    const std::optional<glm::dvec3> press =
-        seen_point(*s, part, cam, kVp, std::max<std::size_t>(1, s->parts[part].triangle_count() / 64));
-    if (!press) {
-      st.SkipWithError("no pixel of the part is visible");
-      return;
-    }
-    // To the other side of the scene's centre (a single part: over its own former place).
-    const glm::dvec3 goal = 2.0 * s->bounds().center() - *press;
-    latency(st, s->parts[part].name, *press, goal, CollisionCheck::Exact, path);
-  })->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("latency/channel/rounded/exact",
+                               [](benchmark::State& st) {
+                                 // The ball pressed on its top and led along the channel's centre line (0 to 90 deg).
+                                 std::vector<glm::dvec3> path;
+                                 for (double a = 0.0; a <= 90.0; a += 7.5)
+                                   path.push_back(channel_point(a) + glm::dvec3(0.0, 0.06, 0.0));
+                                 latency_generated(st, make_channel_scene, {{"ball", path, std::nullopt}});
+                               })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("latency/turned-assembly-100k/pins/exact",
+                               [](benchmark::State& st) {
+                                 // 54 fits (~100k triangles): pins 2, 27 and 53, each from beside its block over the
+                                 // next block's hole, seen from close by (the view a user zooms to).
+                                 TurnedFitInfo info;
+                                 make_turned_assembly(54, {0.3, 0.2, 0.9}, 20.0, &info);
+                                 const glm::dmat3 R = info.rotation;
+                                 std::vector<DragPlan> plans;
+                                 for (int k : {2, 27, 53}) {
+                                   const double x0 = 0.1 * (k - 1);
+                                   const glm::dvec3 press = R * glm::dvec3(x0 + 0.025, 0.056, 0.0),
+                                                    goal = R * glm::dvec3(x0 + 0.1, 0.056, 0.0);
+                                   plans.push_back({"pin-" + std::to_string(k),
+                                                    {press, goal},
+                                                    auto_camera(R * glm::dvec3(x0 + 0.05, 0.03, 0.0), 0.12, kVp)});
+                                 }
+                                 latency_generated(
+                                     st, [] { return make_turned_assembly(54); }, plans);
+                               })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(
+      "latency/step-linkrods/part/exact",
+      [](benchmark::State& st) {
+        const std::string path = "/usr/share/opencascade/data/step/linkrods.step";
+        const std::optional<Scene> s = load_or_skip(st, path);
+        if (!s) return;
+        // The smallest part, pressed where the view sees it, dragged across the scene's centre.
+        std::size_t part = 0;
+        for (std::size_t i = 1; i < s->parts.size(); ++i)
+          if (s->parts[i].triangle_count() < s->parts[part].triangle_count()) part = i;
+        const Camera cam =
+            s->cameras.empty() ? auto_camera(s->bounds().center(), s->bounds().radius(), kVp) : s->cameras.front();
+        const std::optional<glm::dvec3> press =
+            seen_point(*s, part, cam, kVp, std::max<std::size_t>(1, s->parts[part].triangle_count() / 64));
+        if (!press) {
+          st.SkipWithError("no pixel of the part is visible");
+          return;
+        }
+        // To the other side of the scene's centre (a single part: over its own former place).
+        const glm::dvec3 goal = 2.0 * s->bounds().center() - *press;
+        latency(st, s->parts[part].name, *press, goal, CollisionCheck::Exact, path);
+      })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   // A real model made by others (issue 12: real data, not the project's own): the shared
   // ToyCar's glass (2.5k triangles), stored interfering with the body (89k) at its frame,
   // pressed where the file camera sees it and dragged out over the bonnet.
-  benchmark::RegisterBenchmark("latency/toycar/glass/exact", [](benchmark::State& st) {
-    const std::string path = shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf";
-    const std::optional<Scene> s = load_or_skip(st, path);
-    if (!s) return;
-    const std::optional<glm::dvec3> press = seen_point(*s, s->part_index("Glass"), s->cameras.front(), kVp, 7);
-    if (!press) {
-      st.SkipWithError("no pixel of the glass is visible");
-      return;
-    }
-    latency(st, "Glass", *press, *press + glm::dvec3(0.0, 0.0, 0.015), CollisionCheck::Exact, path);
-  })->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(
+      "latency/toycar/glass/exact",
+      [](benchmark::State& st) {
+        const std::string path = shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf";
+        const std::optional<Scene> s = load_or_skip(st, path);
+        if (!s) return;
+        const std::optional<glm::dvec3> press = seen_point(*s, s->part_index("Glass"), s->cameras.front(), kVp, 7);
+        if (!press) {
+          st.SkipWithError("no pixel of the glass is visible");
+          return;
+        }
+        latency(st, "Glass", *press, *press + glm::dvec3(0.0, 0.0, 0.015), CollisionCheck::Exact, path);
+      })
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

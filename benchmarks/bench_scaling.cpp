@@ -149,7 +149,8 @@ void run_case(benchmark::State& st, Case& c) {
   prepare_exact_memory(c.scene);  // as the viewer's load does (src/viewer/scene_loader.cpp)
   const int steps = env_int("OFS_BENCH_STEPS", quick() ? 4 : 40);
   DragResult r;
-  for (auto _ : st) r = run_drag(c.scene, renderer, c.part, c.cam, kVp, c.path, "ofs", CollisionCheck::Exact, steps - 1);
+  for (auto _ : st)
+    r = run_drag(c.scene, renderer, c.part, c.cam, kVp, c.path, "ofs", CollisionCheck::Exact, steps - 1);
   if (r.refused) {
     st.SkipWithError(r.error.c_str());
     return;
@@ -170,16 +171,20 @@ void run_case(benchmark::State& st, Case& c) {
   int pen = 0;
   for (const DragStep& s : r.steps) pen += s.relation == Relation::Penetrating;
   st.counters["penetrating_steps"] = pen;
-  std::fprintf(stderr, "  scaling: %zu static, %zu moving triangles, begin %.0f ms, %zu steps\n", statics, mover, r.begin_ms,
-               r.steps.size());
+  std::fprintf(stderr, "  scaling: %zu static, %zu moving triangles, begin %.0f ms, %zu steps\n", statics, mover,
+               r.begin_ms, r.steps.size());
 }
 
 void static_size(benchmark::State& st, const std::string& which) {
   Case c;
-  if (which == "1k") c.scene = tori_scene(2, 25, 5);
-  else if (which == "13k") c.scene = make_builtin_scene("lounge");
-  else if (which == "100k") c.scene = load_scene(shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf");
-  else c.scene = tori_scene(10, 100, 50);
+  if (which == "1k")
+    c.scene = tori_scene(2, 25, 5);
+  else if (which == "13k")
+    c.scene = make_builtin_scene("lounge");
+  else if (which == "100k")
+    c.scene = load_scene(shared_dir() + "/data/gltf/ToyCar/glTF/ToyCar.gltf");
+  else
+    c.scene = tori_scene(10, 100, 50);
   if (which == "13k") {
     // The lounge has its own floor: the cube stands on it beside the sofa.
     Part m;
@@ -226,7 +231,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   add_context();
   benchmark::RegisterBenchmark("reference/sort-1M", reference_sort)->Iterations(1)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("reference/memcpy-1M-tris", reference_memcpy)->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("reference/memcpy-1M-tris", reference_memcpy)
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   std::vector<std::string> sizes{"1k", "13k"};
   if (!quick()) sizes.insert(sizes.end(), {"100k", "1M"});
   for (const std::string& s : sizes)

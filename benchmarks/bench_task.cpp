@@ -7,8 +7,8 @@
 // check (they are run anyway, so that the table is complete). fb_decided_steps: the steps whose
 // collision question the framebuffer check's image answered, "collision" or "free" alike
 // (framebuffer_check_tally().by_image over the drag; an ofs step asks the check at most once,
-// and a row with more check calls than steps is reported as an error). Not counted: steps that never ask the check (exact rows, the other
-// techniques, ofs steps that a channel or fit move ends before the check) and answers of the
+// and a row with more check calls than steps is reported as an error). Not counted: steps that never ask the check
+// (exact rows, the other techniques, ofs steps that a channel or fit move ends before the check) and answers of the
 // check's CPU box pre-check. A session that refuses the check
 // is reported as an error. Environment: OFS_BENCH_BETWEEN (interpolated events between path
 // points, default 30; quick 1; quick mode also runs only
@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
   add_context();
   const std::vector<Scenario>& all = paper_scenarios();
   // Quick mode: four scenarios, two techniques (enough to keep the program working in CI).
-  const std::vector<std::string> quick_scenarios{"fig2-blocks-slide", "fig5-step", "bolt-35deg", "assembly-post-onto-base"};
+  const std::vector<std::string> quick_scenarios{"fig2-blocks-slide", "fig5-step", "bolt-35deg",
+                                                 "assembly-post-onto-base"};
   std::vector<const char*> techniques{"ofs", "visible", "mouse-ray", "view-plane", "axis:XZ"};
   if (quick()) techniques = {"ofs", "visible"};
   for (const Scenario& sc : all)

@@ -125,12 +125,19 @@ int main(int argc, char** argv) {
   const int n = iterations();
   benchmark::RegisterBenchmark("view/toycar/plain", BM_ViewPlain)->Iterations(n)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/edges", BM_ViewEdges)->Iterations(n)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("view/toycar/edges-section", BM_ViewEdgesSection)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/edges-section", BM_ViewEdgesSection)
+      ->Iterations(n)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/xray", BM_ViewXray)->Iterations(n)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("view/toycar/file-camera/drag-glass", BM_ViewDragFrame)->Iterations(n)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("view/toycar/file-camera/edges", BM_ViewFileCamera)->Iterations(n)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/file-camera/drag-glass", BM_ViewDragFrame)
+      ->Iterations(n)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("view/toycar/file-camera/edges", BM_ViewFileCamera)
+      ->Iterations(n)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("view/toycar/file-camera/edges-section", BM_ViewFileCameraSection)
-      ->Iterations(n)->Unit(benchmark::kMillisecond);
+      ->Iterations(n)
+      ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

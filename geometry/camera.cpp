@@ -18,8 +18,7 @@ void Camera::validate() const {
   if (glm::length(glm::cross(f, up)) <= 1e-12 * glm::length(f) * glm::length(up))
     throw Error("camera: up is parallel to the view direction");
   for (const auto& v : {eye, target, up})
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-      throw Error("camera: non-finite coordinate");
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) throw Error("camera: non-finite coordinate");
 }
 
 glm::dvec3 Camera::forward() const { return glm::normalize(target - eye); }
@@ -76,13 +75,15 @@ Camera parse_camera(const std::string& text) {
     auto eq = token.find('=');
     if (eq == std::string::npos) throw Error("--camera: token '" + token + "' is not KEY=VALUE");
     std::string key = token.substr(0, eq), value = token.substr(eq + 1);
-    if (key == "eye") cam.eye = parse_vec3(key, value), have_eye = true;
-    else if (key == "target") cam.target = parse_vec3(key, value), have_target = true;
-    else if (key == "up") cam.up = parse_vec3(key, value), have_up = true;
+    if (key == "eye")
+      cam.eye = parse_vec3(key, value), have_eye = true;
+    else if (key == "target")
+      cam.target = parse_vec3(key, value), have_target = true;
+    else if (key == "up")
+      cam.up = parse_vec3(key, value), have_up = true;
     else if (key == "fov") {
       std::istringstream fv(value);
-      if (!(fv >> cam.fov_deg) || !(fv >> std::ws).eof())
-        throw Error("--camera: 'fov=" + value + "' is not a number");
+      if (!(fv >> cam.fov_deg) || !(fv >> std::ws).eof()) throw Error("--camera: 'fov=" + value + "' is not a number");
       have_fov = true;
     } else {
       throw Error("--camera: unknown key '" + key + "' (expected eye, target, up, fov)");
@@ -101,8 +102,8 @@ Viewport parse_size(const std::string& text) {
   Viewport vp;
   char x = 0;
   std::istringstream in(text);
-  if (!(in >> vp.width >> x >> vp.height) || (x != 'x' && x != 'X') || !(in >> std::ws).eof() ||
-      vp.width < 1 || vp.height < 1 || vp.width > 16384 || vp.height > 16384)
+  if (!(in >> vp.width >> x >> vp.height) || (x != 'x' && x != 'X') || !(in >> std::ws).eof() || vp.width < 1 ||
+      vp.height < 1 || vp.width > 16384 || vp.height > 16384)
     throw Error("--size: '" + text + "' is not WxH with 1..16384 pixels each");
   return vp;
 }

@@ -13,7 +13,7 @@
 namespace ofs {
 
 struct Viewport {
-  int width = 800;   // pixels; the maths below need both >= 1 (parse_size checks)
+  int width = 800;  // pixels; the maths below need both >= 1 (parse_size checks)
   int height = 600;
 };
 
@@ -26,7 +26,7 @@ struct Camera {
   glm::dvec3 eye{0.0, 0.0, 5.0};
   glm::dvec3 target{0.0};
   glm::dvec3 up{0.0, 1.0, 0.0};  // need not be unit nor orthogonal to the view direction
-  double fov_deg = 45.0;  // vertical field of view
+  double fov_deg = 45.0;         // vertical field of view
   // Clip distances along forward(); only projection() uses them (needs 0 < znear < zfar).
   double znear = 0.01;
   double zfar = 1000.0;

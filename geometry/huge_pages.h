@@ -78,7 +78,7 @@ class BlockCache {
  private:
   BlockCache() = default;
   std::mutex m_;
-  std::multimap<std::size_t, void*> free_;   // size -> block
+  std::multimap<std::size_t, void*> free_;       // size -> block
   std::unordered_map<void*, std::size_t> live_;  // handed out: block -> its size
   std::size_t cached_ = 0;
 };
@@ -100,13 +100,19 @@ struct HugePageAllocator {
     return static_cast<T*>(BlockCache::instance().take((bytes + kHuge - 1) / kHuge * kHuge));
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < kMin) ::operator delete(p);
-    else BlockCache::instance().give(p);
+    if (n * sizeof(T) < kMin)
+      ::operator delete(p);
+    else
+      BlockCache::instance().give(p);
   }
   template <class U>
-  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+  bool operator==(const HugePageAllocator<U>&) const noexcept {
+    return true;
+  }
   template <class U>
-  bool operator!=(const HugePageAllocator<U>&) const noexcept { return false; }
+  bool operator!=(const HugePageAllocator<U>&) const noexcept {
+    return false;
+  }
 };
 
 template <class T>

@@ -69,8 +69,7 @@ std::vector<glm::dvec3> circle_loop(const UnitCircle& circle, double r, double y
   return loop;
 }
 
-std::vector<glm::dvec3> polygon_loop(const UnitCircle& circle, const std::vector<glm::dvec2>& polygon_xz,
-                                     double y) {
+std::vector<glm::dvec3> polygon_loop(const UnitCircle& circle, const std::vector<glm::dvec2>& polygon_xz, double y) {
   const std::size_t np = polygon_xz.size();
   if (np < 3) throw Error("polygon_loop: polygon needs >= 3 vertices");
   std::vector<double> vertex_angle(np);
@@ -120,8 +119,7 @@ Mesh make_box_union(const std::vector<std::pair<glm::dvec3, glm::dvec3>>& boxes)
   std::array<std::vector<double>, 3> g;
   for (const auto& b : boxes) {
     glm::dvec3 lo = snap_to_grid(b.first), hi = snap_to_grid(b.second);
-    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
-      throw Error("make_box_union: a box has min >= max on some axis");
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) throw Error("make_box_union: a box has min >= max on some axis");
     for (int a = 0; a < 3; ++a) {
       g[a].push_back(lo[a]);
       g[a].push_back(hi[a]);
@@ -285,7 +283,8 @@ Mesh make_sweep(const std::vector<glm::dvec2>& section_uv, const std::vector<glm
     if (glm::dot(t, t) == 0.0) throw Error("make_sweep: path reverses at point " + std::to_string(i));
     t = unit(t);
     glm::dvec3 u = up_hint - glm::dot(up_hint, t) * t;
-    if (glm::dot(u, u) < 1e-24) throw Error("make_sweep: up_hint is parallel to the path at point " + std::to_string(i));
+    if (glm::dot(u, u) < 1e-24)
+      throw Error("make_sweep: up_hint is parallel to the path at point " + std::to_string(i));
     u = unit(u);
     const glm::dvec3 v = glm::cross(u, t);
     std::vector<glm::dvec3> loop;
@@ -308,7 +307,8 @@ Mesh make_torus(double major_r, double minor_r, int major_segments, int minor_se
 std::vector<glm::dvec2> rounded_rectangle(double hx, double hz, double rc, int corner_segments) {
   if (!(rc > 0.0 && rc < hx && rc < hz)) throw Error("rounded_rectangle: need 0 < corner radius < half extents");
   if (corner_segments < 1) throw Error("rounded_rectangle: corner_segments must be >= 1");
-  const glm::dvec2 centres[4] = {{hx - rc, hz - rc}, {-(hx - rc), hz - rc}, {-(hx - rc), -(hz - rc)}, {hx - rc, -(hz - rc)}};
+  const glm::dvec2 centres[4] = {
+      {hx - rc, hz - rc}, {-(hx - rc), hz - rc}, {-(hx - rc), -(hz - rc)}, {hx - rc, -(hz - rc)}};
   std::vector<glm::dvec2> out;
   for (int c = 0; c < 4; ++c)
     for (int s = 0; s <= corner_segments; ++s) {
@@ -320,7 +320,8 @@ std::vector<glm::dvec2> rounded_rectangle(double hx, double hz, double rc, int c
 
 Mesh make_rounded_slab(double hx, double hz, double height, double rc, double e, int corner_segments,
                        int edge_segments) {
-  if (!(e > 0.0 && e < rc && 2.0 * e < height)) throw Error("make_rounded_slab: need 0 < e < corner radius and 2 e < height");
+  if (!(e > 0.0 && e < rc && 2.0 * e < height))
+    throw Error("make_rounded_slab: need 0 < e < corner radius and 2 e < height");
   if (edge_segments < 1) throw Error("make_rounded_slab: edge_segments must be >= 1");
   std::vector<std::vector<glm::dvec3>> loops;
   auto ring = [&](double inset, double y) {

@@ -25,8 +25,7 @@ namespace ofs {
 // Rounds v to the nearest multiple of 2^-32 (about 2.3e-10). constexpr so that scene constants
 // can be exact grid values. Valid for |v| < 2^20; sums of grid values below 2^20 are exact.
 constexpr double snap_to_grid(double v) {
-  return static_cast<double>(static_cast<long long>(v * 4294967296.0 + (v >= 0.0 ? 0.5 : -0.5))) /
-         4294967296.0;
+  return static_cast<double>(static_cast<long long>(v * 4294967296.0 + (v >= 0.0 ? 0.5 : -0.5))) / 4294967296.0;
 }
 inline glm::dvec3 snap_to_grid(const glm::dvec3& p) {
   return {snap_to_grid(p.x), snap_to_grid(p.y), snap_to_grid(p.z)};
@@ -36,8 +35,8 @@ inline glm::dvec3 snap_to_grid(const glm::dvec3& p) {
 // dir[k] = (cos angle[k], sin angle[k]) in the (x, z) plane. Compute it ONCE and share it
 // between parts that must fit: the same circle scaled by the same r gives bit-identical vertices.
 struct UnitCircle {
-  std::vector<double> angle;     // strictly increasing, within [phase, phase + 2 pi)
-  std::vector<glm::dvec2> dir;   // (x, z) unit directions
+  std::vector<double> angle;    // strictly increasing, within [phase, phase + 2 pi)
+  std::vector<glm::dvec2> dir;  // (x, z) unit directions
   std::size_t size() const { return dir.size(); }
 };
 
@@ -58,8 +57,7 @@ std::vector<glm::dvec3> circle_loop(const UnitCircle& circle, double r, double y
 // y. Every polygon vertex must lie on one of the circle's directions (within 1e-9 rad), so that
 // corners are not cut; the loop then contains the vertices themselves. Throws ofs::Error if a
 // vertex is missed or a ray leaves the polygon nowhere. Cost: O(#circle * #polygon).
-std::vector<glm::dvec3> polygon_loop(const UnitCircle& circle, const std::vector<glm::dvec2>& polygon_xz,
-                                     double y);
+std::vector<glm::dvec3> polygon_loop(const UnitCircle& circle, const std::vector<glm::dvec2>& polygon_xz, double y);
 
 // Axis-aligned box [min, max]: 8 vertices, 12 triangles. Throws ofs::Error unless min < max on
 // every axis.

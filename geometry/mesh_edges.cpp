@@ -21,7 +21,7 @@ MeshEdges mesh_edges(const std::vector<glm::dvec3>& vertices, const std::vector<
   struct HalfEdge {
     std::uint32_t lo, hi;  // welded vertex ids, lo < hi
     std::uint32_t tri;
-    glm::uvec2 v;          // original vertex ids
+    glm::uvec2 v;  // original vertex ids
     bool operator<(const HalfEdge& o) const { return std::tie(lo, hi, tri) < std::tie(o.lo, o.hi, o.tri); }
   };
   std::vector<HalfEdge> half;

@@ -119,16 +119,14 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
   std::vector<DirectedEdge> directed;
   directed.reserve(tris.size() * 3);
   for (std::size_t i = 0; i < tris.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      directed.push_back({tris[i][k], tris[i][(k + 1) % 3], static_cast<std::uint32_t>(i)});
+    for (int k = 0; k < 3; ++k) directed.push_back({tris[i][k], tris[i][(k + 1) % 3], static_cast<std::uint32_t>(i)});
   std::sort(directed.begin(), directed.end());
   bool oriented = std::adjacent_find(directed.begin(), directed.end()) == directed.end();
 
   // Undirected edge uses.
   std::vector<DirectedEdge> undirected(directed.size());
   for (std::size_t i = 0; i < directed.size(); ++i)
-    undirected[i] = {std::min(directed[i].a, directed[i].b), std::max(directed[i].a, directed[i].b),
-                     directed[i].tri};
+    undirected[i] = {std::min(directed[i].a, directed[i].b), std::max(directed[i].a, directed[i].b), directed[i].tri};
   std::sort(undirected.begin(), undirected.end());
   // Shells: triangles sharing an undirected edge are in one component; a component with an
   // edge used other than twice is open.
@@ -189,8 +187,7 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
         if (added) uf.parent.push_back(it->second);
         return it->second;
       };
-      for (std::uint32_t e = start[v]; e < start[v + 1]; ++e)
-        uf.unite(index(link[e].first), index(link[e].second));
+      for (std::uint32_t e = start[v]; e < start[v + 1]; ++e) uf.unite(index(link[e].first), index(link[e].second));
       std::uint32_t root = uf.find(0);
       for (std::uint32_t k = 1; k < uf.parent.size(); ++k)
         if (uf.find(k) != root) {
@@ -207,7 +204,8 @@ MeshInfo compute_mesh_info(const Mesh& mesh) {
 
 double signed_volume(const Mesh& mesh) {
   double v = 0.0;
-  for (const glm::uvec3& t : mesh.triangles) v += tetra_volume(mesh.vertices[t.x], mesh.vertices[t.y], mesh.vertices[t.z]);
+  for (const glm::uvec3& t : mesh.triangles)
+    v += tetra_volume(mesh.vertices[t.x], mesh.vertices[t.y], mesh.vertices[t.z]);
   return v;
 }
 
@@ -253,8 +251,10 @@ std::vector<int> shell_solid_sides(const Mesh& mesh, const MeshInfo& info) {
     if (side[s] == 0) continue;
     // (The volume about the box's corner would round less; the threshold is far above either.)
     const double diag = glm::length(box[s].max - box[s].min);
-    if (!(std::abs(volume[s]) > 1e-6 * diag * diag * diag)) side[s] = 0;
-    else side[s] = volume[s] > 0.0 ? 1 : -1;
+    if (!(std::abs(volume[s]) > 1e-6 * diag * diag * diag))
+      side[s] = 0;
+    else
+      side[s] = volume[s] > 0.0 ? 1 : -1;
   }
   return side;
 }

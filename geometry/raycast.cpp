@@ -56,8 +56,8 @@ std::optional<RayHit> raycast_part(const Scene& scene, std::size_t part_index, c
   const double scale = glm::length(a[0]) * glm::length(a[1]) * glm::length(a[2]);
   if (std::isfinite(det) && std::abs(det) > 1e-9 * scale) {
     const glm::dmat3 inv = glm::inverse(a);
-    return nearest_hit(part.mesh.vertices, part.mesh.triangles, inv * (ray.origin - b - shift), inv * ray.direction, ray,
-                       span);
+    return nearest_hit(part.mesh.vertices, part.mesh.triangles, inv * (ray.origin - b - shift), inv * ray.direction,
+                       ray, span);
   }
   std::vector<glm::dvec3> w = part.world_vertices_at_rest();
   for (glm::dvec3& v : w) v += shift;

@@ -12,8 +12,8 @@
 namespace ofs {
 
 struct RayHit {
-  double distance = 0.0;     // along the (unit) ray direction
-  glm::dvec3 point{0.0};     // world
+  double distance = 0.0;       // along the (unit) ray direction
+  glm::dvec3 point{0.0};       // world
   std::uint32_t triangle = 0;  // index within the part
 };
 

@@ -37,12 +37,12 @@ struct MeshInfo {
 };
 
 struct Part {
-  std::string name;       // unique in the scene (see Scene::make_names_unique)
-  Mesh mesh;              // in the part's own frame
-  glm::dmat4 transform{1.0};  // loaded world transform (flattened node hierarchy)
-  glm::dvec3 translation{0.0};  // the pose: world-space translation applied after `transform`
+  std::string name;              // unique in the scene (see Scene::make_names_unique)
+  Mesh mesh;                     // in the part's own frame
+  glm::dmat4 transform{1.0};     // loaded world transform (flattened node hierarchy)
+  glm::dvec3 translation{0.0};   // the pose: world-space translation applied after `transform`
   std::uint32_t first_face = 0;  // global face ids [first_face, first_face + triangle count)
-  int gltf_node = -1;     // index of the glTF node this part came from, or -1
+  int gltf_node = -1;            // index of the glTF node this part came from, or -1
   // Where the part sits in the file's hierarchy: the names of the nodes above it, root first
   // (glTF parent nodes, the nearest 64 of a deeper chain; the STEP product tree's assemblies);
   // empty for a top-level part.
@@ -76,7 +76,7 @@ struct Bounds {
 struct Scene {
   std::string source;  // file path or "builtin:NAME"
   std::vector<Part> parts;
-  std::vector<Camera> cameras;   // the first is the default view
+  std::vector<Camera> cameras;     // the first is the default view
   std::vector<std::string> notes;  // ignored extensions, degenerate triangles, renamed nodes ...
   std::vector<Mate> mates;         // recorded by drags (geometry/mate.h), saved as node extras
   // How far the stored coordinates can be trusted, for the default contact tolerance

@@ -9,8 +9,7 @@ namespace ofs {
 
 double float32_ulp(double x) {
   const float f = static_cast<float>(std::min(std::abs(x), 3.0e38));
-  return static_cast<double>(std::nextafter(f, std::numeric_limits<float>::infinity())) -
-         static_cast<double>(f);
+  return static_cast<double>(std::nextafter(f, std::numeric_limits<float>::infinity())) - static_cast<double>(f);
 }
 
 double default_tolerance(const Scene& scene) {

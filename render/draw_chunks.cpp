@@ -18,8 +18,9 @@ constexpr double kFacing = 1e-3;
 
 }  // namespace
 
-std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles,
-                                        std::uint32_t per_chunk, const std::vector<std::uint32_t>& solid_of,
+std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
+                                        const std::vector<glm::uvec3>& triangles, std::uint32_t per_chunk,
+                                        const std::vector<std::uint32_t>& solid_of,
                                         const std::vector<DrawSolid>& solids) {
   std::vector<DrawChunk> out;
   per_chunk = std::max<std::uint32_t>(per_chunk, 1);
@@ -51,7 +52,8 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
         bad = true;  // (the renderer rejects such meshes; never culled here)
         continue;
       }
-      const glm::dvec3 p[3] = {glm::dvec3(positions[tri.x]), glm::dvec3(positions[tri.y]), glm::dvec3(positions[tri.z])};
+      const glm::dvec3 p[3] = {glm::dvec3(positions[tri.x]), glm::dvec3(positions[tri.y]),
+                               glm::dvec3(positions[tri.z])};
       for (const glm::dvec3& q : p) {
         if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) bad = true;
         c.lo = any ? glm::min(c.lo, q) : q;
@@ -68,7 +70,8 @@ std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
     } else if (glm::length(sum) > 1e-9 * double(normals.size())) {
       c.axis = glm::normalize(sum);
       double widest = 0.0;
-      for (const glm::dvec3& n : normals) widest = std::max(widest, std::acos(std::clamp(glm::dot(n, c.axis), -1.0, 1.0)));
+      for (const glm::dvec3& n : normals)
+        widest = std::max(widest, std::acos(std::clamp(glm::dot(n, c.axis), -1.0, 1.0)));
       if (widest < kHalfPi - kFacing) c.half_angle = widest;
     }
     out.push_back(c);
@@ -109,7 +112,7 @@ bool culled(const DrawChunk& c, const glm::dmat4& mv, const glm::dmat4& mvp, con
   const double spread = c.half_angle + std::asin(std::min(1.0, r / dist));
   const double gamma = std::acos(std::clamp(glm::dot(d, c.axis) / dist, -1.0, 1.0));
   if (cull == FaceCull::Front) return gamma + spread < kHalfPi - kFacing;  // every face toward the eye
-  return gamma - spread > kHalfPi + kFacing;                              // every face away from it
+  return gamma - spread > kHalfPi + kFacing;                               // every face away from it
 }
 
 }  // namespace
@@ -202,7 +205,8 @@ void visible_sided_chunks(const std::vector<DrawChunk>& chunks, const glm::dmat4
 void draw_chunks(const ChunkDraws& draws) {
   if (draws.counts.empty()) return;
   static_assert(sizeof(GLsizei) == sizeof(int), "GLsizei must be an int");
-  glMultiDrawElements(GL_TRIANGLES, draws.counts.data(), GL_UNSIGNED_INT, draws.offsets.data(), GLsizei(draws.offsets.size()));
+  glMultiDrawElements(GL_TRIANGLES, draws.counts.data(), GL_UNSIGNED_INT, draws.offsets.data(),
+                      GLsizei(draws.offsets.size()));
 }
 
 void draw_sided_chunks(const SidedDraws& draws) {

@@ -44,8 +44,9 @@ struct DrawChunk {
 // the hidden side of its triangles' solids changes, and takes that side (a caller that wants
 // few runs orders the triangles by it).
 inline constexpr std::uint32_t kNoSolid = 0xffffffffu;
-std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles,
-                                        std::uint32_t per_chunk = 256, const std::vector<std::uint32_t>& solid_of = {},
+std::vector<DrawChunk> make_draw_chunks(const std::vector<glm::vec3>& positions,
+                                        const std::vector<glm::uvec3>& triangles, std::uint32_t per_chunk = 256,
+                                        const std::vector<std::uint32_t>& solid_of = {},
                                         const std::vector<DrawSolid>& solids = {});
 
 // The chunks to draw, consecutive ones merged: counts (indices) and byte offsets into an index

@@ -2,7 +2,6 @@
 // with the stencil buffer and occlusion queries, on the renderer's uploaded meshes.
 #include "render/framebuffer_collision.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -80,8 +79,7 @@ struct FramebufferCollision::Impl {
     glDrawBuffer(GL_NONE);
     glReadBuffer(GL_NONE);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw Error("framebuffer collision: depth/stencil framebuffer of " + std::to_string(res) +
-                  "^2 is incomplete");
+      throw Error("framebuffer collision: depth/stencil framebuffer of " + std::to_string(res) + "^2 is incomplete");
   }
 
   void draw(const glm::dmat4& pv, std::size_t part, const glm::dvec3& t) {

@@ -78,8 +78,7 @@ bool try_init(EGLDisplay d) {
 
 std::vector<EGLDeviceEXT> egl_devices(const char* client_ext) {
   std::vector<EGLDeviceEXT> out;
-  if (!has_extension(client_ext, "EGL_EXT_device_enumeration") &&
-      !has_extension(client_ext, "EGL_EXT_device_base"))
+  if (!has_extension(client_ext, "EGL_EXT_device_enumeration") && !has_extension(client_ext, "EGL_EXT_device_base"))
     return out;
   if (!has_extension(client_ext, "EGL_EXT_platform_device")) return out;
   auto query = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
@@ -93,8 +92,7 @@ std::vector<EGLDeviceEXT> egl_devices(const char* client_ext) {
 }
 
 bool is_software_device(EGLDeviceEXT dev) {
-  auto query = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
-      eglGetProcAddress("eglQueryDeviceStringEXT"));
+  auto query = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
   if (!query) return false;
   return has_extension(query(dev, EGL_EXTENSIONS), "EGL_MESA_device_software");
 }
@@ -102,15 +100,14 @@ bool is_software_device(EGLDeviceEXT dev) {
 // Tries to open and initialize a display by the order described at the top of this file.
 EGLDisplay open_display(std::string& how, std::string& tried) {
   const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto get_platform_display =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   const char* force_env = std::getenv("OFS_EGL");
   std::string force = force_env ? force_env : "";
   if (!force.empty() && force != "surfaceless" && force != "device" && force != "default")
     throw Error("OFS_EGL='" + force + "': expected surfaceless, device or default");
 
-  std::vector<EGLDeviceEXT> devices =
-      get_platform_display ? egl_devices(client_ext) : std::vector<EGLDeviceEXT>{};
+  std::vector<EGLDeviceEXT> devices = get_platform_display ? egl_devices(client_ext) : std::vector<EGLDeviceEXT>{};
   auto try_devices = [&](bool hardware_only) -> EGLDisplay {
     for (std::size_t i = 0; i < devices.size(); ++i) {
       bool soft = is_software_device(devices[i]);
@@ -120,13 +117,13 @@ EGLDisplay open_display(std::string& how, std::string& tried) {
         how = std::string("EGL device ") + std::to_string(i) + (soft ? " (software)" : "");
         return d;
       }
-      tried += (tried.empty() ? "" : "; ") + std::string("device ") + std::to_string(i) + ": " + egl_error_name(eglGetError());
+      tried += (tried.empty() ? "" : "; ") + std::string("device ") + std::to_string(i) + ": " +
+               egl_error_name(eglGetError());
     }
     return EGL_NO_DISPLAY;
   };
   auto try_surfaceless = [&]() -> EGLDisplay {
-    if (!get_platform_display || !has_extension(client_ext, "EGL_MESA_platform_surfaceless"))
-      return EGL_NO_DISPLAY;
+    if (!get_platform_display || !has_extension(client_ext, "EGL_MESA_platform_surfaceless")) return EGL_NO_DISPLAY;
     EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (try_init(d)) {
       how = "Mesa surfaceless platform";
@@ -156,10 +153,9 @@ EGLDisplay open_display(std::string& how, std::string& tried) {
 }
 
 EGLContext create_context(EGLDisplay d, int major, int minor) {
-  const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, major,
-                            EGL_CONTEXT_MINOR_VERSION, minor,
-                            EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                            EGL_NONE};
+  const EGLint attribs[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           major,   EGL_CONTEXT_MINOR_VERSION, minor, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   return eglCreateContext(d, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
 }
 
@@ -198,8 +194,7 @@ std::unique_ptr<GlContext> GlContext::create_headless() {
     throw Error("headless OpenGL: no EGL display could be initialized (" +
                 (tried.empty() ? std::string("no EGL platform available") : tried) + ")");
   const char* ext = eglQueryString(m.display, EGL_EXTENSIONS);
-  if (!has_extension(ext, "EGL_KHR_no_config_context") &&
-      !has_extension(ext, "EGL_MESA_configless_context")) {
+  if (!has_extension(ext, "EGL_KHR_no_config_context") && !has_extension(ext, "EGL_MESA_configless_context")) {
     throw Error("headless OpenGL (" + m.how + "): EGL_KHR_no_config_context is not supported");
   }
   if (!eglBindAPI(EGL_OPENGL_API)) {
@@ -210,8 +205,7 @@ std::unique_ptr<GlContext> GlContext::create_headless() {
   if (m.context == EGL_NO_CONTEXT) m.context = create_context(m.display, 3, 3);
   if (m.context == EGL_NO_CONTEXT) {
     EGLint e = eglGetError();
-    throw Error("headless OpenGL (" + m.how + "): cannot create a 4.5 or 3.3 core context: " +
-                egl_error_name(e));
+    throw Error("headless OpenGL (" + m.how + "): cannot create a 4.5 or 3.3 core context: " + egl_error_name(e));
   }
   ctx->make_current();
   return ctx;
@@ -239,8 +233,8 @@ GlContext::~GlContext() {
 void GlContext::make_current() {
   if (eglGetCurrentContext() == impl_->context) return;
   if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
-    throw Error("headless OpenGL (" + impl_->how + "): eglMakeCurrent without a surface failed: " +
-                egl_error_name(eglGetError()));
+    throw Error("headless OpenGL (" + impl_->how +
+                "): eglMakeCurrent without a surface failed: " + egl_error_name(eglGetError()));
 }
 
 std::string GlContext::renderer_name() const {
@@ -250,8 +244,7 @@ std::string GlContext::renderer_name() const {
 
 std::string GlContext::description() const {
   const GLubyte* v = glGetString(GL_VERSION);
-  return renderer_name() + ", OpenGL " + (v ? reinterpret_cast<const char*>(v) : "?") + ", via " +
-         impl_->how;
+  return renderer_name() + ", OpenGL " + (v ? reinterpret_cast<const char*>(v) : "?") + ", via " + impl_->how;
 }
 
 }  // namespace ofs

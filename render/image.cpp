@@ -30,8 +30,7 @@ ImageRGBA side_by_side(const std::vector<ImageRGBA>& images, int gap, std::uint8
   std::fill(out.pixels.begin(), out.pixels.end(), background);
   int x0 = 0;
   for (const auto& im : images) {
-    for (int y = 0; y < im.height; ++y)
-      std::copy(im.at(0, y), im.at(0, y) + std::size_t(im.width) * 4, out.at(x0, y));
+    for (int y = 0; y < im.height; ++y) std::copy(im.at(0, y), im.at(0, y) + std::size_t(im.width) * 4, out.at(x0, y));
     x0 += im.width + gap;
   }
   return out;

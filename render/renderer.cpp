@@ -27,8 +27,7 @@ GLuint link(const char* vs, const char* fs) { return link_program(vs, fs, "rende
 void check_fbo(const char* what) {
   GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (st != GL_FRAMEBUFFER_COMPLETE)
-    throw Error(std::string("renderer: ") + what + " framebuffer incomplete (status " +
-                std::to_string(st) + ")");
+    throw Error(std::string("renderer: ") + what + " framebuffer incomplete (status " + std::to_string(st) + ")");
 }
 
 // Flips rows in place so that row 0 is the top.
@@ -36,8 +35,7 @@ template <class T>
 void flip_rows(std::vector<T>& data, int width, int height, int channels) {
   std::size_t row = std::size_t(width) * channels;
   for (int y = 0; y < height / 2; ++y)
-    std::swap_ranges(data.begin() + y * row, data.begin() + (y + 1) * row,
-                     data.begin() + (height - 1 - y) * row);
+    std::swap_ranges(data.begin() + y * row, data.begin() + (y + 1) * row, data.begin() + (height - 1 - y) * row);
 }
 
 // Clips `r` to the viewport.
@@ -80,8 +78,8 @@ struct Renderer::Impl {
   GLuint item_program = 0, color_program = 0, coverage_program = 0;
   GLint item_mv = -1, item_proj = -1, item_first = -1, item_clip = -1, color_clip = -1;
   GLint coverage_mv = -1, coverage_proj = -1, coverage_clip = -1;
-  GLint color_mv = -1, color_proj = -1, color_first = -1, color_highlight = -1, color_rgb = -1,
-        color_tint = -1, color_key = -1;
+  GLint color_mv = -1, color_proj = -1, color_first = -1, color_highlight = -1, color_rgb = -1, color_tint = -1,
+        color_key = -1;
   bool reversed_z = false;  // glClipControl available: near -> 1, far -> 0
 
   // Item/depth FBO.
@@ -99,12 +97,11 @@ struct Renderer::Impl {
   void end_state();
   ItemDepth read_item_depth(const PixelRect& r, const Viewport& vp);
   void warm_up(const Scene& scene);
-  ItemDepth item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
-                      const PixelRect& rect, bool back_faces, std::size_t back_part,
-                      const glm::dvec3& back_translation, const std::vector<bool>* include,
+  ItemDepth item_pass(const Scene& scene, const Camera& camera, const Viewport& vp, const PixelRect& rect,
+                      bool back_faces, std::size_t back_part, const glm::dvec3& back_translation,
+                      const std::vector<bool>* include,
                       const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group = nullptr,
-                      const std::optional<SectionPlane>& section = std::nullopt,
-                      BackItems items = BackItems::Faces);
+                      const std::optional<SectionPlane>& section = std::nullopt, BackItems items = BackItems::Faces);
 };
 
 static void validate_viewport(const Viewport& vp) {
@@ -115,8 +112,8 @@ static void validate_viewport(const Viewport& vp) {
     return std::min(r, t);
   }();
   if (vp.width < 1 || vp.height < 1 || vp.width > max_size || vp.height > max_size)
-    throw Error("renderer: viewport " + std::to_string(vp.width) + "x" + std::to_string(vp.height) +
-                " is outside 1.." + std::to_string(max_size) + " pixels");
+    throw Error("renderer: viewport " + std::to_string(vp.width) + "x" + std::to_string(vp.height) + " is outside 1.." +
+                std::to_string(max_size) + " pixels");
 }
 
 Renderer::Renderer(const Scene& scene) : Renderer(scene, RendererOptions{}) {}
@@ -125,8 +122,8 @@ bool Renderer::reversed_z() const { return impl_->reversed_z; }
 
 Renderer::Renderer(const Scene& scene, const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.reversed_z = options.allow_reversed_z &&
-                 (epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control"));
+  m.reversed_z =
+      options.allow_reversed_z && (epoxy_gl_version() >= 45 || epoxy_has_gl_extension("GL_ARB_clip_control"));
   m.item_program = link(shaders::kVertex, shaders::kItemFragment);
   m.item_mv = glGetUniformLocation(m.item_program, "u_modelview");
   m.item_proj = glGetUniformLocation(m.item_program, "u_projection");
@@ -339,8 +336,7 @@ glm::mat4 Renderer::Impl::projection(const Camera& cam, const Viewport& vp) cons
   return glm::mat4(p);
 }
 
-glm::mat4 Renderer::Impl::modelview(const Camera& cam, std::size_t part,
-                                    const glm::dvec3& translation) const {
+glm::mat4 Renderer::Impl::modelview(const Camera& cam, std::size_t part, const glm::dvec3& translation) const {
   glm::dmat4 mv = glm::translate(cam.view(), parts[part].centre + translation);
   return glm::mat4(mv);
 }
@@ -389,8 +385,7 @@ ItemDepth Renderer::Impl::read_item_depth(const PixelRect& r, const Viewport& vp
 
 ItemDepth Renderer::Impl::item_pass(const Scene& scene, const Camera& camera, const Viewport& vp,
                                     const PixelRect& rect_in, bool back_faces, std::size_t back_part,
-                                    const glm::dvec3& back_translation,
-                                    const std::vector<bool>* include,
+                                    const glm::dvec3& back_translation, const std::vector<bool>* include,
                                     const std::vector<std::pair<std::size_t, glm::dvec3>>* back_group,
                                     const std::optional<SectionPlane>& section, BackItems items) {
   if (scene.parts.size() != parts.size())
@@ -480,13 +475,13 @@ glm::vec4 eye_clip_plane(const std::optional<SectionPlane>& section, const Camer
   return glm::vec4(glm::transpose(glm::inverse(camera.view())) * world);
 }
 
-ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
-                         const Camera& camera, const Viewport& vp) {
+ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation, const Camera& camera,
+                         const Viewport& vp) {
   return back(scene, part, translation, camera, vp, PixelRect{0, 0, vp.width, vp.height});
 }
 
-ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
-                         const Camera& camera, const Viewport& vp, const PixelRect& rect, BackItems items) {
+ItemDepth Renderer::back(const Scene& scene, std::size_t part, const glm::dvec3& translation, const Camera& camera,
+                         const Viewport& vp, const PixelRect& rect, BackItems items) {
   if (part >= impl_->parts.size())
     throw Error("renderer: part index " + std::to_string(part) + " is out of range (scene has " +
                 std::to_string(impl_->parts.size()) + " parts)");
@@ -518,33 +513,27 @@ PixelRect bounding_union(const PixelRect& a, const PixelRect& b) {
 }
 
 const std::vector<std::uint32_t>& Renderer::uploaded_vertices(std::size_t part) const {
-  if (part >= impl_->parts.size())
-    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  if (part >= impl_->parts.size()) throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   return impl_->parts[part].uploaded;
 }
 
 Renderer::PartMesh Renderer::part_mesh(std::size_t part) const {
-  if (part >= impl_->parts.size())
-    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  if (part >= impl_->parts.size()) throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   const Impl::PartGpu& g = impl_->parts[part];
   return PartMesh{g.vao, int(g.index_count), g.centre, g.first_face, g.vbo, g.spatial_vao, &g.chunks};
 }
 
 glm::mat4 Renderer::modelview(const Camera& camera, std::size_t part, const glm::dvec3& translation) const {
-  if (part >= impl_->parts.size())
-    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  if (part >= impl_->parts.size()) throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   return impl_->modelview(camera, part, translation);
 }
 
-glm::mat4 Renderer::projection(const Camera& camera, const Viewport& vp) const {
-  return impl_->projection(camera, vp);
-}
+glm::mat4 Renderer::projection(const Camera& camera, const Viewport& vp) const { return impl_->projection(camera, vp); }
 
-PixelRect Renderer::screen_rect(std::size_t part, const glm::dvec3& translation,
-                                const Camera& camera, const Viewport& vp, int margin) const {
+PixelRect Renderer::screen_rect(std::size_t part, const glm::dvec3& translation, const Camera& camera,
+                                const Viewport& vp, int margin) const {
   PixelRect all{0, 0, vp.width, vp.height};
-  if (part >= impl_->parts.size())
-    throw Error("renderer: part index " + std::to_string(part) + " is out of range");
+  if (part >= impl_->parts.size()) throw Error("renderer: part index " + std::to_string(part) + " is out of range");
   const Bounds& b = impl_->parts[part].rest_bounds;
   if (b.empty) return PixelRect{0, 0, 0, 0};
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
@@ -562,8 +551,7 @@ PixelRect Renderer::screen_rect(std::size_t part, const glm::dvec3& translation,
   return clip(PixelRect{ix0, iy0, ix1 - ix0, iy1 - iy0}, vp);
 }
 
-ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewport& vp,
-                          const ColorOptions& options) {
+ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewport& vp, const ColorOptions& options) {
   Impl& m = *impl_;
   if (scene.parts.size() != m.parts.size())
     throw Error("renderer: the scene has " + std::to_string(scene.parts.size()) +
@@ -597,9 +585,9 @@ ImageRGBA Renderer::color(const Scene& scene, const Camera& camera, const Viewpo
     glUniform1ui(m.color_first, g.first_face);
     glm::vec3 c = part_color(i);
     glUniform3f(m.color_rgb, c.x, c.y, c.z);
-    const bool tinted = (options.highlight_part && *options.highlight_part == i) ||
-                        std::find(options.also_highlight.begin(), options.also_highlight.end(), i) !=
-                            options.also_highlight.end();
+    const bool tinted =
+        (options.highlight_part && *options.highlight_part == i) ||
+        std::find(options.also_highlight.begin(), options.also_highlight.end(), i) != options.also_highlight.end();
     glUniform1f(m.color_tint, tinted ? 0.45f : 0.0f);
     glBindVertexArray(g.vao);
     glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);

@@ -42,15 +42,15 @@ struct PixelRect {
 // The smallest rectangle holding both (an empty one adds nothing).
 PixelRect bounding_union(const PixelRect& a, const PixelRect& b);
 
-// The section plane (geometry/raycast.h: SectionPlane) as the shaders' u_clip: (a, b, c, d) with dot((a, b, c, d), eye) >= 0 on the kept
-// side, for a camera's view matrix; (0, 0, 0, 1) keeps everything.
+// The section plane (geometry/raycast.h: SectionPlane) as the shaders' u_clip: (a, b, c, d) with dot((a, b, c, d), eye)
+// >= 0 on the kept side, for a camera's view matrix; (0, 0, 0, 1) keeps everything.
 glm::vec4 eye_clip_plane(const std::optional<SectionPlane>& section, const Camera& camera);
 
 struct ColorOptions {
-  std::optional<std::uint32_t> highlight_face;   // global face id drawn in a highlight colour
-  std::optional<std::uint32_t> highlight_part;   // part drawn paler (mixed 45% toward a warm white)
-  std::vector<std::uint32_t> also_highlight;      // more parts drawn paler the same way (a pair)
-  std::vector<bool> hidden;                      // per part; hidden parts are not drawn
+  std::optional<std::uint32_t> highlight_face;  // global face id drawn in a highlight colour
+  std::optional<std::uint32_t> highlight_part;  // part drawn paler (mixed 45% toward a warm white)
+  std::vector<std::uint32_t> also_highlight;    // more parts drawn paler the same way (a pair)
+  std::vector<bool> hidden;                     // per part; hidden parts are not drawn
 };
 
 // Depth precision: where the context has GL 4.5 / ARB_clip_control the hardware depth test
@@ -96,37 +96,34 @@ class Renderer {
   // (a) front faces of the parts with include[i] true (parts past include.size() are left
   // out), at their current scene translations, normal depth test (LESS), back-face culling.
   // With `section`, the half it cuts away is left out (what the user cannot see is no surface).
-  ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
-                  const std::vector<bool>& include, const std::optional<SectionPlane>& section = std::nullopt);
+  ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp, const std::vector<bool>& include,
+                  const std::optional<SectionPlane>& section = std::nullopt);
   // (b) back faces of one part at `translation`: front-face culling, depth test GREATER,
   // depth cleared to the near plane, so each pixel keeps the farthest back face.
-  ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
-                 const Camera& camera, const Viewport& vp);
+  ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation, const Camera& camera,
+                 const Viewport& vp);
   // The same passes restricted to `rect` (clipped to the viewport): only those pixels are
   // cleared, rasterized and read back; the result has x0/y0 = the clipped rectangle's corner.
   // Identical pixel values to the full-viewport pass inside the rectangle. An empty (or fully
   // off-screen) rectangle gives an empty buffer without touching GL. The per-drag-step call.
-  ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp,
-                  const std::vector<bool>& include, const PixelRect& rect,
-                  const std::optional<SectionPlane>& section = std::nullopt);
+  ItemDepth front(const Scene& scene, const Camera& camera, const Viewport& vp, const std::vector<bool>& include,
+                  const PixelRect& rect, const std::optional<SectionPlane>& section = std::nullopt);
   // items: the face ids (BackItems::Faces), or only which pixels the part covers (Coverage:
   // item 1 there, 0 elsewhere; the depths are the same), what the drag's surface choice reads
   // and a software rasterizer draws faster.
-  ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation,
-                 const Camera& camera, const Viewport& vp, const PixelRect& rect,
-                 BackItems items = BackItems::Faces);
+  ItemDepth back(const Scene& scene, std::size_t part, const glm::dvec3& translation, const Camera& camera,
+                 const Viewport& vp, const PixelRect& rect, BackItems items = BackItems::Faces);
   // (b) for several parts moving together (a ride-along group), parts[k] at translations[k],
   // in one pass: each pixel keeps the farthest back face of any of them. Throws ofs::Error for
   // a part out of range or sizes that differ.
-  ItemDepth back(const Scene& scene, const std::vector<std::size_t>& parts,
-                 const std::vector<glm::dvec3>& translations, const Camera& camera, const Viewport& vp,
-                 const PixelRect& rect, BackItems items = BackItems::Faces);
+  ItemDepth back(const Scene& scene, const std::vector<std::size_t>& parts, const std::vector<glm::dvec3>& translations,
+                 const Camera& camera, const Viewport& vp, const PixelRect& rect, BackItems items = BackItems::Faces);
   // Conservative screen rectangle of part `part` at `translation`: the projected corners of
   // its rest bounds (cached at upload) shifted by `translation`, rounded outward, grown by
   // `margin` pixels and clipped to the viewport. If any corner is not in front of the near
   // plane the whole viewport is returned. May be empty (part off-screen). O(1).
-  PixelRect screen_rect(std::size_t part, const glm::dvec3& translation, const Camera& camera,
-                        const Viewport& vp, int margin = 1) const;
+  PixelRect screen_rect(std::size_t part, const glm::dvec3& translation, const Camera& camera, const Viewport& vp,
+                        int margin = 1) const;
   // For other GL code on the same context (framebuffer collision, the viewer): the uploaded
   // mesh of part i, to draw with glDrawElements(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, 0)
   // after binding `vao` (attribute 0 = vec3 position relative to `centre`, in world axes).
@@ -135,7 +132,7 @@ class Renderer {
     int index_count = 0;     // 3 * triangle count
     glm::dvec3 centre{0.0};  // world rest-pose position that vertex (0,0,0) stands for
     std::uint32_t first_face = 0;
-    unsigned vbo = 0;        // GLuint: the positions (for another VAO over them)
+    unsigned vbo = 0;  // GLuint: the positions (for another VAO over them)
     // GLuint: the same triangles in spatial order (geometry/mesh_order.h), each with its corners
     // in the file's order, for draws that read no face id (gl_PrimitiveID is not the file's
     // triangle index there): a software rasterizer bins and rasterizes them faster.
@@ -156,8 +153,7 @@ class Renderer {
 
   // Simple lit shading with per-part colours (part_color), on a light-grey background,
   // 4x multisampled where available, both faces drawn (open meshes stay visible).
-  ImageRGBA color(const Scene& scene, const Camera& camera, const Viewport& vp,
-                  const ColorOptions& options = {});
+  ImageRGBA color(const Scene& scene, const Camera& camera, const Viewport& vp, const ColorOptions& options = {});
 
  private:
   struct Impl;

@@ -26,11 +26,11 @@ namespace ofs {
 namespace {
 
 constexpr float kBackground[4] = {0.92f, 0.92f, 0.93f, 1.0f};
-constexpr float kXrayAlpha = 0.22f;       // opacity of each translucent layer in X-ray
-constexpr float kLineTowardEye = 4e-4f;   // fraction of the eye distance a line is moved forward
+constexpr float kXrayAlpha = 0.22f;      // opacity of each translucent layer in X-ray
+constexpr float kLineTowardEye = 4e-4f;  // fraction of the eye distance a line is moved forward
 constexpr float kEdgeRgba[4] = {0.08f, 0.08f, 0.10f, 0.85f};
 constexpr float kOutlineRgba[4] = {1.0f, 0.55f, 0.05f, 1.0f};
-constexpr float kOutlineHalfPx = 1.5f;    // the outline is 3 pixels wide
+constexpr float kOutlineHalfPx = 1.5f;  // the outline is 3 pixels wide
 
 // One corner of an outline quad (kOutlineVertex): its end of the edge, the other end, its side.
 struct OutlineCorner {
@@ -50,12 +50,20 @@ struct Uniforms {
   GLint mv = -1, proj = -1, clip = -1, first = -1, highlight = -1, color = -1, tint = -1, key = -1, caps = -1,
         alpha = -1, toward = -1, rgba = -1, viewport = -1, half = -1;
   void find(GLuint p) {
-    const std::pair<GLint*, const char*> names[] = {
-        {&mv, "u_modelview"},     {&proj, "u_projection"},  {&clip, "u_clip"},
-        {&first, "u_first_face"}, {&highlight, "u_highlight_face"},
-        {&color, "u_color"},      {&tint, "u_tint"},        {&key, "u_key"},
-        {&caps, "u_caps"},        {&alpha, "u_alpha"},      {&toward, "u_toward_eye"},
-        {&rgba, "u_rgba"},        {&viewport, "u_viewport"}, {&half, "u_half_px"}};
+    const std::pair<GLint*, const char*> names[] = {{&mv, "u_modelview"},
+                                                    {&proj, "u_projection"},
+                                                    {&clip, "u_clip"},
+                                                    {&first, "u_first_face"},
+                                                    {&highlight, "u_highlight_face"},
+                                                    {&color, "u_color"},
+                                                    {&tint, "u_tint"},
+                                                    {&key, "u_key"},
+                                                    {&caps, "u_caps"},
+                                                    {&alpha, "u_alpha"},
+                                                    {&toward, "u_toward_eye"},
+                                                    {&rgba, "u_rgba"},
+                                                    {&viewport, "u_viewport"},
+                                                    {&half, "u_half_px"}};
     for (const auto& [loc, name] : names) *loc = glGetUniformLocation(p, name);
   }
   // A line program (the feature edges, the outline's quads): uses p and sets what is the same
@@ -108,7 +116,7 @@ struct ViewRenderer::Impl {
 
   struct Target {
     int w = 0, h = 0;
-    GLuint fbo = 0, color = 0, depth = 0;     // single-sampled: the texture shown
+    GLuint fbo = 0, color = 0, depth = 0;  // single-sampled: the texture shown
     GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;
     GLuint oit_fbo = 0, accum = 0, reveal = 0;  // X-ray layers (share `depth`)
     int drag_ready_w = 0, drag_ready_h = 0;     // prepare_drag_frames' viewport
@@ -208,8 +216,10 @@ GLuint renderbuffer(GLenum internal, int samples, int w, int h) {
   GLuint r = 0;
   glGenRenderbuffers(1, &r);
   glBindRenderbuffer(GL_RENDERBUFFER, r);
-  if (samples > 0) glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, internal, w, h);
-  else glRenderbufferStorage(GL_RENDERBUFFER, internal, w, h);
+  if (samples > 0)
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, internal, w, h);
+  else
+    glRenderbufferStorage(GL_RENDERBUFFER, internal, w, h);
   glBindRenderbuffer(GL_RENDERBUFFER, 0);
   return r;
 }
@@ -386,7 +396,8 @@ ViewRenderer::ViewRenderer(const Renderer& renderer, const Scene& scene, const V
     static_assert(sizeof(glm::uvec2) == 2 * sizeof(GLuint), "uvec2 must be tightly packed");
     std::vector<glm::uvec2> lines_up;
     lines_up.reserve(mids.size());
-    for (const std::uint32_t k : spatial_order(mids)) lines_up.push_back({up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]});
+    for (const std::uint32_t k : spatial_order(mids))
+      lines_up.push_back({up[pl.edges.feature[k].x], up[pl.edges.feature[k].y]});
     pl.vao = indexed_vertex_array(pm.vbo, pl.ibo, lines_up.data(), lines_up.size() * sizeof(glm::uvec2));
   }
   glGenVertexArrays(1, &m.empty_vao);
@@ -411,12 +422,13 @@ int ViewRenderer::samples() const { return impl_->samples; }
 std::size_t ViewRenderer::static_images_drawn() const { return impl_->static_images; }
 
 std::size_t ViewRenderer::feature_edge_count(std::size_t part) const {
-  if (part >= impl_->parts.size()) throw Error("view renderer: part index " + std::to_string(part) + " is out of range");
+  if (part >= impl_->parts.size())
+    throw Error("view renderer: part index " + std::to_string(part) + " is out of range");
   return impl_->parts[part].edges.feature.size();
 }
 
-void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, const ViewStyle& style,
-                                    bool translucent, const glm::mat4& proj, const glm::vec4& clip, Subset which,
+void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, const ViewStyle& style, bool translucent,
+                                    const glm::mat4& proj, const glm::vec4& clip, Subset which,
                                     const std::vector<char>& moving) {
   const Uniforms& u = translucent ? uo : us;
   glUseProgram(translucent ? oit : shade);
@@ -450,8 +462,10 @@ void ViewRenderer::Impl::draw_parts(const Scene& scene, const Camera& camera, co
       // The section's caps are a closed part's back faces; an X-ray layer is every front face
       // (a closed part's back faces are behind them).
       const bool cull_back = parts[i].closed && !caps;
-      if (cull_back) glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
-      else glDisable(GL_CULL_FACE);
+      if (cull_back)
+        glEnable(GL_CULL_FACE), glCullFace(GL_BACK);
+      else
+        glDisable(GL_CULL_FACE);
       visible_chunks(*pm.chunks, glm::dmat4(mv), glm::dmat4(proj), glm::dvec4(clip),
                      cull_back ? FaceCull::Back : FaceCull::None, chunk_draws);
       draw_chunks(chunk_draws);
@@ -485,7 +499,8 @@ void ViewRenderer::Impl::draw_highlight(const Scene& scene, const Camera& camera
   glUniform4fv(uh.clip, 1, glm::value_ptr(clip));
   const glm::dvec3 key_eye = glm::dmat3(camera.view()) * glm::normalize(glm::dvec3(0.2, 1.0, 0.35));
   glUniform3f(uh.key, float(key_eye.x), float(key_eye.y), float(key_eye.z));
-  glUniformMatrix4fv(uh.mv, 1, GL_FALSE, glm::value_ptr(renderer.modelview(camera, f.part, scene.parts[f.part].translation)));
+  glUniformMatrix4fv(uh.mv, 1, GL_FALSE,
+                     glm::value_ptr(renderer.modelview(camera, f.part, scene.parts[f.part].translation)));
   glUniform1ui(uh.first, *co.highlight_face);  // gl_PrimitiveID is 0 for the one triangle drawn
   glUniform1ui(uh.highlight, *co.highlight_face + 1u);
   const glm::vec3 c = part_color(f.part);

@@ -6,12 +6,11 @@
 
 namespace ofs::view_shaders {
 
-// The renderer's flat shading (the highlighted face only with HIGHLIGHT defined), plus: a closed part's back faces seen through the section's cut
-// are its cut face (hatched, unlit: a closed solid's inside is visible only where the plane cut
-// it away, and in non-interpenetrating solids nothing else lies there, so the back face's own
-// depth is right for it); with OIT defined, a translucent layer of weighted-blended OIT
-// (McGuire & Bavoil 2013, constant weight): premultiplied colour summed in o_color, the
-// product of (1 - alpha) in o_reveal.
+// The renderer's flat shading (the highlighted face only with HIGHLIGHT defined), plus: a closed part's back faces seen
+// through the section's cut are its cut face (hatched, unlit: a closed solid's inside is visible only where the plane
+// cut it away, and in non-interpenetrating solids nothing else lies there, so the back face's own depth is right for
+// it); with OIT defined, a translucent layer of weighted-blended OIT (McGuire & Bavoil 2013, constant weight):
+// premultiplied colour summed in o_color, the product of (1 - alpha) in o_reveal.
 inline constexpr const char* kShadeFragment = R"(
 in vec3 v_eye;
 uniform uint u_first_face;

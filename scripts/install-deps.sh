@@ -6,7 +6,7 @@
 # (/usr/share/opencascade/data) and OCCT's message texts.
 set -euo pipefail
 PKGS=(
-  build-essential cmake pkg-config git ccache clang libclang-rt-14-dev
+  build-essential cmake pkg-config git ccache clang libclang-rt-14-dev clang-format
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libglm-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev

@@ -42,8 +42,8 @@ inline DragRun drag_with(Scene& scene, const std::string& part, const Camera& ca
       run.steps.push_back(s.update(p));
       if (std::getenv("OFS_TEST_VERBOSE")) {
         const DragStep& st = run.steps.back();
-        std::printf("  %s px (%g,%g) t (%.17g,%.17g,%.17g) %s face %d %s [%s] %.2f ms work %llu\n", technique.c_str(), p.x,
-                    p.y, st.translation.x, st.translation.y, st.translation.z, to_string(st.mode),
+        std::printf("  %s px (%g,%g) t (%.17g,%.17g,%.17g) %s face %d %s [%s] %.2f ms work %llu\n", technique.c_str(),
+                    p.x, p.y, st.translation.x, st.translation.y, st.translation.z, to_string(st.mode),
                     st.surface_face ? int(*st.surface_face) : -1, to_string(st.relation), moves_text(st.moves).c_str(),
                     st.timings.total_ms, (unsigned long long)st.queries.work());
       }
@@ -67,8 +67,8 @@ inline std::vector<DragStep> all_steps(const DragRun& run) {
 }
 
 inline DragRun drag(Scene& scene, const std::string& part, const Camera& cam, const Viewport& vp,
-                    const std::vector<glm::dvec2>& path, const std::string& technique = "ofs",
-                    int between = 0, bool commit = false) {
+                    const std::vector<glm::dvec2>& path, const std::string& technique = "ofs", int between = 0,
+                    bool commit = false) {
   DragOptions o;
   o.technique = parse_technique(technique);
   return drag_with(scene, part, cam, vp, path, o, between, commit);

@@ -10,7 +10,8 @@ namespace ofs::testing {
 
 inline bool validator_installed() {
   return std::system("command -v node >/dev/null 2>&1") == 0 &&
-         std::filesystem::exists(std::filesystem::path(OFS_SOURCE_DIR) / "tools/node_modules/gltf-validator/package.json");
+         std::filesystem::exists(std::filesystem::path(OFS_SOURCE_DIR) /
+                                 "tools/node_modules/gltf-validator/package.json");
 }
 
 // "" when the file has 0 errors, else why. Not installed: "" (callers that need it say so).

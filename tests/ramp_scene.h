@@ -8,8 +8,8 @@
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/scene.h"
-#include "tests/test_exact_meshes.h"
 #include "src/core/flush_turn.h"
+#include "tests/test_exact_meshes.h"
 
 namespace ofs::testing {
 

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace ofs::testing {

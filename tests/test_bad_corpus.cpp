@@ -78,8 +78,8 @@ std::vector<Entry> read_expected() {
 
 struct Outcome {
   bool exited = false;
-  int status = -1;      // exit status when exited
-  int signal = 0;       // terminating signal otherwise
+  int status = -1;  // exit status when exited
+  int signal = 0;   // terminating signal otherwise
   bool timed_out = false;
   double seconds = 0.0;
   long max_rss_kb = 0;

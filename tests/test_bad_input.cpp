@@ -88,7 +88,8 @@ struct Tri {
             {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
              {{"bufferView", 1}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}}},
            {"bufferViews",
-            {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}, {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 6}}}}};
+            {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
+             {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 6}}}}};
   }
   std::string bin() const { return raw(pos) + raw(idx); }
   // Writes NAME.gltf with the buffer as a data URI.

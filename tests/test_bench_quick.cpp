@@ -7,13 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -47,8 +47,8 @@ std::map<std::string, nlohmann::json> run_quick(const std::string& name) {
   // depends on the memory layout); the library code they run is leak-checked by the other
   // tests, so the children run without it (ASAN_OPTIONS is ignored by normal builds).
   const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 OFS_BENCH_QUICK=1 '" + exe.string() +
-                          "' --quick --benchmark_out_format=json --benchmark_out='" + json.string() + "' > /dev/null 2> '" +
-                          (out_dir() / (name + ".log")).string() + "'";
+                          "' --quick --benchmark_out_format=json --benchmark_out='" + json.string() +
+                          "' > /dev/null 2> '" + (out_dir() / (name + ".log")).string() + "'";
   EXPECT_EQ(run(cmd), 0) << cmd;
   std::ifstream in(json);
   EXPECT_TRUE(in.good()) << "no JSON from " << name;
@@ -140,7 +140,8 @@ TEST(BenchQuick, ScalingLatencyAndTaskRunTheirExactDrags) {
   }
   EXPECT_TRUE(l.count("latency/lounge/ottoman/framebuffer"));
   auto t = run_quick("bench_task");
-  for (const char* n : {"task/fig5-step/ofs/exact", "task/bolt-35deg/ofs/exact", "task/assembly-post-onto-base/visible/exact"}) {
+  for (const char* n :
+       {"task/fig5-step/ofs/exact", "task/bolt-35deg/ofs/exact", "task/assembly-post-onto-base/visible/exact"}) {
     ASSERT_TRUE(t.count(n)) << n;
     EXPECT_FALSE(t[n].value("error_occurred", false)) << n << ": " << t[n].value("error_message", "");
   }

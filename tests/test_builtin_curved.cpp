@@ -9,10 +9,10 @@
 #include "drag_harness.h"
 #include "geometry/builtin/curved.h"
 #include "geometry/error.h"
-#include "tests/reference/reference.h"
 #include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -94,8 +94,9 @@ TEST(TerrainDrag, ABallSlidOverTheBumpsStaysOnThemNeverPenetrating) {
   const Camera& cam = f.cam;
   const Viewport vp = f.vp;
   const glm::dvec3 top = f.top;
-  const DragRun run = drag(s, "mover", cam, vp, {pixel_of(cam, vp, top), pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0))},
-                           "ofs", kAddressSanitizer ? 10 : 30);
+  const DragRun run =
+      drag(s, "mover", cam, vp, {pixel_of(cam, vp, top), pixel_of(cam, vp, top + glm::dvec3(1.2, 0, 0))}, "ofs",
+           kAddressSanitizer ? 10 : 30);
   int on_surface = 0;
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
     const glm::dvec3 t = s.parts[ball].translation + run.steps[i].translation;

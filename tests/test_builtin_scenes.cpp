@@ -270,7 +270,8 @@ TEST(BuiltinScenes, NoTwoPartsOverlap) {
       for (std::size_t j = i + 1; j < s.parts.size(); ++j) {
         Bounds a = s.part_bounds(i), b = s.part_bounds(j);
         bool separated = false;
-        for (int k = 0; k < 3; ++k) separated = separated || std::min(a.max[k], b.max[k]) <= std::max(a.min[k], b.min[k]);
+        for (int k = 0; k < 3; ++k)
+          separated = separated || std::min(a.max[k], b.max[k]) <= std::max(a.min[k], b.min[k]);
         EXPECT_TRUE(separated) << name << ": " << s.parts[i].name << " overlaps " << s.parts[j].name;
       }
   }
@@ -280,26 +281,43 @@ TEST(BuiltinScenes, NoTwoPartsOverlap) {
 // exactly, with footprints that overlap (it stands on it, not beside it).
 TEST(BuiltinScenes, PartsRestExactlyOnTheirSupports) {
   const std::vector<std::tuple<std::string, std::string, std::string>> rests{
-      {"blocks", "P", "background"},        {"chair-table", "table", "floor"},
-      {"chair-table", "chair", "floor"},    {"step", "S", "floor"},
-      {"step", "T", "floor"},               {"bolt-plate", "bolt", "plate"},
-      {"bolt-plate-loose", "bolt", "plate"}, {"lounge", "leg-1", "floor"},
-      {"lounge", "leg-2", "floor"},         {"lounge", "leg-3", "floor"},
-      {"lounge", "leg-4", "floor"},         {"lounge", "frame", "leg-1"},
-      {"lounge", "frame", "leg-4"},         {"lounge", "seat-cushion", "frame"},
-      {"lounge", "backrest", "frame"},      {"lounge", "armrest-left", "frame"},
-      {"lounge", "armrest-right", "frame"}, {"lounge", "ottoman", "floor"},
-      {"chair-assembly", "base", "floor"},  {"chair-assembly", "post", "floor"},
-      {"chair-assembly", "seat", "floor"},  {"chair-assembly", "backrest", "floor"},
-      {"chair-assembly", "armrest-left", "floor"}, {"chair-assembly", "armrest-right", "floor"},
-      {"chair-backrest", "table", "floor"}, {"chair-backrest", "platform", "floor"},
-      {"chair-backrest", "chair", "floor"}, {"wall-shelf", "crate", "floor"},
-      {"tray-cups", "table", "floor"},      {"tray-cups", "cabinet", "table"},
-      {"tray-cups", "tray", "table"},       {"tray-cups", "cup-1", "tray"},
-      {"tray-cups", "cup-2", "tray"},       {"tray-cups", "cup-3", "tray"}};
+      {"blocks", "P", "background"},
+      {"chair-table", "table", "floor"},
+      {"chair-table", "chair", "floor"},
+      {"step", "S", "floor"},
+      {"step", "T", "floor"},
+      {"bolt-plate", "bolt", "plate"},
+      {"bolt-plate-loose", "bolt", "plate"},
+      {"lounge", "leg-1", "floor"},
+      {"lounge", "leg-2", "floor"},
+      {"lounge", "leg-3", "floor"},
+      {"lounge", "leg-4", "floor"},
+      {"lounge", "frame", "leg-1"},
+      {"lounge", "frame", "leg-4"},
+      {"lounge", "seat-cushion", "frame"},
+      {"lounge", "backrest", "frame"},
+      {"lounge", "armrest-left", "frame"},
+      {"lounge", "armrest-right", "frame"},
+      {"lounge", "ottoman", "floor"},
+      {"chair-assembly", "base", "floor"},
+      {"chair-assembly", "post", "floor"},
+      {"chair-assembly", "seat", "floor"},
+      {"chair-assembly", "backrest", "floor"},
+      {"chair-assembly", "armrest-left", "floor"},
+      {"chair-assembly", "armrest-right", "floor"},
+      {"chair-backrest", "table", "floor"},
+      {"chair-backrest", "platform", "floor"},
+      {"chair-backrest", "chair", "floor"},
+      {"wall-shelf", "crate", "floor"},
+      {"tray-cups", "table", "floor"},
+      {"tray-cups", "cabinet", "table"},
+      {"tray-cups", "tray", "table"},
+      {"tray-cups", "cup-1", "tray"},
+      {"tray-cups", "cup-2", "tray"},
+      {"tray-cups", "cup-3", "tray"}};
   // Parts hung on a wall (its front face at its highest z): their lowest z is the wall's.
-  const std::vector<std::tuple<std::string, std::string, std::string>> hangs{
-      {"wall-shelf", "picture", "wall"}, {"wall-shelf", "shelf", "wall"}};
+  const std::vector<std::tuple<std::string, std::string, std::string>> hangs{{"wall-shelf", "picture", "wall"},
+                                                                             {"wall-shelf", "shelf", "wall"}};
   std::map<std::string, std::set<std::string>> covered;
   // p's lowest coordinate along `axis` is the support's highest, their extents overlapping across it.
   auto check = [&](const std::string& scene, const std::string& p, const std::string& support, int axis) {
@@ -419,7 +437,8 @@ Walls walls(const std::string& scene, double hole_r) {
   }
   for (std::size_t i = 0; i < bolt.mesh.vertices.size(); ++i) {
     dvec3 v = bolt.world_vertex(i);
-    if (std::fabs(radius(v) - kBoltRadius) < 1e-7) w.shaft.insert({bits(v.x), bits(v.z)}), w.shaft_r.push_back(radius(v));
+    if (std::fabs(radius(v) - kBoltRadius) < 1e-7)
+      w.shaft.insert({bits(v.x), bits(v.z)}), w.shaft_r.push_back(radius(v));
   }
   return w;
 }
@@ -452,12 +471,13 @@ TEST(BoltPlate, ChamfersHeadAndLengthLetTheBoltPassAndSeat) {
   double head_min_r = 1e9;
   for (const auto& v : bolt.mesh.vertices) {
     if (v.y == 0.0 && std::fabs(std::hypot(v.x, v.z) - (kBoltRadius - kChamfer)) < 1e-9) ++tip;
-    if (v.y == kShaftLength + kHeadHeight && (v.x != 0 || v.z != 0)) head_min_r = std::min(head_min_r, std::hypot(v.x, v.z));
+    if (v.y == kShaftLength + kHeadHeight && (v.x != 0 || v.z != 0))
+      head_min_r = std::min(head_min_r, std::hypot(v.x, v.z));
   }
   EXPECT_EQ(entry, kBoltSegments);
   EXPECT_EQ(tip, kBoltSegments);
   EXPECT_NEAR(head_min_r, kHeadAcrossFlats / 2, 1e-9);  // the flats' midpoints
-  EXPECT_GT(head_min_r, kBoltRadius + kChamfer);          // the head covers the chamfer
+  EXPECT_GT(head_min_r, kBoltRadius + kChamfer);        // the head covers the chamfer
 }
 
 TEST(BoltPlate, LooseHasOnePercentClearance) {

@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <map>
 
-#include "tests/reference/reference.h"
 #include "geometry/exact/interference.h"
 #include "geometry/io/scene_io.h"
 #include "geometry/scene_merge.h"
 #include "geometry/tolerance.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 
@@ -33,10 +33,10 @@ std::optional<Scene> assembly(const std::vector<std::string>& files) {
 
 TEST(CadInterference, ReportAgreesWithTheReferencePairByPair) {
   int checked = 0;
-  for (const auto& files : std::vector<std::vector<std::string>>{
-           {"occ/mal_vis.brep", "occ/mal_ecrou.brep", "occ/mal_tige.brep"},
-           {"occ/Pump_Nut.brep", "occ/Pump_TopCover.brep"},
-           {"step/linkrods.step", "step/screw.step"}}) {
+  for (const auto& files :
+       std::vector<std::vector<std::string>>{{"occ/mal_vis.brep", "occ/mal_ecrou.brep", "occ/mal_tige.brep"},
+                                             {"occ/Pump_Nut.brep", "occ/Pump_TopCover.brep"},
+                                             {"step/linkrods.step", "step/screw.step"}}) {
     auto s = assembly(files);
     if (!s) GTEST_SKIP() << "occt-misc is not installed (" << kData << ")";
     const double tol = default_tolerance(*s);

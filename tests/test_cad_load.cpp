@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/io/cad_load.h"
 #include "geometry/error.h"
+#include "geometry/io/cad_load.h"
 #include "geometry/io/scene_io.h"
 #include "tests/shell.h"
 #include "tests/temp_dir.h"
@@ -30,9 +30,9 @@ namespace {
 
 const fs::path kData = "/usr/share/opencascade/data";
 
-#define REQUIRE_FILE(path)                                                                        \
-  do {                                                                                            \
-    if (!fs::is_regular_file(path))                                                               \
+#define REQUIRE_FILE(path)                                                                         \
+  do {                                                                                             \
+    if (!fs::is_regular_file(path))                                                                \
       GTEST_SKIP() << (path) << " is missing (Debian package occt-misc: scripts/install-deps.sh)"; \
   } while (0)
 
@@ -41,8 +41,7 @@ fs::path tmp() { return ofs::testing::temp_dir("cad_load"); }
 // Signed volume of a part's mesh (its own frame; the transforms here are rotations).
 double volume(const ofs::Mesh& m) {
   double v = 0.0;
-  for (const glm::uvec3& t : m.triangles)
-    v += glm::dot(m.vertices[t.x], glm::cross(m.vertices[t.y], m.vertices[t.z]));
+  for (const glm::uvec3& t : m.triangles) v += glm::dot(m.vertices[t.x], glm::cross(m.vertices[t.y], m.vertices[t.z]));
   return v / 6.0;
 }
 
@@ -68,8 +67,12 @@ struct StepWriter {
     if (t.find_first_of(".eE") == std::string::npos) t += ".";
     return t;
   }
-  std::string pt(double x, double y, double z) { return add("CARTESIAN_POINT('',(" + num(x) + "," + num(y) + "," + num(z) + "))"); }
-  std::string dir(double x, double y, double z) { return add("DIRECTION('',(" + num(x) + "," + num(y) + "," + num(z) + "))"); }
+  std::string pt(double x, double y, double z) {
+    return add("CARTESIAN_POINT('',(" + num(x) + "," + num(y) + "," + num(z) + "))");
+  }
+  std::string dir(double x, double y, double z) {
+    return add("DIRECTION('',(" + num(x) + "," + num(y) + "," + num(z) + "))");
+  }
   std::string text() const {
     std::string s =
         "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('ofs test'),'2;1');\nFILE_NAME('t.step','2024-01-01T00:00:00',(''),"
@@ -96,9 +99,9 @@ std::string step_file(double sx, double sy, double sz, const std::vector<Placeme
   const std::string sr = w.add("( NAMED_UNIT(*) SI_UNIT($,.STERADIAN.) SOLID_ANGLE_UNIT() )");
   const std::string unc = w.add("UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-07)," + mm +
                                 ",'distance_accuracy_value','confusion accuracy')");
-  const std::string ctx = w.add("( GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((" + unc +
-                                ")) GLOBAL_UNIT_ASSIGNED_CONTEXT((" + mm + "," + rad + "," + sr +
-                                ")) REPRESENTATION_CONTEXT('',''))");
+  const std::string ctx =
+      w.add("( GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((" + unc +
+            ")) GLOBAL_UNIT_ASSIGNED_CONTEXT((" + mm + "," + rad + "," + sr + ")) REPRESENTATION_CONTEXT('',''))");
   auto product = [&](const std::string& name) {
     const std::string p = w.add("PRODUCT('" + name + "','" + name + "','',(" + pc + "))");
     const std::string f = w.add("PRODUCT_DEFINITION_FORMATION('',''," + p + ")");
@@ -128,14 +131,18 @@ std::string step_file(double sx, double sy, double sz, const std::vector<Placeme
     const double len = glm::length(d);
     const std::string v = w.add("VECTOR(''," + w.dir(d.x / len, d.y / len, d.z / len) + "," + w.num(len) + ")");
     const std::string line = w.add("LINE(''," + w.pt(pa.x, pa.y, pa.z) + "," + v + ")");
-    const std::string e = w.add("EDGE_CURVE(''," + vtx[a.x][a.y][a.z] + "," + vtx[b.x][b.y][b.z] + "," + line + ",.T.)");
+    const std::string e =
+        w.add("EDGE_CURVE(''," + vtx[a.x][a.y][a.z] + "," + vtx[b.x][b.y][b.z] + "," + line + ",.T.)");
     edges.push_back({{id(a), id(b)}, e});
     return e;
   };
   const std::vector<std::pair<glm::ivec3, std::vector<glm::ivec3>>> quads = {
-      {{0, 0, -1}, {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}}, {{0, 0, 1}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}},
-      {{0, -1, 0}, {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}}, {{0, 1, 0}, {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}}},
-      {{-1, 0, 0}, {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}}}, {{1, 0, 0}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}}};
+      {{0, 0, -1}, {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}},
+      {{0, 0, 1}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}},
+      {{0, -1, 0}, {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}},
+      {{0, 1, 0}, {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}}},
+      {{-1, 0, 0}, {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}}},
+      {{1, 0, 0}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}}}};
   std::string faces;
   for (const auto& [n, q] : quads) {
     std::string oes;
@@ -147,17 +154,22 @@ std::string step_file(double sx, double sy, double sz, const std::vector<Placeme
     const std::string bound = w.add("FACE_OUTER_BOUND(''," + w.add("EDGE_LOOP('',(" + oes + "))") + ",.T.)");
     const glm::dvec3 c = corner(q[0].x, q[0].y, q[0].z);
     const std::string ref = n.x == 0 ? w.dir(1, 0, 0) : w.dir(0, 1, 0);
-    const std::string ax = w.add("AXIS2_PLACEMENT_3D(''," + w.pt(c.x, c.y, c.z) + "," + w.dir(n.x, n.y, n.z) + "," + ref + ")");
-    faces += (faces.empty() ? "" : ",") + w.add("ADVANCED_FACE('',(" + bound + ")," + w.add("PLANE(''," + ax + ")") + ",.T.)");
+    const std::string ax =
+        w.add("AXIS2_PLACEMENT_3D(''," + w.pt(c.x, c.y, c.z) + "," + w.dir(n.x, n.y, n.z) + "," + ref + ")");
+    faces += (faces.empty() ? "" : ",") +
+             w.add("ADVANCED_FACE('',(" + bound + ")," + w.add("PLANE(''," + ax + ")") + ",.T.)");
   }
   const std::string solid = w.add("MANIFOLD_SOLID_BREP('box'," + w.add("CLOSED_SHELL('',(" + faces + "))") + ")");
-  const std::string box_origin = w.add("AXIS2_PLACEMENT_3D(''," + w.pt(0, 0, 0) + "," + w.dir(0, 0, 1) + "," + w.dir(1, 0, 0) + ")");
-  const std::string box_rep = w.add("ADVANCED_BREP_SHAPE_REPRESENTATION('',(" + box_origin + "," + solid + ")," + ctx + ")");
+  const std::string box_origin =
+      w.add("AXIS2_PLACEMENT_3D(''," + w.pt(0, 0, 0) + "," + w.dir(0, 0, 1) + "," + w.dir(1, 0, 0) + ")");
+  const std::string box_rep =
+      w.add("ADVANCED_BREP_SHAPE_REPRESENTATION('',(" + box_origin + "," + solid + ")," + ctx + ")");
   w.add("SHAPE_DEFINITION_REPRESENTATION(" + box_pds + "," + box_rep + ")");
   if (!placements.empty()) {
     const std::string pd = product("asm");
     const std::string pds = w.add("PRODUCT_DEFINITION_SHAPE(''," + std::string("''") + "," + pd + ")");
-    const std::string origin = w.add("AXIS2_PLACEMENT_3D(''," + w.pt(0, 0, 0) + "," + w.dir(0, 0, 1) + "," + w.dir(1, 0, 0) + ")");
+    const std::string origin =
+        w.add("AXIS2_PLACEMENT_3D(''," + w.pt(0, 0, 0) + "," + w.dir(0, 0, 1) + "," + w.dir(1, 0, 0) + ")");
     std::vector<std::string> axes;
     for (const Placement& p : placements)
       axes.push_back(w.add("AXIS2_PLACEMENT_3D(''," + w.pt(p.origin.x, p.origin.y, p.origin.z) + "," +
@@ -171,9 +183,9 @@ std::string step_file(double sx, double sy, double sz, const std::vector<Placeme
                                   std::to_string(k + 1) + "',''," + pd + "," + box_pd + ",$)");
       const std::string s = w.add("PRODUCT_DEFINITION_SHAPE(''," + std::string("''") + "," + n + ")");
       const std::string t = w.add("ITEM_DEFINED_TRANSFORMATION('',''," + box_origin + "," + axes[k] + ")");
-      const std::string r = w.add("( REPRESENTATION_RELATIONSHIP('',''," + box_rep + "," + rep +
-                                  ") REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(" + t +
-                                  ") SHAPE_REPRESENTATION_RELATIONSHIP() )");
+      const std::string r =
+          w.add("( REPRESENTATION_RELATIONSHIP('',''," + box_rep + "," + rep +
+                ") REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(" + t + ") SHAPE_REPRESENTATION_RELATIONSHIP() )");
       w.add("CONTEXT_DEPENDENT_SHAPE_REPRESENTATION(" + r + "," + s + ")");
     }
   }
@@ -219,8 +231,8 @@ TEST(CadLoad, BoxInMetresTurnedToYUp) {
 
 TEST(CadLoad, AssemblyInstancesArePartsWithTheirPlacements) {
   // Instance 1 moved to x = 100 mm; instance 2 at y = 200 mm, turned 90 deg about z.
-  const std::string path =
-      write("asm.STEP", step_file(10, 20, 30, {{{100, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, 200, 0}, {0, 0, 1}, {0, 1, 0}}}));
+  const std::string path = write(
+      "asm.STEP", step_file(10, 20, 30, {{{100, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, 200, 0}, {0, 0, 1}, {0, 1, 0}}}));
   const ofs::Scene s = ofs::load_scene(path);  // upper-case extension
   ASSERT_EQ(s.parts.size(), 2u);
   EXPECT_EQ(s.parts[0].name, "box");
@@ -259,10 +271,10 @@ TEST(CadLoad, InProcessAndIsolatedAgree) {
 
 struct RealFile {
   const char* file;
-  const char* name;    // the one part's name
-  bool closed;         // a closed, outward solid
+  const char* name;       // the one part's name
+  bool closed;            // a closed, outward solid
   std::size_t triangles;  // at the default deflection (the range allows +-35%)
-  glm::dvec3 extent;   // of the exact model, in the scene's frame (m)
+  glm::dvec3 extent;      // of the exact model, in the scene's frame (m)
 };
 
 void PrintTo(const RealFile& f, std::ostream* os) { *os << f.file; }
@@ -302,17 +314,16 @@ TEST_P(CadRealFile, LoadsAsExpected) {
 // Extents: OCCT's tight box of the exact model (mm), as (x, z, y) in metres.
 INSTANTIATE_TEST_SUITE_P(
     Occt, CadRealFile,
-    ::testing::Values(
-        RealFile{"step/linkrods.step", "the product name", true, 5844, {0.00502028, 0.002, 0.0015}},
-        RealFile{"step/screw.step", "the product name", true, 1344, {0.0198431, 0.0422952, 0.020}},
-        RealFile{"occ/mal_vis.brep", "solid_1", true, 1348, {0.040, 0.065, 0.040}},
-        RealFile{"occ/mal_ecrou.brep", "solid_1", true, 228, {0.044, 0.020, 0.044}},
-        RealFile{"occ/mal_tige.brep", "solid_1", true, 364, {0.240, 0.020, 0.060}},
-        RealFile{"occ/Pump_Nut.brep", "solid_1", true, 2478, {0.0531281, 0.0599512, 0.015}},
-        RealFile{"occ/Pump_TopCover.brep", "solid_1", true, 5000, {0.320, 0.320, 0.139059}},
-        // Trimmed surfaces, no solid: sewn into one open shell. The file's global section says
-        // millimetres; its numbers look like metres (a 0.1 mm bearing, as the file says).
-        RealFile{"iges/bearing.iges", "shell_1", false, 7369, {1.00977e-4, 3.13517e-5, 1.21977e-4}}),
+    ::testing::Values(RealFile{"step/linkrods.step", "the product name", true, 5844, {0.00502028, 0.002, 0.0015}},
+                      RealFile{"step/screw.step", "the product name", true, 1344, {0.0198431, 0.0422952, 0.020}},
+                      RealFile{"occ/mal_vis.brep", "solid_1", true, 1348, {0.040, 0.065, 0.040}},
+                      RealFile{"occ/mal_ecrou.brep", "solid_1", true, 228, {0.044, 0.020, 0.044}},
+                      RealFile{"occ/mal_tige.brep", "solid_1", true, 364, {0.240, 0.020, 0.060}},
+                      RealFile{"occ/Pump_Nut.brep", "solid_1", true, 2478, {0.0531281, 0.0599512, 0.015}},
+                      RealFile{"occ/Pump_TopCover.brep", "solid_1", true, 5000, {0.320, 0.320, 0.139059}},
+                      // Trimmed surfaces, no solid: sewn into one open shell. The file's global section says
+                      // millimetres; its numbers look like metres (a 0.1 mm bearing, as the file says).
+                      RealFile{"iges/bearing.iges", "shell_1", false, 7369, {1.00977e-4, 3.13517e-5, 1.21977e-4}}),
     [](const ::testing::TestParamInfo<RealFile>& i) {
       std::string n = i.param.file;
       for (char& c : n)
@@ -356,8 +367,8 @@ TEST(CadCli, InfoJsonListsProductNamesAndDeflection) {
   EXPECT_EQ(j["parts"][0]["name"], "the product name");
   EXPECT_TRUE(j["parts"][0]["closed"].get<bool>());
   EXPECT_GT(j["deflection"].get<double>(), 0.0);
-  const std::string asm_path = write("asm-cli.step", step_file(10, 20, 30, {{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}},
-                                                                          {{50, 0, 0}, {0, 0, 1}, {1, 0, 0}}}));
+  const std::string asm_path = write(
+      "asm-cli.step", step_file(10, 20, 30, {{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}, {{50, 0, 0}, {0, 0, 1}, {1, 0, 0}}}));
   auto [out2, status2] = ofs::testing::capture(std::string(OFS_CLI) + " info '" + asm_path + "' --deflection 0.0001");
   ASSERT_EQ(status2, 0) << out2;
   EXPECT_NE(out2.find("part 'box'"), std::string::npos) << out2;
@@ -370,7 +381,8 @@ TEST(CadCli, ExportedStepLoadsBackWithTheSameTriangles) {
   REQUIRE_FILE(path);
   const ofs::Scene s = ofs::load_scene(path.string());
   const std::string out = (tmp() / "screw.glb").string();
-  auto [text, status] = ofs::testing::capture(std::string(OFS_CLI) + " export '" + path.string() + "' '" + out + "' 2>&1");
+  auto [text, status] =
+      ofs::testing::capture(std::string(OFS_CLI) + " export '" + path.string() + "' '" + out + "' 2>&1");
   ASSERT_EQ(status, 0) << text;
   const ofs::Scene back = ofs::load_scene(out);
   ASSERT_EQ(back.parts.size(), s.parts.size());
@@ -384,7 +396,8 @@ TEST(CadCli, ExportedStepLoadsBackWithTheSameTriangles) {
 
 TEST(CadCli, BadDeflectionIsOneLineNamingTheOption) {
   for (const char* v : {"abc", "0", "-1", "nan", "inf", "1mm"}) {
-    auto [out, status] = ofs::testing::capture(std::string(OFS_CLI) + " info builtin:blocks --deflection '" + v + "' 2>&1");
+    auto [out, status] =
+        ofs::testing::capture(std::string(OFS_CLI) + " info builtin:blocks --deflection '" + v + "' 2>&1");
     EXPECT_EQ(status, 2) << v;
     EXPECT_EQ(out.rfind("ofs info: --deflection: ", 0), 0u) << out;
     EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;

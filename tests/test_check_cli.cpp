@@ -14,12 +14,12 @@
 
 #include "geometry/builtin/scenes.h"
 #include "geometry/builtin/turned.h"
-#include "tests/reference/reference.h"
 #include "geometry/exact/interference.h"
 #include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "shell.h"
 #include "src/core/scenarios.h"
+#include "tests/reference/reference.h"
 
 namespace fs = std::filesystem;
 using namespace ofs;

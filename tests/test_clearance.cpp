@@ -130,7 +130,8 @@ TEST(Clearance, AShaftInItsBoreOffAxisIsTheApothemGapLessTheOffset) {
   }
   // Seated in the zero-clearance plate: in contact, exactly 0.
   Scene tight = make_builtin_scene("bolt-plate");
-  EXPECT_EQ(clearance_of(tight, tight.part_index("bolt"), {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ}).distance,
+  EXPECT_EQ(clearance_of(tight, tight.part_index("bolt"), {kHoleX - kBoltStartX, -kShaftLength, kHoleZ - kBoltStartZ})
+                .distance,
             0.0);
 }
 

@@ -18,7 +18,8 @@ const Viewport kVp{800, 600};
 // A camera `tilt_deg` off the hole's (vertical) axis, looking at the plate's top at the hole.
 Camera bolt_camera(double tilt_deg) {
   const double t = tilt_deg * M_PI / 180.0, dist = 0.16;
-  Camera c = look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
+  Camera c =
+      look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
   if (tilt_deg == 0.0) c.up = {0, 0, -1};
   return c;
 }
@@ -41,7 +42,8 @@ BoltRun drag_bolt(Scene& s, const Camera& cam, glm::dvec2 offset_px, bool then_d
   }
   BoltRun r;
   r.run = drag(s, "bolt", cam, kVp, path, "ofs", 20);
-  for (const DragStep& st : r.run.steps) r.ever_penetrating = r.ever_penetrating || st.relation == Relation::Penetrating;
+  for (const DragStep& st : r.run.steps)
+    r.ever_penetrating = r.ever_penetrating || st.relation == Relation::Penetrating;
   return r;
 }
 
@@ -83,7 +85,8 @@ std::vector<std::tuple<double, double, double>> views_and_offsets() {
   for (double tilt : {0.0, 35.0, 60.0}) {
     v.emplace_back(tilt, 0.0, 0.0);
     for (int k = 0; k < 8; ++k)
-      v.emplace_back(tilt, std::round(30.0 * std::cos(k * M_PI / 4.0)) / 10.0, std::round(30.0 * std::sin(k * M_PI / 4.0)) / 10.0);
+      v.emplace_back(tilt, std::round(30.0 * std::cos(k * M_PI / 4.0)) / 10.0,
+                     std::round(30.0 * std::sin(k * M_PI / 4.0)) / 10.0);
   }
   return v;
 }

@@ -7,15 +7,15 @@
 
 #include "drag_harness.h"
 #include "geometry/builtin/curved.h"
-#include "geometry/builtin/turned.h"
-#include "geometry/io/scene_io.h"
 #include "geometry/builtin/params.h"
-#include "geometry/tolerance.h"
-#include "tests/reference/reference.h"
+#include "geometry/builtin/turned.h"
 #include "geometry/exact/stats.h"
+#include "geometry/io/scene_io.h"
+#include "geometry/tolerance.h"
 #include "src/core/channel.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -111,7 +111,8 @@ TEST(FitSnap, CentresAShaftStuckAtTheMouthOfAZeroClearanceHole) {
   EXPECT_LE(std::abs(f->translation.y - stuck.y), std::ldexp(1.0, -32));  // along the axis: onto the grid only
   EXPECT_EQ(f->axis, glm::dvec3(0, -1, 0) * (f->axis.y < 0 ? 1.0 : -1.0));
   // From there it goes all the way down, in contact.
-  const Impact in = time_of_impact(*b.mover, f->translation, {0, -1, 0}, 0.0, 0.05, *b.plate, ImpactUntil::FirstPenetration);
+  const Impact in =
+      time_of_impact(*b.mover, f->translation, {0, -1, 0}, 0.0, 0.05, *b.plate, ImpactUntil::FirstPenetration);
   ASSERT_TRUE(in.hit);
   EXPECT_EQ(in.translation.y, -kShaftLength);
   EXPECT_EQ(classify(*b.mover, in.translation, *b.plate), Relation::Contact);
@@ -217,7 +218,8 @@ TEST(GuidedSlide, AKnownStartingContactIsNotMetAgain) {
 TEST(DragFits, SeatedFromSixtyDegreesThroughAChannelAndLiftedBackAlongIt) {
   Scene s = make_builtin_scene("bolt-plate");
   const double t = 60.0 * M_PI / 180.0, dist = 0.16;
-  const Camera cam = look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
+  const Camera cam =
+      look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
   const Viewport vp{800, 600};
   const glm::dvec3 head_top{kBoltStartX, kBoltStartY + kShaftLength + kHeadHeight, kBoltStartZ};
   const glm::dvec2 press = pixel_of(cam, vp, head_top);
@@ -271,8 +273,7 @@ TEST(DragFits, APartHeldInAPocketBreaksAwayWhenTheCursorIsFarFromIt) {
         << "step " << i << " floats [" << moves_text(r.steps[i].moves) << "]";
   }
   ASSERT_LT(first_out, 60u) << "never broke away";
-  EXPECT_TRUE(r.steps[first_out].has(Move::Stopped) ||
-              r.steps[first_out].has(Move::Landed))
+  EXPECT_TRUE(r.steps[first_out].has(Move::Stopped) || r.steps[first_out].has(Move::Landed))
       << moves_text(r.steps[first_out].moves);
 }
 
@@ -299,7 +300,8 @@ TEST(GuidedSlide, NoEscapeWhenLessThanMinEscapeRemains) {
   for (int i = 0; i < 48; ++i) {
     const double a = 2.0 * M_PI * i / 48.0;
     // Along the ground, a little into it (the ball's plane move over a bump), by less than m.
-    const glm::dvec3 goal = from + glm::dvec3(0.02 * size * std::cos(a), -0.3 * m * (1 + i % 3), 0.02 * size * std::sin(a));
+    const glm::dvec3 goal =
+        from + glm::dvec3(0.02 * size * std::cos(a), -0.3 * m * (1 + i % 3), 0.02 * size * std::sin(a));
     SlideCap cap{Ray{from + glm::dvec3(0.0, 1.0, 0.0), {0.0, -1.0, 0.0}}, glm::dvec3(0.0), HUGE_VAL};
     cap.leave_contacts = true;
     const ExactStats q0 = exact_stats();

@@ -111,10 +111,10 @@ ChairPath chair_path(const Scene& s, const Camera& cam) {
   const glm::dvec3 grab_point{0.0, 0.6, chair.transform[3].z + 0.21};  // backrest, facing the camera
   ChairPath p;
   p.press = pixel_of(cam, kVp, grab_point);
-  p.under = pixel_of(cam, kVp, grab_point + glm::dvec3(0, 0, -0.95));          // chair centred under the top
-  p.into_leg = pixel_of(cam, kVp, grab_point + glm::dvec3(0.45, 0, -1.25));    // into the back-right leg
-  p.over_top = pixel_of(cam, kVp, grab_point + glm::dvec3(0, 0, -1.1));        // cursor over the top
-  p.onto_leg = pixel_of(cam, kVp, grab_point + glm::dvec3(0.45, 0, -0.55));    // chair over the front-right leg
+  p.under = pixel_of(cam, kVp, grab_point + glm::dvec3(0, 0, -0.95));        // chair centred under the top
+  p.into_leg = pixel_of(cam, kVp, grab_point + glm::dvec3(0.45, 0, -1.25));  // into the back-right leg
+  p.over_top = pixel_of(cam, kVp, grab_point + glm::dvec3(0, 0, -1.1));      // cursor over the top
+  p.onto_leg = pixel_of(cam, kVp, grab_point + glm::dvec3(0.45, 0, -0.55));  // chair over the front-right leg
   return p;
 }
 

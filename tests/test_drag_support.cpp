@@ -9,9 +9,9 @@
 #include <string>
 
 #include "geometry/builtin/params.h"
-#include "tests/reference/reference.h"
 #include "geometry/tolerance.h"
 #include "tests/drag_harness.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -33,9 +33,7 @@ glm::dvec3 turned(const glm::dvec3& p, double deg) {
   return {c * p.x + s * p.z, p.y, -s * p.x + c * p.z};
 }
 
-std::vector<std::size_t> others_than(const Scene& s, std::size_t part) {
-  return s.other_parts(part);
-}
+std::vector<std::size_t> others_than(const Scene& s, std::size_t part) { return s.other_parts(part); }
 
 // Within `delta` of part `other` (max-norm): some corner of the cube [-delta, delta]^3 added to
 // the pose touches or crosses it (float32 data: an exact contact on a tilted face is not
@@ -79,8 +77,9 @@ void push_chair(const ChairCase& c) {
   const glm::dvec3 seat = turned({0.0, 0.46, 1.15}, c.turn_deg);
   const glm::dvec3 at_table = turned({0.0, 0.46, 0.35}, c.turn_deg);
   const glm::dvec3 over_top = turned({0.0, 0.46 + top, -0.1}, c.turn_deg);
-  const DragRun run = drag(s, "chair", cam, kVp, {pixel_of(cam, kVp, seat), pixel_of(cam, kVp, at_table), pixel_of(cam, kVp, over_top)},
-                           "ofs", c.between);
+  const DragRun run =
+      drag(s, "chair", cam, kVp, {pixel_of(cam, kVp, seat), pixel_of(cam, kVp, at_table), pixel_of(cam, kVp, over_top)},
+           "ofs", c.between);
   ASSERT_FALSE(run.steps.empty());
   const std::vector<std::size_t> others = others_than(s, chair);
   const double slack = 1e-6;
@@ -89,8 +88,8 @@ void push_chair(const ChairCase& c) {
     ASSERT_NE(reference_classify(s, chair, t, others, eps), Relation::Penetrating) << "step " << i;
     // Never floating: on the floor, or at or above the table top (on it or over it).
     const double y = lowest_y(s, chair, t);
-    EXPECT_TRUE(y <= slack || y >= top - slack) << "step " << i << ": lowest point at y = " << y << " ["
-                                                << moves_text(run.steps[i].moves) << "]";
+    EXPECT_TRUE(y <= slack || y >= top - slack)
+        << "step " << i << ": lowest point at y = " << y << " [" << moves_text(run.steps[i].moves) << "]";
   }
   // The end: on the table top, or on the floor at the table (stopped at it).
   const double y = lowest_y(s, chair, run.final_translation);
@@ -101,7 +100,8 @@ void push_chair(const ChairCase& c) {
     EXPECT_LE(std::abs(y - top), slack) << "not on the table top";
   }
   EXPECT_NE(reference_classify(s, chair, run.final_translation, {table}, eps), Relation::Penetrating);
-  EXPECT_TRUE(near_part(s, chair, run.final_translation, table, eps, slack)) << "ends at y = " << y << " away from the table";
+  EXPECT_TRUE(near_part(s, chair, run.final_translation, table, eps, slack))
+      << "ends at y = " << y << " away from the table";
 }
 
 }  // namespace
@@ -143,8 +143,8 @@ TEST(PopSupport, PictureSlidOnTheWallIntoAShelfStaysOnTheWall) {
       SCOPED_TRACE("elevation " + std::to_string(int(elevation)) + " azimuth " + std::to_string(int(azimuth)));
       const Camera cam = orbit({0.0, 1.25, 0.0}, elevation, azimuth, 2.8);
       const glm::dvec3 front{-0.7, 1.25, 0.03};
-      const DragRun run = drag(s, "picture", cam, kVp, {pixel_of(cam, kVp, front), pixel_of(cam, kVp, {0.6, 1.25, 0.03})},
-                               "ofs", 40);
+      const DragRun run =
+          drag(s, "picture", cam, kVp, {pixel_of(cam, kVp, front), pixel_of(cam, kVp, {0.6, 1.25, 0.03})}, "ofs", 40);
       ASSERT_FALSE(run.steps.empty());
       const std::vector<std::size_t> others = others_than(s, picture);
       for (std::size_t i = 0; i < run.steps.size(); ++i) {
@@ -175,7 +175,8 @@ TEST(PopSupport, CratePushedIntoAWallStopsAtItOnTheFloor) {
       SCOPED_TRACE("elevation " + std::to_string(int(elevation)) + " azimuth " + std::to_string(int(azimuth)));
       const Camera cam = orbit({0.0, 0.3, 0.6}, elevation, azimuth, 2.2);
       const glm::dvec3 top{0.0, 0.3, 0.6};
-      const DragRun run = drag(s, "crate", cam, kVp, {pixel_of(cam, kVp, top), pixel_of(cam, kVp, {0.0, 0.3, -0.2})}, "ofs", 30);
+      const DragRun run =
+          drag(s, "crate", cam, kVp, {pixel_of(cam, kVp, top), pixel_of(cam, kVp, {0.0, 0.3, -0.2})}, "ofs", 30);
       ASSERT_FALSE(run.steps.empty());
       const std::vector<std::size_t> others = others_than(s, crate);
       bool stopped = false;

@@ -9,9 +9,9 @@
 #include "drag_harness.h"
 #include "geometry/builtin/scenes.h"
 #include "geometry/builtin/turned.h"
-#include "tests/reference/reference.h"
 #include "geometry/sanitizer.h"
 #include "geometry/tolerance.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -83,8 +83,7 @@ TEST_P(TurnedFitDrag, SeatsOnTheAxisWithinTheClearanceNeverPenetrating) {
   const double along = glm::dot(tip - info.hole_top, info.axis);
   const double off_axis = glm::length((tip - info.hole_top) - along * info.axis);
   EXPECT_NEAR(along, -info.shaft_length, 4 * eps + 1e-9) << "head not on the block";
-  EXPECT_LE(off_axis, info.hole_radius - info.pin_radius * std::cos(M_PI / p.pin_segments) + 4 * eps)
-      << "off the axis";
+  EXPECT_LE(off_axis, info.hole_radius - info.pin_radius * std::cos(M_PI / p.pin_segments) + 4 * eps) << "off the axis";
   EXPECT_EQ(steps.back().relation, Relation::Contact);
 }
 
@@ -152,8 +151,7 @@ TEST(TurnedAssemblyDrag, PinOnAGrazingTiltedFaceStaysUnderTheCursor) {
   int on_top = 0, snapped = 0, deepened = 0;
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
     const DragStep& st = run.steps[i];
-    ASSERT_NE(reference_classify(s, pin, s.parts[pin].translation + st.translation, others, eps),
-              Relation::Penetrating)
+    ASSERT_NE(reference_classify(s, pin, s.parts[pin].translation + st.translation, others, eps), Relation::Penetrating)
         << "step " << i;
     const auto plane = st.surface_face ? face_plane(s, *st.surface_face) : std::nullopt;
     if (st.mode != StepMode::Surface || !plane || glm::dot(plane->normal, up) < 0.99) continue;

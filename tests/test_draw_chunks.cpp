@@ -113,7 +113,8 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
     std::vector<bool> drawn(d.triangles.size(), false);
     for (std::size_t r = 0; r < draws.counts.size(); ++r) {
       ASSERT_EQ(draws.counts[r] % 3, 0);
-      const std::size_t first = std::size_t(reinterpret_cast<std::uintptr_t>(draws.offsets[r])) / (3 * sizeof(std::uint32_t));
+      const std::size_t first =
+          std::size_t(reinterpret_cast<std::uintptr_t>(draws.offsets[r])) / (3 * sizeof(std::uint32_t));
       for (std::size_t t = first; t < first + std::size_t(draws.counts[r] / 3); ++t) drawn[t] = true;
     }
     std::size_t n_drawn = 0;
@@ -142,7 +143,8 @@ TEST(DrawChunks, ARunIsSkippedOnlyWhenEachOfItsTrianglesIsDropped) {
   EXPECT_LT(draws.triangles, d.triangles.size() * 9 / 10) << "the front half of the sphere, facing the eye";
   EXPECT_GT(draws.triangles, d.triangles.size() / 3);
   // An orthographic projection (no eye point): no facing test, nothing culled in full view.
-  visible_chunks(chunks, look, glm::ortho(-3.0, 3.0, -2.0, 2.0, 0.1, 100.0), glm::dvec4(0, 0, 0, 1), FaceCull::Front, draws);
+  visible_chunks(chunks, look, glm::ortho(-3.0, 3.0, -2.0, 2.0, 0.1, 100.0), glm::dvec4(0, 0, 0, 1), FaceCull::Front,
+                 draws);
   EXPECT_EQ(draws.triangles, d.triangles.size());
   const glm::dvec4 half = glm::transpose(glm::inverse(look)) * glm::dvec4(-1.0, 0.0, 0.0, 0.0);  // x > 0 cut away
   visible_chunks(chunks, look, proj, half, FaceCull::None, draws);
@@ -166,7 +168,8 @@ TEST(DrawChunks, ASolidsHiddenSideIsCulledOnlyFromOutsideItAndWholeInView) {
   }
   const std::size_t nv = d.positions.size();
   for (std::size_t v = 0; v < nv; ++v) d.positions.push_back(d.positions[v] + glm::vec3(3, 0, 0));
-  const std::vector<DrawSolid> solids = {{{-1, -1, -1}, {1, 1, 1}, FaceCull::Back}, {{2, -1, -1}, {4, 1, 1}, FaceCull::Front}};
+  const std::vector<DrawSolid> solids = {{{-1, -1, -1}, {1, 1, 1}, FaceCull::Back},
+                                         {{2, -1, -1}, {4, 1, 1}, FaceCull::Front}};
   std::vector<std::uint32_t> solid_of(2 * n);
   for (std::size_t t = 0; t < 2 * n; ++t) solid_of[t] = t < n ? 0 : 1;
   solid_of[5] = kNoSolid;  // one triangle of the first sphere on no solid: its run is two-sided

@@ -38,8 +38,8 @@ TEST(ExactBolt, ContactAlongTheWholeAxis) {
   }
   // Levels where the tip is exactly at the plate's bottom, where the shaft's chamfer ends at
   // the top, and the seated pose.
-  for (double dy : {-kPlateThickness, -kPlateThickness + kChamfer, -kShaftLength, -2 * kChamfer,
-                    -kPlateThickness - kChamfer}) {
+  for (double dy :
+       {-kPlateThickness, -kPlateThickness + kChamfer, -kShaftLength, -2 * kChamfer, -kPlateThickness - kChamfer}) {
     EXPECT_EQ(classify(b.mv, b.on_axis(dy), b.st), Relation::Contact) << dy;
     ++positions;
   }
@@ -63,8 +63,7 @@ TEST(ExactBolt, DropOntoTheAxisSeatsExactly) {
   // Lifted above the plate on the axis, dropped along -y: it falls through the hole and seats
   // with the head's underside on the plate's top (zero clearance all the way).
   const glm::dvec3 t0 = b.on_axis(0.01);
-  const Impact imp = time_of_impact(b.mv, t0, {0, -1, 0}, 0.0, 1.0, b.st,
-                                    ImpactUntil::FirstPenetration);
+  const Impact imp = time_of_impact(b.mv, t0, {0, -1, 0}, 0.0, 1.0, b.st, ImpactUntil::FirstPenetration);
   ASSERT_TRUE(imp.hit);
   EXPECT_EQ(imp.translation, b.on_axis(-kShaftLength));
   EXPECT_EQ(imp.relation, Relation::Contact);

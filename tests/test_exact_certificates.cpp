@@ -75,9 +75,9 @@ void compare(Queries& u, const glm::dvec3& down, double size, int n, unsigned se
     const std::string what = "pose " + std::to_string(k);
     ASSERT_EQ(classify(*u.mover, t, *u.with), classify(*u.mover, t, *u.without)) << what;
     glm::dvec3 d(uni(rng), uni(rng), uni(rng));
-    if (k % 4 == 0) d = down + 0.1 * d;                       // into the support
+    if (k % 4 == 0) d = down + 0.1 * d;                                    // into the support
     if (k % 4 == 1) d -= glm::dot(d, down) * down / glm::dot(down, down);  // along it
-    d *= size * (k % 3 == 0 ? 1e-6 : 0.3);                    // a nudge, or a long sweep
+    d *= size * (k % 3 == 0 ? 1e-6 : 0.3);                                 // a nudge, or a long sweep
     if (classify(*u.mover, t, *u.without) == Relation::Penetrating) continue;
     for (ImpactUntil until : {ImpactUntil::FirstTouch, ImpactUntil::FirstPenetration}) {
       const Impact a = time_of_impact(*u.mover, t, d, 0.0, 1.0, *u.with, until);
@@ -201,8 +201,8 @@ TEST(PairCertificates, NodeCullsDropMostPairsOfAPinRestingOnATiltedFace) {
   const glm::dvec3 down = info.rotation * glm::dvec3(0, -1, 0);
   const glm::dvec3 rest = u.scene.parts[u.part].translation;
   // Lifted off, then down onto block 2's top (it stands on it as built).
-  const Impact land = time_of_impact(*u.mover, rest - 0.002 * down, down, 0.0, 0.01, *u.without,
-                                     ImpactUntil::FirstPenetration);
+  const Impact land =
+      time_of_impact(*u.mover, rest - 0.002 * down, down, 0.0, 0.01, *u.without, ImpactUntil::FirstPenetration);
   ASSERT_TRUE(land.hit);
   u = setup(make_builtin_scene("turned-assembly"), "pin-2");  // fresh memos
   ExactStats a = exact_stats();
@@ -231,8 +231,8 @@ TEST(FacesNear, ReturnsEveryFaceWhoseBoxMeetsTheQuery) {
     for (std::size_t k = 0; k < p.triangle_count(); ++k) {
       Bounds b;
       for (int c = 0; c < 3; ++c) b.add(p.world_vertex(p.mesh.triangles[k][c]));
-      const bool meets = b.min.x <= hi.x && lo.x <= b.max.x && b.min.y <= hi.y && lo.y <= b.max.y &&
-                         b.min.z <= hi.z && lo.z <= b.max.z;
+      const bool meets = b.min.x <= hi.x && lo.x <= b.max.x && b.min.y <= hi.y && lo.y <= b.max.y && b.min.z <= hi.z &&
+                         lo.z <= b.max.z;
       const std::uint32_t f = p.first_face + static_cast<std::uint32_t>(k);
       if (meets) {
         ++expected;

@@ -52,8 +52,7 @@ TEST(ExactClassify, OverhangWallEdgeVertex) {
   EXPECT_EQ(classify_meshes(kCube, {wall}, {1e-12, 1e-12, 0}), Relation::Penetrating);
   // A diamond prism (square turned 45 degrees) touching a wall face with its edge.
   Mesh diamond;
-  diamond.vertices = {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0},
-                      {1, 0, 1}, {0, 1, 1}, {-1, 0, 1}, {0, -1, 1}};
+  diamond.vertices = {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 1}, {0, 1, 1}, {-1, 0, 1}, {0, -1, 1}};
   diamond.triangles = {{0, 1, 5}, {0, 5, 4}, {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6},
                        {3, 0, 4}, {3, 4, 7}, {0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}};
   ASSERT_TRUE(compute_mesh_info(diamond).closed);
@@ -63,8 +62,7 @@ TEST(ExactClassify, OverhangWallEdgeVertex) {
   EXPECT_EQ(classify_meshes(diamond, {wall2}, {-1e-12, 0, 0}), Relation::Separate);
   // Two cubes at one vertex.
   EXPECT_EQ(classify_meshes(kCube, {box_mesh({1, 1, 1}, {2, 2, 2})}, {0, 0, 0}), Relation::Contact);
-  EXPECT_EQ(classify_meshes(kCube, {box_mesh({1, 1, 1}, {2, 2, 2})}, {1e-12, 1e-12, 1e-12}),
-            Relation::Penetrating);
+  EXPECT_EQ(classify_meshes(kCube, {box_mesh({1, 1, 1}, {2, 2, 2})}, {1e-12, 1e-12, 1e-12}), Relation::Penetrating);
 }
 
 TEST(ExactClassify, ContainmentClosedVsOpen) {
@@ -110,8 +108,7 @@ TEST(ExactClassify, FlushBoxesAndCorners) {
 TEST(ExactClassify, ZeroClearanceShaftThroughPlate) {
   const int n = 12;
   const double r = 0.01, R = 0.05, h = 0.02, L = 0.06;
-  Scene s = make_scene({make_part("plate", plate_mesh(n, r, R, 0.0, h)),
-                        make_part("shaft", shaft_mesh(n, r, 0.0, L))});
+  Scene s = make_scene({make_part("plate", plate_mesh(n, r, R, 0.0, h)), make_part("shaft", shaft_mesh(n, r, 0.0, L))});
   ASSERT_TRUE(s.parts[0].info.closed);
   ASSERT_TRUE(s.parts[1].info.closed);
   ExactStatic st(s, {0});
@@ -140,13 +137,13 @@ TEST(ExactClassify, DegenerateAndNonManifoldStaticMesh) {
   // triangle and a fin (non-manifold edge) standing up at x = 3.
   Mesh floor = box_mesh({-2, -1, -2}, {2, 0, 2});
   const unsigned dup = static_cast<unsigned>(floor.vertices.size());
-  floor.vertices.push_back(floor.vertices[7]);        // duplicate of (-2, 0, 2)
-  floor.vertices.push_back({0, 0, 2});                 // on the edge 6-7: collinear sliver
-  floor.triangles.push_back({7, dup, dup + 1});        // degenerate (all on the line z = 2)
-  floor.triangles.push_back({6, 7, dup + 1});          // degenerate (collinear)
-  floor.triangles.push_back(floor.triangles[6]);       // repeated top triangle
+  floor.vertices.push_back(floor.vertices[7]);    // duplicate of (-2, 0, 2)
+  floor.vertices.push_back({0, 0, 2});            // on the edge 6-7: collinear sliver
+  floor.triangles.push_back({7, dup, dup + 1});   // degenerate (all on the line z = 2)
+  floor.triangles.push_back({6, 7, dup + 1});     // degenerate (collinear)
+  floor.triangles.push_back(floor.triangles[6]);  // repeated top triangle
   floor.vertices.push_back({-1.8, 1, 0});
-  floor.triangles.push_back({3, 7, dup + 2});          // fin on an existing top edge
+  floor.triangles.push_back({3, 7, dup + 2});  // fin on an existing top edge
   Scene s = make_scene({make_part("floor", floor), make_part("cube", box_mesh({-0.5, 0, -0.5}, {0.5, 1, 0.5}))});
   EXPECT_GE(s.parts[0].info.degenerate_triangles, 2u);
   ExactStatic st(s, {0});
@@ -201,8 +198,8 @@ TEST(ExactClassify, FacePlane) {
 
 TEST(ExactClassify, StaticPartTranslationIsExact) {
   // A static part moved by a translation keeps exact contact with a mover resting on it.
-  Scene s = make_scene({make_part("floor", box_mesh({-2, -1, -2}, {2, 0.1, 2})),
-                        make_part("cube", box_mesh({0, 0.3, 0}, {1, 1.3, 1}))});
+  Scene s = make_scene(
+      {make_part("floor", box_mesh({-2, -1, -2}, {2, 0.1, 2})), make_part("cube", box_mesh({0, 0.3, 0}, {1, 1.3, 1}))});
   s.parts[0].translation = {0, 0.2, 0};  // floor top at 0.1 + 0.2 (exact rational sum)
   ExactStatic st(s, {0});
   ExactMover mv(s.parts[1]);
@@ -223,11 +220,10 @@ TEST(ExactClassify, AFloorAndAWallTellRestingSunkAndPushedApart) {
     Relation want;
   };
   const Pose poses[] = {
-      {{0, 0, 0}, Relation::Contact},          // resting on the floor, touching the wall's face
-      {{0, -1e-12, 0}, Relation::Penetrating},  // sunk: only the floor is crossed
-      {{1e-12, 0.5, 0}, Relation::Penetrating}, // into the wall only
-      {{-0.5, 1e-12, 0}, Relation::Separate},
-      {{-0.5, 0, 0}, Relation::Contact},
+      {{0, 0, 0}, Relation::Contact},            // resting on the floor, touching the wall's face
+      {{0, -1e-12, 0}, Relation::Penetrating},   // sunk: only the floor is crossed
+      {{1e-12, 0.5, 0}, Relation::Penetrating},  // into the wall only
+      {{-0.5, 1e-12, 0}, Relation::Separate},   {{-0.5, 0, 0}, Relation::Contact},
   };
   for (const Pose& p : poses) EXPECT_EQ(classify(mv, p.t, st), p.want) << p.t.x << " " << p.t.y;
 }
@@ -270,8 +266,8 @@ TEST(ExactClassify, BoxSeparatedPartsOnlyTouch) {
 // traversal stops unless a part that is not separated (and meets the mover's box) remains:
 // such a part must still be searched in full (crossings, containment), in either order.
 TEST(ExactClassify, AnyTouchSettlesSeparatedPartsOnly) {
-  const Mesh wall = box_mesh({1, -1, -2}, {2, 3, 2});      // touches the cube's +x face
-  const Mesh back = box_mesh({-2, -1, -3}, {2, 3, 0});     // touches its -z face
+  const Mesh wall = box_mesh({1, -1, -2}, {2, 3, 2});              // touches the cube's +x face
+  const Mesh back = box_mesh({-2, -1, -3}, {2, 3, 0});             // touches its -z face
   const Mesh far_post = box_mesh({-1.5, 0, 1.5}, {-1.2, 2, 1.8});  // separated, not touching
   // Only separated parts, several touching, one not: Contact in every order.
   EXPECT_EQ(classify_meshes(kCube, {kFloor, wall, back, far_post}, {0, 0, 0}), Relation::Contact);

@@ -148,8 +148,8 @@ TEST(ErodedFilter, CornerPokingExactlyRIsNotDeeperThanR) {
   bool pen = false;
   double li = 0.0, ls = 0.0;
   const glm::dvec3 up(0, 0, r);  // A moving up by s r
-  if (pair_line_fast(a, fa, zero, up, -1.0, 1.0, b, fb, zero, pen, li, ls, HUGE_VAL, HUGE_VAL,
-                     LineMode::Penetration, false, nullptr, r)) {
+  if (pair_line_fast(a, fa, zero, up, -1.0, 1.0, b, fb, zero, pen, li, ls, HUGE_VAL, HUGE_VAL, LineMode::Penetration,
+                     false, nullptr, r)) {
     ASSERT_TRUE(pen);
     EXPECT_LE(li, 0.0);
     EXPECT_GE(ls, 0.0);
@@ -213,8 +213,10 @@ TEST(ExactFilter, GridContactsAgreeWithTheExactState) {
       ++decided;
       const PairState ex = pair_state(a, t, b, q, skip);
       // (With skip >= 0 the filter may leave out the touch of a pair without evidence.)
-      if (skip < 0) ASSERT_EQ(st.touch, ex.touch) << "pair " << i;
-      else ASSERT_TRUE(!st.touch || ex.touch) << "pair " << i;
+      if (skip < 0)
+        ASSERT_EQ(st.touch, ex.touch) << "pair " << i;
+      else
+        ASSERT_TRUE(!st.touch || ex.touch) << "pair " << i;
       touching += st.touch;
       ASSERT_EQ(st.cross, ex.cross) << "pair " << i;
       ASSERT_EQ(st.coplanar_overlap, ex.coplanar_overlap) << "pair " << i;
@@ -258,8 +260,7 @@ TEST(ExactFilter, SamplesOkKeepsTheExactEvidence) {
       ++decided;
       const PairState ex = pair_state(a, t, b, q, skip);
       ASSERT_EQ(st.cross, ex.cross) << "pair " << i;
-      ASSERT_EQ(st.coplanar_overlap && st.same_orientation, ex.coplanar_overlap && ex.same_orientation)
-          << "pair " << i;
+      ASSERT_EQ(st.coplanar_overlap && st.same_orientation, ex.coplanar_overlap && ex.same_orientation) << "pair " << i;
       ASSERT_EQ(st.mover_behind_in_face, ex.mover_behind_in_face) << "pair " << i;
       ASSERT_EQ(st.static_behind_in_face, ex.static_behind_in_face) << "pair " << i;
       ASSERT_TRUE(st.mover_behind || !ex.mover_behind) << "pair " << i;
@@ -282,8 +283,8 @@ TEST(ExactFilter, SamplesOkKeepsTheExactEvidence) {
 TEST(ExactFilter, NeighbourFacetsOfAZeroClearanceHoleAreSamples) {
   // Shaft facet in the plane x = 1 (outward +x), the hole's facet in z = 1 (its outward normal
   // -z, into the hole), meeting on the line x = 1, z = 1; both span y in [0, 1].
-  const glm::dvec3 a[3] = {{1, 0, -1}, {1, 1, 1}, {1, 0, 1}};     // normal +x
-  const glm::dvec3 b[3] = {{-1, 0, 1}, {1, 1, 1}, {1, 0, 1}};      // normal -z
+  const glm::dvec3 a[3] = {{1, 0, -1}, {1, 1, 1}, {1, 0, 1}};  // normal +x
+  const glm::dvec3 b[3] = {{-1, 0, 1}, {1, 1, 1}, {1, 0, 1}};  // normal -z
   const TriFilter fa = make_tri_filter(a[0], a[1], a[2]), fb = make_tri_filter(b[0], b[1], b[2]);
   ASSERT_GT(fa.n.x, 0.0);
   ASSERT_LT(fb.n.z, 0.0);

@@ -24,10 +24,9 @@ inline Mesh box_mesh(glm::dvec3 lo, glm::dvec3 hi) {
 // Octahedron with centre c and "radius" r (vertices c +- r along each axis).
 inline Mesh octahedron_mesh(glm::dvec3 c, double r) {
   Mesh m;
-  m.vertices = {c + glm::dvec3(0, r, 0), c + glm::dvec3(0, -r, 0), c + glm::dvec3(r, 0, 0),
-                c + glm::dvec3(-r, 0, 0), c + glm::dvec3(0, 0, r), c + glm::dvec3(0, 0, -r)};
-  m.triangles = {{0, 4, 2}, {0, 2, 5}, {0, 5, 3}, {0, 3, 4},
-                 {1, 2, 4}, {1, 5, 2}, {1, 3, 5}, {1, 4, 3}};
+  m.vertices = {c + glm::dvec3(0, r, 0),  c + glm::dvec3(0, -r, 0), c + glm::dvec3(r, 0, 0),
+                c + glm::dvec3(-r, 0, 0), c + glm::dvec3(0, 0, r),  c + glm::dvec3(0, 0, -r)};
+  m.triangles = {{0, 4, 2}, {0, 2, 5}, {0, 5, 3}, {0, 3, 4}, {1, 2, 4}, {1, 5, 2}, {1, 3, 5}, {1, 4, 3}};
   return m;
 }
 
@@ -70,8 +69,7 @@ inline Mesh shaft_mesh(int n, double r, double y0, double y1) {
     m.triangles.push_back({T(0), T(i + 1), T(i)});  // top cap
   }
   // Flip everything if the first side face points inward.
-  const glm::dvec3 a = m.vertices[m.triangles[0].x], b = m.vertices[m.triangles[0].y],
-                   c = m.vertices[m.triangles[0].z];
+  const glm::dvec3 a = m.vertices[m.triangles[0].x], b = m.vertices[m.triangles[0].y], c = m.vertices[m.triangles[0].z];
   const glm::dvec3 nrm = glm::cross(b - a, c - a);
   if (glm::dot(nrm, glm::dvec3(a.x, 0, a.z)) < 0)
     for (auto& t : m.triangles) std::swap(t.y, t.z);
@@ -95,9 +93,9 @@ inline Mesh plate_mesh(int n, double r, double R, double y0, double y1) {
     tris.push_back({IT(i), OT(i + 1), OT(i)});
     tris.push_back({IB(i), OB(i + 1), IB(i + 1)});  // bottom annulus (want -y)
     tris.push_back({IB(i), OB(i), OB(i + 1)});
-    tris.push_back({OB(i), OT(i), OT(i + 1)});      // outer wall (want outward)
+    tris.push_back({OB(i), OT(i), OT(i + 1)});  // outer wall (want outward)
     tris.push_back({OB(i), OT(i + 1), OB(i + 1)});
-    tris.push_back({IB(i), IT(i + 1), IT(i)});      // hole wall (want toward the axis)
+    tris.push_back({IB(i), IT(i + 1), IT(i)});  // hole wall (want toward the axis)
     tris.push_back({IB(i), IB(i + 1), IT(i + 1)});
   }
   m.triangles = tris;
@@ -121,8 +119,8 @@ inline Mesh fan_slab_mesh(double hx, double hz, double y0, double y1, int n) {
   const unsigned r = static_cast<unsigned>(rim.size());
   for (const auto& p : rim) m.vertices.push_back({p.x, y1, p.y});  // top rim 0..r-1
   for (const auto& p : rim) m.vertices.push_back({p.x, y0, p.y});  // bottom rim r..2r-1
-  m.vertices.push_back({0, y1, 0});                                  // 2r: top centre
-  m.vertices.push_back({0, y0, 0});                                  // 2r+1: bottom centre
+  m.vertices.push_back({0, y1, 0});                                // 2r: top centre
+  m.vertices.push_back({0, y0, 0});                                // 2r+1: bottom centre
   for (unsigned i = 0; i < r; ++i) {
     const unsigned j = (i + 1) % r;
     m.triangles.push_back({2 * r, j, i});              // top (normal +y for this rim order)

@@ -16,8 +16,8 @@
 #include <random>
 
 #include "geometry/exact/exact.h"
-#include "tests/reference/reference.h"
 #include "test_exact_meshes.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::test;
@@ -110,9 +110,8 @@ TEST(ExactProperty, RandomConvexMeshesAgreeWithEpeckReference) {
       const Relation got = classify(mv, t, st);
       ++trials;
       ++counts[want];
-      ASSERT_EQ(got, want) << "seed " << seed << " scene " << scene_i << " trial " << k << " t=("
-                           << t.x << ", " << t.y << ", " << t.z << ") want " << to_string(want)
-                           << " got " << to_string(got);
+      ASSERT_EQ(got, want) << "seed " << seed << " scene " << scene_i << " trial " << k << " t=(" << t.x << ", " << t.y
+                           << ", " << t.z << ") want " << to_string(want) << " got " << to_string(got);
     }
   }
   EXPECT_GE(trials, 2000);
@@ -160,8 +159,8 @@ TEST(ExactProperty, TimeOfImpactAgreesWithMinkowskiReference) {
         const Impact got = time_of_impact(mv, t0, d, 0.0, 1.5, st, until);
         ++queries;
         ++counts[2 * pen + want.hit];
-        const std::string where = "seed " + std::to_string(seed) + " scene " + std::to_string(scene_i) +
-                                  " trial " + std::to_string(k) + (pen ? " FirstPenetration" : " FirstTouch");
+        const std::string where = "seed " + std::to_string(seed) + " scene " + std::to_string(scene_i) + " trial " +
+                                  std::to_string(k) + (pen ? " FirstPenetration" : " FirstTouch");
         ASSERT_EQ(got.hit, want.hit) << where;
         if (!want.hit) continue;
         ASSERT_EQ(got.s, want.s) << where;
@@ -186,9 +185,10 @@ TEST(ExactProperty, TimeOfImpactAgreesWithMinkowskiReference) {
       }
     }
   }
-  std::printf("toi property: %d queries; FirstTouch %d hit %d miss, FirstPenetration %d hit %d miss; "
-              "%d start in contact; %d from a contact pose (seed %u)\n",
-              queries, counts[1], counts[0], counts[3], counts[2], touch_ties, from_contact, seed);
+  std::printf(
+      "toi property: %d queries; FirstTouch %d hit %d miss, FirstPenetration %d hit %d miss; "
+      "%d start in contact; %d from a contact pose (seed %u)\n",
+      queries, counts[1], counts[0], counts[3], counts[2], touch_ties, from_contact, seed);
   EXPECT_GE(queries, 2000) << "seed " << seed;
   EXPECT_GE(counts[3], 500) << "seed " << seed;
   EXPECT_GE(counts[1], 500) << "seed " << seed;

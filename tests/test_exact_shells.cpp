@@ -13,8 +13,8 @@
 #include "drag_harness.h"
 #include "geometry/exact/exact.h"
 #include "geometry/exact/internal/kernel.h"  // white box: point_in_solid (tests only; CGAL headers)
-#include "tests/reference/reference.h"
 #include "test_exact_meshes.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::test;
@@ -60,10 +60,10 @@ Both relations(const Scene& s, std::size_t mover, const glm::dvec3& t) {
   return {classify(mv, t, st), reference_classify(s, mover, t, others)};
 }
 
-#define EXPECT_BOTH(s, mover, t, rel)                                             \
-  do {                                                                            \
-    const Both b_ = relations(s, mover, t);                                       \
-    EXPECT_EQ(b_.core, rel) << "core at (" << (t).x << "," << (t).y << "," << (t).z << ")"; \
+#define EXPECT_BOTH(s, mover, t, rel)                                                           \
+  do {                                                                                          \
+    const Both b_ = relations(s, mover, t);                                                     \
+    EXPECT_EQ(b_.core, rel) << "core at (" << (t).x << "," << (t).y << "," << (t).z << ")";     \
     EXPECT_EQ(b_.ref, rel) << "reference at (" << (t).x << "," << (t).y << "," << (t).z << ")"; \
   } while (0)
 
@@ -159,7 +159,8 @@ TEST(MeshShells, ConcatenatedInfoIsEachPartsOwn) {
   std::vector<const MeshInfo*> ptrs;
   for (const MeshInfo& m : each) ptrs.push_back(&m);
   // kCube and deg share positions: compare the disjoint ones first.
-  EXPECT_TRUE(same_info(concatenated_mesh_info({ptrs[0], ptrs[1], ptrs[2]}), compute_mesh_info(merge({kSlab, sheet(-4, 4, -3), deg}))));
+  EXPECT_TRUE(same_info(concatenated_mesh_info({ptrs[0], ptrs[1], ptrs[2]}),
+                        compute_mesh_info(merge({kSlab, sheet(-4, 4, -3), deg}))));
   EXPECT_TRUE(same_info(concatenated_mesh_info({ptrs[0], ptrs[3]}), compute_mesh_info(merge({kSlab, kCube}))));
   const MeshInfo all_closed = concatenated_mesh_info({ptrs[0], ptrs[3]});
   EXPECT_TRUE(all_closed.closed && all_closed.manifold);
@@ -213,9 +214,9 @@ TEST(ExactShells, BothWaysTheMoverHasTwoShells) {
   Mesh placed = kBox;
   for (auto& v : placed.vertices) v += kOverCube;
   Scene s = make_scene({make_part("box", placed), make_part("slab+cube", merge({kSlab, kCube}))});
-  EXPECT_BOTH(s, 1, glm::dvec3(0.0), Relation::Penetrating);               // cube inside the box
-  EXPECT_BOTH(s, 1, glm::dvec3(0, 0, 2), Relation::Contact);               // cube out, slab under the box
-  EXPECT_BOTH(s, 1, glm::dvec3(0, -0.125, 0), Relation::Penetrating);      // slab off, cube still inside
+  EXPECT_BOTH(s, 1, glm::dvec3(0.0), Relation::Penetrating);           // cube inside the box
+  EXPECT_BOTH(s, 1, glm::dvec3(0, 0, 2), Relation::Contact);           // cube out, slab under the box
+  EXPECT_BOTH(s, 1, glm::dvec3(0, -0.125, 0), Relation::Penetrating);  // slab off, cube still inside
   EXPECT_BOTH(s, 1, glm::dvec3(0, -1.0, 0), Relation::Separate);
 }
 
@@ -240,8 +241,8 @@ TEST(ExactShells, APartWithAnOpenAndAClosedShell) {
     // An open shell alone inside a closed box counts only by crossings: separate.
     Scene s = make_scene({make_part("small sheet", sheet(-0.5, 0.5, 1.0)), make_part("box", kBox)});
     EXPECT_BOTH(s, 1, glm::dvec3(0.0), Relation::Separate);
-    EXPECT_BOTH(s, 1, glm::dvec3(0, 0.5, 0), Relation::Separate);   // still inside, under the top
-    EXPECT_BOTH(s, 1, glm::dvec3(0, -1.0, 0), Relation::Contact);   // the sheet on the box's top
+    EXPECT_BOTH(s, 1, glm::dvec3(0, 0.5, 0), Relation::Separate);  // still inside, under the top
+    EXPECT_BOTH(s, 1, glm::dvec3(0, -1.0, 0), Relation::Contact);  // the sheet on the box's top
   }
 }
 
@@ -251,10 +252,10 @@ TEST(ExactShells, ACavityShellIsOutsideTheSolid) {
   ASSERT_TRUE(compute_mesh_info(hollow).closed);
   const Mesh small = box_mesh({-0.25, -0.25, -0.25}, {0.25, 0.25, 0.25});
   Scene s = make_scene({make_part("hollow", hollow), make_part("small", small)});
-  EXPECT_BOTH(s, 1, glm::dvec3(0.0), Relation::Separate);                // in the cavity
-  EXPECT_BOTH(s, 1, glm::dvec3(0, -0.75, 0), Relation::Contact);         // on the cavity's floor
-  EXPECT_BOTH(s, 1, glm::dvec3(1.5, 0, 0), Relation::Penetrating);       // in the wall
-  EXPECT_BOTH(s, 1, glm::dvec3(3.0, 0, 0), Relation::Separate);          // outside
+  EXPECT_BOTH(s, 1, glm::dvec3(0.0), Relation::Separate);           // in the cavity
+  EXPECT_BOTH(s, 1, glm::dvec3(0, -0.75, 0), Relation::Contact);    // on the cavity's floor
+  EXPECT_BOTH(s, 1, glm::dvec3(1.5, 0, 0), Relation::Penetrating);  // in the wall
+  EXPECT_BOTH(s, 1, glm::dvec3(3.0, 0, 0), Relation::Separate);     // outside
   // Reverse roles: the hollow block moves around the small cube.
   Scene r = make_scene({make_part("small", small), make_part("hollow", hollow)});
   EXPECT_BOTH(r, 1, glm::dvec3(0.0), Relation::Separate);
@@ -267,7 +268,8 @@ TEST(ExactShells, ManyShellsAgreeWithTheReference) {
   // can swallow one cube; then the roles reversed (the mover has 26 shells).
   std::vector<Mesh> meshes{box_mesh({-3, -0.5, -3}, {3, 0, 3})};
   for (int i = -2; i <= 2; ++i)
-    for (int j = -2; j <= 2; ++j) meshes.push_back(box_mesh({i - 0.125, 0.125, j - 0.125}, {i + 0.125, 0.375, j + 0.125}));
+    for (int j = -2; j <= 2; ++j)
+      meshes.push_back(box_mesh({i - 0.125, 0.125, j - 0.125}, {i + 0.125, 0.375, j + 0.125}));
   const Mesh grid = merge(meshes);
   ASSERT_EQ(compute_mesh_info(grid).shell_closed.size(), 26u);
   const Mesh cup = box_mesh({-0.375, 0, -0.375}, {0.375, 0.5, 0.375});
@@ -332,16 +334,16 @@ struct Solid1 {
   exact::Inside at(const glm::dvec3& p) const {
     const ExactStatic::Impl& s = exact::Access::of(*st);
     const ExactStatic::Impl::PartRec& part = s.parts[0];
-    return exact::point_in_solid(&p, 1, glm::dvec3(0.0), s.set, part.first_tri, part.tri_count,
-                                 part.offset, part.box, glm::dvec3(0.0));
+    return exact::point_in_solid(&p, 1, glm::dvec3(0.0), s.set, part.first_tri, part.tri_count, part.offset, part.box,
+                                 glm::dvec3(0.0));
   }
   // The exact centroid of three points.
   exact::Inside centroid(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) const {
     const ExactStatic::Impl& s = exact::Access::of(*st);
     const ExactStatic::Impl::PartRec& part = s.parts[0];
     const glm::dvec3 p[3] = {a, b, c};
-    return exact::point_in_solid(p, 3, glm::dvec3(0.0), s.set, part.first_tri, part.tri_count,
-                                 part.offset, part.box, glm::dvec3(0.0));
+    return exact::point_in_solid(p, 3, glm::dvec3(0.0), s.set, part.first_tri, part.tri_count, part.offset, part.box,
+                                 glm::dvec3(0.0));
   }
 };
 
@@ -351,8 +353,8 @@ TEST(PointInSolid, RaysThroughEveryFixedDirectionHitVerticesAndAreReShot) {
   // A deformed cube whose eight corners are exactly the eight fixed ray directions of
   // geometry/exact/inside.cpp (one per octant): from the origin every fixed ray passes through a vertex
   // (undecided), so only the further directions decide it.
-  const glm::dvec3 dirs[8] = {{0.5773, 0.6124, 0.5401},  {-0.4871, 0.5312, 0.6934}, {0.6601, -0.4333, 0.6131},
-                              {0.5137, 0.6789, -0.5249}, {-0.6263, -0.5477, 0.5548}, {0.4409, -0.6997, -0.5622},
+  const glm::dvec3 dirs[8] = {{0.5773, 0.6124, 0.5401},   {-0.4871, 0.5312, 0.6934},  {0.6601, -0.4333, 0.6131},
+                              {0.5137, 0.6789, -0.5249},  {-0.6263, -0.5477, 0.5548}, {0.4409, -0.6997, -0.5622},
                               {-0.5918, 0.4522, -0.6675}, {-0.5501, -0.6015, -0.5790}};
   Mesh m = box_mesh({-1, -1, -1}, {1, 1, 1});
   for (auto& v : m.vertices)
@@ -362,9 +364,9 @@ TEST(PointInSolid, RaysThroughEveryFixedDirectionHitVerticesAndAreReShot) {
   const Solid1 s(m);
   EXPECT_EQ(s.at({0, 0, 0}), exact::Inside::In);
   for (const glm::dvec3& d : dirs) {
-    EXPECT_EQ(s.at(d), exact::Inside::Boundary);           // a vertex
-    EXPECT_EQ(s.at(0.5 * d), exact::Inside::In);           // on a fixed ray, inside
-    EXPECT_EQ(s.at(2.0 * d), exact::Inside::Out);          // beyond the vertex it passes
+    EXPECT_EQ(s.at(d), exact::Inside::Boundary);   // a vertex
+    EXPECT_EQ(s.at(0.5 * d), exact::Inside::In);   // on a fixed ray, inside
+    EXPECT_EQ(s.at(2.0 * d), exact::Inside::Out);  // beyond the vertex it passes
   }
   EXPECT_EQ(s.at({0, 0, 5}), exact::Inside::Out);
 }
@@ -386,7 +388,7 @@ TEST(PointInSolid, PointsOnACubesDiagonalPlanesAndOnItsSurface) {
   EXPECT_EQ(s.at({1.0, 1.0, 1.0}), exact::Inside::Boundary);    // a vertex
   EXPECT_EQ(s.at({0.0, 0.0, 0.0}), exact::Inside::Boundary);
   EXPECT_EQ(s.centroid({0, 0, 0}, {1, 0, 0}, {0, 1, 0}), exact::Inside::Boundary);  // (1/3, 1/3, 0)
-  EXPECT_EQ(s.centroid({0, 0, 0}, {1, 1, 0}, {1, 1, 1}), exact::Inside::In);       // (2/3, 2/3, 1/3)
+  EXPECT_EQ(s.centroid({0, 0, 0}, {1, 1, 0}, {1, 1, 1}), exact::Inside::In);        // (2/3, 2/3, 1/3)
   // Outside, on the diagonal line and beside faces.
   EXPECT_EQ(s.at({1.5, 1.5, 1.5}), exact::Inside::Out);
   EXPECT_EQ(s.at({-0.5, 0.5, 0.5}), exact::Inside::Out);
@@ -402,8 +404,8 @@ TEST(PointInSolid, OneShellOfTwo) {
   const glm::dvec3 in_cube(2, 0.5, 0), in_slab(0, -0.25, 0);
   auto in_shell = [&](std::size_t k, const glm::dvec3& p) {
     const exact::ShellRec& sh = im.shells[k];
-    return exact::point_in_solid(&p, 1, glm::dvec3(0.0), im.set, sh.first_tri, sh.tri_count,
-                                 glm::dvec3(0.0), sh.box, glm::dvec3(0.0));
+    return exact::point_in_solid(&p, 1, glm::dvec3(0.0), im.set, sh.first_tri, sh.tri_count, glm::dvec3(0.0), sh.box,
+                                 glm::dvec3(0.0));
   };
   EXPECT_EQ(in_shell(0, in_slab), exact::Inside::In);
   EXPECT_EQ(in_shell(0, in_cube), exact::Inside::Out);
@@ -452,9 +454,11 @@ TEST(ExactShells, ShellsMayNestIsTheBoxPrefilterOfRuleFive) {
   ExactMover mv(s.parts[1]);
   const double pad = exact::pad_for(8.0);
   EXPECT_TRUE(exact::shells_may_nest(exact::Access::of(mv), kOverCube, exact::Access::of(st), pad));
-  EXPECT_TRUE(exact::shells_may_nest(exact::Access::of(mv), kOverCube + glm::dvec3(0, 0.125, 0), exact::Access::of(st), pad));
+  EXPECT_TRUE(
+      exact::shells_may_nest(exact::Access::of(mv), kOverCube + glm::dvec3(0, 0.125, 0), exact::Access::of(st), pad));
   EXPECT_FALSE(exact::shells_may_nest(exact::Access::of(mv), glm::dvec3(-1.5, 0, 0), exact::Access::of(st), pad));
-  EXPECT_FALSE(exact::shells_may_nest(exact::Access::of(mv), kOverCube + glm::dvec3(0, 3, 0), exact::Access::of(st), pad));
+  EXPECT_FALSE(
+      exact::shells_may_nest(exact::Access::of(mv), kOverCube + glm::dvec3(0, 3, 0), exact::Access::of(st), pad));
   // A part with only an open shell: nothing can nest.
   Scene o = make_scene({make_part("sheet", sheet(-4, 4, 0)), make_part("box", kBox)});
   ExactStatic so(o, {0});
@@ -492,8 +496,8 @@ TEST(DragShells, ABoxDraggedOverTheFloatingCubeNeverSwallowsIt) {
   for (double elev : {35.0, 60.0, 89.0}) {
     const double a = elev * M_PI / 180.0, dist = 14.0;
     const Camera cam = ofs::look_at({0.0, dist * std::sin(a), dist * std::cos(a)}, {0.0, 0.0, 0.0}, 40.0);
-    const glm::dvec2 press = ofs::pixel_of(cam, vp, {-2.0, 2.0, 0.0});            // the box's top centre
-    const glm::dvec2 over = ofs::pixel_of(cam, vp, {2.0, 2.0, 0.0});              // over the cube
+    const glm::dvec2 press = ofs::pixel_of(cam, vp, {-2.0, 2.0, 0.0});  // the box's top centre
+    const glm::dvec2 over = ofs::pixel_of(cam, vp, {2.0, 2.0, 0.0});    // over the cube
     const glm::dvec2 past = ofs::pixel_of(cam, vp, {3.5, 2.0, 0.0});
     const std::string tag = "elevation " + std::to_string(int(elev));
     // One quick mouse move onto the cube, then a slow drag over it and back.

@@ -90,8 +90,7 @@ TEST(ExactToi, Figure5StepReportsTheVerticalFace) {
   // -x face of a box is triangles 8, 9.
   auto is_step_vertical = [&](std::uint32_t f) { return f == step_first + 8 || f == step_first + 9; };
   // Resting on the floor, sliding +x: first penetration where the cube meets the step's face.
-  const Impact pen = time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 5.0, *w.st,
-                                    ImpactUntil::FirstPenetration);
+  const Impact pen = time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 5.0, *w.st, ImpactUntil::FirstPenetration);
   ASSERT_TRUE(pen.hit);
   EXPECT_EQ(pen.s, 1.0);
   EXPECT_EQ(pen.translation, glm::dvec3(1, 0, 0));
@@ -207,7 +206,8 @@ TEST(ExactToi, SnapThenClassifyIsNeverPenetrating) {
   // Many oblique non-dyadic drops of an octahedron and a box onto a floor and a wedge.
   // Floor top and the octahedron's tip are dyadic, so a landing on the floor can be stored
   // exactly (Contact); landings on the wedge's sloped faces may only be storable as Separate.
-  World w = world({box_mesh({-3, -1, -3}, {3, 0.125, 3}), tetra_mesh({0.5, 0.125, 0.5}, {1.7, 0.125, 0.3}, {0.9, 0.125, 1.9}, {1.0, 0.9, 1.0})},
+  World w = world({box_mesh({-3, -1, -3}, {3, 0.125, 3}),
+                   tetra_mesh({0.5, 0.125, 0.5}, {1.7, 0.125, 0.3}, {0.9, 0.125, 1.9}, {1.0, 0.9, 1.0})},
                   octahedron_mesh({0.7, 2.25, 0.9}, 0.5));
   int contacts = 0, on_floor = 0;
   for (int k = 0; k < 60; ++k) {
@@ -268,8 +268,7 @@ TEST(ExactToi, FirstPenetrationFromRestingContacts) {
     World w = world({kFloor}, cube);
     EXPECT_FALSE(time_of_impact(*w.mv, {0, 0, 0}, {1, 0, 0}, 0.0, 10.0, *w.st, ImpactUntil::FirstPenetration).hit);
     // Pressed down into it: penetrates at once (s = 0, the start pose itself is Contact).
-    const Impact down = time_of_impact(*w.mv, {0, 0, 0}, {1, -0.5, 0}, 0.0, 1.0, *w.st,
-                                       ImpactUntil::FirstPenetration);
+    const Impact down = time_of_impact(*w.mv, {0, 0, 0}, {1, -0.5, 0}, 0.0, 1.0, *w.st, ImpactUntil::FirstPenetration);
     ASSERT_TRUE(down.hit);
     EXPECT_EQ(down.s, 0.0);
     EXPECT_EQ(down.relation, Relation::Contact);
@@ -347,7 +346,7 @@ TEST(ExactToi, TheMemoAnswersAsAFreshQueryDoes) {
   };
   const ImpactUntil touch = ImpactUntil::FirstTouch, pen = ImpactUntil::FirstPenetration;
   const Ask asks[] = {{0.2, touch, false}, {10.0, touch, false}, {10.0, touch, true}, {20.0, touch, true},
-                      {0.1, touch, true},  {5.0, touch, false},  {0.2, pen, false},  {10.0, pen, false}};
+                      {0.1, touch, true},  {5.0, touch, false},  {0.2, pen, false},   {10.0, pen, false}};
   for (const Ask& a : asks) {
     const auto before = exact_stats().toi_memo;
     const Impact got = time_of_impact(*w.mv, {0, 0, 0}, {0, -1, 0}, 0.0, a.s_max, *w.st, a.until);
@@ -401,7 +400,8 @@ TEST(ExactSideQueries, NoMemosTheSameAnswersAndAbandonment) {
   }
   // Two threads at once on one set.
   std::vector<Relation> main_answers, side_answers, want;
-  for (int k = 0; k < 40; ++k) want.push_back(classify(*w.mv, glm::dvec3(0.05 * k - 1.0, -0.25 - 0.01 * (k % 3), 0.0), *w.st));
+  for (int k = 0; k < 40; ++k)
+    want.push_back(classify(*w.mv, glm::dvec3(0.05 * k - 1.0, -0.25 - 0.01 * (k % 3), 0.0), *w.st));
   std::thread other([&] {
     const ExactSideQueries side;
     for (int k = 0; k < 40; ++k)

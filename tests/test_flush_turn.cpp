@@ -8,11 +8,11 @@
 #include <string>
 
 #include "geometry/error.h"
-#include "tests/reference/reference.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "src/core/flush_turn.h"
 #include "tests/ramp_scene.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -28,7 +28,8 @@ TEST(FlushTurn, ABoxOnAnEdgeOfATiltedRampTurnsFlushOntoItAndRestsInContact) {
   Ramp r = ramp_scene();
   const std::uint32_t onto = top_face(r), face = facing(r.scene, r.box, r.up);
   // On its edge: its lowest corners on the ramp's plane within a rounding, not crossing it.
-  ASSERT_NE(reference_classify(r.scene, r.box, r.scene.parts[r.box].translation, {r.ramp}, kTol), Relation::Penetrating);
+  ASSERT_NE(reference_classify(r.scene, r.box, r.scene.parts[r.box].translation, {r.ramp}, kTol),
+            Relation::Penetrating);
   const FlushTurn t = flush_turn(r.scene, r.box, face, onto, kTol);
   EXPECT_NEAR(t.angle_deg, 30.0, 1e-9);
   EXPECT_NEAR(glm::length(t.rotation), 1.0, 1e-15);
@@ -42,7 +43,8 @@ TEST(FlushTurn, ABoxOnAnEdgeOfATiltedRampTurnsFlushOntoItAndRestsInContact) {
   // Flush: every corner of the box's bottom face (both its triangles) on the ramp's plane, and
   // the whole box on the ramp's side of it.
   double lowest = INFINITY, highest_bottom = -INFINITY;
-  for (const V& v : after.parts[r.box].world_vertices_at_rest()) lowest = std::min(lowest, glm::dot(r.up, v + t.translation));
+  for (const V& v : after.parts[r.box].world_vertices_at_rest())
+    lowest = std::min(lowest, glm::dot(r.up, v + t.translation));
   const auto plane = face_plane(after, after.parts[r.box].first_face + face);
   ASSERT_TRUE(plane);
   EXPECT_NEAR(glm::dot(plane->normal, -r.up), 1.0, 1e-14);
@@ -94,9 +96,9 @@ TEST(FlushTurn, BadFacesAreRefusedWithOneLine) {
 
 TEST(FlushTurn, RotationBetweenTakesOneNormalOntoTheOther) {
   for (const auto& [a, b] : std::vector<std::pair<V, V>>{{{0, 1, 0}, {0, -1, 0}},
-                                                           {{1, 0, 0}, {0, 0, 1}},
-                                                           {glm::normalize(V(1, 2, 3)), glm::normalize(V(-3, 1, 0.5))},
-                                                           {{0, 0, 1}, {0, 0, 1}}}) {
+                                                         {{1, 0, 0}, {0, 0, 1}},
+                                                         {glm::normalize(V(1, 2, 3)), glm::normalize(V(-3, 1, 0.5))},
+                                                         {{0, 0, 1}, {0, 0, 1}}}) {
     const glm::dquat q = rotation_between(a, b);
     EXPECT_NEAR(glm::length(q * a - b), 0.0, 1e-15) << a.x << "," << a.y << "," << a.z;
   }

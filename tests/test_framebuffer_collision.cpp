@@ -34,9 +34,7 @@ Relation exact_relation(const Scene& s, std::size_t part, const glm::dvec3& t) {
   return classify(mv, t, st);
 }
 
-std::vector<std::size_t> others_of(const Scene& s, std::size_t part) {
-  return s.other_parts(part);
-}
+std::vector<std::size_t> others_of(const Scene& s, std::size_t part) { return s.other_parts(part); }
 
 // Two boxes: "big" (closed) and "small" placed by the caller.
 Scene two_boxes(glm::dvec3 small_min, glm::dvec3 small_max) {
@@ -344,7 +342,7 @@ TEST(CollisionChecker, TallyCountsTheAnswersTheImageDecided) {
   const FramebufferCheckTally t2 = framebuffer_check_tally();
   EXPECT_EQ(t2.queries, t1.queries + 1);
   EXPECT_EQ(t2.by_image, t1.by_image);
-  EXPECT_EQ(fb->relation({g, g, 0}), Relation::Separate);        // in the notch, 1/16 apart
+  EXPECT_EQ(fb->relation({g, g, 0}), Relation::Separate);         // in the notch, 1/16 apart
   EXPECT_EQ(fb->relation({g, -0.25, 0}), Relation::Penetrating);  // 0.25 into arm A
   const FramebufferCheckTally t3 = framebuffer_check_tally();
   EXPECT_EQ(t3.queries, t2.queries + 2);

@@ -65,8 +65,8 @@ glm::dmat4 node_matrix(const json& n) {
 }
 
 struct Expected {
-  Bounds box;           // accessor boxes' corners moved by the world matrix: contains the truth
-  bool axis_aligned;    // world linear part is a scaled permutation (box is then exact)
+  Bounds box;         // accessor boxes' corners moved by the world matrix: contains the truth
+  bool axis_aligned;  // world linear part is a scaled permutation (box is then exact)
 };
 
 // Node index -> expected world box, for every node with a triangle mesh in the default scene.
@@ -197,8 +197,12 @@ std::string base64(const std::vector<unsigned char>& d) {
 
 struct Builder {
   std::vector<unsigned char> bin;
-  json doc = {{"asset", {{"version", "2.0"}}}, {"scene", 0}, {"scenes", {{{"nodes", json::array()}}}},
-              {"nodes", json::array()}, {"meshes", json::array()}, {"accessors", json::array()},
+  json doc = {{"asset", {{"version", "2.0"}}},
+              {"scene", 0},
+              {"scenes", {{{"nodes", json::array()}}}},
+              {"nodes", json::array()},
+              {"meshes", json::array()},
+              {"accessors", json::array()},
               {"bufferViews", json::array()}};
   template <class T>
   int view(const std::vector<T>& data, std::size_t stride = 0) {
@@ -299,7 +303,10 @@ TEST(Generated, HierarchyMatrixAndTrsFlattenToWorld) {
   int m = b.mesh({{{"attributes", {{"POSITION", pos}}}}});
   // parent: translate (10,0,0), rotate 90 deg about +Y, scale 2; child: matrix translating (0,0,1).
   const double h = std::sqrt(0.5);
-  b.node({{"name", "parent"}, {"translation", {10, 0, 0}}, {"rotation", {0, h, 0, h}}, {"scale", {2, 2, 2}},
+  b.node({{"name", "parent"},
+          {"translation", {10, 0, 0}},
+          {"rotation", {0, h, 0, h}},
+          {"scale", {2, 2, 2}},
           {"children", {1}}});
   b.node({{"name", "child"}, {"mesh", m}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1}}}, false);
   Scene s = load_scene(b.write("hierarchy.gltf"));
@@ -322,8 +329,9 @@ TEST(Generated, PerspectiveCameraNode) {
   Builder b;
   int pos = b.positions({0, 0, 0, 1, 0, 0, 0, 1, 0});
   b.node({{"name", "tri"}, {"mesh", b.mesh({{{"attributes", {{"POSITION", pos}}}}})}});
-  b.doc["cameras"] = {{{"type", "perspective"}, {"name", "cam"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}},
-                      {{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}}};
+  b.doc["cameras"] = {
+      {{"type", "perspective"}, {"name", "cam"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}},
+      {{"type", "orthographic"}, {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0.1}, {"zfar", 10}}}}};
   b.node({{"camera", 0}, {"translation", {0, 0, 5}}});
   b.node({{"camera", 1}, {"translation", {0, 0, 6}}});
   Scene s = load_scene(b.write("camera.gltf"));
@@ -363,9 +371,11 @@ TEST(Generated, RequiredExtensions) {
   Scene ok = load_scene(b.write("ext_ok.gltf"));
   bool noted = false;
   for (const auto& n : ok.notes)
-    noted = noted || (n.find("KHR_materials_sheen") != std::string::npos && n.find("KHR_texture_transform") != std::string::npos);
+    noted = noted || (n.find("KHR_materials_sheen") != std::string::npos &&
+                      n.find("KHR_texture_transform") != std::string::npos);
   EXPECT_TRUE(noted);
-  for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_mesh_quantization", "ACME_warp"}) {
+  for (const char* ext :
+       {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_mesh_quantization", "ACME_warp"}) {
     b.doc["extensionsRequired"] = {ext};
     const std::string path = b.write("ext_bad.gltf");
     try {
@@ -425,8 +435,10 @@ TEST(Robustness, MutatedGlbThrowsOnlyOfsError) {
       bytes = glb;
       for (int k = 0, n = 1 + int(rng() % 4); k < n; ++k) {
         std::size_t at = rng() % bytes.size();
-        if (rng() % 3 == 0) bytes.resize(at + 1);
-        else bytes[at] = char(rng());
+        if (rng() % 3 == 0)
+          bytes.resize(at + 1);
+        else
+          bytes[at] = char(rng());
       }
     } else {
       json d = doc;
@@ -440,8 +452,10 @@ TEST(Robustness, MutatedGlbThrowsOnlyOfsError) {
           for (auto& v : *j) todo.push_back(&v);
       }
       json* target = all[rng() % all.size()];
-      if (rng() % 4 == 0 && target->is_object() && !target->empty()) target->erase(target->begin());
-      else *target = values[rng() % (sizeof values / sizeof *values)];
+      if (rng() % 4 == 0 && target->is_object() && !target->empty())
+        target->erase(target->begin());
+      else
+        *target = values[rng() % (sizeof values / sizeof *values)];
       std::string j = d.dump();
       while (j.size() % 4) j += ' ';
       auto put = [&](std::uint32_t v) { bytes.append(reinterpret_cast<const char*>(&v), 4); };

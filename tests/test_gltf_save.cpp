@@ -20,12 +20,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "gltf_validator.h"
-#include "shell.h"
 #include "geometry/builtin/scenes.h"
 #include "geometry/error.h"
 #include "geometry/io/gltf_load.h"
 #include "geometry/io/scene_io.h"
+#include "gltf_validator.h"
+#include "shell.h"
 
 using namespace ofs;
 using nlohmann::json;
@@ -39,9 +39,8 @@ const fs::path kData = fs::path(OFS_SHARED_DIR) / "data" / "gltf";
 class Save : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ofs_gltf_save_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("ofs_gltf_save_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -195,8 +194,11 @@ TEST_F(Save, GltfRoundTripMovesOnlyThatNode) {
 fs::path box_with_child_part(const fs::path& d) {
   json doc = json::parse(bytes_of(d / "Box.gltf"));
   doc["nodes"][1]["children"] = {2};
-  doc["nodes"].push_back({{"name", "child"}, {"mesh", 0}, {"translation", {2.0, 0.0, 0.5}},
-                          {"rotation", {0.25881904510252074, 0.0, 0.0, 0.9659258262890683}}, {"scale", {1.0, 2.0, 1.0}}});
+  doc["nodes"].push_back({{"name", "child"},
+                          {"mesh", 0},
+                          {"translation", {2.0, 0.0, 0.5}},
+                          {"rotation", {0.25881904510252074, 0.0, 0.0, 0.9659258262890683}},
+                          {"scale", {1.0, 2.0, 1.0}}});
   std::ofstream(d / "nested.gltf") << doc.dump(2);
   return d / "nested.gltf";
 }
@@ -297,7 +299,8 @@ TEST_F(Save, SavingTwiceOverTheOpenedFileEditsTheDocumentAsLoaded) {
   for (const std::string name : {"Box.gltf", "Box.glb"}) {
     SCOPED_TRACE(name);
     const bool glb = name == "Box.glb";
-    const fs::path d = glb ? copy("Box/glTF-Binary", {"Box.glb"}, "twice_glb") : copy("Box/glTF", {"Box.gltf", "Box0.bin"}, "twice");
+    const fs::path d =
+        glb ? copy("Box/glTF-Binary", {"Box.glb"}, "twice_glb") : copy("Box/glTF", {"Box.gltf", "Box0.bin"}, "twice");
     const fs::path in = d / name;
     const Glb original = read_any(in);
     SourceDocument doc;
@@ -479,7 +482,8 @@ TEST_F(Save, DeepHierarchyLoadsAndSavesWithoutRecursion) {
     std::uint32_t v = std::uint8_t(bin[i]) << 16 | std::uint8_t(bin[i + 1]) << 8 | std::uint8_t(bin[i + 2]);
     for (int k = 18; k >= 0; k -= 6) b64 += t[v >> k & 63];
   }
-  json doc = {{"asset", {{"version", "2.0"}}}, {"scenes", {{{"nodes", {0}}}}},
+  json doc = {{"asset", {{"version", "2.0"}}},
+              {"scenes", {{{"nodes", {0}}}}},
               {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
               {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}},
               {"bufferViews", {{{"buffer", 0}, {"byteLength", 36}}}},
@@ -487,8 +491,10 @@ TEST_F(Save, DeepHierarchyLoadsAndSavesWithoutRecursion) {
   json nodes = json::array();
   for (int i = 0; i < depth; ++i) {
     json n = {{"translation", {0.001, 0, 0}}};
-    if (i + 1 < depth) n["children"] = {i + 1};
-    else n["mesh"] = 0;
+    if (i + 1 < depth)
+      n["children"] = {i + 1};
+    else
+      n["mesh"] = 0;
     nodes.push_back(n);
   }
   doc["nodes"] = nodes;

@@ -13,9 +13,9 @@
 
 #include "geometry/builtin/turned.h"
 #include "geometry/error.h"
-#include "tests/reference/reference.h"
 #include "geometry/tolerance.h"
 #include "tests/drag_harness.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -53,8 +53,8 @@ double segment_segment(const V& p, const V& p1, const V& q, const V& q1) {
   const V u = p1 - p, w = q1 - q, d = p - q;
   const double a = glm::dot(u, u), b = glm::dot(u, w), c = glm::dot(w, w), e = glm::dot(u, d), f = glm::dot(w, d);
   const double det = a * c - b * b;
-  double best = std::min({point_segment(p, q, q1), point_segment(p1, q, q1), point_segment(q, p, p1),
-                          point_segment(q1, p, p1)});
+  double best =
+      std::min({point_segment(p, q, q1), point_segment(p1, q, q1), point_segment(q, p, p1), point_segment(q1, p, p1)});
   if (det > 1e-30 * a * c) {
     const double s = (b * f - c * e) / det, r = (a * f - b * e) / det;
     if (s >= 0.0 && s <= 1.0 && r >= 0.0 && r <= 1.0) best = std::min(best, glm::length(d + s * u - r * w));
@@ -212,7 +212,7 @@ TEST(KeepClearance, StopsAtCFromAWallAndSlidesAlongIt) {
     const V t = s.parts[crate].translation + run.final_translation;
     EXPECT_NEAR(distance(s, crate, t, wall), c, slack);
     EXPECT_NEAR(s.part_bounds(crate).min.z + run.final_translation.z, c, slack);  // the wall's face is z = 0
-    EXPECT_GT(std::abs(run.final_translation.x), 0.05);  // it slid along the wall
+    EXPECT_GT(std::abs(run.final_translation.x), 0.05);                           // it slid along the wall
   }
 }
 

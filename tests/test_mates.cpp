@@ -15,10 +15,10 @@
 
 #include "drag_harness.h"
 #include "geometry/builtin/params.h"
+#include "geometry/builtin/turned.h"
 #include "geometry/error.h"
 #include "geometry/io/scene_io.h"
 #include "shell.h"
-#include "geometry/builtin/turned.h"
 #include "src/core/drag_tuning.h"
 
 using namespace ofs;
@@ -105,7 +105,8 @@ TEST(Mates, MatesOffIgnoresTheMate) {
   EXPECT_FALSE(d.mate_at_press());
   // The same cursor as with the mate: without it the loose bolt is pinned in its hole (the
   // pocket rule) instead of drawn up its axis.
-  for (int k = 1; k <= 6; ++k) EXPECT_EQ(d.update(press + glm::dvec2(2.0 * k, -3.0 * k)).translation, glm::dvec3(0.0)) << k;
+  for (int k = 1; k <= 6; ++k)
+    EXPECT_EQ(d.update(press + glm::dvec2(2.0 * k, -3.0 * k)).translation, glm::dvec3(0.0)) << k;
   EXPECT_FALSE(d.mate_released());
 }
 
@@ -159,11 +160,13 @@ TEST(Mates, AReplaySavesTheMateAndTheNextReplayStartsInIt) {
     path += (path.empty() ? "" : " ") + std::to_string(int(p.x)) + "," + std::to_string(int(p.y));
   char c[512];
   std::snprintf(c, sizeof c, "eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g up=%.17g,%.17g,%.17g fov=%.17g", cam.eye.x,
-                cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z, cam.fov_deg);
+                cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z,
+                cam.fov_deg);
   camera = c;
   const fs::path saved = dir / "mated.gltf";
   const auto r = run_ofs("replay builtin:bolt-plate-loose --part bolt --camera '" + camera + "' --path '" + path +
-                         "' --steps 40 --save '" + saved.string() + "'", "mates_cli");
+                             "' --steps 40 --save '" + saved.string() + "'",
+                         "mates_cli");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["final"]["mate"].is_object()) << j["final"].dump();
@@ -178,8 +181,9 @@ TEST(Mates, AReplaySavesTheMateAndTheNextReplayStartsInIt) {
   const std::string press = std::to_string(int(head.x)) + "," + std::to_string(int(head.y));
   const std::string up = std::to_string(int(head.x) + 4) + "," + std::to_string(int(head.y) - 6);
   for (const char* mates : {"on", "off"}) {
-    const auto r2 = run_ofs("replay '" + saved.string() + "' --part bolt --camera '" + camera + "' --path '" + press + " " +
-                                up + "' --mates " + mates, "mates_cli");
+    const auto r2 = run_ofs("replay '" + saved.string() + "' --part bolt --camera '" + camera + "' --path '" + press +
+                                " " + up + "' --mates " + mates,
+                            "mates_cli");
     ASSERT_EQ(r2.status, 0) << r2.err;
     const nlohmann::json j2 = nlohmann::json::parse(r2.out);
     if (std::string(mates) == "on") {

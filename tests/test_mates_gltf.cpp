@@ -122,7 +122,8 @@ TEST(MatesGltf, AMalformedMateFailsTheLoadWithOneLine) {
   const Scene dropped = load_scene(with("other", "nothing").string());
   EXPECT_TRUE(dropped.mates.empty());
   bool said = false;
-  for (const std::string& n : dropped.notes) said = said || n.find("mate of 'bolt' with 'nothing' dropped") != std::string::npos;
+  for (const std::string& n : dropped.notes)
+    said = said || n.find("mate of 'bolt' with 'nothing' dropped") != std::string::npos;
   EXPECT_TRUE(said);
   fs::remove_all(d);
 }

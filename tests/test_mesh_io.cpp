@@ -11,8 +11,8 @@
 #include <fstream>
 
 #include "geometry/error.h"
-#include "geometry/mesh_topology.h"
 #include "geometry/io/scene_io.h"
+#include "geometry/mesh_topology.h"
 
 using namespace ofs;
 namespace fs = std::filesystem;
@@ -45,13 +45,15 @@ void expect_unit_cube(const Scene& s, const std::string& name) {
 
 TEST(MeshFiles, OffObjPlyAndBothStls) {
   expect_unit_cube(load_scene(write("cube.off", kCubeOff)), "cube");
-  std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
-                    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf 1 5 8 4\n";
+  std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf 1 5 8 4\n";
   expect_unit_cube(load_scene(write("cube.obj", obj)), "cube");
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
-                    "property double z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n"
-                    "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
-                    "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+      "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
   expect_unit_cube(load_scene(write("cube.ply", ply)), "cube");
 
   // STL: the same cube as 12 separate triangles.
@@ -67,7 +69,8 @@ TEST(MeshFiles, OffObjPlyAndBothStls) {
       float normal[3] = {0, 0, 0};
       binary.append(reinterpret_cast<const char*>(normal), 12);
       for (int k : tri) {
-        ascii += "   vertex " + std::to_string(v[k][0]) + " " + std::to_string(v[k][1]) + " " + std::to_string(v[k][2]) + "\n";
+        ascii += "   vertex " + std::to_string(v[k][0]) + " " + std::to_string(v[k][1]) + " " +
+                 std::to_string(v[k][2]) + "\n";
         binary.append(reinterpret_cast<const char*>(v[k]), 12);
       }
       ascii += "  endloop\n endfacet\n";
@@ -87,7 +90,8 @@ TEST(MeshFiles, BadFilesThrowNamingTheFile) {
            {"garbage.ply", "this is not a ply file\n"},
            // CGAL 5.5's PLY reader crashes on a property before any element; we refuse it first.
            {"property_first.ply", "ply\nformat ascii 1.0\nproperty double x\nelement vertex 1\nend_header\n0\n"},
-           {"huge_element.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty double x\nend_header\n"}}) {
+           {"huge_element.ply",
+            "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty double x\nend_header\n"}}) {
     const std::string p = write(name, text);
     try {
       load_scene(p);
@@ -135,8 +139,8 @@ TEST(Topology, OpenFlippedAndNonManifold) {
   EXPECT_TRUE(f.closed);
   EXPECT_FALSE(f.manifold);
   // Three triangles on one edge: not closed, not manifold.
-  MeshInfo fin = compute_mesh_info(mesh_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}},
-                                           {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}));
+  MeshInfo fin = compute_mesh_info(
+      mesh_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}));
   EXPECT_FALSE(fin.closed);
   EXPECT_FALSE(fin.manifold);
   // Two tetrahedra sharing only a vertex (a bow tie): closed, edge-manifold, not vertex-manifold.

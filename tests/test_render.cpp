@@ -23,8 +23,8 @@
 #include "geometry/error.h"
 #include "geometry/scene.h"
 #include "render/gl_context.h"
-#include "tests/no_display.h"
 #include "render/renderer.h"
+#include "tests/no_display.h"
 
 using namespace ofs;
 
@@ -105,8 +105,7 @@ Renderer& classic_renderer(const Scene& s) {
 }
 
 // Barycentric inside test of p (on the triangle's plane) with a margin.
-bool inside(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& p,
-            double margin) {
+bool inside(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& p, double margin) {
   glm::dvec3 n = glm::cross(b - a, c - a);
   double area = glm::dot(n, n);
   double u = glm::dot(glm::cross(c - b, p - b), n) / area;
@@ -192,7 +191,10 @@ TEST_P(DepthMapping, FrontPassFaceIdsAndLinearDepth) {
   const double zf = kCubeMin.z + 1.0;  // the +z face, facing the camera
   // Points well inside each of the +z face's two triangles: (0.75, 0.25) below the diagonal
   // q0-q2 (triangle 8), (0.25, 0.75) above it (triangle 9), and the centre region.
-  struct Probe { double u, v; std::uint32_t tri; };
+  struct Probe {
+    double u, v;
+    std::uint32_t tri;
+  };
   for (Probe pr : {Probe{0.75, 0.25, 8}, Probe{0.25, 0.75, 9}, Probe{0.6, 0.4, 8}, Probe{0.4, 0.6, 9}}) {
     glm::ivec2 px = pixel_of(cam, kCubeMin + glm::dvec3(pr.u, pr.v, 1.0));
     Hit h = analytic(s, cam, px.x, px.y, 2, zf, 8);
@@ -205,7 +207,11 @@ TEST_P(DepthMapping, FrontPassFaceIdsAndLinearDepth) {
     Camera oblique = cam;
     oblique.eye = kCubeMin + glm::dvec3(0.5) + glm::dvec3(2.5, 2.0, 3.0);
     ItemDepth o = r.front(s, oblique, kVp, {true, true});
-    struct Side { glm::dvec3 local; int axis; std::uint32_t tri0; };
+    struct Side {
+      glm::dvec3 local;
+      int axis;
+      std::uint32_t tri0;
+    };
     for (Side sd : {Side{{1.0, 0.3, 0.62}, 0, 0}, Side{{0.35, 1.0, 0.6}, 1, 4}, Side{{0.7, 0.35, 1.0}, 2, 8}}) {
       glm::dvec3 w = kCubeMin + sd.local;
       glm::ivec2 px = pixel_of(oblique, w);
@@ -255,7 +261,10 @@ TEST_P(DepthMapping, BackPassKeepsFarthestBackFace) {
   // Triangle 10 of -z is (q0,q1,q2) = (000, 010, 110): the region y > x; 11 is x > y.
   Scene moved = s;
   moved.parts[1].translation = t;
-  struct Probe { double u, v; std::uint32_t tri; };
+  struct Probe {
+    double u, v;
+    std::uint32_t tri;
+  };
   for (Probe pr : {Probe{0.3, 0.7, 10}, Probe{0.7, 0.3, 11}, Probe{0.4, 0.6, 10}}) {
     glm::ivec2 px = pixel_of(cam, kCubeMin + glm::dvec3(pr.u, pr.v, -0.5));
     Hit h = analytic(moved, cam, px.x, px.y, 2, zb, 10);
@@ -290,9 +299,10 @@ TEST(Render, CoverageBackPassHasTheFacePassDepthsAndCoverage) {
       covered += faces.item_at(x, y) != 0;
     }
   EXPECT_GT(covered, 100u);
-  const ItemDepth group_faces = r.back(s, {0, 1}, {s.parts[0].translation, t}, cam, kVp, PixelRect{0, 0, kVp.width, kVp.height});
-  const ItemDepth group_cover =
-      r.back(s, {0, 1}, {s.parts[0].translation, t}, cam, kVp, PixelRect{0, 0, kVp.width, kVp.height}, BackItems::Coverage);
+  const ItemDepth group_faces =
+      r.back(s, {0, 1}, {s.parts[0].translation, t}, cam, kVp, PixelRect{0, 0, kVp.width, kVp.height});
+  const ItemDepth group_cover = r.back(s, {0, 1}, {s.parts[0].translation, t}, cam, kVp,
+                                       PixelRect{0, 0, kVp.width, kVp.height}, BackItems::Coverage);
   for (std::size_t i = 0; i < group_faces.item.size(); ++i) {
     ASSERT_EQ(group_cover.item[i], group_faces.item[i] ? 1u : 0u) << i;
     ASSERT_EQ(group_cover.depth[i], group_faces.depth[i]) << i;

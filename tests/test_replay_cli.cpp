@@ -12,14 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "shell.h"
 #include "geometry/builtin/curved.h"
 #include "geometry/builtin/scenes.h"
 #include "geometry/camera.h"
-#include "tests/reference/reference.h"
-#include "geometry/raycast.h"
 #include "geometry/io/scene_io.h"
+#include "geometry/raycast.h"
+#include "shell.h"
 #include "src/core/scenarios.h"
+#include "tests/reference/reference.h"
 
 namespace fs = std::filesystem;
 
@@ -68,7 +68,7 @@ TEST(ReplayCli, PrintsTheDocumentedJson) {
   EXPECT_EQ(j["final"]["translation"], j["steps"].back()["translation"]);
   EXPECT_EQ(j["final"]["penetrating"], false);
   EXPECT_EQ(j["final"]["rotation"], nlohmann::json({0.0, 0.0, 0.0, 1.0}));  // never turned
-  EXPECT_LT(j["final"]["translation"][0].get<double>(), -0.3);  // moved left
+  EXPECT_LT(j["final"]["translation"][0].get<double>(), -0.3);              // moved left
 }
 
 TEST(ReplayCli, SaveWritesTheFinalPose) {
@@ -95,7 +95,8 @@ TEST(ReplayCli, FramesWritesOnePngPerStep) {
                  dir.string() + "' " + kCam);
   ASSERT_EQ(r.status, 0) << r.err;
   std::size_t pngs = 0;
-  for (const auto& e : fs::directory_iterator(dir)) pngs += e.path().extension() == ".png" && fs::file_size(e.path()) > 1000;
+  for (const auto& e : fs::directory_iterator(dir))
+    pngs += e.path().extension() == ".png" && fs::file_size(e.path()) > 1000;
   EXPECT_EQ(pngs, 3u);  // 2 interpolated events + the last point
   fs::remove_all(dir);
 }
@@ -110,18 +111,21 @@ TEST(ReplayCli, BadInputIsOneClearLine) {
                   "eye equals target");
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --camera \"eye=0,3,0 target=0,0,0 up=0,1,0 fov=45\""),
                   "up is parallel");
-  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --technique warp " + kCam), "unknown technique 'warp'");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --technique warp " + kCam),
+                  "unknown technique 'warp'");
   expect_one_line(run(base + "--part P --path \"475,200 3x0,200\" " + kCam), "'3x0,200' is not a pixel");
   expect_one_line(run(base + "--path \"475,200 300,200\" " + kCam), "--part NAME is required");
-  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group maybe " + kCam), "--group: 'maybe' is not on or off");
+  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group maybe " + kCam),
+                  "--group: 'maybe' is not on or off");
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --group on --collision framebuffer " + kCam),
                   "--group on needs --collision exact");
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance -0.01 " + kCam),
                   "--keep-clearance: '-0.01' must be a finite length >= 0");
   expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance 1cm " + kCam),
                   "--keep-clearance: '1cm' is not a length");
-  expect_one_line(run(base + "--part P --path \"475,200 300,200\" --keep-clearance 0.01 --technique view-plane " + kCam),
-                  "--keep-clearance needs --technique ofs and --collision exact");
+  expect_one_line(
+      run(base + "--part P --path \"475,200 300,200\" --keep-clearance 0.01 --technique view-plane " + kCam),
+      "--keep-clearance needs --technique ofs and --collision exact");
   for (const char* bad : {"0", "-5", "lots", "12k", "1e5"})
     expect_one_line(run(base + "--part P --path \"475,200 300,200\" --step-budget " + bad + " " + kCam),
                     std::string("--step-budget: '") + bad + "' is not a whole number of work units (1 or more) or off");
@@ -143,11 +147,13 @@ TEST(ReplayCli, StepBudgetCutsAndTheReleaseCatchesUp) {
   const glm::dvec2 p0 = glm::round(ofs::pixel_of(cam, vp, top));
   const glm::dvec2 p1 = glm::round(ofs::pixel_of(cam, vp, top + glm::dvec3(0.6, 0.0, 0.0)));
   char camera[512], path[96];
-  std::snprintf(camera, sizeof camera, "--camera \"eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g up=%.17g,%.17g,%.17g fov=%.17g\"",
-                cam.eye.x, cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z,
+  std::snprintf(camera, sizeof camera,
+                "--camera \"eye=%.17g,%.17g,%.17g target=%.17g,%.17g,%.17g up=%.17g,%.17g,%.17g fov=%.17g\"", cam.eye.x,
+                cam.eye.y, cam.eye.z, cam.target.x, cam.target.y, cam.target.z, cam.up.x, cam.up.y, cam.up.z,
                 cam.fov_deg);
   std::snprintf(path, sizeof path, "--path \"%g,%g %g,%g\"", p0.x, p0.y, p1.x, p1.y);
-  const std::string base = "replay '" + file.string() + "' --part mover " + path + " --steps 12 --size 800x600 " + camera + " ";
+  const std::string base =
+      "replay '" + file.string() + "' --part mover " + path + " --steps 12 --size 800x600 " + camera + " ";
   Result off = run(base + "--step-budget off");
   ASSERT_EQ(off.status, 0) << off.err;
   Result tight = run(base + "--step-budget 1");
@@ -196,7 +202,8 @@ TEST(ReplayCli, GroupOnListsTheRidersAndMovesThemWithThePart) {
   const std::string path = std::to_string(int(a.x)) + "," + std::to_string(int(a.y)) + " " + std::to_string(int(b.x)) +
                            "," + std::to_string(int(b.y));
   for (const char* group : {"on", "off"}) {
-    Result r = run("replay builtin:tray-cups --part tray --path \"" + path + "\" --steps 3 --group " + group + " " + cam);
+    Result r =
+        run("replay builtin:tray-cups --part tray --path \"" + path + "\" --steps 3 --group " + group + " " + cam);
     ASSERT_EQ(r.status, 0) << r.err;
     auto j = nlohmann::json::parse(r.out);
     if (std::string(group) == "off") {
@@ -235,14 +242,18 @@ TEST(ReplayCli, HiddenPartsAndTheSectionAreNoSurfacesButStillCollide) {
   std::snprintf(path, sizeof path, "%d,%d %d,%d", int(a.x), int(a.y), int(b.x), int(b.y));
   const std::string base = "replay builtin:bolt-plate --part bolt --path \"" + std::string(path) +
                            "\" --steps 16 --camera \"" + cam + "\" --size 800x600";
-  auto on_plate = [&](const nlohmann::json& st) { return !st["surface"].is_null() && st["surface"]["part"] == "plate"; };
+  auto on_plate = [&](const nlohmann::json& st) {
+    return !st["surface"].is_null() && st["surface"]["part"] == "plate";
+  };
   auto translation = [](const nlohmann::json& st) {
-    return glm::dvec3(st["translation"][0].get<double>(), st["translation"][1].get<double>(), st["translation"][2].get<double>());
+    return glm::dvec3(st["translation"][0].get<double>(), st["translation"][1].get<double>(),
+                      st["translation"][2].get<double>());
   };
   Result shown = run(base);
   ASSERT_EQ(shown.status, 0) << shown.err;
   const auto js = nlohmann::json::parse(shown.out);
-  EXPECT_TRUE(std::all_of(js["steps"].begin() + 1, js["steps"].end(), on_plate)) << "the shown plate is the surface: " << path;
+  EXPECT_TRUE(std::all_of(js["steps"].begin() + 1, js["steps"].end(), on_plate))
+      << "the shown plate is the surface: " << path;
   Result hidden = run(base + " --hide plate");
   ASSERT_EQ(hidden.status, 0) << hidden.err;
   const auto jh = nlohmann::json::parse(hidden.out);

@@ -9,12 +9,12 @@
 
 #include "geometry/builtin/params.h"
 #include "geometry/error.h"
-#include "tests/reference/reference.h"
-#include "geometry/mesh_builders.h"
 #include "geometry/io/scene_io.h"
+#include "geometry/mesh_builders.h"
 #include "geometry/tolerance.h"
 #include "src/core/ride_along.h"
 #include "tests/drag_harness.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -99,8 +99,8 @@ TEST(RideAlong, ATrayCarriesItsCupsAndTheTallCupStopsTheGroupAtTheCabinet) {
   const std::size_t tray = s.part_index("tray"), tall = s.part_index("cup-3");
   // Pressed on the tray's top between the cups, pushed in +x toward the cabinet's opening.
   const glm::dvec3 press{-0.72, 0.77, 0.12};
-  const GroupRun run = drag_group(s, "tray", cam, {pixel_of(cam, kVp, press), pixel_of(cam, kVp, press + glm::dvec3(0.9, 0, 0))},
-                                  true, 40);
+  const GroupRun run = drag_group(
+      s, "tray", cam, {pixel_of(cam, kVp, press), pixel_of(cam, kVp, press + glm::dvec3(0.9, 0, 0))}, true, 40);
   ASSERT_EQ(names(s, run.riders), (std::vector<std::string>{"cup-1", "cup-2", "cup-3"}));
   std::vector<std::size_t> group{tray};
   group.insert(group.end(), run.riders.begin(), run.riders.end());
@@ -108,7 +108,8 @@ TEST(RideAlong, ATrayCarriesItsCupsAndTheTallCupStopsTheGroupAtTheCabinet) {
     expect_group_clear(s, group, run.poses[i], "step " + std::to_string(i));
     // Every rider moved exactly as the tray did.
     for (std::size_t r : run.riders)
-      ASSERT_EQ(run.poses[i][r] - s.parts[r].translation, run.poses[i][tray] - s.parts[tray].translation) << "step " << i;
+      ASSERT_EQ(run.poses[i][r] - s.parts[r].translation, run.poses[i][tray] - s.parts[tray].translation)
+          << "step " << i;
   }
   // Stopped with the tall cup against the cabinet's body (x = 0.3), still on the table.
   Scene end = run.after;
@@ -122,8 +123,8 @@ TEST(RideAlong, WithTheGroupOffTheCupsStayWhereTheyAre) {
   const Scene s = make_builtin_scene("tray-cups");
   const Camera cam = tray_camera();
   const glm::dvec3 press{-0.72, 0.77, 0.12};
-  const GroupRun run = drag_group(s, "tray", cam, {pixel_of(cam, kVp, press), pixel_of(cam, kVp, press + glm::dvec3(0.3, 0, 0))},
-                                  false, 20);
+  const GroupRun run = drag_group(
+      s, "tray", cam, {pixel_of(cam, kVp, press), pixel_of(cam, kVp, press + glm::dvec3(0.3, 0, 0))}, false, 20);
   EXPECT_TRUE(run.riders.empty());
   for (const char* c : {"cup-1", "cup-2", "cup-3"})
     EXPECT_EQ(run.after.parts[s.part_index(c)].translation, s.parts[s.part_index(c)].translation) << c;
@@ -143,8 +144,8 @@ TEST(RideAlong, ABaseCarriesItsPostAndTheSeatOnThePost) {
   EXPECT_EQ(names(s, find_riders(s, base, {0, 1, 0}, 0.0)), (std::vector<std::string>{"post", "seat"}));
   const Camera cam = s.cameras.at(0);
   const glm::dvec3 arm{bb.center().x + 0.012, 0.2, bb.center().z + 0.026};  // the column's side
-  const GroupRun run = drag_group(s, "base", cam, {pixel_of(cam, kVp, arm), pixel_of(cam, kVp, arm + glm::dvec3(-0.3, 0, 0.25))},
-                                  true, 30);
+  const GroupRun run = drag_group(
+      s, "base", cam, {pixel_of(cam, kVp, arm), pixel_of(cam, kVp, arm + glm::dvec3(-0.3, 0, 0.25))}, true, 30);
   ASSERT_EQ(names(s, run.riders), (std::vector<std::string>{"post", "seat"}));
   for (std::size_t i = 0; i < run.steps.size(); ++i)
     expect_group_clear(s, {base, post, seat}, run.poses[i], "step " + std::to_string(i));

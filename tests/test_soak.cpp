@@ -50,16 +50,16 @@
 
 #include "drag_harness.h"
 #include "geometry/error.h"
-#include "tests/reference/reference.h"
 #include "geometry/io/scene_io.h"
 #include "geometry/sanitizer.h"
 #include "geometry/scene_merge.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 
 namespace {
 
-constexpr bool kSanitized = kAddressSanitizer;  // ASan keeps freed memory in quarantine: RSS is not flat
+constexpr bool kSanitized = kAddressSanitizer;     // ASan keeps freed memory in quarantine: RSS is not flat
 constexpr std::size_t kWholePartTriangles = 3000;  // reference gets the whole part (closed or not)
 constexpr std::size_t kMaxMoverTriangles = 100000;
 // Under ASan (~5x slower) shorter drags and fewer steps, so that every scene still gets drags.
@@ -120,7 +120,8 @@ Part cut_part(const Part& src, const std::vector<glm::dvec3>& world, const std::
   for (std::size_t i : keep) {
     glm::uvec3 t = src.mesh.triangles[i];
     for (int k = 0; k < 3; ++k) {
-      if (remap[t[k]] == 0xffffffffu) remap[t[k]] = std::uint32_t(p.mesh.vertices.size()), p.mesh.vertices.push_back(world[t[k]]);
+      if (remap[t[k]] == 0xffffffffu)
+        remap[t[k]] = std::uint32_t(p.mesh.vertices.size()), p.mesh.vertices.push_back(world[t[k]]);
       t[k] = remap[t[k]];
     }
     p.mesh.triangles.push_back(t);
@@ -225,7 +226,8 @@ Relation brute_force(const Scene& scene, std::size_t mover, const glm::dvec3& t,
       std::vector<std::size_t> keep;
       for (std::size_t j = 0; j < n.tris.size(); ++j)
         if (n.boxes[j].overlaps(cbox)) keep.push_back(n.tris[j]);
-      if (!keep.empty()) mini.parts.push_back(cut_part(*n.part, n.world, keep, n.translation, false)), source.push_back(n.index);
+      if (!keep.empty())
+        mini.parts.push_back(cut_part(*n.part, n.world, keep, n.translation, false)), source.push_back(n.index);
     }
     if (mini.parts.size() < 2) continue;
     result = worse(result, reference(mini, source, allow));
@@ -259,7 +261,8 @@ Camera random_camera(std::mt19937_64& rng, const Scene& scene) {
 }
 
 glm::dvec2 clamp_px(glm::dvec2 p) {
-  return {std::clamp(std::round(p.x), 0.0, double(kVp.width - 1)), std::clamp(std::round(p.y), 0.0, double(kVp.height - 1))};
+  return {std::clamp(std::round(p.x), 0.0, double(kVp.width - 1)),
+          std::clamp(std::round(p.y), 0.0, double(kVp.height - 1))};
 }
 
 struct Stats {
@@ -350,12 +353,14 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
       if (u(rng) < 0.7 && scene.parts.size() > 1) {
         const Part& o = scene.parts[others[rng() % others.size()]];
         const glm::uvec3 ot = o.mesh.triangles[rng() % o.mesh.triangles.size()];
-        const glm::dvec3 q = cam.project(kVp, (o.world_vertex(ot.x) + o.world_vertex(ot.y) + o.world_vertex(ot.z)) / 3.0);
+        const glm::dvec3 q =
+            cam.project(kVp, (o.world_vertex(ot.x) + o.world_vertex(ot.y) + o.world_vertex(ot.z)) / 3.0);
         if (q.z > cam.znear) goal = glm::dvec2(q.x, q.y);
       }
       goal = clamp_px(goal);
       const int n = 2 + int(rng() % 10);
-      for (int k = 1; k <= n && int(path.size()) < steps; ++k) path.push_back(clamp_px(at + (goal - at) * (double(k) / n)));
+      for (int k = 1; k <= n && int(path.size()) < steps; ++k)
+        path.push_back(clamp_px(at + (goal - at) * (double(k) / n)));
       at = goal;
     }
     const bool trace = env_long("OFS_SOAK_TRACE", 0) != 0;
@@ -376,12 +381,12 @@ int random_drag(SoakScene& s, std::mt19937_64& rng, long seed, int steps, Stats&
       st.contacts += exact == Relation::Contact;
       st.popped += step.mode == StepMode::Popped;
       st.surface += step.mode == StepMode::Surface;
-      const std::string where = "seed " + std::to_string(seed) + " scene " + s.name + " part '" + p.name +
-                                "' drag " + std::to_string(st.drags) + " step " + std::to_string(i) + " pixel (" +
-                                std::to_string(int(path[i].x)) + "," + std::to_string(int(path[i].y)) +
-                                ") press (" + std::to_string(int(press.x)) + "," + std::to_string(int(press.y)) +
-                                ") camera eye " + hex(cam.eye) + " target " + hex(cam.target) + " fov " +
-                                std::to_string(cam.fov_deg) + " t " + hex(t) + " mode " + to_string(step.mode);
+      const std::string where = "seed " + std::to_string(seed) + " scene " + s.name + " part '" + p.name + "' drag " +
+                                std::to_string(st.drags) + " step " + std::to_string(i) + " pixel (" +
+                                std::to_string(int(path[i].x)) + "," + std::to_string(int(path[i].y)) + ") press (" +
+                                std::to_string(int(press.x)) + "," + std::to_string(int(press.y)) + ") camera eye " +
+                                hex(cam.eye) + " target " + hex(cam.target) + " fov " + std::to_string(cam.fov_deg) +
+                                " t " + hex(t) + " mode " + to_string(step.mode);
       EXPECT_NE(exact, Relation::Penetrating) << "exact core: penetration at " << where;
       EXPECT_NE(brute, Relation::Penetrating) << "brute force: penetration at " << where;
       EXPECT_EQ(step.relation, exact) << "step reports " << to_string(step.relation) << ", classify says "
@@ -412,7 +417,8 @@ std::vector<SoakScene> load_scenes() {
   // stored (the mal screw, nut and rod interfere at their fits).
   const std::string occ = "/usr/share/opencascade/data/occ/";
   const std::vector<std::pair<std::string, std::vector<std::string>>> cad{
-      {"occ-mal", {"mal_vis.brep", "mal_ecrou.brep", "mal_tige.brep"}}, {"occ-pump", {"Pump_Nut.brep", "Pump_TopCover.brep"}}};
+      {"occ-mal", {"mal_vis.brep", "mal_ecrou.brep", "mal_tige.brep"}},
+      {"occ-pump", {"Pump_Nut.brep", "Pump_TopCover.brep"}}};
   for (const auto& [name, files] : cad) {
     std::vector<Scene> parts;
     for (const std::string& f : files)
@@ -486,11 +492,12 @@ TEST(Soak, RandomDragsNeverPenetrateAndMemoryStaysFlat) {
   }
   const double rss_end = rss_mb();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("soak: seed %ld, %ld steps in %ld drags (%.1f s; %ld contacts, %ld surface, %ld popped steps; %ld presses "
-              "missed, %ld starts skipped as penetrating, %ld stored pairs); RSS %.1f MB after round 1, %.1f MB at "
-              "the end\n",
-              seed, st.steps, st.drags, secs, st.contacts, st.surface, st.popped, st.misses, st.skipped_start,
-              st.stored_pairs, rss_after_first_round, rss_end);
+  std::printf(
+      "soak: seed %ld, %ld steps in %ld drags (%.1f s; %ld contacts, %ld surface, %ld popped steps; %ld presses "
+      "missed, %ld starts skipped as penetrating, %ld stored pairs); RSS %.1f MB after round 1, %.1f MB at "
+      "the end\n",
+      seed, st.steps, st.drags, secs, st.contacts, st.surface, st.popped, st.misses, st.skipped_start, st.stored_pairs,
+      rss_after_first_round, rss_end);
   for (std::size_t k = 0; k < scenes.size(); ++k)
     std::printf("  %-18s %ld steps, %.1f s\n", scenes[k].name.c_str(), per_scene[k], per_scene_s[k]);
   EXPECT_GE(st.steps, total);

@@ -8,10 +8,10 @@
 
 #include "drag_harness.h"
 #include "geometry/builtin/curved.h"
-#include "tests/reference/reference.h"
 #include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "src/core/drag_tuning.h"
+#include "tests/reference/reference.h"
 
 using namespace ofs;
 using namespace ofs::testing;
@@ -44,7 +44,7 @@ struct BallDrag {
 struct Steps {
   std::vector<DragStep> steps;
   std::vector<DragStep> after;  // the updates at the last pixel until one is not cut
-  glm::dvec3 grab{0.0};          // the grab point at the press
+  glm::dvec3 grab{0.0};         // the grab point at the press
   glm::dvec3 start{0.0};
 };
 
@@ -99,7 +99,8 @@ TEST_P(StepBudgetOf, ACutStepStopsShortAtAValidPoseAndTheNextUpdatesCatchUp) {
     ASSERT_FALSE(cut_run.after.empty());
   }
   for (const DragStep& st : cut_run.after)
-    ASSERT_NE(reference_classify(d.scene, d.ball, cut_run.start + st.translation, {terrain}, eps), Relation::Penetrating);
+    ASSERT_NE(reference_classify(d.scene, d.ball, cut_run.start + st.translation, {terrain}, eps),
+              Relation::Penetrating);
   if (!cut_run.after.empty()) {
     EXPECT_FALSE(cut_run.after.back().cut);
   }
@@ -153,7 +154,8 @@ TEST(StepBudget, ABlockedMoveWhoseRulesOutrunTheBudgetKeepsThePoseAndGoesOnAtRes
   // Then pushed toward the bonnet 0.25 mm an event (as the benchmark row begins), each at a
   // pixel of its own.
   std::vector<glm::dvec2> px;
-  for (int k = 0; k <= 6; ++k) px.push_back(glm::round(pixel_of(cam, vp, *press + glm::dvec3(0.0, 0.0, 0.015 * k / 60.0))));
+  for (int k = 0; k <= 6; ++k)
+    px.push_back(glm::round(pixel_of(cam, vp, *press + glm::dvec3(0.0, 0.0, 0.015 * k / 60.0))));
   for (std::size_t k = 2; k < px.size(); ++k) ASSERT_NE(px[k], px[k - 1]);
   Renderer renderer(car);
   DragOptions o;

@@ -76,10 +76,10 @@ TEST(Tolerance, ZeroIsExactContact) {
 
 TEST(Tolerance, FlushTouchingAndShallowAreContactDeeperIsPenetrating) {
   const double eps = 1e-6;
-  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, 0, 0}, eps), Relation::Contact);         // flush
-  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, 1e-9, 0}, eps), Relation::Separate);     // a gap stays a gap
-  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, -0.5e-6, 0}, eps), Relation::Contact);   // within eps
-  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, -eps, 0}, eps), Relation::Contact);      // exactly eps deep
+  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, 0, 0}, eps), Relation::Contact);        // flush
+  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, 1e-9, 0}, eps), Relation::Separate);    // a gap stays a gap
+  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, -0.5e-6, 0}, eps), Relation::Contact);  // within eps
+  EXPECT_EQ(classify_at(kCube, {kFloor}, {0, -eps, 0}, eps), Relation::Contact);     // exactly eps deep
   EXPECT_EQ(classify_at(kCube, {kFloor}, {0, -1.01e-6, 0}, eps), Relation::Penetrating);
   // Edge on edge, pushed in diagonally by less and by more than eps on each axis.
   const Mesh wall = box_mesh({1, 1, -2}, {2, 3, 2});

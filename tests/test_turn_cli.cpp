@@ -9,11 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/camera.h"
-#include "tests/reference/reference.h"
 #include "geometry/io/scene_io.h"
 #include "geometry/tolerance.h"
 #include "shell.h"
 #include "tests/ramp_scene.h"
+#include "tests/reference/reference.h"
 
 namespace fs = std::filesystem;
 using namespace ofs;
@@ -84,8 +84,10 @@ TEST(TurnCli, TurnsTheBoxFlushOntoTheRampAndSavesIt) {
   const Camera cam = parse_camera("eye=0.4,0.6,1.6 target=0,0,0 up=0,1,0 fov=45");
   const glm::dvec3 p = cam.project({800, 600}, saved.part_bounds(box).center());
   const std::string px = std::to_string(int(p.x)) + "," + std::to_string(int(p.y));
-  const CliResult rp = run("replay '" + out.string() + "' --part box --camera 'eye=0.4,0.6,1.6 target=0,0,0 up=0,1,0 "
-                           "fov=45' --path '" + px + " " + px + "'");
+  const CliResult rp = run("replay '" + out.string() +
+                           "' --part box --camera 'eye=0.4,0.6,1.6 target=0,0,0 up=0,1,0 "
+                           "fov=45' --path '" +
+                           px + " " + px + "'");
   ASSERT_EQ(rp.status, 0) << rp.err;
   const nlohmann::json jr = nlohmann::json::parse(rp.out);
   const double sign = j["rotation"][3].get<double>() < 0.0 ? -1.0 : 1.0;

@@ -18,9 +18,9 @@
 #include "geometry/raycast.h"
 #include "geometry/scene.h"
 #include "render/gl_context.h"
-#include "tests/no_display.h"
 #include "render/renderer.h"
 #include "render/view_renderer.h"
+#include "tests/no_display.h"
 
 using namespace ofs;
 
@@ -31,8 +31,7 @@ using ofs::headless::kNoDisplay;
 // A box [lo, hi] as 8 vertices and 12 outward CCW triangles.
 Mesh box(glm::dvec3 lo, glm::dvec3 hi) {
   Mesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  for (int i = 0; i < 8; ++i) m.vertices.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
   auto v = [](int x, int y, int z) { return unsigned(x | (y << 1) | (z << 2)); };
   const unsigned quads[6][4] = {
       {v(1, 0, 0), v(1, 1, 0), v(1, 1, 1), v(1, 0, 1)}, {v(0, 0, 0), v(0, 0, 1), v(0, 1, 1), v(0, 1, 0)},
@@ -139,10 +138,11 @@ TEST(MeshEdges, AnOpenSquareHasFourBoundaryEdgesAndCreasesFollowTheAngle) {
   // A fold of 20 degrees along y = 0 ... x axis: a crease at 10 degrees, not at 30.
   Mesh fold;
   const double a = 20.0 * M_PI / 180.0;
-  fold.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -std::cos(a), std::sin(a)}, {0, -std::cos(a), std::sin(a)}};
+  fold.vertices = {
+      {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, -std::cos(a), std::sin(a)}, {0, -std::cos(a), std::sin(a)}};
   fold.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}, {0, 5, 4}};
-  EXPECT_EQ(mesh_edges(fold.vertices, fold.triangles, 30.0).feature.size(), 6u);   // the boundary only
-  EXPECT_EQ(mesh_edges(fold.vertices, fold.triangles, 10.0).feature.size(), 7u);   // and the fold
+  EXPECT_EQ(mesh_edges(fold.vertices, fold.triangles, 30.0).feature.size(), 6u);  // the boundary only
+  EXPECT_EQ(mesh_edges(fold.vertices, fold.triangles, 10.0).feature.size(), 7u);  // and the fold
 }
 
 TEST(MeshEdges, ABoxSeenFromACornerDirectionHasASilhouetteOfSixEdges) {
@@ -197,11 +197,13 @@ TEST(MeshOrder, EqualPointsKeepTheirOrderAndNonFiniteOnesComeLast) {
 // renderer's buffer in file order: on a sphere of shuffled triangles, the face under a pixel is
 // the yellow one.
 TEST(ViewRenderer, OnAShuffledMeshTheFaceUnderThePixelIsHighlighted) {
-  Mesh sphere = make_lathe([] {
-    std::vector<glm::dvec2> prof;
-    for (int k = 0; k <= 24; ++k) prof.push_back({0.45 * std::sin(M_PI * k / 24), -0.45 * std::cos(M_PI * k / 24)});
-    return prof;
-  }(), unit_circle(48));
+  Mesh sphere = make_lathe(
+      [] {
+        std::vector<glm::dvec2> prof;
+        for (int k = 0; k <= 24; ++k) prof.push_back({0.45 * std::sin(M_PI * k / 24), -0.45 * std::cos(M_PI * k / 24)});
+        return prof;
+      }(),
+      unit_circle(48));
   std::mt19937 rng(3);
   std::shuffle(sphere.triangles.begin(), sphere.triangles.end(), rng);
   Scene s;
@@ -387,15 +389,18 @@ TEST(ViewRenderer, ADragsCachedStaticImageDrawsTheSameAsEverything) {
   cached.static_key = 42;
   int differing_poses = 0;
   ImageRGBA first;
-  for (const glm::dvec3& t : {glm::dvec3(0.0), glm::dvec3(0.8, 0.05, 0.0), glm::dvec3(-0.2, 0.0, 0.3), glm::dvec3(0.0, 0.4, 0.6)}) {
+  for (const glm::dvec3& t :
+       {glm::dvec3(0.0), glm::dvec3(0.8, 0.05, 0.0), glm::dvec3(-0.2, 0.0, 0.3), glm::dvec3(0.0, 0.4, 0.6)}) {
     f.scene.parts[1].translation = t;
     const ImageRGBA a = f.draw(all), b = f.draw(cached);
     ASSERT_EQ(a.pixels.size(), b.pixels.size());
     std::size_t diff = 0;
     for (std::size_t k = 0; k < a.pixels.size(); ++k) diff += a.pixels[k] != b.pixels[k];
     EXPECT_EQ(diff, 0u) << "pose " << t.x << "," << t.y << "," << t.z;
-    if (first.pixels.empty()) first = a;
-    else differing_poses += first.pixels != a.pixels;
+    if (first.pixels.empty())
+      first = a;
+    else
+      differing_poses += first.pixels != a.pixels;
   }
   EXPECT_EQ(differing_poses, 3) << "the moving part must show where it is";
   // The highlighted face is drawn in every frame, from the cache too.

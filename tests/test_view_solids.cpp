@@ -12,10 +12,10 @@
 #include <filesystem>
 #include <random>
 
+#include "geometry/io/scene_io.h"
 #include "geometry/mesh_builders.h"
 #include "geometry/mesh_topology.h"
 #include "geometry/scene.h"
-#include "geometry/io/scene_io.h"
 #include "render/draw_chunks.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
@@ -127,10 +127,10 @@ TEST(ViewSolids, AnOpenPartsSolidShellsDrawTheSamePixelsFromEverywhere) {
     const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), 0.2 + 0.5 * (u(rng) + 1.0), u(rng)));
     cameras.push_back(looking(dir * (4.0 + 4.0 * (u(rng) + 1.0)), {u(rng), 0.0, u(rng)}));
   }
-  cameras.push_back(looking({0.1, 0.2, 0.3}, {2, 0, -1}));          // inside the ball
-  cameras.push_back(looking({0.0, 0.3, 1.4}, {0, 0, 0}, 0.6));       // the near plane cuts into it
-  cameras.push_back(looking({3.2, 0.1, 0.2}, {0, 0, 0}));            // inside the inside-out box
-  cameras.push_back(looking({3.0, 0.0, 3.0}, {3, 0, 0}, 2.5));       // the near plane cuts into the box
+  cameras.push_back(looking({0.1, 0.2, 0.3}, {2, 0, -1}));      // inside the ball
+  cameras.push_back(looking({0.0, 0.3, 1.4}, {0, 0, 0}, 0.6));  // the near plane cuts into it
+  cameras.push_back(looking({3.2, 0.1, 0.2}, {0, 0, 0}));       // inside the inside-out box
+  cameras.push_back(looking({3.0, 0.0, 3.0}, {3, 0, 0}, 2.5));  // the near plane cuts into the box
   const SectionPlane through_ball{{1, 0, 0}, 0.3};
   // (Up to a pixel where the ball's far side and its near side round to one depth, at its
   // silhouette: 1 of 640k here.)
@@ -194,8 +194,9 @@ TEST(ViewSolids, OtherRealModelsDrawTheSamePixels) {
   ASSERT_TRUE(kNoDisplay);
   GlContext::shared_headless();
   const std::string gltf = std::string(OFS_SHARED_DIR) + "/data/gltf/", occt = "/usr/share/opencascade/data/step/";
-  for (const std::string& file : {gltf + "SheenChair/glTF/SheenChair.gltf", gltf + "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf",
-                                  occt + "linkrods.step", occt + "screw.step"}) {
+  for (const std::string& file :
+       {gltf + "SheenChair/glTF/SheenChair.gltf", gltf + "CesiumMilkTruck/glTF/CesiumMilkTruck.gltf",
+        occt + "linkrods.step", occt + "screw.step"}) {
     if (file.rfind(occt, 0) == 0 && !std::filesystem::exists(file)) {
       std::printf("(%s missing: occt-misc is not installed)\n", file.c_str());  // as tests/test_cad_load.cpp
       continue;

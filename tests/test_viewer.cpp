@@ -26,8 +26,9 @@ TEST(Viewer, DragSaveUndoRedoMatchReplay) {
   body += "xdotool key ctrl+z; wait_for 'ofs-viewer: undo'\n" + save_as_lines(dir.path / "undone.gltf", 2);
   body += "xdotool key ctrl+y; wait_for 'ofs-viewer: redo'\n" + save_as_lines(dir.path / "redone.gltf", 3);
   body += "xdotool key ctrl+q\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --camera '" + kCamera +
-                                             "' --screenshot '" + (dir.path / "drag.png").string() + "'",
+  const Session s = run_viewer(dir.path,
+                               "'" + doc.string() + "' --size 960x640 --camera '" + kCamera + "' --screenshot '" +
+                                   (dir.path / "drag.png").string() + "'",
                                body);
   ASSERT_EQ(s.status, 0) << s.out << s.err;
 
@@ -131,9 +132,8 @@ TEST(Viewer, BadFilesAreReportedAndTheViewerKeepsRunning) {
           "'; xdotool key Return; wait_for 'keeping'\n";
   body += "xdotool key F12; wait_for 'ofs-viewer: screenshot'\n";
   body += "xdotool key ctrl+q\n";
-  const Session s = run_viewer(dir.path, "'" + bad.string() + "' --size 800x600 --screenshot '" +
-                                             (dir.path / "bad.png").string() + "'",
-                               body);
+  const Session s = run_viewer(
+      dir.path, "'" + bad.string() + "' --size 800x600 --screenshot '" + (dir.path / "bad.png").string() + "'", body);
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   // Two errors, each one line naming the file: at start (no scene yet), and when opened over
   // the good scene, which is kept.
@@ -152,7 +152,8 @@ TEST(Viewer, BadFilesAreReportedAndTheViewerKeepsRunning) {
 TEST(Viewer, BadOptionsAndNoDisplayExitTwoWithOneLine) {
   ASSERT_TRUE(fs::exists(kViewer)) << kViewer << " is not built";
   auto one_line = [](const std::string& args, const std::string& word) {
-    const auto [err, status] = capture("env -u DISPLAY -u WAYLAND_DISPLAY '" + kViewer.string() + "' " + args + " 2>&1");
+    const auto [err, status] =
+        capture("env -u DISPLAY -u WAYLAND_DISPLAY '" + kViewer.string() + "' " + args + " 2>&1");
     EXPECT_EQ(status, 2) << args << ": " << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
     EXPECT_EQ(err.rfind("ofs-viewer: ", 0), 0u) << err;

@@ -9,11 +9,11 @@
 #include <cmath>
 
 #include "geometry/builtin/params.h"
-#include "tests/reference/reference.h"
 #include "geometry/raycast.h"
 #include "geometry/tolerance.h"
 #include "render/renderer.h"
 #include "src/core/scenarios.h"
+#include "tests/reference/reference.h"
 
 namespace {
 
@@ -51,7 +51,8 @@ std::string line_with(const std::string& text, const std::string& words) {
   const auto at = text.find(words);
   if (at == std::string::npos) return "";
   const auto start = text.rfind('\n', at);
-  return text.substr(start == std::string::npos ? 0 : start + 1, text.find('\n', at) - (start == std::string::npos ? 0 : start + 1));
+  return text.substr(start == std::string::npos ? 0 : start + 1,
+                     text.find('\n', at) - (start == std::string::npos ? 0 : start + 1));
 }
 
 // The tree rows the viewer printed (OFS_VIEWER_TREE=1): name -> the row's text, the last print.
@@ -62,7 +63,9 @@ std::map<std::string, std::string> tree_rows(const std::string& out) {
   const auto begin = upto.rfind("ofs-viewer: tree end");  // the print before the last, if any
   std::istringstream in(upto.substr(begin == std::string::npos ? 0 : begin));
   std::string line;
-  const std::regex re("^ofs-viewer: tree \"(.*)\" depth (\\d+) triangles (\\d+) state \"([^\"]*)\" visible (\\d) at (\\d+),(\\d+) eye (\\d+),(\\d+)$");
+  const std::regex re(
+      "^ofs-viewer: tree \"(.*)\" depth (\\d+) triangles (\\d+) state \"([^\"]*)\" visible (\\d) at (\\d+),(\\d+) eye "
+      "(\\d+),(\\d+)$");
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_match(line, m, re)) rows[m[1]] = line;
@@ -82,12 +85,15 @@ void expect_tree_lists(const std::string& file, const std::string& name) {
   for (const ofs::Part& p : scene.parts) {
     const auto it = rows.find(p.name);
     ASSERT_NE(it, rows.end()) << "no row for '" << p.name << "'\n" << s.out;
-    EXPECT_NE(it->second.find(" depth " + std::to_string(p.groups.size()) + " triangles " + std::to_string(p.triangle_count())),
-              std::string::npos) << it->second;
+    EXPECT_NE(it->second.find(" depth " + std::to_string(p.groups.size()) + " triangles " +
+                              std::to_string(p.triangle_count())),
+              std::string::npos)
+        << it->second;
   }
   // Each group above a part has its row.
   for (const ofs::Part& p : scene.parts)
-    for (const std::string& g : p.groups) EXPECT_NE(s.out.find("ofs-viewer: tree group \"" + g + "\""), std::string::npos) << g;
+    for (const std::string& g : p.groups)
+      EXPECT_NE(s.out.find("ofs-viewer: tree group \"" + g + "\""), std::string::npos) << g;
 }
 
 }  // namespace
@@ -98,8 +104,9 @@ TEST(ViewerAids, TheTreeListsEveryPartOfAGltfAndOfAStepFile) {
   ASSERT_TRUE(fs::exists(truck)) << truck;
   expect_tree_lists(truck, "tree_gltf");
   const ofs::Scene truck_scene = ofs::load_scene(truck);
-  EXPECT_TRUE(std::any_of(truck_scene.parts.begin(), truck_scene.parts.end(), [](const ofs::Part& p) { return !p.groups.empty(); }))
-      << "the truck's wheels sit under a node: the tree must nest";
+  EXPECT_TRUE(std::any_of(truck_scene.parts.begin(), truck_scene.parts.end(), [](const ofs::Part& p) {
+    return !p.groups.empty();
+  })) << "the truck's wheels sit under a node: the tree must nest";
   const std::string step = "/usr/share/opencascade/data/step/linkrods.step";
   if (!fs::exists(step)) GTEST_SKIP() << step << " missing (occt-misc)";
   expect_tree_lists(step, "tree_step");
@@ -158,7 +165,8 @@ TEST(ViewerAids, HidingTheBlockLetsAClickSelectThePinBehindItAndTheBlockStillCol
   ASSERT_NE(f.through, glm::dvec2(0.0)) << "no pixel with the block in front of the pin";
   const glm::dvec2 p = f.through;
   std::ostringstream body;
-  body << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.3; xdotool click 1; wait_for \"ofs-viewer: selected 'block-1'\"\n"
+  body << "xdotool mousemove " << p.x << " " << p.y
+       << "; sleep 0.3; xdotool click 1; wait_for \"ofs-viewer: selected 'block-1'\"\n"
        << "xdotool key h; wait_for \"ofs-viewer: hid 'block-1'\"\n"
        << "sleep 0.3; xdotool click 1; wait_for \"ofs-viewer: selected 'pin-1'\"\n"
        << "xdotool mousedown 1; sleep 0.3\n";
@@ -188,13 +196,19 @@ TEST(ViewerAids, HidingTheBlockLetsAClickSelectThePinBehindItAndTheBlockStillCol
     if (sp["part"] == "block-1") allowance = sp["depth"].get<double>() + tol, skip_volume = sp["volume"].get<bool>();
   const std::size_t pin = f.scene.part_index("pin-1"), block = f.scene.part_index("block-1");
   for (const auto& st : j["steps"]) {
-    const glm::dvec3 t(st["translation"][0].get<double>(), st["translation"][1].get<double>(), st["translation"][2].get<double>());
+    const glm::dvec3 t(st["translation"][0].get<double>(), st["translation"][1].get<double>(),
+                       st["translation"][2].get<double>());
     EXPECT_NE(ofs::reference_classify(f.scene, pin, t, {block}, {allowance}, {skip_volume}), ofs::Relation::Penetrating)
         << st.dump();
     EXPECT_TRUE(st["surface"].is_null() || st["surface"]["part"] != "block-1") << st.dump();
   }
-  EXPECT_LE(glm::length(glm::dvec3(j["final"]["translation"][0], j["final"]["translation"][1], j["final"]["translation"][2]) -
-                        m->translation), 1e-12) << line_with(s.out, "ofs-viewer: moved part") << "\n" << j["final"].dump() << "\n" << j["steps"][0].dump();
+  EXPECT_LE(
+      glm::length(glm::dvec3(j["final"]["translation"][0], j["final"]["translation"][1], j["final"]["translation"][2]) -
+                  m->translation),
+      1e-12)
+      << line_with(s.out, "ofs-viewer: moved part") << "\n"
+      << j["final"].dump() << "\n"
+      << j["steps"][0].dump();
 }
 
 TEST(ViewerAids, IsolateThenShowAllRestoresEveryPart) {
@@ -205,7 +219,8 @@ TEST(ViewerAids, IsolateThenShowAllRestoresEveryPart) {
   // A pixel of the block only (its ray meets nothing else).
   const ofs::Bounds b = f.scene.part_bounds(f.scene.part_index("block-1"));
   glm::dvec2 block_px{-1.0};
-  const glm::dvec2 c = glm::floor(glm::dvec2(f.cam.project(kVp, {b.center().x, b.min.y + 0.3 * (b.max.y - b.min.y), b.max.z})));
+  const glm::dvec2 c =
+      glm::floor(glm::dvec2(f.cam.project(kVp, {b.center().x, b.min.y + 0.3 * (b.max.y - b.min.y), b.max.z})));
   for (int r = 0; r < 60 && block_px.x < 0; ++r)
     for (int dx = -r; dx <= r && block_px.x < 0; ++dx) {
       const auto h = hits(f.scene, f.cam, c + glm::dvec2(dx, r));
@@ -213,7 +228,8 @@ TEST(ViewerAids, IsolateThenShowAllRestoresEveryPart) {
     }
   ASSERT_GE(block_px.x, 0.0) << "no pixel of the block";
   std::ostringstream body;
-  body << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.3; xdotool click 1; wait_for \"ofs-viewer: selected 'block-1'\"\n"
+  body << "xdotool mousemove " << p.x << " " << p.y
+       << "; sleep 0.3; xdotool click 1; wait_for \"ofs-viewer: selected 'block-1'\"\n"
        << "xdotool key h; wait_for \"ofs-viewer: hid 'block-1'\"\n"
        << "sleep 0.3; xdotool click 1; wait_for \"ofs-viewer: selected 'pin-1'\"\n"
        << "xdotool key alt+h; wait_for 'ofs-viewer: 0 of 15 parts hidden'\n"
@@ -259,7 +275,8 @@ TEST(ViewerAids, XrayDrawsTheSelectedInnerPinOverTheBlockInFront) {
   ASSERT_FALSE(after.px.empty());
   keep_screenshot(f.dir.path / "xray.png");
   keep_screenshot(f.dir.path / "xray-2.png");
-  const glm::dvec3 block_c(ofs::part_color(f.scene.part_index("block-1"))), pin_c(ofs::part_color(f.scene.part_index("pin-1")));
+  const glm::dvec3 block_c(ofs::part_color(f.scene.part_index("block-1"))),
+      pin_c(ofs::part_color(f.scene.part_index("pin-1")));
   EXPECT_GT(hue_match(before.at(p), block_c), hue_match(before.at(p), pin_c));  // the block in front
   const glm::dvec3 x = after.at(p);
   EXPECT_GT(hue_match(x, pin_c), hue_match(x, block_c)) << x.r << "," << x.g << "," << x.b;  // the pin through it
@@ -280,12 +297,12 @@ TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
        << "xdotool keydown c; sleep 0.3; xdotool key z; wait_for 'ofs-viewer: section Z at'\n"
        << "xdotool click 4; wait_count 'ofs-viewer: section Z at' 2; sleep 0.2; xdotool keyup c; sleep 0.3\n"
        << "xdotool key F12; wait_count 'ofs-viewer: screenshot' 1\n"
-       << press_path_lines(px, 20)
-       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+       << press_path_lines(px, 20) << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
        << "sleep 0.3; xdotool key F12; wait_count 'ofs-viewer: screenshot' 2\n"
        << "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot cut.png --camera '" +
-                                             camera_text(cam) + "'", body.str());
+  const Session s = run_viewer(
+      dir.path, "'" + doc.string() + "' --size 960x640 --screenshot cut.png --camera '" + camera_text(cam) + "'",
+      body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   // The plane's offset as the viewer said it the second time.
   const std::string moved_line = line_with(s.out.substr(s.out.find("section Z at") + 1), "section Z at");
@@ -303,8 +320,8 @@ TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
   const glm::dvec3 bolt_c(ofs::part_color(bolt));
   int capped = 0;
   for (double y : {0.45, 0.5, 0.55}) {
-    const glm::dvec2 q = glm::floor(glm::dvec2(
-        cam.project(kVp, {ofs::builtin::kBoltStartX, ofs::builtin::kBoltStartY + y * ofs::builtin::kShaftLength, offset})));
+    const glm::dvec2 q = glm::floor(glm::dvec2(cam.project(
+        kVp, {ofs::builtin::kBoltStartX, ofs::builtin::kBoltStartY + y * ofs::builtin::kShaftLength, offset})));
     const glm::dvec3 c = cut.at(q);
     const double k = glm::length(c) / glm::length(bolt_c);
     if (hue_match(c, bolt_c) > 0.98 && (std::abs(k - 0.55) < 0.06 || std::abs(k - 0.8) < 0.06)) ++capped;
@@ -317,9 +334,11 @@ TEST(ViewerAids, TheSectionShowsTheBoltsCutFaceAndTheBoltStillSeats) {
   EXPECT_NE(line_with(s.out, "ofs-viewer: moved part").find(" section \""), std::string::npos);
   EXPECT_EQ(m->relation, "contact") << s.out;
   EXPECT_NEAR(m->translation.y, -ofs::builtin::kShaftLength, 1e-12);
-  EXPECT_LE(std::hypot(ofs::builtin::kBoltStartX + m->translation.x - ofs::builtin::kHoleX, ofs::builtin::kBoltStartZ + m->translation.z - ofs::builtin::kHoleZ),
+  EXPECT_LE(std::hypot(ofs::builtin::kBoltStartX + m->translation.x - ofs::builtin::kHoleX,
+                       ofs::builtin::kBoltStartZ + m->translation.z - ofs::builtin::kHoleZ),
             ofs::builtin::kLooseHoleRadius - ofs::builtin::kBoltRadius + 1e-9);
-  EXPECT_NE(ofs::reference_classify(orig, bolt, m->translation, {orig.part_index("plate")}), ofs::Relation::Penetrating);
+  EXPECT_NE(ofs::reference_classify(orig, bolt, m->translation, {orig.part_index("plate")}),
+            ofs::Relation::Penetrating);
 }
 
 TEST(ViewerAids, MeasureReadsTheExactDistanceBetweenTwoBoxCornersAndBetweenParts) {
@@ -340,16 +359,20 @@ TEST(ViewerAids, MeasureReadsTheExactDistanceBetweenTwoBoxCornersAndBetweenParts
   const glm::dvec2 background = glm::floor(glm::dvec2(cam.project(kVp, {-0.7, 0.8, 0.3})));
   std::ostringstream body;
   body << "xdotool key d; wait_for 'ofs-viewer: measure: click two points'\n"
-       << "xdotool mousemove " << pa.x << " " << pa.y << "; sleep 0.3; xdotool click 1; wait_for 'ofs-viewer: measure: point 1'\n"
-       << "xdotool mousemove " << pb.x << " " << pb.y << "; sleep 0.3; xdotool click 1; wait_for 'ofs-viewer: measure: point 2'\n"
+       << "xdotool mousemove " << pa.x << " " << pa.y
+       << "; sleep 0.3; xdotool click 1; wait_for 'ofs-viewer: measure: point 1'\n"
+       << "xdotool mousemove " << pb.x << " " << pb.y
+       << "; sleep 0.3; xdotool click 1; wait_for 'ofs-viewer: measure: point 2'\n"
        << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
        << "xdotool mousemove " << pa.x << " " << pa.y << "; sleep 0.3\n"
        << "xdotool keydown ctrl; xdotool click 1; sleep 0.3\n"
-       << "xdotool mousemove " << background.x << " " << background.y << "; sleep 0.3; xdotool click 1; xdotool keyup ctrl\n"
+       << "xdotool mousemove " << background.x << " " << background.y
+       << "; sleep 0.3; xdotool click 1; xdotool keyup ctrl\n"
        << "wait_for 'ofs-viewer: measure: distance'\n"
        << "xdotool key ctrl+q\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot measure.png --camera '" +
-                                             camera_text(cam) + "'", body.str());
+  const Session s = run_viewer(
+      dir.path, "'" + doc.string() + "' --size 960x640 --screenshot measure.png --camera '" + camera_text(cam) + "'",
+      body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   keep_screenshot(dir.path / "measure.png");
   const std::string l1 = line_with(s.out, "measure: point 1"), l2 = line_with(s.out, "measure: point 2");

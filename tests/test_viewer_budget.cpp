@@ -8,8 +8,8 @@
 #include "tests/test_viewer_harness.h"
 
 #include "geometry/builtin/curved.h"
-#include "tests/reference/reference.h"
 #include "geometry/tolerance.h"
+#include "tests/reference/reference.h"
 
 namespace {
 
@@ -56,8 +56,8 @@ TEST(ViewerBudget, ACutDragGoesOnWhileTheMouseRestsAndReplaysExactly) {
   for (int i = 1; i <= 8; ++i) body << "xdotool mousemove " << press.x + 8 * i << " " << press.y << "; sleep 0.05\n";
   body << "sleep 1; xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
        << "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --step-budget 1 --camera '" + camera + "'",
-                               body.str());
+  const Session s = run_viewer(
+      dir.path, "'" + doc.string() + "' --size 960x640 --step-budget 1 --camera '" + camera + "'", body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   const auto m = parse_moved(s.out);
   ASSERT_TRUE(m) << s.out;

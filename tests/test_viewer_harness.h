@@ -25,9 +25,9 @@
 #include <stb/stb_image.h>
 
 #include "geometry/camera.h"
+#include "geometry/io/scene_io.h"
 #include "gltf_validator.h"
 #include "shell.h"
-#include "geometry/io/scene_io.h"
 #include "src/core/scenarios.h"
 
 namespace ofs_viewer_test {
@@ -37,7 +37,9 @@ using nlohmann::json;
 
 inline const fs::path kViewer = fs::path(OFS_CLI).parent_path() / "ofs-viewer";
 
-inline bool have(const std::string& tool) { return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0; }
+inline bool have(const std::string& tool) {
+  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
 
 inline std::string read_text(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -84,7 +86,8 @@ struct Session {
 // "ready" line, runs `body` (shell lines using xdotool and the helpers wait_for PATTERN and
 // wait_count PATTERN N, which follow the viewer's stdout and stderr) and waits for it to exit.
 inline Session run_viewer(const fs::path& dir, const std::string& args, const std::string& body) {
-  std::ofstream(dir / "session.sh") << "cd '" << dir.string() << "'\n"
+  std::ofstream(dir / "session.sh")
+      << "cd '" << dir.string() << "'\n"
       << "'" << kViewer.string() << "' " << args << " > out.txt 2> err.txt &\n"
       << "P=$!\n"
       << "wait_count() { for i in $(seq 400); do [ $(cat out.txt err.txt | grep -c -- \"$1\") -ge $2 ] && return 0;"
@@ -109,7 +112,8 @@ inline Session run_viewer(const fs::path& dir, const std::string& args, const st
 // edits, orig staying as written); the scene as loaded from orig. Fails the test (and returns
 // an empty scene) if the export does.
 inline ofs::Scene export_builtin(const std::string& name, const fs::path& orig, const fs::path& doc) {
-  const auto [out, status] = capture("'" + std::string(OFS_CLI) + "' export builtin:" + name + " '" + orig.string() + "'");
+  const auto [out, status] =
+      capture("'" + std::string(OFS_CLI) + "' export builtin:" + name + " '" + orig.string() + "'");
   EXPECT_EQ(status, 0) << out;
   if (status != 0) return ofs::Scene{};
   fs::copy_file(orig, doc);
@@ -118,7 +122,7 @@ inline ofs::Scene export_builtin(const std::string& name, const fs::path& orig, 
 
 // The pixel of the top centre of part `name` of `scene` seen by `camera` in `vp`.
 inline glm::dvec2 part_pixel(const ofs::Scene& scene, const std::string& name, const ofs::Camera& camera,
-                      const ofs::Viewport& vp) {
+                             const ofs::Viewport& vp) {
   const ofs::Bounds b = scene.part_bounds(scene.part_index(name));
   const glm::dvec3 p = camera.project(vp, {b.center().x, b.max.y, b.center().z});
   return glm::floor(glm::dvec2(p));
@@ -213,8 +217,8 @@ inline std::optional<Moved> parse_moved(const std::string& out) {
 // in `doc`, with `extra` options (the viewer's --keep-clearance, --hide, ...).
 inline std::string replay_command(const fs::path& doc, const std::string& part, const Moved& m,
                                   const std::string& extra = "") {
-  return "'" + std::string(OFS_CLI) + "' replay '" + doc.string() + "' --part " + part + " --technique " +
-         m.technique + " --size " + m.size + " --camera '" + m.camera + "' --path '" + m.path + "' " + extra;
+  return "'" + std::string(OFS_CLI) + "' replay '" + doc.string() + "' --part " + part + " --technique " + m.technique +
+         " --size " + m.size + " --camera '" + m.camera + "' --path '" + m.path + "' " + extra;
 }
 
 inline std::vector<Moved> parse_all_moved(const std::string& out) {
@@ -283,10 +287,10 @@ inline void expect_not_blank(const fs::path& png) {
   EXPECT_LT(double(most), 0.8 * w * h) << png;
 }
 
-#define REQUIRE_X_TOOLS()                                                                       \
-  do {                                                                                          \
+#define REQUIRE_X_TOOLS()                                                                          \
+  do {                                                                                             \
     if (!have("xvfb-run") || !have("xdotool")) GTEST_SKIP() << "xvfb-run / xdotool not installed"; \
-    ASSERT_TRUE(fs::exists(kViewer)) << kViewer << " is not built";                              \
+    ASSERT_TRUE(fs::exists(kViewer)) << kViewer << " is not built";                                \
   } while (0)
 
 }  // namespace ofs_viewer_test

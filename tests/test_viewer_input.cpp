@@ -12,9 +12,9 @@
 
 #include "geometry/exact/exact.h"
 #include "geometry/raycast.h"
-#include "tests/reference/reference.h"
-#include "tests/ramp_scene.h"
 #include "src/core/scenarios.h"
+#include "tests/ramp_scene.h"
+#include "tests/reference/reference.h"
 
 namespace {
 
@@ -105,9 +105,7 @@ struct Fixture {
     const ofs::Bounds chair = scene.part_bounds(scene.part_index("chair"));
     return pixel_on_part(scene, "chair", cam, {chair.center().x, 0.45, chair.center().z});
   }
-  std::string args() const {
-    return "'" + doc.string() + "' --size 960x640 --camera '" + kCamera + "'";
-  }
+  std::string args() const { return "'" + doc.string() + "' --size 960x640 --camera '" + kCamera + "'"; }
 };
 
 TEST(ViewerInput, DepthPopStepsToTheNextContactAlongTheRay) {
@@ -168,7 +166,9 @@ TEST(ViewerInput, DepthPopStepsToTheNextContactAlongTheRay) {
   glm::dvec2 lp;
   ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf", &lp.x, &lp.y), 2);
   const glm::dvec3 dir = mcam.ray(kVp, lp + glm::dvec2(0.5)).direction;
-  EXPECT_LT(glm::length(glm::cross(glm::normalize(step), dir)), 1e-9) << "not along the mouse ray: " << vec(plain) << " -> " << vec(popped) << "\n" << s.out;
+  EXPECT_LT(glm::length(glm::cross(glm::normalize(step), dir)), 1e-9)
+      << "not along the mouse ray: " << vec(plain) << " -> " << vec(popped) << "\n"
+      << s.out;
   EXPECT_LT(glm::dot(step, dir), 0.0) << "not nearer";
 
   // Saved: the file puts the chair there, and the reloaded scene does not penetrate.
@@ -302,12 +302,13 @@ TEST(ViewerInput, AxisHandlesMoveAlongOneAxisOrInOnePlaneExactly) {
   const glm::dvec2 sel = pixel_on_part(f.scene, "chair", cam, {o.x, 0.45, o.z});
   // The X arrow, 80% out; drag along its screen direction, away from the table.
   const glm::dvec2 x0 = px(cam, o + 0.8 * len * glm::dvec3(1, 0, 0));
-  const glm::dvec2 xdir = glm::normalize(glm::dvec2(cam.project(kVp, o + len * glm::dvec3(1, 0, 0))) -
-                                         glm::dvec2(cam.project(kVp, o)));
+  const glm::dvec2 xdir =
+      glm::normalize(glm::dvec2(cam.project(kVp, o + len * glm::dvec3(1, 0, 0))) - glm::dvec2(cam.project(kVp, o)));
   const glm::dvec2 x1 = glm::floor(x0 + 70.0 * xdir);
   std::ostringstream body;
   body << "xdotool key 5; wait_for 'ofs-viewer: technique axis'\n"
-       << "xdotool mousemove " << sel.x << " " << sel.y << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
+       << "xdotool mousemove " << sel.x << " " << sel.y
+       << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
        << "xdotool mousemove " << x0.x << " " << x0.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
        << drag_path(x0, x1, 8) << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
        << "xdotool mouseup 1; wait_count 'ofs-viewer: moved part' 1\n";
@@ -344,7 +345,8 @@ TEST(ViewerInput, AxisHandlesMoveAlongOneAxisOrInOnePlaneExactly) {
   const glm::dvec2 q1 = q0 + glm::dvec2(30, 40);
   std::ostringstream body2;
   body2 << "xdotool key 5; wait_for 'ofs-viewer: technique axis'\n"
-        << "xdotool mousemove " << sel2.x << " " << sel2.y << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
+        << "xdotool mousemove " << sel2.x << " " << sel2.y
+        << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
         << "xdotool mousemove " << q0.x << " " << q0.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
         << drag_path(q0, q1, 8) << "sleep 0.3; xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
         << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
@@ -406,7 +408,8 @@ TEST(ViewerInput, TimingsRecordFramesTheGrabAndTheDragFrames) {
   const glm::dvec2 press = f.chair_press(cam);
   const fs::path file = f.dir.path / "timings.json";
   std::ostringstream body;
-  body << "sleep 0.5\n" << drag_lines(press, {4, 3}, 10, false)
+  body << "sleep 0.5\n"
+       << drag_lines(press, {4, 3}, 10, false)
        << "xdotool key ctrl+q; sleep 0.7; xdotool key d; wait_for 'ofs-viewer: timings'\n";  // d: quit, not saving
   const Session s = run_viewer(f.dir.path, f.args() + " --timings '" + file.string() + "'", body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
@@ -476,7 +479,9 @@ TEST(ViewerInput, ATrayDraggedWithRideAlongCarriesItsCupsAndUndoesAsOneStep) {
        << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
        << "xdotool key g; wait_for 'ofs-viewer: ride-along off'\n"
        << drag_lines(press + glm::dvec2(40, 0), {4, 0}, 6, false) << "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot tray-drag.png --camera '" + camera + "'", body.str());
+  const Session s =
+      run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot tray-drag.png --camera '" + camera + "'",
+                 body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   const std::vector<Moved> moves = parse_all_moved(s.out);
   ASSERT_EQ(moves.size(), 2u) << s.out;
@@ -513,8 +518,8 @@ TEST(ViewerInput, KeepClearanceHoldsADraggedPartAtC) {
   const ofs::Camera cam = ofs::parse_camera(camera);
   const glm::dvec2 press = pixel_on_part(orig, "P", cam, {0.4, 1.2, 0.0});
   const std::string body = drag_lines(press, {-3, 0}, 8, false) + "xdotool key ctrl+q; sleep 0.5; xdotool key d\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --keep-clearance 0.02 --camera '" +
-                                             camera + "'", body);
+  const Session s = run_viewer(
+      dir.path, "'" + doc.string() + "' --size 960x640 --keep-clearance 0.02 --camera '" + camera + "'", body);
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   const auto m = parse_moved(s.out);
   ASSERT_TRUE(m) << s.out;
@@ -553,8 +558,9 @@ TEST(ViewerInput, TThenAClickTurnsTheSelectionFlushOntoTheFaceClicked) {
        << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo turn'\n"
        << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
        << "xdotool key ctrl+q\n";
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot flush-turn.png --camera '" +
-                                             camera + "'", body.str());
+  const Session s = run_viewer(
+      dir.path, "'" + doc.string() + "' --size 960x640 --screenshot flush-turn.png --camera '" + camera + "'",
+      body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   keep_screenshot(dir.path / "flush-turn.png");
   EXPECT_NE(s.out.find("flush onto face"), std::string::npos) << s.out;
@@ -589,16 +595,15 @@ TEST(ViewerInput, ABoltDraggedIntoItsHoleRecordsAnAxialMateThatIsSaved) {
   const ofs::Camera& cam = b.cam;
   const std::vector<glm::dvec2>& px = b.px;
   std::ostringstream body;
-  body << press_path_lines(px, 20)
-       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+  body << press_path_lines(px, 20) << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
        << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
        << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 1; cp bolt.gltf mated.gltf\n"
        << "xdotool key ctrl+z; wait_for 'ofs-viewer: undo move'\n"
        << "xdotool key ctrl+s; wait_count 'ofs-viewer: saved' 2\n"
        << "xdotool key ctrl+q\n";
   const std::string camera = camera_text(cam);
-  const Session s = run_viewer(dir.path, "'" + doc.string() + "' --size 960x640 --screenshot mate.png --camera '" +
-                                             camera + "'", body.str());
+  const Session s = run_viewer(
+      dir.path, "'" + doc.string() + "' --size 960x640 --screenshot mate.png --camera '" + camera + "'", body.str());
   ASSERT_EQ(s.status, 0) << s.out << s.err;
   keep_screenshot(dir.path / "mate.png");
   EXPECT_NE(s.out.find("mate axial with 'plate'"), std::string::npos) << s.out;

@@ -87,7 +87,6 @@ Camera view(const glm::dvec3& eye, const glm::dvec3& target) {
   return cam;
 }
 
-
 }  // namespace
 
 double terrain_height(double x, double z) {

@@ -16,9 +16,9 @@ constexpr double kTableTop = snap_to_grid(0.75);
 constexpr int kBoltSegments = 48;
 constexpr double kBoltPhase = 0.0;
 
-constexpr double kBoltRadius = snap_to_grid(0.005);       // r: shaft radius = tight hole radius
+constexpr double kBoltRadius = snap_to_grid(0.005);         // r: shaft radius = tight hole radius
 constexpr double kLooseHoleRadius = snap_to_grid(0.00505);  // 1.01 r (bolt-plate-loose)
-constexpr double kChamfer = snap_to_grid(0.001);          // 45 deg: hole entry and bolt tip
+constexpr double kChamfer = snap_to_grid(0.001);            // 45 deg: hole entry and bolt tip
 
 // The plate: a square slab centred on the hole's axis, which is vertical through (x, z) =
 // (kHoleX, kHoleZ); bottom at y = 0, top at y = kPlateThickness. The part's frame is the world.

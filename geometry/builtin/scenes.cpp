@@ -243,8 +243,13 @@ Mesh make_bolt(const UnitCircle& c) {
   const double corner = g(kHeadAcrossFlats * 0.5 / std::cos(kPi / 6.0));
   std::vector<dvec2> hex;
   for (int k = 0; k < 6; ++k) hex.emplace_back(corner * std::cos(k * kPi / 3.0), corner * std::sin(k * kPi / 3.0));
-  return make_loft({{dvec3(0.0)}, circle_loop(c, r - kChamfer, 0.0), circle_loop(c, r, kChamfer), circle_loop(c, r, L),
-                    polygon_loop(c, hex, L), polygon_loop(c, hex, top), {dvec3(0.0, top, 0.0)}});
+  return make_loft({{dvec3(0.0)},
+                    circle_loop(c, r - kChamfer, 0.0),
+                    circle_loop(c, r, kChamfer),
+                    circle_loop(c, r, L),
+                    polygon_loop(c, hex, L),
+                    polygon_loop(c, hex, top),
+                    {dvec3(0.0, top, 0.0)}});
 }
 
 void build_bolt_plate(Scene& s, double hole_r) {
@@ -268,8 +273,8 @@ void arc(std::vector<dvec2>& out, dvec2 centre, double radius, double a0, double
 void build_lounge(Scene& s) {
   add_floor(s, -1.0, 1.0, -1.2, 1.6);
   const UnitCircle leg_circle = unit_circle(44);
-  std::vector<dvec2> leg{{0.0, 0.0}, {0.019, 0.0}, {0.022, 0.003}, {0.023, 0.05}, {0.0245, 0.10},
-                         {0.026, 0.15}, {0.0275, 0.20}, {0.03, 0.245}, {0.03, 0.25}, {0.0, 0.25}};
+  std::vector<dvec2> leg{{0.0, 0.0},    {0.019, 0.0},   {0.022, 0.003}, {0.023, 0.05}, {0.0245, 0.10},
+                         {0.026, 0.15}, {0.0275, 0.20}, {0.03, 0.245},  {0.03, 0.25},  {0.0, 0.25}};
   int n = 1;
   for (double x : {-0.27, 0.27})
     for (double z : {-0.7, 0.7}) add_part(s, "leg-" + std::to_string(n++), make_lathe(leg, leg_circle), {x, 0.0, z});
@@ -325,8 +330,12 @@ Mesh make_five_roller_base() {
     star.push_back(half_w / std::sin(kPi / 5.0) * dvec2(std::cos(psi), std::sin(psi)));
   }
   const UnitCircle c = merge_polygon_angles(unit_circle(32), star);
-  Mesh base = make_loft({{dvec3(0.0, y0, 0.0)}, polygon_loop(c, star, y0), polygon_loop(c, star, y1),
-                         circle_loop(c, col_r, y1), circle_loop(c, col_r, col_top), {dvec3(0.0, col_top, 0.0)}});
+  Mesh base = make_loft({{dvec3(0.0, y0, 0.0)},
+                         polygon_loop(c, star, y0),
+                         polygon_loop(c, star, y1),
+                         circle_loop(c, col_r, y1),
+                         circle_loop(c, col_r, col_top),
+                         {dvec3(0.0, col_top, 0.0)}});
   // Ball rollers: radius 0.025, lowest point on y = 0, top 5 mm below the arms.
   std::vector<dvec2> ball{{0.0, 0.0}};
   for (int i = 1; i < 8; ++i) {
@@ -345,12 +354,14 @@ Mesh make_five_roller_base() {
 void build_chair_assembly(Scene& s) {
   add_floor(s, -1.5, 1.5, -1.0, 1.0);
   add_part(s, "base", make_five_roller_base(), {0.0, 0.0, 0.0});
-  add_part(s, "post", make_lathe({{0.0, 0.0}, {0.024, 0.0}, {0.025, 0.001}, {0.025, 0.249}, {0.024, 0.25}, {0.0, 0.25}},
-                                 unit_circle(32)),
+  add_part(s, "post",
+           make_lathe({{0.0, 0.0}, {0.024, 0.0}, {0.025, 0.001}, {0.025, 0.249}, {0.024, 0.25}, {0.0, 0.25}},
+                      unit_circle(32)),
            {0.6, 0.0, -0.45});
   add_part(s, "seat", make_rounded_slab(0.25, 0.24, 0.08, 0.06, 0.03, 8, 6), {0.9, 0.0, 0.35});
   add_part(s, "backrest", make_rounded_slab(0.22, 0.28, 0.05, 0.05, 0.02, 8, 4), {-0.9, 0.0, 0.3});
-  const Mesh arm = make_box_union({{{-0.015, 0.0, -0.025}, {0.015, 0.2, 0.025}}, {{-0.03, 0.2, -0.125}, {0.03, 0.23, 0.125}}});
+  const Mesh arm =
+      make_box_union({{{-0.015, 0.0, -0.025}, {0.015, 0.2, 0.025}}, {{-0.03, 0.2, -0.125}, {0.03, 0.23, 0.125}}});
   add_part(s, "armrest-left", arm, {-0.6, 0.0, -0.5});
   add_part(s, "armrest-right", arm, {-0.3, 0.0, -0.65});
 }
@@ -381,7 +392,8 @@ const std::vector<Entry>& registry() {
       {"chair-assembly", build_chair_assembly},
       // Float-authored turned fits (geometry/builtin/turned.h): not on the grid, float32.
       {"turned-pin", [](Scene& s) { take_turned(s, TurnedFitParams{}); }},
-      {"turned-pin-stored", [](Scene& s) {
+      {"turned-pin-stored",
+       [](Scene& s) {
          TurnedFitParams p;
          p.clearance = -0.004, p.hole_segments = 24, p.pin_segments = 17, p.seated = true, p.wall = true;
          take_turned(s, p);

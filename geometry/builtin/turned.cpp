@@ -85,7 +85,8 @@ Scene make_turned_fit(const TurnedFitParams& prm, TurnedFitInfo* info) {
   add_turned(s, "block", block_mesh(hole_r, hc, prm.chamfer), glm::dvec3(0.0), R);
   const glm::dvec3 pin_at = prm.seated ? glm::dvec3(0.0, kThick - kShaft, 0.0) : glm::dvec3(kPinAt, kThick, 0.0);
   add_turned(s, "pin", pin_mesh(pc, prm.chamfer), pin_at, R);
-  if (prm.wall) add_turned(s, "wall", make_box({-0.048, kThick, -0.03}, {-0.028, kThick + 0.03, 0.03}), glm::dvec3(0.0), R);
+  if (prm.wall)
+    add_turned(s, "wall", make_box({-0.048, kThick, -0.03}, {-0.028, kThick + 0.03, 0.03}), glm::dvec3(0.0), R);
   finish_float32_scene(s);
   if (info) {
     info->rotation = R;
@@ -109,7 +110,8 @@ Scene make_turned_assembly(int fits, const glm::dvec3& turn_axis, double turn_de
   const double spacing = 0.1, x_end = spacing * (fits - 1);
   // The floor plate lies below the blocks, clear of the seated pin's tip (1 mm below it).
   const double floor_top = kThick - kShaft - 0.001;
-  add_turned(s, "floor", make_box({-0.06, floor_top - 0.01, -0.06}, {x_end + 0.06, floor_top, 0.06}), glm::dvec3(0.0), R);
+  add_turned(s, "floor", make_box({-0.06, floor_top - 0.01, -0.06}, {x_end + 0.06, floor_top, 0.06}), glm::dvec3(0.0),
+             R);
   for (int k = 0; k < fits; ++k) {
     const glm::dvec3 at(spacing * k, 0.0, 0.0);
     const bool seated = k == 0;

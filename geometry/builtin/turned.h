@@ -10,21 +10,21 @@ namespace ofs {
 
 // A pin and a block with a through hole, turned and rounded to float32 as a whole.
 struct TurnedFitParams {
-  double clearance = 0.003;  // radial clearance / pin radius (0.003: 0.3%); < 0: interference
-  int hole_segments = 48;    // polygon of the hole
-  int pin_segments = 41;     // polygon of the pin (another count: tessellated separately)
-  bool chamfer = true;       // 45 deg chamfers on the hole's mouth and the pin's tip
+  double clearance = 0.003;             // radial clearance / pin radius (0.003: 0.3%); < 0: interference
+  int hole_segments = 48;               // polygon of the hole
+  int pin_segments = 41;                // polygon of the pin (another count: tessellated separately)
+  bool chamfer = true;                  // 45 deg chamfers on the hole's mouth and the pin's tip
   glm::dvec3 turn_axis{0.3, 0.2, 0.9};  // the turn applied to the whole scene (any direction)
   double turn_deg = 20.0;               // angle of that turn: the hole's axis leaves vertical by ~this
-  bool seated = false;       // the pin starts in the hole, seated (else beside it, on the block's top)
-  bool wall = false;         // add "wall": a block standing on the top beside the hole
+  bool seated = false;                  // the pin starts in the hole, seated (else beside it, on the block's top)
+  bool wall = false;                    // add "wall": a block standing on the top beside the hole
 };
 
 // What a test needs to know of the scene, in world coordinates (doubles, before rounding).
 struct TurnedFitInfo {
-  glm::dvec3 hole_top{0.0};  // where the hole's axis meets the block's top face
-  glm::dvec3 axis{0.0, 1.0, 0.0};  // the hole's axis, unit, pointing out of the top
-  glm::dvec3 pin_tip{0.0};   // the pin's tip centre at translation 0
+  glm::dvec3 hole_top{0.0};          // where the hole's axis meets the block's top face
+  glm::dvec3 axis{0.0, 1.0, 0.0};    // the hole's axis, unit, pointing out of the top
+  glm::dvec3 pin_tip{0.0};           // the pin's tip centre at translation 0
   glm::dvec3 seat_translation{0.0};  // the translation that seats the pin on the hole's axis
   double pin_radius = 0.0, hole_radius = 0.0, shaft_length = 0.0;
   glm::dmat3 rotation{1.0};  // the turn

@@ -10,8 +10,8 @@ namespace ofs {
 
 using namespace exact;
 
-std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
-                                 const glm::dvec3& toward_viewer, const ExactStatic& scene) {
+std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t, const glm::dvec3& toward_viewer,
+                                 const ExactStatic& scene) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(t[i]) || !std::isfinite(toward_viewer[i]))
       throw Error("pop_toward: translation and direction must be finite");
@@ -59,8 +59,7 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
     glm::dvec3 a[3], b[3];
     if (c.ignored(ut)) return false;
     c.tri(mt, ut, a, b);
-    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ut), c.closed_both(ut), false,
-                                  kLineAll, c.r(ut));
+    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ut), c.closed_both(ut), false, kLineAll, c.r(ut));
     if (!pl.touch) return false;
     events.push_back({pl.hi.iv, mt, ut, false});
     if (pl.pen && pl.has_exit) {
@@ -82,8 +81,7 @@ std::optional<Impact> back_out(const ExactMover& mover, const glm::dvec3& t, con
     if (++tries > 256) break;
     glm::dvec3 a[3], b[3];
     c.tri(ev.mt, ev.ut, a, b);
-    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ev.ut), c.closed_both(ev.ut), true,
-                                  kLineAll, c.r(ev.ut));
+    const PairLine pl = pair_line(a, t, dir, 0.0, far, b, c.q(ev.ut), c.closed_both(ev.ut), true, kLineAll, c.r(ev.ut));
     if (!pl.touch) continue;
     const Q sx = ev.crossing_exit ? pl.exit_s.exact : pl.hi.exact;
     if (ev.crossing_exit && !pl.has_exit) continue;

@@ -88,9 +88,8 @@ void build_slabs(TriSet& set, const BigVector<std::uint32_t>* part_of, const std
   }
 }
 
-
-ToiCertificates::ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s,
-                                 double hi_s, double pad, ImpactUntil until, const std::vector<char>& apart)
+ToiCertificates::ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s, double hi_s,
+                                 double pad, ImpactUntil until, const std::vector<char>& apart)
     : c_(c), t0_(t0), d_(d), lo_s_(lo_s), hi_s_(hi_s), pad_(pad), until_(until) {
   for (std::size_t pi = 0; pi < c.s.parts.size(); ++pi)
     if (!apart[pi] && c.s.parts[pi].tri_count > 0) min_r_ = std::min(min_r_, c.s.parts[pi].allowance);
@@ -153,8 +152,7 @@ bool ToiCertificates::leaves_apart(std::uint32_t i, std::uint32_t j, double s1) 
   return false;
 }
 
-void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, unsigned& mmask,
-                                  unsigned& umask) const {
+void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, unsigned& mmask, unsigned& umask) const {
   const Bvh& A = c_.m.set.bvh;
   const Bvh& B = c_.s.set.bvh;
   const Bvh::Node& na = A.nodes[i];
@@ -219,10 +217,10 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     const TriFilter& f = c_.s.set.flt[ut];
     const int ky = static_cast<int>(y - nb.first);
     if (!f.ok || (umask >> ky & 1u)) continue;
-    const double r = pen && c_.r(ut) > 0.0 &&
-                             !same_way(un_unit[ky], un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
-                         ? c_.r(ut)
-                         : 0.0;
+    const double r =
+        pen && c_.r(ut) > 0.0 && !same_way(un_unit[ky], un_err[ky], mn_unit, mn_err, static_cast<int>(na.count))
+            ? c_.r(ut)
+            : 0.0;
     // Mover vertices at t0 + s d against the static plane through its world vertex.
     if (plane_apart(f.n, f.en, uv[3 * ky] - t0_, mv, nm, 1.0, allowance_along(r, f.n))) umask |= 1u << ky;
   }
@@ -230,17 +228,16 @@ void ToiCertificates::plane_masks(std::uint32_t i, std::uint32_t j, double s1, u
     const TriFilter& f = c_.m.set.flt[A.prim[x]];
     if (!f.ok) continue;
     const int kx = static_cast<int>(x - na.first);
-    const double r =
-        r_leaf < HUGE_VAL && r_leaf > 0.0 &&
-                !same_way(mn_unit[kx], mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
-            ? r_leaf
-            : 0.0;
+    const double r = r_leaf < HUGE_VAL && r_leaf > 0.0 &&
+                             !same_way(mn_unit[kx], mn_err[kx], un_unit, un_err, static_cast<int>(nb.count))
+                         ? r_leaf
+                         : 0.0;
     if (plane_apart(f.n, f.en, mv[3 * kx] + t0_, uv, nu, -1.0, allowance_along(r, f.n))) mmask |= 1u << kx;
   }
 }
 
-unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead, double* entry) {
+unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1, double pad,
+                           const ExactStatic::Impl& s, std::uint32_t j, unsigned dead, double* entry) {
   const Bvh& B = s.set.bvh;
   const Bvh::Node& nb = B.nodes[j];
   const double ds = std::max(std::abs(s0), std::abs(s1)) * max_abs(d);

@@ -38,9 +38,9 @@
 // add nothing else), no separated part's pairs (and no BVH subtree holding only their
 // triangles) are visited again; when no part that is not separated meets the mover's box,
 // the traversal stops at that first touch. Before that, only pairs whose triangles both reach the separating plane can
-// touch (every common point lies on it), so the others are dropped by double comparisons. This is exact (the box comparison is an exact sign of sums of doubles), and
-// it turns the common resting contact (a box on a floor, a cushion on a frame) from an
-// enumeration of every touching coplanar pair into a search for the first touching pair.
+// touch (every common point lies on it), so the others are dropped by double comparisons. This is exact (the box
+// comparison is an exact sign of sums of doubles), and it turns the common resting contact (a box on a floor, a cushion
+// on a frame) from an enumeration of every touching coplanar pair into a search for the first touching pair.
 //
 // Search order. While some part that is not separated meets the mover's box, the traversal
 // descends first into the node pairs whose boxes interpenetrate most deeply (traverse_pairs'
@@ -56,8 +56,7 @@
 namespace ofs {
 namespace exact {
 
-Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
-                       std::size_t only) {
+Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s, std::size_t only) {
   ++exact_stats().classify;
   if (m.set.tris.empty() || s.set.tris.empty()) return Relation::Separate;
   const double pad = pad_for(std::max(m.scale + max_abs(t), s.scale));
@@ -110,9 +109,8 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   // strictly short of the mover's extreme.
   const double cull_err = 1e-13 * (m.scale + max_abs(t) + s.scale);
   auto skip = [&](std::uint32_t i, std::uint32_t j) {
-    if (s.certificates &&
-        nodes_apart(m.set.slabs[i], m.set.bvh.nodes[i].box, s.set.slabs[j], s.set.bvh.nodes[j].box, t,
-                    glm::dvec3(0.0), 0.0, 0.0, cull_err))
+    if (s.certificates && nodes_apart(m.set.slabs[i], m.set.bvh.nodes[i].box, s.set.slabs[j], s.set.bvh.nodes[j].box, t,
+                                      glm::dvec3(0.0), 0.0, 0.0, cull_err))
       return true;
     const std::uint32_t p = s.node_part[j];
     if (p == ExactStatic::Impl::kMixed) return false;
@@ -134,68 +132,71 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   std::vector<std::pair<std::uint32_t, std::uint32_t>> sample_mover;  // (mover tri, part)
   std::vector<std::uint32_t> sample_static;                           // static tri
   auto mover_box = [&](const Box& b) { return shifted(b, t, pad); };
-  traverse_pairs(m.set, s.set, mover_box, [&](std::uint32_t mt, std::uint32_t ut) {
-    ++exact_stats().pairs;
-    pair_checkpoint();
-    const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
-    const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
-    const std::uint32_t pi = s.part_of[ut];
-    const ExactStatic::Impl::PartRec& part = s.parts[pi];
-    if (sep[pi]) {
-      if (done[pi] || all_sep_done || !mover_reaches(m.set.boxes[mt], pi)) return false;
-      const int k = sep_axis[pi];
-      const double ext = sep_side[pi] > 0 ? std::max({b[0][k], b[1][k], b[2][k]})
-                                          : std::min({b[0][k], b[1][k], b[2][k]});
-      if (ext != (sep_side[pi] > 0 ? part.rest.hi[k] : part.rest.lo[k])) return false;
-      PairState st;
-      if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, false, st))
-        st = pair_state(a, t, b, part.offset);
-      if (!st.touch) return false;
-      // Any touch settles Contact for every separated part: they contribute nothing else.
-      if (!any_touch) wit_mt = mt, wit_ut = ut;
-      any_touch = true, touched[pi] = 1, all_sep_done = true;
-      return n_open == 0;  // nothing left that could penetrate: stop
-
-    }
-    // Once this part (one shell each) or this pair of shells has touched, a pair matters only
-    // for penetration evidence: one cheaply certified clear at the part's allowance is skipped
-    // (a face resting on a face in a general orientation: many pairs in contact). At allowance
-    // 0 the certificate asks each triangle to lie strictly outside the other's plane, which
-    // the filter's first face axis below finds as cheaply (a separation): not asked then.
-    if (s.certificates && touched[pi] && part.allowance > 0.0 &&
-        ((m.shells.size() <= 1 && part.shell_count <= 1) ||
-         (!touched_shells.empty() && touched_shells.back() == std::make_pair(m.shell_of[mt], s.shell_of[ut]))) &&
-        pair_clear_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, part.allowance))
-      return false;
-    // The volume rules (2)-(5) need both parts closed (and are off for a stored containment).
-    const bool both_closed = m.closed && part.closed && part.volume_rules;
-    // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.
-    const int skip = touched[pi] ? (both_closed ? 1 : 0) : -1;
-    // With one shell each, a touched part's pair may report its inner side as samples without
-    // its own touch decided (no shell pair's touch is recorded then: rule (5) does not ask).
-    const bool samples_ok = touched[pi] && m.shells.size() <= 1 && part.shell_count <= 1;
-    const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
-                                       both_closed, skip, part.allowance, samples_ok);
-    if (!st.touch) return false;
-    if (!any_touch) wit_mt = mt, wit_ut = ut;
-    any_touch = true;
-    touched[pi] = 1;
-    if ((m.shells.size() > 1 || part.shell_count > 1) &&  // (one shell each: touched[pi] says it)
-        (touched_shells.empty() || touched_shells.back() != std::make_pair(m.shell_of[mt], s.shell_of[ut])))
-      touched_shells.emplace_back(m.shell_of[mt], s.shell_of[ut]);
-    if (st.cross) return pen = true;
-    if (!both_closed) return false;
-    if (st.coplanar_overlap && st.same_orientation) return pen = true;
-    if (st.mover_behind_in_face || st.static_behind_in_face) return pen = true;
-    if (st.mover_behind) sample_mover.emplace_back(mt, pi);
-    if (st.static_behind) sample_static.push_back(ut);
-    return false;
-  }, skip, /*deep_first=*/n_open > 0, [&](std::uint32_t i, std::uint32_t j, unsigned dead) {
-    const Box& mb = m.set.bvh.nodes[i].box;
-    return s.certificates && leaf_planes_worth(mb, s.set.bvh.nodes[j].box)
-               ? leaf_planes_apart(mb, t, glm::dvec3(0.0), 0.0, 0.0, pad, s, j, dead)
-               : dead;
-  });
+  traverse_pairs(
+      m.set, s.set, mover_box,
+      [&](std::uint32_t mt, std::uint32_t ut) {
+        ++exact_stats().pairs;
+        pair_checkpoint();
+        const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
+        const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
+        const std::uint32_t pi = s.part_of[ut];
+        const ExactStatic::Impl::PartRec& part = s.parts[pi];
+        if (sep[pi]) {
+          if (done[pi] || all_sep_done || !mover_reaches(m.set.boxes[mt], pi)) return false;
+          const int k = sep_axis[pi];
+          const double ext =
+              sep_side[pi] > 0 ? std::max({b[0][k], b[1][k], b[2][k]}) : std::min({b[0][k], b[1][k], b[2][k]});
+          if (ext != (sep_side[pi] > 0 ? part.rest.hi[k] : part.rest.lo[k])) return false;
+          PairState st;
+          if (!pair_state_fast(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, false, st))
+            st = pair_state(a, t, b, part.offset);
+          if (!st.touch) return false;
+          // Any touch settles Contact for every separated part: they contribute nothing else.
+          if (!any_touch) wit_mt = mt, wit_ut = ut;
+          any_touch = true, touched[pi] = 1, all_sep_done = true;
+          return n_open == 0;  // nothing left that could penetrate: stop
+        }
+        // Once this part (one shell each) or this pair of shells has touched, a pair matters only
+        // for penetration evidence: one cheaply certified clear at the part's allowance is skipped
+        // (a face resting on a face in a general orientation: many pairs in contact). At allowance
+        // 0 the certificate asks each triangle to lie strictly outside the other's plane, which
+        // the filter's first face axis below finds as cheaply (a separation): not asked then.
+        if (s.certificates && touched[pi] && part.allowance > 0.0 &&
+            ((m.shells.size() <= 1 && part.shell_count <= 1) ||
+             (!touched_shells.empty() && touched_shells.back() == std::make_pair(m.shell_of[mt], s.shell_of[ut]))) &&
+            pair_clear_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, part.allowance))
+          return false;
+        // The volume rules (2)-(5) need both parts closed (and are off for a stored containment).
+        const bool both_closed = m.closed && part.closed && part.volume_rules;
+        // Once the part is touched, coplanar pairs matter only as same-orientation overlaps.
+        const int skip = touched[pi] ? (both_closed ? 1 : 0) : -1;
+        // With one shell each, a touched part's pair may report its inner side as samples without
+        // its own touch decided (no shell pair's touch is recorded then: rule (5) does not ask).
+        const bool samples_ok = touched[pi] && m.shells.size() <= 1 && part.shell_count <= 1;
+        const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, skip,
+                                           part.allowance, samples_ok);
+        if (!st.touch) return false;
+        if (!any_touch) wit_mt = mt, wit_ut = ut;
+        any_touch = true;
+        touched[pi] = 1;
+        if ((m.shells.size() > 1 || part.shell_count > 1) &&  // (one shell each: touched[pi] says it)
+            (touched_shells.empty() || touched_shells.back() != std::make_pair(m.shell_of[mt], s.shell_of[ut])))
+          touched_shells.emplace_back(m.shell_of[mt], s.shell_of[ut]);
+        if (st.cross) return pen = true;
+        if (!both_closed) return false;
+        if (st.coplanar_overlap && st.same_orientation) return pen = true;
+        if (st.mover_behind_in_face || st.static_behind_in_face) return pen = true;
+        if (st.mover_behind) sample_mover.emplace_back(mt, pi);
+        if (st.static_behind) sample_static.push_back(ut);
+        return false;
+      },
+      skip, /*deep_first=*/n_open > 0,
+      [&](std::uint32_t i, std::uint32_t j, unsigned dead) {
+        const Box& mb = m.set.bvh.nodes[i].box;
+        return s.certificates && leaf_planes_worth(mb, s.set.bvh.nodes[j].box)
+                   ? leaf_planes_apart(mb, t, glm::dvec3(0.0), 0.0, 0.0, pad, s, j, dead)
+                   : dead;
+      });
   if (pen) return Relation::Penetrating;
 
   // (4) boundary-only touches from the inner side: exact centroid tests.
@@ -204,16 +205,16 @@ Relation classify_impl(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   for (const auto& [mt, pi] : sample_mover) {
     const ExactStatic::Impl::PartRec& part = s.parts[pi];
     const glm::dvec3 p[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
-    if (point_in_solid(p, 3, t, s.set, part.first_tri, part.tri_count, part.offset, part.box,
-                       glm::dvec3(0.0)) == Inside::In)
+    if (point_in_solid(p, 3, t, s.set, part.first_tri, part.tri_count, part.offset, part.box, glm::dvec3(0.0)) ==
+        Inside::In)
       return Relation::Penetrating;
   }
   std::sort(sample_static.begin(), sample_static.end());
   sample_static.erase(std::unique(sample_static.begin(), sample_static.end()), sample_static.end());
   for (std::uint32_t ut : sample_static) {
     const glm::dvec3 p[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
-    if (point_in_solid(p, 3, s.parts[s.part_of[ut]].offset, m.set, 0,
-                       static_cast<std::uint32_t>(m.set.tris.size()), t, mworld, t) == Inside::In)
+    if (point_in_solid(p, 3, s.parts[s.part_of[ut]].offset, m.set, 0, static_cast<std::uint32_t>(m.set.tris.size()), t,
+                       mworld, t) == Inside::In)
       return Relation::Penetrating;
   }
 

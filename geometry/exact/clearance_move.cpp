@@ -43,8 +43,10 @@ std::optional<double> some_below(const PairPath& f, double S, double f0, double 
     if (fc < floor) return c;
     if (fc > fa || fc > fb) {
       // c is not below both ends: the least value is on the lower end's side of c.
-      if (fa <= fb) b = c, fb = fc;
-      else a = c, fa = fc;
+      if (fa <= fb)
+        b = c, fb = fc;
+      else
+        a = c, fa = fc;
       if ((fa + fb - (b - a) * L) / 2.0 >= floor) return std::nullopt;
       c = 0.5 * (a + b), fc = f.at(c);
       continue;
@@ -59,11 +61,15 @@ std::optional<double> some_below(const PairPath& f, double S, double f0, double 
     const double x = go_right ? 0.5 * (c + b) : 0.5 * (a + c), fx = f.at(x);
     if (fx < floor) return x;
     if (go_right) {
-      if (fx <= fc) a = c, fa = fc, c = x, fc = fx;
-      else b = x, fb = fx;
+      if (fx <= fc)
+        a = c, fa = fc, c = x, fc = fx;
+      else
+        b = x, fb = fx;
     } else {
-      if (fx <= fc) b = c, fb = fc, c = x, fc = fx;
-      else a = x, fa = fx;
+      if (fx <= fc)
+        b = c, fb = fc, c = x, fc = fx;
+      else
+        a = x, fa = fx;
     }
   }
   return std::nullopt;

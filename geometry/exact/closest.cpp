@@ -110,7 +110,9 @@ std::vector<int> edges_at(const V& p, const V t[3], double eps) {
 
 // Parallel for reporting (1e-6 rad: a polygon's walls snapped to a grid or rounded to float32
 // stay "parallel faces" to the user).
-bool parallel(const V& u, const V& v) { return glm::length(glm::cross(u, v)) <= 1e-6 * glm::length(u) * glm::length(v); }
+bool parallel(const V& u, const V& v) {
+  return glm::length(glm::cross(u, v)) <= 1e-6 * glm::length(u) * glm::length(v);
+}
 
 // The features realising the distance d between triangles a and b at closest points pa, pb:
 // where the distance is realised over an area or a segment (parallel faces facing each other,

@@ -190,7 +190,7 @@ enum class FeatureKind { None, MoverVertexStaticFace, StaticVertexMoverFace, Edg
 // A first contact along a direction. When !hit every other field keeps its default.
 struct Impact {
   bool hit = false;
-  double s = 0.0;                 // parameter along d (the exact value rounded, see translation)
+  double s = 0.0;  // parameter along d (the exact value rounded, see translation)
   // t0 + s*d as stored: the exact pose rounded to a Contact pose where a neighbouring double
   // pose is one, else stepped back toward the start until it does not penetrate. Penetrating
   // only when the start pose is (relation below); it may then be the start pose itself, while
@@ -230,9 +230,8 @@ enum class ImpactUntil {
 // no shells nest). The set's memo of its last 8 queries answers the same line (mover, t0, d,
 // s_min, until, no setter called since) in O(1) while the new s_max keeps the answer valid.
 // Throws ofs::Error for a non-finite t0 or d, a zero d, or an empty or NaN [s_min, s_max].
-Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, double s_max, const ExactStatic& scene,
-                      ImpactUntil until = ImpactUntil::FirstTouch);
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d, double s_min, double s_max,
+                      const ExactStatic& scene, ImpactUntil until = ImpactUntil::FirstTouch);
 
 // Pop (the paper's negative mindiff): from a pose t that penetrates, the pose along
 // `toward_viewer` (a direction pointing from the scene to the eye; need not be unit) where the
@@ -245,8 +244,8 @@ Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::
 // beyond the static set's box along the line (already in front), or when the time of impact's
 // pose penetrates. Cost: one time_of_impact (FirstTouch, memo included) over that segment. Throws
 // ofs::Error for a non-finite t or direction, or a zero direction.
-std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t,
-                                 const glm::dvec3& toward_viewer, const ExactStatic& scene);
+std::optional<Impact> pop_toward(const ExactMover& mover, const glm::dvec3& t, const glm::dvec3& toward_viewer,
+                                 const ExactStatic& scene);
 // Backing out: the smallest s >= 0 at which the mover at t + s*dir stops penetrating (dir need
 // not be unit). t not penetrating (an empty side included): hit, s = 0, translation t,
 // relation classify(t), kind None. Otherwise the candidate exits along the line (a pair's
@@ -269,7 +268,7 @@ enum class ClosestFeature { Vertex, Edge, Face };
 // "vertex", "edge", "face" (a static string).
 const char* to_string(ClosestFeature f);
 struct ClosestPoints {
-  double distance = 0.0;          // 0 when touching or penetrating; +infinity when a side is empty
+  double distance = 0.0;  // 0 when touching or penetrating; +infinity when a side is empty
   glm::dvec3 on_mover{0.0}, on_static{0.0};
   std::uint32_t static_face = 0, mover_face = 0;
   // Which features realise it (within 1e-9 of the coordinates' scale: a point that close to a
@@ -331,13 +330,12 @@ ClearanceImpact clearance_impact(const ExactMover& mover, const glm::dvec3& from
 // classify against static part k alone (the others left out), at its allowance; an ignored
 // part k (or an empty side) gives Separate. No memo (neither read nor written). Cost:
 // classify's, over part k's subtrees. Throws ofs::Error for k out of range.
-Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
-                       std::size_t k);
+Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, std::size_t k);
 
 // One static part's contact with the mover, for interference reports and stored pairs.
 struct PartContact {
-  std::size_t part = 0;        // k: index into the static set's parts
-  std::size_t scene_part = 0;  // index into scene.parts
+  std::size_t part = 0;                    // k: index into the static set's parts
+  std::size_t scene_part = 0;              // index into scene.parts
   Relation relation = Relation::Separate;  // the part alone, at its allowance
   // How deep the deepest triangle pair penetrates (the largest r at which it still would: the
   // max-norm depth of the header above), an upper bound in doubles; 0 when no pair does (a
@@ -354,8 +352,7 @@ struct PartContact {
 // part order; ignored parts left out. Empty for an empty side or a non-finite t. Cost: one full
 // traversal of the overlapping pairs (no early exit), the depth of each penetrating pair, and
 // one classify_part per part whose box meets the mover's. Never throws ofs::Error.
-std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t,
-                                       const ExactStatic& scene);
+std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene);
 // Stored interference: every part that penetrates the mover at t at its allowance (the scene's
 // tolerance eps, set before) gets the allowance depth + eps, and if the volume rules still
 // make it penetrate, they are turned off for it; so the mover at t is not Penetrating, may be
@@ -364,8 +361,8 @@ std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3
 // Returns those parts' contacts as measured (relation Penetrating); changes the set as the
 // setters do (memos invalidated). Cost: part_contacts plus one classify_part per part stored.
 // Throws ofs::Error for a negative or non-finite eps.
-std::vector<PartContact> allow_stored_interference(const ExactMover& mover, const glm::dvec3& t,
-                                                   ExactStatic& scene, double eps);
+std::vector<PartContact> allow_stored_interference(const ExactMover& mover, const glm::dvec3& t, ExactStatic& scene,
+                                                   double eps);
 
 // The supporting plane of a scene face through its stored vertices: unit normal (outward for
 // CCW faces) and a point on it. Nothing for a degenerate (zero-area) face, decided exactly.

@@ -29,15 +29,16 @@ V normal_cross(const TriFilter& fw, const V& e, V& em) {
   }
   bool z;
   const V m = cross_ebv(fw.n, e, em, z);
-  em += fw.en * V(std::abs(e.y) + std::abs(e.z), std::abs(e.x) + std::abs(e.z), std::abs(e.x) + std::abs(e.y)) * (1.0 + 4 * kU);
+  em += fw.en * V(std::abs(e.y) + std::abs(e.z), std::abs(e.x) + std::abs(e.z), std::abs(e.x) + std::abs(e.y)) *
+        (1.0 + 4 * kU);
   return m;
 }
 
 // Does the feature {p_k + op : on[k] == 0} (1 or 2 points on W's plane) meet the OPEN triangle
 // W + ow? 1 yes, 0 no, 2 undecided. Orientation of a point f against W's edge i:
 // n . (e_i x (f - w_i)) = (n x e_i) . (f - w_i), > 0 strictly inside that edge's line.
-int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3& ow,
-                    const glm::dvec3 p[3], const int on[3], const glm::dvec3& op, bool qexact) {
+int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3& ow, const glm::dvec3 p[3],
+                    const int on[3], const glm::dvec3& op, bool qexact) {
   int fk[2], nf = 0;
   for (int k = 0; k < 3 && nf < 2; ++k)
     if (on[k] == 0) fk[nf++] = k;
@@ -69,8 +70,10 @@ int feature_in_open(const glm::dvec3 w[3], const TriFilter& fw, const glm::dvec3
         any_undecided = true;
         continue;
       }
-      if (sg > 0) all_out = false;
-      else all_inside = false;
+      if (sg > 0)
+        all_out = false;
+      else
+        all_inside = false;
     }
     if (all_out) return 0;
   }
@@ -137,8 +140,10 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
     if (exact_difference(r, p, e[i])) f.eexact |= static_cast<std::uint8_t>(1u << i);
     int zeros = 0, nz = -1;
     for (int k = 0; k < 3; ++k) {
-      if (e[i][k] == 0.0) ++zeros;
-      else nz = k;
+      if (e[i][k] == 0.0)
+        ++zeros;
+      else
+        nz = k;
     }
     if (zeros == 2) f.epar[i] = static_cast<std::int8_t>(nz);
   }
@@ -171,8 +176,8 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
         two_prod(u[i], -w[j], p1, r1);
         two_prod(u[j], -w[i], p2, r2);
         n[k] = p1 - p2;
-        exact = r1 == 0.0 && r2 == 0.0 && two_sum_err(p1, -p2, n[k]) == 0.0 &&
-                (n[k] == 0.0 || std::abs(n[k]) >= kSmall);
+        exact =
+            r1 == 0.0 && r2 == 0.0 && two_sum_err(p1, -p2, n[k]) == 0.0 && (n[k] == 0.0 || std::abs(n[k]) >= kSmall);
       }
       if (exact && n != V(0.0)) {
         f.nx = n;
@@ -185,9 +190,9 @@ TriFilter make_tri_filter(const glm::dvec3& a, const glm::dvec3& b, const glm::d
   return f;
 }
 
-bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
-                     const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                     bool need_behind, PairState& st, int skip_coplanar, bool samples_ok) {
+bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
+                     const TriFilter& fb, const glm::dvec3& q, bool need_behind, PairState& st, int skip_coplanar,
+                     bool samples_ok) {
   st = PairState();
   if (!fa.ok || !fb.ok || !in_range(t) || !in_range(q)) return false;
   const bool qexact = tiny_ok(t) && tiny_ok(q);  // exact sign routines allowed
@@ -303,7 +308,7 @@ bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec
     if (su[0] != 0 || su[1] != 0 || su[2] != 0) return false;
     int ic = 0;
     while (ic < 2 && fb.nx[ic] == 0.0) ++ic;
-    const bool same = (fa.nx[ic] > 0) == (fb.nx[ic] > 0);  // parallel: same zero pattern
+    const bool same = (fa.nx[ic] > 0) == (fb.nx[ic] > 0);                  // parallel: same zero pattern
     if (skip_coplanar == 0 || (skip_coplanar == 1 && !same)) return true;  // nothing to report
     const V ea[3] = {da[1], a[2] - a[1], -da[2]};
     const V eb[3] = {db[1], b[2] - b[1], -db[2]};

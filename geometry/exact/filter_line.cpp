@@ -11,10 +11,9 @@ namespace ofs {
 namespace exact {
 using namespace fops;
 
-bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
-                    const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
-                    const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
-                    double& lo_sup, double cut_above, double cut_at_or_above, LineMode mode,
+bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                    double s_max, const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q, bool& touch,
+                    double& lo_inf, double& lo_sup, double cut_above, double cut_at_or_above, LineMode mode,
                     bool closed_both, Frac* exact_lo, double erosion) {
   touch = false;
   if (erosion > 0.0) exact_lo = nullptr;  // (its exact fractions carry no erosion term)
@@ -104,15 +103,18 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
     // k = c.d
     const double kv = glm::dot(c, d);
     // No kEta here: nonzero components of c and d are large enough that no product underflows.
-    const double kb = exact_axis >= 0 ? 0.0 : ((3.01 * kU) * glm::dot(vabs(c), vabs(d)) + glm::dot(ec, vabs(d))) * kInflate;
+    const double kb =
+        exact_axis >= 0 ? 0.0 : ((3.01 * kU) * glm::dot(vabs(c), vabs(d)) + glm::dot(ec, vabs(d))) * kInflate;
     if (kv == 0.0 && kb == 0.0) {
       // Exactly zero (every product has an exact zero factor): the gaps are constant.
       if (g1 < -e1 || g2 < -e2) return false;
       if (pen_mode && open_axis) {
         // The open set needs both gaps > 0: certain when g > e, certainly not when g <= -e
         // (the exact gap is then <= g + e <= 0).
-        if (g1 <= -e1 || g2 <= -e2) never_open = true;
-        else if (!(g1 > e1 && g2 > e2)) undecided = true;
+        if (g1 <= -e1 || g2 <= -e2)
+          never_open = true;
+        else if (!(g1 > e1 && g2 > e2))
+          undecided = true;
         return true;
       }
       if (!(g1 >= e1 && g2 >= e2)) undecided = true;  // (>= 0 certain needs g >= e)
@@ -157,9 +159,7 @@ bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3
   const V zero(0.0);
   // lo_i is a certain lower bound of the pair's lo at every step. In penetration mode, lo_i
   // >= hi_s means lo >= hi: the open crossing interval is certainly empty.
-  auto cut = [&] {
-    return lo_i > cut_above || lo_i >= cut_at_or_above || never_open || (pen_mode && lo_i >= hi_s);
-  };
+  auto cut = [&] { return lo_i > cut_above || lo_i >= cut_at_or_above || never_open || (pen_mode && lo_i >= hi_s); };
   if (!parallel) {
     if (!axis(fa.n, V(fa.en), fa.axis, fa.axis >= 0 ? fa.n[fa.axis] : 0.0)) return true;
     if (!axis(fb.n, V(fb.en), fb.axis, fb.axis >= 0 ? fb.n[fb.axis] : 0.0)) return true;

@@ -16,9 +16,8 @@ namespace {
 
 // Fixed, non-axis-aligned ray directions (components well away from zero).
 const glm::dvec3 kDirs[] = {
-    {0.5773, 0.6124, 0.5401},  {-0.4871, 0.5312, 0.6934}, {0.6601, -0.4333, 0.6131},
-    {0.5137, 0.6789, -0.5249}, {-0.6263, -0.5477, 0.5548}, {0.4409, -0.6997, -0.5622},
-    {-0.5918, 0.4522, -0.6675}, {-0.5501, -0.6015, -0.5790},
+    {0.5773, 0.6124, 0.5401},   {-0.4871, 0.5312, 0.6934},  {0.6601, -0.4333, 0.6131},  {0.5137, 0.6789, -0.5249},
+    {-0.6263, -0.5477, 0.5548}, {0.4409, -0.6997, -0.5622}, {-0.5918, 0.4522, -0.6675}, {-0.5501, -0.6015, -0.5790},
 };
 
 enum Outcome { kOut = 0, kIn = 1, kBoundary = 2, kDegenerate = 3 };
@@ -26,8 +25,7 @@ enum Outcome { kOut = 0, kIn = 1, kBoundary = 2, kDegenerate = 3 };
 // One candidate triangle against the ray P + s R (s > 0): 0 no crossing, 1 a transversal
 // crossing through the open triangle, kBoundary / kDegenerate as for ray_parity.
 template <class NT>
-int ray_one(const P3<NT>& P, const NT& sc, const P3<NT>& R, const TriSet& set, std::uint32_t t,
-            const P3<NT>& OFF) {
+int ray_one(const P3<NT>& P, const NT& sc, const P3<NT>& R, const TriSet& set, std::uint32_t t, const P3<NT>& OFF) {
   P3<NT> w[3];
   for (int k = 0; k < 3; ++k) w[k] = sc * (P3<NT>(set.a(t, k)) + OFF);
   const P3<NT> n = cross(w[1] - w[0], w[2] - w[0]);
@@ -48,9 +46,12 @@ int ray_one(const P3<NT>& P, const NT& sc, const P3<NT>& R, const TriSet& set, s
   for (int i = 0; i < 3; ++i) {
     const NT s = dot(R, cross(w[i] - P, w[(i + 1) % 3] - P));
     const CGAL::Sign sg = CGAL::sign(s);
-    if (sg == CGAL::ZERO) ++zero;
-    else if (sg == CGAL::POSITIVE) ++pos;
-    else ++neg;
+    if (sg == CGAL::ZERO)
+      ++zero;
+    else if (sg == CGAL::POSITIVE)
+      ++pos;
+    else
+      ++neg;
   }
   if (pos == 3 || neg == 3) return 1;
   if (zero > 0 && (pos == 0 || neg == 0)) return kDegenerate;  // through an edge or vertex
@@ -62,8 +63,8 @@ int ray_one(const P3<NT>& P, const NT& sc, const P3<NT>& R, const TriSet& set, s
 // point; kDegenerate (re-shoot) when some candidate meets the ray at an edge, a vertex or in
 // its plane and none holds the point (every candidate is looked at, so that a point on the
 // surface is Boundary whatever the direction).
-int ray_parity(const glm::dvec3* p, int np, const glm::dvec3& poff, const glm::dvec3& r,
-               const TriSet& set, const std::vector<std::uint32_t>& cand, const glm::dvec3& off) {
+int ray_parity(const glm::dvec3* p, int np, const glm::dvec3& poff, const glm::dvec3& r, const TriSet& set,
+               const std::vector<std::uint32_t>& cand, const glm::dvec3& off) {
   int count = 0;
   bool have_ex = false, degenerate = false;
   P3<EX> PE, RE, OE;
@@ -89,8 +90,10 @@ int ray_parity(const glm::dvec3* p, int np, const glm::dvec3& poff, const glm::d
       res = ray_one<EX>(PE, SE, RE, set, t, OE);
     }
     if (res == kBoundary) return res;
-    if (res == kDegenerate) degenerate = true;
-    else count += res;
+    if (res == kDegenerate)
+      degenerate = true;
+    else
+      count += res;
   }
   if (degenerate) return kDegenerate;
   return (count & 1) ? kIn : kOut;
@@ -127,9 +130,8 @@ bool seg_box(const glm::dvec3& p, const glm::dvec3& r, double len, const Box& b)
 
 }  // namespace
 
-Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const TriSet& set,
-                      std::uint32_t first_tri, std::uint32_t tri_count, const glm::dvec3& off,
-                      const Box& set_box, const glm::dvec3& box_shift) {
+Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const TriSet& set, std::uint32_t first_tri,
+                      std::uint32_t tri_count, const glm::dvec3& off, const Box& set_box, const glm::dvec3& box_shift) {
   if (set.bvh.empty() || tri_count == 0) return Inside::Out;
   glm::dvec3 pd(0.0);
   for (int i = 0; i < np; ++i) pd += p[i];
@@ -199,8 +201,8 @@ std::uint32_t closed_shells(const std::vector<ShellRec>& shells, std::uint32_t f
 
 bool shell_containment(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
                        const std::vector<char>& skip_part, const std::vector<char>& touched,
-                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& touched_shells,
-                       const Box& mworld, double pad) {
+                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& touched_shells, const Box& mworld,
+                       double pad) {
   const std::uint32_t n_mclosed = closed_shells(m.shells, 0, static_cast<std::uint32_t>(m.shells.size()));
   if (n_mclosed == 0) return false;
   bool sorted = false;
@@ -228,8 +230,8 @@ bool shell_containment(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
       for (std::uint32_t ss = s0; ss < s1 && !held; ++ss)
         held = contains(shifted(s.shells[ss].box, glm::dvec3(0.0), 2 * pad), sb) && untouched(pi, ms, ss);
       if (held && vertex_inside(m.set, m.shells[ms], [&](const glm::dvec3& v) {
-            return point_in_solid(&v, 1, t, s.set, part.first_tri, part.closed_tris, part.offset,
-                                  part.box, glm::dvec3(0.0));
+            return point_in_solid(&v, 1, t, s.set, part.first_tri, part.closed_tris, part.offset, part.box,
+                                  glm::dvec3(0.0));
           }))
         return true;
     }
@@ -249,8 +251,7 @@ bool shell_containment(const ExactMover::Impl& m, const glm::dvec3& t, const Exa
   return false;
 }
 
-bool shells_may_nest(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
-                     double pad) {
+bool shells_may_nest(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s, double pad) {
   const std::uint32_t n_mclosed = closed_shells(m.shells, 0, static_cast<std::uint32_t>(m.shells.size()));
   if (n_mclosed == 0) return false;
   const Box mworld = shifted(m.box, t, pad);

@@ -17,7 +17,7 @@ struct PairReport {
   // Max-norm depth of the deepest triangle pair (geometry/exact/exact.h); 0 for a contact, and for an
   // interference that is a containment without crossing surfaces.
   double depth = 0.0;
-  glm::dvec3 point{0.0};     // witness: where that pair meets (world, rounded)
+  glm::dvec3 point{0.0};                 // witness: where that pair meets (world, rounded)
   std::uint32_t face_a = 0, face_b = 0;  // global face ids of the witness pair
 };
 

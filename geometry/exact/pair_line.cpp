@@ -12,9 +12,8 @@ namespace exact {
 namespace {
 
 // ---- along a line: interval pass (values as intervals, no axis bookkeeping) ----
-PairLine pair_line_ia(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
-                      double s_min, double s_max, const glm::dvec3 bd[3], const glm::dvec3& q,
-                      bool closed_both, double r) {
+PairLine pair_line_ia(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd, double s_min, double s_max,
+                      const glm::dvec3 bd[3], const glm::dvec3& q, bool closed_both, double r) {
   PairLine out;
   const P3<IA> a[3] = {P3<IA>(ad[0]), P3<IA>(ad[1]), P3<IA>(ad[2])};
   const P3<IA> b[3] = {P3<IA>(bd[0]), P3<IA>(bd[1]), P3<IA>(bd[2])};
@@ -127,9 +126,9 @@ inline SValue to_svalue(const Fr& f, bool want_exact, bool tight = true) {
   return s;
 }
 
-PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
-                      double s_min, double s_max, const glm::dvec3 bd[3], const glm::dvec3& q,
-                      bool closed_both, bool want_exact, unsigned values, double r) {
+PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd, double s_min, double s_max,
+                      const glm::dvec3 bd[3], const glm::dvec3& q, bool closed_both, bool want_exact, unsigned values,
+                      double r) {
   // Exact values asked for: only those in `values`; the others get a plain enclosure.
   auto want = [&](unsigned bit) { return want_exact && (values & bit); };
   auto tight = [&](unsigned bit) { return !want_exact || (values & bit); };
@@ -233,9 +232,9 @@ PairLine pair_line_ex(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::d
 
 }  // namespace
 
-PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
-                   double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
-                   bool want_exact, unsigned values, double r) {
+PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min, double s_max,
+                   const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both, bool want_exact, unsigned values,
+                   double r) {
   ++exact_stats().slow_pairs;
   if (!want_exact) {
     Protect protect;

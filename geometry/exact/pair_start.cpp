@@ -11,8 +11,8 @@ namespace exact {
 namespace {
 
 // See pair_cannot_penetrate_after (geometry/exact/internal/kernel.h).
-bool cannot_penetrate_after(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd,
-                            double s_min, const glm::dvec3 bd[3], const glm::dvec3& q, double r) {
+bool cannot_penetrate_after(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3& dd, double s_min,
+                            const glm::dvec3 bd[3], const glm::dvec3& q, double r) {
   Hybrid H(ad, t0, bd, q);
   const P3<IA> nn = cross(H.na, H.nb);
   if (!(surely_nonzero(nn.x) || surely_nonzero(nn.y) || surely_nonzero(nn.z))) return false;
@@ -117,15 +117,15 @@ bool lo_is_start(const glm::dvec3 ad[3], const glm::dvec3& t0, const glm::dvec3&
 
 }  // namespace
 
-bool pair_lo_is_start(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, const glm::dvec3 b[3], const glm::dvec3& q) {
+bool pair_lo_is_start(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                      const glm::dvec3 b[3], const glm::dvec3& q) {
   if (!std::isfinite(s_min)) return false;
   Protect protect;
   return lo_is_start(a, t0, d, s_min, b, q);
 }
 
-bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
-                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q, double r) {
+bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                                 const glm::dvec3 b[3], const glm::dvec3& q, double r) {
   if (!std::isfinite(s_min)) return false;
   Protect protect;
   return cannot_penetrate_after(a, t0, d, s_min, b, q, r);

@@ -26,8 +26,7 @@ bool feature_in_open_triangle(const P3<NT>* f, int nf, const P3<NT> w[3], const 
     return true;
   }
   // Segment vs open triangle: 2D separating axes = the triangle's edge normals and the segment's.
-  P3<NT> axes[4] = {cross(n, w[1] - w[0]), cross(n, w[2] - w[1]), cross(n, w[0] - w[2]),
-                    cross(n, f[1] - f[0])};
+  P3<NT> axes[4] = {cross(n, w[1] - w[0]), cross(n, w[2] - w[1]), cross(n, w[0] - w[2]), cross(n, f[1] - f[0])};
   for (const auto& m : axes) {
     NT s0 = dot(m, f[0]), s1 = dot(m, f[1]);
     NT w0 = dot(m, w[0]), w1 = dot(m, w[1]), w2 = dot(m, w[2]);
@@ -39,8 +38,8 @@ bool feature_in_open_triangle(const P3<NT>* f, int nf, const P3<NT> w[3], const 
 }
 
 template <class NT>
-PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
-                        const glm::dvec3& q, double r = 0.0) {
+PairState pair_state_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3], const glm::dvec3& q,
+                        double r = 0.0) {
   PairState st;
   const P3<NT> a[3] = {P3<NT>(ad[0]), P3<NT>(ad[1]), P3<NT>(ad[2])};
   const P3<NT> b[3] = {P3<NT>(bd[0]), P3<NT>(bd[1]), P3<NT>(bd[2])};
@@ -125,8 +124,8 @@ bool zero_hybrid(const P3<IA>& v, F&& ex) {
   return is_zero(ex());
 }
 
-PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
-                            const glm::dvec3& q, int skip_coplanar, double r) {
+PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3], const glm::dvec3& q,
+                            int skip_coplanar, double r) {
   PairState st;
   Hybrid H(ad, t, bd, q);
   struct Ax {
@@ -228,8 +227,8 @@ PairState pair_state_hybrid(const glm::dvec3 ad[3], const glm::dvec3& t, const g
 // pair_depth's measures over one number type (IA: an enclosure; Q: exact), given which
 // penetration evidence the pair shows at r = 0. Throws Uncertain (IA) where undecided.
 template <class NT>
-NT pair_depth_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3],
-                 const glm::dvec3& q, const PairState& st) {
+NT pair_depth_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 bd[3], const glm::dvec3& q,
+                 const PairState& st) {
   const P3<NT> a[3] = {P3<NT>(ad[0]), P3<NT>(ad[1]), P3<NT>(ad[2])};
   const P3<NT> b[3] = {P3<NT>(bd[0]), P3<NT>(bd[1]), P3<NT>(bd[2])};
   const P3<NT> T(t), Qv(q);
@@ -259,8 +258,8 @@ NT pair_depth_nt(const glm::dvec3 ad[3], const glm::dvec3& t, const glm::dvec3 b
 
 }  // namespace
 
-double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                  const glm::dvec3& q, bool closed_both) {
+double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3], const glm::dvec3& q,
+                  bool closed_both) {
   const PairState st = pair_state(a, t, b, q);
   const bool any = st.cross || (closed_both && ((st.coplanar_overlap && st.same_orientation) ||
                                                 st.mover_behind_in_face || st.static_behind_in_face));
@@ -279,8 +278,8 @@ double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b
   return std::max(0.0, CGAL::to_interval(d).second);
 }
 
-PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                     const glm::dvec3& q, int skip_coplanar, double r) {
+PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3], const glm::dvec3& q,
+                     int skip_coplanar, double r) {
   ++exact_stats().slow_pairs;
   Protect protect;  // the exact parts (Mpzf) are integer arithmetic: rounding mode is harmless
   return pair_state_hybrid(a, t, b, q, skip_coplanar, r);

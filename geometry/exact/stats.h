@@ -23,7 +23,7 @@ struct ExactStats {
     return *this;
   }
   ExactStats operator-(const ExactStats& o) const {
-    return {classify - o.classify, toi - o.toi,           pairs - o.pairs,
+    return {classify - o.classify,     toi - o.toi,           pairs - o.pairs,
             slow_pairs - o.slow_pairs, toi_memo - o.toi_memo, nodes - o.nodes};
   }
 };

@@ -56,7 +56,7 @@ struct BuildCtx {
   const BigVector<Box>& boxes;
   const BigVector<std::uint64_t>& code;  // sorted, parallel to prim
   const BigVector<std::uint32_t>& prim;
-  BigVector<Bvh::Node>& nodes;           // the built nodes, children after parents
+  BigVector<Bvh::Node>& nodes;  // the built nodes, children after parents
 };
 
 // Where a range of sorted codes splits: the first index whose code has the highest bit that
@@ -115,15 +115,14 @@ BigVector<Bvh::Node> build_tree(const BigVector<Box>& boxes, const BigVector<std
 // filters are computed in parallel chunks (geometry/parallel.h); the result does not depend on
 // their number. Callers reserve the vectors (reserve_set): growing them here would copy.
 // Throws ofs::Error on an index out of range.
-void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_index,
-                 std::vector<ShellRec>& shells, BigVector<std::uint32_t>& shell_of,
-                 std::uint32_t& closed_tris) {
+void append_part(const Part& part, TriSet& set, std::vector<std::uint32_t>* tri_index, std::vector<ShellRec>& shells,
+                 BigVector<std::uint32_t>& shell_of, std::uint32_t& closed_tris) {
   const std::size_t nv = part.mesh.vertices.size(), nf = part.mesh.triangles.size();
   for (std::size_t i = 0; i < nf; ++i) {
     const glm::uvec3& tr = part.mesh.triangles[i];
     if (tr.x >= nv || tr.y >= nv || tr.z >= nv)
-      throw Error("part '" + part.name + "': triangle " + std::to_string(i) +
-                  " indexes a vertex out of range (" + std::to_string(nv) + " vertices)");
+      throw Error("part '" + part.name + "': triangle " + std::to_string(i) + " indexes a vertex out of range (" +
+                  std::to_string(nv) + " vertices)");
   }
   MeshInfo computed;
   const MeshInfo& info = mesh_info_of(part, computed);
@@ -298,8 +297,7 @@ void Bvh::build(const BigVector<Box>& boxes) {
 
 }  // namespace exact
 
-ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts)
-    : impl_(std::make_unique<Impl>()) {
+ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& parts) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   std::size_t total_tris = 0, total_verts = 0;
   for (std::size_t pi : parts) {
@@ -329,7 +327,8 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
     rec.face_count = static_cast<std::uint32_t>(part.mesh.triangles.size());
     rec.face_base = static_cast<std::uint32_t>(s.tri_of_face.size());
     s.tri_of_face.resize(s.tri_of_face.size() + rec.face_count, Impl::kNoTri);
-    for (std::size_t k = 0; k < idx.size(); ++k) s.tri_of_face[rec.face_base + idx[k]] = rec.first_tri + static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      s.tri_of_face[rec.face_base + idx[k]] = rec.first_tri + static_cast<std::uint32_t>(k);
     for (std::uint32_t i : idx) {
       s.face_id.push_back(part.first_face + i);
       s.part_of.push_back(static_cast<std::uint32_t>(s.parts.size()));
@@ -342,8 +341,7 @@ ExactStatic::ExactStatic(const Scene& scene, const std::vector<std::size_t>& par
   s.scale = scale;
   const double pad = exact::pad_for(scale);
   std::vector<glm::dvec3> shell_offset(s.shells.size());
-  for (const Impl::PartRec& p : s.parts)
-    std::fill_n(shell_offset.begin() + p.first_shell, p.shell_count, p.offset);
+  for (const Impl::PartRec& p : s.parts) std::fill_n(shell_offset.begin() + p.first_shell, p.shell_count, p.offset);
   exact::triangle_boxes(s.set, s.shells, s.shell_of, &shell_offset, pad);
   for (Impl::PartRec& p : s.parts) {
     for (std::uint32_t k = p.first_shell; k < p.first_shell + p.shell_count; ++k)
@@ -471,12 +469,9 @@ std::optional<FacePlane> face_plane(const Scene& scene, std::uint32_t face_id) {
   const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
   const std::size_t nv = part.mesh.vertices.size();
   if (tr.x >= nv || tr.y >= nv || tr.z >= nv)
-    throw Error("part '" + part.name + "': face " + std::to_string(face_id) +
-                " indexes a vertex out of range");
-  const glm::dvec3 a = part.world_vertex(tr.x), b = part.world_vertex(tr.y),
-                   c = part.world_vertex(tr.z);
-  if (exact::degenerate(part.mesh.vertices[tr.x], part.mesh.vertices[tr.y],
-                        part.mesh.vertices[tr.z]) ||
+    throw Error("part '" + part.name + "': face " + std::to_string(face_id) + " indexes a vertex out of range");
+  const glm::dvec3 a = part.world_vertex(tr.x), b = part.world_vertex(tr.y), c = part.world_vertex(tr.z);
+  if (exact::degenerate(part.mesh.vertices[tr.x], part.mesh.vertices[tr.y], part.mesh.vertices[tr.z]) ||
       exact::degenerate(a, b, c))
     return std::nullopt;
   glm::dvec3 n = glm::cross(b - a, c - a);

@@ -18,8 +18,8 @@ using namespace exact;
 
 namespace {
 
-Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d, double s_min,
-                double s_max, const ExactStatic& scene, ImpactUntil until) {
+Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d, double s_min, double s_max,
+                const ExactStatic& scene, ImpactUntil until) {
   ++exact_stats().toi;
   Impact none;
   for (int i = 0; i < 3; ++i)
@@ -27,8 +27,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       throw Error("time_of_impact: translation and direction must be finite");
   if (d == glm::dvec3(0.0)) throw Error("time_of_impact: direction is the zero vector");
   if (std::isnan(s_min) || std::isnan(s_max) || s_min > s_max)
-    throw Error("time_of_impact: empty parameter interval [" + std::to_string(s_min) + ", " +
-                std::to_string(s_max) + "]");
+    throw Error("time_of_impact: empty parameter interval [" + std::to_string(s_min) + ", " + std::to_string(s_max) +
+                "]");
   const ToiCtx c{exact::Access::of(mover), exact::Access::of(scene)};
   if (c.m.set.tris.empty() || c.s.set.tris.empty()) return none;
   // Clamp to where the swept mover box can meet the scene's box (finite from here on).
@@ -103,8 +103,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     return score;
   };
   // Rank order: higher score, then the smaller (mover triangle, static triangle).
-  auto ranks_above = [](double sa, std::uint32_t ma, std::uint32_t ua, double sb, std::uint32_t mb,
-                        std::uint32_t ub) {
+  auto ranks_above = [](double sa, std::uint32_t ma, std::uint32_t ua, double sb, std::uint32_t mb, std::uint32_t ub) {
     if (sa != sb) return sa > sb;
     return std::make_pair(ma, ua) < std::make_pair(mb, ub);
   };
@@ -141,23 +140,22 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
       // filter, or a start certificate) means not deeper than r either; else exactly.
       // (The filter's cut above best_sup holds for the eroded start too: it is no earlier.)
       frac = Frac();
-      if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls,
-                         best_sup, HUGE_VAL, mode, c.closed_both(ut), nullptr, r)) {
+      if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls, best_sup,
+                         HUGE_VAL, mode, c.closed_both(ut), nullptr, r)) {
         if (!touch) return;
         v = IA(li, ls);
       } else {
-        if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls,
-                           best_sup, HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
+        if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls, best_sup,
+                           HUGE_VAL, mode, c.closed_both(ut), nullptr) &&
             !touch)
           return;
         if (pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut), r)) return;
-        const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false,
-                                      kLineAll, r);
+        const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false, kLineAll, r);
         if (!pl.pen) return;
         v = pl.pen_s.iv;
       }
-    } else if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut),
-                              touch, li, ls, best_sup, cut_ties, mode, c.closed_both(ut), &frac)) {
+    } else if (pair_line_fast(a, c.m.set.flt[mt], t0, d, lo_s, hi_s, b, c.s.set.flt[ut], c.q(ut), touch, li, ls,
+                              best_sup, cut_ties, mode, c.closed_both(ut), &frac)) {
       if (!touch) return;
       // Touching at the start already (lo enclosed by [lo_s, lo_s + rounding]): exactly lo_s?
       if (li == lo_s && ls > li && pair_lo_is_start(a, t0, d, lo_s, b, c.q(ut))) ls = li;
@@ -170,9 +168,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     } else {
       // Penetration: a pair touching at the start and leaving (an exact resting contact, which
       // the filter's error bounds cannot tell from a crossing) is excluded cheaply.
-      if (until == ImpactUntil::FirstPenetration &&
-          pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut)))
-        return;
+      if (until == ImpactUntil::FirstPenetration && pair_cannot_penetrate_after(a, t0, d, lo_s, b, c.q(ut))) return;
       const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(ut), c.closed_both(ut), false);
       const bool ok = until == ImpactUntil::FirstTouch ? pl.touch : pl.pen;
       if (!ok) return;
@@ -184,8 +180,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   };
   // Pair certificates (geometry/exact/internal/certificates.h): node and leaf pairs that hold no candidate.
   const ToiCertificates cert(c, t0, d, lo_s, hi_s, pad, until, apart);
-  if (sweep_interval(A.nodes[0].box, t0, d, lo_s, hi_s, B.nodes[0].box, pad, e0, e1))
-    heap.push({e0, 0, 0});
+  if (sweep_interval(A.nodes[0].box, t0, d, lo_s, hi_s, B.nodes[0].box, pad, e0, e1)) heap.push({e0, 0, 0});
   std::uint64_t visited = 0;  // (ExactStats::nodes, added once)
   struct Count {
     std::uint64_t& n;
@@ -231,8 +226,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
     for (int k = 0; k < 2; ++k) {
       const std::uint32_t i = split_a ? na.first + k : it.i;
       const std::uint32_t j = split_a ? it.j : nb.first + k;
-      if (!sweep_interval(A.nodes[i].box, t0, d, lo_s, std::min(hi_s, best_sup), B.nodes[j].box, pad, e0, e1))
-        continue;
+      if (!sweep_interval(A.nodes[i].box, t0, d, lo_s, std::min(hi_s, best_sup), B.nodes[j].box, pad, e0, e1)) continue;
       unsigned child_dead = split_a ? dead : 0u;
       const Bvh::Node& cb = B.nodes[j];
       if (cb.count && cert.on() && leaf_planes_worth(A.nodes[i].box, cb.box)) {
@@ -304,8 +298,7 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   for (std::size_t k = 0; k < cands.size(); ++k) {
     const Cand& cd = cands[k];
     if (is_cheap[k] || cd.value.inf() > best_sup) continue;
-    if (have_f && std::abs(cd.value.inf()) <= 1e90 &&
-        (cd.value.inf() == 0.0 || std::abs(cd.value.inf()) >= 1e-140)) {
+    if (have_f && std::abs(cd.value.inf()) <= 1e90 && (cd.value.inf() == 0.0 || std::abs(cd.value.inf()) >= 1e-140)) {
       const int c0 = frac_cmp(point_frac(cd.value.inf()), fmin);
       if (c0 > 0) continue;  // surely above the cheap minimum
       if (c0 == 0) {
@@ -384,8 +377,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
   }
   glm::dvec3 a[3], b[3];
   c.tri(cands[win].mt, cands[win].ut, a, b);
-  const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cands[win].ut),
-                                c.closed_both(cands[win].ut), true, 0u,  // axes and normals only
+  const PairLine pl = pair_line(a, t0, d, lo_s, hi_s, b, c.q(cands[win].ut), c.closed_both(cands[win].ut), true,
+                                0u,  // axes and normals only
                                 until == ImpactUntil::FirstTouch ? 0.0 : c.r(cands[win].ut));
   int axis = until == ImpactUntil::FirstTouch ? pl.lo_axis : pl.pen_axis;
   imp.normal = until == ImpactUntil::FirstTouch ? pl.lo_n : pl.pen_n;
@@ -397,8 +390,8 @@ Impact toi_impl(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3&
 
 }  // namespace
 
-Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, double s_max, const ExactStatic& scene, ImpactUntil until) {
+Impact time_of_impact(const ExactMover& mover, const glm::dvec3& t0, const glm::dvec3& d, double s_min, double s_max,
+                      const ExactStatic& scene, ImpactUntil until) {
   // The memo (ExactStatic::Impl::ToiMemo): the first impact along a line from a start does not
   // depend on how far the query reaches past it. (Arguments toi_impl refuses never match.)
   if (!exact::memo_on()) return toi_impl(mover, t0, d, s_min, s_max, scene, until);

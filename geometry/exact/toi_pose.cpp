@@ -41,9 +41,8 @@ double query_pad(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, dou
 // exact t0 + s*d to nearest; keep it if it classifies Contact; else try the other neighbouring
 // doubles (floor/ceil per component) for a Contact; else step from the nearest pose along
 // `away` by 1, 2, 4, ... ulps per component until it does not penetrate. rel: its class.
-glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0,
-                      const glm::dvec3& d, const Q& sx, const glm::dvec3& away, Relation& rel,
-                      const glm::dvec3* fallback, double max_back) {
+glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0, const glm::dvec3& d,
+                      const Q& sx, const glm::dvec3& away, Relation& rel, const glm::dvec3* fallback, double max_back) {
   glm::dvec3 r(0.0), lo(0.0), hi(0.0);
   for (int i = 0; i < 3; ++i) {
     const Q x = Q(t0[i]) + sx * Q(d[i]);

@@ -65,14 +65,12 @@ void ExactStatic::ignore_part(std::size_t k, bool ignored) {
   ++impl_->generation;
 }
 
-Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene,
-                       std::size_t k) {
+Relation classify_part(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene, std::size_t k) {
   if (k >= scene.part_count()) throw Error("exact static set: part " + std::to_string(k) + " out of range");
   return classify_impl(exact::Access::of(mover), t, exact::Access::of(scene), k);
 }
 
-std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t,
-                                       const ExactStatic& scene) {
+std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3& t, const ExactStatic& scene) {
   const ExactMover::Impl& m = exact::Access::of(mover);
   const ExactStatic::Impl& s = exact::Access::of(scene);
   std::vector<PartContact> out;
@@ -94,8 +92,7 @@ std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3
     const glm::dvec3 a[3] = {m.set.a(mt, 0), m.set.a(mt, 1), m.set.a(mt, 2)};
     const glm::dvec3 b[3] = {s.set.a(ut, 0), s.set.a(ut, 1), s.set.a(ut, 2)};
     const bool both_closed = m.closed && part.closed && part.volume_rules;
-    const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset,
-                                       both_closed, -1, 0.0);
+    const PairState st = pair_state_at(a, m.set.flt[mt], t, b, s.set.flt[ut], part.offset, both_closed, -1, 0.0);
     if (!st.touch) return false;
     Acc& x = acc[pi];
     const bool evidence = st.cross || (both_closed && ((st.coplanar_overlap && st.same_orientation) ||
@@ -140,8 +137,8 @@ std::vector<PartContact> part_contacts(const ExactMover& mover, const glm::dvec3
   return out;
 }
 
-std::vector<PartContact> allow_stored_interference(const ExactMover& mover, const glm::dvec3& t,
-                                                   ExactStatic& scene, double eps) {
+std::vector<PartContact> allow_stored_interference(const ExactMover& mover, const glm::dvec3& t, ExactStatic& scene,
+                                                   double eps) {
   check_radius(eps, "tolerance");
   std::vector<PartContact> stored;
   for (const PartContact& c : part_contacts(mover, t, scene)) {

@@ -187,8 +187,7 @@ void check_iges_bytes(const std::string& path, const std::string& b) {
     if (k == std::string::npos)
       throw Error(path + ": not an IGES file (line " + std::to_string(n + 1) + ": section letter '" +
                   clean_text(std::string(1, s)) + "' in column 73)");
-    if (k < order.find(last))
-      throw Error(path + ": IGES sections out of order at line " + std::to_string(n + 1));
+    if (k < order.find(last)) throw Error(path + ": IGES sections out of order at line " + std::to_string(n + 1));
     last = s;
     if (s == 'S') have_s = true;
     if (s == 'G') have_g = true;
@@ -200,8 +199,9 @@ void check_iges_bytes(const std::string& path, const std::string& b) {
   if (!have_s && !have_g) throw Error(path + ": not an IGES file (no start or global section)");
   if (!have_t) throw Error(path + ": truncated IGES file (no terminate section)");
   if (d.empty()) throw Error(path + ": IGES file has no directory entries (no entities)");
-  if (d.size() % 2 != 0) throw Error(path + ": IGES directory section has an odd number of records (" +
-                                     std::to_string(d.size()) + "), truncated or corrupt");
+  if (d.size() % 2 != 0)
+    throw Error(path + ": IGES directory section has an odd number of records (" + std::to_string(d.size()) +
+                "), truncated or corrupt");
   auto field = [&](const std::string& l, int k, std::size_t entry, long& v) {
     const std::string f = l.substr(static_cast<std::size_t>(k) * 8, 8);
     const std::size_t a = f.find_first_not_of(' ');
@@ -215,8 +215,8 @@ void check_iges_bytes(const std::string& path, const std::string& b) {
     errno = 0;
     v = std::strtol(t.c_str(), &end, 10);
     if (*end != '\0' || errno != 0)
-      throw Error(path + ": IGES directory entry " + std::to_string(2 * entry + 1) + ": field " + std::to_string(k + 1) +
-                  " '" + clean_text(t) + "' is not an integer");
+      throw Error(path + ": IGES directory entry " + std::to_string(2 * entry + 1) + ": field " +
+                  std::to_string(k + 1) + " '" + clean_text(t) + "' is not an integer");
   };
   const long np = static_cast<long>(p.size());
   const char delim = g.size() >= 3 && g[0] == '1' && (g[1] == 'H' || g[1] == 'h') ? g[2] : ',';
@@ -226,7 +226,8 @@ void check_iges_bytes(const std::string& path, const std::string& b) {
     field(d[2 * e], 1, e, pointer);
     field(d[2 * e + 1], 0, e, type2);
     field(d[2 * e + 1], 3, e, count);
-    const std::string what = path + ": IGES directory entry " + std::to_string(2 * e + 1) + " (type " + std::to_string(type) + ")";
+    const std::string what =
+        path + ": IGES directory entry " + std::to_string(2 * e + 1) + " (type " + std::to_string(type) + ")";
     if (type < 0 || type > 9999 || type2 != type)
       throw Error(what + ": bad entity type (record 2 says " + std::to_string(type2) + ")");
     if (type == 0) continue;  // a null entity
@@ -252,7 +253,8 @@ void check_iges_bytes(const std::string& path, const std::string& b) {
     if (type == 126 && ints.size() >= 3) {
       const long k = ints[1], m = ints[2];
       if (m < 1 || m > kMaxDegree) bad("degree " + std::to_string(m));
-      if (k < m || k > static_cast<long>(params)) bad("upper index " + std::to_string(k) + " for " + std::to_string(params) + " parameters");
+      if (k < m || k > static_cast<long>(params))
+        bad("upper index " + std::to_string(k) + " for " + std::to_string(params) + " parameters");
       if ((k + m + 2) + 4 * (k + 1) > static_cast<long>(params))
         bad("declares " + std::to_string(k + 1) + " poles but has only " + std::to_string(params) + " parameters");
     }
@@ -273,8 +275,9 @@ void check_iges_bytes(const std::string& path, const std::string& b) {
 void check_brep_bytes(const std::string& path, const std::string& b) {
   const std::size_t head = b.find("CASCADE Topology V");
   if (head == std::string::npos || head > 64) throw Error(path + ": not a BREP file (no 'CASCADE Topology' header)");
-  static const char* const kSections[] = {"Locations",       "Curve2ds",  "Curves",         "Polygon3D",
-                                          "PolygonOnTriangulations", "Surfaces", "Triangulations", "TShapes"};
+  static const char* const kSections[] = {
+      "Locations", "Curve2ds",       "Curves", "Polygon3D", "PolygonOnTriangulations",
+      "Surfaces",  "Triangulations", "TShapes"};
   std::istringstream in(b);
   std::string line;
   int found = 0;
@@ -359,16 +362,16 @@ std::string name_of(const TDF_Label& label) {
   if (label.IsNull() || !label.FindAttribute(TDataStd_Name::GetID(), n)) return "";
   std::string s = clean_text(TCollection_AsciiString(n->Get()).ToCString());
   // XCAF names nameless shapes by their type: not a product name.
-  static const std::set<std::string> kTypeNames = {"COMPOUND", "COMPSOLID", "SOLID", "SHELL", "FACE",
-                                                   "WIRE", "EDGE", "VERTEX", "SHAPE"};
+  static const std::set<std::string> kTypeNames = {"COMPOUND", "COMPSOLID", "SOLID",  "SHELL", "FACE",
+                                                   "WIRE",     "EDGE",      "VERTEX", "SHAPE"};
   if (kTypeNames.count(s)) return "";
   return s;
 }
 
 struct Leaf {
-  TopoDS_Shape shape;  // unlocated definition, in millimetres
-  gp_Trsf placement;   // its placement in the file's world frame (millimetres)
-  std::string name;    // product or label name, or empty
+  TopoDS_Shape shape;               // unlocated definition, in millimetres
+  gp_Trsf placement;                // its placement in the file's world frame (millimetres)
+  std::string name;                 // product or label name, or empty
   std::vector<std::string> groups;  // the assemblies above it, root first (Part::groups)
 };
 
@@ -386,7 +389,7 @@ std::string check_text(const char* m) {
   return t;
 }
 
-std::string entity_label(const Handle(Interface_InterfaceModel)& model, const Handle(Standard_Transient)& ent) {
+std::string entity_label(const Handle(Interface_InterfaceModel) & model, const Handle(Standard_Transient) & ent) {
   std::string s;
   try {
     Handle(TCollection_HAsciiString) l = model->StringLabel(ent);
@@ -403,19 +406,22 @@ std::string entity_label(const Handle(Interface_InterfaceModel)& model, const Ha
 
 // Fails recorded while parsing, in the model's global check or on any entity: the file was
 // read only in part.
-void check_model(const std::string& path, Format f, const Handle(Interface_InterfaceModel)& model,
+void check_model(const std::string& path, Format f, const Handle(Interface_InterfaceModel) & model,
                  std::vector<std::string>& notes) {
   if (model.IsNull() || model->NbEntities() == 0) throw Error(path + ": " + format_name(f) + " file holds no entities");
   const int n = model->NbEntities();
   if (n > kMaxEntities)
-    throw Error(path + ": " + std::to_string(n) + " entities, more than the " + std::to_string(kMaxEntities) + " allowed");
+    throw Error(path + ": " + std::to_string(n) + " entities, more than the " + std::to_string(kMaxEntities) +
+                " allowed");
   int unknown = 0;
   const Handle(Interface_Check)& g = model->GlobalCheck(true);
-  if (!g.IsNull() && g->HasFailed()) throw Error(path + ": " + format_name(f) + " read failed: " + check_text(g->CFail(1)));
+  if (!g.IsNull() && g->HasFailed())
+    throw Error(path + ": " + format_name(f) + " read failed: " + check_text(g->CFail(1)));
   for (int i = 1; i <= n; ++i) {
     const Handle(Interface_Check)& c = model->Check(i, true);
     if (!c.IsNull() && c->HasFailed())
-      throw Error(path + ": entity " + entity_label(model, model->Value(i)) + " is malformed: " + check_text(c->CFail(1)));
+      throw Error(path + ": entity " + entity_label(model, model->Value(i)) +
+                  " is malformed: " + check_text(c->CFail(1)));
     if (model->IsErrorEntity(i))
       throw Error(path + ": entity " + entity_label(model, model->Value(i)) + " could not be read");
     unknown += model->IsUnknownEntity(i);
@@ -426,8 +432,8 @@ void check_model(const std::string& path, Format f, const Handle(Interface_Inter
 
 // STEP B-splines: a degree or knot multiplicities that no valid curve has would make OCCT
 // allocate arrays of their size at transfer.
-void check_step_bsplines(const std::string& path, const Handle(Interface_InterfaceModel)& model) {
-  auto sum = [](const Handle(TColStd_HArray1OfInteger)& a, int degree, long long& total) {
+void check_step_bsplines(const std::string& path, const Handle(Interface_InterfaceModel) & model) {
+  auto sum = [](const Handle(TColStd_HArray1OfInteger) & a, int degree, long long& total) {
     total = 0;
     if (a.IsNull()) return true;
     for (int i = a->Lower(); i <= a->Upper(); ++i) {
@@ -498,9 +504,8 @@ void check_transfer(const std::string& path, XSControl_Reader& reader) {
   }
 }
 
-void collect_xcaf(const Handle(XCAFDoc_ShapeTool)& tool, const TDF_Label& label, const gp_Trsf& parent,
-                  const std::string& instance_name, Reading& out, int depth,
-                  const std::vector<std::string>& groups) {
+void collect_xcaf(const Handle(XCAFDoc_ShapeTool) & tool, const TDF_Label& label, const gp_Trsf& parent,
+                  const std::string& instance_name, Reading& out, int depth, const std::vector<std::string>& groups) {
   if (depth > 64) throw Error("assembly tree deeper than 64 levels");
   TDF_Label ref = label;
   gp_Trsf placement = parent;
@@ -667,11 +672,13 @@ Scene load_in_process(const std::string& path, Format f, const CadOptions& opt) 
   std::vector<Item> items;
   std::size_t total_faces = 0, unsewn = 0;
   for (const Leaf& leaf : reading.leaves) {
-    for (TopExp_Explorer e(leaf.shape, TopAbs_SOLID); e.More(); e.Next()) items.push_back({e.Current(), &leaf, "solid"});
+    for (TopExp_Explorer e(leaf.shape, TopAbs_SOLID); e.More(); e.Next())
+      items.push_back({e.Current(), &leaf, "solid"});
     for (TopExp_Explorer e(leaf.shape, TopAbs_SHELL, TopAbs_SOLID); e.More(); e.Next())
       items.push_back({e.Current(), &leaf, "shell"});
     std::vector<TopoDS_Shape> free_faces;
-    for (TopExp_Explorer e(leaf.shape, TopAbs_FACE, TopAbs_SHELL); e.More(); e.Next()) free_faces.push_back(e.Current());
+    for (TopExp_Explorer e(leaf.shape, TopAbs_FACE, TopAbs_SHELL); e.More(); e.Next())
+      free_faces.push_back(e.Current());
     if (free_faces.size() == 1) {
       items.push_back({free_faces[0], &leaf, "faces"});
     } else if (free_faces.size() > kMaxSewnFaces) {
@@ -783,7 +790,8 @@ Scene load_in_process(const std::string& path, Format f, const CadOptions& opt) 
       }
       triangles += static_cast<std::size_t>(tri->NbTriangles());
       if (triangles > kMaxTriangles)
-        throw Error(path + ": more than " + std::to_string(kMaxTriangles) + " triangles at deflection " + fmt(deflection) + " m");
+        throw Error(path + ": more than " + std::to_string(kMaxTriangles) + " triangles at deflection " +
+                    fmt(deflection) + " m");
       for (int i = 1; i <= tri->NbTriangles(); ++i) {
         int a, b, c;
         tri->Triangle(i).Get(a, b, c);
@@ -979,7 +987,8 @@ bool write_all(int fd, const std::string& s) {
 
 Scene load_isolated(const std::string& path, Format f, const CadOptions& opt, std::uintmax_t size) {
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot start the CAD reader (pipe: " + std::strerror(errno) + ")");
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw Error(path + ": cannot start the CAD reader (pipe: " + std::strerror(errno) + ")");
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {

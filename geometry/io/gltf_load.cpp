@@ -1,8 +1,8 @@
 // glTF 2.0 loading: GLB container checks, a JSON pre-pass (version, required extensions, URIs,
 // buffer lengths), tinygltf for parsing and buffer decoding, then our own range checks on
 // every accessor before any byte is read.
-#include "geometry/io/uri.h"
 #include "geometry/io/gltf_load.h"
+#include "geometry/io/uri.h"
 
 #include <cmath>
 #include <cstring>
@@ -66,12 +66,13 @@ GltfContainer parse_container(const std::string& path, const std::vector<unsigne
   std::uint64_t at = 12;
   bool first = true;
   while (at < length) {
-    if (length - at < 8) throw Error(path + ": truncated .glb (incomplete chunk header at byte " + std::to_string(at) + ")");
+    if (length - at < 8)
+      throw Error(path + ": truncated .glb (incomplete chunk header at byte " + std::to_string(at) + ")");
     const std::uint64_t chunk = u32(&b[at]);
     const std::uint32_t type = u32(&b[at + 4]);
     if (chunk > length - at - 8)
-      throw Error(path + ": truncated .glb (chunk at byte " + std::to_string(at) + " claims " +
-                  std::to_string(chunk) + " bytes, only " + std::to_string(length - at - 8) + " remain)");
+      throw Error(path + ": truncated .glb (chunk at byte " + std::to_string(at) + " claims " + std::to_string(chunk) +
+                  " bytes, only " + std::to_string(length - at - 8) + " remain)");
     const unsigned char* data = &b[at + 8];
     if (first) {
       if (type != 0x4E4F534Au) throw Error(path + ": .glb does not start with a JSON chunk");
@@ -86,7 +87,6 @@ GltfContainer parse_container(const std::string& path, const std::vector<unsigne
   if (first) throw Error(path + ": .glb has no JSON chunk");
   return c;
 }
-
 
 bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
 
@@ -263,7 +263,8 @@ void pre_check(const std::string& path, const GltfContainer& c, Scene& scene, Fs
       const json& n = (*nodes)[i];
       const std::string who = path + ": node " + std::to_string(i);
       if (!n.is_object()) throw Error(who + " is not an object");
-      for (auto [key, size] : {std::pair<const char*, std::size_t>{"matrix", 16}, {"translation", 3}, {"rotation", 4}, {"scale", 3}}) {
+      for (auto [key, size] :
+           {std::pair<const char*, std::size_t>{"matrix", 16}, {"translation", 3}, {"rotation", 4}, {"scale", 3}}) {
         if (!n.contains(key)) continue;
         const json& v = n[key];
         if (!v.is_array() || v.size() != size)
@@ -277,11 +278,13 @@ void pre_check(const std::string& path, const GltfContainer& c, Scene& scene, Fs
         if (!n["children"].is_array()) throw Error(who + " children is not an array");
         for (const json& x : n["children"])
           if (!x.is_number_unsigned() || x.get<std::uint64_t>() >= nodes->size())
-            throw Error(who + " has a child that is not a node index: " + (x.is_primitive() ? x.dump() : x.type_name()));
+            throw Error(who +
+                        " has a child that is not a node index: " + (x.is_primitive() ? x.dump() : x.type_name()));
       }
       for (const char* key : {"mesh", "camera", "skin"})
         if (n.contains(key) && !n[key].is_number_unsigned())
-          throw Error(who + " " + key + " is not an index: " + (n[key].is_primitive() ? n[key].dump() : n[key].type_name()));
+          throw Error(who + " " + key +
+                      " is not an index: " + (n[key].is_primitive() ? n[key].dump() : n[key].type_name()));
     }
   }
   if (const json* images = list("images")) {

@@ -80,10 +80,14 @@ void Converter::read_mates(const tinygltf::Node& n, const std::string& part, con
     Mate m;
     m.part = part;
     const std::string kind = text("kind");
-    if (kind == "axial") m.kind = MateKind::Axial;
-    else if (kind == "planar") m.kind = MateKind::Planar;
-    else if (kind == "pocket") m.kind = MateKind::Pocket;
-    else fail(w + ".kind '" + kind + "' is not axial, planar or pocket");
+    if (kind == "axial")
+      m.kind = MateKind::Axial;
+    else if (kind == "planar")
+      m.kind = MateKind::Planar;
+    else if (kind == "pocket")
+      m.kind = MateKind::Pocket;
+    else
+      fail(w + ".kind '" + kind + "' is not axial, planar or pocket");
     m.other = text("other");
     m.axis = vec3("axis");
     m.point = vec3("point");
@@ -175,7 +179,8 @@ void Converter::add_primitive(const tinygltf::Primitive& p, const std::string& w
   if (p.indices >= 0) {
     check_index(p.indices, m_.accessors, who + " indices", "accessor");
     const tinygltf::Accessor& ia = m_.accessors[p.indices];
-    if (ia.type != TINYGLTF_TYPE_SCALAR) fail("accessor " + std::to_string(p.indices) + " (" + who + " indices) is not SCALAR");
+    if (ia.type != TINYGLTF_TYPE_SCALAR)
+      fail("accessor " + std::to_string(p.indices) + " (" + who + " indices) is not SCALAR");
     const AccessorView iv = view(p.indices, who + " indices");
     const int c = iv.component;
     const std::size_t size = c == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
@@ -189,9 +194,14 @@ void Converter::add_primitive(const tinygltf::Primitive& p, const std::string& w
     for (std::size_t i = 0; i < iv.count; ++i) {
       const unsigned char* q = iv.data + i * iv.stride;
       std::uint32_t value = 0;
-      if (size == 1) value = *q;
-      else if (size == 2) { std::uint16_t s; std::memcpy(&s, q, 2); value = s; }
-      else std::memcpy(&value, q, 4);
+      if (size == 1)
+        value = *q;
+      else if (size == 2) {
+        std::uint16_t s;
+        std::memcpy(&s, q, 2);
+        value = s;
+      } else
+        std::memcpy(&value, q, 4);
       if (value >= nv)
         fail(who + " index " + std::to_string(i) + " is " + std::to_string(value) + ", but POSITION has only " +
              std::to_string(nv) + " vertices");
@@ -238,7 +248,9 @@ void Converter::use_double_positions(const tinygltf::Primitive& p, const std::st
   if (!p.extras.IsObject() || !p.extras.Has("ofs_positions_f64")) return;
   const tinygltf::Value& x = p.extras.Get("ofs_positions_f64");
   const std::size_t nv = mesh.vertices.size() - base;
-  auto ignore = [&](const std::string& why) { scene_.notes.push_back(who + ": ofs_positions_f64 ignored (" + why + ")"); };
+  auto ignore = [&](const std::string& why) {
+    scene_.notes.push_back(who + ": ofs_positions_f64 ignored (" + why + ")");
+  };
   if (!x.IsObject() || !x.Has("bufferView") || !x.Get("bufferView").IsInt()) return ignore("no bufferView");
   const int vi = x.Get("bufferView").GetNumberAsInt();
   if (vi < 0 || static_cast<std::size_t>(vi) >= m_.bufferViews.size()) return ignore("bad bufferView");
@@ -353,8 +365,14 @@ void Converter::run() {
     for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {
       const tinygltf::Primitive& p = mesh.primitives[k];
       const std::string pwho = "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(k);
-      if (p.mode == TINYGLTF_MODE_POINTS) { ++skipped_points_; continue; }
-      if (p.mode >= TINYGLTF_MODE_LINE && p.mode <= TINYGLTF_MODE_LINE_STRIP) { ++skipped_lines_; continue; }
+      if (p.mode == TINYGLTF_MODE_POINTS) {
+        ++skipped_points_;
+        continue;
+      }
+      if (p.mode >= TINYGLTF_MODE_LINE && p.mode <= TINYGLTF_MODE_LINE_STRIP) {
+        ++skipped_lines_;
+        continue;
+      }
       if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
           p.mode != TINYGLTF_MODE_TRIANGLE_FAN)
         fail(pwho + " has an invalid mode " + std::to_string(p.mode));

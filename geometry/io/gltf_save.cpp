@@ -1,7 +1,7 @@
 // Saving glTF: edit the original document's moved nodes (nlohmann::ordered_json keeps every
 // other member and its order), or build a fresh document; write through mkstemp + rename.
-#include "geometry/io/uri.h"
 #include "geometry/io/gltf_save.h"
+#include "geometry/io/uri.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -50,7 +50,6 @@ std::string base64(const unsigned char* data, std::size_t n) {
 std::string data_uri(const std::string& mime, const unsigned char* data, std::size_t n) {
   return "data:" + mime + ";base64," + base64(data, n);
 }
-
 
 std::vector<unsigned char> read_file(const fs::path& p, const std::string& who) {
   std::ifstream in(p, std::ios::binary);
@@ -127,8 +126,9 @@ void write_local(ojson& node, const glm::dmat4& m, bool animated, const std::str
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (std::abs(e[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6)
-        throw Error(who + ": the new transform is not translation * rotation * scale (a turn under a "
-                          "non-uniformly scaled parent would shear it); cannot write it as a glTF node");
+        throw Error(who +
+                    ": the new transform is not translation * rotation * scale (a turn under a "
+                    "non-uniformly scaled parent would shear it); cannot write it as a glTF node");
   if (node.contains("matrix")) return write_matrix();
   // Rotation matrix -> unit quaternion (Shepperd: from the largest of w, x, y, z).
   const double tr = r[0][0] + r[1][1] + r[2][2];
@@ -157,12 +157,14 @@ void write_local(ojson& node, const glm::dmat4& m, bool animated, const std::str
     for (int row = 0; row < 3; ++row) worst = std::max(worst, std::abs(back[col][row] - m[col][row]));
   if (worst > 1e-12 * size) {
     if (animated)
-      throw Error(who + ": an animated node's new transform is not exactly translation * rotation * scale; "
-                        "cannot write it");
+      throw Error(who +
+                  ": an animated node's new transform is not exactly translation * rotation * scale; "
+                  "cannot write it");
     return write_matrix();
   }
   node["translation"] = ojson::array({t[0], t[1], t[2]});
-  if (had_rotation || !(q[0] == 0.0 && q[1] == 0.0 && q[2] == 0.0)) node["rotation"] = ojson::array({q[0], q[1], q[2], q[3]});
+  if (had_rotation || !(q[0] == 0.0 && q[1] == 0.0 && q[2] == 0.0))
+    node["rotation"] = ojson::array({q[0], q[1], q[2], q[3]});
   if (had_scale || s != glm::dvec3(1.0)) node["scale"] = ojson::array({s.x, s.y, s.z});
 }
 
@@ -175,8 +177,11 @@ void put_mates(ojson& node, const Scene& scene, const std::string& name) {
   ojson list = ojson::array();
   for (std::size_t i : mates_of(scene.mates, name)) {
     const Mate& m = scene.mates[i];
-    ojson e = {{"kind", to_string(m.kind)}, {"other", m.other}, {"axis", {m.axis.x, m.axis.y, m.axis.z}},
-               {"point", {m.point.x, m.point.y, m.point.z}}, {"clearance", m.clearance}};
+    ojson e = {{"kind", to_string(m.kind)},
+               {"other", m.other},
+               {"axis", {m.axis.x, m.axis.y, m.axis.z}},
+               {"point", {m.point.x, m.point.y, m.point.z}},
+               {"clearance", m.clearance}};
     if (m.kind == MateKind::Planar) e["faces"] = {m.part_face, m.other_face};
     list.push_back(e);
   }
@@ -348,8 +353,10 @@ std::string edit_original(const Scene& scene, const GltfContainer& c, const std:
     for (auto& im : doc["images"]) {
       if (!external(im)) continue;
       const std::string e = lower_extension(uri_decode(im["uri"].get<std::string>()));
-      embed(im, e == ".png" ? "image/png" : (e == ".jpg" || e == ".jpeg") ? "image/jpeg" : e == ".webp" ? "image/webp"
-                                                                                         : "application/octet-stream");
+      embed(im, e == ".png"                     ? "image/png"
+                : (e == ".jpg" || e == ".jpeg") ? "image/jpeg"
+                : e == ".webp"                  ? "image/webp"
+                                                : "application/octet-stream");
     }
   }
   if (!had_nodes) doc.erase("nodes");  // never add a member the file did not have
@@ -408,12 +415,20 @@ std::string fresh_document(const Scene& scene, bool out_glb) {
       const std::size_t a = accessors.size();
       views.push_back({{"buffer", 0}, {"byteOffset", pos_at}, {"byteLength", idx_at - pos_at}, {"target", 34962}});
       views.push_back({{"buffer", 0}, {"byteOffset", idx_at}, {"byteLength", idx_end - idx_at}, {"target", 34963}});
-      accessors.push_back({{"bufferView", views.size() - 2}, {"componentType", 5126}, {"count", p.mesh.vertices.size()},
-                           {"type", "VEC3"}, {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}});
-      accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5125},
-                           {"count", p.mesh.triangles.size() * 3}, {"type", "SCALAR"}});
+      accessors.push_back({{"bufferView", views.size() - 2},
+                           {"componentType", 5126},
+                           {"count", p.mesh.vertices.size()},
+                           {"type", "VEC3"},
+                           {"min", {lo[0], lo[1], lo[2]}},
+                           {"max", {hi[0], hi[1], hi[2]}}});
+      accessors.push_back({{"bufferView", views.size() - 1},
+                           {"componentType", 5125},
+                           {"count", p.mesh.triangles.size() * 3},
+                           {"type", "SCALAR"}});
       views.push_back({{"buffer", 0}, {"byteOffset", f64_at}, {"byteLength", bin.size() - f64_at}});
-      ojson prim = {{"attributes", {{"POSITION", a}}}, {"indices", a + 1}, {"mode", 4},
+      ojson prim = {{"attributes", {{"POSITION", a}}},
+                    {"indices", a + 1},
+                    {"mode", 4},
                     {"extras", {{"ofs_positions_f64", {{"bufferView", views.size() - 1}}}}}};
       meshes.push_back({{"name", p.name}, {"primitives", ojson::array({prim})}});
       node["mesh"] = meshes.size() - 1;
@@ -431,7 +446,8 @@ std::string fresh_document(const Scene& scene, bool out_glb) {
     cameras.push_back({{"name", cam.name}, {"type", "perspective"}, {"perspective", persp}});
     roots.push_back(nodes.size());
     nodes.push_back({{"name", cam.name.empty() ? "camera_" + std::to_string(cameras.size() - 1) : cam.name},
-                     {"camera", cameras.size() - 1}, {"matrix", arr}});
+                     {"camera", cameras.size() - 1},
+                     {"matrix", arr}});
   }
   doc["scenes"] = ojson::array({{{"nodes", roots}}});
   doc["nodes"] = nodes;
@@ -494,8 +510,7 @@ void atomic_write(const std::string& out, const std::string& bytes) {
 
 void save_gltf(const Scene& scene, const std::string& out_path, const GltfContainer* original) {
   const std::string ext = lower_extension(out_path);
-  if (ext != ".gltf" && ext != ".glb")
-    throw Error(out_path + ": cannot save as '" + ext + "' (use .gltf or .glb)");
+  if (ext != ".gltf" && ext != ".glb") throw Error(out_path + ": cannot save as '" + ext + "' (use .gltf or .glb)");
   const std::string src_ext = lower_extension(scene.source);
   const bool from_gltf = scene.source.rfind("builtin:", 0) != 0 && (src_ext == ".gltf" || src_ext == ".glb");
   std::string bytes;

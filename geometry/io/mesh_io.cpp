@@ -78,15 +78,19 @@ void check_off(const std::string& path, std::uintmax_t file_size) {
   if (binary) {
     std::string word(1, c);
     while (word.size() < 41 && in.get(c) && std::isalnum(static_cast<unsigned char>(c))) word += c;
-    if (word != "BINARY") fail("OFF header is incomplete (expected counts or BINARY, found '" + word.substr(0, 20) + "')");
-    if (prefixed) fail("binary OFF with colours, normals, textures or homogeneous coordinates ('" + keyword + " BINARY') is not supported");
+    if (word != "BINARY")
+      fail("OFF header is incomplete (expected counts or BINARY, found '" + word.substr(0, 20) + "')");
+    if (prefixed)
+      fail("binary OFF with colours, normals, textures or homogeneous coordinates ('" + keyword +
+           " BINARY') is not supported");
     if (c != '\n')
       while (in.get(c) && c != '\n') {
       }
     for (long long& n : count) {
       unsigned char b[4];
       if (!in.read(reinterpret_cast<char*>(b), 4)) fail("binary OFF header is truncated");
-      n = static_cast<std::int32_t>(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3]);
+      n = static_cast<std::int32_t>(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 |
+                                    b[3]);
     }
   } else {
     in.putback(c);
@@ -97,11 +101,17 @@ void check_off(const std::string& path, std::uintmax_t file_size) {
       errno = 0;
       count[k] = std::strtoll(token.c_str(), &end, 10);
       if (*end != '\0' || errno != 0 || count[k] < 0 || count[k] > 0x7fffffff)
-        fail(std::string("bad ") + (k == 0 ? "vertex" : k == 1 ? "face" : "edge") + " count '" + token.substr(0, 40) + "' in OFF header");
+        fail(std::string("bad ") +
+             (k == 0   ? "vertex"
+              : k == 1 ? "face"
+                       : "edge") +
+             " count '" + token.substr(0, 40) + "' in OFF header");
     }
   }
   for (int k = 0; k < 2; ++k) {
-    if (count[k] < 0) fail(std::string("bad ") + (k == 0 ? "vertex" : "face") + " count " + std::to_string(count[k]) + " in OFF header");
+    if (count[k] < 0)
+      fail(std::string("bad ") + (k == 0 ? "vertex" : "face") + " count " + std::to_string(count[k]) +
+           " in OFF header");
     // Every vertex and every face takes at least two bytes in any OFF variant.
     if (static_cast<std::uintmax_t>(count[k]) > file_size / 2)
       fail(std::string(k == 0 ? "vertex" : "face") + " count " + std::to_string(count[k]) +
@@ -115,7 +125,8 @@ void check_off(const std::string& path, std::uintmax_t file_size) {
     auto i32 = [&](const std::string& what) {
       unsigned char b[4];
       if (!in.read(reinterpret_cast<char*>(b), 4)) fail("binary OFF is truncated (in " + what + ")");
-      return static_cast<std::int32_t>(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3]);
+      return static_cast<std::int32_t>(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 |
+                                       std::uint32_t(b[2]) << 8 | b[3]);
     };
     if (!in.ignore(nv * 12) || in.gcount() != nv * 12) fail("binary OFF is truncated (in the vertices)");
     for (long long f = 0; f < nf; ++f) {
@@ -242,7 +253,8 @@ void check_obj(const std::string& path) {
         errno = 0;
         const long long i = std::strtoll(head.c_str(), &end, 10);
         if (head.empty() || *end != '\0') fail(n, "face vertex '" + w.substr(0, 40) + "' is not an index");
-        if (errno != 0 || i > 0x7fffffff || i < -0x7fffffff) fail(n, "face index " + head.substr(0, 40) + " is out of range");
+        if (errno != 0 || i > 0x7fffffff || i < -0x7fffffff)
+          fail(n, "face index " + head.substr(0, 40) + " is out of range");
         if (i == 0) fail(n, "face index 0 (OBJ indices start at 1)");
         if (i < 0 && -i > vertices)
           fail(n, "face index " + head + " refers before the first vertex (" + std::to_string(vertices) +
@@ -255,7 +267,8 @@ void check_obj(const std::string& path) {
     }
   }
   for (const auto& [n, i] : positive)
-    if (i > vertices) fail(n, "face index " + std::to_string(i) + ", but the file has " + std::to_string(vertices) + " vertices");
+    if (i > vertices)
+      fail(n, "face index " + std::to_string(i) + ", but the file has " + std::to_string(vertices) + " vertices");
   if (faces == 0) throw Error(path + ": no faces in the file");
 }
 
@@ -302,10 +315,14 @@ Part load_mesh_file(const std::string& path) {
       ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
     } else {
       std::ifstream in(path, std::ios::binary);
-      if (ext == ".stl") ok = CGAL::IO::read_STL(in, points, polygons);
-      else if (ext == ".obj") ok = CGAL::IO::read_OBJ(in, points, polygons);
-      else if (ext == ".off") ok = CGAL::IO::read_OFF(in, points, polygons);
-      else ok = CGAL::IO::read_PLY(in, points, polygons);
+      if (ext == ".stl")
+        ok = CGAL::IO::read_STL(in, points, polygons);
+      else if (ext == ".obj")
+        ok = CGAL::IO::read_OBJ(in, points, polygons);
+      else if (ext == ".off")
+        ok = CGAL::IO::read_OFF(in, points, polygons);
+      else
+        ok = CGAL::IO::read_PLY(in, points, polygons);
     }
   } catch (const std::bad_alloc&) {
     throw Error(path + ": counts in the file are too large to load");
@@ -334,10 +351,9 @@ Part load_mesh_file(const std::string& path) {
                   " vertices (a face needs at least 3)");
     for (std::size_t v : poly)
       if (v >= points.size())
-        throw Error(path + ": face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
-                    ", but the file has " + std::to_string(points.size()) + " vertices");
-    for (std::size_t k = 1; k + 1 < poly.size(); ++k)
-      part.mesh.triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
+        throw Error(path + ": face " + std::to_string(f) + " uses vertex " + std::to_string(v) + ", but the file has " +
+                    std::to_string(points.size()) + " vertices");
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) part.mesh.triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
   }
   return part;
 }

@@ -5,8 +5,8 @@
 #include <filesystem>
 
 #include "geometry/builtin/scenes.h"
-#include "geometry/io/cad_load.h"
 #include "geometry/error.h"
+#include "geometry/io/cad_load.h"
 #include "geometry/io/gltf_load.h"
 #include "geometry/io/gltf_save.h"
 #include "geometry/io/mesh_io.h"
@@ -57,8 +57,10 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
   // A mate naming a part the file does not have (renamed, removed by hand) is dropped, said so.
   std::vector<Mate> kept;
   for (const Mate& m : scene.mates) {
-    if (scene.find_part(m.part) && scene.find_part(m.other) && m.part != m.other) kept.push_back(m);
-    else scene.notes.push_back("mate of '" + m.part + "' with '" + m.other + "' dropped: no such pair of parts");
+    if (scene.find_part(m.part) && scene.find_part(m.other) && m.part != m.other)
+      kept.push_back(m);
+    else
+      scene.notes.push_back("mate of '" + m.part + "' with '" + m.other + "' dropped: no such pair of parts");
   }
   scene.mates = std::move(kept);
   for (const Part& p : scene.parts)

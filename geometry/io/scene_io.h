@@ -35,8 +35,8 @@ struct GltfContainer;  // geometry/io/gltf_load.h
 // the opened file, twice or more, stays correct. Empty for scenes not from glTF. Cheap to
 // copy (shared, immutable); holds the whole file (a .glb's BIN chunk included) in memory.
 struct SourceDocument {
-  std::string path;                                 // the file it was read from
-  std::shared_ptr<const GltfContainer> container;   // null when empty
+  std::string path;                                // the file it was read from
+  std::shared_ptr<const GltfContainer> container;  // null when empty
   bool empty() const { return !container; }
 };
 

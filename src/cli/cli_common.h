@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/camera.h"
-#include "geometry/scene.h"
 #include "geometry/io/scene_io.h"
+#include "geometry/scene.h"
 
 namespace ofs::cli {
 

@@ -53,8 +53,11 @@ int run_check(const std::vector<std::string>& argv) {
     for (const PairReport& r : rep.contacts) j["contacts"].push_back(pair(r, false));
     j["mates"] = nlohmann::ordered_json::array();
     for (const Mate& m : scene.mates)
-      j["mates"].push_back({{"kind", to_string(m.kind)}, {"part", m.part}, {"other", m.other},
-                            {"axis", {m.axis.x, m.axis.y, m.axis.z}}, {"point", {m.point.x, m.point.y, m.point.z}},
+      j["mates"].push_back({{"kind", to_string(m.kind)},
+                            {"part", m.part},
+                            {"other", m.other},
+                            {"axis", {m.axis.x, m.axis.y, m.axis.z}},
+                            {"point", {m.point.x, m.point.y, m.point.z}},
                             {"clearance", m.clearance}});
     std::cout << j.dump(2) << "\n";
   } else {
@@ -66,7 +69,8 @@ int run_check(const std::vector<std::string>& argv) {
       std::cout << "  contact: '" << name(r.a) << "' and '" << name(r.b) << "' at " << text(r.point) << "\n";
     for (const Mate& m : scene.mates)
       std::cout << "  mate: '" << m.part << "' " << to_string(m.kind) << " with '" << m.other << "'"
-                << (m.kind == MateKind::Pocket ? " at " + text(m.point) : (m.kind == MateKind::Axial ? ", axis " : ", normal ") + text(m.axis))
+                << (m.kind == MateKind::Pocket ? " at " + text(m.point)
+                                               : (m.kind == MateKind::Axial ? ", axis " : ", normal ") + text(m.axis))
                 << ", clearance " << m.clearance << " m\n";
     std::cout << rep.interferences.size() << " interfering pairs, " << rep.contacts.size() << " pairs in contact, "
               << scene.mates.size() << " mates\n";

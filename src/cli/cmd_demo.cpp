@@ -93,12 +93,9 @@ int run_demo(const std::vector<std::string>& argv) {
   }
   std::cout << "ofs demo: the paper's scenarios, replayed (five moments of each drag, surface highlighted)\n";
   const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
-      {"fig2-blocks-slide", {"ofs"}},
-      {"fig3-chair-under-table", {"mouse-ray", "visible", "ofs"}},
-      {"fig5-step", {"ofs"}},
-      {"bolt-0deg", {"ofs"}},
-      {"bolt-60deg", {"ofs"}},
-      {"assembly-post-onto-base", {"ofs"}}};
+      {"fig2-blocks-slide", {"ofs"}}, {"fig3-chair-under-table", {"mouse-ray", "visible", "ofs"}},
+      {"fig5-step", {"ofs"}},         {"bolt-0deg", {"ofs"}},
+      {"bolt-60deg", {"ofs"}},        {"assembly-post-onto-base", {"ofs"}}};
   for (const auto& [scenario, techniques] : runs)
     for (const Scenario& sc : paper_scenarios())
       if (sc.name == scenario)

@@ -6,8 +6,8 @@
 // "deflection": metres or null, "notes": [strings]}. A CAD file's parts are named after its
 // products (geometry/io/cad_load.h); --deflection LENGTH sets its tessellation.
 #include <iomanip>
-#include <sstream>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -37,9 +37,9 @@ int run_info(const std::vector<std::string>& argv) {
   // The contact tolerance commands use on this scene (geometry/tolerance.h), and its source.
   const double tol = tolerance_for(scene, args.get("--tolerance"));
   const char* tol_from = args.get("--tolerance") ? "--tolerance"
-                         : scene.deflection > 0 ? "tessellation deflection"
-                         : scene.float32_data  ? "4 float32 ulps of the largest coordinate"
-                                               : "exact data";
+                         : scene.deflection > 0  ? "tessellation deflection"
+                         : scene.float32_data    ? "4 float32 ulps of the largest coordinate"
+                                                 : "exact data";
   if (args.has("--json")) {
     nlohmann::ordered_json j;
     j["scene"] = scene.source;
@@ -57,8 +57,11 @@ int run_info(const std::vector<std::string>& argv) {
     }
     j["cameras"] = nlohmann::ordered_json::array();
     for (const Camera& c : scene.cameras)
-      j["cameras"].push_back({{"name", c.name}, {"eye", vec(c.eye)}, {"target", vec(c.target)},
-                              {"up", vec(c.up)}, {"fov_deg", c.fov_deg}});
+      j["cameras"].push_back({{"name", c.name},
+                              {"eye", vec(c.eye)},
+                              {"target", vec(c.target)},
+                              {"up", vec(c.up)},
+                              {"fov_deg", c.fov_deg}});
     j["tolerance"] = {{"length", tol}, {"from", tol_from}};
     // CAD imports: the tessellation's chordal deflection (m); null for other sources.
     j["deflection"] = scene.deflection > 0 ? nlohmann::ordered_json(scene.deflection) : nlohmann::ordered_json();

@@ -33,8 +33,8 @@ std::vector<glm::dvec2> parse_path(const std::string& text) {
       throw Error("--path: '" + tok + "' is not a pixel X,Y");
     out.push_back(p);
   }
-  if (out.size() < 2) throw Error("--path: needs at least 2 points (the press and one move), got " +
-                                  std::to_string(out.size()));
+  if (out.size() < 2)
+    throw Error("--path: needs at least 2 points (the press and one move), got " + std::to_string(out.size()));
   return out;
 }
 
@@ -66,8 +66,8 @@ nlohmann::json rotation_of(const glm::dmat4& m) {
 
 nlohmann::json mate_json(const std::optional<Mate>& m) {
   if (!m) return nullptr;
-  nlohmann::json j = {{"kind", to_string(m->kind)}, {"part", m->part}, {"other", m->other},
-                      {"axis", vec(m->axis)}, {"point", vec(m->point)}, {"clearance", m->clearance}};
+  nlohmann::json j = {{"kind", to_string(m->kind)}, {"part", m->part},        {"other", m->other},
+                      {"axis", vec(m->axis)},       {"point", vec(m->point)}, {"clearance", m->clearance}};
   if (m->kind == MateKind::Planar) j["faces"] = {m->part_face, m->other_face};
   return j;
 }
@@ -114,9 +114,10 @@ SectionPlane parse_section_option(const std::string& text) {
 }
 
 int run_replay(const std::vector<std::string>& argv) {
-  Args args(argv, {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames",
-                   "--save", "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance", "--mates", "--hide",
-                   "--section", "--step-budget"},
+  Args args(argv,
+            {"--part", "--path", "--technique", "--collision", "--camera", "--size", "--json", "--frames", "--save",
+             "--steps", "--tolerance", "--deflection", "--group", "--keep-clearance", "--mates", "--hide", "--section",
+             "--step-budget"},
             {});
   const std::string usage =
       "replay SCENE --part NAME --path \"X,Y X,Y ...\" [--technique T] [--collision exact|framebuffer] "
@@ -179,8 +180,8 @@ int run_replay(const std::vector<std::string>& argv) {
   out["technique"] = options.technique.name();
   out["collision"] = to_string(options.collision);
   out["viewport"] = {vp.width, vp.height};
-  out["camera"] = {{"eye", vec(camera.eye)}, {"target", vec(camera.target)}, {"up", vec(camera.up)},
-                   {"fov_deg", camera.fov_deg}};
+  out["camera"] = {
+      {"eye", vec(camera.eye)}, {"target", vec(camera.target)}, {"up", vec(camera.up)}, {"fov_deg", camera.fov_deg}};
   out["grab"] = {{"pixel", {path[0].x, path[0].y}}, {"point", vec(session.grab_point_at_press())}};
   out["begin_ms"] = session.begin_ms();
   out["tolerance"] = session.tolerance();
@@ -189,8 +190,9 @@ int run_replay(const std::vector<std::string>& argv) {
   out["hidden"] = nlohmann::json::array();
   for (std::size_t i = 0; i < options.hidden.size(); ++i)
     if (options.hidden[i]) out["hidden"].push_back(scene.parts[i].name);
-  out["section"] = options.section ? nlohmann::json{{"normal", vec(options.section->normal)}, {"offset", options.section->offset}}
-                                   : nlohmann::json(nullptr);
+  out["section"] = options.section
+                       ? nlohmann::json{{"normal", vec(options.section->normal)}, {"offset", options.section->offset}}
+                       : nlohmann::json(nullptr);
   // Pairs stored interfering (deeper than the tolerance) at the press: each may stay as deep.
   out["stored"] = nlohmann::json::array();
   for (const StoredPair& sp : session.stored_pairs())
@@ -238,11 +240,16 @@ int run_replay(const std::vector<std::string>& argv) {
     s["engaged"] = nlohmann::json::array();  // stored pairs still interfering here
     for (std::size_t e : st.engaged) s["engaged"].push_back(scene.parts[e].name);
     s["ms"] = st.timings.total_ms;
-    s["timings"] = {{"back_render_ms", st.timings.back_render_ms}, {"surface_ms", st.timings.surface_ms},
-                    {"move_ms", st.timings.move_ms}, {"check_ms", st.timings.check_ms},
+    s["timings"] = {{"back_render_ms", st.timings.back_render_ms},
+                    {"surface_ms", st.timings.surface_ms},
+                    {"move_ms", st.timings.move_ms},
+                    {"check_ms", st.timings.check_ms},
                     {"clearance_ms", st.timings.clearance_ms}};
-    s["queries"] = {{"classify", st.queries.classify}, {"toi", st.queries.toi}, {"pairs", st.queries.pairs},
-                    {"slow_pairs", st.queries.slow_pairs}, {"nodes", st.queries.nodes}};
+    s["queries"] = {{"classify", st.queries.classify},
+                    {"toi", st.queries.toi},
+                    {"pairs", st.queries.pairs},
+                    {"slow_pairs", st.queries.slow_pairs},
+                    {"nodes", st.queries.nodes}};
     steps_json.push_back(s);
     if (frames) {
       Scene shown = scene;
@@ -260,9 +267,12 @@ int run_replay(const std::vector<std::string>& argv) {
   const std::vector<DragStep> caught_up = session.catch_up();
   if (!caught_up.empty()) last_penetrating = caught_up.back().relation == Relation::Penetrating;
   out["catch_up_steps"] = caught_up.size();
-  out["final"] = {{"translation", vec(session.delta())}, {"rotation", rotation_of(scene.parts[part].transform)},
-                  {"penetrating", last_penetrating}, {"mate", mate_json(session.mate())},
-                  {"mate_at_press", mate_json(session.mate_at_press())}, {"mate_released", session.mate_released()}};
+  out["final"] = {{"translation", vec(session.delta())},
+                  {"rotation", rotation_of(scene.parts[part].transform)},
+                  {"penetrating", last_penetrating},
+                  {"mate", mate_json(session.mate())},
+                  {"mate_at_press", mate_json(session.mate_at_press())},
+                  {"mate_released", session.mate_released()}};
   if (auto save = args.get("--save")) {
     session.commit(scene);
     save_scene(scene, *save);

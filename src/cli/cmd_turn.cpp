@@ -30,8 +30,9 @@ std::uint32_t face_index(const std::string& option, const std::string& text) {
 
 int run_turn(const std::vector<std::string>& argv) {
   Args args(argv, {"--part", "--face", "--onto", "--save", "--json", "--tolerance", "--deflection"}, {});
-  const std::string usage = "turn SCENE --part NAME --face F --onto PART:FACE [--save OUT] [--json FILE] "
-                            "[--tolerance L] [--deflection L]";
+  const std::string usage =
+      "turn SCENE --part NAME --face F --onto PART:FACE [--save OUT] [--json FILE] "
+      "[--tolerance L] [--deflection L]";
   args.expect_positional(1, usage);
   for (const char* required : {"--part", "--face", "--onto"})
     if (!args.get(required)) throw Error(std::string(required) + " is required (" + usage + ")");

@@ -36,8 +36,8 @@ std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals) {
   return glm::normalize(u);
 }
 
-bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                        const glm::dvec3& axis, double reach, const std::vector<glm::dvec3>& contacts) {
+bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t, const glm::dvec3& axis,
+                        double reach, const std::vector<glm::dvec3>& contacts) {
   // An orthonormal pair spanning the plane orthogonal to the axis.
   const glm::dvec3 helper = std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   const glm::dvec3 p = glm::normalize(glm::cross(axis, helper));

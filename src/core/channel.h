@@ -24,8 +24,8 @@ std::optional<glm::dvec3> channel_axis(const std::vector<glm::dvec3>& normals);
 // free one ends the test, so they are tried in order of how far each points along `contacts`
 // (contact normals met near t, pointing away from what they touch: a ball on a terrain is free
 // where its contacts point), then opposite directions first. The answer does not depend on it.
-bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                        const glm::dvec3& axis, double reach, const std::vector<glm::dvec3>& contacts = {});
+bool laterally_confined(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t, const glm::dvec3& axis,
+                        double reach, const std::vector<glm::dvec3>& contacts = {});
 
 // The parameter s of the point g + s*axis nearest the ray, and the squared sine of the angle
 // between the ray and the axis (1 - cos^2). Nothing when they are parallel within 1e-12.

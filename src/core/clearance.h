@@ -17,8 +17,8 @@ struct Clearance {
   // (decided exactly); < 0: a pair interfering deeper than the tolerance (a stored fit), its
   // max-norm depth negated.
   double distance = 0.0;
-  std::size_t part = 0;                      // scene index of the part that realises it
-  glm::dvec3 on_moved{0.0}, on_other{0.0};   // the closest points (world); an interference: its witness twice
+  std::size_t part = 0;                     // scene index of the part that realises it
+  glm::dvec3 on_moved{0.0}, on_other{0.0};  // the closest points (world); an interference: its witness twice
   ClosestFeature moved_feature = ClosestFeature::Face, other_feature = ClosestFeature::Face;
 };
 

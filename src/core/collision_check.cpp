@@ -6,8 +6,7 @@
 namespace ofs {
 
 FramebufferCollisionChecker::FramebufferCollisionChecker(Renderer& renderer, const Scene& scene,
-                                                         std::size_t moving_part,
-                                                         std::vector<std::size_t> static_parts,
+                                                         std::size_t moving_part, std::vector<std::size_t> static_parts,
                                                          const glm::dvec3& view_direction, int resolution)
     : fb_(renderer, scene, resolution), part_(moving_part), statics_(std::move(static_parts)) {
   fb_.set_view_direction(view_direction);
@@ -31,8 +30,8 @@ std::unique_ptr<CollisionChecker> make_collision_checker(CollisionCheck check, c
                                                          const Scene& scene, std::size_t part,
                                                          const glm::dvec3& view_direction, int resolution) {
   if (check == CollisionCheck::Exact) return std::make_unique<ExactCollisionChecker>(mover, statics);
-  return std::make_unique<FramebufferCollisionChecker>(renderer, scene, part, scene.other_parts(part),
-                                                       view_direction, resolution);
+  return std::make_unique<FramebufferCollisionChecker>(renderer, scene, part, scene.other_parts(part), view_direction,
+                                                       resolution);
 }
 
 }  // namespace ofs

@@ -47,8 +47,7 @@ class ExactCollisionChecker final : public CollisionChecker {
 class FramebufferCollisionChecker final : public CollisionChecker {
  public:
   FramebufferCollisionChecker(Renderer& renderer, const Scene& scene, std::size_t moving_part,
-                              std::vector<std::size_t> static_parts, const glm::dvec3& view_direction,
-                              int resolution);
+                              std::vector<std::size_t> static_parts, const glm::dvec3& view_direction, int resolution);
   Relation relation(const glm::dvec3& t) override;
   CollisionCheck kind() const override { return CollisionCheck::Framebuffer; }
   FramebufferCollision& test() { return fb_; }

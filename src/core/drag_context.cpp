@@ -44,8 +44,7 @@ DragContext::DragContext(const Scene& scene, Renderer& renderer, std::size_t par
   } else {
     const Ray press_ray = ray_at(press);
     auto hit = raycast_part(scene, part, press_ray, glm::dvec3(0.0), ray_span_kept(press_ray, options.section));
-    if (!hit)
-      throw Error("the press at pixel " + pixel_text(press) + " misses part '" + scene.parts[part].name + "'");
+    if (!hit) throw Error("the press at pixel " + pixel_text(press) + " misses part '" + scene.parts[part].name + "'");
     grab_press = hit->point;
   }
   prev_pixel = press;
@@ -104,7 +103,7 @@ DragContext::DragContext(const Scene& scene, Renderer& renderer, std::size_t par
     stored_k.push_back(c.part);
   }
   checker = make_collision_checker(options.collision, *exact_mover, *exact_static, renderer, scene, part,
-                                    camera.forward(), options.framebuffer_resolution);
+                                   camera.forward(), options.framebuffer_resolution);
   rest_vertices = mover_part.world_vertices_at_rest();
   for (const glm::dvec3& v : rest_vertices) rest_box.add(v);
   last_relation = relation_at(start_translation);
@@ -145,7 +144,7 @@ glm::dvec3 DragContext::rider_at(std::size_t r, const glm::dvec3& t) const {
 ItemDepth DragContext::back_image(const glm::dvec3& t) const {
   if (riders.empty())
     return renderer.back(scene, part, t, camera, viewport, renderer.screen_rect(part, t, camera, viewport, 1),
-                          BackItems::Coverage);
+                         BackItems::Coverage);
   std::vector<std::size_t> parts{part};
   std::vector<glm::dvec3> at{t};
   PixelRect rect = renderer.screen_rect(part, t, camera, viewport, 1);

@@ -26,8 +26,8 @@ struct DragContext {
   // Throws ofs::Error if the part index is out of range, the press is outside the viewport or
   // misses the part, or an option is invalid (DragOptions says which). `scene` and `renderer`
   // must outlive the context.
-  DragContext(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera,
-              const Viewport& viewport, glm::dvec2 press, const DragOptions& options);
+  DragContext(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera, const Viewport& viewport,
+              glm::dvec2 press, const DragOptions& options);
   ~DragContext();
   DragContext(const DragContext&) = delete;
   DragContext& operator=(const DragContext&) = delete;
@@ -61,9 +61,9 @@ struct DragContext {
   double begin_ms = 0.0;
 
   // ---- the drag's state, carried from step to step ----
-  glm::dvec3 translation{0.0};  // the part's world translation now (all poses are world translations)
-  glm::dvec2 prev_pixel{0.0};   // the last step's pixel (the press's before the first)
-  std::optional<std::uint32_t> current_face;  // the movement surface the part is on
+  glm::dvec3 translation{0.0};                  // the part's world translation now (all poses are world translations)
+  glm::dvec2 prev_pixel{0.0};                   // the last step's pixel (the press's before the first)
+  std::optional<std::uint32_t> current_face;    // the movement surface the part is on
   Relation last_relation = Relation::Separate;  // of the last step's pose
   // Framebuffer check only (it cannot measure a stored interference): pressed while
   // interpenetrating, the part moves without the check until clear.
@@ -74,7 +74,7 @@ struct DragContext {
   bool over_budget() const;
 
   // ---- what every technique is built from ----
-  Ray ray_at(glm::dvec2 pixel) const;  // through the pixel's centre
+  Ray ray_at(glm::dvec2 pixel) const;        // through the pixel's centre
   void check_pixel(glm::dvec2 pixel) const;  // throws ofs::Error outside the viewport
   glm::dvec3 grab_point(const glm::dvec3& t) const { return grab_press + (t - start_translation); }
   // Rider r's translation when the part is at t: its own at the press, moved as the part was.

@@ -43,8 +43,8 @@ class DragMates {
   DragContext& c_;
   std::optional<Mate> at_press_;
   bool released_ = false;
-  std::size_t other_k_ = 0;   // a planar mate's other part, in exact_static
-  std::uint32_t face_ = 0;    // and its face (global id)
+  std::size_t other_k_ = 0;  // a planar mate's other part, in exact_static
+  std::uint32_t face_ = 0;   // and its face (global id)
 };
 
 }  // namespace ofs

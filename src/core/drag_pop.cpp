@@ -20,9 +20,8 @@ using namespace tuning;
 // A candidate whose placement lies within the contact tolerance of one already tried is skipped
 // (a tessellated table top gives the same pose for each of its triangles, a float32 one poses a
 // rounding apart, and the settle from there meets the same contact); at most `tries` placements.
-std::optional<Landing> PopRules::land_on_surfaces(const glm::dvec3& t,
-                                                                  const std::vector<SurfaceCandidate>& cands,
-                                                                  const Ray& ray, int tries, bool rise_only) const {
+std::optional<Landing> PopRules::land_on_surfaces(const glm::dvec3& t, const std::vector<SurfaceCandidate>& cands,
+                                                  const Ray& ray, int tries, bool rise_only) const {
   const glm::dvec3 d = ray.direction;
   const double settle = 1e-7 * c_.scene_size;
   const double same_pose = c_.tolerance + 1e-9 * c_.scene_size;
@@ -41,7 +40,8 @@ std::optional<Landing> PopRules::land_on_surfaces(const glm::dvec3& t,
     // of it), one below it is behind the part (the surface choice's, not the pop's).
     if (rise_only && h - lowest <= std::max(c_.tolerance, 1e-9 * c_.scene_size)) continue;
     const glm::dvec3 placed = t + ((h - lowest) / nd) * d;
-    if (std::any_of(tried.begin(), tried.end(), [&](const glm::dvec3& p) { return glm::length(placed - p) <= same_pose; }))
+    if (std::any_of(tried.begin(), tried.end(),
+                    [&](const glm::dvec3& p) { return glm::length(placed - p) <= same_pose; }))
       continue;
     tried.push_back(placed);
     const glm::dvec3 above = placed - settle * d;
@@ -103,7 +103,7 @@ bool PopRules::supports(std::uint32_t face, const PopSupport& support, const Ray
 // within kSupportDeg of support.up), best first; then, only for a part coming from free space,
 // the others.
 std::vector<SurfaceCandidate> PopRules::supporting_first(const std::vector<SurfaceCandidate>& cands,
-                                                            const PopSupport& support, const Ray& ray) const {
+                                                         const PopSupport& support, const Ray& ray) const {
   std::vector<SurfaceCandidate> supporting, others;
   for (const SurfaceCandidate& c : cands) (supports(c.face, support, ray) ? supporting : others).push_back(c);
   if (!support.on_surface) supporting.insert(supporting.end(), others.begin(), others.end());
@@ -115,7 +115,7 @@ std::vector<SurfaceCandidate> PopRules::supporting_first(const std::vector<Surfa
 // part on the floor next to a wall does not take the wall (it would climb it); where no
 // candidate supports it, it stays on the face it is on. From free space: the raster's order.
 std::vector<SurfaceCandidate> PopRules::supported_surfaces(const std::vector<SurfaceCandidate>& cands,
-                                                              const Ray& ray) const {
+                                                           const Ray& ray) const {
   const PopSupport support = pop_support(c_.current_face, ray);
   if (!support.on_surface || cands.empty()) return cands;
   std::vector<SurfaceCandidate> out = supporting_first(cands, support, ray);
@@ -130,7 +130,8 @@ std::vector<SurfaceCandidate> PopRules::supported_surfaces(const std::vector<Sur
 glm::dvec3 PopRules::stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const {
   glm::dvec3 t = from, goal = to;
   for (int leg = 0; leg < kStopLegs && goal != t; ++leg) {
-    const Impact imp = time_of_impact(*c_.exact_mover, t, goal - t, 0.0, 1.0, *c_.exact_static, ImpactUntil::FirstPenetration);
+    const Impact imp =
+        time_of_impact(*c_.exact_mover, t, goal - t, 0.0, 1.0, *c_.exact_static, ImpactUntil::FirstPenetration);
     // Free to the goal; but the impact tests t + (goal - t) exactly, which rounds to `goal` only
     // up to an ulp: a leg grazing a facet can end a rounding inside it, so the goal is checked.
     if (!imp.hit) return c_.relation_at(goal) == Relation::Penetrating ? t : goal;
@@ -151,8 +152,7 @@ glm::dvec3 PopRules::stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& 
 // space, onto any surface in front, else in front of what the ray meets (pop_along), else its
 // last valid pose.
 PopOutcome PopRules::pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
-                                                 SurfaceChoiceOptions so, const Ray& ray,
-                                                 std::optional<std::uint32_t> was_on) const {
+                                 SurfaceChoiceOptions so, const Ray& ray, std::optional<std::uint32_t> was_on) const {
   const PopSupport support = pop_support(was_on, ray);
   so.allow_negative = true;
   so.max_candidates = kLandingCandidates;

@@ -51,16 +51,16 @@ class PopRules {
   // Whether scene face `face` (its normal on the viewer's side) is within kSupportDeg of
   // support.up and, for a part on a wall, lies in the wall's plane (within the contact tolerance).
   bool supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const;
-  std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands,
-                                                 const PopSupport& support, const Ray& ray) const;
+  std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands, const PopSupport& support,
+                                                 const Ray& ray) const;
   // The movement surfaces a part on c_.current_face may take (issue 13), best first.
   std::vector<SurfaceCandidate> supported_surfaces(const std::vector<SurfaceCandidate>& cands, const Ray& ray) const;
   // From `from` toward `to` as far as it goes, then along the obstacle within the plane of
   // normal `on` (a few exact legs).
   glm::dvec3 stop_at_obstacle(const glm::dvec3& from, const glm::dvec3& to, const glm::dvec3& on) const;
   // Where a part whose move from t_prev to t2 would penetrate goes when no fit guides it.
-  PopOutcome pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back,
-                         SurfaceChoiceOptions so, const Ray& ray, std::optional<std::uint32_t> was_on) const;
+  PopOutcome pop_or_stop(const glm::dvec3& t_prev, const glm::dvec3& t2, const ItemDepth& back, SurfaceChoiceOptions so,
+                         const Ray& ray, std::optional<std::uint32_t> was_on) const;
 
  private:
   bool in_plane(std::uint32_t face, const FacePlane& wall) const;
@@ -76,8 +76,7 @@ class PopRules {
 class PopAhead {
  public:
   PopAhead(const PopRules& rules, SideThread& thread, const glm::dvec3& t_prev, const glm::dvec3& t2,
-           const ItemDepth& back, const SurfaceChoiceOptions& so, const Ray& ray,
-           std::optional<std::uint32_t> was_on);
+           const ItemDepth& back, const SurfaceChoiceOptions& so, const Ray& ray, std::optional<std::uint32_t> was_on);
   ~PopAhead();
   PopAhead(const PopAhead&) = delete;
   PopAhead& operator=(const PopAhead&) = delete;

@@ -134,13 +134,14 @@ DragStep DragSession::update(glm::dvec2 pixel) {
   if (c_.options.collision == CollisionCheck::Exact) tm.check_ms += ms_since(truth_start);
   if (c_.options.clearance) {
     const auto clearance_start = Clock::now();
-    step.clearance =
-        clearance_at(c_.scene, *c_.exact_mover, c_.translation, *c_.exact_static, c_.tolerance, !c_.stored.empty(), step.relation);
+    step.clearance = clearance_at(c_.scene, *c_.exact_mover, c_.translation, *c_.exact_static, c_.tolerance,
+                                  !c_.stored.empty(), step.relation);
     tm.clearance_ms = ms_since(clearance_start);
   }
   step.pixel = pixel;
   step.translation = c_.translation - c_.start_translation;
-  tm.total_ms = c_.options.collision == CollisionCheck::Exact ? ms_since(step_start) : total_before_truth + tm.clearance_ms;
+  tm.total_ms =
+      c_.options.collision == CollisionCheck::Exact ? ms_since(step_start) : total_before_truth + tm.clearance_ms;
   step.timings = tm;
   step.queries = exact_stats() - q0;
   return step;

@@ -27,8 +27,8 @@ class DragSession {
   // Begins a drag of scene.parts[part] pressed at `press` (top-left-origin pixel). Throws
   // ofs::Error if the press is outside the viewport or misses the part (unless
   // DragOptions::grab gives the grab point). `scene` and `renderer` must outlive the session.
-  DragSession(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera,
-              const Viewport& viewport, glm::dvec2 press, const DragOptions& options);
+  DragSession(const Scene& scene, Renderer& renderer, std::size_t part, const Camera& camera, const Viewport& viewport,
+              glm::dvec2 press, const DragOptions& options);
   ~DragSession();
 
   // One mouse event at `pixel`. Throws ofs::Error if the pixel is outside the viewport.
@@ -60,7 +60,7 @@ class DragSession {
   DepthPop depth_pop(int steps);
 
   glm::dvec3 delta() const { return c_.translation - c_.start_translation; }  // since the press
-  const glm::dvec3& part_translation() const { return c_.translation; }     // the pose, exactly
+  const glm::dvec3& part_translation() const { return c_.translation; }       // the pose, exactly
   const glm::dvec3& grab_point_at_press() const { return c_.grab_press; }
   std::size_t part() const { return c_.part; }
   // The ride-along group's other parts (scene indices; empty without DragOptions::group) and

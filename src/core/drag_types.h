@@ -100,8 +100,27 @@ const char* to_string(StepMode m);
 // Mates: MatePlane (the planar mate's plane instead of the surface's), MateHeld (a pocket holds
 // it). Keep-clearance: Held (in what it went into), Out (pulled out), Fit (centred in a bore).
 enum class Move : std::uint8_t {
-  Plane, Free, Resume, Snap, Approach, Pull, Deepen, FitSnap, FitChannel, Channel, Pinned,
-  Landed, Stopped, Popped, Kept, Cut, MatePlane, MateHeld, Held, Out, Fit,
+  Plane,
+  Free,
+  Resume,
+  Snap,
+  Approach,
+  Pull,
+  Deepen,
+  FitSnap,
+  FitChannel,
+  Channel,
+  Pinned,
+  Landed,
+  Stopped,
+  Popped,
+  Kept,
+  Cut,
+  MatePlane,
+  MateHeld,
+  Held,
+  Out,
+  Fit,
 };
 // The move's word in a trace ("plane", "fit snap", "mate held", ...).
 const char* to_string(Move m);

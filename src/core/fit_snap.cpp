@@ -101,7 +101,9 @@ void FitSnap::find_mover_axes() {
     by_area.emplace_back(0.5 * glm::length(glm::cross(rest_[tri.y] - rest_[tri.x], rest_[tri.z] - rest_[tri.x])), i);
   }
   // The 48 largest, largest first (the same ones a full sort gives: ties broken by index).
-  auto larger = [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); };
+  auto larger = [](const auto& x, const auto& y) {
+    return x.first > y.first || (x.first == y.first && x.second < y.second);
+  };
   const std::size_t keep = std::min<std::size_t>(48, by_area.size());
   std::partial_sort(by_area.begin(), by_area.begin() + std::ptrdiff_t(keep), by_area.end(), larger);
   by_area.resize(keep);
@@ -228,7 +230,8 @@ std::vector<FitSnap::Correction> FitSnap::corrections(const glm::dvec3& t, doubl
       known = glm::length(cons[k].n - r.n) < same_n;
     if (!known) cons.push_back(r);
   }
-  std::stable_sort(cons.begin(), cons.end(), [](const Constraint& x, const Constraint& y) { return std::abs(x.e) < std::abs(y.e); });
+  std::stable_sort(cons.begin(), cons.end(),
+                   [](const Constraint& x, const Constraint& y) { return std::abs(x.e) < std::abs(y.e); });
   const std::vector<Constraint> all = cons;  // centring weighs every wall
   if (cons.size() > 64) cons.resize(64);
 
@@ -473,7 +476,8 @@ std::optional<FitSnap::Flush> FitSnap::flush_pose(const ExactMover& mover, const
   const std::vector<Correction> rings = ring_centrings(t, std::max(reach, ring_reach));
   std::size_t flush_count = 0;
   for (const Correction& c : cs) flush_count += c.support >= 3 ? 1 : 0;
-  cs.insert(cs.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(flush_count, 8)), rings.begin(), rings.end());
+  cs.insert(cs.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(flush_count, 8)), rings.begin(),
+            rings.end());
   for (std::size_t k = 0; k < cs.size() && k < 8 + rings.size(); ++k) {
     // A fit holds the part on every side: three or more face pairs run along its axis. The
     // others (a part against a floor and a wall) are not tried: no exact query is spent.

@@ -29,11 +29,10 @@ class FitSnap {
   // Corrections d with |d| <= reach, best first: first the equal-clearance centrings for the
   // axes most face pairs run along (a hole's walls); then each correction that makes two face
   // pairs (a static face near the part and a mover face with the opposite normal, within
-  // 1e-9; pairs whose planes agree within eps count once) coplanar, ranked by how many pairs it makes coplanar, then by how many run along
-  // its axis, then by |d|. Cost: one tree query for the static faces within reach of the
-  // part's box at t (each face's plane and its antiparallel mover faces are found once, on its
-  // first use, and cached), plus O(P^3) over the P flush pairs within reach (at most 64 kept,
-  // the nearest, for the voting).
+  // 1e-9; pairs whose planes agree within eps count once) coplanar, ranked by how many pairs it makes coplanar, then by
+  // how many run along its axis, then by |d|. Cost: one tree query for the static faces within reach of the part's box
+  // at t (each face's plane and its antiparallel mover faces are found once, on its first use, and cached), plus O(P^3)
+  // over the P flush pairs within reach (at most 64 kept, the nearest, for the voting).
   struct Correction {
     glm::dvec3 d{0.0};     // the sideways correction
     glm::dvec3 axis{0.0};  // unit line along which the two proposing face pairs stay flush
@@ -67,9 +66,8 @@ class FitSnap {
   // `wanted`, when given, must also accept the pose and its axis (the drag: the fit's line
   // passes near the cursor's ray).
   // ring_reach: how far the ring centrings (ring_centrings) may reach, when more than `reach`.
-  std::optional<Flush> flush_pose(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t,
-                                  double reach, const std::function<bool(const Flush&)>& wanted = {},
-                                  double ring_reach = 0.0) const;
+  std::optional<Flush> flush_pose(const ExactMover& mover, const ExactStatic& scene, const glm::dvec3& t, double reach,
+                                  const std::function<bool(const Flush&)>& wanted = {}, double ring_reach = 0.0) const;
 
  private:
   struct Plane {
@@ -80,14 +78,14 @@ class FitSnap {
   // that needs them (the ring centrings scan many more faces than the flush pairs: around a part
   // inside a large one, a car's glass in its body, 91k faces, most never paired).
   struct StaticTri {
-    Bounds box;                  // world box
-    glm::dvec3 n{0.0};           // unit normal
+    Bounds box;         // world box
+    glm::dvec3 n{0.0};  // unit normal
     double h = 0.0;
     glm::dvec3 centroid{0.0};
     double area = 0.0;
     std::uint32_t first_partner = 0, partner_count = 0;  // mover faces antiparallel to it (in partners_)
-    bool ok = false;  // not degenerate
-    bool paired = false;  // first_partner and partner_count are set
+    bool ok = false;                                     // not degenerate
+    bool paired = false;                                 // first_partner and partner_count are set
   };
   static std::int64_t cell_key(std::int64_t qx, std::int64_t qy, std::int64_t qz);  // 1e-3 grid cell
   void find_mover_axes();
@@ -115,14 +113,14 @@ class FitSnap {
   static constexpr int kFaceBits = 28;
   std::vector<std::uint64_t> by_normal_;
   std::vector<glm::dvec3> rest_;
-  Bounds rest_box_;  // the part's box at rest
-  std::vector<glm::dvec3> mover_axes_;  // the part's round axes (find_mover_axes), best first
+  Bounds rest_box_;                         // the part's box at rest
+  std::vector<glm::dvec3> mover_axes_;      // the part's round axes (find_mover_axes), best first
   mutable std::vector<std::int32_t> slot_;  // per global face id: index into tris_, or -1
   // (Big blocks, reused by the next presses: around a part inside a large one, a car's glass
   // in its body, the wide scan caches ~30k faces of the 97k in its box, 4 MB.)
   mutable BigVector<StaticTri> tris_;
   mutable std::vector<std::uint32_t> partners_;
-  mutable Bounds wide_box_;                             // wide_faces' query box
+  mutable Bounds wide_box_;  // wide_faces' query box
   mutable std::vector<std::uint32_t> wide_faces_;
 };
 

@@ -40,7 +40,8 @@ std::uint32_t face_to_turn(const Scene& scene, std::size_t part, std::uint32_t o
     double gap = INFINITY;
     for (int k = 0; k < 3; ++k)
       gap = std::min(gap, std::abs(glm::dot(target->normal, p.world_vertex(p.mesh.triangles[t][k]) - target->point)));
-    if (anti > most + 1e-9 || (anti > most - 1e-9 && gap < nearest)) most = std::max(most, anti), nearest = gap, best = t;
+    if (anti > most + 1e-9 || (anti > most - 1e-9 && gap < nearest))
+      most = std::max(most, anti), nearest = gap, best = t;
   }
   return best;
 }
@@ -68,7 +69,8 @@ std::string face_text(const Scene& s, std::uint32_t global) {
 // The world corners of triangle `tri` of part p at translation t.
 std::vector<glm::dvec3> corners(const Part& p, std::uint32_t tri, const glm::dvec3& t) {
   std::vector<glm::dvec3> out;
-  for (int k = 0; k < 3; ++k) out.push_back(glm::dvec3(p.transform * glm::dvec4(p.mesh.vertices[p.mesh.triangles[tri][k]], 1.0)) + t);
+  for (int k = 0; k < 3; ++k)
+    out.push_back(glm::dvec3(p.transform * glm::dvec4(p.mesh.vertices[p.mesh.triangles[tri][k]], 1.0)) + t);
   return out;
 }
 

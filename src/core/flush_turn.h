@@ -16,12 +16,12 @@
 namespace ofs {
 
 struct FlushTurn {
-  glm::dmat4 transform{1.0};       // the part's new transform (the turn composed in)
-  glm::dvec3 translation{0.0};     // its new translation (the settle along the target's normal added)
+  glm::dmat4 transform{1.0};        // the part's new transform (the turn composed in)
+  glm::dvec3 translation{0.0};      // its new translation (the settle along the target's normal added)
   glm::dquat rotation{1, 0, 0, 0};  // the turn, world frame, unit (w, x, y, z)
-  glm::dvec3 pivot{0.0};           // the world point turned about: the part's point closest to the target face
-  double angle_deg = 0.0;          // the turn's angle
-  double flatness = 0.0;           // the largest distance of the face's corners from the target's plane
+  glm::dvec3 pivot{0.0};            // the world point turned about: the part's point closest to the target face
+  double angle_deg = 0.0;           // the turn's angle
+  double flatness = 0.0;            // the largest distance of the face's corners from the target's plane
 };
 
 // Turns scene.parts[part] so that its face `face` (a triangle index in that part's mesh) becomes
@@ -34,14 +34,12 @@ struct FlushTurn {
 // back by an exact time of impact, which decides the contact exactly on the rotated doubles.
 // The result is checked like every pose, at `tolerance` (geometry/tolerance.h): never penetration,
 // stopped by the target (touching it exactly, or a rounding short of it where float data makes
-// the exact contact unrepresentable on the line); then every corner of the face is within tolerance |n|_1 (how far the max-norm
-// tolerance lets a part settle into what it rests on) + 1e-9 of the part's size of the target's
-// plane (`flatness`). Throws ofs::Error, one line naming the parts and faces, when
-// an index is out of range, a face is degenerate, the target is the part's own, the turned part
-// would interpenetrate a part (named), or the settle meets another part first (named) or does not
-// end flush on the target.
-// Cost: the exact structures of the scene (O(F log F)), one closest-points query, one time of
-// impact and one classification.
+// the exact contact unrepresentable on the line); then every corner of the face is within tolerance |n|_1 (how far the
+// max-norm tolerance lets a part settle into what it rests on) + 1e-9 of the part's size of the target's plane
+// (`flatness`). Throws ofs::Error, one line naming the parts and faces, when an index is out of range, a face is
+// degenerate, the target is the part's own, the turned part would interpenetrate a part (named), or the settle meets
+// another part first (named) or does not end flush on the target. Cost: the exact structures of the scene (O(F log F)),
+// one closest-points query, one time of impact and one classification.
 FlushTurn flush_turn(const Scene& scene, std::size_t part, std::uint32_t face, std::uint32_t onto, double tolerance);
 
 // The face of part `part` to turn onto scene face `onto`: its triangle whose normal is most nearly

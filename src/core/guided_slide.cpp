@@ -1,8 +1,8 @@
 // Guided slide: contact-constrained projection with exact legs.
 #include "src/core/guided_slide.h"
 
-#include "src/core/drag_tuning.h"
 #include "geometry/exact/stats.h"
+#include "src/core/drag_tuning.h"
 
 #include <algorithm>
 #include <cmath>
@@ -52,8 +52,8 @@ int independent_count(const std::vector<glm::dvec3>& normals) {
     if (rank == 1) {
       glm::dvec3 c = glm::cross(a, normals[i]);
       if (glm::length(c) > tuning::kOrthogonal * glm::length(a) * glm::length(normals[i])) plane = c, rank = 2;
-    } else if (rank == 2 &&
-               std::abs(glm::dot(plane, normals[i])) > tuning::kOrthogonal * glm::length(plane) * glm::length(normals[i])) {
+    } else if (rank == 2 && std::abs(glm::dot(plane, normals[i])) >
+                                tuning::kOrthogonal * glm::length(plane) * glm::length(normals[i])) {
       return 3;
     }
   }
@@ -108,8 +108,7 @@ glm::dvec3 project_on_constraints(const glm::dvec3& v, const std::vector<glm::dv
   for (int i = 0; i < m; ++i) {
     sel[0] = normals[i];
     glm::dvec3 x;
-    if (project_equalities(v, sel, 1, x, lambda) && lambda[0] <= 0 && feasible(x) &&
-        glm::dot(x - v, x - v) < best_dist)
+    if (project_equalities(v, sel, 1, x, lambda) && lambda[0] <= 0 && feasible(x) && glm::dot(x - v, x - v) < best_dist)
       best = x, best_dist = glm::dot(x - v, x - v);
     for (int j = i + 1; j < m; ++j) {
       sel[1] = normals[j];
@@ -210,9 +209,7 @@ SlideResult slide_legs(const ExactMover& mover, const ExactStatic& scene, const 
   int legs_run = 0;  // (leg restarts at a snap)
   // At the work budget, after a first leg: whether the slide stops here (where may_stop takes
   // it; or anywhere past stop_until).
-  auto past_stop_until = [&] {
-    return cap.stop_until != 0 && legs_run > 0 && exact_stats().work() >= cap.stop_until;
-  };
+  auto past_stop_until = [&] { return cap.stop_until != 0 && legs_run > 0 && exact_stats().work() >= cap.stop_until; };
   auto budget_stops = [&] {
     if (past_stop_until()) return true;
     if (cap.work_until == 0 || legs_run == 0 || exact_stats().work() < cap.work_until) return false;

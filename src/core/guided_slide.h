@@ -50,8 +50,8 @@ struct SlideResult {
   bool converged = false;       // stopped because the contacts block all remaining motion
   bool capped = false;          // stopped at the lateral cap
   bool reached_goal = false;
-  bool cut = false;             // stopped at the work budget (SlideCap::work_until)
-  int constraints = 0;          // independent contact normals active at the end
+  bool cut = false;                 // stopped at the work budget (SlideCap::work_until)
+  int constraints = 0;              // independent contact normals active at the end
   std::vector<glm::dvec3> normals;  // the contact normals met, in order
   std::vector<glm::dvec3> active;   // the contacts holding the part at the end (the working set)
   int legs = 0;                     // legs run in all (max_legs counts those since a re-snap)

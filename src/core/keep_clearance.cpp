@@ -7,12 +7,12 @@
 #include <cmath>
 #include <vector>
 
-#include "src/core/keep_clearance.h"
-#include "src/core/plane_move.h"
-#include "src/core/tight_fit_guide.h"
 #include "src/core/drag_tuning.h"
 #include "src/core/guided_slide.h"
+#include "src/core/keep_clearance.h"
+#include "src/core/plane_move.h"
 #include "src/core/step_clock.h"
+#include "src/core/tight_fit_guide.h"
 
 namespace ofs {
 
@@ -27,7 +27,7 @@ double KeepClearance::clearance_slack() const { return c_.tolerance + 1e-9 * c_.
 // guided slide's god-object projection: off one, along the crease of two, stopped by three),
 // and within the movement plane `on` when given (its normal both ways).
 KeepClearance::ClearMove KeepClearance::keep_clear(const glm::dvec3& from, const glm::dvec3& to,
-                                               const std::optional<glm::dvec3>& on, int legs) const {
+                                                   const std::optional<glm::dvec3>& on, int legs) const {
   const double c = c_.options.keep_clearance, slack = clearance_slack();
   glm::dvec3 t = from, goal = to;
   std::vector<glm::dvec3> met;
@@ -92,7 +92,8 @@ bool KeepClearance::clear_at(const glm::dvec3& t) const {
 // the mouse ray, it must be held there, C above the face's plane (within the slack), by what lies
 // in that plane under it (not by nothing: the raster may show a face's plane behind a part that
 // is not over it), and keep the clearance from everything.
-std::optional<glm::dvec3> KeepClearance::land_at_clearance(const glm::dvec3& t, std::uint32_t face, const Ray& ray) const {
+std::optional<glm::dvec3> KeepClearance::land_at_clearance(const glm::dvec3& t, std::uint32_t face,
+                                                           const Ray& ray) const {
   auto plane = face_plane(c_.scene, face);
   if (!plane) return std::nullopt;
   const double settle = 1e-7 * c_.scene_size, slack = clearance_slack();
@@ -158,7 +159,8 @@ DragStep KeepClearance::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) 
       step.translation = t_prev;
       return step;
     }
-    if (auto lifted = at_clearance_over(*step.surface_face, ray)) t1 = *lifted, on = face_plane(c_.scene, *step.surface_face)->normal;
+    if (auto lifted = at_clearance_over(*step.surface_face, ray))
+      t1 = *lifted, on = face_plane(c_.scene, *step.surface_face)->normal;
   }
   // Onto another surface's plane (the raster chose the top of what the part was pushed into, or
   // the floor below a step): there at once if that pose keeps the clearance, as the paper's pop
@@ -181,8 +183,10 @@ DragStep KeepClearance::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) 
   glm::dvec3 from = t_prev;
   if (on && prev_face && below_plane(t_prev, *prev_face)) {
     const FacePlane plane = *face_plane(c_.scene, *prev_face);
-    const double rise = glm::dot(plane.normal, plane.point) + c_.options.keep_clearance - c_.lowest_along(plane.normal, t_prev);
-    const ClearMove out = keep_clear(t_prev, t_prev + rise_along_ray(plane.normal, rise, ray), std::nullopt, kClearanceLegs);
+    const double rise =
+        glm::dot(plane.normal, plane.point) + c_.options.keep_clearance - c_.lowest_along(plane.normal, t_prev);
+    const ClearMove out =
+        keep_clear(t_prev, t_prev + rise_along_ray(plane.normal, rise, ray), std::nullopt, kClearanceLegs);
     from = out.translation;
     step.moves.push_back(Move::Out);
   }
@@ -191,8 +195,10 @@ DragStep KeepClearance::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) 
   if (moved.blocked) {
     step.moves.push_back(Move::Stopped);
   } else if (on) {
-    if (auto in = centred_in(t2, ray)) t2 = *in, step.moves.push_back(Move::Fit);
-    else if (auto deeper = deeper_along(t2, ray)) t2 = *deeper, step.moves.push_back(Move::Deepen);
+    if (auto in = centred_in(t2, ray))
+      t2 = *in, step.moves.push_back(Move::Fit);
+    else if (auto deeper = deeper_along(t2, ray))
+      t2 = *deeper, step.moves.push_back(Move::Deepen);
   }
   tm.move_ms = ms_since(move_start);
   step.translation = t2;

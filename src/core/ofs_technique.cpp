@@ -99,7 +99,7 @@ DragStep OfsTechnique::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   // 6. The tight-fit guide: a free move on a surface snapped and settled, a blocked one's rules.
   //    7. The pop, where no rule resolves a blocked move, worked out ahead on the second core.
   std::optional<PopAhead> pop_ahead;
-  TightFitGuide::StepIn in{ray, pixel, t_prev, mv.translation, blocked, mv.mode == StepMode::Surface,
+  TightFitGuide::StepIn in{ray,       pixel,   t_prev, mv.translation, blocked, mv.mode == StepMode::Surface,
                            prev_face, mv.face, {}};
   in.start_pop = [&] {
     if (pop_ahead) return;

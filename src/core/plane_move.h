@@ -16,8 +16,8 @@ struct PlaneMove {
   glm::dvec3 translation{0.0};  // on the plane; the last pose where the ray is parallel to every plane
   StepMode mode = StepMode::Free;
   std::optional<std::uint32_t> face;  // the movement surface (global face id); none: free space
-  ItemDepth back;            // the back-face image the surface was chosen from (the pop reads it)
-  SurfaceChoiceOptions so;   // and the choice's options
+  ItemDepth back;                     // the back-face image the surface was chosen from (the pop reads it)
+  SurfaceChoiceOptions so;            // and the choice's options
 };
 
 // From the pose c.translation toward the ray of `pixel`; c.current_face follows the surface.

@@ -2,8 +2,8 @@
 #include "src/core/ride_along.h"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
+#include <optional>
 
 #include "geometry/error.h"
 #include "geometry/exact/exact.h"
@@ -34,8 +34,8 @@ std::pair<glm::dvec3, glm::dvec3> across(const glm::dvec3& up) {
 
 }  // namespace
 
-std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up_in,
-                                     double tolerance, const std::vector<bool>& hidden, ExactStatic* alone) {
+std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up_in, double tolerance,
+                                     const std::vector<bool>& hidden, ExactStatic* alone) {
   if (part >= scene.parts.size()) throw Error("part index " + std::to_string(part) + " is out of range");
   if (alone && (alone->part_count() != 1 || alone->scene_part(0) != part))
     throw Error("ride-along: the structure given is not part " + std::to_string(part) + "'s alone");
@@ -95,8 +95,9 @@ std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const
       riders.push_back(p);
     }
   }
-  riders.erase(std::remove_if(riders.begin(), riders.end(), [&](std::size_t r) { return r < hidden.size() && hidden[r]; }),
-               riders.end());
+  riders.erase(
+      std::remove_if(riders.begin(), riders.end(), [&](std::size_t r) { return r < hidden.size() && hidden[r]; }),
+      riders.end());
   return riders;
 }
 
@@ -119,7 +120,8 @@ Part group_part(const Scene& scene, std::size_t part, const std::vector<std::siz
   // solids; the 88k-triangle ToyCar body's info took 65 ms a press to compute again).
   std::vector<MeshInfo> scratch(riders.size() + 1);  // for a part whose info was never computed
   std::vector<const MeshInfo*> infos{&mesh_info_of(base, scratch[0])};
-  for (std::size_t k = 0; k < riders.size(); ++k) infos.push_back(&mesh_info_of(scene.parts.at(riders[k]), scratch[k + 1]));
+  for (std::size_t k = 0; k < riders.size(); ++k)
+    infos.push_back(&mesh_info_of(scene.parts.at(riders[k]), scratch[k + 1]));
   g.info = concatenated_mesh_info(infos);
   return g;
 }

@@ -31,9 +31,8 @@ namespace ofs {
 // never ride. `alone`: the exact structure of the part by itself at its pose
 // (ExactStatic(scene, {part}), as the first round builds it), if the caller keeps one (the
 // viewer, from its load); its tolerance is set here. The answer is the same with or without.
-std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up,
-                                     double tolerance, const std::vector<bool>& hidden = {},
-                                     ExactStatic* alone = nullptr);
+std::vector<std::size_t> find_riders(const Scene& scene, std::size_t part, const glm::dvec3& up, double tolerance,
+                                     const std::vector<bool>& hidden = {}, ExactStatic* alone = nullptr);
 
 // The group as one part: the meshes of `part` and `riders`, each at its world rest pose moved by
 // its translation less the part's, so that the group's translation is the part's. (Exact when

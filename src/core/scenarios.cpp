@@ -30,7 +30,8 @@ std::optional<glm::dvec3> seen_point(const Scene& scene, std::size_t part, const
   for (std::size_t k = 0; k < p.triangle_count(); k += std::max<std::size_t>(stride, 1)) {
     const glm::uvec3 t = p.mesh.triangles[k];
     const glm::dvec3 c = (p.world_vertex(t.x) + p.world_vertex(t.y) + p.world_vertex(t.z)) / 3.0;
-    if (auto hit = raycast_part(scene, part, camera.ray(vp, pixel_of(camera, vp, c) + glm::dvec2(0.5)))) return hit->point;
+    if (auto hit = raycast_part(scene, part, camera.ray(vp, pixel_of(camera, vp, c) + glm::dvec2(0.5))))
+      return hit->point;
   }
   return std::nullopt;
 }
@@ -47,7 +48,8 @@ Bounds bounds_at(const Scene& s, std::size_t part, const glm::dvec3& t) {
 Camera bolt_camera(double tilt_deg) {
   using namespace builtin;
   const double t = glm::radians(tilt_deg), dist = 0.16;
-  Camera c = look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
+  Camera c =
+      look_at({0.0, kPlateThickness + dist * std::cos(t), dist * std::sin(t)}, {0.0, kPlateThickness, 0.0}, 30.0);
   if (tilt_deg == 0.0) c.up = {0, 0, -1};
   return c;
 }
@@ -56,20 +58,33 @@ std::vector<Scenario> make_scenarios() {
   using namespace builtin;
   std::vector<Scenario> v;
   const double s04 = snap_to_grid(0.4), s08 = snap_to_grid(0.8);
-  v.push_back({"fig1-blocks", "Figure 1: P grabbed on its front face, moved off s onto t", [] { return make_builtin_scene("blocks"); }, "P",
-               [](const Scene&) { return look_at({2.4, 6.4, 4.8}, {0.0, 0.6, 0.0}, 25.0); },
-               [](const Scene&) { return std::vector<glm::dvec3>{{0.4, 1.0, 0.2}, {-0.45, 1.0, 0.2}}; },
+  v.push_back({"fig1-blocks", "Figure 1: P grabbed on its front face, moved off s onto t",
+               [] { return make_builtin_scene("blocks"); }, "P",
+               [](const Scene&) {
+                 return look_at({2.4, 6.4, 4.8}, {0.0, 0.6, 0.0}, 25.0);
+               },
+               [](const Scene&) {
+                 return std::vector<glm::dvec3>{{0.4, 1.0, 0.2}, {-0.45, 1.0, 0.2}};
+               },
                [=](const Scene&, std::size_t, const glm::dvec3& t, Relation r) {
                  return t.y == s04 - s08 && r == Relation::Contact;
                }});
-  v.push_back({"fig2-blocks-slide", "Figure 2: P slides on s while it overlaps s, then lands on t", [] { return make_builtin_scene("blocks"); }, "P",
-               [](const Scene&) { return look_at({0, 3, 3}, {0, 0.6, 0}); },
-               [](const Scene&) { return std::vector<glm::dvec3>{{0.4, 1.2, 0.0}, {-0.6, 1.2, 0.0}}; },
+  v.push_back({"fig2-blocks-slide", "Figure 2: P slides on s while it overlaps s, then lands on t",
+               [] { return make_builtin_scene("blocks"); }, "P",
+               [](const Scene&) {
+                 return look_at({0, 3, 3}, {0, 0.6, 0});
+               },
+               [](const Scene&) {
+                 return std::vector<glm::dvec3>{{0.4, 1.2, 0.0}, {-0.6, 1.2, 0.0}};
+               },
                [=](const Scene&, std::size_t, const glm::dvec3& t, Relation r) {
                  return t.y == s04 - s08 && r == Relation::Contact;
                }});
-  v.push_back({"fig3-chair-under-table", "Figure 3: the chair slid under the table", [] { return make_builtin_scene("chair-table"); }, "chair",
-               [](const Scene&) { return look_at({0.0, 3.3, 2.1}, {0.0, 0.35, 0.0}); },
+  v.push_back({"fig3-chair-under-table", "Figure 3: the chair slid under the table",
+               [] { return make_builtin_scene("chair-table"); }, "chair",
+               [](const Scene&) {
+                 return look_at({0.0, 3.3, 2.1}, {0.0, 0.35, 0.0});
+               },
                [](const Scene& s) {
                  const double z = s.parts[s.part_index("chair")].transform[3].z + 0.21;
                  return std::vector<glm::dvec3>{{0.0, 0.6, z}, {0.0, 0.6, z - 0.95}};
@@ -79,9 +94,11 @@ std::vector<Scenario> make_scenarios() {
                  return t.y == 0.0 && r == Relation::Contact && c.min.x >= tb.min.x && c.max.x <= tb.max.x &&
                         c.min.z >= tb.min.z && c.max.z <= tb.max.z && c.max.y < snap_to_grid(0.72);
                }});
-  v.push_back({"fig5-step", "Figure 5: T slides to S and pops onto its top s1", [] { return make_builtin_scene("step"); }, "T",
-               [](const Scene& s) { return s.cameras.at(0); },
-               [](const Scene&) { return std::vector<glm::dvec3>{{-0.8, 0.4, 0.0}, {0.4, 0.4, 0.0}}; },
+  v.push_back({"fig5-step", "Figure 5: T slides to S and pops onto its top s1",
+               [] { return make_builtin_scene("step"); }, "T", [](const Scene& s) { return s.cameras.at(0); },
+               [](const Scene&) {
+                 return std::vector<glm::dvec3>{{-0.8, 0.4, 0.0}, {0.4, 0.4, 0.0}};
+               },
                [](const Scene&, std::size_t, const glm::dvec3& t, Relation r) {
                  return t.y == snap_to_grid(0.3) && r == Relation::Contact;
                }});
@@ -114,7 +131,8 @@ std::vector<Scenario> make_scenarios() {
     const double dx = b.center().x - below.center().x, dz = b.center().z - below.center().z;
     return r == Relation::Contact && b.min.y == below.max.y && std::sqrt(dx * dx + dz * dz) <= 0.005;
   };
-  v.push_back({"assembly-post-onto-base", "Figure 8: the post onto the base's column", [] { return make_builtin_scene("chair-assembly"); }, "post",
+  v.push_back({"assembly-post-onto-base", "Figure 8: the post onto the base's column",
+               [] { return make_builtin_scene("chair-assembly"); }, "post",
                [](const Scene& s) { return s.cameras.at(0); },
                [=](const Scene& s) {
                  const Bounds pb = s.part_bounds(s.part_index("post"));

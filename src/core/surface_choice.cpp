@@ -11,8 +11,8 @@ namespace {
 // Scans the covered pixels, keeps each face's best (lowest-score) pixel, and returns the
 // faces ordered best first; ties within the tolerance go to the current face (the bias).
 template <class Score>
-std::vector<SurfaceCandidate> scan(const ItemDepth& front, const ItemDepth& back,
-                                   const SurfaceChoiceOptions& o, Score score) {
+std::vector<SurfaceCandidate> scan(const ItemDepth& front, const ItemDepth& back, const SurfaceChoiceOptions& o,
+                                   Score score) {
   std::unordered_map<std::uint32_t, SurfaceCandidate> per_face;
   // Buffers may cover only rectangles of the viewport (x0, y0): compare in viewport pixels.
   for (int y = 0; y < back.height; ++y) {

@@ -11,17 +11,17 @@
 namespace ofs {
 
 struct SurfaceCandidate {
-  std::uint32_t face = 0;   // global face id of the static face
-  double diff = 0.0;        // static front depth - moving back depth (>= 0: behind the part)
-  int x = 0, y = 0;         // viewport pixel (top-left origin) of the static surface
+  std::uint32_t face = 0;  // global face id of the static face
+  double diff = 0.0;       // static front depth - moving back depth (>= 0: behind the part)
+  int x = 0, y = 0;        // viewport pixel (top-left origin) of the static surface
 };
 
 struct SurfaceChoiceOptions {
-  int shift_x = 0, shift_y = 0;      // mouse delta since the back-face image was rendered
-  bool allow_negative = false;       // the pop: also surfaces in front of the back faces
+  int shift_x = 0, shift_y = 0;               // mouse delta since the back-face image was rendered
+  bool allow_negative = false;                // the pop: also surfaces in front of the back faces
   std::optional<std::uint32_t> current_face;  // the bias: a tie keeps the current surface
-  double tie_tolerance = 0.0;        // depth differences within this count as equal/zero
-  std::size_t max_candidates = 4;    // distinct faces returned, best first
+  double tie_tolerance = 0.0;                 // depth differences within this count as equal/zero
+  std::size_t max_candidates = 4;             // distinct faces returned, best first
 };
 
 // The paper's pseudo-code (Figure 4) with the depth difference measured as "how far behind
@@ -38,8 +38,7 @@ std::vector<SurfaceCandidate> choose_surface(const ItemDepth& static_front, cons
 
 // The foremost static surface overlapping the part's (shifted) image, regardless of depth:
 // the paper's first alternative ("visible"). Candidates ordered by front depth.
-std::vector<SurfaceCandidate> choose_visible_surface(const ItemDepth& static_front,
-                                                     const ItemDepth& back,
+std::vector<SurfaceCandidate> choose_visible_surface(const ItemDepth& static_front, const ItemDepth& back,
                                                      const SurfaceChoiceOptions& options);
 
 }  // namespace ofs

@@ -49,8 +49,10 @@ Technique parse_technique(const std::string& text) {
     t.kind = TechniqueKind::Axis;
     std::string axes = text.substr(5);
     for (char c : axes) {
-      bool* flag = (c == 'X' || c == 'x') ? &t.axis_x : (c == 'Y' || c == 'y') ? &t.axis_y
-                 : (c == 'Z' || c == 'z') ? &t.axis_z : nullptr;
+      bool* flag = (c == 'X' || c == 'x')   ? &t.axis_x
+                   : (c == 'Y' || c == 'y') ? &t.axis_y
+                   : (c == 'Z' || c == 'z') ? &t.axis_z
+                                            : nullptr;
       if (!flag || *flag) throw Error("--technique: '" + text + "' is not axis:X|Y|Z|XY|YZ|XZ");
       *flag = true;
     }

@@ -18,7 +18,7 @@ enum class TechniqueKind {
 struct Technique {
   TechniqueKind kind = TechniqueKind::Ofs;
   bool axis_x = false, axis_y = false, axis_z = false;  // for Axis: one axis or a plane of two
-  std::string name() const;  // the command-line spelling
+  std::string name() const;                             // the command-line spelling
 };
 
 enum class CollisionCheck { Exact, Framebuffer };

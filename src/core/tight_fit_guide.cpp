@@ -20,9 +20,9 @@ struct TightFitGuide::Step {
   explicit Step(const StepIn& i) : in(i) {}
   const StepIn& in;
   Outcome out;
-  std::optional<FacePlane> surface_plane;   // the movement surface's exact plane (none in free space)
-  std::vector<glm::dvec3> surface_normal;   // its normal: a deepening that slides only on it is a skate
-  std::vector<glm::dvec3> met, lines;       // the accepted slides' contact normals and motions
+  std::optional<FacePlane> surface_plane;  // the movement surface's exact plane (none in free space)
+  std::vector<glm::dvec3> surface_normal;  // its normal: a deepening that slides only on it is a skate
+  std::vector<glm::dvec3> met, lines;      // the accepted slides' contact normals and motions
   bool pinned_now = false;
   std::optional<glm::dvec3> fitted;  // fit_here's answer, once tried
   bool fit_tried = false;
@@ -35,7 +35,7 @@ struct TightFitGuide::Step {
 };
 
 TightFitGuide::SlideRequest TightFitGuide::request(const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind,
-                                                  const std::vector<glm::dvec3>& supports) {
+                                                   const std::vector<glm::dvec3>& supports) {
   SlideRequest rq;
   rq.from = from;
   rq.goal = goal;
@@ -112,16 +112,18 @@ void TightFitGuide::settle(Step& s, glm::dvec3& t, const std::optional<Impact>& 
     resume_ = Resume{Resume::Settle, t, s.in.pixel, SlideKind::Deepen, glm::dvec3(0.0), {}, snap, {}};
     return;
   }
-  const bool rests = snap && s.surface_plane &&
-                     glm::length(glm::cross(snap->normal, s.surface_plane->normal)) <= kOrthogonal;
+  const bool rests =
+      snap && s.surface_plane && glm::length(glm::cross(snap->normal, s.surface_plane->normal)) <= kOrthogonal;
   std::optional<glm::dvec3> slid;
   if (!(rests && skate_only(t, s.in.ray, *s.surface_plane, snap->normal))) {
     SlideRequest rq = request(t, t + 2.0 * c_.scene_size * s.in.ray.direction, SlideKind::Deepen, s.surface_normal);
     if (snap) rq.known_contacts = {snap->normal};
     slid = run_slide(s, rq).to;
   }
-  if (slid) t = *slid;
-  else if (auto dropped = drop_into(t, s.in.ray)) t = *dropped, s.add(Move::FitSnap);
+  if (slid)
+    t = *slid;
+  else if (auto dropped = drop_into(t, s.in.ray))
+    t = *dropped, s.add(Move::FitSnap);
 }
 
 // The last step's guidance, cut by the work budget where it left the part, goes on.
@@ -154,8 +156,10 @@ TightFitGuide::Outcome TightFitGuide::guide(const StepIn& in) {
   const auto lift_start = Clock::now();
   if (blocked && lifted_off_facet(s, t2)) blocked = false;
   s.out.check_ms = ms_since(lift_start);
-  if (resume_now_) resume_cut(s, t2);
-  else if (!blocked && in.on_surface) snap_and_settle(s, t2);
+  if (resume_now_)
+    resume_cut(s, t2);
+  else if (!blocked && in.on_surface)
+    snap_and_settle(s, t2);
   if (blocked) resolve_blocked(s, t2);
   if (!s.pinned_now) pin_memo_.reset();
   pinned_last_ = s.pinned_now;
@@ -196,7 +200,8 @@ void TightFitGuide::recognise_channel(Step& s, const glm::dvec3& t2) {
   candidates.push_back(s.lines.back());
   if (c_.over_budget()) {  // left for the next step at this pixel
     s.cut_here();
-    resume_ = Resume{Resume::Channel, t2, s.in.pixel, SlideKind::Approach, glm::dvec3(0.0), {}, std::nullopt, candidates};
+    resume_ =
+        Resume{Resume::Channel, t2, s.in.pixel, SlideKind::Approach, glm::dvec3(0.0), {}, std::nullopt, candidates};
     return;
   }
   maybe_enter_channel(candidates, t2, s.in.ray, false, s.met);
@@ -218,7 +223,8 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
   if (in.prev_face)
     if (auto plane = face_plane(c_.scene, *in.prev_face)) supports.push_back(plane->normal);
   if (s.surface_plane) supports.push_back(s.surface_plane->normal);
-  const bool held = glm::length(ray_offset(in.ray, c_.grab_point(t_prev))) <= kBreakawayPx * c_.pixel_size_at(t_prev, in.ray);
+  const bool held =
+      glm::length(ray_offset(in.ray, c_.grab_point(t_prev))) <= kBreakawayPx * c_.pixel_size_at(t_prev, in.ray);
   const glm::dvec3 push = t2 - t_prev;
   const bool same_push = pin_memo_ && pin_memo_->pose == t_prev && push != glm::dvec3(0.0) &&
                          glm::dot(glm::normalize(push), pin_memo_->push) > kSamePushCos;
@@ -270,8 +276,8 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
     return r ? r->to : std::nullopt;
   };
   auto deepen = [&]() -> std::optional<glm::dvec3> {
-    const auto r =
-        chain_slide(3, request(t_prev, t_prev + 2.0 * c_.scene_size * ray.direction, SlideKind::Deepen, s.surface_normal));
+    const auto r = chain_slide(
+        3, request(t_prev, t_prev + 2.0 * c_.scene_size * ray.direction, SlideKind::Deepen, s.surface_normal));
     if (!r) return std::nullopt;
     pinned_deeper = r->pinned;
     return r->to;

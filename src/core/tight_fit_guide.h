@@ -57,10 +57,10 @@ class TightFitGuide {
   struct StepIn {
     Ray ray;
     glm::dvec2 pixel{0.0};
-    glm::dvec3 from{0.0};  // the last (valid) pose
-    glm::dvec3 to{0.0};    // the plane move's pose (`from` when resuming)
-    bool blocked = false;  // the check found the move penetrating
-    bool on_surface = false;  // the move was on a surface's plane (StepMode::Surface)
+    glm::dvec3 from{0.0};                       // the last (valid) pose
+    glm::dvec3 to{0.0};                         // the plane move's pose (`from` when resuming)
+    bool blocked = false;                       // the check found the move penetrating
+    bool on_surface = false;                    // the move was on a surface's plane (StepMode::Surface)
     std::optional<std::uint32_t> prev_face;     // the surface the part was on
     std::optional<std::uint32_t> surface_face;  // the one this step moved on
     // Starts the pop (the last rule) on the second core while the rules before it run; called
@@ -109,10 +109,10 @@ class TightFitGuide {
   };
   struct SlideOutcome {
     std::optional<glm::dvec3> to;  // accepted: where the part goes
-    bool pinned = false;  // it converged against three or more contacts (a pocket)
-    bool cut = false;     // the step's budget stopped it, accepted so far
-    std::vector<glm::dvec3> met;  // the contact normals it met (when accepted)
-    SlideProgress unfinished;     // a chain's slide stopped short (legs > 0)
+    bool pinned = false;           // it converged against three or more contacts (a pocket)
+    bool cut = false;              // the step's budget stopped it, accepted so far
+    std::vector<glm::dvec3> met;   // the contact normals it met (when accepted)
+    SlideProgress unfinished;      // a chain's slide stopped short (legs > 0)
   };
   static SlideRequest request(const glm::dvec3& from, const glm::dvec3& goal, SlideKind kind,
                               const std::vector<glm::dvec3>& supports = {});
@@ -186,7 +186,7 @@ class TightFitGuide {
     std::vector<glm::dvec3> lines;  // Channel: maybe_enter_channel's candidates
   };
   std::optional<Resume> resume_, resume_now_;  // kept for the next step; taken up by this one
-  bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
+  bool pinned_last_ = false;                   // the last step left the part pinned (a pocket)
   bool guided_last_ = false;  // the last blocked step was guided by the fit or the approach (the pop's start)
 };
 

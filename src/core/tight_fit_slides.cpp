@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "src/core/channel.h"
-#include "src/core/tight_fit_guide.h"
 #include "src/core/drag_tuning.h"
 #include "src/core/fit_snap.h"
 #include "src/core/guided_slide.h"
+#include "src/core/tight_fit_guide.h"
 
 namespace ofs {
 
@@ -139,7 +139,7 @@ bool triangle_meets_box(const glm::dvec3& a, const glm::dvec3& b, const glm::dve
 // (what lies under it, a hole, the ground beyond an edge, is out of its reach); what it meets
 // in it, the surface's float32 facets and their edges, make it a skate (guided_slide's rule).
 bool TightFitGuide::skate_only(const glm::dvec3& t, const Ray& ray, const FacePlane& surface,
-                             const glm::dvec3& up) const {
+                               const glm::dvec3& up) const {
   const glm::dvec3 n = glm::dot(up, surface.normal) >= 0.0 ? surface.normal : -surface.normal;
   const double dn = glm::dot(ray.direction, n);
   if (!(dn <= -kGrazing)) return false;  // seen edge-on (the skate's reach is unbounded), or from under it
@@ -158,8 +158,8 @@ bool TightFitGuide::skate_only(const glm::dvec3& t, const Ray& ray, const FacePl
     const Part& part = c_.scene.parts[ref.part];
     const glm::uvec3 tr = part.mesh.triangles[ref.triangle];
     const glm::dvec3 p[3] = {part.world_vertex(tr.x), part.world_vertex(tr.y), part.world_vertex(tr.z)};
-    const double high = std::max({glm::dot(p[0] - surface.point, n), glm::dot(p[1] - surface.point, n),
-                                  glm::dot(p[2] - surface.point, n)});
+    const double high = std::max(
+        {glm::dot(p[0] - surface.point, n), glm::dot(p[1] - surface.point, n), glm::dot(p[2] - surface.point, n)});
     if (high > band && triangle_meets_box(p[0], p[1], p[2], lo, hi)) return false;
   }
   return true;
@@ -170,7 +170,7 @@ bool TightFitGuide::skate_only(const glm::dvec3& t, const Ray& ray, const FacePl
 // have centred the shaft); one counts as a channel when the part can move along it and cannot
 // move sideways off it by the slide allowance, here and one allowance further along.
 void TightFitGuide::maybe_enter_channel(const std::vector<glm::dvec3>& lines, const glm::dvec3& t, const Ray& ray,
-                                      bool held_further_in, const std::vector<glm::dvec3>& contacts) {
+                                        bool held_further_in, const std::vector<glm::dvec3>& contacts) {
   if (channel_) return;
   const double pixel = c_.pixel_size_at(t, ray);
   const double reach = kSlideAllowancePx * pixel;
@@ -189,9 +189,9 @@ void TightFitGuide::maybe_enter_channel(const std::vector<glm::dvec3>& lines, co
     for (const glm::dvec3& d : {u, -u}) {
       if (!free_along(d)) continue;
       for (double k : {1.0, 2.0, 4.0}) {
-        if (k > 1.0 && (!held_further_in ||
-                        time_of_impact(*c_.exact_mover, t, d, 0.0, k * reach, *c_.exact_static,
-                                       ImpactUntil::FirstPenetration).hit))
+        if (k > 1.0 && (!held_further_in || time_of_impact(*c_.exact_mover, t, d, 0.0, k * reach, *c_.exact_static,
+                                                           ImpactUntil::FirstPenetration)
+                                                .hit))
           break;
         if (laterally_confined(*c_.exact_mover, *c_.exact_static, t + k * reach * d, u, reach, contacts)) {
           channel_ = u;
@@ -220,7 +220,8 @@ std::optional<glm::dvec3> TightFitGuide::follow_channel(const glm::dvec3& from, 
   }
   const double deeper = glm::dot(u, ray.direction) > 0 ? 1.0 : -1.0;
   const double cap = kSlideAllowancePx * pixel;
-  const double s = near->s + deeper * std::sqrt(std::max(cap * cap - near->distance * near->distance, 0.0) / near->sin2);
+  const double s =
+      near->s + deeper * std::sqrt(std::max(cap * cap - near->distance * near->distance, 0.0) / near->sin2);
   if (std::abs(s) < kMinSlidePx * pixel) return from;  // stays; the channel holds it
   SlideCap unlimited{ray, c_.grab_press - c_.start_translation, HUGE_VAL};
   const SlideResult r = ofs::guided_slide(*c_.exact_mover, *c_.exact_static, from, from + s * u, unlimited);
@@ -247,8 +248,8 @@ std::optional<glm::dvec3> TightFitGuide::fit_into(const glm::dvec3& from, const 
   };
   // A round fit's ring centre may be further (a shaft off its bore's axis by more than the
   // chamfer at a steep view): the fit's line must still pass near the cursor.
-  auto flush = c_.fit_snap->flush_pose(*c_.exact_mover, *c_.exact_static, from, 2.0 * kSlideAllowancePx * pixel, near_cursor,
-                                kRingReachPx * pixel);
+  auto flush = c_.fit_snap->flush_pose(*c_.exact_mover, *c_.exact_static, from, 2.0 * kSlideAllowancePx * pixel,
+                                       near_cursor, kRingReachPx * pixel);
   if (!flush || flush->translation == from) return std::nullopt;
   // The fit's walls define the line: at a chamfered mouth the part is held only further in.
   maybe_enter_channel({flush->axis}, flush->translation, ray, true);
@@ -308,8 +309,8 @@ std::optional<glm::dvec3> TightFitGuide::lift_off_facets(const glm::dvec3& from,
   const double lift = kLiftTolerances * c_.tolerance;
   const glm::dvec3 up = t + lift * n;
   if (c_.move_blocked(from, up)) return std::nullopt;
-  const Impact imp = time_of_impact(*c_.exact_mover, up, -n, 0.0, 2.0 * lift, *c_.exact_static,
-                                    ImpactUntil::FirstPenetration);
+  const Impact imp =
+      time_of_impact(*c_.exact_mover, up, -n, 0.0, 2.0 * lift, *c_.exact_static, ImpactUntil::FirstPenetration);
   if (!imp.hit || glm::length(glm::cross(imp.normal, n)) > kOrthogonal || glm::dot(imp.normal, n) <= 0.0)
     return std::nullopt;
   return imp.translation;

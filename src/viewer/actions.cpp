@@ -272,9 +272,9 @@ void frame_selection(App& app) {
 void set_technique(App& app, const Technique& t) {
   if (app.drag && !switch_technique(app, t.kind == TechniqueKind::Axis ? app.axis_technique : t)) return;
   app.technique = t;
-  say(app, "technique " + (t.kind == TechniqueKind::Axis ? std::string("axis (handles; on the part: ") +
-                                                                app.axis_technique.name() + ")"
-                                                          : t.name()));
+  say(app, "technique " + (t.kind == TechniqueKind::Axis
+                               ? std::string("axis (handles; on the part: ") + app.axis_technique.name() + ")"
+                               : t.name()));
 }
 
 void request_quit(App& app) {

@@ -2,9 +2,9 @@
 // drawing) read and change: the open scene and its renderer, the views, the selection, the drag
 // in progress, the undo history, the loader and the messages shown.
 #pragma once
+#include <array>
 #include <chrono>
 #include <cstdint>
-#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,8 +12,8 @@
 
 #include "geometry/exact/exact.h"
 #include "geometry/exact/interference.h"
-#include "geometry/scene.h"
 #include "geometry/io/scene_io.h"
+#include "geometry/scene.h"
 #include "render/renderer.h"
 #include "render/view_renderer.h"
 #include "src/core/drag_session.h"
@@ -48,7 +48,7 @@ struct MeasureAid {
   std::vector<MeasurePoint> points;  // 0, 1 or 2
   std::optional<std::size_t> other;  // the second part for the part-to-part distance (Ctrl+click)
   std::optional<double> part_distance;
-  glm::dvec3 on_a{0.0}, on_b{0.0};    // the closest points of that distance
+  glm::dvec3 on_a{0.0}, on_b{0.0};  // the closest points of that distance
 };
 
 }  // namespace ofs::viewer
@@ -59,26 +59,27 @@ namespace ofs::viewer {
 struct Drag {
   std::size_t part = 0;
   int view = 0;
-  Camera camera;   // the view's camera at the press, depth range fitted (as ofs replay)
+  Camera camera;  // the view's camera at the press, depth range fitted (as ofs replay)
   Viewport vp;
-  PartPose start;  // restored by Esc
-  glm::dvec3 translation{0.0};  // the pose shown now
-  DragOptions options;          // the technique the drag began with
+  PartPose start;                        // restored by Esc
+  glm::dvec3 translation{0.0};           // the pose shown now
+  DragOptions options;                   // the technique the drag began with
   std::unique_ptr<DragSession> session;  // the drag: its technique, its pose, its structures
   std::vector<glm::dvec2> path;          // view pixels given to the session, press first
-  bool replayable = true;  // false once Depth-Pop, Shift-lift, a technique switch or a handle took part
+  bool replayable = true;                // false once Depth-Pop, Shift-lift, a technique switch or a handle took part
   std::optional<DragStep> last;
-  bool lifting = false;    // Shift held: on the free-space plane
+  bool lifting = false;                  // Shift held: on the free-space plane
   std::optional<glm::dvec3> last_valid;  // last non-penetrating pose (lift and handle drags)
-  Handle handle = Handle::None;  // a handle drag (the axis technique's arrows and squares)
-  std::optional<Relation> relation;  // of the pose shown now
+  Handle handle = Handle::None;          // a handle drag (the axis technique's arrows and squares)
+  std::optional<Relation> relation;      // of the pose shown now
   // The ride-along group (App::group, src/core/ride_along.h), found at the press and fixed for
   // the drag: moved by the same delta as the part, checked with it, one undo step with it.
   std::vector<std::size_t> riders;
   std::vector<glm::dvec3> rider_start;  // their translations at the press
-  std::string mode;                  // "grab" | "surface" | "free" (Shift-lift too) | "popped" | "depth-pop" | "handle"
-  std::uint64_t serial = 0;          // one per press: the key of the views' cached static image
-  std::array<std::optional<DepthRange>, 4> view_depth;  // each view's depth range held through the drag (hold_depth_range)
+  std::string mode;          // "grab" | "surface" | "free" (Shift-lift too) | "popped" | "depth-pop" | "handle"
+  std::uint64_t serial = 0;  // one per press: the key of the views' cached static image
+  std::array<std::optional<DepthRange>, 4>
+      view_depth;  // each view's depth range held through the drag (hold_depth_range)
 };
 
 // Camera moves with the mouse.
@@ -98,8 +99,8 @@ struct App {
   // The open document.
   bool has_scene = false;
   Scene scene;
-  std::string source;      // what was opened (path or builtin:NAME), for the title
-  std::string save_path;   // where Ctrl+S writes ("" until known: builtin, mesh files)
+  std::string source;       // what was opened (path or builtin:NAME), for the title
+  std::string save_path;    // where Ctrl+S writes ("" until known: builtin, mesh files)
   SourceDocument document;  // the opened glTF's bytes, which every save edits (geometry/io/scene_io.h)
   std::unique_ptr<Renderer> renderer;
   std::unique_ptr<ViewRenderer> view_renderer;  // the views' shading, edges, section, X-ray (same meshes)
@@ -109,15 +110,16 @@ struct App {
 
   Layout layout;
   std::optional<std::size_t> selected;
-  Technique technique;              // panel / keys 1-5
-  Technique axis_technique;         // the axis or plane used by `axis` drags on the part
+  Technique technique;       // panel / keys 1-5
+  Technique axis_technique;  // the axis or plane used by `axis` drags on the part
   CollisionCheck collision = CollisionCheck::Exact;
   bool group = true;  // key G: parts resting on the dragged part (or held in its fits) ride along
   // Stop at clearance C (the panel's field, --keep-clearance): OFS drags with the exact check keep
   // this distance from every other part (DragOptions::keep_clearance); 0: contact.
   double keep_clearance = 0.0;
   bool turn_pending = false;
-  bool mates = true;  // key M: a mated part's drag keeps to its mate (DragOptions::mates)  // key T: the next click picks the face to turn the selection flush onto
+  bool mates = true;  // key M: a mated part's drag keeps to its mate (DragOptions::mates)  // key T: the next click
+                      // picks the face to turn the selection flush onto
   // The contact tolerance (geometry/tolerance.h): nothing = the scene's default (the panel's
   // "auto"), else the length set by --tolerance or the panel's field.
   std::optional<double> tolerance;

@@ -11,8 +11,8 @@
 #include "geometry/error.h"
 #include "geometry/raycast.h"
 #include "geometry/tolerance.h"
-#include "src/viewer/actions.h"
 #include "src/core/ride_along.h"
+#include "src/viewer/actions.h"
 #include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {
@@ -46,7 +46,7 @@ DragOptions press_options(App& app) {
   DragOptions o;
   o.collision = app.collision;
   o.tolerance = tolerance_of(app);
-  o.clearance = true;  // the status line's readout and the line between the closest points
+  o.clearance = true;     // the status line's readout and the line between the closest points
   o.hidden = app.hidden;  // neither surfaces nor picked; still collide
   o.section = section_plane(app);
   if (app.options.step_budget) o.step_work_budget = *app.options.step_budget;  // --step-budget
@@ -58,7 +58,8 @@ DragOptions grab_options(App& app) {
   DragOptions o = press_options(app);
   o.technique = drag_technique(app);
   o.mates = app.mates;
-  if (o.technique.kind == TechniqueKind::Ofs && o.collision == CollisionCheck::Exact) o.keep_clearance = app.keep_clearance;
+  if (o.technique.kind == TechniqueKind::Ofs && o.collision == CollisionCheck::Exact)
+    o.keep_clearance = app.keep_clearance;
   return o;
 }
 
@@ -126,7 +127,8 @@ void keep_mover(App& app, const Drag& d, const DragSession& session) {
   if (app.triangles > App::kKeptPartTriangles || !session.exact_mover()) return;
   std::vector<double> key = mover_key(app, d);
   auto& kept = app.kept_movers;
-  kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const App::KeptMover& k) { return k.key == key; }), kept.end());
+  kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const App::KeptMover& k) { return k.key == key; }),
+             kept.end());
   kept.push_back({std::move(key), session.exact_mover()});
   // At most kKeptMovers, and kKeptPartTriangles in all (the oldest go first).
   auto total = [&] {
@@ -134,7 +136,8 @@ void keep_mover(App& app, const Drag& d, const DragSession& session) {
     for (const App::KeptMover& k : kept) n += k.mover->triangle_count();
     return n;
   };
-  while (kept.size() > App::kKeptMovers || (kept.size() > 1 && total() > App::kKeptPartTriangles)) kept.erase(kept.begin());
+  while (kept.size() > App::kKeptMovers || (kept.size() > 1 && total() > App::kKeptPartTriangles))
+    kept.erase(kept.begin());
 }
 
 // The press's drag session at view pixel px (d.part and d.options set): the riders, then the
@@ -235,7 +238,8 @@ bool press(App& app, glm::dvec2 wp) {
     if (h != Handle::None) {
       // The axis technique with the handle's point (on its axis or plane) as the grab point.
       auto g = handle_point(h, hf, drag_ray(d, p));
-      if (!g) return fail(app, std::string("handle ") + to_string(h) + ": seen edge-on from here; turn the view"), false;
+      if (!g)
+        return fail(app, std::string("handle ") + to_string(h) + ": seen edge-on from here; turn the view"), false;
       d.part = part;
       d.start = {app.scene.parts[part].translation, app.scene.parts[part].transform};
       d.translation = d.start.translation;
@@ -256,7 +260,8 @@ bool press(App& app, glm::dvec2 wp) {
     }
   }
   const auto part = pick_part(app, wp);
-  if (part != app.selected) say(app, part ? "selected '" + app.scene.parts[*part].name + "'" : std::string("selection cleared"));
+  if (part != app.selected)
+    say(app, part ? "selected '" + app.scene.parts[*part].name + "'" : std::string("selection cleared"));
   app.selected = part;
   app.dirty_views = true;
   if (!part) return false;
@@ -309,7 +314,8 @@ void warm_up_drag(App& app) {
   keep_part_structures(app);
   std::optional<std::size_t> largest;
   for (std::size_t i = 0; i < app.scene.parts.size(); ++i)
-    if (!is_hidden(app, i) && (!largest || app.scene.parts[i].triangle_count() > app.scene.parts[*largest].triangle_count()))
+    if (!is_hidden(app, i) &&
+        (!largest || app.scene.parts[i].triangle_count() > app.scene.parts[*largest].triangle_count()))
       largest = i;
   const std::vector<int> views = shown_views(app.layout);
   if (!largest || views.empty() || app.layout.views[views[0]].rect.empty()) return;
@@ -402,8 +408,8 @@ void depth_pop(App& app, int steps) {
     const DragSession::DepthPop pop = d.session->depth_pop(steps);
     if (pop.count == 0) return fail(app, "Depth-Pop: no contact position along the mouse ray");
     if (!pop.stop)
-      return say(app, std::string("Depth-Pop: no contact ") + (steps > 0 ? "farther" : "nearer") +
-                          " along the ray (" + std::to_string(pop.count) + " in all)");
+      return say(app, std::string("Depth-Pop: no contact ") + (steps > 0 ? "farther" : "nearer") + " along the ray (" +
+                          std::to_string(pop.count) + " in all)");
     d.translation = d.session->part_translation();
     d.relation = d.session->relation();
     d.last_valid = d.translation;
@@ -433,7 +439,8 @@ void lift(App& app, bool on) {
   d.replayable = false;
   d.lifting = on;
   d.mode = on ? "free" : "surface";
-  say(app, on ? "lifted onto the free-space plane (" + t.name() + "), mode free" : "back on the surfaces (" + d.options.technique.name() + ")");
+  say(app, on ? "lifted onto the free-space plane (" + t.name() + "), mode free"
+              : "back on the surfaces (" + d.options.technique.name() + ")");
 }
 
 bool switch_technique(App& app, const Technique& t) {
@@ -497,16 +504,15 @@ void release(App& app) {
                to_string(d.options.collision) + " view " + to_string(app.layout.views[d.view].kind) + " size " +
                std::to_string(d.vp.width) + "x" + std::to_string(d.vp.height) + " camera \"" + camera_text(d.camera) +
                "\" path \"" + path.str() + "\" replayable " + (d.replayable ? "yes" : "no") + " translation " + t +
-               (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode
-               + (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)")
-               + (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : "")
-               + (app.options.step_budget ? " step-budget " + (d.options.step_work_budget
-                                                                  ? std::to_string(d.options.step_work_budget)
-                                                                  : std::string("off"))
-                                          : "")
-               + (ends_in ? std::string(" mate ") + to_string(ends_in->kind) + " with '" + ends_in->other + "'" : "")
-               + (d.session->mate_released() ? " (its mate released)" : "")
-               + replay_view_text(app, d.options));
+               (d.relation ? std::string(" ") + to_string(*d.relation) : "") + " mode " + d.mode +
+               (d.riders.empty() ? "" : " riders " + std::to_string(d.riders.size()) + " (replay with --group on)") +
+               (d.options.keep_clearance > 0.0 ? " keep-clearance " + number_text(d.options.keep_clearance) : "") +
+               (app.options.step_budget
+                    ? " step-budget " +
+                          (d.options.step_work_budget ? std::to_string(d.options.step_work_budget) : std::string("off"))
+                    : "") +
+               (ends_in ? std::string(" mate ") + to_string(ends_in->kind) + " with '" + ends_in->other + "'" : "") +
+               (d.session->mate_released() ? " (its mate released)" : "") + replay_view_text(app, d.options));
 }
 
 void cancel(App& app) {

@@ -59,8 +59,10 @@ void draw_views(App& app) {
   ShowDragPose shown(app);
   const auto views = shown_views(app.layout);
   if (app.dirty_views) {
-    if (!app.drag_warm) warm_up_drag(app);  // once per renderer (not timed): the first grab then draws as fast as the next
-    else if (!app.drag) keep_part_structures(app, 1);  // a part a drag moved: its own structure again
+    if (!app.drag_warm)
+      warm_up_drag(app);  // once per renderer (not timed): the first grab then draws as fast as the next
+    else if (!app.drag)
+      keep_part_structures(app, 1);  // a part a drag moved: its own structure again
     const auto t0 = std::chrono::steady_clock::now();
     const ViewStyle style = view_style(app);
     const std::size_t static_images = app.view_renderer->static_images_drawn();
@@ -88,11 +90,13 @@ void draw_views(App& app) {
   for (int i : views) {
     const View& v = app.layout.views[i];
     if (!v.texture || v.rect.empty()) continue;
-    const ImVec2 a(float(v.rect.x0), float(v.rect.y0)), b(float(v.rect.x0 + v.rect.width), float(v.rect.y0 + v.rect.height));
+    const ImVec2 a(float(v.rect.x0), float(v.rect.y0)),
+        b(float(v.rect.x0 + v.rect.width), float(v.rect.y0 + v.rect.height));
     if (app.layout.four) {
       bg->AddRect(a, b, IM_COL32(90, 90, 90, 255));
       const char* label = to_string(v.kind);
-      bg->AddText(ImVec2(0.5f * (a.x + b.x) - 0.5f * ImGui::CalcTextSize(label).x, a.y + 6), IM_COL32(40, 40, 40, 255), label);
+      bg->AddText(ImVec2(0.5f * (a.x + b.x) - 0.5f * ImGui::CalcTextSize(label).x, a.y + 6), IM_COL32(40, 40, 40, 255),
+                  label);
     }
     if (app.drag && app.drag->view == i && app.drag->last && app.drag->last->clearance &&
         app.drag->last->clearance->distance > 0.0) {
@@ -101,7 +105,8 @@ void draw_views(App& app) {
       const Clearance& cl = *app.drag->last->clearance;
       const glm::dvec3 p = c.project(v.viewport(), cl.on_moved), q = c.project(v.viewport(), cl.on_other);
       if (p.z > c.znear && q.z > c.znear) {
-        const ImVec2 pa(float(v.rect.x0 + p.x), float(v.rect.y0 + p.y)), qa(float(v.rect.x0 + q.x), float(v.rect.y0 + q.y));
+        const ImVec2 pa(float(v.rect.x0 + p.x), float(v.rect.y0 + p.y)),
+            qa(float(v.rect.x0 + q.x), float(v.rect.y0 + q.y));
         bg->AddLine(pa, qa, IM_COL32(20, 120, 220, 255), 2.0f);
         bg->AddCircleFilled(pa, 3.0f, IM_COL32(20, 120, 220, 255));
         bg->AddCircleFilled(qa, 3.0f, IM_COL32(20, 120, 220, 255));

@@ -28,7 +28,7 @@ struct PartMove {
 struct Edit {
   std::size_t part = 0;
   PartPose before, after;
-  std::string label;  // "move", "rotate", ...
+  std::string label;             // "move", "rotate", ...
   std::vector<PartMove> riders;  // parts that rode along (a ride-along group): undone and redone with it
   // The scene's mates before and after (a drag records the mate it ends in): restored with it.
   struct Mates {

@@ -1,9 +1,9 @@
 // GLFW input callbacks.
 #include "src/viewer/input.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <deque>
 #include <set>
 
@@ -80,8 +80,10 @@ void on_cursor(GLFWwindow* w, double x, double y) {
   if (app.camera_drag.view >= 0) {
     View& v = app.layout.views[app.camera_drag.view];
     const glm::dvec2 d = p - prev;
-    if (app.camera_drag.pan) pan(v.camera, v.viewport(), d.x, d.y);
-    else orbit(v.camera, d.x, d.y);
+    if (app.camera_drag.pan)
+      pan(v.camera, v.viewport(), d.x, d.y);
+    else
+      orbit(v.camera, d.x, d.y);
     app.dirty_views = true;
     return;
   }
@@ -245,7 +247,8 @@ void queue_char(GLFWwindow*, unsigned c) { g_queue.push_back({true, 0, 0, 0, 0, 
 void on_drop(GLFWwindow* w, int count, const char** paths) {
   App& app = app_of(w);
   if (count <= 0 || !paths || !paths[0]) return;
-  say(app, "dropped " + std::string(paths[0]) + (count > 1 ? " (and " + std::to_string(count - 1) + " more, not opened)" : ""));
+  say(app, "dropped " + std::string(paths[0]) +
+               (count > 1 ? " (and " + std::to_string(count - 1) + " more, not opened)" : ""));
   open_scene(app, paths[0]);
 }
 

@@ -25,14 +25,16 @@
 #include <cstdio>
 #include <iostream>
 
+// epoxy before any other GL header (it replaces GL/gl.h, which GLFW includes).
 #include <epoxy/gl.h>
+
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
-#include "render/gl_context.h"
 #include "geometry/error.h"
+#include "render/gl_context.h"
 #include "src/viewer/actions.h"
 #include "src/viewer/app.h"
 #include "src/viewer/drag.h"
@@ -126,8 +128,10 @@ int run(int argc, char** argv) {
   bool keys_pending = false;
 
   while (!app.quit) {
-    if (keys_pending || app.loader.busy() || app.drag || app.modal != Modal::None || !announced) glfwPollEvents();
-    else glfwWaitEventsTimeout(0.1);
+    if (keys_pending || app.loader.busy() || app.drag || app.modal != Modal::None || !announced)
+      glfwPollEvents();
+    else
+      glfwWaitEventsTimeout(0.1);
     keys_pending = drain_input(app);
     const bool moved = app.pending_move.has_value();
     flush_move(app);
@@ -166,8 +170,7 @@ int run(int argc, char** argv) {
     present_views(app);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (app.timings.on) glFinish();
-    const double draw_ms =
-        std::chrono::duration<double, std::milli>(ViewerTimings::Clock::now() - frame_start).count();
+    const double draw_ms = std::chrono::duration<double, std::milli>(ViewerTimings::Clock::now() - frame_start).count();
     if (app.screenshot) {
       app.screenshot = false;
       std::string path = app.options.screenshot;

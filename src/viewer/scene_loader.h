@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "geometry/scene.h"
 #include "geometry/io/scene_io.h"
+#include "geometry/scene.h"
 
 namespace ofs::viewer {
 

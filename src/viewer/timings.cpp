@@ -36,13 +36,16 @@ double largest(const std::vector<double>& v) { return v.empty() ? NAN : *std::ma
 std::string quoted(const std::string& s) {
   std::string r = "\"";
   for (const unsigned char c : s) {
-    if (c == '"' || c == '\\') r += '\\', r += char(c);
-    else if (c == '\n') r += "\\n";
+    if (c == '"' || c == '\\')
+      r += '\\', r += char(c);
+    else if (c == '\n')
+      r += "\\n";
     else if (c < 0x20) {
       char u[8];
       std::snprintf(u, sizeof u, "\\u%04x", c);
       r += u;
-    } else r += char(c);
+    } else
+      r += char(c);
   }
   return r + "\"";
 }

@@ -27,12 +27,13 @@ struct ViewerTimings {
 
   std::vector<double> frame_ms, scene_ms, swap_ms;  // every frame that rendered the scene (scene_ms: that render)
   std::size_t frames_reused = 0;                    // frames that showed the views' last image
-  std::size_t static_images = 0;                    // drag frames that drew the parts that stay (once per press and view when the camera stays)
-  std::vector<double> grab_ms, grab_session_ms;     // every drag begun
-  std::vector<double> drag_frame_ms;                // every later drag frame that stepped the part
-  std::vector<double> drag_step_ms;                 // every cursor event that stepped a drag
-  std::vector<std::size_t> drag_frame_moves;        // steps in each drag frame
-  std::string dragged;                              // the part of the last drag begun
+  std::size_t static_images =
+      0;  // drag frames that drew the parts that stay (once per press and view when the camera stays)
+  std::vector<double> grab_ms, grab_session_ms;  // every drag begun
+  std::vector<double> drag_frame_ms;             // every later drag frame that stepped the part
+  std::vector<double> drag_step_ms;              // every cursor event that stepped a drag
+  std::vector<std::size_t> drag_frame_moves;     // steps in each drag frame
+  std::string dragged;                           // the part of the last drag begun
 
   // Called by the input callbacks: a press began a drag of `part` (pressed at t0, the session
   // ready now), and a cursor event at t0 stepped the drag (the step ended now).

@@ -15,7 +15,8 @@ namespace ofs::viewer {
 
 void remember_rect(App& app) {
   const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
-  app.ui_rects.push_back({int(std::floor(p.x)), int(std::floor(p.y)), int(std::ceil(s.x)) + 1, int(std::ceil(s.y)) + 1});
+  app.ui_rects.push_back(
+      {int(std::floor(p.x)), int(std::floor(p.y)), int(std::ceil(s.x)) + 1, int(std::ceil(s.y)) + 1});
 }
 
 namespace {
@@ -44,7 +45,9 @@ void main_panel(App& app) {
   ImGui::Begin("OFS", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   ImGui::TextUnformatted("Open (Ctrl+O, or drop a file):");
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::InputText("##open", &app.open_field, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll)) open_scene(app, app.open_field);
+  if (ImGui::InputText("##open", &app.open_field,
+                       ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll))
+    open_scene(app, app.open_field);
   ImGui::Separator();
   ImGui::TextUnformatted("Technique (keys 1-5)");
   for (int i = 0; i < 5; ++i) {
@@ -114,22 +117,25 @@ void main_panel(App& app) {
     ImGui::SameLine();
     if (ImGui::Checkbox("group [G]", &app.group)) say(app, std::string("ride-along ") + (app.group ? "on" : "off"));
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("ride-along: parts resting on the dragged part, or held in its fits, move with it "
-                        "(exact collision only)");
+      ImGui::SetTooltip(
+          "ride-along: parts resting on the dragged part, or held in its fits, move with it "
+          "(exact collision only)");
     // Stop at clearance C (DragOptions::keep_clearance).
     double keep = app.keep_clearance;
     ImGui::SetNextItemWidth(55);
     if (ImGui::InputDouble("clearance m", &keep, 0.0, 0.0, "%.3g", ImGuiInputTextFlags_EnterReturnsTrue)) {
       if (keep >= 0.0 && std::isfinite(keep)) {
         app.keep_clearance = keep;
-        say(app, keep > 0.0 ? "keep clearance " + std::to_string(keep) + " m" : std::string("keep clearance off (contact)"));
+        say(app,
+            keep > 0.0 ? "keep clearance " + std::to_string(keep) + " m" : std::string("keep clearance off (contact)"));
       } else {
         fail(app, "keep clearance: must be a finite length >= 0");
       }
     }
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("keep clearance: OFS drags with exact collision never come closer than this to any other "
-                        "part; they slide at this distance above surfaces and along what they meet (0: contact)");
+      ImGui::SetTooltip(
+          "keep clearance: OFS drags with exact collision never come closer than this to any other "
+          "part; they slide at this distance above surfaces and along what they meet (0: contact)");
     // Mates, on the same row (the panel keeps its height).
     ImGui::SameLine();
     if (ImGui::Checkbox("mates [M]", &app.mates)) say(app, app.mates ? "mates on" : "mates off (drags ignore them)");
@@ -140,9 +146,10 @@ void main_panel(App& app) {
         list += "\n  '" + app.scene.mates[i].part + "' " + to_string(app.scene.mates[i].kind) + " with '" +
                 app.scene.mates[i].other + "'";
       if (app.scene.mates.size() > 20) list += "\n  ...";
-      ImGui::SetTooltip("a drag that ends in a fit records a mate (axial, planar, pocket); the next drag of the part "
-                        "keeps to it until pulled 40 px off. %zu in the scene:%s",
-                        app.scene.mates.size(), list.c_str());
+      ImGui::SetTooltip(
+          "a drag that ends in a fit records a mate (axial, planar, pocket); the next drag of the part "
+          "keeps to it until pulled 40 px off. %zu in the scene:%s",
+          app.scene.mates.size(), list.c_str());
     }
   }
   if (app.has_scene && app.selected) {
@@ -170,8 +177,10 @@ void main_panel(App& app) {
 // A length for the status line: mm below a metre, else m, 4 significant digits.
 std::string length_text(double m) {
   char b[64];
-  if (std::abs(m) < 1.0) std::snprintf(b, sizeof b, "%.4g mm", m * 1000.0);
-  else std::snprintf(b, sizeof b, "%.4g m", m);
+  if (std::abs(m) < 1.0)
+    std::snprintf(b, sizeof b, "%.4g mm", m * 1000.0);
+  else
+    std::snprintf(b, sizeof b, "%.4g m", m);
   return b;
 }
 
@@ -186,7 +195,8 @@ void interference_panel(App& app) {
   ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
   bool open = true;
-  ImGui::Begin("Interference", &open, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Begin("Interference", &open,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   ImGui::Text("%zu interfering, %zu in contact", rep.interferences.size(), rep.contacts.size());
   ImGui::TextDisabled("tolerance %.3g m; click a pair to show it", rep.tolerance);
   const std::size_t n = rep.interferences.size() + rep.contacts.size();
@@ -242,8 +252,10 @@ void status_line(App& app) {
   std::string tech = app.technique.kind == TechniqueKind::Axis ? "axis" : app.technique.name();
   if (app.drag) {
     const Drag& d = *app.drag;
-    const char* contact = !d.relation ? "-" : *d.relation == Relation::Contact ? "contact"
-                                          : *d.relation == Relation::Penetrating ? "PENETRATING" : "separate";
+    const char* contact = !d.relation                            ? "-"
+                          : *d.relation == Relation::Contact     ? "contact"
+                          : *d.relation == Relation::Penetrating ? "PENETRATING"
+                                                                 : "separate";
     ImGui::Text("[%s | %s] dragging '%s': %s, %s", d.options.technique.name().c_str(), to_string(app.collision),
                 app.scene.parts[d.part].name.c_str(), d.mode.c_str(), contact);
     if (!d.riders.empty()) {
@@ -277,10 +289,12 @@ void status_line(App& app) {
 
 void loading_panel(App& app) {
   if (!app.loader.busy()) return;
-  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.5f), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_Always);
-  ImGui::Begin("Loading", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
-                                       ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("Loading", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoCollapse);
   ImGui::TextWrapped("%s", app.loader.path().c_str());
   // load_scene reports no progress, so the bar sweeps while the worker runs.
   const double t = app.loader.elapsed_s();
@@ -303,12 +317,15 @@ void path_modal(App& app, Modal which) {
     ImGui::OpenPopup(title);
     app.modal_opened = true;
   }
-  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
   if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::TextUnformatted(saving ? "glTF file (.gltf or .glb):" : "Scene (builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply):");
+    ImGui::TextUnformatted(saving ? "glTF file (.gltf or .glb):"
+                                  : "Scene (builtin:NAME, .gltf, .glb, .stl, .obj, .off, .ply):");
     ImGui::SetNextItemWidth(420);
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    bool go = ImGui::InputText("##path", &field, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+    bool go =
+        ImGui::InputText("##path", &field, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
     go |= ImGui::Button(saving ? "Save" : "Open");
     ImGui::SameLine();
     const bool cancel = ImGui::Button("Cancel") || app.modal != which;
@@ -336,7 +353,8 @@ void quit_modal(App& app) {
     ImGui::OpenPopup("Unsaved changes");
     app.modal_opened = true;
   }
-  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowPos(ImVec2(float(app.width) * 0.5f, float(app.height) * 0.4f), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("%s has unsaved changes.", app.source.c_str());
     const bool s = ImGui::Button("Save and quit [S]") || ImGui::IsKeyPressed(GLFW_KEY_S, false);

@@ -78,8 +78,10 @@ void part_row(App& app, std::size_t i, int depth, std::vector<std::string>& rows
   ImGui::Text("%zu", p.triangle_count());
   ImGui::TableSetColumnIndex(2);
   const std::string state = part_state(app, i);
-  if (state.find("interfering") != std::string::npos) ImGui::TextColored(ImVec4(0.9f, 0.3f, 0.2f, 1), "%s", state.c_str());
-  else ImGui::TextUnformatted(state.c_str());
+  if (state.find("interfering") != std::string::npos)
+    ImGui::TextColored(ImVec4(0.9f, 0.3f, 0.2f, 1), "%s", state.c_str());
+  else
+    ImGui::TextUnformatted(state.c_str());
   ImGui::TableSetColumnIndex(3);
   bool visible = !hidden;
   const std::string vis = "##vis" + std::to_string(i);
@@ -97,7 +99,8 @@ void tree_rows(App& app, const TreeNode& node, int depth, std::vector<std::strin
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
     // The tree node indents what is drawn inside it (the rows below it in this column).
-    const bool open = ImGui::TreeNodeEx(c.name.c_str(), ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth);
+    const bool open =
+        ImGui::TreeNodeEx(c.name.c_str(), ImGuiTreeNodeFlags_DefaultOpen | ImGuiTreeNodeFlags_SpanFullWidth);
     rows.push_back("group \"" + c.name + "\" depth " + std::to_string(depth));
     if (open) {
       tree_rows(app, c, depth + 1, rows);
@@ -135,15 +138,19 @@ void aids(App& app) {
   ImGui::SameLine();
   if (ImGui::Button("Show all [Alt+H]")) show_all(app);
   const auto hidden = std::count(app.hidden.begin(), app.hidden.end(), true);
-  if (hidden > 0) ImGui::TextDisabled("%lld hidden: not drawn, picked or slid on; they still collide", (long long)hidden);
+  if (hidden > 0)
+    ImGui::TextDisabled("%lld hidden: not drawn, picked or slid on; they still collide", (long long)hidden);
   const MeasureAid& m = app.measure;
   if (m.on) {
-    if (m.points.size() == 2) ImGui::Text("distance %.6g (%s to %s)", measured_distance(m), m.points[0].snap.c_str(), m.points[1].snap.c_str());
-    else ImGui::TextDisabled("click two points (%zu picked)", m.points.size());
+    if (m.points.size() == 2)
+      ImGui::Text("distance %.6g (%s to %s)", measured_distance(m), m.points[0].snap.c_str(), m.points[1].snap.c_str());
+    else
+      ImGui::TextDisabled("click two points (%zu picked)", m.points.size());
     if (m.part_distance && app.selected && m.other)
       ImGui::Text("'%s' to '%s': %.6g (exact)", app.scene.parts[*app.selected].name.c_str(),
                   app.scene.parts[*m.other].name.c_str(), *m.part_distance);
-    else ImGui::TextDisabled("Ctrl+click two parts: their exact distance");
+    else
+      ImGui::TextDisabled("Ctrl+click two parts: their exact distance");
   }
 }
 
@@ -176,7 +183,8 @@ void parts_panel(App& app) {
   ImGui::SetNextWindowPos(ImVec2(float(app.width) - 8.0f, top), ImGuiCond_Always, ImVec2(1, 0));
   ImGui::SetNextWindowSize(ImVec2(kPanelWidth, 0), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.85f);
-  ImGui::Begin("Parts [P]", &app.show_parts, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Begin("Parts [P]", &app.show_parts,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings);
   aids(app);
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##filter", "search parts", &app.tree_filter);
@@ -188,7 +196,8 @@ void parts_panel(App& app) {
     for (const std::string& g : p.groups) group_paths.insert(key += g + '\n');
   }
   const std::size_t groups = group_paths.size();
-  const float want = (ImGui::GetTextLineHeightWithSpacing() + 4.0f) * float(app.scene.parts.size() + groups + 1) + 12.0f;
+  const float want =
+      (ImGui::GetTextLineHeightWithSpacing() + 4.0f) * float(app.scene.parts.size() + groups + 1) + 12.0f;
   const ImGuiTableFlags flags = ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV;
   if (ImGui::BeginTable("tree", 4, flags, ImVec2(0, std::min(max_h, want)))) {
     ImGui::TableSetupScrollFreeze(0, 1);

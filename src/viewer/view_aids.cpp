@@ -81,10 +81,15 @@ void set_section(App& app, SectionAxis axis) {
   app.dirty_views = true;
   if (axis == SectionAxis::Off) return say(app, "section off");
   glm::dvec3 n{0.0};
-  if (axis == SectionAxis::X) n = {1, 0, 0};
-  else if (axis == SectionAxis::Y) n = {0, 1, 0};
-  else if (axis == SectionAxis::Z) n = {0, 0, 1};
-  else n = -glm::normalize(app.layout.views[app.layout.four ? 3 : app.layout.single].camera.forward());  // the near half goes
+  if (axis == SectionAxis::X)
+    n = {1, 0, 0};
+  else if (axis == SectionAxis::Y)
+    n = {0, 1, 0};
+  else if (axis == SectionAxis::Z)
+    n = {0, 0, 1};
+  else
+    n = -glm::normalize(
+        app.layout.views[app.layout.four ? 3 : app.layout.single].camera.forward());  // the near half goes
   app.section.plane.normal = n;
   app.section.plane.offset = glm::dot(n, app.scene.bounds().center());
   say(app, std::string("section ") + to_string(axis) + " at " + length_text(app.section.plane.offset) +
@@ -117,7 +122,8 @@ std::optional<SectionPlane> section_plane(const App& app) {
 void toggle_xray(App& app) {
   app.xray = !app.xray;
   app.dirty_views = true;
-  say(app, std::string("X-ray ") + (app.xray ? "on" : "off") + (app.xray && !app.selected ? " (select a part to see it through the rest)" : ""));
+  say(app, std::string("X-ray ") + (app.xray ? "on" : "off") +
+               (app.xray && !app.selected ? " (select a part to see it through the rest)" : ""));
 }
 
 void toggle_edges(App& app) {
@@ -180,8 +186,11 @@ void measure_parts(App& app) {
     if (!c) return;
     app.measure.part_distance = c->distance;
     app.measure.on_a = c->on_moved, app.measure.on_b = c->on_other;
-    say(app, "measure: distance '" + app.scene.parts[a].name + "' to '" + app.scene.parts[b].name +
-                 "' " + length_text(c->distance) + (c->distance < 0.0 ? " (interfering: depth)" : c->distance == 0.0 ? " (contact)" : "") +
+    say(app, "measure: distance '" + app.scene.parts[a].name + "' to '" + app.scene.parts[b].name + "' " +
+                 length_text(c->distance) +
+                 (c->distance < 0.0    ? " (interfering: depth)"
+                  : c->distance == 0.0 ? " (contact)"
+                                       : "") +
                  " (exact)");
   } catch (const Error& e) {
     fail(app, e.what());
@@ -239,8 +248,9 @@ ViewStyle view_style(const App& app) {
     const InterferenceReport& rep = *app.interference;
     const std::size_t k = *app.interference_pick;
     const PairReport* r = k < rep.interferences.size() ? &rep.interferences[k]
-                          : k - rep.interferences.size() < rep.contacts.size() ? &rep.contacts[k - rep.interferences.size()]
-                                                                               : nullptr;
+                          : k - rep.interferences.size() < rep.contacts.size()
+                              ? &rep.contacts[k - rep.interferences.size()]
+                              : nullptr;
     if (r) co.also_highlight = {static_cast<std::uint32_t>(r->a), static_cast<std::uint32_t>(r->b)};
   }
   s.section = section_plane(app);

@@ -13,17 +13,17 @@ namespace ofs::viewer {
 
 struct ViewerOptions {
   std::string scene = "builtin:chair-assembly";
-  Viewport size{1280, 800};              // window (= single view) size in pixels
-  std::optional<Camera> camera;          // --camera: the perspective view's camera
-  Technique technique;                   // --technique (default ofs)
+  Viewport size{1280, 800};      // window (= single view) size in pixels
+  std::optional<Camera> camera;  // --camera: the perspective view's camera
+  Technique technique;           // --technique (default ofs)
   CollisionCheck collision = CollisionCheck::Exact;
   std::string screenshot = "ofs-viewer-screenshot.png";  // where F12 writes
-  std::string timings;                   // --timings FILE: the viewer's own timings, JSON, written at exit
-  bool four_view = false;                // --four-view: start in the four-view layout
-  LoadOptions load;                      // --deflection LENGTH: CAD tessellation (every file opened)
-  std::optional<double> tolerance;       // --tolerance LENGTH: the contact tolerance (else the data's)
-  double keep_clearance = 0.0;           // --keep-clearance LENGTH: stop at clearance C (0: contact)
-  bool mates = true;                     // --mates on|off: drags keep to recorded mates (the M key)
+  std::string timings;                       // --timings FILE: the viewer's own timings, JSON, written at exit
+  bool four_view = false;                    // --four-view: start in the four-view layout
+  LoadOptions load;                          // --deflection LENGTH: CAD tessellation (every file opened)
+  std::optional<double> tolerance;           // --tolerance LENGTH: the contact tolerance (else the data's)
+  double keep_clearance = 0.0;               // --keep-clearance LENGTH: stop at clearance C (0: contact)
+  bool mates = true;                         // --mates on|off: drags keep to recorded mates (the M key)
   std::optional<std::uint64_t> step_budget;  // --step-budget N|off: a drag step's work budget (else the default)
   bool help = false;
 };

@@ -61,10 +61,10 @@ void place_views(Layout& layout, int w, int h) {
     return;
   }
   const int hw = w / 2, hh = h / 2;
-  layout.views[0].rect = {0, 0, hw, hh};                 // top
-  layout.views[3].rect = {hw, 0, w - hw, hh};            // perspective
-  layout.views[1].rect = {0, hh, hw, h - hh};            // front
-  layout.views[2].rect = {hw, hh, w - hw, h - hh};       // side
+  layout.views[0].rect = {0, 0, hw, hh};            // top
+  layout.views[3].rect = {hw, 0, w - hw, hh};       // perspective
+  layout.views[1].rect = {0, hh, hw, h - hh};       // front
+  layout.views[2].rect = {hw, hh, w - hw, h - hh};  // side
 }
 
 std::vector<int> shown_views(const Layout& layout) {

@@ -17,8 +17,8 @@ const char* to_string(ViewKind k);
 
 struct View {
   ViewKind kind = ViewKind::Perspective;
-  Camera camera;   // eye / target / up / fov; the depth range is fitted per use (view_camera)
-  PixelRect rect;  // in window pixels
+  Camera camera;         // eye / target / up / fov; the depth range is fitted per use (view_camera)
+  PixelRect rect;        // in window pixels
   unsigned texture = 0;  // the view renderer's texture of its last render (0: none yet; present_views copies it)
   Viewport viewport() const { return {rect.width, rect.height}; }
 };

@@ -11,8 +11,8 @@
 #include <map>
 #include <numeric>
 #include <set>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "geometry/error.h"
@@ -38,8 +38,8 @@ struct Solid {
   std::vector<CGAL::Bbox_3> boxes;
   std::vector<P3> samples;  // of its closed shells' triangles: vertices, edge midpoints, centroids
   CGAL::Bbox_3 box;
-  bool closed = false;  // the whole part (as the caller states it): rule (b)
-  Closed solid;         // its closed shells' triangles (the whole part's when it is closed)
+  bool closed = false;                 // the whole part (as the caller states it): rule (b)
+  Closed solid;                        // its closed shells' triangles (the whole part's when it is closed)
   std::vector<unsigned> tri_shell;     // per triangle: its shell (connected component) id
   std::vector<unsigned> sample_shell;  // per sample: the shell it lies on
 };
@@ -193,8 +193,10 @@ bool strictly_inside(const Closed& s, const P3& p) {
       if (!CGAL::do_intersect(ray, t)) continue;
       const auto res = CGAL::intersection(ray, t);
       const P3* x = res ? boost::get<P3>(&*res) : nullptr;
-      if (!x || !in_relative_interior(t, *x)) degenerate = true;  // in-plane or through an edge
-      else ++crossings;
+      if (!x || !in_relative_interior(t, *x))
+        degenerate = true;  // in-plane or through an edge
+      else
+        ++crossings;
     }
     if (!degenerate) return crossings % 2 == 1;
   }
@@ -233,8 +235,7 @@ Relation reference_classify(const Scene& scene, std::size_t moving_part, const g
 
 Relation reference_classify(const Scene& scene, std::size_t moving_part, const glm::dvec3& t,
                             const std::vector<std::size_t>& static_parts, double tolerance) {
-  return reference_classify(scene, moving_part, t, static_parts,
-                            std::vector<double>(static_parts.size(), tolerance));
+  return reference_classify(scene, moving_part, t, static_parts, std::vector<double>(static_parts.size(), tolerance));
 }
 
 Relation reference_classify(const Scene& scene, std::size_t moving_part, const glm::dvec3& t,
@@ -242,8 +243,7 @@ Relation reference_classify(const Scene& scene, std::size_t moving_part, const g
                             const std::vector<bool>& skip_volume) {
   if (moving_part >= scene.parts.size())
     throw Error("exact reference: moving part index " + std::to_string(moving_part) + " is out of range");
-  if (allowance.size() != static_parts.size())
-    throw Error("exact reference: one allowance per static part is needed");
+  if (allowance.size() != static_parts.size()) throw Error("exact reference: one allowance per static part is needed");
   const Solid m = make_solid(scene.parts[moving_part], t);
   bool touch = false;
   for (std::size_t k = 0; k < static_parts.size(); ++k) {

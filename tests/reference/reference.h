@@ -85,8 +85,8 @@ class ReferenceConvexScene {
   // (FirstTouch) or, for FirstPenetration, where the open set of s at which some interiors
   // overlap starts (the infimum of that set within [s_min, s_max]); from the Minkowski
   // difference's half-spaces in Gmpq. d must not be the zero vector.
-  ReferenceImpact time_of_impact(const glm::dvec3& t0, const glm::dvec3& d, double s_min,
-                                 double s_max, ImpactUntil until) const;
+  ReferenceImpact time_of_impact(const glm::dvec3& t0, const glm::dvec3& d, double s_min, double s_max,
+                                 ImpactUntil until) const;
 
  private:
   struct Impl;

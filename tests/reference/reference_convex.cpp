@@ -61,7 +61,8 @@ void edge_face_points(const Convex& a, const Convex& b, std::vector<P3>& out) {
       if (!CGAL::do_intersect(e, f)) continue;
       const auto res = CGAL::intersection(e, f);
       if (!res) continue;
-      if (const P3* p = boost::get<P3>(&*res)) out.push_back(*p);
+      if (const P3* p = boost::get<P3>(&*res))
+        out.push_back(*p);
       else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*res)) {
         out.push_back(s->source());
         out.push_back(s->target());
@@ -77,7 +78,9 @@ QV qv(const glm::dvec3& v) { return {Q(v.x), Q(v.y), Q(v.z)}; }
 QV sub(const QV& a, const QV& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 QV crs(const QV& a, const QV& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 Q dt(const QV& a, const QV& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-bool zero(const QV& a) { return CGAL::sign(a.x) == CGAL::ZERO && CGAL::sign(a.y) == CGAL::ZERO && CGAL::sign(a.z) == CGAL::ZERO; }
+bool zero(const QV& a) {
+  return CGAL::sign(a.x) == CGAL::ZERO && CGAL::sign(a.y) == CGAL::ZERO && CGAL::sign(a.z) == CGAL::ZERO;
+}
 
 struct QMesh {
   std::vector<QV> verts, normals, edges;
@@ -172,9 +175,8 @@ Relation ReferenceConvexScene::classify(const glm::dvec3& t) const {
   return touch ? Relation::Contact : Relation::Separate;
 }
 
-ReferenceImpact ReferenceConvexScene::time_of_impact(const glm::dvec3& t0, const glm::dvec3& d,
-                                                     double s_min, double s_max,
-                                                     ImpactUntil until) const {
+ReferenceImpact ReferenceConvexScene::time_of_impact(const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                                                     double s_max, ImpactUntil until) const {
   // M + x touches P iff x in D, their interiors overlap iff x in int D (both solids), and
   // x = t0 + s d: per half-space, n.t0 + s n.d <= h (< h for the interior).
   const QV T0 = qv(t0), Dq = qv(d);

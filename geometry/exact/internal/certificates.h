@@ -5,9 +5,9 @@
 // side's vertices beyond them or within the allowance of them, and classify's clear pairs.
 // Internal to the exact core (geometry/exact/).
 #pragma once
-#include "geometry/exact/internal/room.h"
 #include <cstdint>
 #include <vector>
+#include "geometry/exact/internal/room.h"
 
 #include "geometry/exact/internal/kernel.h"
 
@@ -123,9 +123,8 @@ inline bool leaf_planes_worth(const Box& mover_node, const Box& static_leaf) {
 // (their boxes lie inside). entry (when given): the least s at which a triangle left live can be
 // touched (a lower bound: where its box is entered and the node's box stops lying strictly on
 // one side of its plane); HUGE_VAL when every one is dead.
-unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           double pad, const ExactStatic::Impl& s, std::uint32_t j, unsigned dead,
-                           double* entry = nullptr);
+unsigned leaf_planes_apart(const Box& box, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1, double pad,
+                           const ExactStatic::Impl& s, std::uint32_t j, unsigned dead, double* entry = nullptr);
 
 // Time of impact's certificates for one query (t0 + s d, s in [lo_s, hi_s]); s1 is the end of
 // the interval still open (the best bound so far). All false when the static set's
@@ -134,8 +133,8 @@ class ToiCertificates {
  public:
   // apart: the static parts the query already dropped (by part index).
   // pad: the query's box padding (query_pad).
-  ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s, double hi_s,
-                  double pad, ImpactUntil until, const std::vector<char>& apart);
+  ToiCertificates(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, double lo_s, double hi_s, double pad,
+                  ImpactUntil until, const std::vector<char>& apart);
   bool on() const { return c_.s.certificates; }
   // FirstPenetration with an allowance r > 0: a flat mover node facing a flat static node
   // (unit normals within 0.1 of opposite) whose points stay on the outer side of the static
@@ -158,8 +157,8 @@ class ToiCertificates {
   void plane_masks(std::uint32_t mover_leaf, std::uint32_t static_leaf, double s1, unsigned& mover_mask,
                    unsigned& static_mask) const;
   // leaf_planes_apart for mover node i (inner or leaf) and static leaf j over [lo_s, s1].
-  unsigned static_planes_apart(std::uint32_t mover_node, std::uint32_t static_leaf, double s1,
-                               unsigned dead, double* entry = nullptr) const;
+  unsigned static_planes_apart(std::uint32_t mover_node, std::uint32_t static_leaf, double s1, unsigned dead,
+                               double* entry = nullptr) const;
 
  private:
   const ToiCtx& c_;

@@ -8,9 +8,9 @@
 // tiny absolute term covers underflow of products). Bounds are inflated by (1 + 1e-10) for the
 // rounding of their own evaluation.
 #pragma once
-#include "geometry/exact/internal/room.h"
 #include <algorithm>
 #include <cmath>
+#include "geometry/exact/internal/room.h"
 
 #include <glm/glm.hpp>
 
@@ -19,10 +19,10 @@ namespace exact {
 namespace fops {
 
 constexpr double kU = 0x1p-53;
-constexpr double kEta = 1e-300;      // covers underflow of products (each < 2^-1074)
+constexpr double kEta = 1e-300;  // covers underflow of products (each < 2^-1074)
 constexpr double kInflate = 1.0 + 1e-10;
-constexpr double kBig = 1e90;        // coordinates up to this magnitude: no overflow anywhere
-constexpr double kSmall = 1e-90;     // nonzero edge components at least this: no underflow
+constexpr double kBig = 1e90;     // coordinates up to this magnitude: no overflow anywhere
+constexpr double kSmall = 1e-90;  // nonzero edge components at least this: no underflow
 
 using V = glm::dvec3;
 
@@ -86,8 +86,10 @@ inline bool mixed(const int s[3]) {
   int seen = 2;
   for (int k = 0; k < 3; ++k) {
     if (s[k] == 2) continue;
-    if (seen == 2) seen = s[k];
-    else if (seen != s[k]) return true;
+    if (seen == 2)
+      seen = s[k];
+    else if (seen != s[k])
+      return true;
   }
   return false;
 }
@@ -98,8 +100,7 @@ inline bool mixed(const int s[3]) {
 inline V cross_ebv(const V& a, const V& b, V& ec, bool& zero_exact) {
   const double p[6] = {a.y * b.z, a.z * b.y, a.z * b.x, a.x * b.z, a.x * b.y, a.y * b.x};
   const V c(p[0] - p[1], p[2] - p[3], p[4] - p[5]);
-  const V m(std::abs(p[0]) + std::abs(p[1]), std::abs(p[2]) + std::abs(p[3]),
-            std::abs(p[4]) + std::abs(p[5]));
+  const V m(std::abs(p[0]) + std::abs(p[1]), std::abs(p[2]) + std::abs(p[3]), std::abs(p[4]) + std::abs(p[5]));
   // Products of components that are each 0 or >= kSmall never underflow, so m_i == 0 means both
   // products are exact zeros (a factor is an exactly zero difference).
   zero_exact = m.x == 0.0 && m.y == 0.0 && m.z == 0.0;
@@ -129,10 +130,10 @@ inline bool normals_certainly_cross(const V& na, double ena, const V& nb, double
 // g2 = max c.(b_l - a_k - D). da[k] = a_k - a0, db[l] = b_l - b0 (rounded, errors u|.|), x0 =
 // a0 - b0 + D with errors ex0.
 inline void dot_vbv(const V& n, const V& en, const V& x, const V& ex, double& v, double& b);
-inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
-                         double& g1, double& e1, double& g2, double& e2);
-inline void axis_gaps(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
-                      int& s1, int& s2) {
+inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0, double& g1,
+                         double& e1, double& g2, double& e2);
+inline void axis_gaps(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0, int& s1,
+                      int& s2) {
   double g1, e1, g2, e2;
   axis_gap_raw(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
   s1 = sgn(g1, e1);
@@ -149,8 +150,8 @@ inline void dot_vbv(const V& n, const V& en, const V& x, const V& ex, double& v,
 // Values and bounds of the gaps g1 = max c.(a_k - b_l + D), g2 = max c.(b_l - a_k - D) (see
 // axis_gaps), for an axis with componentwise error vector ec; the bounds as derived, before any
 // inflation.
-inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
-                         double& g1, double& e1, double& g2, double& e2) {
+inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0, double& g1,
+                         double& e1, double& g2, double& e2) {
   double av[3] = {0, 0, 0}, ab[3] = {0, 0, 0}, bv[3] = {0, 0, 0}, bb[3] = {0, 0, 0};
   for (int k = 1; k < 3; ++k) {
     dot_vbv(c, ec, da[k], kU * vabs(da[k]), av[k], ab[k]);
@@ -167,8 +168,8 @@ inline void axis_gap_raw(const V& c, const V& ec, const V da[3], const V db[3], 
   e2 = ae + xb + be + 2.01 * kU * (std::abs(bmax) + std::abs(xv) + std::abs(amin));
 }
 
-inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3], const V& x0,
-                            const V& ex0, double& g1, double& e1, double& g2, double& e2) {
+inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3], const V& x0, const V& ex0,
+                            double& g1, double& e1, double& g2, double& e2) {
   axis_gap_raw(c, ec, da, db, x0, ex0, g1, e1, g2, e2);
   e1 *= kInflate;
   e2 *= kInflate;
@@ -176,7 +177,7 @@ inline void axis_gap_values(const V& c, const V& ec, const V da[3], const V db[3
 
 // Dekker's exact product test: is r * k == v exactly? (finite, no underflow)
 inline bool product_is(double r, double k, double v) {
-  constexpr double kSplit = 134217729.0;  // 2^27 + 1
+  constexpr double kSplit = 134217729.0;               // 2^27 + 1
   if (r != 0.0 && std::abs(r) < 1e-250) return false;  // near underflow: do not certify
   const double p = r * k;
   if (p != v) return false;

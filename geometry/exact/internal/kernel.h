@@ -4,13 +4,13 @@
 // signs by error-free transformations where the geometry allows), then, for what it leaves
 // undecided, with interval arithmetic (CGAL::Interval_nt_advanced under
 // CGAL::Protect_FPU_rounding) and, when an interval sign is uncertain, again in an exact ring
-// (CGAL::Mpzf: exact +,-,* of doubles) or field (CGAL::Gmpq, for the rational time of impact). Every point is a pair (stored double vertex,
-// double offset) and v + offset is never rounded: the offset enters each predicate separately.
+// (CGAL::Mpzf: exact +,-,* of doubles) or field (CGAL::Gmpq, for the rational time of impact). Every point is a pair
+// (stored double vertex, double offset) and v + offset is never rounded: the offset enters each predicate separately.
 #pragma once
-#include "geometry/exact/internal/room.h"
 #include <CGAL/Gmpq.h>
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Mpzf.h>
+#include "geometry/exact/internal/room.h"
 
 #include <cmath>
 #include <cstdint>
@@ -29,8 +29,8 @@ namespace exact {
 using IA = CGAL::Interval_nt_advanced;  // needs a Protect scope around every use
 using Protect = CGAL::Protect_FPU_rounding<true>;
 using Uncertain = CGAL::Uncertain_conversion_exception;
-using EX = CGAL::Mpzf;   // exact ring
-using Q = CGAL::Gmpq;    // exact field
+using EX = CGAL::Mpzf;  // exact ring
+using Q = CGAL::Gmpq;   // exact field
 
 // A 3-vector over a number type (IA, EX or Q).
 template <class NT>
@@ -40,11 +40,24 @@ struct P3 {
   P3(const NT& a, const NT& b, const NT& c) : x(a), y(b), z(c) {}
   explicit P3(const glm::dvec3& v) : x(v.x), y(v.y), z(v.z) {}
 };
-template <class NT> inline P3<NT> operator+(const P3<NT>& a, const P3<NT>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-template <class NT> inline P3<NT> operator-(const P3<NT>& a, const P3<NT>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-template <class NT> inline P3<NT> operator*(const NT& s, const P3<NT>& a) { return {s * a.x, s * a.y, s * a.z}; }
-template <class NT> inline NT dot(const P3<NT>& a, const P3<NT>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-template <class NT> inline P3<NT> cross(const P3<NT>& a, const P3<NT>& b) {
+template <class NT>
+inline P3<NT> operator+(const P3<NT>& a, const P3<NT>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class NT>
+inline P3<NT> operator-(const P3<NT>& a, const P3<NT>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class NT>
+inline P3<NT> operator*(const NT& s, const P3<NT>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class NT>
+inline NT dot(const P3<NT>& a, const P3<NT>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class NT>
+inline P3<NT> cross(const P3<NT>& a, const P3<NT>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 // Sign helpers that never throw: "surely" means certain for intervals, exact for EX/Q.
@@ -64,11 +77,13 @@ inline IA nabs(const IA& x) { return CGAL::abs(x); }
 inline EX nabs(const EX& x) { return CGAL::sign(x) == CGAL::NEGATIVE ? -x : x; }
 inline Q nabs(const Q& x) { return CGAL::sign(x) == CGAL::NEGATIVE ? -x : x; }
 // r * |n|_1: by how much an erosion by the cube [-r, r]^3 shifts the gap on axis n.
-template <class NT> inline NT erosion_on(const P3<NT>& n, double r) {
+template <class NT>
+inline NT erosion_on(const P3<NT>& n, double r) {
   return NT(r) * (nabs(n.x) + nabs(n.y) + nabs(n.z));
 }
 // Exact zero test of a vector (throws Uncertain for an interval that cannot decide).
-template <class NT> inline bool is_zero(const P3<NT>& a) {
+template <class NT>
+inline bool is_zero(const P3<NT>& a) {
   if (surely_nonzero(a.x) || surely_nonzero(a.y) || surely_nonzero(a.z)) return false;
   return bool(a.x == 0) && bool(a.y == 0) && bool(a.z == 0);
 }
@@ -77,18 +92,24 @@ template <class NT> inline bool is_zero(const P3<NT>& a) {
 struct Box {
   glm::dvec3 lo{std::numeric_limits<double>::infinity()};
   glm::dvec3 hi{-std::numeric_limits<double>::infinity()};
-  void add(const glm::dvec3& p) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
-  void add(const Box& b) { lo = glm::min(lo, b.lo); hi = glm::max(hi, b.hi); }
+  void add(const glm::dvec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void add(const Box& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
   bool valid() const { return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z; }
 };
 inline bool overlap(const Box& a, const Box& b) {
-  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
-         a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y && a.lo.z <= b.hi.z &&
+         b.lo.z <= a.hi.z;
 }
 // Does a contain b (closed)?
 inline bool contains(const Box& a, const Box& b) {
-  return a.lo.x <= b.lo.x && a.lo.y <= b.lo.y && a.lo.z <= b.lo.z && b.hi.x <= a.hi.x &&
-         b.hi.y <= a.hi.y && b.hi.z <= a.hi.z;
+  return a.lo.x <= b.lo.x && a.lo.y <= b.lo.y && a.lo.z <= b.lo.z && b.hi.x <= a.hi.x && b.hi.y <= a.hi.y &&
+         b.hi.z <= a.hi.z;
 }
 // Box a shifted by offset, padded outward by pad (pad covers the rounding of the shift).
 inline Box shifted(const Box& a, const glm::dvec3& off, double pad) {
@@ -98,8 +119,7 @@ inline Box shifted(const Box& a, const glm::dvec3& off, double pad) {
   return r;
 }
 // Box a swept by off0 + s*d for s in [s0, s1], padded.
-inline Box swept(const Box& a, const glm::dvec3& off0, const glm::dvec3& d, double s0, double s1,
-                 double pad) {
+inline Box swept(const Box& a, const glm::dvec3& off0, const glm::dvec3& d, double s0, double s1, double pad) {
   Box r = shifted(a, off0 + s0 * d, pad);
   r.add(shifted(a, off0 + s1 * d, pad));
   return r;
@@ -123,7 +143,7 @@ struct Bvh {
 // (The doubles first, then the bytes: 64 bytes, not 72; at 1M triangles the array's first
 // touch is a measurable part of the drag start.)
 struct TriFilter {
-  glm::dvec3 n{0.0};      // axis >= 0: the exact unit normal direction; else the rounded normal
+  glm::dvec3 n{0.0};  // axis >= 0: the exact unit normal direction; else the rounded normal
   // An exact positive multiple of the normal in doubles when nx_ok (a triangle with an
   // axis-parallel edge and an exactly represented other edge: a vertical wall facet of a lathe
   // or an extrusion).
@@ -180,8 +200,8 @@ struct ExactStatic::Impl {
     glm::dvec3 offset{0.0};  // the part's translation, applied exactly
     bool closed = false;
     std::uint32_t first_tri = 0, tri_count = 0;
-    exact::Box box;  // world box at its translation (padded)
-    exact::Box rest;  // exact box of its rest vertices (no translation, no padding)
+    exact::Box box;                                // world box at its translation (padded)
+    exact::Box rest;                               // exact box of its rest vertices (no translation, no padding)
     std::uint32_t first_face = 0, face_count = 0;  // the part's global face ids
     std::uint32_t face_base = 0;                   // offset of its entries in tri_of_face
     // Its shells: shells[first_shell, first_shell + shell_count), the closed ones first; the
@@ -193,12 +213,12 @@ struct ExactStatic::Impl {
     bool volume_rules = true;  // false: rules (2)-(5) skipped (a stored containment)
     bool ignored = false;      // not part of the query at all (ExactStatic::ignore_part)
   };
-  exact::TriSet set;                  // rest vertices of all parts (transform applied)
+  exact::TriSet set;                 // rest vertices of all parts (transform applied)
   BigVector<std::uint32_t> face_id;  // global face id per triangle of set
   BigVector<std::uint32_t> part_of;  // index into parts per triangle
   std::vector<PartRec> parts;
   std::vector<exact::ShellRec> shells;  // every part's shells, in part order
-  BigVector<std::uint32_t> shell_of;  // index into shells per triangle of set
+  BigVector<std::uint32_t> shell_of;    // index into shells per triangle of set
   // Per global face id of each part (at face_base + id - first_face): the set triangle, or
   // kNoTri for a degenerate face.
   BigVector<std::uint32_t> tri_of_face;
@@ -209,8 +229,8 @@ struct ExactStatic::Impl {
   // kMixed. Lets a traversal drop whole subtrees of a part it is done with.
   BigVector<std::uint32_t> node_part;
   static constexpr std::uint32_t kMixed = 0xffffffffu;
-  exact::Box bounds;                  // world box of everything (padded)
-  double scale = 1.0;                 // max |coordinate| seen, for filter padding
+  exact::Box bounds;   // world box of everything (padded)
+  double scale = 1.0;  // max |coordinate| seen, for filter padding
   // classify's memo of its last answers (the drag asks the same pose again within a step):
   // keyed by the mover's id and the exact translation, valid while `generation` (bumped by
   // every change of allowances, volume rules or ignored parts) is unchanged. Queries on one
@@ -254,14 +274,14 @@ struct ExactStatic::Impl {
 };
 
 struct ExactMover::Impl {
-  std::uint64_t id = 0;               // unique per mover made in this process (classify's memo)
-  exact::TriSet set;                  // rest vertices (transform applied, translation not)
+  std::uint64_t id = 0;                  // unique per mover made in this process (classify's memo)
+  exact::TriSet set;                     // rest vertices (transform applied, translation not)
   std::vector<std::uint32_t> tri_index;  // triangle index within the part per set triangle
   bool closed = false;
   std::vector<exact::ShellRec> shells;  // its shells, the closed ones first
-  BigVector<std::uint32_t> shell_of;  // index into shells per triangle of set
+  BigVector<std::uint32_t> shell_of;    // index into shells per triangle of set
   std::uint32_t closed_tris = 0;        // triangles [0, closed_tris): its closed shells
-  exact::Box box;  // rest box
+  exact::Box box;                       // rest box
   double scale = 1.0;
 };
 
@@ -299,8 +319,8 @@ inline int exact_sum_cmp(double a, double b, double c, double d) {
 // separated by a plane orthogonal to a coordinate axis (they may touch on it, no more)?
 // axis, side (optional): the first such axis k, and side = +1 when a is on the + side of the
 // plane (a.lo_k + ta_k >= b.hi_k + tb_k), -1 when on the - side.
-inline bool boxes_weakly_separated(const Box& a, const glm::dvec3& ta, const Box& b,
-                                   const glm::dvec3& tb, int* axis = nullptr, int* side = nullptr) {
+inline bool boxes_weakly_separated(const Box& a, const glm::dvec3& ta, const Box& b, const glm::dvec3& tb,
+                                   int* axis = nullptr, int* side = nullptr) {
   for (int k = 0; k < 3; ++k) {
     const int c1 = exact_sum_cmp(a.lo[k], ta[k], b.hi[k], tb[k]);
     const int c2 = c1 == 0 || c1 == 1 ? 2 : exact_sum_cmp(b.lo[k], tb[k], a.hi[k], ta[k]);
@@ -317,8 +337,8 @@ inline bool boxes_weakly_separated(const Box& a, const glm::dvec3& ta, const Box
 
 // Relation of one mover triangle (offset t) and one static triangle (offset q).
 struct PairState {
-  bool touch = false;      // closed triangles intersect
-  bool cross = false;      // relative interiors intersect, planes not parallel
+  bool touch = false;             // closed triangles intersect
+  bool cross = false;             // relative interiors intersect, planes not parallel
   bool coplanar_overlap = false;  // coplanar with positive-area overlap
   bool same_orientation = false;  // (coplanar only) normals point the same way
   // Non-crossing, non-parallel touches, where one triangle lies on the closed inner side of the
@@ -337,8 +357,8 @@ struct PairState {
 // > r * |n|_1); coplanar_overlap means an in-plane overlap deeper than r (the same on the
 // in-plane axes); the inner-side flags need the triangle to reach deeper than r * |n|_1 behind
 // the plane. `touch` does not depend on r. r = 0: exact contact.
-PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                     const glm::dvec3& q, int skip_coplanar = -1, double r = 0.0);
+PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3], const glm::dvec3& q,
+                     int skip_coplanar = -1, double r = 0.0);
 
 // The same decision as pair_state, by the floating-point filter only (no intervals, no exact
 // arithmetic; call in round-to-nearest mode). Returns false when undecided (the caller then runs
@@ -351,9 +371,9 @@ PairState pair_state(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec
 // inner side may be reported touching without its touch being decided; its behind flags then
 // serve only as rule (4)'s samples (a triangle of a pair that does not touch is a sound sample
 // too) and its in-face flags are exact.
-bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
-                     const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                     bool need_behind, PairState& st, int skip_coplanar = -1, bool samples_ok = false);
+bool pair_state_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
+                     const TriFilter& fb, const glm::dvec3& q, bool need_behind, PairState& st, int skip_coplanar = -1,
+                     bool samples_ok = false);
 
 // For a pair whose interiors cross (non-parallel planes, as pair_state_fast certified), whether
 // they cross deeper than r > 0 (every one of pair_state's axes has both gaps > r |n|_1): 1 yes,
@@ -365,9 +385,9 @@ int eroded_cross_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dve
 // The pair's state at erosion radius r: the double filter first (it decides r = 0; a pair it
 // finds not penetrating at r = 0 is not penetrating at any r >= 0), then pair_state with r for
 // undecided pairs and for penetration evidence that r may remove.
-inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t,
-                               const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q,
-                               bool need_behind, int skip_coplanar, double r, bool samples_ok = false) {
+inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t, const glm::dvec3 b[3],
+                               const TriFilter& fb, const glm::dvec3& q, bool need_behind, int skip_coplanar, double r,
+                               bool samples_ok = false) {
   PairState st;
   if (!pair_state_fast(a, fa, t, b, fb, q, need_behind, st, skip_coplanar, samples_ok))
     return pair_state(a, t, b, q, skip_coplanar, r);
@@ -388,8 +408,8 @@ inline PairState pair_state_at(const glm::dvec3 a[3], const TriFilter& fa, const
 // penetration evidence (a crossing, a same-orientation coplanar overlap when closed_both, an
 // inner-side touch of the open face when closed_both), as an upper bound in doubles; 0 when
 // there is none at r = 0. Used to record stored interference (the pair's allowance).
-double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3],
-                  const glm::dvec3& q, bool closed_both);
+double pair_depth(const glm::dvec3 a[3], const glm::dvec3& t, const glm::dvec3 b[3], const glm::dvec3& q,
+                  bool closed_both);
 
 // An exact rational value (num[0] + ... + num[nn-1]) / den with den > 0, all doubles (sums
 // and products exact: the filter only builds one where no product can overflow or underflow).
@@ -419,12 +439,11 @@ enum class LineMode { Touch, Penetration };
 // exact_lo (optional): when the result is a candidate and its lower end is certainly set by
 // one axis-aligned face normal, that end exactly (((a_k + t0_k) - (b_k + q_k)) / |d_k| up to
 // sign); else nn = 0. Lets the caller compare exact ties without exact arithmetic.
-bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0,
-                    const glm::dvec3& d, double s_min, double s_max, const glm::dvec3 b[3],
-                    const TriFilter& fb, const glm::dvec3& q, bool& touch, double& lo_inf,
-                    double& lo_sup, double cut_above = HUGE_VAL,
-                    double cut_at_or_above = HUGE_VAL, LineMode mode = LineMode::Touch,
-                    bool closed_both = false, Frac* exact_lo = nullptr, double erosion = 0.0);
+bool pair_line_fast(const glm::dvec3 a[3], const TriFilter& fa, const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                    double s_max, const glm::dvec3 b[3], const TriFilter& fb, const glm::dvec3& q, bool& touch,
+                    double& lo_inf, double& lo_sup, double cut_above = HUGE_VAL, double cut_at_or_above = HUGE_VAL,
+                    LineMode mode = LineMode::Touch, bool closed_both = false, Frac* exact_lo = nullptr,
+                    double erosion = 0.0);
 
 // A rational s = num / den (den > 0) as an interval, with the exact value when known.
 struct SValue {
@@ -435,11 +454,11 @@ struct SValue {
 
 // Along the line t0 + s*d, s in [s_min, s_max]: where the pair touches and where it crosses.
 struct PairLine {
-  bool touch = false;   // the closed touch set [lo, hi] meets [s_min, s_max]
-  SValue lo, hi;        // clipped to [s_min, s_max]
-  int lo_axis = -1;     // axis family that gave lo: 0 mover face normal, 1 static face normal,
-                        // 2 edge x edge, 3 coplanar normal, 4 coplanar in-plane; -1: s_min
-  int raw_axis = -1;    // the same, ignoring the s_min clip
+  bool touch = false;  // the closed touch set [lo, hi] meets [s_min, s_max]
+  SValue lo, hi;       // clipped to [s_min, s_max]
+  int lo_axis = -1;    // axis family that gave lo: 0 mover face normal, 1 static face normal,
+                       // 2 edge x edge, 3 coplanar normal, 4 coplanar in-plane; -1: s_min
+  int raw_axis = -1;   // the same, ignoring the s_min clip
   bool parallel = false;
   bool same_orientation = false;
   // Where the pair starts to penetrate inside [s_min, s_max]: the entry of the open crossing
@@ -461,9 +480,9 @@ struct PairLine {
 enum : unsigned { kLineLo = 1, kLineHi = 2, kLinePen = 4, kLineExit = 8, kLineAll = 15 };
 // r >= 0: the erosion radius (as for pair_state): pen, pen_s and the exit then refer to the
 // crossing (or coplanar overlap) deeper than r; touch, lo and hi do not depend on r.
-PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
-                   double s_max, const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both,
-                   bool want_exact, unsigned values = kLineAll, double r = 0.0);
+PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min, double s_max,
+                   const glm::dvec3 b[3], const glm::dvec3& q, bool closed_both, bool want_exact,
+                   unsigned values = kLineAll, double r = 0.0);
 
 // A cheap exact certificate that pair_line(...).pen is false for a pair whose planes are
 // certainly not parallel: some direction n (a face normal or an edge cross product) on which,
@@ -473,16 +492,16 @@ PairLine pair_line(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3
 // difference) has every support gap > 0. Intervals first, Mpzf only for the undecided axes.
 // False when it finds no certificate (the caller runs pair_line) or the planes may be parallel.
 // r >= 0: the same for the crossing deeper than r (a shrinking gap already <= r |n|_1).
-bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
-                                 double s_min, const glm::dvec3 b[3], const glm::dvec3& q, double r = 0.0);
+bool pair_cannot_penetrate_after(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                                 const glm::dvec3 b[3], const glm::dvec3& q, double r = 0.0);
 
 // Is the lower end of the pair's touch interval (pair_line's lo, and pen_s when pen) exactly
 // s_min? For a pair whose planes are certainly not parallel: every axis's entering gap (the
 // one that grows with s) is >= 0 at s_min, so no axis bounds lo above s_min. Used when the
 // filter's enclosure of lo is [s_min, s_min + tiny] (a pair already touching at the start).
 // Intervals first, Mpzf for the undecided axes. False when not so or not decided.
-bool pair_lo_is_start(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d,
-                      double s_min, const glm::dvec3 b[3], const glm::dvec3& q);
+bool pair_lo_is_start(const glm::dvec3 a[3], const glm::dvec3& t0, const glm::dvec3& d, double s_min,
+                      const glm::dvec3 b[3], const glm::dvec3& q);
 
 // ---- point in closed solid (geometry/exact/inside.cpp) ----
 enum class Inside { Out, In, Boundary };
@@ -496,9 +515,8 @@ enum class Inside { Out, In, Boundary };
 // list of directions, then the rational directions (+-1, +-m, +-m^2), m = 2, 3, ...: a plane
 // through X holds at most 16 of them, so a direction that meets no edge, vertex or plane
 // through X is reached) until the parity is decided.
-Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const TriSet& set,
-                      std::uint32_t first_tri, std::uint32_t tri_count, const glm::dvec3& off,
-                      const Box& set_box, const glm::dvec3& box_shift);
+Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const TriSet& set, std::uint32_t first_tri,
+                      std::uint32_t tri_count, const glm::dvec3& off, const Box& set_box, const glm::dvec3& box_shift);
 
 // Rule (5) of classify (geometry/exact/classify.cpp's header), containment per closed shell, both ways:
 // for each closed mover shell S and closed shell R of a static part (not skip_part, with
@@ -510,13 +528,12 @@ Inside point_in_solid(const glm::dvec3* p, int np, const glm::dvec3& poff, const
 // (point_in_solid) per nested shell, trying at most 8 vertices that lie on the other surface.
 bool shell_containment(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
                        const std::vector<char>& skip_part, const std::vector<char>& touched,
-                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& touched_shells,
-                       const Box& mworld, double pad);
+                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& touched_shells, const Box& mworld,
+                       double pad);
 // Could the mover at t hold a closed static shell in its closed shells' boxes, or the reverse
 // (parts with volume_rules; ignored parts skipped)? False proves that rule (5) cannot apply at
 // t however the surfaces touch (a time of impact may then skip its verifying classify).
-bool shells_may_nest(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s,
-                     double pad);
+bool shells_may_nest(const ExactMover::Impl& m, const glm::dvec3& t, const ExactStatic::Impl& s, double pad);
 
 // ---- tree-vs-tree traversal ----
 // How deeply two boxes interpenetrate, scale-free: the product over the axes of (overlap
@@ -599,8 +616,8 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
     const bool split_a = !a.count && (b.count || ea.x + ea.y + ea.z >= eb.x + eb.y + eb.z);
     Entry c1{a.first, j, dead}, c2{a.first + 1, j, dead};
     if (!split_a) c1 = {i, b.first, 0u}, c2 = {i, b.first + 1, 0u};
-    if (deep_first && deeper(mover_box(mover.nodes[c1.i].box), stat.nodes[c1.j].box,
-                             mover_box(mover.nodes[c2.i].box), stat.nodes[c2.j].box))
+    if (deep_first && deeper(mover_box(mover.nodes[c1.i].box), stat.nodes[c1.j].box, mover_box(mover.nodes[c2.i].box),
+                             stat.nodes[c2.j].box))
       std::swap(c1, c2);
     stack.push_back(c1);
     stack.push_back(c2);  // popped first
@@ -608,8 +625,7 @@ bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf
   return false;
 }
 template <class MB, class F, class S>
-bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip,
-                    bool deep_first = false) {
+bool traverse_pairs(const TriSet& ms, const TriSet& ss, MB&& mover_box, F&& leaf, S&& skip, bool deep_first = false) {
   return traverse_pairs(ms, ss, mover_box, leaf, skip, deep_first,
                         [](std::uint32_t, std::uint32_t, unsigned dead) { return dead; });
 }
@@ -657,8 +673,8 @@ struct ToiCtx {
 };
 // Interval [e0, e1] of s in [s0, s1] where box a (rest) + t0 + s*d can overlap box b, widened
 // for rounding (pad). False when empty. (Inline: the searches call it per node and pair.)
-inline bool sweep_interval(const Box& a, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1,
-                           const Box& b, double pad, double& e0, double& e1) {
+inline bool sweep_interval(const Box& a, const glm::dvec3& t0, const glm::dvec3& d, double s0, double s1, const Box& b,
+                           double pad, double& e0, double& e1) {
   e0 = s0;
   e1 = s1;
   for (int i = 0; i < 3; ++i) {
@@ -687,9 +703,9 @@ double query_pad(const ToiCtx& c, const glm::dvec3& t0, const glm::dvec3& d, dou
 // The stored pose for the exact parameter sx on t0 + s*d: the nearest double pose if it is
 // Contact, else a neighbouring double pose that is, else a step back along `away` (at most
 // max_back) until not Penetrating, else *fallback (when given). rel: its classification.
-glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0,
-                      const glm::dvec3& d, const Q& sx, const glm::dvec3& away, Relation& rel,
-                      const glm::dvec3* fallback = nullptr, double max_back = HUGE_VAL);
+glm::dvec3 round_pose(const ExactMover::Impl& m, const ExactStatic::Impl& s, const glm::dvec3& t0, const glm::dvec3& d,
+                      const Q& sx, const glm::dvec3& away, Relation& rel, const glm::dvec3* fallback = nullptr,
+                      double max_back = HUGE_VAL);
 // Fills the feature kind, contact point and faces of an impact from the winning pair (mover
 // triangle mt, static triangle ut) at imp.translation.
 void fill_feature(const ToiCtx& c, std::uint32_t mt, std::uint32_t ut, int axis, Impact& imp);

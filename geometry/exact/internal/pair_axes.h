@@ -4,8 +4,8 @@
 // normals) with the projections of both triangles, over any of the core's number types; and
 // Hybrid, the pair in intervals with an exact (Mpzf) copy built only when a sign is uncertain.
 #pragma once
-#include "geometry/exact/internal/room.h"
 #include "geometry/exact/internal/kernel.h"
+#include "geometry/exact/internal/room.h"
 
 namespace ofs {
 namespace exact {
@@ -21,14 +21,18 @@ inline int const_axis_d(const glm::dvec3* v) {
   return -1;
 }
 template <class NT>
-NT& comp(P3<NT>& n, int k) { return k == 0 ? n.x : (k == 1 ? n.y : n.z); }
+NT& comp(P3<NT>& n, int k) {
+  return k == 0 ? n.x : (k == 1 ? n.y : n.z);
+}
 template <class NT>
 void unitize(P3<NT>& n, int k) {
   if (k < 0) return;
   NT& c = comp(n, k);
   int sg;
-  if (surely_nonzero(c)) sg = surely_negative(c) ? -1 : 1;
-  else return;  // interval that cannot decide (or a degenerate triangle): keep n
+  if (surely_nonzero(c))
+    sg = surely_negative(c) ? -1 : 1;
+  else
+    return;  // interval that cannot decide (or a degenerate triangle): keep n
   n = P3<NT>(NT(0), NT(0), NT(0));
   comp(n, k) = NT(double(sg));
 }
@@ -134,7 +138,8 @@ struct Hybrid {
   P3<IA> axis_ia(int kind, int i, int j) const {
     switch (kind) {
       case 0: return na;
-      case 1: case 3: return nb;
+      case 1:
+      case 3: return nb;
       case 2: return cross(ea[i], eb[j]);
       case 4: return cross(nb, ea[i]);
       default: return cross(nb, eb[j]);
@@ -144,7 +149,8 @@ struct Hybrid {
     need_ex();
     switch (kind) {
       case 0: return NA;
-      case 1: case 3: return NB;
+      case 1:
+      case 3: return NB;
       case 2: return cross(EA[i], EB[j]);
       case 4: return cross(NB, EA[i]);
       default: return cross(NB, EB[j]);
