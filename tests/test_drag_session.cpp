@@ -63,6 +63,26 @@ TEST(DragSession, TheLiftSwitchesTheTechniqueKeepingThePoseAndTheStructures) {
   EXPECT_EQ(reference_at(b.scene, b.p, d.part_translation()), Relation::Contact);
 }
 
+TEST(DragSession, ASwitchedTechniqueStartsFromThePoseAloneNotOnTheOldSurface) {
+  GlContext::shared_headless();
+  Blocks b;
+  Renderer renderer(b.scene);
+  DragSession d(b.scene, renderer, b.p, b.cam, kVp, b.press, DragOptions{});
+  const glm::dvec2 at = b.press + glm::dvec2(-20, 0);
+  ASSERT_EQ(d.update(at).mode, StepMode::Surface);
+  const auto on_s = d.mate();
+  ASSERT_TRUE(on_s);
+  EXPECT_EQ(on_s->kind, MateKind::Planar) << "resting face on face on s";
+  // Lifted (Shift) where it rests: it has left its surface, so it is mated to nothing there.
+  d.set_technique(free_plane_technique(b.cam.forward()));
+  EXPECT_FALSE(d.mate());
+  // The technique in use already: nothing changes.
+  const glm::dvec3 pose = d.part_translation();
+  d.set_technique(free_plane_technique(b.cam.forward()));
+  EXPECT_EQ(d.part_translation(), pose);
+  EXPECT_EQ(d.technique().name(), "axis:XY");
+}
+
 TEST(DragSession, KeepClearanceRefusesATechniqueOtherThanOfs) {
   GlContext::shared_headless();
   Blocks b;

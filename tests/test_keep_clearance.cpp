@@ -132,8 +132,8 @@ DragOptions keeping(double c) {
 }
 
 // The slack the drag keeps the clearance within: the contact tolerance, plus a distance's
-// rounding at the scene's size (DragSession::clearance_slack).
-double slack_of(const Scene& s) { return default_tolerance(s) + 1e-9 * 2.0 * s.bounds().radius(); }
+// rounding at the scene's size (KeepClearance::clearance_slack).
+double slack_of(const Scene& s) { return default_tolerance(s) + 1e-9 * s.size(); }
 
 }  // namespace
 

@@ -52,9 +52,7 @@ DragContext::DragContext(const Scene& scene, Renderer& renderer, std::size_t par
   tolerance = options.tolerance ? *options.tolerance : default_tolerance(scene);
   if (!(options.keep_clearance >= 0.0) || !std::isfinite(options.keep_clearance))
     throw Error("keep-clearance must be a finite length >= 0, got " + std::to_string(options.keep_clearance));
-  if (options.keep_clearance > 0.0 &&
-      (options.technique.kind != TechniqueKind::Ofs || options.collision != CollisionCheck::Exact))
-    throw Error("keep-clearance needs the ofs technique with the exact check");
+  check_keep_clearance(options.keep_clearance, options.technique, options.collision);
   // The ride-along group (src/core/ride_along.h): with the exact check only (the framebuffer
   // method checks one part's image).
   if (options.group && options.collision == CollisionCheck::Exact)
@@ -220,6 +218,11 @@ std::optional<glm::dvec3> DragContext::pop_along(const glm::dvec3& t, const Ray&
 
 double DragContext::pixel_size_at(const glm::dvec3& t, const Ray& ray) const {
   return camera.pixel_size(viewport, std::max(glm::dot(grab_point(t) - ray.origin, ray.direction), 1e-9));
+}
+
+void check_keep_clearance(double keep_clearance, const Technique& t, CollisionCheck c) {
+  if (keep_clearance > 0.0 && (t.kind != TechniqueKind::Ofs || c != CollisionCheck::Exact))
+    throw Error("keep-clearance needs the ofs technique with the exact check");
 }
 
 bool DragContext::over_budget() const { return step_work_until != 0 && exact_stats().work() >= step_work_until; }

@@ -20,6 +20,10 @@
 
 namespace ofs {
 
+// DragOptions::keep_clearance > 0 needs the OFS technique with the exact check: throws
+// ofs::Error saying so otherwise.
+void check_keep_clearance(double keep_clearance, const Technique& t, CollisionCheck c);
+
 struct DragContext {
   // The press (DragSession's constructor): renders the static front image, builds the exact
   // structures (on a second thread meanwhile), finds the grab point and the stored pairs.
@@ -42,7 +46,9 @@ struct DragContext {
   ItemDepth static_front;  // the static scene's front faces (the surfaces the user can see)
   std::unique_ptr<ExactStatic> exact_static;
   std::shared_ptr<const ExactMover> exact_mover;
-  std::unique_ptr<FitSnap> fit_snap;  // flush-face corrections into fits (the tight-fit guide's)
+  // Flush-face corrections into fits, built here (its set-up overlaps the mover's build); the
+  // tight-fit guide's, and keep-clearance's centring in a bore.
+  std::unique_ptr<FitSnap> fit_snap;
   // The technique's interpenetration check (exact or framebuffer); DragStep::relation is
   // always the exact classification, so that a framebuffer run reports what really happened.
   std::unique_ptr<CollisionChecker> checker;

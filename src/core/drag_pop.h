@@ -46,13 +46,6 @@ class PopRules {
   // above the part's lowest point (the pop; the visible technique lands on any).
   std::optional<Landing> land_on_surfaces(const glm::dvec3& t, const std::vector<SurfaceCandidate>& cands,
                                           const Ray& ray, int tries, bool rise_only) const;
-  // The drag's up where the part was on face `was_on` (none: free space).
-  PopSupport pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const;
-  // Whether scene face `face` (its normal on the viewer's side) is within kSupportDeg of
-  // support.up and, for a part on a wall, lies in the wall's plane (within the contact tolerance).
-  bool supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const;
-  std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands, const PopSupport& support,
-                                                 const Ray& ray) const;
   // The movement surfaces a part on c_.current_face may take (issue 13), best first.
   std::vector<SurfaceCandidate> supported_surfaces(const std::vector<SurfaceCandidate>& cands, const Ray& ray) const;
   // From `from` toward `to` as far as it goes, then along the obstacle within the plane of
@@ -63,6 +56,13 @@ class PopRules {
                          const Ray& ray, std::optional<std::uint32_t> was_on) const;
 
  private:
+  // The drag's up where the part was on face `was_on` (none: free space).
+  PopSupport pop_support(std::optional<std::uint32_t> was_on, const Ray& ray) const;
+  // Whether scene face `face` (its normal on the viewer's side) is within kSupportDeg of
+  // support.up and, for a part on a wall, lies in the wall's plane (within the contact tolerance).
+  bool supports(std::uint32_t face, const PopSupport& support, const Ray& ray) const;
+  std::vector<SurfaceCandidate> supporting_first(const std::vector<SurfaceCandidate>& cands, const PopSupport& support,
+                                                 const Ray& ray) const;
   bool in_plane(std::uint32_t face, const FacePlane& wall) const;
   const DragContext& c_;
 };

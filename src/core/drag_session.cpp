@@ -63,15 +63,17 @@ DragSession::DragSession(const Scene& scene, Renderer& renderer, std::size_t par
 DragSession::~DragSession() = default;
 
 void DragSession::set_technique(const Technique& t) {
-  if (c_.options.keep_clearance > 0.0 && t.kind != TechniqueKind::Ofs)
-    throw Error("keep-clearance needs the ofs technique with the exact check");
+  if (t.name() == c_.options.technique.name()) return;  // the same: its memos stay
+  check_keep_clearance(c_.options.keep_clearance, t, c_.options.collision);
   mates_.release();  // the press's mate constrained the drag it began; the user took the part out
   technique_ = make_technique(t, c_, mates_);
   c_.options.technique = t;
-  last_cut_ = false;  // a cut guidance is the old technique's
+  c_.current_face.reset();  // the new technique starts from the pose alone (a lift leaves the surface)
+  last_cut_ = false;        // a cut guidance is the old technique's
 }
 
 void DragSession::place(const glm::dvec3& t) {
+  mates_.release();  // put elsewhere along the ray: the press's mate no longer holds it
   c_.translation = t;
   c_.current_face.reset();
   c_.last_relation = c_.relation_at(t);

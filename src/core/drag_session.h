@@ -38,14 +38,16 @@ class DragSession {
   // the release (the viewer, `ofs replay`). Empty where it was not cut.
   std::vector<DragStep> catch_up(int max_steps = 200);
   // The technique from the next step on (the viewer's Shift lift onto the free-space plane, and
-  // back), keeping the press, the structures and the pose; the mate the drag began in is
-  // released (mate_released). Throws ofs::Error for keep-clearance with a technique other than
-  // OFS (DragOptions::keep_clearance).
+  // back), keeping the press, the structures, the riders and the pose; the new technique starts
+  // from the pose alone (no movement surface, no memos of the old one's) and the mate the drag
+  // began in is released (mate_released). The technique in use already: nothing changes.
+  // Throws ofs::Error for keep-clearance with a technique other than OFS
+  // (DragOptions::keep_clearance).
   void set_technique(const Technique& t);
   const Technique& technique() const { return c_.options.technique; }
   // Puts the part at translation t (world; Depth-Pop's contact poses along the ray) and
-  // classifies it; the technique's memos of earlier poses are dropped. The caller chooses t (no
-  // check is made that it is free).
+  // classifies it; the technique's memos of earlier poses and the movement surface are dropped,
+  // and the press's mate is released. The caller chooses t (no check is made that it is free).
   void place(const glm::dvec3& t);
   // Depth-Pop (after Sun, Stuerzlinger & Shuralyov 2016): the wheel steps the part through the
   // contact poses along the last step's mouse ray (src/core/depth_stops.h), `steps` of them

@@ -4,6 +4,8 @@
 // axis or axis plane: the handles condition, and the viewer's free-space lift).
 #include <cmath>
 
+#include "geometry/error.h"
+
 #include "src/core/channel.h"
 #include "src/core/drag_mates.h"
 #include "src/core/drag_pop.h"
@@ -13,6 +15,8 @@
 #include "src/core/surface_choice.h"
 
 namespace ofs {
+
+using namespace tuning;
 
 namespace {
 
@@ -128,12 +132,15 @@ DragStep PlaneTechnique::step(const Ray& ray, glm::dvec2, StepTimings&) {
   if (tq.kind == TechniqueKind::ViewPlane) {
     t1 = c_.move_on_plane(c_.camera.forward(), ray);
   } else if (tq.axis_x + tq.axis_y + tq.axis_z == 2) {
-    glm::dvec3 n(!tq.axis_x, !tq.axis_y, !tq.axis_z);
-    t1 = c_.move_on_plane(n, ray);
+    // An axis plane: not where the ray grazes it (near its horizon a pixel is a huge jump).
+    const glm::dvec3 n(!tq.axis_x, !tq.axis_y, !tq.axis_z);
+    if (std::abs(glm::dot(n, ray.direction)) >= kPlaneEdgeOnCos) t1 = c_.move_on_plane(n, ray);
   } else {
-    // One axis: the point of the axis line through the grab point nearest the mouse ray.
+    // One axis: the point of the axis line through the grab point nearest the mouse ray (not
+    // where the ray runs along the axis).
     const glm::dvec3 a(tq.axis_x, tq.axis_y, tq.axis_z);
-    if (auto near = nearest_on_line(c_.grab_point(c_.translation), a, ray)) t1 = c_.translation + near->s * a;
+    if (auto near = nearest_on_line(c_.grab_point(c_.translation), a, ray); near && near->sin2 >= kAxisAlongRaySin2)
+      t1 = c_.translation + near->s * a;
   }
   step.translation = t1 ? *t1 : c_.translation;
   return step;
@@ -147,7 +154,7 @@ std::unique_ptr<DragTechnique> make_technique(const Technique& t, DragContext& c
     case TechniqueKind::ViewPlane:
     case TechniqueKind::Axis: return std::make_unique<PlaneTechnique>(c, t);
   }
-  return nullptr;
+  throw Error("unknown drag technique '" + t.name() + "'");
 }
 
 }  // namespace ofs

@@ -23,6 +23,12 @@ inline constexpr double kDeepenGainPx = 4.0;
 // wall moves that far by rounding alone. A slide whose goal is nearer than half of it is not run
 // (no leg takes the part further from the goal: it could not get that far).
 inline constexpr double kMinSlidePx = 0.25;
+// A pull (a slide sideways toward the cursor, guided by a fit) is tried only with the grab point
+// this far (pixels) off the ray, and taken only when it comes this much nearer the cursor.
+inline constexpr double kPullGainPx = 1.0;
+// A keep-clearance part goes on along the ray (into a bore) only when that gets it this much
+// (pixels) deeper with the grab point within as much of the cursor.
+inline constexpr double kClearanceDeepenPx = 1.0;
 // A slide's escape (the directions tried when the contacts' cone blocks every remaining motion)
 // is not tried once the goal is this close (pixels): it could gain no more than that.
 inline constexpr double kMinEscapePx = 0.125;
@@ -39,6 +45,11 @@ inline constexpr double kRingReachPx = 24.0;
 // features these tests separate (a wall from a 45-degree chamfer, the facets of a 48-gon) differ
 // by degrees.
 inline constexpr double kOrthogonal = 1e-3;
+// The plane techniques (the axis handles, the free-space lift): an axis plane whose normal is
+// within this |cos| of orthogonal to the ray (seen edge-on), or an axis within this sin^2 of the
+// ray, is not moved on: near its horizon a pixel is an arbitrarily long move.
+inline constexpr double kPlaneEdgeOnCos = 1e-6;
+inline constexpr double kAxisAlongRaySin2 = 1e-9;
 // A fit's line (a channel, a round fit's axis) seen within 15 degrees of the mouse ray: the ray
 // runs along it, so its nearest point to the ray is ill-defined and the plane rules apply
 // instead of the channel; a round fit seen so is entered down its axis (the ring centring, then

@@ -131,8 +131,8 @@ std::optional<glm::dvec3> KeepClearance::deeper_along(const glm::dvec3& from, co
   if (!straight.blocked || straight.translation == from) return std::nullopt;
   const ClearMove in = keep_clear(straight.translation, deep, std::nullopt, kClearanceLegs);
   const double pixel = c_.pixel_size_at(from, ray);
-  if (glm::dot(in.translation - from, ray.direction) > pixel &&
-      glm::length(ray_offset(ray, c_.grab_point(in.translation))) <= pixel)
+  if (glm::dot(in.translation - from, ray.direction) > kClearanceDeepenPx * pixel &&
+      glm::length(ray_offset(ray, c_.grab_point(in.translation))) <= kClearanceDeepenPx * pixel)
     return in.translation;
   return std::nullopt;
 }

@@ -13,7 +13,7 @@ OfsTechnique::OfsTechnique(DragContext& c, DragMates& mates)
 
 OfsTechnique::~OfsTechnique() = default;
 
-std::optional<DragStep> OfsTechnique::held_step(const Ray& ray, bool resuming, StepTimings& tm) {
+std::optional<DragStep> OfsTechnique::constrained_step(const Ray& ray, bool resuming, StepTimings& tm) {
   if (resuming) return std::nullopt;
   const auto held_start = Clock::now();
   // A planar mate keeps the part to its plane (src/core/drag_mates.h).
@@ -74,8 +74,8 @@ DragStep OfsTechnique::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   // 0. The guidance the last step's budget cut, at this pose and pixel (the mouse rests): this
   //    step goes on with it, with no raster and no new plane move.
   const bool resuming = guide_.carry_over(t_prev, pixel);
-  // 1. Held by what the part is in: a mate's plane, a channel, a fit at its mouth.
-  if (auto held = held_step(ray, resuming, tm)) return *held;
+  // 1. Constrained by what the part is in: a mate's plane, a channel, a fit at its mouth.
+  if (auto held = constrained_step(ray, resuming, tm)) return *held;
   const double held_ms = ms_since(held_start);  // (the failed attempts count as move time)
   // 2-4. The back-face image, the movement surface chosen from it, the move on its plane.
   PlaneMove mv;
@@ -94,20 +94,29 @@ DragStep OfsTechnique::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   // 5. The check (exact, or the framebuffer method under --collision framebuffer; the snap, the
   //    slides and the pop stay exact either way). The exact check also looks at poses on the way
   //    of a long move: a quick mouse jump does not carry the part through the table.
-  const bool blocked = !resuming && !c_.stuck && c_.move_blocked(t_prev, mv.translation);
+  //    On a float32 surface a move may cross a neighbouring facet by its rounding: lifted off it
+  //    and set down, it is not blocked.
+  const bool on_surface = mv.mode == StepMode::Surface;
+  glm::dvec3 to = mv.translation;
+  bool blocked = !resuming && !c_.stuck && c_.move_blocked(t_prev, to);
+  if (blocked && on_surface && guide_.lifted_off_facet(t_prev, to, ray, *mv.face)) blocked = false;
   tm.check_ms += ms_since(move_start);
-  // 6. The tight-fit guide: a free move on a surface snapped and settled, a blocked one's rules.
-  //    7. The pop, where no rule resolves a blocked move, worked out ahead on the second core.
+  //    The paper's snap: on along the ray until the part would penetrate (its contact holds it).
+  std::optional<Impact> snap;
+  if (!resuming && !blocked && on_surface) {
+    snap = c_.snap_along(to, ray);
+    if (snap) to = snap->translation, step.moves.push_back(Move::Snap);
+  }
+  // 6. The tight-fit guide: a free move on a surface settled, a blocked one's rules.
+  // 7. The pop, where no rule resolves a blocked move, worked out ahead on the second core.
   std::optional<PopAhead> pop_ahead;
-  TightFitGuide::StepIn in{ray,       pixel,   t_prev, mv.translation, blocked, mv.mode == StepMode::Surface,
-                           prev_face, mv.face, {}};
+  TightFitGuide::StepIn in{ray, pixel, t_prev, to, blocked, snap, on_surface, prev_face, mv.face, {}};
   in.start_pop = [&] {
     if (pop_ahead) return;
     if (!side_) side_ = std::make_unique<SideThread>();
     pop_ahead.emplace(pop_, *side_, t_prev, mv.translation, mv.back, mv.so, ray, prev_face ? prev_face : mv.face);
   };
   const TightFitGuide::Outcome guided = guide_.guide(in);
-  tm.check_ms += guided.check_ms;
   step.moves.insert(step.moves.end(), guided.moves.begin(), guided.moves.end());
   step.cut = guided.cut;
   step.translation = guided.pop ? take_pop(pop_ahead->take(), step) : guided.translation;

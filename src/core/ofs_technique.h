@@ -28,9 +28,9 @@ class OfsTechnique final : public DragTechnique {
   bool pinned() const override { return guide_.pinned(); }
 
  private:
-  // The step held by what the part is in before any plane move (a pocket mate, a planar
-  // mate's plane, a channel, a fit at the mouth it hovers over), or nothing.
-  std::optional<DragStep> held_step(const Ray& ray, bool resuming, StepTimings& tm);
+  // The step constrained by what the part is in before any plane move (a planar mate's plane,
+  // a channel, a fit at the mouth it hovers over), or nothing.
+  std::optional<DragStep> constrained_step(const Ray& ray, bool resuming, StepTimings& tm);
   // The pop's outcome into the step (its moves, mode and surface).
   glm::dvec3 take_pop(const PopOutcome& out, DragStep& step);
 

@@ -13,7 +13,7 @@
 namespace ofs {
 
 struct PlaneMove {
-  glm::dvec3 translation{0.0};  // on the plane; the last pose where the ray is parallel to every plane
+  glm::dvec3 translation{0.0};  // on the plane (the last pose, where the ray is parallel to every plane)
   StepMode mode = StepMode::Free;
   std::optional<std::uint32_t> face;  // the movement surface (global face id); none: free space
   ItemDepth back;                     // the back-face image the surface was chosen from (the pop reads it)

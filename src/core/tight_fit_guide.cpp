@@ -8,7 +8,6 @@
 #include "src/core/channel.h"
 #include "src/core/drag_tuning.h"
 #include "src/core/guided_slide.h"
-#include "src/core/step_clock.h"
 
 namespace ofs {
 
@@ -24,8 +23,6 @@ struct TightFitGuide::Step {
   std::vector<glm::dvec3> surface_normal;  // its normal: a deepening that slides only on it is a skate
   std::vector<glm::dvec3> met, lines;      // the accepted slides' contact normals and motions
   bool pinned_now = false;
-  std::optional<glm::dvec3> fitted;  // fit_here's answer, once tried
-  bool fit_tried = false;
   void add(Move m) { out.moves.push_back(m); }
   // The work budget (DragOptions::step_work_budget) spent: a slide it stopped, or a refinement
   // not run for it, ends the step's guidance (DragStep::cut).
@@ -57,6 +54,7 @@ bool TightFitGuide::carry_over(const glm::dvec3& pose, glm::dvec2 pixel) {
   resume_now_.reset();
   if (resume_ && resume_->pixel == pixel && resume_->at == pose) resume_now_ = std::move(resume_);
   resume_.reset();
+  fit_tried_ = false;  // the fit at this step's pose: not looked for yet
   chain_now_ = std::move(chain_memo_);
   chain_memo_.reset();
   if (chain_now_ && !(chain_now_->pose == pose && chain_now_->pixel == pixel)) chain_now_.reset();
@@ -92,10 +90,9 @@ TightFitGuide::SlideOutcome TightFitGuide::run_slide(Step& s, const SlideRequest
   return r;
 }
 
-// The fit at the last pose (a shaft at its hole's mouth), looked for once a step at most.
-const std::optional<glm::dvec3>& TightFitGuide::fit_here(Step& s) {
-  if (!s.fit_tried) s.fitted = fit_into(s.in.from, s.in.ray), s.fit_tried = true;
-  return s.fitted;
+const std::optional<glm::dvec3>& TightFitGuide::fit_here(const glm::dvec3& from, const Ray& ray) {
+  if (!fit_tried_) fitted_ = fit_into(from, ray), fit_tried_ = true;
+  return fitted_;
 }
 
 // After a move that rests on something: a snap blocked short of a fit (a shaft over its hole,
@@ -152,15 +149,11 @@ TightFitGuide::Outcome TightFitGuide::guide(const StepIn& in) {
   glm::dvec3 t2 = in.to;
   if (in.surface_face) s.surface_plane = face_plane(c_.scene, *in.surface_face);
   if (s.surface_plane) s.surface_normal.push_back(s.surface_plane->normal);
-  bool blocked = in.blocked;
-  const auto lift_start = Clock::now();
-  if (blocked && lifted_off_facet(s, t2)) blocked = false;
-  s.out.check_ms = ms_since(lift_start);
   if (resume_now_)
     resume_cut(s, t2);
-  else if (!blocked && in.on_surface)
-    snap_and_settle(s, t2);
-  if (blocked) resolve_blocked(s, t2);
+  else if (!in.blocked && in.on_surface)
+    settle(s, t2, in.snap);
+  if (in.blocked) resolve_blocked(s, t2);
   if (!s.pinned_now) pin_memo_.reset();
   pinned_last_ = s.pinned_now;
   recognise_channel(s, t2);
@@ -172,23 +165,15 @@ TightFitGuide::Outcome TightFitGuide::guide(const StepIn& in) {
 // and set down on the facet under it, it goes on as an unblocked move. A fit at its position (a
 // shaft at its hole's plain mouth) comes first, as in the blocked move's rules (whose first, the
 // pin memo, does not apply to a part that was not pinned here).
-bool TightFitGuide::lifted_off_facet(Step& s, glm::dvec3& t2) {
-  const StepIn& in = s.in;
-  if (!(in.on_surface && s.surface_plane && c_.tolerance > 0.0) || (pin_memo_ && pin_memo_->pose == in.from) ||
-      chain_now_ || fit_here(s))
+bool TightFitGuide::lifted_off_facet(const glm::dvec3& from, glm::dvec3& to, const Ray& ray,
+                                     std::uint32_t surface_face) {
+  const std::optional<FacePlane> plane = face_plane(c_.scene, surface_face);
+  if (!plane || !(c_.tolerance > 0.0) || (pin_memo_ && pin_memo_->pose == from) || chain_now_ || fit_here(from, ray))
     return false;
-  const glm::dvec3& sn = s.surface_plane->normal;
-  const auto down = lift_off_facets(in.from, t2, glm::dot(sn, in.ray.direction) < 0.0 ? sn : -sn);
-  if (down) t2 = *down;
+  const glm::dvec3& sn = plane->normal;
+  const auto down = lift_off_facets(from, to, glm::dot(sn, ray.direction) < 0.0 ? sn : -sn);
+  if (down) to = *down;
   return down.has_value();
-}
-
-// The paper's snap: on along the ray until the part would penetrate (its contact then holds
-// it); then the settling.
-void TightFitGuide::snap_and_settle(Step& s, glm::dvec3& t2) {
-  const std::optional<Impact> snapped = c_.snap_along(t2, s.in.ray);
-  if (snapped) t2 = snapped->translation, s.add(Move::Snap);
-  settle(s, t2, snapped);
 }
 
 // After a step that slid: a channel recognised from the slides' contact normals and motion
@@ -223,7 +208,7 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
   if (in.prev_face)
     if (auto plane = face_plane(c_.scene, *in.prev_face)) supports.push_back(plane->normal);
   if (s.surface_plane) supports.push_back(s.surface_plane->normal);
-  const bool held =
+  const bool cursor_near =
       glm::length(ray_offset(in.ray, c_.grab_point(t_prev))) <= kBreakawayPx * c_.pixel_size_at(t_prev, in.ray);
   const glm::dvec3 push = t2 - t_prev;
   const bool same_push = pin_memo_ && pin_memo_->pose == t_prev && push != glm::dvec3(0.0) &&
@@ -235,7 +220,7 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
   // the pop's start and abandonment cost them a few percent.
   const bool guided_last = guided_last_;
   guided_last_ = false;
-  if (!(same_push && held) && !guided_last) in.start_pop();
+  if (!(same_push && cursor_near) && !guided_last) in.start_pop();
   // The rules' slides under their budget (ChainMemo): a chain the budget stopped at this pose
   // and pixel goes on at the rule it stopped in.
   int first_rule = 1, cut_rule = 0;
@@ -282,12 +267,12 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
     pinned_deeper = r->pinned;
     return r->to;
   };
-  if (same_push && held) {
+  if (same_push && cursor_near) {
     t2 = t_prev;
     s.add(Move::Pinned);
     s.pinned_now = true;
-  } else if (!chain_now_ && fit_here(s)) {
-    t2 = *s.fitted;  // centred by flush faces (a shaft at its hole's mouth), then in
+  } else if (!chain_now_ && fit_here(t_prev, ray)) {
+    t2 = *fitted_;  // centred by flush faces (a shaft at its hole's mouth), then in
     s.add(Move::FitChannel);
     guided_last_ = true;
   } else if (auto slid = approach()) {
@@ -297,7 +282,7 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
   } else if (auto pulled = pull()) {
     t2 = *pulled;  // toward the cursor, guided by a fit (a steep view of a chamfer)
     settle(s, t2);
-  } else if (auto deeper = held ? deepen() : std::nullopt) {
+  } else if (auto deeper = cursor_near ? deepen() : std::nullopt) {
     // The plane's move is blocked, but the part can go on along the ray (a shaft in its hole).
     // Not when the cursor has jumped away from it (a quick move over a bumpy surface): deepened
     // along the new ray from where it was, it would stay that far from the cursor; it pops.
@@ -309,7 +294,7 @@ void TightFitGuide::resolve_blocked(Step& s, glm::dvec3& t2) {
     s.add(Move::Kept);
     s.cut_here();
     chain_memo_ = ChainMemo{t_prev, in.pixel, cut_rule, progress, pinned};
-  } else if ((pinned || pinned_deeper) && held) {
+  } else if ((pinned || pinned_deeper) && cursor_near) {
     t2 = t_prev;  // seated in a pocket (a bolt home in its hole): pushing on does not pop it out
     s.add(Move::Pinned);
     s.pinned_now = true;

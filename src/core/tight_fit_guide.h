@@ -3,9 +3,9 @@
 // memo, the memos of guidance the work budget cut, and the guided slides (god-object motion
 // along exact contacts, src/core/guided_slide.h) with their acceptance rules; it uses the
 // context's fit snap (src/core/fit_snap.h). The OFS technique (src/core/ofs_technique.h) asks it
-// at three stages of its step: before the plane move (carry_over, follow_fit), and after the
-// check (guide: the settling of a free move, or the rules of a blocked one, which end in the
-// pop when none applies).
+// at four stages of its step: before the plane move (carry_over, follow_fit), in the check
+// (lifted_off_facet), and after the paper's snap (guide: the settling of a free move, or the
+// rules of a blocked one, which end in the pop when none applies).
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -53,13 +53,19 @@ class TightFitGuide {
   };
   std::optional<Held> follow_fit(const glm::dvec3& from, const Ray& ray, bool hovering);
 
-  // Stage 5 on, after the plane move and its check.
+  // Stage 5, the check's part: a move blocked on its float32 surface `surface_face`, lifted off
+  // the facet it crossed and set down on the one under it (`to` becomes that; true), unless a
+  // fit at `from` or the memos of a pinned or budget-stopped part say otherwise.
+  bool lifted_off_facet(const glm::dvec3& from, glm::dvec3& to, const Ray& ray, std::uint32_t surface_face);
+
+  // Stage 6, after the plane move, its check and the paper's snap.
   struct StepIn {
     Ray ray;
     glm::dvec2 pixel{0.0};
     glm::dvec3 from{0.0};                       // the last (valid) pose
     glm::dvec3 to{0.0};                         // the plane move's pose (`from` when resuming)
     bool blocked = false;                       // the check found the move penetrating
+    std::optional<Impact> snap;                 // the snap that brought an unblocked move on a surface to `to`
     bool on_surface = false;                    // the move was on a surface's plane (StepMode::Surface)
     std::optional<std::uint32_t> prev_face;     // the surface the part was on
     std::optional<std::uint32_t> surface_face;  // the one this step moved on
@@ -72,13 +78,10 @@ class TightFitGuide {
     std::vector<Move> moves;  // what the guidance did, to append to the step's
     bool cut = false;         // the work budget stopped it (DragStep::cut)
     bool pop = false;         // a blocked move no rule resolved: the pop decides
-    double check_ms = 0.0;    // of it, the check's part (lifting a move off a float32 facet)
   };
-  // The resumed guidance (carry_over), or: a blocked move on a float32 surface lifted off the
-  // facet it crossed; an unblocked move on a surface snapped along the ray and settled (a
-  // deepening, else the fit snap); a blocked move's rules (the pin memo, the fit at the last
-  // pose, approach, pull, deepen, pinned, else the pop). Then a channel recognised from what
-  // the slides met.
+  // The resumed guidance (carry_over), or: an unblocked move on a surface settled (a deepening,
+  // else the fit snap); a blocked move's rules (the pin memo, the fit at the last pose, approach,
+  // pull, deepen, pinned, else the pop). Then a channel recognised from what the slides met.
   Outcome guide(const StepIn& in);
 
  private:
@@ -137,12 +140,11 @@ class TightFitGuide {
   std::optional<glm::dvec3> lift_off_facets(const glm::dvec3& from, const glm::dvec3& t, const glm::dvec3& n) const;
 
   struct Step;  // one step's guidance in progress (tight_fit_guide.cpp)
-  bool lifted_off_facet(Step& s, glm::dvec3& t2);
-  void snap_and_settle(Step& s, glm::dvec3& t2);
   void settle(Step& s, glm::dvec3& t, const std::optional<Impact>& snap = std::nullopt);
   void recognise_channel(Step& s, const glm::dvec3& t2);
   SlideOutcome run_slide(Step& s, const SlideRequest& rq);
-  const std::optional<glm::dvec3>& fit_here(Step& s);
+  // The fit at the step's last pose (fit_into), looked for once a step at most.
+  const std::optional<glm::dvec3>& fit_here(const glm::dvec3& from, const Ray& ray);
   void resolve_blocked(Step& s, glm::dvec3& t2);
   void resume_cut(Step& s, glm::dvec3& t2);
 
@@ -186,7 +188,9 @@ class TightFitGuide {
     std::vector<glm::dvec3> lines;  // Channel: maybe_enter_channel's candidates
   };
   std::optional<Resume> resume_, resume_now_;  // kept for the next step; taken up by this one
-  bool pinned_last_ = false;                   // the last step left the part pinned (a pocket)
+  std::optional<glm::dvec3> fitted_;           // fit_here's answer this step, once tried
+  bool fit_tried_ = false;
+  bool pinned_last_ = false;  // the last step left the part pinned (a pocket)
   bool guided_last_ = false;  // the last blocked step was guided by the fit or the approach (the pop's start)
 };
 

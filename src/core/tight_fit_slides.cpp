@@ -39,7 +39,8 @@ TightFitGuide::SlideOutcome TightFitGuide::slide(const SlideRequest& rq, const R
   const bool goes_on = rq.chain && rq.going_on.legs > 0;
   const SlideProgress before = goes_on ? rq.going_on : SlideProgress{};
   if (!continuation && !goes_on && 2.0 * glm::length(goal - from) < kMinSlidePx * pixel) return out;
-  if (!continuation && !goes_on && kind == SlideKind::Pull && glm::length(ray_offset(ray, c_.grab_point(from))) < pixel)
+  if (!continuation && !goes_on && kind == SlideKind::Pull &&
+      glm::length(ray_offset(ray, c_.grab_point(from))) < kPullGainPx * pixel)
     return out;
   // Whether the slide (done, or the part of it run so far: the step's work budget stops it
   // only where this holds) is a move the drag takes.
@@ -48,7 +49,7 @@ TightFitGuide::SlideOutcome TightFitGuide::slide(const SlideRequest& rq, const R
     if (glm::length(r.translation - from) < kMinSlidePx * pixel) return false;
     // The rest of a cut slide: the part run before was accepted; not a deepening into free space.
     if (continuation) return !(kind == SlideKind::Deepen && r.reached_goal);
-    // Every contact the slide met lies along one of the supports (within ~15 deg: the facets of
+    // Every contact the slide met lies along one of the supports (within ~16 deg, kAlongSupportCos: the facets of
     // a chamfer, of a float32 face).
     bool on_support = !r.normals.empty();
     for (const auto& n : r.normals) {
@@ -66,7 +67,7 @@ TightFitGuide::SlideOutcome TightFitGuide::slide(const SlideRequest& rq, const R
       // A chamfer into its hole: a pixel or more nearer the cursor, losing at most half that in depth.
       const double w0 = glm::length(ray_offset(ray, c_.grab_point(from)));
       const double w1 = glm::length(ray_offset(ray, c_.grab_point(r.translation)));
-      return r.constraints >= 2 && w1 <= w0 - pixel && gain >= -0.5 * (w0 - w1);
+      return r.constraints >= 2 && w1 <= w0 - kPullGainPx * pixel && gain >= -0.5 * (w0 - w1);
     }
     // supports: the movement surface's normal. A slide held by that surface alone goes along
     // it, away from the viewer: a skate (a face seen at a grazing angle gains depth fast), not

@@ -63,7 +63,7 @@ struct Drag {
   Viewport vp;
   PartPose start;                        // restored by Esc
   glm::dvec3 translation{0.0};           // the pose shown now
-  DragOptions options;                   // the technique the drag began with
+  DragOptions options;                   // the press's options; its technique: the one the drag uses now
   std::unique_ptr<DragSession> session;  // the drag: its technique, its pose, its structures
   std::vector<glm::dvec2> path;          // view pixels given to the session, press first
   bool replayable = true;                // false once Depth-Pop, Shift-lift, a technique switch or a handle took part

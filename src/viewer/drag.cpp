@@ -13,6 +13,7 @@
 #include "geometry/tolerance.h"
 #include "src/core/ride_along.h"
 #include "src/viewer/actions.h"
+#include "src/viewer/kept_structures.h"
 #include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {
@@ -87,57 +88,11 @@ std::optional<glm::dvec2> pixel_on_part(const Scene& scene, std::size_t part, co
 void find_group(App& app, Drag& d) {
   d.riders.clear();
   if (app.group && app.collision == CollisionCheck::Exact) {
-    const Part& p = app.scene.parts[d.part];
-    ExactStatic* alone = nullptr;
-    if (d.part < app.part_alone.size() && app.part_alone[d.part].at == PartPose{p.translation, p.transform})
-      alone = app.part_alone[d.part].structure.get();
-    d.riders = find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app), app.hidden, alone);
+    d.riders =
+        find_riders(app.scene, d.part, DragOptions{}.up, tolerance_of(app), app.hidden, kept_part_alone(app, d.part));
   }
   d.rider_start.clear();
   for (std::size_t r : d.riders) d.rider_start.push_back(app.scene.parts[r].translation);
-}
-
-// What a press's moving structure is made from (App::KeptMover): the part, the riders, their
-// transforms and the riders' offsets from the part.
-std::vector<double> mover_key(const App& app, const Drag& d) {
-  const Part& base = app.scene.parts[d.part];
-  std::vector<double> key;
-  auto add = [&](std::size_t i) {
-    const Part& p = app.scene.parts[i];
-    key.push_back(double(i));
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) key.push_back(p.transform[c][r]);
-    for (int k = 0; k < 3; ++k) key.push_back(p.translation[k] - base.translation[k]);
-  };
-  add(d.part);
-  for (std::size_t r : d.riders) add(r);
-  return key;
-}
-
-// A kept moving structure for the press `d` (its riders found), if one was made from the same.
-std::shared_ptr<const ExactMover> kept_mover(const App& app, const Drag& d) {
-  const std::vector<double> key = mover_key(app, d);
-  for (const App::KeptMover& k : app.kept_movers)
-    if (k.key == key) return k.mover;
-  return nullptr;
-}
-
-// Keeps a session's moving structure for later presses of the same part and riders.
-void keep_mover(App& app, const Drag& d, const DragSession& session) {
-  if (app.triangles > App::kKeptPartTriangles || !session.exact_mover()) return;
-  std::vector<double> key = mover_key(app, d);
-  auto& kept = app.kept_movers;
-  kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const App::KeptMover& k) { return k.key == key; }),
-             kept.end());
-  kept.push_back({std::move(key), session.exact_mover()});
-  // At most kKeptMovers, and kKeptPartTriangles in all (the oldest go first).
-  auto total = [&] {
-    std::size_t n = 0;
-    for (const App::KeptMover& k : kept) n += k.mover->triangle_count();
-    return n;
-  };
-  while (kept.size() > App::kKeptMovers || (kept.size() > 1 && total() > App::kKeptPartTriangles))
-    kept.erase(kept.begin());
 }
 
 // The press's drag session at view pixel px (d.part and d.options set): the riders, then the
@@ -145,9 +100,9 @@ void keep_mover(App& app, const Drag& d, const DragSession& session) {
 std::unique_ptr<DragSession> open_session(App& app, Drag& d, const Camera& cam, const Viewport& vp, glm::dvec2 px) {
   find_group(app, d);
   if (!d.riders.empty()) d.options.group = true, d.options.riders = d.riders;
-  d.options.mover = kept_mover(app, d);
+  d.options.mover = kept_mover(app, d.part, d.riders);
   auto session = std::make_unique<DragSession>(app.scene, *app.renderer, d.part, cam, vp, px, d.options);
-  keep_mover(app, d, *session);
+  keep_mover(app, d.part, d.riders, *session);
   return session;
 }
 
@@ -281,31 +236,6 @@ bool press(App& app, glm::dvec2 wp) {
   d.mode = "grab";
   app.drag = std::move(d);
   return true;
-}
-
-void keep_part_structures(App& app, std::size_t budget) {
-  if (!app.has_scene || app.drag) return;
-  if (app.triangles > App::kKeptPartTriangles) {
-    app.part_alone.clear();
-    return;
-  }
-  app.part_alone.resize(app.scene.parts.size());
-  std::size_t made = 0;
-  for (std::size_t i = 0; i < app.part_alone.size() && (budget == 0 || made < budget); ++i) {
-    const Part& p = app.scene.parts[i];
-    App::PartAlone& kept = app.part_alone[i];
-    const PartPose now{p.translation, p.transform};
-    if (kept.at == now) continue;
-    kept.structure.reset();
-    kept.at = now;
-    if (p.mesh.triangles.empty()) continue;
-    try {
-      kept.structure = std::make_unique<ExactStatic>(app.scene, std::vector<std::size_t>{i});
-      ++made;
-    } catch (const std::exception&) {
-      // An optimization only: the press builds it (and reports what fails).
-    }
-  }
 }
 
 void warm_up_drag(App& app) {
@@ -471,29 +401,28 @@ void release(App& app) {
   Drag d = std::move(*app.drag);
   app.drag.reset();
   app.dirty_views = true;
-  glm::dvec3 final_t = d.translation;
+  // A lift or a handle drag whose last pose penetrates ends at its last free pose.
   if ((d.lifting || d.handle != Handle::None) && d.relation == Relation::Penetrating && d.last_valid) {
-    final_t = *d.last_valid;
+    d.session->place(*d.last_valid);
     fail(app, "the last pose penetrated; the part stays at its last free pose");
   }
+  const glm::dvec3 final_t = d.session->part_translation();
   if (final_t == d.start.translation) return;
-  // The mate the drag ends in (read before the pose is written), replacing the part's old ones.
-  std::optional<Mate> ends_in;
-  if (d.session->part_translation() == final_t) ends_in = d.session->mate();
+  // The session writes the pose, the riders' and the mate the drag ends in (replacing the part's
+  // old ones) into the scene; the edit records them before and after, for undo.
+  const std::optional<Mate> ends_in = d.session->mate();
   const Part& p = app.scene.parts[d.part];
   Edit e{d.part, d.start, {final_t, p.transform}, "move", {}, {}};
+  for (std::size_t k = 0; k < d.riders.size(); ++k) {
+    const Part& r = app.scene.parts[d.riders[k]];
+    e.riders.push_back(
+        {d.riders[k], {d.rider_start[k], r.transform}, {d.session->rider_translation(d.riders[k]), r.transform}});
+  }
   e.mates.changed = true;
   e.mates.before = app.scene.mates;
-  replace_mates(app.scene.mates, p.name, ends_in);
+  d.session->commit(app.scene);
   e.mates.after = app.scene.mates;
-  for (std::size_t k = 0; k < d.riders.size(); ++k) {
-    Part& r = app.scene.parts[d.riders[k]];
-    const glm::dvec3 to = d.rider_start[k] + (final_t - d.start.translation);
-    e.riders.push_back({d.riders[k], {d.rider_start[k], r.transform}, {to, r.transform}});
-    r.translation = to;
-  }
   app.history.push(e);
-  app.scene.parts[d.part].translation = final_t;
   app.title_dirty = true;
   const glm::dvec3 delta = final_t - d.start.translation;
   std::ostringstream path;

@@ -35,11 +35,6 @@ bool press(App& app, glm::dvec2 window_pixel);
 // is unchanged and nothing is selected. Does nothing during a drag or without a scene; a
 // failure is ignored (only the first grab is slower).
 void warm_up_drag(App& app);
-// Keeps App::part_alone current (not during a drag): each part's structure by itself, made for
-// the parts without one at their present pose, at most `budget` of them (all when 0; none for
-// scenes over App::kKeptPartTriangles). A press's ride-along search then skips building the pressed
-// part's own (the ToyCar body: 15 ms).
-void keep_part_structures(App& app, std::size_t budget = 0);
 // A cursor move during a drag (clamped to the drag's view).
 void move(App& app, glm::dvec2 window_pixel);
 // Where the last step's guidance stopped at the step's work budget (DragStep::cut: the part is

@@ -9,6 +9,7 @@
 
 #include "render/image.h"
 #include "src/viewer/drag.h"
+#include "src/viewer/kept_structures.h"
 #include "src/viewer/view_aids.h"
 
 namespace ofs::viewer {

@@ -166,7 +166,8 @@ std::optional<glm::dvec3> handle_point(Handle held, const HandleFrame& h, const 
   }
   int a = held == Handle::X ? 0 : held == Handle::Y ? 1 : held == Handle::Z ? 2 : -1;
   if (a < 0) return std::nullopt;
-  // The point of the axis line nearest the ray (as in DragSession's axis technique).
+  // The point of the axis line nearest the ray: the press's grab point (the drag is the axis
+  // technique from there, DragOptions::grab).
   const glm::dvec3 ax = axis_dir(a), w = h.origin - ray.origin;
   const double b = glm::dot(ax, ray.direction), d = glm::dot(ax, w), e = glm::dot(ray.direction, w);
   const double den = 1.0 - b * b;
