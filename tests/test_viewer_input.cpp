@@ -181,6 +181,30 @@ TEST(ViewerInput, DepthPopStepsToTheNextContactAlongTheRay) {
   }
 }
 
+// A technique key during a drag switches the drag itself (DragSession::set_technique): the part
+// goes on from where it is with the new technique, and the release says so.
+TEST(ViewerInput, ATechniqueKeyDuringADragSwitchesThatDrag) {
+  REQUIRE_X_TOOLS();
+  Fixture f("switch");
+  const ofs::Camera cam = ofs::parse_camera(kCamera);
+  const glm::dvec2 press = f.chair_press(cam);
+  std::ostringstream body;
+  body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
+       << drag_path(press, press + glm::dvec2(30, 0), 4) << "sleep 0.3\n"
+       << "xdotool key 4; wait_for 'ofs-viewer: technique view-plane'; sleep 0.2\n"
+       << drag_path(press + glm::dvec2(30, 0), press + glm::dvec2(30, -120), 10) << "sleep 0.3\n"
+       << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+       << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
+  const Session s = run_viewer(f.dir.path, f.args(), body.str());
+  ASSERT_EQ(s.status, 0) << s.out << s.err;
+  const auto moved = parse_moved(s.out);
+  ASSERT_TRUE(moved) << s.out;
+  EXPECT_EQ(moved->technique, "view-plane");
+  EXPECT_EQ(moved->replayable, "no");
+  // On the floor while the OFS technique had it; then in the view plane, up with the cursor.
+  EXPECT_GT(moved->translation.y, 0.05) << vec(moved->translation);
+}
+
 TEST(ViewerInput, ShiftLiftsOntoTheFreeSpacePlaneThroughTheGrabPoint) {
   REQUIRE_X_TOOLS();
   Fixture f("lift");

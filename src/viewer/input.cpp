@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <optional>
 #include <set>
 
 #include <GLFW/glfw3.h>
@@ -117,6 +118,18 @@ void on_scroll(GLFWwindow* w, double, double dy) {
   app.dirty_views = true;
 }
 
+// The technique keys: 1-5 ofs, visible, mouse-ray, view-plane, axis.
+std::optional<TechniqueKind> technique_key(int key) {
+  switch (key) {
+    case GLFW_KEY_1: return TechniqueKind::Ofs;
+    case GLFW_KEY_2: return TechniqueKind::Visible;
+    case GLFW_KEY_3: return TechniqueKind::MouseRay;
+    case GLFW_KEY_4: return TechniqueKind::ViewPlane;
+    case GLFW_KEY_5: return TechniqueKind::Axis;
+    default: return std::nullopt;
+  }
+}
+
 void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   App& app = app_of(w);
   flush_move(app);
@@ -164,7 +177,13 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
   }
   if (app.drag) {
     if (key == GLFW_KEY_ESCAPE) cancel(app);
-    return;  // nothing else while a part is held
+    // 1-5: the technique the held part goes on with; nothing else while a part is held.
+    if (const auto kind = technique_key(key); kind && !ctrl && !alt) {
+      Technique t;
+      t.kind = *kind;
+      set_technique(app, t);
+    }
+    return;
   }
   if (text_input_active()) return;
   if (ctrl) {
@@ -187,13 +206,12 @@ void on_key(GLFWwindow* w, int key, int, int action, int mods) {
       default: return;
     }
   }
-  Technique t;
+  if (const auto kind = technique_key(key)) {
+    Technique t;
+    t.kind = *kind;
+    return set_technique(app, t);
+  }
   switch (key) {
-    case GLFW_KEY_1: t.kind = TechniqueKind::Ofs; return set_technique(app, t);
-    case GLFW_KEY_2: t.kind = TechniqueKind::Visible; return set_technique(app, t);
-    case GLFW_KEY_3: t.kind = TechniqueKind::MouseRay; return set_technique(app, t);
-    case GLFW_KEY_4: t.kind = TechniqueKind::ViewPlane; return set_technique(app, t);
-    case GLFW_KEY_5: t.kind = TechniqueKind::Axis; return set_technique(app, t);
     case GLFW_KEY_TAB:
       app.layout.four = !app.layout.four;
       place_views(app.layout, app.width, app.height);
