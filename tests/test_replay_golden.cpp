@@ -45,13 +45,10 @@ std::vector<std::string> replay_all() {
       Scene scene = sc.scene();
       const Camera cam = sc.camera(scene);
       const std::vector<glm::dvec2> keys = scenario_pixels(sc, scene, cam, vp);
-      std::vector<glm::dvec2> path{keys.at(0)};
-      for (std::size_t i = 1; i < keys.size(); ++i)
-        for (int k = 1; k <= 31; ++k) path.push_back(glm::round(keys[i - 1] + (keys[i] - keys[i - 1]) * (k / 31.0)));
       DragOptions o;
       o.technique = parse_technique(technique);
       lines.push_back("scenario " + sc.name + " " + technique);
-      const DragRun run = drag_with(scene, sc.part, cam, vp, path, o);
+      const DragRun run = drag_with(scene, sc.part, cam, vp, keys, o, 30);
       for (const DragStep& st : all_steps(run)) lines.push_back(step_line(st));
     }
   return lines;

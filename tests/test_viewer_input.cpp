@@ -82,6 +82,13 @@ glm::dvec3 parse_vec(const std::string& s) {
   return v;
 }
 
+// The left button pressed at window pixel p (the pointer moved there first).
+std::string press_at(glm::dvec2 p) {
+  std::ostringstream s;
+  s << "xdotool mousemove " << p.x << " " << p.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n";
+  return s.str();
+}
+
 std::string drag_path(glm::dvec2 from, glm::dvec2 to, int n) {
   std::ostringstream s;
   for (int i = 1; i <= n; ++i) {
@@ -118,8 +125,7 @@ TEST(ViewerInput, DepthPopStepsToTheNextContactAlongTheRay) {
   // then nearer (against the table).
   const glm::dvec2 to = glm::floor(glm::dvec2(cam.project(kVp, {0.0, 0.75, 0.0})));
   std::ostringstream body;
-  body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
-       << drag_path(press, to, 14) << "sleep 0.3\n"
+  body << press_at(press) << drag_path(press, to, 14) << "sleep 0.3\n"
        << "xdotool click 4; wait_for 'ofs-viewer: Depth-Pop'; sleep 0.2\n"
        << "xdotool click 5; wait_for 'ofs-viewer: Depth-Pop: contact'; sleep 0.2\n"
        << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
@@ -189,8 +195,7 @@ TEST(ViewerInput, ATechniqueKeyDuringADragSwitchesThatDrag) {
   const ofs::Camera cam = ofs::parse_camera(kCamera);
   const glm::dvec2 press = f.chair_press(cam);
   std::ostringstream body;
-  body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
-       << drag_path(press, press + glm::dvec2(30, 0), 4) << "sleep 0.3\n"
+  body << press_at(press) << drag_path(press, press + glm::dvec2(30, 0), 4) << "sleep 0.3\n"
        << "xdotool key 4; wait_for 'ofs-viewer: technique view-plane'; sleep 0.2\n"
        << drag_path(press + glm::dvec2(30, 0), press + glm::dvec2(30, -120), 10) << "sleep 0.3\n"
        << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
@@ -211,8 +216,7 @@ TEST(ViewerInput, ShiftLiftsOntoTheFreeSpacePlaneThroughTheGrabPoint) {
   const ofs::Camera cam = ofs::parse_camera(kCamera);
   const glm::dvec2 press = f.chair_press(cam);
   std::ostringstream body;
-  body << "xdotool mousemove " << press.x << " " << press.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
-       << "xdotool keydown shift; wait_for 'ofs-viewer: lifted'; sleep 0.2\n"
+  body << press_at(press) << "xdotool keydown shift; wait_for 'ofs-viewer: lifted'; sleep 0.2\n"
        << drag_path(press, press + glm::dvec2(40, -120), 12) << "sleep 0.3\n"
        << "xdotool mouseup 1; wait_for 'ofs-viewer: moved part'; xdotool keyup shift; sleep 0.2\n"
        << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
@@ -333,8 +337,7 @@ TEST(ViewerInput, AxisHandlesMoveAlongOneAxisOrInOnePlaneExactly) {
   body << "xdotool key 5; wait_for 'ofs-viewer: technique axis'\n"
        << "xdotool mousemove " << sel.x << " " << sel.y
        << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
-       << "xdotool mousemove " << x0.x << " " << x0.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
-       << drag_path(x0, x1, 8) << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
+       << press_at(x0) << drag_path(x0, x1, 8) << "sleep 0.3; xdotool key F12; wait_for 'ofs-viewer: screenshot'\n"
        << "xdotool mouseup 1; wait_count 'ofs-viewer: moved part' 1\n";
   // The XZ square of the moved part, at its centre: drag down and right (toward the viewer,
   // away from the table).
@@ -371,8 +374,7 @@ TEST(ViewerInput, AxisHandlesMoveAlongOneAxisOrInOnePlaneExactly) {
   body2 << "xdotool key 5; wait_for 'ofs-viewer: technique axis'\n"
         << "xdotool mousemove " << sel2.x << " " << sel2.y
         << "; sleep 0.2; xdotool click 1; wait_for \"selected 'chair'\"\n"
-        << "xdotool mousemove " << q0.x << " " << q0.y << "; sleep 0.3; xdotool mousedown 1; sleep 0.3\n"
-        << drag_path(q0, q1, 8) << "sleep 0.3; xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
+        << press_at(q0) << drag_path(q0, q1, 8) << "sleep 0.3; xdotool mouseup 1; wait_for 'ofs-viewer: moved part'\n"
         << "xdotool key ctrl+s; wait_for 'ofs-viewer: saved'; xdotool key ctrl+q\n";
   const Session second = run_viewer(f.dir.path, f.args(), body2.str());
   ASSERT_EQ(second.status, 0) << second.out << second.err;

@@ -111,11 +111,12 @@ DragStep OfsTechnique::step(const Ray& ray, glm::dvec2 pixel, StepTimings& tm) {
   // 7. The pop, where no rule resolves a blocked move, worked out ahead on the second core.
   std::optional<PopAhead> pop_ahead;
   TightFitGuide::StepIn in{ray, pixel, t_prev, to, blocked, snap, on_surface, prev_face, mv.face, {}};
-  in.start_pop = [&] {
+  auto start_pop = [&] {
     if (pop_ahead) return;
     if (!side_) side_ = std::make_unique<SideThread>();
     pop_ahead.emplace(pop_, *side_, t_prev, mv.translation, mv.back, mv.so, ray, prev_face ? prev_face : mv.face);
   };
+  in.start_pop = [&start_pop] { start_pop(); };  // one reference: no allocation a step
   const TightFitGuide::Outcome guided = guide_.guide(in);
   step.moves.insert(step.moves.end(), guided.moves.begin(), guided.moves.end());
   step.cut = guided.cut;

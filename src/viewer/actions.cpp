@@ -270,7 +270,7 @@ void frame_selection(App& app) {
 }
 
 void set_technique(App& app, const Technique& t) {
-  if (app.drag && !switch_technique(app, t.kind == TechniqueKind::Axis ? app.axis_technique : t)) return;
+  if (app.drag && !switch_technique(app, t)) return;
   app.technique = t;
   say(app, "technique " + (t.kind == TechniqueKind::Axis
                                ? std::string("axis (handles; on the part: ") + app.axis_technique.name() + ")"

@@ -62,11 +62,11 @@ struct Drag {
   Camera camera;  // the view's camera at the press, depth range fitted (as ofs replay)
   Viewport vp;
   PartPose start;                        // restored by Esc
-  glm::dvec3 translation{0.0};           // the pose shown now
   DragOptions options;                   // the press's options; its technique: the one the drag uses now
   std::unique_ptr<DragSession> session;  // the drag: its technique, its pose, its structures
-  std::vector<glm::dvec2> path;          // view pixels given to the session, press first
-  bool replayable = true;                // false once Depth-Pop, Shift-lift, a technique switch or a handle took part
+  glm::dvec3 pose() const { return session->part_translation(); }  // the pose shown now
+  std::vector<glm::dvec2> path;                                    // view pixels given to the session, press first
+  bool replayable = true;  // false once Depth-Pop, Shift-lift, a technique switch or a handle took part
   std::optional<DragStep> last;
   bool lifting = false;                  // Shift held: on the free-space plane
   std::optional<glm::dvec3> last_valid;  // last non-penetrating pose (lift and handle drags)

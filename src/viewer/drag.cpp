@@ -37,9 +37,9 @@ glm::dvec2 view_pixel(const PixelRect& r, glm::dvec2 window_pixel) {
 
 Ray drag_ray(const Drag& d, glm::dvec2 p) { return d.camera.ray(d.vp, p + glm::dvec2(0.5)); }
 
-// The technique of a session begun now: the panel's, with `axis` replaced by its axis choice.
-Technique drag_technique(const App& app) {
-  return app.technique.kind == TechniqueKind::Axis ? app.axis_technique : app.technique;
+// The technique a drag runs for the panel's technique t: `axis` is its axis choice on the part.
+Technique drag_technique(const App& app, const Technique& t) {
+  return t.kind == TechniqueKind::Axis ? app.axis_technique : t;
 }
 
 // The options of every press: the panel's check and tolerance, the hidden parts, the section.
@@ -57,7 +57,7 @@ DragOptions press_options(App& app) {
 // A press on a part (not a handle): with the panel's technique, mates and kept clearance.
 DragOptions grab_options(App& app) {
   DragOptions o = press_options(app);
-  o.technique = drag_technique(app);
+  o.technique = drag_technique(app, app.technique);
   o.mates = app.mates;
   if (o.technique.kind == TechniqueKind::Ofs && o.collision == CollisionCheck::Exact)
     o.keep_clearance = app.keep_clearance;
@@ -134,10 +134,10 @@ ShowDragPose::ShowDragPose(App& a) : app(a) {
   if (app.drag) {
     const Drag& d = *app.drag;
     saved = app.scene.parts[d.part].translation;
-    app.scene.parts[d.part].translation = d.translation;
+    app.scene.parts[d.part].translation = d.pose();
     for (std::size_t k = 0; k < d.riders.size(); ++k) {
       saved_riders.push_back(app.scene.parts[d.riders[k]].translation);
-      app.scene.parts[d.riders[k]].translation = d.rider_start[k] + (d.translation - d.start.translation);
+      app.scene.parts[d.riders[k]].translation = d.rider_start[k] + (d.pose() - d.start.translation);
     }
   }
 }
@@ -197,7 +197,6 @@ bool press(App& app, glm::dvec2 wp) {
         return fail(app, std::string("handle ") + to_string(h) + ": seen edge-on from here; turn the view"), false;
       d.part = part;
       d.start = {app.scene.parts[part].translation, app.scene.parts[part].transform};
-      d.translation = d.start.translation;
       d.handle = h;
       d.options.technique = handle_technique(h);
       d.options.grab = *g;
@@ -209,7 +208,7 @@ bool press(App& app, glm::dvec2 wp) {
       } catch (const Error& e) {
         return fail(app, e.what()), false;
       }
-      d.last_valid = d.translation;
+      d.last_valid = d.start.translation;
       app.drag = std::move(d);
       return true;
     }
@@ -222,7 +221,6 @@ bool press(App& app, glm::dvec2 wp) {
   if (!part) return false;
   d.part = *part;
   d.start = {app.scene.parts[*part].translation, app.scene.parts[*part].transform};
-  d.translation = d.start.translation;
   d.options = grab_options(app);
   d.path = {p};
   try {
@@ -279,10 +277,9 @@ namespace {
 // A session step's outcome into the drag (its pose, relation, mode, the step shown).
 void take_step(App& app, Drag& d, const DragStep& st) {
   const glm::dvec2 p = st.pixel;
-  d.translation = d.session->part_translation();
   d.relation = st.relation;
   d.mode = d.lifting ? "free" : d.handle != Handle::None ? "handle" : to_string(st.mode);
-  if (st.relation != Relation::Penetrating) d.last_valid = d.translation;
+  if (st.relation != Relation::Penetrating) d.last_valid = d.pose();
   app.last_step_ms = st.timings.total_ms;
   if (std::getenv("OFS_VIEWER_TRACE"))
     std::printf("ofs-viewer: step %g,%g %s face %d %.17g,%.17g,%.17g%s\n", p.x, p.y, to_string(st.mode),
@@ -340,16 +337,15 @@ void depth_pop(App& app, int steps) {
     if (!pop.stop)
       return say(app, std::string("Depth-Pop: no contact ") + (steps > 0 ? "farther" : "nearer") + " along the ray (" +
                           std::to_string(pop.count) + " in all)");
-    d.translation = d.session->part_translation();
     d.relation = d.session->relation();
-    d.last_valid = d.translation;
+    d.last_valid = d.pose();
     d.last.reset();
     d.mode = "depth-pop";
     d.replayable = false;
     app.dirty_views = true;
     char tr[160];
-    std::snprintf(tr, sizeof tr, "%.17g,%.17g,%.17g", d.translation.x - d.start.translation.x,
-                  d.translation.y - d.start.translation.y, d.translation.z - d.start.translation.z);
+    std::snprintf(tr, sizeof tr, "%.17g,%.17g,%.17g", d.pose().x - d.start.translation.x,
+                  d.pose().y - d.start.translation.y, d.pose().z - d.start.translation.z);
     say(app, "Depth-Pop: contact " + std::to_string(*pop.stop + 1) + " of " + std::to_string(pop.count) +
                  " along the ray, translation " + tr + " " + (d.relation ? to_string(*d.relation) : "?"));
   } catch (const Error& e) {
@@ -373,8 +369,9 @@ void lift(App& app, bool on) {
               : "back on the surfaces (" + d.options.technique.name() + ")");
 }
 
-bool switch_technique(App& app, const Technique& t) {
+bool switch_technique(App& app, const Technique& panel) {
   if (!app.drag) return true;
+  const Technique t = drag_technique(app, panel);
   Drag& d = *app.drag;
   if (d.handle != Handle::None) return fail(app, "technique: not during a handle drag (release it first)"), false;
   try {

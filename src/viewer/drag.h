@@ -47,10 +47,10 @@ void depth_pop(App& app, int steps);
 // Shift pressed / released during a drag: move on the free-space plane / back to the technique
 // (DragSession::set_technique: the same session, from the pose shown).
 void lift(App& app, bool on);
-// The panel's or a key's technique during a drag: the drag goes on with it from its next step
-// (after the Shift release, when lifted). Not during a handle drag. False (with a message) where
-// it cannot.
-bool switch_technique(App& app, const Technique& t);
+// The panel's or a key's technique during a drag (`axis`: the panel's axis choice on the part):
+// the drag goes on with it from its next step (after the Shift release, when lifted). Not during
+// a handle drag. False (with a message) where it cannot.
+bool switch_technique(App& app, const Technique& panel);
 // Release: commits the pose as one Edit (nothing if the part did not move) and prints a line
 // with the path, camera and size so `ofs replay` can repeat the drag.
 void release(App& app);
